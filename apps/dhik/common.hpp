@@ -1,0 +1,58 @@
+#pragma once
+// Shared by the subcommands: robot loading, unit conversion for printing, JSON helpers.
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "dhik/dhik.hpp"
+
+namespace dhik::cli {
+
+/// Exit codes: 0 success (IK converged), 1 IK did not converge, 2 bad input.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitNotConverged = 1;
+inline constexpr int kExitBadInput = 2;
+
+/// The result of running a subcommand; set by its callback, read by main.
+struct Outcome {
+  int exit_code = kExitOk;
+};
+
+void add_robots(CLI::App& app, Outcome& out);
+void add_show(CLI::App& app, Outcome& out);
+void add_fk(CLI::App& app, Outcome& out);
+void add_ik(CLI::App& app, Outcome& out);
+void add_paper(CLI::App& app, Outcome& out);
+
+/// Joint values given on the command line (robot units) -> SI; checks the count.
+Eigen::VectorXd joints_from_cli(const Robot& robot, const std::vector<double>& values, const std::string& option);
+
+/// JSON of a vector.
+nlohmann::ordered_json to_json(const Eigen::VectorXd& v);
+/// {"length": "mm", "angle": "deg"}
+nlohmann::ordered_json units_json(const Robot& robot);
+/// Pose as the robot's units: position, abc, quaternion, matrix.
+nlohmann::ordered_json pose_json(const Robot& robot, const Transform& pose);
+
+/// Formats numbers with a fixed precision, separated by spaces.
+std::string join(const Eigen::VectorXd& v, int precision = 4);
+
+}  // namespace dhik::cli
+
+namespace dhik::cli {
+
+/// Solver settings the commands share.
+struct SolverChoice {
+  std::string name = "lm";
+  int threads = 1;
+  std::string attenuation = "exponential";
+  int candidates = 16;
+  double sigma = 0.1;
+  double paper_tolerance = 0.0;  ///< eps_r on the pose vector (robot units); 0: true errors
+};
+void add_solver_options(CLI::App& cmd, SolverChoice& choice);
+std::unique_ptr<Solver> make_solver(const SolverChoice& choice);
+
+}  // namespace dhik::cli

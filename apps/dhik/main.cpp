@@ -1,0 +1,32 @@
+// dhik: inverse kinematics from a Denavit-Hartenberg table. One file per subcommand; each is thin.
+#include <fmt/format.h>
+
+#include <iostream>
+
+#include "common.hpp"
+
+int main(int argc, char** argv) {
+  using namespace dhik::cli;
+  CLI::App app{"dhik: forward and inverse kinematics of serial robots from their D-H table"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "dhik 0.1.0");
+  Outcome outcome;
+  add_robots(app, outcome);
+  add_show(app, outcome);
+  add_fk(app, outcome);
+  add_ik(app, outcome);
+  add_paper(app, outcome);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kExitBadInput;
+  } catch (const dhik::Error& e) {
+    std::cerr << "dhik: error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "dhik: error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  return outcome.exit_code;
+}

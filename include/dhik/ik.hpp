@@ -1,0 +1,185 @@
+#pragma once
+/// Inverse kinematics: a request in, a result out. Solvers are const objects made from an options
+/// struct; they keep no state between calls, never throw and never allocate inside a solve (unless a
+/// trace is asked for). Everything a call needs is in the request and the IkWorkspace.
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string_view>
+#include <vector>
+
+#include "dhik/kinematics.hpp"
+
+namespace dhik {
+
+enum class IkStatus {
+  converged,        ///< within both tolerances (on the task components the weights select)
+  iteration_limit,  ///< the iteration budget ran out before convergence
+  time_limit,       ///< the time budget ran out before convergence
+  unreachable,      ///< every attempt stalled at a local minimum of the error above tolerance, or the
+                    ///< target lies beyond the robot's reach; q is the closest pose found
+  non_finite,       ///< a NaN or infinity appeared (degenerate robot or target); q is the last finite one
+  invalid_input,    ///< the request was malformed (seed size, non-finite target or tolerances)
+};
+const char* to_string(IkStatus status) noexcept;
+
+/// One row of a solve's trace: the error after each iteration (the paper's Figs. 2 and 3).
+struct TraceRow {
+  int iteration = 0;
+  double position_error = 0.0;     ///< m
+  double orientation_error = 0.0;  ///< rad
+  double alpha = 0.0;              ///< attenuation used (paper solvers), or damping (LM)
+};
+
+struct IkRequest {
+  Transform target = Transform::Identity();  ///< base_T_tool wanted
+  /// Start configuration (SI). Empty: the solver's default (the middle of the limits for the
+  /// default solver, q = 0 for the paper's methods, whose "home" the paper never prints).
+  Eigen::VectorXd seed;
+  double position_tolerance = 1e-6;     ///< m
+  double orientation_tolerance = 1e-6;  ///< rad
+  int max_iterations = 100000;          ///< over all attempts
+  double time_budget_s = 5e-3;          ///< wall time; <= 0 means no time limit (iterations only)
+  /// Weights of the twist-error components (v_x, v_y, v_z, w_x, w_y, w_z); 0 masks a component.
+  /// Position only: (1,1,1,0,0,0). A SCARA (x, y, z, A): (1,1,1,0,0,1).
+  Vector6 weights = Vector6::Ones();
+  std::uint64_t random_seed = 0;  ///< every random draw comes from this
+  /// When set, one row per iteration is appended (this allocates).
+  std::vector<TraceRow>* trace = nullptr;
+};
+
+struct IkResult {
+  IkStatus status = IkStatus::invalid_input;
+  JointVector q;                   ///< solution (SI), or the closest configuration found; inline storage
+  int iterations = 0;              ///< over all attempts
+  int attempts = 0;                ///< starts tried (1 + restarts)
+  double position_error = 0.0;     ///< m, of q, on the full pose
+  double orientation_error = 0.0;  ///< rad, rotation angle of R_target^T R(q)
+  double time_us = 0.0;            ///< wall time of the solve
+
+  [[nodiscard]] bool ok() const noexcept { return status == IkStatus::converged; }
+};
+
+/// Buffers for one solver call at a time, one robot. Make one per thread and reuse it.
+class IkWorkspace {
+public:
+  explicit IkWorkspace(const Robot& robot);
+  Workspace kin;
+  Jacobian jacobian;
+  JointVector q, q_trial, q_best, step, lower, upper;
+};
+
+class Solver {
+public:
+  virtual ~Solver() = default;
+  [[nodiscard]] virtual std::string_view name() const noexcept = 0;
+  /// Solves one request. Thread-safe: many threads may call one solver with their own workspaces.
+  virtual IkResult solve(const Robot& robot, const IkRequest& request, IkWorkspace& ws) const = 0;
+  /// Convenience: makes a workspace (allocates).
+  IkResult solve(const Robot& robot, const IkRequest& request) const;
+};
+
+// ---------------------------------------------------------------------------------------------
+// The default solver: damped least squares (Levenberg-Marquardt) on the SE(3) twist error with the
+// analytic Jacobian, joint limits as box constraints, continuous joints wrapped, random restarts.
+
+struct LmOptions {
+  int max_iterations_per_attempt = 60;  ///< iterations before a restart
+  double damping_min = 1e-10;           ///< relative to the squared error: lambda = c*|e|^2 + bias
+  double damping_bias = 1e-9;           ///< keeps the damped system regular at singular poses
+  int stall_iterations = 8;             ///< restart after this many iterations without progress
+  double progress_ratio = 0.999;        ///< "progress" means error^2 fell below this ratio
+  /// Restarts race on this many threads (1 = serial in the caller). The first converged wins.
+  int threads = 1;
+  /// With threads > 1: wait for lower-numbered attempts so that the result depends only on the
+  /// seed, not on scheduling (slower). Serial solves are always deterministic.
+  bool deterministic = true;
+};
+
+class LmSolver final : public Solver {
+public:
+  explicit LmSolver(LmOptions options = {});
+  [[nodiscard]] std::string_view name() const noexcept override { return "lm"; }
+  using Solver::solve;
+  IkResult solve(const Robot& robot, const IkRequest& request, IkWorkspace& ws) const override;
+  [[nodiscard]] const LmOptions& options() const noexcept { return options_; }
+
+private:
+  IkResult solve_serial(const Robot& robot, const IkRequest& request, IkWorkspace& ws) const;
+  IkResult solve_racing(const Robot& robot, const IkRequest& request, IkWorkspace& ws) const;
+  LmOptions options_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// The paper's methods (section III). They work on the pose vector X = (x, y, z, A, B, C) in the
+// robot's own units (the paper's: mm and degrees), with the forward-difference Jacobian of eq. 5.
+
+/// The attenuation alpha_t of eq. 6. The paper says only "1 at the start, slowly decreasing".
+enum class Attenuation {
+  constant,     ///< alpha_t = 1 throughout (the baseline the paper warns overshoots)
+  exponential,  ///< alpha_t = max(alpha_min, decay^t)
+  error_ratio,  ///< alpha_t = 1 while the error falls; halved (down to alpha_min) when it grows
+};
+const char* to_string(Attenuation schedule) noexcept;
+
+struct PaperOptions {
+  double fd_step = 0.01;  ///< forward-difference step, in the joint's unit (the paper's 0.01)
+  Attenuation attenuation = Attenuation::exponential;
+  double alpha_min = 0.2;
+  double decay = 0.995;
+  /// Stop when |X - X_final| (the 6-vector in the robot's units, Euler differences wrapped) is
+  /// below this, the paper's eps_r. 0 = stop on the request's true position and rotation tolerances.
+  double pose_vector_tolerance = 0.0;
+  int stall_iterations = 200;  ///< unreachable: no improvement of the best error for this long
+  /// Joint units to interpret fd_step and the pose vector in; defaults to the robot's.
+  std::optional<Units> units;
+};
+
+/// Algorithm 1: one finite-difference Jacobian per step, its inverse or pseudo-inverse (eq. 6).
+class JacobianSolver final : public Solver {
+public:
+  explicit JacobianSolver(PaperOptions options = {});
+  [[nodiscard]] std::string_view name() const noexcept override { return "jacobian"; }
+  using Solver::solve;
+  IkResult solve(const Robot& robot, const IkRequest& request, IkWorkspace& ws) const override;
+
+private:
+  PaperOptions options_;
+};
+
+/// A candidate of Algorithm 2, for selection rules.
+struct Candidate {
+  int index = 0;             ///< k in 0..m-1
+  const Transform* pose;     ///< f(Q_t + dQ_t^k), eq. 9
+  const JointVector* q;      ///< Q_t + dQ_t^k
+  double pose_vector_error;  ///< |X_final - X_t^k| in the robot's units (eq. 10's distance)
+};
+/// Lower is better; the candidate with the lowest score is kept (ties: lowest index).
+using SelectionRule = std::function<double(const Candidate&, const IkRequest&)>;
+/// Eq. 10: the candidate closest to the target.
+double select_closest(const Candidate& candidate, const IkRequest& request);
+
+struct ParallelOptions {
+  PaperOptions paper;
+  int candidates = 16;  ///< m
+  /// Sigma_J: each noise entry is N(0, (sigma * rms(J))^2), rms(J) the root mean square entry.
+  double sigma = 0.1;
+  int threads = 16;  ///< worker threads for the candidates (1 = serial); results do not depend on it
+  SelectionRule selection = select_closest;
+};
+
+/// Algorithm 2: m noisy Jacobians per step (eq. 7), one step each (eq. 8), evaluated on threads
+/// (eq. 9), the closest kept (eq. 10).
+class ParallelSolver final : public Solver {
+public:
+  explicit ParallelSolver(ParallelOptions options = {});
+  [[nodiscard]] std::string_view name() const noexcept override { return "parallel"; }
+  using Solver::solve;
+  IkResult solve(const Robot& robot, const IkRequest& request, IkWorkspace& ws) const override;
+
+private:
+  ParallelOptions options_;
+};
+
+}  // namespace dhik

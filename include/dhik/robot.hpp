@@ -1,0 +1,138 @@
+#pragma once
+/// The robot model: an immutable serial chain described by a Denavit-Hartenberg table.
+/// Built once through RobotBuilder, which validates every field; shared read-only by every thread.
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dhik/pose.hpp"
+
+namespace dhik {
+
+enum class JointType { revolute, prismatic };
+const char* to_string(JointType type) noexcept;
+
+/// The order of the four elementary transforms of one D-H row.
+enum class DhConvention {
+  standard,  ///< distal, the paper's: RotZ(theta) TransZ(d) TransX(a) RotX(alpha)
+  modified,  ///< Craig's proximal: RotX(alpha) TransX(a) RotZ(theta) TransZ(d)
+};
+const char* to_string(DhConvention convention) noexcept;
+
+/// One D-H row, SI units. The revolute variable adds to theta, the prismatic one to d.
+struct DhRow {
+  double a = 0.0;      ///< link length, m
+  double alpha = 0.0;  ///< link twist, rad
+  double d = 0.0;      ///< link offset, m
+  double theta = 0.0;  ///< joint angle offset, rad
+};
+
+/// Joint limits in the joint's SI unit (rad or m); lower <= upper.
+struct JointLimits {
+  double lower = 0.0;
+  double upper = 0.0;
+};
+
+struct Joint {
+  std::string name;
+  JointType type = JointType::revolute;
+  DhRow dh;
+  /// Absent means unbounded: a continuous revolute joint. A prismatic joint always has limits.
+  std::optional<JointLimits> limits;
+
+  [[nodiscard]] bool is_continuous() const noexcept { return !limits.has_value(); }
+};
+
+/// The units a robot's description was written in. The library is SI inside; these say how to
+/// read and print values at the boundary (robot files, the CLI).
+enum class LengthUnit { m, mm };
+enum class AngleUnit { rad, deg };
+struct Units {
+  LengthUnit length = LengthUnit::m;
+  AngleUnit angle = AngleUnit::rad;
+
+  /// Multiply a value in these units by this to get SI.
+  [[nodiscard]] double length_to_si() const noexcept { return length == LengthUnit::mm ? 1e-3 : 1.0; }
+  [[nodiscard]] double angle_to_si() const noexcept;
+  /// The factor for joint j's variable (angle for revolute, length for prismatic).
+  [[nodiscard]] double joint_to_si(JointType type) const noexcept {
+    return type == JointType::revolute ? angle_to_si() : length_to_si();
+  }
+};
+const char* to_string(LengthUnit unit) noexcept;
+const char* to_string(AngleUnit unit) noexcept;
+
+/// Upper bound on the number of joints. Solver workspaces use fixed-capacity storage up to it.
+inline constexpr std::size_t kMaxJoints = 32;
+
+/// An immutable serial manipulator. Cheap to copy; safe to share between threads.
+class Robot {
+public:
+  [[nodiscard]] const std::string& name() const noexcept { return name_; }
+  [[nodiscard]] std::size_t dof() const noexcept { return joints_.size(); }
+  [[nodiscard]] const std::vector<Joint>& joints() const noexcept { return joints_; }
+  [[nodiscard]] const Joint& joint(std::size_t i) const { return joints_.at(i); }
+  [[nodiscard]] DhConvention convention() const noexcept { return convention_; }
+  [[nodiscard]] const Transform& base() const noexcept { return base_; }
+  [[nodiscard]] const Transform& tool() const noexcept { return tool_; }
+  [[nodiscard]] const Units& units() const noexcept { return units_; }
+  /// Where the description came from (a citation), free text.
+  [[nodiscard]] const std::string& source() const noexcept { return source_; }
+  /// Sum of |a| + |d| over the chain plus base and tool offsets: an upper bound on the reach, m.
+  [[nodiscard]] double reach_bound() const noexcept { return reach_bound_; }
+
+  /// True when q has dof() finite entries within the limits (tolerance in SI units).
+  [[nodiscard]] bool within_limits(const Eigen::Ref<const Eigen::VectorXd>& q, double tolerance = 0.0) const;
+  /// The middle of the limits (0 for continuous joints).
+  [[nodiscard]] Eigen::VectorXd mid_configuration() const;
+
+  // Precomputed per-joint constants for the kinematics (cos/sin of alpha).
+  struct Precomputed {
+    double ca, sa, a, d, theta;
+    bool revolute;
+  };
+  [[nodiscard]] const std::vector<Precomputed>& precomputed() const noexcept { return pre_; }
+  [[nodiscard]] bool base_is_identity() const noexcept { return base_identity_; }
+  [[nodiscard]] bool tool_is_identity() const noexcept { return tool_identity_; }
+
+private:
+  friend class RobotBuilder;
+  Robot() = default;
+
+  std::string name_;
+  std::string source_;
+  std::vector<Joint> joints_;
+  DhConvention convention_ = DhConvention::standard;
+  Transform base_ = Transform::Identity();
+  Transform tool_ = Transform::Identity();
+  Units units_;
+  std::vector<Precomputed> pre_;
+  double reach_bound_ = 0.0;
+  bool base_identity_ = true;
+  bool tool_identity_ = true;
+};
+
+/// Collects a robot's description in SI units and validates it in build(). Throws dhik::Error
+/// naming the joint (1-based), the field and the value on the first problem found.
+class RobotBuilder {
+public:
+  RobotBuilder& name(std::string name);
+  RobotBuilder& source(std::string source);
+  RobotBuilder& convention(DhConvention convention);
+  RobotBuilder& units(Units units);
+  RobotBuilder& base(const Transform& base);
+  RobotBuilder& tool(const Transform& tool);
+  /// Appends a joint. Limits are optional for revolute joints (absent = continuous).
+  RobotBuilder& add_joint(Joint joint);
+  RobotBuilder& add_revolute(const DhRow& dh, std::optional<JointLimits> limits = std::nullopt, std::string name = {});
+  RobotBuilder& add_prismatic(const DhRow& dh, JointLimits limits, std::string name = {});
+
+  [[nodiscard]] Robot build() const;
+
+private:
+  Robot robot_;
+};
+
+}  // namespace dhik

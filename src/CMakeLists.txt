@@ -1,0 +1,39 @@
+set(DHIK_EMBEDDED_ROBOTS ${CMAKE_CURRENT_BINARY_DIR}/builtin_robots.cpp)
+file(GLOB DHIK_ROBOT_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/robots/*.yaml)
+add_custom_command(
+  OUTPUT ${DHIK_EMBEDDED_ROBOTS}
+  COMMAND ${CMAKE_COMMAND} -DROBOT_DIR=${PROJECT_SOURCE_DIR}/robots -DOUT=${DHIK_EMBEDDED_ROBOTS}
+          -P ${PROJECT_SOURCE_DIR}/cmake/EmbedRobots.cmake
+  DEPENDS ${DHIK_ROBOT_FILES} ${PROJECT_SOURCE_DIR}/cmake/EmbedRobots.cmake
+  COMMENT "Embedding built-in robots")
+
+set(DHIK_EMBEDDED_CASES ${CMAKE_CURRENT_BINARY_DIR}/paper_cases_data.cpp)
+add_custom_command(
+  OUTPUT ${DHIK_EMBEDDED_CASES}
+  COMMAND ${CMAKE_COMMAND} -DIN=${PROJECT_SOURCE_DIR}/tests/data/paper_cases.tsv -DOUT=${DHIK_EMBEDDED_CASES}
+          -DNAMESPACE=dhik::paper -DFUNCTION=builtin_cases_tsv -DINCLUDE=dhik/paper.hpp
+          -P ${PROJECT_SOURCE_DIR}/cmake/EmbedFile.cmake
+  DEPENDS ${PROJECT_SOURCE_DIR}/tests/data/paper_cases.tsv ${PROJECT_SOURCE_DIR}/cmake/EmbedFile.cmake
+  COMMENT "Embedding the paper's test cases")
+
+add_library(dhik
+  error.cpp
+  pose.cpp
+  robot.cpp
+  kinematics.cpp
+  lm_solver.cpp
+  paper_solvers.cpp
+  batch.cpp
+  targets.cpp
+  robot_file.cpp
+  paper_cases.cpp
+  ${DHIK_EMBEDDED_CASES}
+  ${DHIK_EMBEDDED_ROBOTS})
+add_library(dhik::dhik ALIAS dhik)
+target_include_directories(dhik
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_features(dhik PUBLIC cxx_std_20)
+target_link_libraries(dhik PUBLIC Eigen3::Eigen Threads::Threads PRIVATE yaml-cpp fmt::fmt nlohmann_json::nlohmann_json)
+set_target_properties(dhik PROPERTIES POSITION_INDEPENDENT_CODE ON)
+dhik_set_warnings(dhik)

@@ -1,0 +1,32 @@
+#include "dhik/error.hpp"
+
+#include <fmt/format.h>
+
+namespace dhik {
+namespace {
+std::string describe(const ErrorContext& c, const std::string& message) {
+  std::string out;
+  if (!c.file.empty()) {
+    out += c.file;
+    if (c.line) out += fmt::format(":{}", *c.line);
+    out += ": ";
+  }
+  if (c.joint) out += fmt::format("joint {}: ", *c.joint);
+  if (!c.field.empty()) out += fmt::format("field '{}': ", c.field);
+  out += message;
+  if (!c.value.empty()) out += fmt::format(" (value: {})", c.value);
+  return out;
+}
+}  // namespace
+
+Error::Error(ErrorContext context, const std::string& message)
+    : std::runtime_error(describe(context, message)), context_(std::move(context)), message_(message) {}
+
+Error Error::with_location(const std::string& file, std::optional<int> line) const {
+  ErrorContext c = context_;
+  c.file = file;
+  if (!c.line) c.line = line;
+  return Error(std::move(c), message_);
+}
+
+}  // namespace dhik

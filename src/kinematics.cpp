@@ -1,0 +1,177 @@
+#include "dhik/kinematics.hpp"
+
+#include <cmath>
+
+namespace dhik {
+
+Workspace::Workspace(const Robot& robot) : frames(robot.dof() + 1, Transform::Identity()), dof(robot.dof()) {}
+
+namespace {
+
+/// The running transform of the chain, as a rotation and a position: cheaper than 4x4 products.
+struct Chain {
+  Eigen::Matrix3d r;
+  Eigen::Vector3d p;
+};
+
+/// Frame i-1 -> frame i of a standard D-H row, applied in place: RotZ(theta) TransZ(d) TransX(a) RotX(alpha).
+/// Before the call, c.r's z column and c.p are the joint's axis and a point on it.
+inline void apply_standard(Chain& c, const Robot::Precomputed& j, double theta, double d) {
+  const double ct = std::cos(theta), st = std::sin(theta);
+  const Eigen::Vector3d x = c.r.col(0) * ct + c.r.col(1) * st;
+  const Eigen::Vector3d y = c.r.col(1) * ct - c.r.col(0) * st;
+  const Eigen::Vector3d z = c.r.col(2);
+  c.p += d * z + j.a * x;
+  c.r.col(0) = x;
+  c.r.col(1) = y * j.ca + z * j.sa;
+  c.r.col(2) = z * j.ca - y * j.sa;
+}
+
+/// The first half of a modified (Craig) row: RotX(alpha) TransX(a). Afterwards the z column and the
+/// position are the joint's axis and a point on it.
+inline void apply_modified_fixed(Chain& c, const Robot::Precomputed& j) {
+  const Eigen::Vector3d y = c.r.col(1);
+  const Eigen::Vector3d z = c.r.col(2);
+  c.p += j.a * c.r.col(0);
+  c.r.col(1) = y * j.ca + z * j.sa;
+  c.r.col(2) = z * j.ca - y * j.sa;
+}
+
+/// The second half: RotZ(theta) TransZ(d).
+inline void apply_modified_joint(Chain& c, double theta, double d) {
+  const double ct = std::cos(theta), st = std::sin(theta);
+  const Eigen::Vector3d x = c.r.col(0) * ct + c.r.col(1) * st;
+  const Eigen::Vector3d y = c.r.col(1) * ct - c.r.col(0) * st;
+  c.p += d * c.r.col(2);
+  c.r.col(0) = x;
+  c.r.col(1) = y;
+}
+
+inline Chain start(const Robot& robot) {
+  if (robot.base_is_identity()) return {Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero()};
+  return {robot.base().linear(), robot.base().translation()};
+}
+
+inline Transform finish(const Robot& robot, const Chain& c) {
+  Transform t = Transform::Identity();
+  if (robot.tool_is_identity()) {
+    t.linear() = c.r;
+    t.translation() = c.p;
+  } else {
+    t.linear() = c.r * robot.tool().linear();
+    t.translation() = c.p + c.r * robot.tool().translation();
+  }
+  return t;
+}
+
+inline Transform to_transform(const Chain& c) {
+  Transform t = Transform::Identity();
+  t.linear() = c.r;
+  t.translation() = c.p;
+  return t;
+}
+
+/// Walks the chain; calls on_axis(i, axis, point) for each joint and on_frame(i, chain) after each.
+template <class OnAxis, class OnFrame>
+inline Chain walk(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, OnAxis&& on_axis, OnFrame&& on_frame) {
+  Chain c = start(robot);
+  const auto& pre = robot.precomputed();
+  const bool standard = robot.convention() == DhConvention::standard;
+  for (std::size_t i = 0; i < pre.size(); ++i) {
+    const auto& j = pre[i];
+    const double qi = q[static_cast<Eigen::Index>(i)];
+    const double theta = j.revolute ? j.theta + qi : j.theta;
+    const double d = j.revolute ? j.d : j.d + qi;
+    if (standard) {
+      on_axis(i, c);
+      apply_standard(c, j, theta, d);
+    } else {
+      apply_modified_fixed(c, j);
+      on_axis(i, c);
+      apply_modified_joint(c, theta, d);
+    }
+    on_frame(i, c);
+  }
+  return c;
+}
+
+struct Nothing {
+  template <class... T>
+  void operator()(T&&...) const noexcept {}
+};
+
+}  // namespace
+
+Transform fk(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q) {
+  return finish(robot, walk(robot, q, Nothing{}, Nothing{}));
+}
+
+Transform fk(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, Workspace& /*ws*/) {
+  return finish(robot, walk(robot, q, Nothing{}, Nothing{}));
+}
+
+Transform fk_frames(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, Workspace& ws) {
+  ws.frames[0] = to_transform(start(robot));
+  const Chain c = walk(robot, q, Nothing{}, [&](std::size_t i, const Chain& ch) { ws.frames[i + 1] = to_transform(ch); });
+  return finish(robot, c);
+}
+
+Transform fk_jacobian(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, Workspace& /*ws*/, Jacobian& jac) {
+  const auto n = static_cast<Eigen::Index>(robot.dof());
+  jac.resize(6, n);
+  // First pass: store each joint's axis in the angular rows and the point on it in the linear rows;
+  // the second pass turns the points into lever arms once the tool point is known.
+  const auto& pre = robot.precomputed();
+  const Chain c = walk(
+      robot, q,
+      [&](std::size_t i, const Chain& ch) {
+        const auto col = static_cast<Eigen::Index>(i);
+        jac.block<3, 1>(0, col) = ch.p;
+        jac.block<3, 1>(3, col) = ch.r.col(2);
+      },
+      Nothing{});
+  const Transform tool = finish(robot, c);
+  const Eigen::Vector3d p_tool = tool.translation();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Eigen::Vector3d z = jac.block<3, 1>(3, i);
+    if (pre[static_cast<std::size_t>(i)].revolute) {
+      const Eigen::Vector3d arm = p_tool - jac.block<3, 1>(0, i);
+      jac.block<3, 1>(0, i) = z.cross(arm);
+    } else {
+      jac.block<3, 1>(0, i) = z;
+      jac.block<3, 1>(3, i).setZero();
+    }
+  }
+  return tool;
+}
+
+Vector6 pose_vector(const Transform& pose, const Units& units) {
+  Vector6 x;
+  x.head<3>() = pose.translation() / units.length_to_si();
+  x.tail<3>() = abc_from_rotation(pose.linear()) / units.angle_to_si();
+  return x;
+}
+
+Transform transform_from_pose_vector(const Vector6& x, const Units& units) {
+  return transform_from_xyz_abc(x.head<3>() * units.length_to_si(), x.tail<3>() * units.angle_to_si());
+}
+
+Vector6 paper_jacobian(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, const Units& units, double step,
+                       Workspace& ws, Jacobian& jac) {
+  const auto n = static_cast<Eigen::Index>(robot.dof());
+  jac.resize(6, n);
+  const Vector6 x0 = pose_vector(fk(robot, q, ws), units);
+  JointVector qs = q;
+  const double angle_si = units.angle_to_si();
+  for (Eigen::Index c = 0; c < n; ++c) {
+    const double h = step * units.joint_to_si(robot.joints()[static_cast<std::size_t>(c)].type);
+    qs[c] = q[c] + h;
+    Vector6 dx = pose_vector(fk(robot, qs, ws), units) - x0;
+    for (int k = 3; k < 6; ++k) dx[k] = wrap_angle(dx[k] * angle_si) / angle_si;
+    jac.col(c) = dx / step;  // eq. 5, in pose units per joint unit
+    qs[c] = q[c];
+  }
+  return x0;
+}
+
+}  // namespace dhik

@@ -1,0 +1,299 @@
+#include <algorithm>
+#include <atomic>
+#include <limits>
+#include <mutex>
+#include <thread>
+
+#include "dhik/random.hpp"
+#include "ik_common.hpp"
+
+namespace dhik {
+
+const char* to_string(IkStatus status) noexcept {
+  switch (status) {
+    case IkStatus::converged: return "converged";
+    case IkStatus::iteration_limit: return "iteration_limit";
+    case IkStatus::time_limit: return "time_limit";
+    case IkStatus::unreachable: return "unreachable";
+    case IkStatus::non_finite: return "non_finite";
+    case IkStatus::invalid_input: return "invalid_input";
+  }
+  return "unknown";
+}
+
+IkWorkspace::IkWorkspace(const Robot& robot) : kin(robot) {
+  const auto n = static_cast<Eigen::Index>(robot.dof());
+  jacobian.resize(6, n);
+  for (JointVector* v : {&q, &q_trial, &q_best, &step, &lower, &upper}) v->setZero(n);
+}
+
+IkResult Solver::solve(const Robot& robot, const IkRequest& request) const {
+  IkWorkspace ws(robot);
+  return solve(robot, request, ws);
+}
+
+LmSolver::LmSolver(LmOptions options) : options_(options) {}
+
+namespace {
+
+using detail::Clock;
+
+/// How one attempt (one start) ended.
+enum class AttemptEnd { converged, stalled, iteration_cap, out_of_budget, non_finite };
+
+struct AttemptResult {
+  AttemptEnd end;
+  int iterations;
+  double error2;  ///< weighted squared error of the final q
+};
+
+/// What an attempt needs besides the workspace; shared by serial and racing solves.
+struct LmProblem {
+  const Robot& robot;
+  const IkRequest& request;
+  const LmOptions& options;
+  Vector6 sqrt_w;
+  detail::Deadline deadline;
+  const std::atomic<bool>* cancel = nullptr;  ///< racing: another attempt already won
+};
+
+inline Vector6 weighted_error(const LmProblem& p, const Transform& pose) {
+  return p.sqrt_w.cwiseProduct(twist_error(p.request.target, pose));
+}
+
+inline bool converged(const LmProblem& p, const Vector6& ew) {
+  // Undo the weights for the tolerance check: tolerances are on the true components.
+  Vector6 e;
+  for (int i = 0; i < 6; ++i) e[i] = p.sqrt_w[i] > 0 ? ew[i] / p.sqrt_w[i] : 0.0;
+  const auto m = detail::masked_error(e, p.request.weights);
+  return m.position <= p.request.position_tolerance && m.orientation <= p.request.orientation_tolerance;
+}
+
+/// One damped step: dq = Jw^T (Jw Jw^T + lambda I)^-1 ew. Joints resting on a bound whose step would
+/// push them further out are frozen (their column removed) and the step is solved once more without
+/// them; what is still outward after that is clamped by the projection that follows.
+inline void damped_step(const Jacobian& jac, const Vector6& sqrt_w, const Vector6& ew, double lambda, const JointVector& q,
+                        const JointVector& lower, const JointVector& upper, JointVector& dq) {
+  Jacobian jw = sqrt_w.asDiagonal() * jac;
+  for (int pass = 0; pass < 2; ++pass) {
+    Eigen::Matrix<double, 6, 6> a = jw * jw.transpose();
+    a.diagonal().array() += lambda;
+    dq.noalias() = jw.transpose() * Eigen::LLT<Eigen::Matrix<double, 6, 6>>(a).solve(ew);
+    bool frozen = false;
+    for (Eigen::Index i = 0; i < jw.cols(); ++i) {
+      const bool outward = (q[i] <= lower[i] && dq[i] < 0) || (q[i] >= upper[i] && dq[i] > 0);
+      if (outward && jw.col(i).squaredNorm() > 0) {
+        jw.col(i).setZero();
+        frozen = true;
+      }
+    }
+    if (!frozen) break;
+  }
+}
+
+/// Runs Levenberg-Marquardt from ws.q; leaves the final configuration in ws.q.
+AttemptResult run_attempt(const LmProblem& p, IkWorkspace& ws, int max_iterations, std::vector<TraceRow>* trace,
+                          int trace_offset) {
+  const LmOptions& o = p.options;
+  Jacobian jac_trial;
+  jac_trial.resize(6, ws.jacobian.cols());
+  detail::project(ws.q, ws.lower, ws.upper);
+  Transform pose = fk_jacobian(p.robot, ws.q, ws.kin, ws.jacobian);
+  Vector6 ew = weighted_error(p, pose);
+  double e2 = ew.squaredNorm();
+  if (!std::isfinite(e2)) return {AttemptEnd::non_finite, 0, e2};
+  double c = 1.0;  // damping multiplier: lambda = c * |e|^2 + bias
+  double e2_ref = e2;
+  int since_progress = 0;
+  int it = 0;
+  for (; it < max_iterations; ++it) {
+    if (converged(p, ew)) return {AttemptEnd::converged, it, e2};
+    if ((it & 3) == 3 && (p.deadline.passed() || (p.cancel && p.cancel->load(std::memory_order_relaxed))))
+      return {AttemptEnd::out_of_budget, it, e2};
+    const double lambda = c * e2 + o.damping_bias;
+    damped_step(ws.jacobian, p.sqrt_w, ew, lambda, ws.q, ws.lower, ws.upper, ws.step);
+    ws.q_trial = ws.q + ws.step;
+    detail::project(ws.q_trial, ws.lower, ws.upper);
+    const Transform pose_trial = fk_jacobian(p.robot, ws.q_trial, ws.kin, jac_trial);
+    const Vector6 ew_trial = weighted_error(p, pose_trial);
+    const double e2_trial = ew_trial.squaredNorm();
+    if (std::isfinite(e2_trial) && e2_trial < e2) {
+      ws.q = ws.q_trial;
+      ws.jacobian = jac_trial;
+      ew = ew_trial;
+      e2 = e2_trial;
+      c = std::max(c * 0.25, o.damping_min);
+    } else {
+      c = std::min(c * 8.0, 1e12);
+    }
+    if (trace)
+      trace->push_back({trace_offset + it + 1, ew.head<3>().norm(), ew.tail<3>().norm(), c * e2 + o.damping_bias});
+    if (e2 < o.progress_ratio * e2_ref) {
+      e2_ref = e2;
+      since_progress = 0;
+    } else if (++since_progress >= o.stall_iterations) {
+      return {AttemptEnd::stalled, it + 1, e2};
+    }
+  }
+  if (converged(p, ew)) return {AttemptEnd::converged, it, e2};
+  return {AttemptEnd::iteration_cap, it, e2};
+}
+
+/// The start of attempt k: the seed (or the middle of the limits) first, then uniform draws.
+void attempt_start(const Robot& robot, const IkRequest& request, int k, IkWorkspace& ws) {
+  const auto n = static_cast<Eigen::Index>(robot.dof());
+  if (k == 0) {
+    if (request.seed.size() == n) {
+      ws.q = request.seed;
+    } else {  // the middle of the limits, without allocating
+      ws.q.resize(n);
+      for (Eigen::Index i = 0; i < n; ++i) {
+        const auto& lim = robot.joints()[static_cast<std::size_t>(i)].limits;
+        ws.q[i] = lim ? 0.5 * (lim->lower + lim->upper) : 0.0;
+      }
+    }
+    return;
+  }
+  Rng rng(derive_seed(request.random_seed, static_cast<std::uint64_t>(k)));
+  random_configuration(robot, rng, ws.q);
+}
+
+LmProblem make_problem(const Robot& robot, const IkRequest& request, const LmOptions& options, Clock::time_point start) {
+  return {robot, request, options, request.weights.cwiseSqrt(), detail::Deadline::after(start, request.time_budget_s), nullptr};
+}
+
+/// Unreachable needs evidence: the target is beyond reach, or at least two attempts ran until they
+/// stalled at a local minimum and none ran out of iterations while still making progress.
+IkStatus final_status(bool converged, bool all_stalled, int stalled, bool beyond, bool time_out) {
+  if (converged) return IkStatus::converged;
+  if (beyond || (all_stalled && stalled >= 2)) return IkStatus::unreachable;
+  return time_out ? IkStatus::time_limit : IkStatus::iteration_limit;
+}
+
+}  // namespace
+
+IkResult LmSolver::solve(const Robot& robot, const IkRequest& request, IkWorkspace& ws) const {
+  if (options_.threads > 1) return solve_racing(robot, request, ws);
+  return solve_serial(robot, request, ws);
+}
+
+IkResult LmSolver::solve_serial(const Robot& robot, const IkRequest& request, IkWorkspace& ws) const {
+  const auto start = Clock::now();
+  if (!detail::request_is_valid(robot, request)) return detail::invalid_result(robot, request, start);
+  detail::joint_bounds(robot, ws.lower, ws.upper);
+  const LmProblem p = make_problem(robot, request, options_, start);
+  const bool beyond = detail::beyond_reach(robot, request);
+  const int max_attempts = beyond ? 4 : std::numeric_limits<int>::max();
+
+  IkResult result;
+  double best_e2 = INFINITY;
+  bool all_stalled = true, time_out = false, done = false;
+  int iterations = 0, attempts = 0, stalled = 0;
+  while (!done && attempts < max_attempts && iterations < request.max_iterations) {
+    attempt_start(robot, request, attempts, ws);
+    const int cap = std::min(options_.max_iterations_per_attempt, request.max_iterations - iterations);
+    const AttemptResult a = run_attempt(p, ws, cap, request.trace, iterations);
+    ++attempts;
+    iterations += a.iterations;
+    if (a.end != AttemptEnd::non_finite && a.error2 < best_e2) {
+      best_e2 = a.error2;
+      ws.q_best = ws.q;
+    }
+    // An attempt cut short by the overall budget says nothing about the target.
+    if (a.end == AttemptEnd::iteration_cap && cap == options_.max_iterations_per_attempt) all_stalled = false;
+    if (a.end == AttemptEnd::stalled) ++stalled;
+    if (a.end == AttemptEnd::converged) {
+      ws.q_best = ws.q;
+      done = true;
+      result.status = IkStatus::converged;
+    } else if (a.end == AttemptEnd::out_of_budget || p.deadline.passed()) {
+      time_out = true;
+      break;
+    }
+  }
+  if (!done) {
+    result.status = std::isinf(best_e2) ? IkStatus::non_finite : final_status(false, all_stalled, stalled, beyond, time_out);
+    if (std::isinf(best_e2)) ws.q_best = ws.q;
+  }
+  result.q = ws.q_best;
+  result.iterations = iterations;
+  result.attempts = attempts;
+  detail::finish_result(robot, request, result, start);
+  return result;
+}
+
+IkResult LmSolver::solve_racing(const Robot& robot, const IkRequest& request, IkWorkspace& ws) const {
+  const auto start = Clock::now();
+  if (!detail::request_is_valid(robot, request)) return detail::invalid_result(robot, request, start);
+  const bool beyond = detail::beyond_reach(robot, request);
+  const int max_attempts = beyond ? 4 : std::numeric_limits<int>::max();
+  LmProblem p = make_problem(robot, request, options_, start);
+  std::atomic<bool> cancel{false};
+  p.cancel = options_.deterministic ? nullptr : &cancel;
+
+  // Attempts are numbered; each takes the next number. In deterministic mode the winner is the
+  // lowest-numbered converged attempt, so attempts above a converged one stop, lower ones finish.
+  std::atomic<int> next{0};
+  std::atomic<int> winner{std::numeric_limits<int>::max()};
+  std::atomic<int> iterations{0};
+  std::mutex mutex;
+  double best_e2 = INFINITY;
+  int best_k = -1;
+  bool all_stalled = true, time_out = false;
+  int stalled = 0;
+  JointVector best_q = robot.mid_configuration();
+
+  auto worker = [&](IkWorkspace& w) {
+    detail::joint_bounds(robot, w.lower, w.upper);
+    while (true) {
+      const int k = next.fetch_add(1);
+      if (k >= max_attempts || k > winner.load() || iterations.load() >= request.max_iterations) return;
+      if (!options_.deterministic && cancel.load()) return;
+      attempt_start(robot, request, k, w);
+      const int cap = std::min(options_.max_iterations_per_attempt, std::max(0, request.max_iterations - iterations.load()));
+      const AttemptResult a = run_attempt(p, w, cap, nullptr, 0);
+      iterations.fetch_add(a.iterations);
+      std::lock_guard lock(mutex);
+      if (a.end == AttemptEnd::converged) {
+        if (k < winner.load()) {
+          winner.store(k);
+          best_q = w.q;
+          best_k = k;
+        }
+        cancel.store(true);
+      } else {
+        if (a.end == AttemptEnd::iteration_cap && cap == options_.max_iterations_per_attempt) all_stalled = false;
+        if (a.end == AttemptEnd::stalled) ++stalled;
+        if (a.end == AttemptEnd::out_of_budget) time_out = true;
+        if (winner.load() == std::numeric_limits<int>::max() && a.end != AttemptEnd::non_finite &&
+            (a.error2 < best_e2 || (a.error2 == best_e2 && k < best_k))) {
+          best_e2 = a.error2;
+          best_q = w.q;
+          best_k = k;
+        }
+      }
+      if (p.deadline.passed()) {
+        time_out = true;
+        return;
+      }
+    }
+  };
+
+  std::vector<std::unique_ptr<IkWorkspace>> spaces;
+  std::vector<std::thread> threads;
+  for (int t = 1; t < options_.threads; ++t) spaces.push_back(std::make_unique<IkWorkspace>(robot));
+  for (auto& s : spaces) threads.emplace_back(worker, std::ref(*s));
+  worker(ws);
+  for (auto& t : threads) t.join();
+
+  IkResult result;
+  const bool ok = winner.load() != std::numeric_limits<int>::max();
+  result.status = ok ? IkStatus::converged : (best_k < 0 ? IkStatus::non_finite : final_status(false, all_stalled, stalled, beyond, time_out));
+  result.q = best_q;
+  result.iterations = iterations.load();
+  result.attempts = std::min(next.load(), max_attempts);
+  detail::finish_result(robot, request, result, start);
+  return result;
+}
+
+}  // namespace dhik

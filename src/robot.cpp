@@ -1,0 +1,161 @@
+#include "dhik/robot.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <numbers>
+#include <set>
+
+#include "dhik/error.hpp"
+
+namespace dhik {
+
+const char* to_string(JointType type) noexcept { return type == JointType::revolute ? "revolute" : "prismatic"; }
+const char* to_string(DhConvention convention) noexcept {
+  return convention == DhConvention::standard ? "standard" : "modified";
+}
+const char* to_string(LengthUnit unit) noexcept { return unit == LengthUnit::mm ? "mm" : "m"; }
+const char* to_string(AngleUnit unit) noexcept { return unit == AngleUnit::deg ? "deg" : "rad"; }
+double Units::angle_to_si() const noexcept { return angle == AngleUnit::deg ? std::numbers::pi / 180.0 : 1.0; }
+
+bool Robot::within_limits(const Eigen::Ref<const Eigen::VectorXd>& q, double tolerance) const {
+  if (static_cast<std::size_t>(q.size()) != joints_.size()) return false;
+  for (std::size_t i = 0; i < joints_.size(); ++i) {
+    const double v = q[static_cast<Eigen::Index>(i)];
+    if (!std::isfinite(v)) return false;
+    const auto& lim = joints_[i].limits;
+    if (lim && (v < lim->lower - tolerance || v > lim->upper + tolerance)) return false;
+  }
+  return true;
+}
+
+Eigen::VectorXd Robot::mid_configuration() const {
+  Eigen::VectorXd q(static_cast<Eigen::Index>(joints_.size()));
+  for (std::size_t i = 0; i < joints_.size(); ++i) {
+    const auto& lim = joints_[i].limits;
+    q[static_cast<Eigen::Index>(i)] = lim ? 0.5 * (lim->lower + lim->upper) : 0.0;
+  }
+  return q;
+}
+
+RobotBuilder& RobotBuilder::name(std::string name) {
+  robot_.name_ = std::move(name);
+  return *this;
+}
+RobotBuilder& RobotBuilder::source(std::string source) {
+  robot_.source_ = std::move(source);
+  return *this;
+}
+RobotBuilder& RobotBuilder::convention(DhConvention convention) {
+  robot_.convention_ = convention;
+  return *this;
+}
+RobotBuilder& RobotBuilder::units(Units units) {
+  robot_.units_ = units;
+  return *this;
+}
+RobotBuilder& RobotBuilder::base(const Transform& base) {
+  robot_.base_ = base;
+  return *this;
+}
+RobotBuilder& RobotBuilder::tool(const Transform& tool) {
+  robot_.tool_ = tool;
+  return *this;
+}
+RobotBuilder& RobotBuilder::add_joint(Joint joint) {
+  robot_.joints_.push_back(std::move(joint));
+  return *this;
+}
+RobotBuilder& RobotBuilder::add_revolute(const DhRow& dh, std::optional<JointLimits> limits, std::string name) {
+  return add_joint(Joint{std::move(name), JointType::revolute, dh, limits});
+}
+RobotBuilder& RobotBuilder::add_prismatic(const DhRow& dh, JointLimits limits, std::string name) {
+  return add_joint(Joint{std::move(name), JointType::prismatic, dh, limits});
+}
+
+namespace {
+
+// Bounds beyond which a number is taken for a typing error rather than a robot.
+constexpr double kMaxLength = 1e4;    // m
+constexpr double kMaxAngle = 1e3;     // rad (about 160 turns)
+
+[[noreturn]] void fail(std::optional<int> joint, const std::string& field, double value, const std::string& what) {
+  throw Error(ErrorContext{{}, {}, joint, field, fmt::format("{}", value)}, what);
+}
+
+void check_length(std::optional<int> joint, const std::string& field, double v) {
+  if (!std::isfinite(v)) fail(joint, field, v, "must be a finite number");
+  if (std::abs(v) > kMaxLength) fail(joint, field, v, fmt::format("is beyond {} m in absolute value", kMaxLength));
+}
+
+void check_angle(std::optional<int> joint, const std::string& field, double v) {
+  if (!std::isfinite(v)) fail(joint, field, v, "must be a finite number");
+  if (std::abs(v) > kMaxAngle) fail(joint, field, v, fmt::format("is beyond {} rad in absolute value", kMaxAngle));
+}
+
+void check_transform(const std::string& field, const Transform& t) {
+  const auto& m = t.matrix();
+  for (Eigen::Index i = 0; i < 3; ++i)
+    for (Eigen::Index j = 0; j < 4; ++j)
+      if (!std::isfinite(m(i, j))) fail(std::nullopt, field, m(i, j), "must hold finite numbers");
+  for (Eigen::Index i = 0; i < 3; ++i) check_length(std::nullopt, field, t.translation()[i]);
+  const double orth = (t.linear().transpose() * t.linear() - Eigen::Matrix3d::Identity()).norm();
+  if (orth > 1e-6 || t.linear().determinant() < 0)
+    fail(std::nullopt, field, orth, "rotation is not a proper rotation matrix");
+}
+
+bool is_identity(const Transform& t) { return t.isApprox(Transform::Identity(), 1e-15); }
+
+}  // namespace
+
+Robot RobotBuilder::build() const {
+  Robot r = robot_;
+  if (r.joints_.empty()) throw Error(ErrorContext{{}, {}, {}, "joints", "[]"}, "the chain is empty: a robot needs at least one joint");
+  if (r.joints_.size() > kMaxJoints)
+    throw Error(ErrorContext{{}, {}, {}, "joints", fmt::format("{} joints", r.joints_.size())},
+                fmt::format("too many joints: at most {} are supported", kMaxJoints));
+  if (r.name_.empty()) r.name_ = "robot";
+  check_transform("base", r.base_);
+  check_transform("tool", r.tool_);
+
+  std::set<std::string> names;
+  double reach = r.base_.translation().norm() + r.tool_.translation().norm();
+  for (std::size_t i = 0; i < r.joints_.size(); ++i) {
+    Joint& j = r.joints_[i];
+    const int idx = static_cast<int>(i) + 1;
+    if (j.name.empty()) j.name = fmt::format("j{}", idx);
+    if (!names.insert(j.name).second)
+      throw Error(ErrorContext{{}, {}, idx, "name", j.name}, "duplicated joint name");
+    check_length(idx, "a", j.dh.a);
+    check_length(idx, "d", j.dh.d);
+    check_angle(idx, "alpha", j.dh.alpha);
+    check_angle(idx, "theta", j.dh.theta);
+    if (j.limits) {
+      const auto [lo, hi] = *j.limits;
+      if (j.type == JointType::revolute) {
+        check_angle(idx, "limits", lo);
+        check_angle(idx, "limits", hi);
+      } else {
+        check_length(idx, "limits", lo);
+        check_length(idx, "limits", hi);
+      }
+      if (lo > hi)
+        throw Error(ErrorContext{{}, {}, idx, "limits", fmt::format("[{}, {}]", lo, hi)},
+                    "lower limit is above the upper limit");
+    } else if (j.type == JointType::prismatic) {
+      throw Error(ErrorContext{{}, {}, idx, "limits", "none"}, "a prismatic joint needs limits (it cannot be continuous)");
+    }
+    double travel = 0.0;
+    if (j.type == JointType::prismatic) travel = std::max(std::abs(j.limits->lower), std::abs(j.limits->upper));
+    reach += std::abs(j.dh.a) + std::abs(j.dh.d) + travel;
+  }
+  r.reach_bound_ = reach;
+  r.base_identity_ = is_identity(r.base_);
+  r.tool_identity_ = is_identity(r.tool_);
+  r.pre_.clear();
+  for (const Joint& j : r.joints_)
+    r.pre_.push_back({std::cos(j.dh.alpha), std::sin(j.dh.alpha), j.dh.a, j.dh.d, j.dh.theta, j.type == JointType::revolute});
+  return r;
+}
+
+}  // namespace dhik

@@ -1,0 +1,273 @@
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <unistd.h>
+
+#include "builtin_data.hpp"
+#include "dhik/error.hpp"
+#include "dhik/io.hpp"
+
+namespace dhik::io {
+namespace {
+
+/// Reads one YAML document into a Robot, remembering where each node stood for error messages.
+class Reader {
+public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+
+  Robot read(const YAML::Node& root) {
+    if (!root.IsMap()) fail(root, {}, "", "the document must be a mapping with 'units' and 'joints'");
+    check_keys(root, {}, {"name", "source", "convention", "units", "base", "tool", "joints"});
+
+    RobotBuilder b;
+    if (root["name"]) b.name(scalar(root["name"], {}, "name"));
+    if (root["source"]) b.source(scalar(root["source"], {}, "source"));
+    b.convention(DhConvention::standard);
+    if (root["convention"]) {
+      const std::string c = scalar(root["convention"], {}, "convention");
+      if (c == "standard") b.convention(DhConvention::standard);
+      else if (c == "modified") b.convention(DhConvention::modified);
+      else fail(root["convention"], {}, "convention", "must be 'standard' or 'modified'", c);
+    }
+    read_units(root);
+    b.units(units_);
+    if (root["base"]) b.base(transform(root["base"], "base"));
+    if (root["tool"]) b.tool(transform(root["tool"], "tool"));
+
+    const YAML::Node joints = required(root, {}, "joints");
+    if (!joints.IsSequence()) fail(joints, {}, "joints", "must be a list of joints");
+    if (joints.size() == 0) fail(joints, {}, "joints", "the chain is empty: a robot needs at least one joint", "[]");
+    if (joints.size() > kMaxJoints)
+      fail(joints, {}, "joints", fmt::format("too many joints: at most {} are supported", kMaxJoints),
+           fmt::format("{} joints", joints.size()));
+    std::vector<int> lines;
+    for (std::size_t i = 0; i < joints.size(); ++i) {
+      const YAML::Node j = joints[i];
+      lines.push_back(line_of(j));
+      b.add_joint(joint(j, static_cast<int>(i) + 1));
+    }
+    try {
+      return b.build();
+    } catch (const Error& e) {
+      std::optional<int> line;
+      if (e.context().joint && *e.context().joint >= 1 && static_cast<std::size_t>(*e.context().joint) <= lines.size())
+        line = lines[static_cast<std::size_t>(*e.context().joint - 1)];
+      throw e.with_location(file_, line);
+    }
+  }
+
+private:
+  static int line_of(const YAML::Node& n) { return n.Mark().line + 1; }
+
+  [[noreturn]] void fail(const YAML::Node& n, std::optional<int> joint, const std::string& field, const std::string& what,
+                         const std::string& value = {}) const {
+    ErrorContext c{file_, {}, joint, field, value};
+    if (n.IsDefined() && n.Mark().line >= 0) c.line = line_of(n);
+    throw Error(std::move(c), what);
+  }
+
+  void check_keys(const YAML::Node& map, std::optional<int> joint, std::initializer_list<const char*> allowed) const {
+    std::set<std::string> seen;
+    for (const auto& kv : map) {
+      const std::string key = kv.first.Scalar();
+      if (std::find_if(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; }) == allowed.end()) {
+        std::string list;
+        for (const char* a : allowed) list += fmt::format("{}{}", list.empty() ? "" : ", ", a);
+        fail(kv.first, joint, key, fmt::format("unknown key (expected one of: {})", list), key);
+      }
+      if (!seen.insert(key).second) fail(kv.first, joint, key, "key given twice", key);
+    }
+  }
+
+  YAML::Node required(const YAML::Node& map, std::optional<int> joint, const char* key) const {
+    const YAML::Node n = map[key];
+    if (!n) fail(map, joint, key, "missing field");
+    return n;
+  }
+
+  std::string scalar(const YAML::Node& n, std::optional<int> joint, const std::string& field) const {
+    if (!n.IsScalar()) fail(n, joint, field, "must be a single value, not a list or mapping");
+    return n.Scalar();
+  }
+
+  double number(const YAML::Node& n, std::optional<int> joint, const std::string& field) const {
+    const std::string s = scalar(n, joint, field);
+    std::string lower = s;
+    std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+    if (lower == ".nan" || lower == "nan" || lower == ".inf" || lower == "+.inf" || lower == "-.inf" || lower == "inf" ||
+        lower == "-inf" || lower == "infinity" || lower == "-infinity")
+      fail(n, joint, field, "must be a finite number", s);
+    double v = 0.0;
+    const char* first = s.data();
+    const char* last = s.data() + s.size();
+    if (first != last && *first == '+') ++first;
+    const auto [ptr, ec] = std::from_chars(first, last, v);
+    if (ec == std::errc::result_out_of_range) fail(n, joint, field, "is out of the range of a double", s);
+    if (ec != std::errc() || ptr != last || s.empty()) fail(n, joint, field, "must be a number", s);
+    if (!std::isfinite(v)) fail(n, joint, field, "must be a finite number", s);
+    return v;
+  }
+
+  void read_units(const YAML::Node& root) {
+    const YAML::Node u = required(root, {}, "units");
+    if (!u.IsMap()) fail(u, {}, "units", "must be a mapping like {length: mm, angle: deg}");
+    check_keys(u, {}, {"length", "angle"});
+    const std::string length = scalar(required(u, {}, "length"), {}, "units.length");
+    const std::string angle = scalar(required(u, {}, "angle"), {}, "units.angle");
+    if (length == "mm") units_.length = LengthUnit::mm;
+    else if (length == "m") units_.length = LengthUnit::m;
+    else fail(u["length"], {}, "units.length", "unknown length unit (expected 'mm' or 'm')", length);
+    if (angle == "deg") units_.angle = AngleUnit::deg;
+    else if (angle == "rad") units_.angle = AngleUnit::rad;
+    else fail(u["angle"], {}, "units.angle", "unknown angle unit (expected 'deg' or 'rad')", angle);
+  }
+
+  Eigen::Vector3d triple(const YAML::Node& n, const std::string& field) const {
+    if (!n.IsSequence() || n.size() != 3) fail(n, {}, field, "must be a list of 3 numbers");
+    return {number(n[0], {}, field), number(n[1], {}, field), number(n[2], {}, field)};
+  }
+
+  Transform transform(const YAML::Node& n, const std::string& field) const {
+    if (!n.IsMap()) fail(n, {}, field, "must be a mapping like {xyz: [x, y, z], abc: [A, B, C]}");
+    check_keys(n, {}, {"xyz", "abc"});
+    Eigen::Vector3d xyz = Eigen::Vector3d::Zero(), abc = Eigen::Vector3d::Zero();
+    if (n["xyz"]) xyz = triple(n["xyz"], field + ".xyz") * units_.length_to_si();
+    if (n["abc"]) abc = triple(n["abc"], field + ".abc") * units_.angle_to_si();
+    for (int i = 0; i < 3; ++i)
+      if (std::abs(xyz[i]) > 1e4) fail(n["xyz"], {}, field + ".xyz", "is beyond 10 km", fmt::format("{}", xyz[i] / units_.length_to_si()));
+    return transform_from_xyz_abc(xyz, abc);
+  }
+
+  Joint joint(const YAML::Node& n, int idx) const {
+    if (!n.IsMap()) fail(n, idx, "joints", "each joint must be a mapping like {type: revolute, a: 0, alpha: 0, d: 0, theta: 0}");
+    check_keys(n, idx, {"name", "type", "a", "alpha", "d", "theta", "limits", "continuous"});
+    Joint j;
+    if (n["name"]) j.name = scalar(n["name"], idx, "name");
+    const std::string type = scalar(required(n, idx, "type"), idx, "type");
+    if (type == "revolute") j.type = JointType::revolute;
+    else if (type == "prismatic") j.type = JointType::prismatic;
+    else fail(n["type"], idx, "type", "unknown joint type (expected 'revolute' or 'prismatic')", type);
+    const double len = units_.length_to_si(), ang = units_.angle_to_si();
+    j.dh.a = number(required(n, idx, "a"), idx, "a") * len;
+    j.dh.alpha = number(required(n, idx, "alpha"), idx, "alpha") * ang;
+    j.dh.d = number(required(n, idx, "d"), idx, "d") * len;
+    j.dh.theta = number(required(n, idx, "theta"), idx, "theta") * ang;
+    bool continuous = false;
+    if (n["continuous"]) {
+      const std::string c = scalar(n["continuous"], idx, "continuous");
+      if (c == "true") continuous = true;
+      else if (c != "false") fail(n["continuous"], idx, "continuous", "must be true or false", c);
+      if (continuous && j.type == JointType::prismatic)
+        fail(n["continuous"], idx, "continuous", "a prismatic joint cannot be continuous", c);
+    }
+    if (n["limits"]) {
+      const YAML::Node l = n["limits"];
+      if (continuous) fail(l, idx, "limits", "a continuous joint has no limits: drop one of 'limits' and 'continuous'");
+      if (!l.IsSequence() || l.size() != 2) fail(l, idx, "limits", "must be a list [lower, upper]");
+      const double unit = units_.joint_to_si(j.type);
+      const double lo = number(l[0], idx, "limits"), hi = number(l[1], idx, "limits");
+      if (lo > hi) fail(l, idx, "limits", "lower limit is above the upper limit", fmt::format("[{}, {}]", lo, hi));
+      j.limits = JointLimits{lo * unit, hi * unit};
+    }
+    return j;
+  }
+
+  std::string file_;
+  Units units_;
+};
+
+}  // namespace
+
+Robot parse_robot_yaml(const std::string& text, const std::string& file) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw Error(ErrorContext{file, e.mark.line >= 0 ? std::optional<int>(e.mark.line + 1) : std::nullopt, {}, {}, {}},
+                fmt::format("malformed YAML: {}", e.msg));
+  }
+  try {
+    return Reader(file).read(root);
+  } catch (const YAML::Exception& e) {  // yaml-cpp's own conversion errors, should any slip through
+    throw Error(ErrorContext{file, e.mark.line >= 0 ? std::optional<int>(e.mark.line + 1) : std::nullopt, {}, {}, {}},
+                fmt::format("invalid robot description: {}", e.msg));
+  }
+}
+
+Robot load_robot_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(ErrorContext{path, {}, {}, {}, {}}, "cannot open the robot file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return parse_robot_yaml(ss.str(), path);
+}
+
+std::vector<std::string> builtin_robot_names() {
+  std::vector<std::string> names;
+  for (const auto& r : detail::embedded_robots()) names.emplace_back(r.name);
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+bool is_builtin_robot(const std::string& name) {
+  const auto& all = detail::embedded_robots();
+  return std::any_of(all.begin(), all.end(), [&](const auto& r) { return name == r.name; });
+}
+
+const std::string& builtin_robot_yaml(const std::string& name) {
+  static const std::map<std::string, std::string> texts = [] {
+    std::map<std::string, std::string> m;
+    for (const auto& r : detail::embedded_robots()) m.emplace(r.name, r.yaml);
+    return m;
+  }();
+  const auto it = texts.find(name);
+  if (it == texts.end()) throw Error(ErrorContext{{}, {}, {}, "robot", name}, "no built-in robot of this name");
+  return it->second;
+}
+
+Robot load_robot(const std::string& name_or_path) {
+  if (is_builtin_robot(name_or_path)) return parse_robot_yaml(builtin_robot_yaml(name_or_path), "robots/" + name_or_path + ".yaml");
+  if (!std::filesystem::exists(name_or_path)) {
+    std::string list;
+    for (const auto& n : builtin_robot_names()) list += (list.empty() ? "" : ", ") + n;
+    throw Error(ErrorContext{{}, {}, {}, "robot", name_or_path},
+                fmt::format("neither a built-in robot ({}) nor an existing file", list));
+  }
+  return load_robot_file(name_or_path);
+}
+
+void write_file_atomically(const std::string& path, const std::string& content) {
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  fs::path tmp = target;
+  tmp += fmt::format(".tmp{}", static_cast<long>(::getpid()));
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw Error(ErrorContext{path, {}, {}, {}, {}}, "cannot write the output file");
+    out << content;
+    out.flush();
+    if (!out) {
+      out.close();
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw Error(ErrorContext{path, {}, {}, {}, {}}, "writing the output file failed");
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, target, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw Error(ErrorContext{path, {}, {}, {}, {}}, fmt::format("cannot replace the output file: {}", ec.message()));
+  }
+}
+
+}  // namespace dhik::io
