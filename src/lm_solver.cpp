@@ -69,18 +69,56 @@ inline bool converged(const LmProblem& p, const Vector6& ew) {
   return m.position <= p.request.position_tolerance && m.orientation <= p.request.orientation_tolerance;
 }
 
+/// Solves A x = b for a symmetric positive definite 6 x 6 A (lower triangle used) by Cholesky.
+/// Hand-written because Eigen's general LLT took a quarter of a solve's time at this size.
+/// Returns false when A is not numerically positive definite.
+inline bool cholesky_solve6(Eigen::Matrix<double, 6, 6>& a, Vector6& x) {
+  for (int j = 0; j < 6; ++j) {
+    double d = a(j, j);
+    for (int k = 0; k < j; ++k) d -= a(j, k) * a(j, k);
+    if (!(d > 0)) return false;
+    const double l = std::sqrt(d);
+    a(j, j) = l;
+    const double inv = 1.0 / l;
+    for (int i = j + 1; i < 6; ++i) {
+      double v = a(i, j);
+      for (int k = 0; k < j; ++k) v -= a(i, k) * a(j, k);
+      a(i, j) = v * inv;
+    }
+  }
+  for (int i = 0; i < 6; ++i) {  // L y = b
+    double v = x[i];
+    for (int k = 0; k < i; ++k) v -= a(i, k) * x[k];
+    x[i] = v / a(i, i);
+  }
+  for (int i = 5; i >= 0; --i) {  // L^T x = y
+    double v = x[i];
+    for (int k = i + 1; k < 6; ++k) v -= a(k, i) * x[k];
+    x[i] = v / a(i, i);
+  }
+  return true;
+}
+
 /// One damped step: dq = Jw^T (Jw Jw^T + lambda I)^-1 ew. Joints resting on a bound whose step would
 /// push them further out are frozen (their column removed) and the step is solved once more without
 /// them; what is still outward after that is clamped by the projection that follows.
 inline void damped_step(const Jacobian& jac, const Vector6& sqrt_w, const Vector6& ew, double lambda, const JointVector& q,
                         const JointVector& lower, const JointVector& upper, JointVector& dq) {
   Jacobian jw = sqrt_w.asDiagonal() * jac;
+  const Eigen::Index n = jw.cols();
   for (int pass = 0; pass < 2; ++pass) {
-    Eigen::Matrix<double, 6, 6> a = jw * jw.transpose();
+    Eigen::Matrix<double, 6, 6> a;
+    for (int i = 0; i < 6; ++i)
+      for (int j = 0; j <= i; ++j) a(i, j) = jw.row(i).dot(jw.row(j));
     a.diagonal().array() += lambda;
-    dq.noalias() = jw.transpose() * Eigen::LLT<Eigen::Matrix<double, 6, 6>>(a).solve(ew);
+    Vector6 y = ew;
+    if (!cholesky_solve6(a, y)) {
+      dq.setZero(n);
+      return;
+    }
+    dq.noalias() = jw.transpose() * y;
     bool frozen = false;
-    for (Eigen::Index i = 0; i < jw.cols(); ++i) {
+    for (Eigen::Index i = 0; i < n; ++i) {
       const bool outward = (q[i] <= lower[i] && dq[i] < 0) || (q[i] >= upper[i] && dq[i] > 0);
       if (outward && jw.col(i).squaredNorm() > 0) {
         jw.col(i).setZero();
@@ -102,7 +140,7 @@ AttemptResult run_attempt(const LmProblem& p, IkWorkspace& ws, int max_iteration
   Vector6 ew = weighted_error(p, pose);
   double e2 = ew.squaredNorm();
   if (!std::isfinite(e2)) return {AttemptEnd::non_finite, 0, e2};
-  double c = 1.0;  // damping multiplier: lambda = c * |e|^2 + bias
+  double c = o.damping_initial;  // damping multiplier: lambda = c * |e|^2 + bias
   double e2_ref = e2;
   int since_progress = 0;
   int it = 0;

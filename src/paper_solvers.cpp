@@ -115,6 +115,13 @@ IkResult paper_loop(const Robot& robot, const IkRequest& request, const PaperOpt
   const auto n = static_cast<Eigen::Index>(robot.dof());
   PaperRun run(robot, request, options);
   detail::joint_bounds(robot, ws.lower, ws.upper);
+  if (!options.respect_limits) {
+    for (Eigen::Index i = 0; i < n; ++i) {
+      if (robot.joints()[static_cast<std::size_t>(i)].type != JointType::revolute) continue;
+      ws.lower[i] = -INFINITY;  // wrapped, not clamped
+      ws.upper[i] = INFINITY;
+    }
+  }
   if (request.seed.size() == n) ws.q = request.seed;
   else ws.q.setZero(n);  // the paper's "home", never printed: q = 0
   detail::project(ws.q, ws.lower, ws.upper);

@@ -57,6 +57,7 @@ struct IkResult {
   double position_error = 0.0;     ///< m, of q, on the full pose
   double orientation_error = 0.0;  ///< rad, rotation angle of R_target^T R(q)
   double time_us = 0.0;            ///< wall time of the solve
+  bool within_limits = false;      ///< q lies within the joint limits (the paper's methods may leave them)
 
   [[nodiscard]] bool ok() const noexcept { return status == IkStatus::converged; }
 };
@@ -85,10 +86,11 @@ public:
 // analytic Jacobian, joint limits as box constraints, continuous joints wrapped, random restarts.
 
 struct LmOptions {
-  int max_iterations_per_attempt = 60;  ///< iterations before a restart
-  double damping_min = 1e-10;           ///< relative to the squared error: lambda = c*|e|^2 + bias
+  int max_iterations_per_attempt = 30;  ///< iterations before a restart
+  double damping_initial = 0.01;        ///< c at the start of an attempt: lambda = c * |e|^2 + bias
+  double damping_min = 1e-10;           ///< the lowest c
   double damping_bias = 1e-9;           ///< keeps the damped system regular at singular poses
-  int stall_iterations = 8;             ///< restart after this many iterations without progress
+  int stall_iterations = 6;             ///< restart after this many iterations without progress
   double progress_ratio = 0.999;        ///< "progress" means error^2 fell below this ratio
   /// Restarts race on this many threads (1 = serial in the caller). The first converged wins.
   int threads = 1;
@@ -132,6 +134,9 @@ struct PaperOptions {
   /// below this, the paper's eps_r. 0 = stop on the request's true position and rotation tolerances.
   double pose_vector_tolerance = 0.0;
   int stall_iterations = 200;  ///< unreachable: no improvement of the best error for this long
+  /// The paper ignores joint limits. true: every step is clamped into them (the result is always
+  /// within limits); false: only revolute joints are wrapped, as the paper's method would move.
+  bool respect_limits = false;
   /// Joint units to interpret fd_step and the pose vector in; defaults to the robot's.
   std::optional<Units> units;
 };

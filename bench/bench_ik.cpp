@@ -1,0 +1,149 @@
+// dhik's default solver on the project's IK protocol (issue 4): for each robot, N random joint
+// vectors within the limits, FK gives the targets; seeds at the middle of the limits and random;
+// success = 1e-6 m and 1e-6 rad with q inside the limits; 5 ms budget. Then batch throughput on
+// 1 and on all cores.
+//   build/bench/bench_ik [--n 10000] [--robots puma560,ur5,iiwa7,panda,stanford] [--budget-ms 5]
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <numeric>
+#include <sstream>
+#include <thread>
+
+#include "dhik/dhik.hpp"
+
+namespace {
+
+struct Args {
+  int n = 10000;
+  std::vector<std::string> robots = {"puma560", "ur5", "iiwa7", "panda", "stanford"};
+  double budget_ms = 5;
+  std::uint64_t seed = 7;
+  bool batch = true;
+  dhik::LmOptions lm;
+};
+
+Args parse(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string k = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::runtime_error("missing value for " + k);
+      return argv[++i];
+    };
+    if (k == "--n") a.n = std::stoi(value());
+    else if (k == "--budget-ms") a.budget_ms = std::stod(value());
+    else if (k == "--seed") a.seed = std::stoull(value());
+    else if (k == "--no-batch") a.batch = false;
+    else if (k == "--c0") a.lm.damping_initial = std::stod(value());
+    else if (k == "--per-attempt") a.lm.max_iterations_per_attempt = std::stoi(value());
+    else if (k == "--stall") a.lm.stall_iterations = std::stoi(value());
+    else if (k == "--robots") {
+      a.robots.clear();
+      std::stringstream ss(value());
+      for (std::string r; std::getline(ss, r, ',');) a.robots.push_back(r);
+    } else throw std::runtime_error("unknown option " + k);
+  }
+  return a;
+}
+
+double percentile(std::vector<double> v, double p) {
+  std::sort(v.begin(), v.end());
+  const auto idx = static_cast<std::size_t>(std::min<double>(static_cast<double>(v.size()) - 1, p * static_cast<double>(v.size() - 1) + 0.5));
+  return v[idx];
+}
+
+std::string cpu_model() {
+  FILE* f = std::fopen("/proc/cpuinfo", "r");
+  if (!f) return "unknown";
+  char line[512];
+  std::string model = "unknown";
+  while (std::fgets(line, sizeof line, f))
+    if (std::strncmp(line, "model name", 10) == 0) {
+      model = std::strchr(line, ':') + 2;
+      model.pop_back();
+      break;
+    }
+  std::fclose(f);
+  return model;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) try {
+  const Args args = parse(argc, argv);
+  fmt::print("bench_ik: dhik LmSolver, N = {}, budget {} ms, success = 1e-6 m and 1e-6 rad within limits\n", args.n, args.budget_ms);
+  fmt::print("machine: {}, {} hardware threads\n\n", cpu_model(), std::thread::hardware_concurrency());
+  fmt::print("{:<9} {:<6} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8} {:>8}\n", "robot", "seed", "success%", "median", "mean", "p99", "max", "iters", "attempts");
+  const dhik::LmSolver solver(args.lm);
+  for (const auto& name : args.robots) {
+    const dhik::Robot robot = dhik::io::load_robot(name);
+    dhik::Rng rng(args.seed);
+    std::vector<Eigen::VectorXd> truth(static_cast<std::size_t>(args.n)), random_seeds(static_cast<std::size_t>(args.n));
+    std::vector<dhik::Transform> targets;
+    for (auto& q : truth) {
+      dhik::random_configuration(robot, rng, q);
+      targets.push_back(dhik::fk(robot, q));
+    }
+    dhik::Rng seed_rng(args.seed + 1);
+    for (auto& q : random_seeds) dhik::random_configuration(robot, seed_rng, q);
+    dhik::IkWorkspace ws(robot);
+    for (const bool random_seed : {false, true}) {
+      std::vector<double> times;
+      double iters = 0, attempts = 0;
+      int ok = 0;
+      for (int i = 0; i < args.n; ++i) {
+        dhik::IkRequest req;
+        req.target = targets[static_cast<std::size_t>(i)];
+        req.time_budget_s = args.budget_ms * 1e-3;
+        req.random_seed = static_cast<std::uint64_t>(i);
+        if (random_seed) req.seed = random_seeds[static_cast<std::size_t>(i)];
+        const auto t0 = std::chrono::steady_clock::now();
+        const dhik::IkResult r = solver.solve(robot, req, ws);
+        const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+        times.push_back(us);
+        const dhik::PoseError e = dhik::pose_error(req.target, dhik::fk(robot, r.q));
+        ok += (e.position <= 1e-6 && e.orientation <= 1e-6 && robot.within_limits(r.q, 1e-9)) ? 1 : 0;
+        iters += r.iterations;
+        attempts += r.attempts;
+      }
+      const double mean = std::accumulate(times.begin(), times.end(), 0.0) / static_cast<double>(times.size());
+      fmt::print("{:<9} {:<6} {:>9.3f} {:>9.2f} {:>9.2f} {:>9.2f} {:>9.1f} {:>8.1f} {:>8.2f}\n", name, random_seed ? "random" : "mid",
+                 100.0 * ok / args.n, percentile(times, 0.5), mean, percentile(times, 0.99), percentile(times, 1.0), iters / args.n,
+                 attempts / args.n);
+    }
+  }
+  if (args.batch) {
+    fmt::print("\nbatch throughput (solve_batch, mid seeds), solves per second\n");
+    fmt::print("{:<9} {:>12} {:>12} {:>8}\n", "robot", "1 thread", "all cores", "ratio");
+    const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    for (const auto& name : args.robots) {
+      const dhik::Robot robot = dhik::io::load_robot(name);
+      dhik::Rng rng(args.seed);
+      std::vector<dhik::IkRequest> reqs(static_cast<std::size_t>(args.n));
+      for (std::size_t i = 0; i < reqs.size(); ++i) {
+        Eigen::VectorXd q;
+        dhik::random_configuration(robot, rng, q);
+        reqs[i].target = dhik::fk(robot, q);
+        reqs[i].random_seed = i;
+        reqs[i].time_budget_s = args.budget_ms * 1e-3;
+      }
+      double rate[2];
+      for (int k = 0; k < 2; ++k) {
+        dhik::BatchOptions opts;
+        opts.threads = k == 0 ? 1 : cores;
+        const auto t0 = std::chrono::steady_clock::now();
+        const auto res = dhik::solve_batch(solver, robot, reqs, opts);
+        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        rate[k] = static_cast<double>(res.size()) / s;
+      }
+      fmt::print("{:<9} {:>12.0f} {:>12.0f} {:>8.2f}\n", name, rate[0], rate[1], rate[1] / rate[0]);
+    }
+  }
+  return 0;
+} catch (const std::exception& e) {
+  fmt::print(stderr, "bench_ik: {}\n", e.what());
+  return 2;
+}

@@ -1,0 +1,240 @@
+#include <gtest/gtest.h>
+
+#include "test_support.hpp"
+
+using namespace dhik;
+
+namespace {
+
+IkRequest request_for(const Transform& target, std::uint64_t seed) {
+  IkRequest r;
+  r.target = target;
+  r.random_seed = seed;
+  r.time_budget_s = 0;        // iterations only, so results do not depend on the machine's load
+  r.max_iterations = 20000;
+  return r;
+}
+
+}  // namespace
+
+class LmRoundTrip : public ::testing::TestWithParam<std::string> {};
+
+// FK -> IK -> FK on random targets within the limits, from the middle of the limits and from random seeds.
+TEST_P(LmRoundTrip, ReachesEveryRandomTargetWithinLimits) {
+  const Robot robot = io::load_robot(GetParam());
+  const LmSolver solver;
+  IkWorkspace ws(robot);
+  Rng rng(101);
+  const int n = test::cases(200);
+  int converged = 0;
+  for (int i = 0; i < n; ++i) {
+    Eigen::VectorXd q_true, seed;
+    random_configuration(robot, rng, q_true);
+    IkRequest req = request_for(fk(robot, q_true), static_cast<std::uint64_t>(i));
+    if (i % 2) random_configuration(robot, rng, req.seed);
+    const IkResult r = solver.solve(robot, req, ws);
+    const PoseError e = pose_error(req.target, fk(robot, r.q));
+    if (r.ok()) {
+      ++converged;
+      EXPECT_LE(e.position, 1e-6);
+      EXPECT_LE(e.orientation, 1e-6);
+      EXPECT_TRUE(robot.within_limits(r.q, 1e-12)) << r.q.transpose();
+      EXPECT_TRUE(r.within_limits);
+    }
+    EXPECT_NEAR(r.position_error, e.position, 1e-12);
+  }
+  EXPECT_EQ(converged, n) << GetParam();
+}
+
+INSTANTIATE_TEST_SUITE_P(BuiltIns, LmRoundTrip, ::testing::Values("puma260", "kuka", "puma560", "iiwa7", "stanford", "ur5", "panda"));
+
+TEST(Lm, ScaraWithItsFourDofMask) {
+  // x, y, z and the rotation about z: what a 4-DoF SCARA can do.
+  const Robot scara = io::load_robot("scara");
+  const LmSolver solver;
+  Rng rng(7);
+  for (int i = 0; i < test::cases(100); ++i) {
+    Eigen::VectorXd q;
+    random_configuration(scara, rng, q);
+    IkRequest req = request_for(fk(scara, q), static_cast<std::uint64_t>(i));
+    req.weights << 1, 1, 1, 0, 0, 1;
+    const IkResult r = solver.solve(scara, req);
+    ASSERT_TRUE(r.ok()) << to_string(r.status);
+    EXPECT_LE(r.position_error, 1e-6);
+    EXPECT_LE(r.orientation_error, 1e-6);  // reachable targets: the masked axes agree anyway
+  }
+}
+
+TEST(Lm, PositionOnlyIgnoresOrientation) {
+  const Robot robot = io::load_robot("puma560");
+  Transform target = fk(robot, test::deg({10, -60, 40, 20, 30, 40}));
+  target.linear() = rotation_from_abc(1, 2, 3);  // an orientation the position is never reached with
+  IkRequest req = request_for(target, 1);
+  req.weights << 1, 1, 1, 0, 0, 0;
+  const IkResult r = LmSolver().solve(robot, req);
+  ASSERT_TRUE(r.ok());
+  EXPECT_LE(r.position_error, 1e-6);
+  EXPECT_GT(r.orientation_error, 1e-3);
+}
+
+TEST(Lm, OrientationOnly) {
+  const Robot robot = io::load_robot("ur5");
+  Transform target = fk(robot, test::deg({10, -60, 40, 20, 30, 40}));
+  target.translation() = Eigen::Vector3d(5, 5, 5);  // far out of reach: ignored
+  IkRequest req = request_for(target, 2);
+  req.weights << 0, 0, 0, 1, 1, 1;
+  const IkResult r = LmSolver().solve(robot, req);
+  ASSERT_TRUE(r.ok()) << to_string(r.status);
+  EXPECT_LE(r.orientation_error, 1e-6);
+}
+
+TEST(Lm, BeyondReachIsUnreachableWithTheClosestPose) {
+  const Robot robot = io::load_robot("puma560");
+  const Transform target = transform_from_xyz_abc({2.0, 0, 0.5}, {0, 0, 0});
+  IkRequest req = request_for(target, 3);
+  const IkResult r = LmSolver().solve(robot, req);
+  EXPECT_EQ(r.status, IkStatus::unreachable);
+  EXPECT_TRUE(r.q.allFinite());
+  // The closest pose is the arm stretched towards the target: about 2 - reach away.
+  EXPECT_GT(r.position_error, 1.0);
+  EXPECT_LT(r.position_error, 1.25);
+}
+
+TEST(Lm, UnreachableOrientationEndsUnreachable) {
+  // The SCARA's tool always points down; (A, 0, 0) asks for it to point up.
+  const Robot scara = io::load_robot("scara");
+  IkRequest req = request_for(transform_from_pose_vector((Vector6() << 500, 300, -150, -85, 0, 0).finished(), scara.units()), 4);
+  req.max_iterations = 3000;
+  const IkResult r = LmSolver().solve(scara, req);
+  EXPECT_EQ(r.status, IkStatus::unreachable);
+  EXPECT_LT(r.position_error, 1e-6);  // the position is reached...
+  EXPECT_NEAR(r.orientation_error, M_PI, 1e-6);  // ...the orientation is a half-turn off
+}
+
+TEST(Lm, TimeBudgetIsHonoured) {
+  const Robot scara = io::load_robot("scara");
+  IkRequest req;
+  req.target = transform_from_pose_vector((Vector6() << 500, 300, -150, -85, 0, 0).finished(), scara.units());
+  req.time_budget_s = 2e-3;
+  const IkResult r = LmSolver().solve(scara, req);
+  EXPECT_FALSE(r.ok());
+  EXPECT_LT(r.time_us, 2e3 + 20e3);  // generous: sanitizer builds and a loaded machine
+  EXPECT_GT(r.attempts, 1);
+}
+
+TEST(Lm, NearSingularTargets) {
+  // Wrist singular (q5 = 0), elbow fully stretched (q3 such that a3/d4 align), and shoulder over the base.
+  const Robot robot = io::load_robot("puma560");
+  const LmSolver solver;
+  int k = 0;
+  for (const auto& q : {test::deg({30, -45, 2.9167, 0, 1e-4, 0}), test::deg({-30, -45, 2.9167, 0, 45, 0}),
+                        test::deg({15, -90, 92.6864, 30, 0, 60}), test::deg({80, -90, 92.6864, 0, 60, 0})}) {
+    const IkResult r = solver.solve(robot, request_for(fk(robot, q), static_cast<std::uint64_t>(k++)));
+    EXPECT_TRUE(r.ok()) << to_string(r.status) << " " << r.position_error << " " << r.orientation_error;
+  }
+}
+
+TEST(Lm, TargetsAtTheJointLimits) {
+  const Robot robot = io::load_robot("iiwa7");
+  const LmSolver solver;
+  Rng rng(55);
+  for (int i = 0; i < test::cases(50); ++i) {
+    Eigen::VectorXd q;
+    random_configuration(robot, rng, q);
+    for (Eigen::Index j = 0; j < q.size(); j += 2) q[j] = (i + j) % 2 ? robot.joint(static_cast<std::size_t>(j)).limits->upper
+                                                                         : robot.joint(static_cast<std::size_t>(j)).limits->lower;
+    const IkResult r = solver.solve(robot, request_for(fk(robot, q), static_cast<std::uint64_t>(i)));
+    ASSERT_TRUE(r.ok()) << i;
+    EXPECT_TRUE(robot.within_limits(r.q, 0.0));
+  }
+}
+
+TEST(Lm, ContinuousJointsComeBackWrapped) {
+  const Robot robot = io::load_robot("puma560");
+  IkRequest req = request_for(fk(robot, test::deg({170, -60, 40, 170, 30, -170})), 5);
+  req.seed = test::deg({900, 0, 0, -700, 0, 0});
+  const IkResult r = LmSolver().solve(robot, req);
+  ASSERT_TRUE(r.ok());
+  EXPECT_LE(r.q.cwiseAbs().maxCoeff(), M_PI + 1e-12);
+}
+
+TEST(Lm, DeterministicForASeed) {
+  const Robot robot = io::load_robot("panda");
+  const LmSolver solver;
+  Rng rng(8);
+  for (int i = 0; i < 20; ++i) {
+    Eigen::VectorXd q;
+    random_configuration(robot, rng, q);
+    IkRequest req = request_for(fk(robot, q), 1234 + static_cast<std::uint64_t>(i));
+    random_configuration(robot, rng, req.seed);
+    const IkResult a = solver.solve(robot, req), b = solver.solve(robot, req);
+    EXPECT_EQ(a.q, b.q);
+    EXPECT_EQ(a.iterations, b.iterations);
+  }
+}
+
+TEST(Lm, RacingRestartsAreDeterministicWhateverTheThreadCount) {
+  const Robot robot = io::load_robot("panda");
+  Rng rng(9);
+  LmOptions o1, o2, o4;
+  o2.threads = 2;
+  o4.threads = 4;
+  for (int i = 0; i < 20; ++i) {
+    Eigen::VectorXd q;
+    random_configuration(robot, rng, q);
+    IkRequest req = request_for(fk(robot, q), 99 + static_cast<std::uint64_t>(i));
+    random_configuration(robot, rng, req.seed);
+    const IkResult a = LmSolver(o1).solve(robot, req);
+    const IkResult b = LmSolver(o2).solve(robot, req);
+    const IkResult c = LmSolver(o4).solve(robot, req);
+    ASSERT_TRUE(a.ok() && b.ok() && c.ok());
+    EXPECT_EQ(a.q, b.q) << i;
+    EXPECT_EQ(a.q, c.q) << i;
+  }
+  LmOptions fast;
+  fast.threads = 2;
+  fast.deterministic = false;
+  Eigen::VectorXd q;
+  random_configuration(robot, rng, q);
+  const IkResult r = LmSolver(fast).solve(robot, request_for(fk(robot, q), 1));
+  EXPECT_TRUE(r.ok());
+}
+
+TEST(Lm, InvalidRequests) {
+  const Robot robot = io::load_robot("ur5");
+  const LmSolver solver;
+  IkRequest req;
+  req.seed = Eigen::VectorXd::Zero(5);
+  EXPECT_EQ(solver.solve(robot, req).status, IkStatus::invalid_input);
+  req.seed = Eigen::VectorXd();
+  req.target.translation().x() = std::nan("");
+  IkResult r = solver.solve(robot, req);
+  EXPECT_EQ(r.status, IkStatus::invalid_input);
+  EXPECT_TRUE(r.q.allFinite());
+  req.target = Transform::Identity();
+  req.position_tolerance = 0;
+  EXPECT_EQ(solver.solve(robot, req).status, IkStatus::invalid_input);
+  req.position_tolerance = 1e-6;
+  req.weights.setZero();
+  EXPECT_EQ(solver.solve(robot, req).status, IkStatus::invalid_input);
+}
+
+TEST(Lm, StatusNames) {
+  EXPECT_STREQ(to_string(IkStatus::converged), "converged");
+  EXPECT_STREQ(to_string(IkStatus::unreachable), "unreachable");
+  EXPECT_STREQ(to_string(IkStatus::iteration_limit), "iteration_limit");
+  EXPECT_STREQ(to_string(IkStatus::time_limit), "time_limit");
+  EXPECT_STREQ(to_string(IkStatus::non_finite), "non_finite");
+  EXPECT_STREQ(to_string(IkStatus::invalid_input), "invalid_input");
+}
+
+TEST(Lm, TraceRecordsEveryIteration) {
+  const Robot robot = io::load_robot("puma560");
+  std::vector<TraceRow> trace;
+  IkRequest req = request_for(fk(robot, test::deg({10, -50, 30, 20, 40, 50})), 1);
+  req.trace = &trace;
+  const IkResult r = LmSolver().solve(robot, req);
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(static_cast<int>(trace.size()), r.iterations);
+  EXPECT_LT(trace.back().position_error, trace.front().position_error);
+}

@@ -1,0 +1,65 @@
+#include <gtest/gtest.h>
+
+#include "test_support.hpp"
+
+using namespace dhik;
+
+class JacobianOf : public ::testing::TestWithParam<std::string> {};
+
+// Columns against central differences: linear rows from the tool position, angular rows from
+// log(R(q + h) R(q - h)^T) / 2h.
+TEST_P(JacobianOf, MatchesCentralFiniteDifferences) {
+  const Robot robot = io::load_robot(GetParam());
+  Workspace ws(robot);
+  Jacobian jac;
+  Rng rng(17);
+  const double h = 1e-6;
+  for (int trial = 0; trial < test::cases(50); ++trial) {
+    Eigen::VectorXd q;
+    random_configuration(robot, rng, q);
+    const Transform t = fk_jacobian(robot, q, ws, jac);
+    EXPECT_TRUE(t.isApprox(fk(robot, q), 1e-14));
+    for (Eigen::Index c = 0; c < q.size(); ++c) {
+      Eigen::VectorXd qp = q, qm = q;
+      qp[c] += h;
+      qm[c] -= h;
+      const Transform tp = fk(robot, qp), tm = fk(robot, qm);
+      Vector6 num;
+      num.head<3>() = (tp.translation() - tm.translation()) / (2 * h);
+      num.tail<3>() = log_so3(tp.linear() * tm.linear().transpose()) / (2 * h);
+      EXPECT_LT((jac.col(c) - num).norm(), 1e-7) << GetParam() << " column " << c;
+    }
+  }
+}
+
+TEST_P(JacobianOf, PaperForwardDifferenceJacobianApproximatesThePoseVectorDerivative) {
+  const Robot robot = io::load_robot(GetParam());
+  Workspace ws(robot);
+  Jacobian paper_j;
+  Rng rng(23);
+  Eigen::VectorXd q;
+  random_configuration(robot, rng, q);
+  const Vector6 x = paper_jacobian(robot, q, robot.units(), 0.01, ws, paper_j);
+  EXPECT_TRUE(x.isApprox(pose_vector(fk(robot, q), robot.units()), 1e-12));
+  // Against a much finer central difference of the same pose vector (mm and deg per joint unit).
+  for (Eigen::Index c = 0; c < q.size(); ++c) {
+    const double unit = robot.units().joint_to_si(robot.joints()[static_cast<std::size_t>(c)].type);
+    Eigen::VectorXd qp = q, qm = q;
+    qp[c] += 1e-4 * unit;
+    qm[c] -= 1e-4 * unit;
+    Vector6 d = pose_vector(fk(robot, qp), robot.units()) - pose_vector(fk(robot, qm), robot.units());
+    for (int k = 3; k < 6; ++k) d[k] = wrap_angle(d[k] * M_PI / 180) * 180 / M_PI;
+    const Vector6 fine = d / 2e-4;
+    EXPECT_LT((paper_j.col(c) - fine).norm(), 0.05 * (1 + fine.norm())) << GetParam() << " column " << c;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(BuiltIns, JacobianOf, ::testing::ValuesIn(io::builtin_robot_names()));
+
+TEST(Jacobian, PrismaticColumnIsTheAxis) {
+  const Robot scara = io::load_robot("scara");
+  Workspace ws(scara);
+  Jacobian jac;
+  fk_jacobian(scara, Eigen::Vector4d(0.3, -0.2, 0.05, 1.0), ws, jac);
+  EXPECT_TRUE(jac.col(2).isApprox((Vector6() << 0, 0, -1, 0, 0, 0).finished(), 1e-12));
+}

@@ -1,0 +1,217 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "test_support.hpp"
+
+using namespace dhik;
+
+namespace {
+
+const char* kGood = R"(name: two
+units: {length: mm, angle: deg}
+joints:
+  - {type: revolute, a: 100, alpha: 0, d: 0, theta: 0, limits: [-90, 90]}
+  - {type: prismatic, a: 0, alpha: 0, d: 10, theta: 0, limits: [0, 200]}
+)";
+
+/// Parses `text` and returns the error; fails the test when it parses.
+Error error_of(const std::string& text) {
+  try {
+    (void)io::parse_robot_yaml(text, "bad.yaml");
+  } catch (const Error& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no error for:\n" << text;
+  return Error({}, "none");
+}
+
+std::string with_joint(const std::string& joint) {
+  return "name: r\nunits: {length: mm, angle: deg}\njoints:\n  - {type: revolute, a: 0, alpha: 0, d: 0, theta: 0}\n  - " + joint + "\n";
+}
+
+}  // namespace
+
+TEST(RobotFile, ReadsUnitsIntoSi) {
+  const Robot r = io::parse_robot_yaml(kGood);
+  ASSERT_EQ(r.dof(), 2u);
+  EXPECT_EQ(r.name(), "two");
+  EXPECT_DOUBLE_EQ(r.joint(0).dh.a, 0.1);
+  EXPECT_DOUBLE_EQ(r.joint(0).limits->upper, M_PI / 2);
+  EXPECT_EQ(r.joint(1).type, JointType::prismatic);
+  EXPECT_DOUBLE_EQ(r.joint(1).limits->upper, 0.2);
+  EXPECT_DOUBLE_EQ(r.joint(1).dh.d, 0.01);
+  EXPECT_EQ(r.joint(0).name, "j1");
+}
+
+TEST(RobotFile, MetresAndRadiansToo) {
+  const Robot r = io::parse_robot_yaml(
+      "units: {length: m, angle: rad}\nconvention: modified\njoints:\n  - {type: revolute, a: 0.5, alpha: 1.5, d: 0, theta: 0.1}\n");
+  EXPECT_DOUBLE_EQ(r.joint(0).dh.a, 0.5);
+  EXPECT_DOUBLE_EQ(r.joint(0).dh.alpha, 1.5);
+  EXPECT_EQ(r.convention(), DhConvention::modified);
+  EXPECT_TRUE(r.joint(0).is_continuous());
+}
+
+TEST(RobotFile, MalformedYamlNamesTheLine) {
+  const Error e = error_of("units: {length: mm, angle: deg}\njoints:\n  - {type: revolute, a: [0\n");
+  EXPECT_EQ(e.context().file, "bad.yaml");
+  ASSERT_TRUE(e.context().line.has_value());
+  EXPECT_NE(std::string(e.what()).find("malformed YAML"), std::string::npos);
+}
+
+TEST(RobotFile, MissingFieldNamesJointFieldAndLine) {
+  const Error e = error_of(with_joint("{type: revolute, a: 0, alpha: 0, theta: 0}"));
+  EXPECT_EQ(e.context().joint, 2);
+  EXPECT_EQ(e.context().field, "d");
+  EXPECT_EQ(e.context().line, 5);
+  EXPECT_NE(std::string(e.what()).find("missing field"), std::string::npos);
+  EXPECT_NE(std::string(e.what()).find("bad.yaml:5"), std::string::npos);
+}
+
+TEST(RobotFile, WrongType) {
+  const Error e = error_of(with_joint("{type: revolute, a: [1, 2], alpha: 0, d: 0, theta: 0}"));
+  EXPECT_EQ(e.context().field, "a");
+  EXPECT_NE(std::string(e.what()).find("single value"), std::string::npos);
+  const Error e2 = error_of(with_joint("{type: revolute, a: ten, alpha: 0, d: 0, theta: 0}"));
+  EXPECT_EQ(e2.context().value, "ten");
+  EXPECT_NE(std::string(e2.what()).find("must be a number"), std::string::npos);
+}
+
+TEST(RobotFile, NanAndInfinity) {
+  for (const char* v : {".nan", ".inf", "-.inf", "nan"}) {
+    const Error e = error_of(with_joint(std::string("{type: revolute, a: 0, alpha: ") + v + ", d: 0, theta: 0}"));
+    EXPECT_EQ(e.context().field, "alpha") << v;
+    EXPECT_EQ(e.context().value, v);
+    EXPECT_NE(std::string(e.what()).find("finite"), std::string::npos);
+  }
+  const Error e = error_of(with_joint("{type: revolute, a: 1e300, alpha: 0, d: 0, theta: 0}"));
+  EXPECT_EQ(e.context().field, "a");
+  EXPECT_EQ(e.context().line, 5);
+  EXPECT_NE(std::string(e.what()).find("beyond"), std::string::npos);
+}
+
+TEST(RobotFile, UnknownJointType) {
+  const Error e = error_of(with_joint("{type: spherical, a: 0, alpha: 0, d: 0, theta: 0}"));
+  EXPECT_EQ(e.context().field, "type");
+  EXPECT_EQ(e.context().value, "spherical");
+  EXPECT_EQ(e.context().joint, 2);
+}
+
+TEST(RobotFile, ReversedLimits) {
+  const Error e = error_of(with_joint("{type: revolute, a: 0, alpha: 0, d: 0, theta: 0, limits: [90, -90]}"));
+  EXPECT_EQ(e.context().field, "limits");
+  EXPECT_EQ(e.context().value, "[90, -90]");
+  EXPECT_NE(std::string(e.what()).find("lower limit is above"), std::string::npos);
+}
+
+TEST(RobotFile, EmptyChain) {
+  const Error e = error_of("units: {length: mm, angle: deg}\njoints: []\n");
+  EXPECT_EQ(e.context().field, "joints");
+  EXPECT_NE(std::string(e.what()).find("empty"), std::string::npos);
+  EXPECT_THROW(RobotBuilder().build(), Error);
+}
+
+TEST(RobotFile, TooManyJoints) {
+  std::string text = "units: {length: mm, angle: deg}\njoints:\n";
+  for (int i = 0; i < 40; ++i) text += "  - {type: revolute, a: 1, alpha: 0, d: 0, theta: 0}\n";
+  const Error e = error_of(text);
+  EXPECT_NE(std::string(e.what()).find("too many joints"), std::string::npos);
+}
+
+TEST(RobotFile, UnknownKeysAreRejected) {
+  const Error e = error_of(with_joint("{type: revolute, a: 0, alfa: 0, d: 0, theta: 0}"));
+  EXPECT_EQ(e.context().field, "alfa");
+  EXPECT_NE(std::string(e.what()).find("unknown key"), std::string::npos);
+  const Error top = error_of(std::string(kGood) + "colour: red\n");
+  EXPECT_EQ(top.context().field, "colour");
+  EXPECT_EQ(top.context().line, 6);
+}
+
+TEST(RobotFile, UnitsMustBeKnownAndPresent) {
+  const Error e = error_of("units: {length: inch, angle: deg}\njoints:\n  - {type: revolute, a: 0, alpha: 0, d: 0, theta: 0}\n");
+  EXPECT_EQ(e.context().field, "units.length");
+  EXPECT_EQ(e.context().value, "inch");
+  const Error e2 = error_of("joints:\n  - {type: revolute, a: 0, alpha: 0, d: 0, theta: 0}\n");
+  EXPECT_EQ(e2.context().field, "units");
+}
+
+TEST(RobotFile, PrismaticCannotBeContinuousNorUnlimited) {
+  const Error e = error_of(with_joint("{type: prismatic, a: 0, alpha: 0, d: 0, theta: 0, continuous: true}"));
+  EXPECT_EQ(e.context().field, "continuous");
+  const Error e2 = error_of(with_joint("{type: prismatic, a: 0, alpha: 0, d: 0, theta: 0}"));
+  EXPECT_EQ(e2.context().field, "limits");
+  EXPECT_EQ(e2.context().line, 5);
+}
+
+TEST(RobotFile, DuplicatedJointNames) {
+  const Error e = error_of(
+      "units: {length: mm, angle: deg}\njoints:\n  - {name: a, type: revolute, a: 0, alpha: 0, d: 0, theta: 0}\n"
+      "  - {name: a, type: revolute, a: 0, alpha: 0, d: 0, theta: 0}\n");
+  EXPECT_EQ(e.context().field, "name");
+  EXPECT_EQ(e.context().joint, 2);
+  EXPECT_EQ(e.context().line, 4);
+}
+
+TEST(RobotFile, FileErrorsNameTheFile) {
+  const std::string path = ::testing::TempDir() + "/dhik_bad_robot.yaml";
+  {
+    std::ofstream out(path);
+    out << with_joint("{type: revolute, a: 0, alpha: 0, d: 0}");
+  }
+  try {
+    (void)io::load_robot(path);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.context().file, path);
+    EXPECT_NE(std::string(e.what()).find(path + ":5: joint 2: field 'theta': missing field"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW((void)io::load_robot("/no/such/robot.yaml"), Error);
+  EXPECT_THROW((void)io::load_robot("not_a_robot_name"), Error);
+}
+
+TEST(RobotFile, OddButLegitimateRobotsWork) {
+  // One joint; zero-length links; every axis parallel; prismatic only; 32 joints.
+  EXPECT_EQ(io::parse_robot_yaml("units: {length: m, angle: rad}\njoints:\n  - {type: revolute, a: 0, alpha: 0, d: 0, theta: 0}\n").dof(), 1u);
+  std::string planar = "units: {length: m, angle: rad}\njoints:\n";
+  for (int i = 0; i < 32; ++i) planar += "  - {type: revolute, a: 0.1, alpha: 0, d: 0, theta: 0}\n";
+  EXPECT_EQ(io::parse_robot_yaml(planar).dof(), 32u);
+  const Robot cart = io::parse_robot_yaml(
+      "units: {length: m, angle: deg}\njoints:\n"
+      "  - {type: prismatic, a: 0, alpha: -90, d: 0, theta: 0, limits: [0, 1]}\n"
+      "  - {type: prismatic, a: 0, alpha: -90, d: 0, theta: -90, limits: [0, 1]}\n"
+      "  - {type: prismatic, a: 0, alpha: 0, d: 0, theta: 0, limits: [0, 1]}\n");
+  EXPECT_EQ(cart.dof(), 3u);
+  const Transform t = fk(cart, Eigen::Vector3d(0.1, 0.2, 0.3));
+  EXPECT_TRUE(t.translation().allFinite());
+}
+
+TEST(RobotFile, EveryBuiltInParsesAndNamesItsSource) {
+  for (const auto& name : io::builtin_robot_names()) {
+    const Robot r = io::load_robot(name);
+    EXPECT_EQ(r.name(), name);
+    EXPECT_FALSE(r.source().empty()) << name;
+    EXPECT_EQ(r.units().length, LengthUnit::mm) << name;
+    EXPECT_EQ(r.units().angle, AngleUnit::deg) << name;
+  }
+  EXPECT_EQ(io::load_robot("iiwa7").dof(), 7u);
+  EXPECT_EQ(io::load_robot("stanford").joint(2).type, JointType::prismatic);
+  EXPECT_EQ(io::load_robot("panda").convention(), DhConvention::modified);
+}
+
+TEST(RobotBuilder, ErrorsNameJointFieldAndValue) {
+  RobotBuilder b;
+  b.add_revolute({0.1, 0, 0, 0});
+  b.add_revolute({0, std::nan(""), 0, 0});
+  try {
+    (void)b.build();
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.context().joint, 2);
+    EXPECT_EQ(e.context().field, "alpha");
+    EXPECT_EQ(e.context().value, "nan");
+  }
+  Transform skew = Transform::Identity();
+  skew.linear()(0, 1) = 0.5;
+  EXPECT_THROW(RobotBuilder().add_revolute({}).tool(skew).build(), Error);
+}
