@@ -78,6 +78,17 @@ int main(int argc, char** argv) {
       fmt::print("{:<8} {:<16} {:>6}/{:<3} {:>10.1f} {:>10.3f}\n", "parallel", what, b.ok, b.trials, b.iterations, b.time_ms);
     }
   }
+  fmt::print("\nParallel method at 1e-6 m and 1e-6 rad: paper's noisy candidates only, or with the noise-free one kept\n{:<9} {:<12} {:>10} {:>10} {:>10}\n", "robot", "candidate 0", "converged", "iters", "ms");
+  for (const auto& name : robots) {
+    const dhik::Robot robot = dhik::io::load_robot(name);
+    for (const bool keep : {false, true}) {
+      dhik::ParallelOptions par;
+      par.threads = 1;
+      par.keep_unperturbed = keep;
+      const Summary b = measure(dhik::ParallelSolver(par), robot, trials, true);
+      fmt::print("{:<9} {:<12} {:>6}/{:<3} {:>10.1f} {:>10.3f}\n", name, keep ? "noise-free" : "noisy", b.ok, b.trials, b.iterations, b.time_ms);
+    }
+  }
   fmt::print("\nNoise Sigma_J of the parallel method (exponential schedule, m = 16, serial)\n{:<9} {:>7} {:>10} {:>10} {:>10}\n", "robot", "sigma", "converged", "iters", "ms");
   for (const auto& name : robots) {
     const dhik::Robot robot = dhik::io::load_robot(name);

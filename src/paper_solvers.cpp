@@ -1,7 +1,7 @@
 // The seed paper's two methods (section III): Algorithm 1 (one finite-difference inverse Jacobian
 // per step) and Algorithm 2 (m noisy Jacobians per step on worker threads, the closest kept).
 
-#include <barrier>
+#include <atomic>
 #include <thread>
 
 #include "dhik/random.hpp"
@@ -186,6 +186,28 @@ IkResult JacobianSolver::solve(const Robot& robot, const IkRequest& request, IkW
 
 namespace {
 
+/// A reusable barrier that spins briefly before yielding: an iteration of Algorithm 2 lasts a few
+/// microseconds, and a futex sleep and wake-up (std::barrier) cost more than that.
+class SpinBarrier {
+public:
+  explicit SpinBarrier(int count) : count_(count), waiting_(count) {}
+  void arrive_and_wait() {
+    const unsigned gen = generation_.load(std::memory_order_acquire);
+    if (waiting_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
+      waiting_.store(count_, std::memory_order_relaxed);
+      generation_.fetch_add(1, std::memory_order_acq_rel);
+      return;
+    }
+    for (int spins = 0; generation_.load(std::memory_order_acquire) == gen; ++spins)
+      if (spins > 256) std::this_thread::yield();
+  }
+
+private:
+  const int count_;
+  std::atomic<int> waiting_;
+  std::atomic<unsigned> generation_{0};
+};
+
 /// Everything one candidate of Algorithm 2 produces.
 struct CandidateSlot {
   JointVector q;
@@ -217,8 +239,9 @@ IkResult ParallelSolver::solve(const Robot& robot, const IkRequest& request, IkW
     Rng rng(derive_seed(derive_seed(request.random_seed, static_cast<std::uint64_t>(iteration)), static_cast<std::uint64_t>(k)));
     const double rms = std::sqrt(ws.jacobian.squaredNorm() / static_cast<double>(ws.jacobian.size()));
     Jacobian jk = ws.jacobian;
-    for (Eigen::Index c = 0; c < jk.cols(); ++c)
-      for (Eigen::Index r = 0; r < 6; ++r) jk(r, c) += options_.sigma * rms * rng.normal();
+    if (!(k == 0 && options_.keep_unperturbed))
+      for (Eigen::Index c = 0; c < jk.cols(); ++c)
+        for (Eigen::Index r = 0; r < 6; ++r) jk(r, c) += options_.sigma * rms * rng.normal();
     JointVector dq;
     paper_inverse_step(jk, v, dq);
     CandidateSlot& s = slots[static_cast<std::size_t>(k)];
@@ -229,7 +252,7 @@ IkResult ParallelSolver::solve(const Robot& robot, const IkRequest& request, IkW
     s.score = std::isfinite(s.pose_vector_error) ? select(cand, request) : INFINITY;
   };
 
-  std::barrier sync(threads);
+  SpinBarrier sync(threads);
   std::vector<std::thread> workers;
   for (int t = 1; t < threads; ++t) {
     workers.emplace_back([&, t] {

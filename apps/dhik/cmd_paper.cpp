@@ -193,8 +193,10 @@ void add_paper(CLI::App& app, Outcome& /*out*/) {
           st.converged_lm += lm.result.ok();
           st.iterations_parallel.push_back(par.result.iterations);
           st.iterations_single.push_back(sgl.result.iterations);
-          st.position_mm.push_back(par.position_mm);
-          st.orientation_deg.push_back(par.orientation_deg);
+          if (par.result.ok()) {  // errors over the converged trials; the others are counted apart
+            st.position_mm.push_back(par.position_mm);
+            st.orientation_deg.push_back(par.orientation_deg);
+          }
           st.time_parallel_ms.push_back(par.result.time_us * 1e-3);
           st.time_single_ms.push_back(sgl.result.time_us * 1e-3);
           st.time_lm_us.push_back(lm.result.time_us);
