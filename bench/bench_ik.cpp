@@ -33,25 +33,34 @@ Args parse(int argc, char** argv) {
       if (i + 1 >= argc) throw std::runtime_error("missing value for " + k);
       return argv[++i];
     };
-    if (k == "--n") a.n = std::stoi(value());
-    else if (k == "--budget-ms") a.budget_ms = std::stod(value());
-    else if (k == "--seed") a.seed = std::stoull(value());
-    else if (k == "--no-batch") a.batch = false;
-    else if (k == "--c0") a.lm.damping_initial = std::stod(value());
-    else if (k == "--per-attempt") a.lm.max_iterations_per_attempt = std::stoi(value());
-    else if (k == "--stall") a.lm.stall_iterations = std::stoi(value());
+    if (k == "--n")
+      a.n = std::stoi(value());
+    else if (k == "--budget-ms")
+      a.budget_ms = std::stod(value());
+    else if (k == "--seed")
+      a.seed = std::stoull(value());
+    else if (k == "--no-batch")
+      a.batch = false;
+    else if (k == "--c0")
+      a.lm.damping_initial = std::stod(value());
+    else if (k == "--per-attempt")
+      a.lm.max_iterations_per_attempt = std::stoi(value());
+    else if (k == "--stall")
+      a.lm.stall_iterations = std::stoi(value());
     else if (k == "--robots") {
       a.robots.clear();
       std::stringstream ss(value());
       for (std::string r; std::getline(ss, r, ',');) a.robots.push_back(r);
-    } else throw std::runtime_error("unknown option " + k);
+    } else
+      throw std::runtime_error("unknown option " + k);
   }
   return a;
 }
 
 double percentile(std::vector<double> v, double p) {
   std::sort(v.begin(), v.end());
-  const auto idx = static_cast<std::size_t>(std::min<double>(static_cast<double>(v.size()) - 1, p * static_cast<double>(v.size() - 1) + 0.5));
+  const auto idx = static_cast<std::size_t>(
+      std::min<double>(static_cast<double>(v.size()) - 1, p * static_cast<double>(v.size() - 1) + 0.5));
   return v[idx];
 }
 
@@ -74,14 +83,17 @@ std::string cpu_model() {
 
 int main(int argc, char** argv) try {
   const Args args = parse(argc, argv);
-  fmt::print("bench_ik: dhik LmSolver, N = {}, budget {} ms, success = 1e-6 m and 1e-6 rad within limits\n", args.n, args.budget_ms);
+  fmt::print("bench_ik: dhik LmSolver, N = {}, budget {} ms, success = 1e-6 m and 1e-6 rad within limits\n", args.n,
+             args.budget_ms);
   fmt::print("machine: {}, {} hardware threads\n\n", cpu_model(), std::thread::hardware_concurrency());
-  fmt::print("{:<9} {:<6} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8} {:>8}\n", "robot", "seed", "success%", "median", "mean", "p99", "max", "iters", "attempts");
+  fmt::print("{:<9} {:<6} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8} {:>8}\n", "robot", "seed", "success%", "median", "mean",
+             "p99", "max", "iters", "attempts");
   const dhik::LmSolver solver(args.lm);
   for (const auto& name : args.robots) {
     const dhik::Robot robot = dhik::io::load_robot(name);
     dhik::Rng rng(args.seed);
-    std::vector<Eigen::VectorXd> truth(static_cast<std::size_t>(args.n)), random_seeds(static_cast<std::size_t>(args.n));
+    std::vector<Eigen::VectorXd> truth(static_cast<std::size_t>(args.n)),
+        random_seeds(static_cast<std::size_t>(args.n));
     std::vector<dhik::Transform> targets;
     for (auto& q : truth) {
       dhik::random_configuration(robot, rng, q);
@@ -110,9 +122,9 @@ int main(int argc, char** argv) try {
         attempts += r.attempts;
       }
       const double mean = std::accumulate(times.begin(), times.end(), 0.0) / static_cast<double>(times.size());
-      fmt::print("{:<9} {:<6} {:>9.3f} {:>9.2f} {:>9.2f} {:>9.2f} {:>9.1f} {:>8.1f} {:>8.2f}\n", name, random_seed ? "random" : "mid",
-                 100.0 * ok / args.n, percentile(times, 0.5), mean, percentile(times, 0.99), percentile(times, 1.0), iters / args.n,
-                 attempts / args.n);
+      fmt::print("{:<9} {:<6} {:>9.3f} {:>9.2f} {:>9.2f} {:>9.2f} {:>9.1f} {:>8.1f} {:>8.2f}\n", name,
+                 random_seed ? "random" : "mid", 100.0 * ok / args.n, percentile(times, 0.5), mean,
+                 percentile(times, 0.99), percentile(times, 1.0), iters / args.n, attempts / args.n);
     }
   }
   if (args.batch) {

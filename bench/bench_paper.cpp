@@ -44,11 +44,14 @@ int main(int argc, char** argv) {
   int trials = 30;
   if (argc == 3 && std::string(argv[1]) == "--trials") trials = std::stoi(argv[2]);
   const std::vector<std::string> robots = {"puma260", "kuka", "puma560", "scara", "iiwa7"};
-  fmt::print("bench_paper: {} random reachable targets per robot, start q = 0, stop |X - X_final| < 1 (mm, deg)\n\n", trials);
-  fmt::print("Attenuation schedules (alpha_t)\n{:<9} {:<8} {:<12} {:>10} {:>10} {:>10}\n", "robot", "method", "schedule", "converged", "iters", "ms");
+  fmt::print("bench_paper: {} random reachable targets per robot, start q = 0, stop |X - X_final| < 1 (mm, deg)\n\n",
+             trials);
+  fmt::print("Attenuation schedules (alpha_t)\n{:<9} {:<8} {:<12} {:>10} {:>10} {:>10}\n", "robot", "method",
+             "schedule", "converged", "iters", "ms");
   for (const auto& name : robots) {
     const dhik::Robot robot = dhik::io::load_robot(name);
-    for (const auto schedule : {dhik::Attenuation::constant, dhik::Attenuation::exponential, dhik::Attenuation::error_ratio}) {
+    for (const auto schedule :
+         {dhik::Attenuation::constant, dhik::Attenuation::exponential, dhik::Attenuation::error_ratio}) {
       dhik::PaperOptions p;
       p.attenuation = schedule;
       p.pose_vector_tolerance = 1.0;
@@ -57,11 +60,14 @@ int main(int argc, char** argv) {
       par.threads = 1;
       const Summary a = measure(dhik::JacobianSolver(p), robot, trials, false);
       const Summary b = measure(dhik::ParallelSolver(par), robot, trials, false);
-      fmt::print("{:<9} {:<8} {:<12} {:>6}/{:<3} {:>10.1f} {:>10.3f}\n", name, "single", dhik::to_string(schedule), a.ok, a.trials, a.iterations, a.time_ms);
-      fmt::print("{:<9} {:<8} {:<12} {:>6}/{:<3} {:>10.1f} {:>10.3f}\n", name, "parallel", dhik::to_string(schedule), b.ok, b.trials, b.iterations, b.time_ms);
+      fmt::print("{:<9} {:<8} {:<12} {:>6}/{:<3} {:>10.1f} {:>10.3f}\n", name, "single", dhik::to_string(schedule),
+                 a.ok, a.trials, a.iterations, a.time_ms);
+      fmt::print("{:<9} {:<8} {:<12} {:>6}/{:<3} {:>10.1f} {:>10.3f}\n", name, "parallel", dhik::to_string(schedule),
+                 b.ok, b.trials, b.iterations, b.time_ms);
     }
   }
-  fmt::print("\nJoint limits on the redundant iiwa7 (exponential schedule)\n{:<8} {:<16} {:>10} {:>10} {:>10}\n", "method", "limits", "converged", "iters", "ms");
+  fmt::print("\nJoint limits on the redundant iiwa7 (exponential schedule)\n{:<8} {:<16} {:>10} {:>10} {:>10}\n",
+             "method", "limits", "converged", "iters", "ms");
   {
     const dhik::Robot robot = dhik::io::load_robot("iiwa7");
     for (const bool respect : {true, false}) {
@@ -74,11 +80,16 @@ int main(int argc, char** argv) {
       const Summary a = measure(dhik::JacobianSolver(p), robot, trials, false);
       const Summary b = measure(dhik::ParallelSolver(par), robot, trials, false);
       const char* what = respect ? "clamped" : "ignored (paper)";
-      fmt::print("{:<8} {:<16} {:>6}/{:<3} {:>10.1f} {:>10.3f}\n", "single", what, a.ok, a.trials, a.iterations, a.time_ms);
-      fmt::print("{:<8} {:<16} {:>6}/{:<3} {:>10.1f} {:>10.3f}\n", "parallel", what, b.ok, b.trials, b.iterations, b.time_ms);
+      fmt::print("{:<8} {:<16} {:>6}/{:<3} {:>10.1f} {:>10.3f}\n", "single", what, a.ok, a.trials, a.iterations,
+                 a.time_ms);
+      fmt::print("{:<8} {:<16} {:>6}/{:<3} {:>10.1f} {:>10.3f}\n", "parallel", what, b.ok, b.trials, b.iterations,
+                 b.time_ms);
     }
   }
-  fmt::print("\nParallel method at 1e-6 m and 1e-6 rad: paper's noisy candidates only, or with the noise-free one kept\n{:<9} {:<12} {:>10} {:>10} {:>10}\n", "robot", "candidate 0", "converged", "iters", "ms");
+  fmt::print(
+      "\nParallel method at 1e-6 m and 1e-6 rad: paper's noisy candidates only, or with the noise-free one kept\n{:<9} "
+      "{:<12} {:>10} {:>10} {:>10}\n",
+      "robot", "candidate 0", "converged", "iters", "ms");
   for (const auto& name : robots) {
     const dhik::Robot robot = dhik::io::load_robot(name);
     for (const bool keep : {false, true}) {
@@ -86,10 +97,14 @@ int main(int argc, char** argv) {
       par.threads = 1;
       par.keep_unperturbed = keep;
       const Summary b = measure(dhik::ParallelSolver(par), robot, trials, true);
-      fmt::print("{:<9} {:<12} {:>6}/{:<3} {:>10.1f} {:>10.3f}\n", name, keep ? "noise-free" : "noisy", b.ok, b.trials, b.iterations, b.time_ms);
+      fmt::print("{:<9} {:<12} {:>6}/{:<3} {:>10.1f} {:>10.3f}\n", name, keep ? "noise-free" : "noisy", b.ok, b.trials,
+                 b.iterations, b.time_ms);
     }
   }
-  fmt::print("\nNoise Sigma_J of the parallel method (exponential schedule, m = 16, serial)\n{:<9} {:>7} {:>10} {:>10} {:>10}\n", "robot", "sigma", "converged", "iters", "ms");
+  fmt::print(
+      "\nNoise Sigma_J of the parallel method (exponential schedule, m = 16, serial)\n{:<9} {:>7} {:>10} {:>10} "
+      "{:>10}\n",
+      "robot", "sigma", "converged", "iters", "ms");
   for (const auto& name : robots) {
     const dhik::Robot robot = dhik::io::load_robot(name);
     for (const double sigma : {0.01, 0.03, 0.1, 0.3, 1.0}) {
@@ -98,7 +113,8 @@ int main(int argc, char** argv) {
       par.sigma = sigma;
       par.threads = 1;
       const Summary b = measure(dhik::ParallelSolver(par), robot, trials, false);
-      fmt::print("{:<9} {:>7.2f} {:>6}/{:<3} {:>10.1f} {:>10.3f}\n", name, sigma, b.ok, b.trials, b.iterations, b.time_ms);
+      fmt::print("{:<9} {:>7.2f} {:>6}/{:<3} {:>10.1f} {:>10.3f}\n", name, sigma, b.ok, b.trials, b.iterations,
+                 b.time_ms);
     }
   }
   return 0;

@@ -18,12 +18,12 @@
 // same arguments solve the same problems from the same starts (the times differ, of course).
 #include <fmt/format.h>
 
+#include <kdl/config.h>
 #include <kdl/chain.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chainiksolverpos_lma.hpp>
 #include <kdl/chainiksolverpos_nr_jl.hpp>
 #include <kdl/chainiksolvervel_pinv.hpp>
-#include <kdl/config.h>
 #include <kdl/frames.hpp>
 #include <kdl/jntarray.hpp>
 #include <kdl/segment.hpp>
@@ -95,13 +95,20 @@ Args parse(int argc, char** argv) {
       if (i + 1 >= argc) throw std::runtime_error("missing value for " + k);
       return argv[++i];
     };
-    if (k == "--n") a.n = std::stoi(value());
-    else if (k == "--budget-ms") a.budget_ms = std::stod(value());
-    else if (k == "--seed") a.seed = std::stoull(value());
-    else if (k == "--lma-eps") a.lma_eps = std::stod(value());
-    else if (k == "--nrjl-eps") a.nrjl_eps = std::stod(value());
-    else if (k == "--warmup") a.warmup = std::stoi(value());
-    else if (k == "--kdl-wrap") a.kdl_wrap = true;
+    if (k == "--n")
+      a.n = std::stoi(value());
+    else if (k == "--budget-ms")
+      a.budget_ms = std::stod(value());
+    else if (k == "--seed")
+      a.seed = std::stoull(value());
+    else if (k == "--lma-eps")
+      a.lma_eps = std::stod(value());
+    else if (k == "--nrjl-eps")
+      a.nrjl_eps = std::stod(value());
+    else if (k == "--warmup")
+      a.warmup = std::stoi(value());
+    else if (k == "--kdl-wrap")
+      a.kdl_wrap = true;
     else if (k == "--robots") {
       a.robots.clear();
       std::stringstream ss(value());
@@ -112,8 +119,10 @@ Args parse(int argc, char** argv) {
           "usage: bench_kdl_compare [N] [--n N] [--robots a,b,...] [--budget-ms MS] [--seed S]\n"
           "                         [--lma-eps EPS] [--nrjl-eps EPS] [--warmup W] [--kdl-wrap]\n");
       std::exit(0);
-    } else if (!k.empty() && k[0] != '-') a.n = std::stoi(k);  // N as a bare number
-    else throw std::runtime_error("unknown option " + k);
+    } else if (!k.empty() && k[0] != '-')
+      a.n = std::stoi(k);  // N as a bare number
+    else
+      throw std::runtime_error("unknown option " + k);
   }
   if (a.n <= 0) throw std::runtime_error("N must be positive");
   if (a.budget_ms <= 0) throw std::runtime_error("--budget-ms must be positive");
@@ -204,7 +213,8 @@ KDL::Chain make_kdl_chain(const dhik::Robot& robot) {
     const std::string name = joint.name.empty() ? fmt::format("joint{}", i + 1) : joint.name;
     chain.addSegment(KDL::Segment(name, KDL::Joint(name, axis), tip));
   }
-  if (n == 0 && !is_identity(to_kdl(robot.tool()))) chain.addSegment(KDL::Segment("tool", KDL::Joint(KDL::Joint::Fixed), to_kdl(robot.tool())));
+  if (n == 0 && !is_identity(to_kdl(robot.tool())))
+    chain.addSegment(KDL::Segment("tool", KDL::Joint(KDL::Joint::Fixed), to_kdl(robot.tool())));
   return chain;
 }
 
@@ -222,7 +232,8 @@ struct Judge {
     return e.position <= kPositionTolerance && e.orientation <= kOrientationTolerance;
   }
   bool success(const dhik::Transform& target, const Eigen::Ref<const Eigen::VectorXd>& q) {
-    return q.size() == static_cast<Eigen::Index>(robot.dof()) && robot.within_limits(q, kLimitTolerance) && pose_ok(target, q);
+    return q.size() == static_cast<Eigen::Index>(robot.dof()) && robot.within_limits(q, kLimitTolerance) &&
+           pose_ok(target, q);
   }
 };
 
@@ -275,7 +286,8 @@ struct KdlRobot {
 // Throws when KDL's FK of the chain disagrees with dhik::fk; returns the worst disagreement.
 dhik::PoseError verify_chain(const dhik::Robot& robot, KdlRobot& kdl, std::uint64_t seed) {
   if (kdl.chain.getNrOfJoints() != robot.dof())
-    throw std::runtime_error(fmt::format("{}: the KDL chain has {} joints, the robot {}", robot.name(), kdl.chain.getNrOfJoints(), robot.dof()));
+    throw std::runtime_error(fmt::format("{}: the KDL chain has {} joints, the robot {}", robot.name(),
+                                         kdl.chain.getNrOfJoints(), robot.dof()));
   dhik::Rng rng(dhik::derive_seed(seed, 0xF00D));
   KDL::JntArray q(static_cast<unsigned>(robot.dof()));
   KDL::Frame f;
@@ -291,8 +303,9 @@ dhik::PoseError verify_chain(const dhik::Robot& robot, KdlRobot& kdl, std::uint6
     worst_r = std::max({worst_r, e.orientation, entries});
   }
   if (!(worst_p <= kFkAgreement && worst_r <= kFkAgreement))
-    throw std::runtime_error(fmt::format("{}: KDL's FK disagrees with dhik::fk by {:.3g} m in position, {:.3g} in rotation (limit {:g})", robot.name(),
-                                         worst_p, worst_r, kFkAgreement));
+    throw std::runtime_error(
+        fmt::format("{}: KDL's FK disagrees with dhik::fk by {:.3g} m in position, {:.3g} in rotation (limit {:g})",
+                    robot.name(), worst_p, worst_r, kFkAgreement));
   return {worst_p, worst_r};
 }
 
@@ -320,8 +333,9 @@ void wrap_into_limits(const dhik::Robot& robot, Eigen::VectorXd& q) {
 // the timed region: a user of these solvers has to make it (LMA ignores the limits, and neither
 // solver's stopping rule is the 1e-6 m / 1e-6 rad criterion).
 template <class KdlSolver>
-Solve kdl_solve(KdlSolver& solver, Judge& judge, const dhik::Transform& target, const Eigen::VectorXd& seed, dhik::Rng& rng, double budget_s,
-                bool wrap, KDL::JntArray& q_init, KDL::JntArray& q_out, AttemptOutcomes& outcomes) {
+Solve kdl_solve(KdlSolver& solver, Judge& judge, const dhik::Transform& target, const Eigen::VectorXd& seed,
+                dhik::Rng& rng, double budget_s, bool wrap, KDL::JntArray& q_init, KDL::JntArray& q_out,
+                AttemptOutcomes& outcomes) {
   const auto t0 = Clock::now();
   const KDL::Frame goal = to_kdl(target);
   q_init.data = seed;
@@ -392,7 +406,8 @@ Summary summarise(const std::vector<Solve>& solves) {
   }
   std::sort(t.begin(), t.end());
   const auto n = static_cast<double>(solves.size());
-  return {100.0 * ok / n, percentile(t, 0.5), std::accumulate(t.begin(), t.end(), 0.0) / n, percentile(t, 0.99), t.back(), attempts / n};
+  return {100.0 * ok / n,      percentile(t, 0.5), std::accumulate(t.begin(), t.end(), 0.0) / n,
+          percentile(t, 0.99), t.back(),           attempts / n};
 }
 
 enum SolverId { kDhik = 0, kLma = 1, kNrJl = 2, kSolvers = 3 };
@@ -409,14 +424,19 @@ int main(int argc, char** argv) try {
   fmt::print("- command: `{}`\n", command_line(argc, argv));
   fmt::print("- machine: {}\n", cpu_model());
   fmt::print("- date: {}\n", utc_now());
-  fmt::print("- N = {} targets per robot, seed {}, budget {} ms per target and solver (wall clock, restarts included)\n", args.n,
-             args.seed, args.budget_ms);
-  fmt::print("- success: {:g} m and {:g} rad (dhik::pose_error on dhik::fk of the returned q) with q within the limits ({:g})\n",
-             kPositionTolerance, kOrientationTolerance, kLimitTolerance);
+  fmt::print(
+      "- N = {} targets per robot, seed {}, budget {} ms per target and solver (wall clock, restarts included)\n",
+      args.n, args.seed, args.budget_ms);
+  fmt::print(
+      "- success: {:g} m and {:g} rad (dhik::pose_error on dhik::fk of the returned q) with q within the limits "
+      "({:g})\n",
+      kPositionTolerance, kOrientationTolerance, kLimitTolerance);
   fmt::print("- dhik LM: LmSolver, default options, one call per target (its own restarts)\n");
-  fmt::print("- KDL LMA: unit weights, eps {:g}, maxiter 500; KDL NR_JL: ChainIkSolverVel_pinv, eps {:g} per twist component, "
-             "maxiter 100; both restarted from random q within the limits until success or the budget{}\n",
-             args.lma_eps, args.nrjl_eps, args.kdl_wrap ? "; results outside the limits wrapped into them by whole turns first" : "");
+  fmt::print(
+      "- KDL LMA: unit weights, eps {:g}, maxiter 500; KDL NR_JL: ChainIkSolverVel_pinv, eps {:g} per twist component, "
+      "maxiter 100; both restarted from random q within the limits until success or the budget{}\n",
+      args.lma_eps, args.nrjl_eps,
+      args.kdl_wrap ? "; results outside the limits wrapped into them by whole turns first" : "");
   // Every chain is checked before anything is timed.
   std::vector<dhik::Robot> robots;
   std::vector<std::unique_ptr<KdlRobot>> kdl_robots;
@@ -427,10 +447,12 @@ int main(int argc, char** argv) try {
     const dhik::PoseError e = verify_chain(robots.back(), *kdl_robots.back(), args.seed);
     fk_check += fmt::format("{}{} {:.1e} / {:.1e}", fk_check.empty() ? "" : ", ", name, e.position, e.orientation);
   }
-  fmt::print("- KDL chains: FK agrees with dhik::fk on {} random q, worst position (m) / rotation entry: {}\n", kFkChecks, fk_check);
+  fmt::print("- KDL chains: FK agrees with dhik::fk on {} random q, worst position (m) / rotation entry: {}\n",
+             kFkChecks, fk_check);
   fmt::print("- times in microseconds over all targets, failures counted at their time; ratio = KDL / dhik\n\n");
 
-  fmt::print("| robot | seed | solver | success % | median | mean | p99 | max | attempts | median ratio | mean ratio |\n");
+  fmt::print(
+      "| robot | seed | solver | success % | median | mean | p99 | max | attempts | median ratio | mean ratio |\n");
   fmt::print("|---|---|---|--:|--:|--:|--:|--:|--:|--:|--:|\n");
 
   struct OutcomeRow {
@@ -499,26 +521,32 @@ int main(int argc, char** argv) try {
       for (int s = 0; s < kSolvers; ++s) {
         const std::string median_ratio = s == kDhik ? "" : fmt::format("{:.2f}", sum[s].median / sum[kDhik].median);
         const std::string mean_ratio = s == kDhik ? "" : fmt::format("{:.2f}", sum[s].mean / sum[kDhik].mean);
-        fmt::print("| {} | {} | {} | {:.2f} | {:.1f} | {:.1f} | {:.1f} | {:.0f} | {:.2f} | {} | {} |\n", name, mode, kSolverNames[s],
-                   sum[s].success_pct, sum[s].median, sum[s].mean, sum[s].p99, sum[s].max, sum[s].attempts, median_ratio, mean_ratio);
+        fmt::print("| {} | {} | {} | {:.2f} | {:.1f} | {:.1f} | {:.1f} | {:.0f} | {:.2f} | {} | {} |\n", name, mode,
+                   kSolverNames[s], sum[s].success_pct, sum[s].median, sum[s].mean, sum[s].p99, sum[s].max,
+                   sum[s].attempts, median_ratio, mean_ratio);
         if (s != kDhik) outcome_rows.push_back({name, mode, s, outcomes[s]});
       }
       std::fflush(stdout);
     }
   }
 
-  fmt::print("\nHow the KDL attempts ended (all targets, % of attempts): ok = success; limits = pose within tolerance, q outside "
-             "the limits; loose = KDL reported success, pose not within tolerance; max iter = iteration limit; stalled = LMA's "
-             "increment or gradient too small; other = any other error; LMA iter = LMA's iterations per attempt.\n\n");
+  fmt::print(
+      "\nHow the KDL attempts ended (all targets, % of attempts): ok = success; limits = pose within tolerance, q "
+      "outside "
+      "the limits; loose = KDL reported success, pose not within tolerance; max iter = iteration limit; stalled = "
+      "LMA's "
+      "increment or gradient too small; other = any other error; LMA iter = LMA's iterations per attempt.\n\n");
   fmt::print("| robot | seed | solver | attempts | ok | limits | loose | max iter | stalled | other | LMA iter |\n");
   fmt::print("|---|---|---|--:|--:|--:|--:|--:|--:|--:|--:|\n");
   for (const OutcomeRow& row : outcome_rows) {
     const AttemptOutcomes& o = row.outcomes;
     const double t = static_cast<double>(std::max(1L, o.total()));
     auto pct = [t](long v) { return fmt::format("{:.2f}", 100.0 * static_cast<double>(v) / t); };
-    const std::string iterations = row.solver == kLma ? fmt::format("{:.1f}", static_cast<double>(o.iterations) / t) : "";
-    fmt::print("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", row.robot, row.seed, kSolverNames[row.solver], o.total(), pct(o.ok),
-               pct(o.out_of_limits), pct(o.loose), pct(o.max_iterations), pct(o.stalled), pct(o.other), iterations);
+    const std::string iterations =
+        row.solver == kLma ? fmt::format("{:.1f}", static_cast<double>(o.iterations) / t) : "";
+    fmt::print("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", row.robot, row.seed,
+               kSolverNames[row.solver], o.total(), pct(o.ok), pct(o.out_of_limits), pct(o.loose),
+               pct(o.max_iterations), pct(o.stalled), pct(o.other), iterations);
   }
   return 0;
 } catch (const std::exception& e) {

@@ -4,15 +4,15 @@
 
 int main() {
   const dhik::Robot robot = dhik::io::load_robot("iiwa7");
-  const dhik::LmSolver solver;          // const, thread-safe, keeps no state between calls
-  dhik::IkWorkspace workspace(robot);   // all buffers; one per thread, reused
+  const dhik::LmSolver solver;         // const, thread-safe, keeps no state between calls
+  dhik::IkWorkspace workspace(robot);  // all buffers; one per thread, reused
 
   dhik::IkRequest request;
   request.target = dhik::transform_from_xyz_abc({0.4, 0.2, 0.6}, {0.0, M_PI / 2, 0.0});
   request.position_tolerance = 1e-6;     // m
   request.orientation_tolerance = 1e-6;  // rad
   request.time_budget_s = 5e-3;
-  request.random_seed = 42;              // restarts are reproducible
+  request.random_seed = 42;  // restarts are reproducible
 
   const dhik::IkResult result = solver.solve(robot, request, workspace);
   std::cout << "status " << dhik::to_string(result.status) << ", " << result.iterations << " iterations, "

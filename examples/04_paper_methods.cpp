@@ -14,7 +14,7 @@ int main() {
   dhik::PaperOptions paper;
   paper.pose_vector_tolerance = 1.0;  // the paper's eps_r, about 1 mm
   dhik::ParallelOptions parallel;
-  parallel.paper = paper;             // m = 16 noisy Jacobians per step
+  parallel.paper = paper;  // m = 16 noisy Jacobians per step
   const dhik::IkResult single = dhik::JacobianSolver(paper).solve(puma, request);
   const dhik::IkResult multi = dhik::ParallelSolver(parallel).solve(puma, request);
   std::cout << "Algorithm 1: " << dhik::to_string(single.status) << " in " << single.iterations << " iterations, "

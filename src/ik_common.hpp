@@ -34,7 +34,8 @@ inline bool request_is_valid(const Robot& robot, const IkRequest& r) {
   if (!(r.position_tolerance > 0) || !(r.orientation_tolerance > 0)) return false;
   if (!std::isfinite(r.position_tolerance) || !std::isfinite(r.orientation_tolerance)) return false;
   if (!r.weights.allFinite() || (r.weights.array() < 0).any() || r.weights.maxCoeff() <= 0) return false;
-  if (r.seed.size() != 0 && (static_cast<std::size_t>(r.seed.size()) != robot.dof() || !r.seed.allFinite())) return false;
+  if (r.seed.size() != 0 && (static_cast<std::size_t>(r.seed.size()) != robot.dof() || !r.seed.allFinite()))
+    return false;
   if (r.max_iterations < 0 || std::isnan(r.time_budget_s)) return false;
   const double orth = (r.target.linear().transpose() * r.target.linear() - Eigen::Matrix3d::Identity()).norm();
   return orth < 1e-6;
@@ -55,8 +56,10 @@ inline void joint_bounds(const Robot& robot, JointVector& lower, JointVector& up
 /// Puts q back into the joint space: clamped into the limits, continuous joints wrapped.
 inline void project(JointVector& q, const JointVector& lower, const JointVector& upper) {
   for (Eigen::Index i = 0; i < q.size(); ++i) {
-    if (std::isinf(lower[i])) q[i] = wrap_angle(q[i]);
-    else q[i] = std::clamp(q[i], lower[i], upper[i]);
+    if (std::isinf(lower[i]))
+      q[i] = wrap_angle(q[i]);
+    else
+      q[i] = std::clamp(q[i], lower[i], upper[i]);
   }
 }
 

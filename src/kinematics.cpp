@@ -73,7 +73,8 @@ inline Transform to_transform(const Chain& c) {
 
 /// Walks the chain; calls on_axis(i, axis, point) for each joint and on_frame(i, chain) after each.
 template <class OnAxis, class OnFrame>
-inline Chain walk(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, OnAxis&& on_axis, OnFrame&& on_frame) {
+inline Chain walk(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, OnAxis&& on_axis,
+                  OnFrame&& on_frame) {
   Chain c = start(robot);
   const auto& pre = robot.precomputed();
   const bool standard = robot.convention() == DhConvention::standard;
@@ -112,11 +113,13 @@ Transform fk(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, Wor
 
 Transform fk_frames(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, Workspace& ws) {
   ws.frames[0] = to_transform(start(robot));
-  const Chain c = walk(robot, q, Nothing{}, [&](std::size_t i, const Chain& ch) { ws.frames[i + 1] = to_transform(ch); });
+  const Chain c =
+      walk(robot, q, Nothing{}, [&](std::size_t i, const Chain& ch) { ws.frames[i + 1] = to_transform(ch); });
   return finish(robot, c);
 }
 
-Transform fk_jacobian(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, Workspace& /*ws*/, Jacobian& jac) {
+Transform fk_jacobian(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, Workspace& /*ws*/,
+                      Jacobian& jac) {
   const auto n = static_cast<Eigen::Index>(robot.dof());
   jac.resize(6, n);
   // First pass: store each joint's axis in the angular rows and the point on it in the linear rows;

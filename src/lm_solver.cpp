@@ -11,12 +11,18 @@ namespace dhik {
 
 const char* to_string(IkStatus status) noexcept {
   switch (status) {
-    case IkStatus::converged: return "converged";
-    case IkStatus::iteration_limit: return "iteration_limit";
-    case IkStatus::time_limit: return "time_limit";
-    case IkStatus::unreachable: return "unreachable";
-    case IkStatus::non_finite: return "non_finite";
-    case IkStatus::invalid_input: return "invalid_input";
+    case IkStatus::converged:
+      return "converged";
+    case IkStatus::iteration_limit:
+      return "iteration_limit";
+    case IkStatus::time_limit:
+      return "time_limit";
+    case IkStatus::unreachable:
+      return "unreachable";
+    case IkStatus::non_finite:
+      return "non_finite";
+    case IkStatus::invalid_input:
+      return "invalid_input";
   }
   return "unknown";
 }
@@ -102,8 +108,8 @@ inline bool cholesky_solve6(Eigen::Matrix<double, 6, 6>& a, Vector6& x) {
 /// One damped step: dq = Jw^T (Jw Jw^T + lambda I)^-1 ew. Joints resting on a bound whose step would
 /// push them further out are frozen (their column removed) and the step is solved once more without
 /// them; what is still outward after that is clamped by the projection that follows.
-inline void damped_step(const Jacobian& jac, const Vector6& sqrt_w, const Vector6& ew, double lambda, const JointVector& q,
-                        const JointVector& lower, const JointVector& upper, JointVector& dq) {
+inline void damped_step(const Jacobian& jac, const Vector6& sqrt_w, const Vector6& ew, double lambda,
+                        const JointVector& q, const JointVector& lower, const JointVector& upper, JointVector& dq) {
   Jacobian jw = sqrt_w.asDiagonal() * jac;
   const Eigen::Index n = jw.cols();
   for (int pass = 0; pass < 2; ++pass) {
@@ -196,8 +202,10 @@ void attempt_start(const Robot& robot, const IkRequest& request, int k, IkWorksp
   random_configuration(robot, rng, ws.q);
 }
 
-LmProblem make_problem(const Robot& robot, const IkRequest& request, const LmOptions& options, Clock::time_point start) {
-  return {robot, request, options, request.weights.cwiseSqrt(), detail::Deadline::after(start, request.time_budget_s), nullptr};
+LmProblem make_problem(const Robot& robot, const IkRequest& request, const LmOptions& options,
+                       Clock::time_point start) {
+  return {robot,  request, options, request.weights.cwiseSqrt(), detail::Deadline::after(start, request.time_budget_s),
+          nullptr};
 }
 
 /// Unreachable needs evidence: the target is beyond reach, or at least two attempts ran until they
@@ -250,7 +258,8 @@ IkResult LmSolver::solve_serial(const Robot& robot, const IkRequest& request, Ik
     }
   }
   if (!done) {
-    result.status = std::isinf(best_e2) ? IkStatus::non_finite : final_status(false, all_stalled, stalled, beyond, time_out);
+    result.status =
+        std::isinf(best_e2) ? IkStatus::non_finite : final_status(false, all_stalled, stalled, beyond, time_out);
     if (std::isinf(best_e2)) ws.q_best = ws.q;
   }
   result.q = ws.q_best;
@@ -288,7 +297,8 @@ IkResult LmSolver::solve_racing(const Robot& robot, const IkRequest& request, Ik
       if (k >= max_attempts || k > winner.load() || iterations.load() >= request.max_iterations) return;
       if (!options_.deterministic && cancel.load()) return;
       attempt_start(robot, request, k, w);
-      const int cap = std::min(options_.max_iterations_per_attempt, std::max(0, request.max_iterations - iterations.load()));
+      const int cap =
+          std::min(options_.max_iterations_per_attempt, std::max(0, request.max_iterations - iterations.load()));
       const AttemptResult a = run_attempt(p, w, cap, nullptr, 0);
       iterations.fetch_add(a.iterations);
       std::lock_guard lock(mutex);
@@ -326,7 +336,9 @@ IkResult LmSolver::solve_racing(const Robot& robot, const IkRequest& request, Ik
 
   IkResult result;
   const bool ok = winner.load() != std::numeric_limits<int>::max();
-  result.status = ok ? IkStatus::converged : (best_k < 0 ? IkStatus::non_finite : final_status(false, all_stalled, stalled, beyond, time_out));
+  result.status =
+      ok ? IkStatus::converged
+         : (best_k < 0 ? IkStatus::non_finite : final_status(false, all_stalled, stalled, beyond, time_out));
   result.q = best_q;
   result.iterations = iterations.load();
   result.attempts = std::min(next.load(), max_attempts);

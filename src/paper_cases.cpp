@@ -57,7 +57,9 @@ std::vector<Case> parse_cases(const std::string& text, const std::string& file) 
       continue;
     }
     const auto f = split(raw, '\t');
-    if (f.size() != 14) throw Error(ErrorContext{file, line, {}, "row", fmt::format("{} fields", f.size())}, "expected 14 tab-separated fields");
+    if (f.size() != 14)
+      throw Error(ErrorContext{file, line, {}, "row", fmt::format("{} fields", f.size())},
+                  "expected 14 tab-separated fields");
     Case c;
     c.robot = f[0];
     c.table = f[1];
@@ -79,8 +81,8 @@ std::vector<Case> parse_cases(const std::string& text, const std::string& file) 
 
 const std::vector<Headline>& headlines() {
   static const std::vector<Headline> h = {
-      {"puma260", 34, 28.50, 169.5, 0.85, 0.46, 22.811}, {"kuka", 22, 38.68, 283.13, 0.87, 0.40, 32.975},
-      {"puma560", 36, 32.97, 350.19, 0.85, 0.40, 20.416}, {"scara", 20, 24.45, 221.65, 0.83, 0.33, 8.931},
+      {"puma260", 34, 28.50, 169.5, 0.85, 0.46, 22.811},    {"kuka", 22, 38.68, 283.13, 0.87, 0.40, 32.975},
+      {"puma560", 36, 32.97, 350.19, 0.85, 0.40, 20.416},   {"scara", 20, 24.45, 221.65, 0.83, 0.33, 8.931},
       {"redundant7", 21, 39.33, 95.14, 0.85, 0.41, 14.749},
   };
   return h;

@@ -11,9 +11,12 @@ namespace dhik {
 
 const char* to_string(Attenuation schedule) noexcept {
   switch (schedule) {
-    case Attenuation::constant: return "constant";
-    case Attenuation::exponential: return "exponential";
-    case Attenuation::error_ratio: return "error_ratio";
+    case Attenuation::constant:
+      return "constant";
+    case Attenuation::exponential:
+      return "exponential";
+    case Attenuation::error_ratio:
+      return "error_ratio";
   }
   return "unknown";
 }
@@ -26,7 +29,8 @@ ParallelSolver::ParallelSolver(ParallelOptions options) : options_(std::move(opt
 namespace {
 
 using detail::Clock;
-using SquareMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, static_cast<int>(kMaxJoints), static_cast<int>(kMaxJoints)>;
+using SquareMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, static_cast<int>(kMaxJoints),
+                                   static_cast<int>(kMaxJoints)>;
 
 /// X_final - X with the Euler-angle differences wrapped to a half-turn, in the pose vector's units.
 Vector6 pose_vector_difference(const Vector6& target, const Vector6& x, const Units& units) {
@@ -73,8 +77,12 @@ struct PaperRun {
   /// alpha_t for iteration t, given the current pose-vector error.
   double attenuation(int t, double error) {
     switch (options.attenuation) {
-      case Attenuation::constant: alpha = 1.0; break;
-      case Attenuation::exponential: alpha = std::max(options.alpha_min, std::pow(options.decay, t)); break;
+      case Attenuation::constant:
+        alpha = 1.0;
+        break;
+      case Attenuation::exponential:
+        alpha = std::max(options.alpha_min, std::pow(options.decay, t));
+        break;
       case Attenuation::error_ratio:
         if (error > last_error) alpha = std::max(options.alpha_min, alpha * 0.5);
         break;
@@ -122,8 +130,10 @@ IkResult paper_loop(const Robot& robot, const IkRequest& request, const PaperOpt
       ws.upper[i] = INFINITY;
     }
   }
-  if (request.seed.size() == n) ws.q = request.seed;
-  else ws.q.setZero(n);  // the paper's "home", never printed: q = 0
+  if (request.seed.size() == n)
+    ws.q = request.seed;
+  else
+    ws.q.setZero(n);  // the paper's "home", never printed: q = 0
   detail::project(ws.q, ws.lower, ws.upper);
   const auto deadline = detail::Deadline::after(start, request.time_budget_s);
 
@@ -189,7 +199,7 @@ namespace {
 /// A reusable barrier that spins briefly before yielding: an iteration of Algorithm 2 lasts a few
 /// microseconds, and a futex sleep and wake-up (std::barrier) cost more than that.
 class SpinBarrier {
-public:
+ public:
   explicit SpinBarrier(int count) : count_(count), waiting_(count) {}
   void arrive_and_wait() {
     const unsigned gen = generation_.load(std::memory_order_acquire);
@@ -202,7 +212,7 @@ public:
       if (spins > 256) std::this_thread::yield();
   }
 
-private:
+ private:
   const int count_;
   std::atomic<int> waiting_;
   std::atomic<unsigned> generation_{0};
@@ -236,7 +246,8 @@ IkResult ParallelSolver::solve(const Robot& robot, const IkRequest& request, IkW
   // (seed, iteration, k) alone, so the result does not depend on the number of threads.
   auto evaluate = [&](int k, Workspace& kin) {
     const PaperRun& run = *current;
-    Rng rng(derive_seed(derive_seed(request.random_seed, static_cast<std::uint64_t>(iteration)), static_cast<std::uint64_t>(k)));
+    Rng rng(derive_seed(derive_seed(request.random_seed, static_cast<std::uint64_t>(iteration)),
+                        static_cast<std::uint64_t>(k)));
     const double rms = std::sqrt(ws.jacobian.squaredNorm() / static_cast<double>(ws.jacobian.size()));
     Jacobian jk = ws.jacobian;
     if (!(k == 0 && options_.keep_unperturbed))

@@ -55,7 +55,7 @@ Transform transform_from_xyz_abc(const Eigen::Vector3d& xyz, const Eigen::Vector
 double rotation_angle(const Eigen::Matrix3d& r) {
   // atan2(|sin|, cos) is accurate over the whole range, unlike acos((tr - 1) / 2) near 0 and pi.
   const Eigen::Vector3d s(r(2, 1) - r(1, 2), r(0, 2) - r(2, 0), r(1, 0) - r(0, 1));
-  const double sin2 = s.norm();  // 2 sin(angle)
+  const double sin2 = s.norm();         // 2 sin(angle)
   const double cos2 = r.trace() - 1.0;  // 2 cos(angle)
   return std::atan2(sin2, cos2);
 }

@@ -76,8 +76,8 @@ RobotBuilder& RobotBuilder::add_prismatic(const DhRow& dh, JointLimits limits, s
 namespace {
 
 // Bounds beyond which a number is taken for a typing error rather than a robot.
-constexpr double kMaxLength = 1e4;    // m
-constexpr double kMaxAngle = 1e3;     // rad (about 160 turns)
+constexpr double kMaxLength = 1e4;  // m
+constexpr double kMaxAngle = 1e3;   // rad (about 160 turns)
 
 [[noreturn]] void fail(std::optional<int> joint, const std::string& field, double value, const std::string& what) {
   throw Error(ErrorContext{{}, {}, joint, field, fmt::format("{}", value)}, what);
@@ -110,7 +110,8 @@ bool is_identity(const Transform& t) { return t.isApprox(Transform::Identity(), 
 
 Robot RobotBuilder::build() const {
   Robot r = robot_;
-  if (r.joints_.empty()) throw Error(ErrorContext{{}, {}, {}, "joints", "[]"}, "the chain is empty: a robot needs at least one joint");
+  if (r.joints_.empty())
+    throw Error(ErrorContext{{}, {}, {}, "joints", "[]"}, "the chain is empty: a robot needs at least one joint");
   if (r.joints_.size() > kMaxJoints)
     throw Error(ErrorContext{{}, {}, {}, "joints", fmt::format("{} joints", r.joints_.size())},
                 fmt::format("too many joints: at most {} are supported", kMaxJoints));
@@ -124,8 +125,7 @@ Robot RobotBuilder::build() const {
     Joint& j = r.joints_[i];
     const int idx = static_cast<int>(i) + 1;
     if (j.name.empty()) j.name = fmt::format("j{}", idx);
-    if (!names.insert(j.name).second)
-      throw Error(ErrorContext{{}, {}, idx, "name", j.name}, "duplicated joint name");
+    if (!names.insert(j.name).second) throw Error(ErrorContext{{}, {}, idx, "name", j.name}, "duplicated joint name");
     check_length(idx, "a", j.dh.a);
     check_length(idx, "d", j.dh.d);
     check_angle(idx, "alpha", j.dh.alpha);
@@ -143,7 +143,8 @@ Robot RobotBuilder::build() const {
         throw Error(ErrorContext{{}, {}, idx, "limits", fmt::format("[{}, {}]", lo, hi)},
                     "lower limit is above the upper limit");
     } else if (j.type == JointType::prismatic) {
-      throw Error(ErrorContext{{}, {}, idx, "limits", "none"}, "a prismatic joint needs limits (it cannot be continuous)");
+      throw Error(ErrorContext{{}, {}, idx, "limits", "none"},
+                  "a prismatic joint needs limits (it cannot be continuous)");
     }
     double travel = 0.0;
     if (j.type == JointType::prismatic) travel = std::max(std::abs(j.limits->lower), std::abs(j.limits->upper));
@@ -154,7 +155,8 @@ Robot RobotBuilder::build() const {
   r.tool_identity_ = is_identity(r.tool_);
   r.pre_.clear();
   for (const Joint& j : r.joints_)
-    r.pre_.push_back({std::cos(j.dh.alpha), std::sin(j.dh.alpha), j.dh.a, j.dh.d, j.dh.theta, j.type == JointType::revolute});
+    r.pre_.push_back(
+        {std::cos(j.dh.alpha), std::sin(j.dh.alpha), j.dh.a, j.dh.d, j.dh.theta, j.type == JointType::revolute});
   return r;
 }
 

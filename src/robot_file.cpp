@@ -21,7 +21,7 @@ namespace {
 
 /// Reads one YAML document into a Robot, remembering where each node stood for error messages.
 class Reader {
-public:
+ public:
   explicit Reader(std::string file) : file_(std::move(file)) {}
 
   Robot read(const YAML::Node& root) {
@@ -34,9 +34,12 @@ public:
     b.convention(DhConvention::standard);
     if (root["convention"]) {
       const std::string c = scalar(root["convention"], {}, "convention");
-      if (c == "standard") b.convention(DhConvention::standard);
-      else if (c == "modified") b.convention(DhConvention::modified);
-      else fail(root["convention"], {}, "convention", "must be 'standard' or 'modified'", c);
+      if (c == "standard")
+        b.convention(DhConvention::standard);
+      else if (c == "modified")
+        b.convention(DhConvention::modified);
+      else
+        fail(root["convention"], {}, "convention", "must be 'standard' or 'modified'", c);
     }
     read_units(root);
     b.units(units_);
@@ -65,11 +68,11 @@ public:
     }
   }
 
-private:
+ private:
   static int line_of(const YAML::Node& n) { return n.Mark().line + 1; }
 
-  [[noreturn]] void fail(const YAML::Node& n, std::optional<int> joint, const std::string& field, const std::string& what,
-                         const std::string& value = {}) const {
+  [[noreturn]] void fail(const YAML::Node& n, std::optional<int> joint, const std::string& field,
+                         const std::string& what, const std::string& value = {}) const {
     ErrorContext c{file_, {}, joint, field, value};
     if (n.IsDefined() && n.Mark().line >= 0) c.line = line_of(n);
     throw Error(std::move(c), what);
@@ -102,9 +105,10 @@ private:
   double number(const YAML::Node& n, std::optional<int> joint, const std::string& field) const {
     const std::string s = scalar(n, joint, field);
     std::string lower = s;
-    std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
-    if (lower == ".nan" || lower == "nan" || lower == ".inf" || lower == "+.inf" || lower == "-.inf" || lower == "inf" ||
-        lower == "-inf" || lower == "infinity" || lower == "-infinity")
+    std::transform(lower.begin(), lower.end(), lower.begin(),
+                   [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+    if (lower == ".nan" || lower == "nan" || lower == ".inf" || lower == "+.inf" || lower == "-.inf" ||
+        lower == "inf" || lower == "-inf" || lower == "infinity" || lower == "-infinity")
       fail(n, joint, field, "must be a finite number", s);
     double v = 0.0;
     const char* first = s.data();
@@ -123,12 +127,18 @@ private:
     check_keys(u, {}, {"length", "angle"});
     const std::string length = scalar(required(u, {}, "length"), {}, "units.length");
     const std::string angle = scalar(required(u, {}, "angle"), {}, "units.angle");
-    if (length == "mm") units_.length = LengthUnit::mm;
-    else if (length == "m") units_.length = LengthUnit::m;
-    else fail(u["length"], {}, "units.length", "unknown length unit (expected 'mm' or 'm')", length);
-    if (angle == "deg") units_.angle = AngleUnit::deg;
-    else if (angle == "rad") units_.angle = AngleUnit::rad;
-    else fail(u["angle"], {}, "units.angle", "unknown angle unit (expected 'deg' or 'rad')", angle);
+    if (length == "mm")
+      units_.length = LengthUnit::mm;
+    else if (length == "m")
+      units_.length = LengthUnit::m;
+    else
+      fail(u["length"], {}, "units.length", "unknown length unit (expected 'mm' or 'm')", length);
+    if (angle == "deg")
+      units_.angle = AngleUnit::deg;
+    else if (angle == "rad")
+      units_.angle = AngleUnit::rad;
+    else
+      fail(u["angle"], {}, "units.angle", "unknown angle unit (expected 'deg' or 'rad')", angle);
   }
 
   Eigen::Vector3d triple(const YAML::Node& n, const std::string& field) const {
@@ -143,19 +153,24 @@ private:
     if (n["xyz"]) xyz = triple(n["xyz"], field + ".xyz") * units_.length_to_si();
     if (n["abc"]) abc = triple(n["abc"], field + ".abc") * units_.angle_to_si();
     for (int i = 0; i < 3; ++i)
-      if (std::abs(xyz[i]) > 1e4) fail(n["xyz"], {}, field + ".xyz", "is beyond 10 km", fmt::format("{}", xyz[i] / units_.length_to_si()));
+      if (std::abs(xyz[i]) > 1e4)
+        fail(n["xyz"], {}, field + ".xyz", "is beyond 10 km", fmt::format("{}", xyz[i] / units_.length_to_si()));
     return transform_from_xyz_abc(xyz, abc);
   }
 
   Joint joint(const YAML::Node& n, int idx) const {
-    if (!n.IsMap()) fail(n, idx, "joints", "each joint must be a mapping like {type: revolute, a: 0, alpha: 0, d: 0, theta: 0}");
+    if (!n.IsMap())
+      fail(n, idx, "joints", "each joint must be a mapping like {type: revolute, a: 0, alpha: 0, d: 0, theta: 0}");
     check_keys(n, idx, {"name", "type", "a", "alpha", "d", "theta", "limits", "continuous"});
     Joint j;
     if (n["name"]) j.name = scalar(n["name"], idx, "name");
     const std::string type = scalar(required(n, idx, "type"), idx, "type");
-    if (type == "revolute") j.type = JointType::revolute;
-    else if (type == "prismatic") j.type = JointType::prismatic;
-    else fail(n["type"], idx, "type", "unknown joint type (expected 'revolute' or 'prismatic')", type);
+    if (type == "revolute")
+      j.type = JointType::revolute;
+    else if (type == "prismatic")
+      j.type = JointType::prismatic;
+    else
+      fail(n["type"], idx, "type", "unknown joint type (expected 'revolute' or 'prismatic')", type);
     const double len = units_.length_to_si(), ang = units_.angle_to_si();
     j.dh.a = number(required(n, idx, "a"), idx, "a") * len;
     j.dh.alpha = number(required(n, idx, "alpha"), idx, "alpha") * ang;
@@ -164,8 +179,10 @@ private:
     bool continuous = false;
     if (n["continuous"]) {
       const std::string c = scalar(n["continuous"], idx, "continuous");
-      if (c == "true") continuous = true;
-      else if (c != "false") fail(n["continuous"], idx, "continuous", "must be true or false", c);
+      if (c == "true")
+        continuous = true;
+      else if (c != "false")
+        fail(n["continuous"], idx, "continuous", "must be true or false", c);
       if (continuous && j.type == JointType::prismatic)
         fail(n["continuous"], idx, "continuous", "a prismatic joint cannot be continuous", c);
     }
@@ -235,7 +252,8 @@ const std::string& builtin_robot_yaml(const std::string& name) {
 }
 
 Robot load_robot(const std::string& name_or_path) {
-  if (is_builtin_robot(name_or_path)) return parse_robot_yaml(builtin_robot_yaml(name_or_path), "robots/" + name_or_path + ".yaml");
+  if (is_builtin_robot(name_or_path))
+    return parse_robot_yaml(builtin_robot_yaml(name_or_path), "robots/" + name_or_path + ".yaml");
   if (!std::filesystem::exists(name_or_path)) {
     std::string list;
     for (const auto& n : builtin_robot_names()) list += (list.empty() ? "" : ", ") + n;

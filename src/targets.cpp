@@ -24,7 +24,8 @@ std::vector<std::string> split(const std::string& line) {
   std::size_t start = 0;
   while (true) {
     const auto comma = line.find(',', start);
-    out.push_back(trim(std::string_view(line).substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
+    out.push_back(
+        trim(std::string_view(line).substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
     if (comma == std::string::npos) return out;
     start = comma + 1;
   }
@@ -51,7 +52,8 @@ Layout read_header(const std::vector<std::string>& h, const std::string& file, i
     return true;
   };
   std::size_t first_seed = 0;
-  if (matches(abc)) first_seed = 6;
+  if (matches(abc))
+    first_seed = 6;
   else if (matches(quat)) {
     l.quaternion = true;
     first_seed = 7;
@@ -62,9 +64,11 @@ Layout read_header(const std::vector<std::string>& h, const std::string& file, i
   }
   const std::size_t extra = h.size() - first_seed;
   if (extra != 0 && extra != dof)
-    fail(fmt::format("a seed needs exactly {} columns q1..q{} (one per joint)", dof, dof), fmt::format("{} seed columns", extra));
+    fail(fmt::format("a seed needs exactly {} columns q1..q{} (one per joint)", dof, dof),
+         fmt::format("{} seed columns", extra));
   for (std::size_t i = 0; i < extra; ++i)
-    if (h[first_seed + i] != fmt::format("q{}", i + 1)) fail(fmt::format("expected column q{}", i + 1), h[first_seed + i]);
+    if (h[first_seed + i] != fmt::format("q{}", i + 1))
+      fail(fmt::format("expected column q{}", i + 1), h[first_seed + i]);
   l.seed = extra != 0;
   l.columns = h.size();
   return l;
@@ -129,7 +133,8 @@ Eigen::VectorXd from_robot_units(const Robot& robot, const Eigen::VectorXd& q_un
   return q;
 }
 
-std::vector<TargetRow> parse_targets_csv(const std::string& text, const std::string& file, const Robot& robot, bool keep_going) {
+std::vector<TargetRow> parse_targets_csv(const std::string& text, const std::string& file, const Robot& robot,
+                                         bool keep_going) {
   std::istringstream in(text);
   std::string raw;
   int line = 0;
@@ -155,7 +160,8 @@ std::vector<TargetRow> parse_targets_csv(const std::string& text, const std::str
       rows.push_back(std::move(bad));
     }
   }
-  if (header.empty()) throw Error(ErrorContext{file, {}, {}, "header", "(none)"}, "the target file is empty: it needs a header row");
+  if (header.empty())
+    throw Error(ErrorContext{file, {}, {}, "header", "(none)"}, "the target file is empty: it needs a header row");
   return rows;
 }
 

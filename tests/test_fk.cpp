@@ -58,7 +58,8 @@ TEST(Fk, Puma560TableTypedByHand) {
   const Eigen::VectorXd q = deg({78.19, -105.66, 116.78, -45.96, -70.55, 52.69});
   Eigen::Matrix4d t = Eigen::Matrix4d::Identity();
   for (int i = 0; i < 6; ++i) {
-    const double ct = std::cos(q[i]), st = std::sin(q[i]), ca = std::cos(alpha[i] * M_PI / 180), sa = std::sin(alpha[i] * M_PI / 180);
+    const double ct = std::cos(q[i]), st = std::sin(q[i]), ca = std::cos(alpha[i] * M_PI / 180),
+                 sa = std::sin(alpha[i] * M_PI / 180);
     Eigen::Matrix4d m;
     m << ct, -st * ca, st * sa, a[i] * ct, st, ct * ca, -ct * sa, a[i] * st, 0, sa, ca, d[i], 0, 0, 0, 1;
     t = t * m;

@@ -10,7 +10,7 @@ IkRequest request_for(const Transform& target, std::uint64_t seed) {
   IkRequest r;
   r.target = target;
   r.random_seed = seed;
-  r.time_budget_s = 0;        // iterations only, so results do not depend on the machine's load
+  r.time_budget_s = 0;  // iterations only, so results do not depend on the machine's load
   r.max_iterations = 20000;
   return r;
 }
@@ -46,7 +46,8 @@ TEST_P(LmRoundTrip, ReachesEveryRandomTargetWithinLimits) {
   EXPECT_EQ(converged, n) << GetParam();
 }
 
-INSTANTIATE_TEST_SUITE_P(BuiltIns, LmRoundTrip, ::testing::Values("puma260", "kuka", "puma560", "iiwa7", "stanford", "ur5", "panda"));
+INSTANTIATE_TEST_SUITE_P(BuiltIns, LmRoundTrip,
+                         ::testing::Values("puma260", "kuka", "puma560", "iiwa7", "stanford", "ur5", "panda"));
 
 TEST(Lm, ScaraWithItsFourDofMask) {
   // x, y, z and the rotation about z: what a 4-DoF SCARA can do.
@@ -103,11 +104,12 @@ TEST(Lm, BeyondReachIsUnreachableWithTheClosestPose) {
 TEST(Lm, UnreachableOrientationEndsUnreachable) {
   // The SCARA's tool always points down; (A, 0, 0) asks for it to point up.
   const Robot scara = io::load_robot("scara");
-  IkRequest req = request_for(transform_from_pose_vector((Vector6() << 500, 300, -150, -85, 0, 0).finished(), scara.units()), 4);
+  IkRequest req =
+      request_for(transform_from_pose_vector((Vector6() << 500, 300, -150, -85, 0, 0).finished(), scara.units()), 4);
   req.max_iterations = 3000;
   const IkResult r = LmSolver().solve(scara, req);
   EXPECT_EQ(r.status, IkStatus::unreachable);
-  EXPECT_LT(r.position_error, 1e-6);  // the position is reached...
+  EXPECT_LT(r.position_error, 1e-6);             // the position is reached...
   EXPECT_NEAR(r.orientation_error, M_PI, 1e-6);  // ...the orientation is a half-turn off
 }
 
@@ -141,8 +143,9 @@ TEST(Lm, TargetsAtTheJointLimits) {
   for (int i = 0; i < test::cases(50); ++i) {
     Eigen::VectorXd q;
     random_configuration(robot, rng, q);
-    for (Eigen::Index j = 0; j < q.size(); j += 2) q[j] = (i + j) % 2 ? robot.joint(static_cast<std::size_t>(j)).limits->upper
-                                                                         : robot.joint(static_cast<std::size_t>(j)).limits->lower;
+    for (Eigen::Index j = 0; j < q.size(); j += 2)
+      q[j] = (i + j) % 2 ? robot.joint(static_cast<std::size_t>(j)).limits->upper
+                         : robot.joint(static_cast<std::size_t>(j)).limits->lower;
     const IkResult r = solver.solve(robot, request_for(fk(robot, q), static_cast<std::uint64_t>(i)));
     ASSERT_TRUE(r.ok()) << i;
     EXPECT_TRUE(robot.within_limits(r.q, 0.0));

@@ -56,7 +56,8 @@ TEST(PaperMethods, SolveEveryReachablePrintedCase) {
     if (c.start) req.seed = io::from_robot_units(r, *c.start);
     for (const Solver* s : {static_cast<const Solver*>(&single), static_cast<const Solver*>(&parallel)}) {
       const IkResult res = s->solve(r, req);
-      EXPECT_TRUE(res.ok()) << s->name() << " " << c.table << " " << c.target.transpose() << " " << to_string(res.status);
+      EXPECT_TRUE(res.ok()) << s->name() << " " << c.table << " " << c.target.transpose() << " "
+                            << to_string(res.status);
       EXPECT_LT(res.position_error, 1e-3) << s->name() << " " << c.table;
       EXPECT_LT(res.orientation_error, 2.0 * M_PI / 180) << s->name() << " " << c.table;
     }
@@ -72,7 +73,8 @@ TEST(PaperMethods, ReachOneMicrometreWhenAsked) {
   const Robot r = io::load_robot("puma560");
   const Transform target = fk(r, test::deg({20, -40, 30, 10, 50, -20}));
   PaperOptions tight;  // pose_vector_tolerance 0: the request's true tolerances
-  for (const Solver* s : std::initializer_list<const Solver*>{new JacobianSolver(tight), new ParallelSolver(parallel_options(2, tight))}) {
+  for (const Solver* s : std::initializer_list<const Solver*>{new JacobianSolver(tight),
+                                                              new ParallelSolver(parallel_options(2, tight))}) {
     const IkResult res = s->solve(r, request(target));
     EXPECT_TRUE(res.ok()) << s->name() << " " << to_string(res.status);
     EXPECT_LE(res.position_error, 1e-6);
@@ -145,7 +147,8 @@ TEST(PaperMethods, RedundantIiwaConverges) {
 TEST(PaperMethods, ScaraPrintedTargetIsUnreachableAndItsC180ReadingConverges) {
   const Robot r = io::load_robot("scara");
   const Vector6 printed = (Vector6() << 500, 300, -150, -85, 0, 0).finished();
-  for (const Solver* s : std::initializer_list<const Solver*>{new JacobianSolver(paper_tolerance()), new ParallelSolver(parallel_options(2))}) {
+  for (const Solver* s : std::initializer_list<const Solver*>{new JacobianSolver(paper_tolerance()),
+                                                              new ParallelSolver(parallel_options(2))}) {
     const IkResult bad = s->solve(r, request(transform_from_pose_vector(printed, r.units())));
     EXPECT_EQ(bad.status, IkStatus::unreachable) << s->name();
     EXPECT_LT(bad.position_error, 2e-3) << s->name();  // the position is reached, to the paper's ~1 mm

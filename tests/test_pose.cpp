@@ -38,7 +38,8 @@ TEST(Pose, AbcAtGimbalLockKeepsTheRotation) {
 TEST(Pose, RpyIsFixedAxesXThenYThenZ) {
   const double roll = 0.2, pitch = 0.5, yaw = -0.9;
   EXPECT_TRUE(rotation_from_rpy(roll, pitch, yaw).isApprox(rz(yaw) * ry(pitch) * rx(roll), 1e-14));
-  EXPECT_TRUE(rpy_from_rotation(rotation_from_rpy(roll, pitch, yaw)).isApprox(Eigen::Vector3d(roll, pitch, yaw), 1e-12));
+  EXPECT_TRUE(
+      rpy_from_rotation(rotation_from_rpy(roll, pitch, yaw)).isApprox(Eigen::Vector3d(roll, pitch, yaw), 1e-12));
 }
 
 TEST(Pose, QuaternionRoundTripAndSign) {

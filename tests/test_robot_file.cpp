@@ -27,7 +27,9 @@ Error error_of(const std::string& text) {
 }
 
 std::string with_joint(const std::string& joint) {
-  return "name: r\nunits: {length: mm, angle: deg}\njoints:\n  - {type: revolute, a: 0, alpha: 0, d: 0, theta: 0}\n  - " + joint + "\n";
+  return "name: r\nunits: {length: mm, angle: deg}\njoints:\n  - {type: revolute, a: 0, alpha: 0, d: 0, theta: 0}\n  "
+         "- " +
+         joint + "\n";
 }
 
 }  // namespace
@@ -46,7 +48,8 @@ TEST(RobotFile, ReadsUnitsIntoSi) {
 
 TEST(RobotFile, MetresAndRadiansToo) {
   const Robot r = io::parse_robot_yaml(
-      "units: {length: m, angle: rad}\nconvention: modified\njoints:\n  - {type: revolute, a: 0.5, alpha: 1.5, d: 0, theta: 0.1}\n");
+      "units: {length: m, angle: rad}\nconvention: modified\njoints:\n  - {type: revolute, a: 0.5, alpha: 1.5, d: 0, "
+      "theta: 0.1}\n");
   EXPECT_DOUBLE_EQ(r.joint(0).dh.a, 0.5);
   EXPECT_DOUBLE_EQ(r.joint(0).dh.alpha, 1.5);
   EXPECT_EQ(r.convention(), DhConvention::modified);
@@ -129,7 +132,8 @@ TEST(RobotFile, UnknownKeysAreRejected) {
 }
 
 TEST(RobotFile, UnitsMustBeKnownAndPresent) {
-  const Error e = error_of("units: {length: inch, angle: deg}\njoints:\n  - {type: revolute, a: 0, alpha: 0, d: 0, theta: 0}\n");
+  const Error e =
+      error_of("units: {length: inch, angle: deg}\njoints:\n  - {type: revolute, a: 0, alpha: 0, d: 0, theta: 0}\n");
   EXPECT_EQ(e.context().field, "units.length");
   EXPECT_EQ(e.context().value, "inch");
   const Error e2 = error_of("joints:\n  - {type: revolute, a: 0, alpha: 0, d: 0, theta: 0}\n");
@@ -164,7 +168,8 @@ TEST(RobotFile, FileErrorsNameTheFile) {
     FAIL();
   } catch (const Error& e) {
     EXPECT_EQ(e.context().file, path);
-    EXPECT_NE(std::string(e.what()).find(path + ":5: joint 2: field 'theta': missing field"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(path + ":5: joint 2: field 'theta': missing field"), std::string::npos)
+        << e.what();
   }
   EXPECT_THROW((void)io::load_robot("/no/such/robot.yaml"), Error);
   EXPECT_THROW((void)io::load_robot("not_a_robot_name"), Error);
@@ -172,7 +177,10 @@ TEST(RobotFile, FileErrorsNameTheFile) {
 
 TEST(RobotFile, OddButLegitimateRobotsWork) {
   // One joint; zero-length links; every axis parallel; prismatic only; 32 joints.
-  EXPECT_EQ(io::parse_robot_yaml("units: {length: m, angle: rad}\njoints:\n  - {type: revolute, a: 0, alpha: 0, d: 0, theta: 0}\n").dof(), 1u);
+  EXPECT_EQ(io::parse_robot_yaml(
+                "units: {length: m, angle: rad}\njoints:\n  - {type: revolute, a: 0, alpha: 0, d: 0, theta: 0}\n")
+                .dof(),
+            1u);
   std::string planar = "units: {length: m, angle: rad}\njoints:\n";
   for (int i = 0; i < 32; ++i) planar += "  - {type: revolute, a: 0.1, alpha: 0, d: 0, theta: 0}\n";
   EXPECT_EQ(io::parse_robot_yaml(planar).dof(), 32u);

@@ -35,7 +35,8 @@ inline Eigen::Matrix4d reference_fk(const Robot& robot, const Eigen::VectorXd& q
     const double d = j.dh.d + (j.type == JointType::prismatic ? qi : 0.0);
     const Eigen::Matrix4d rz = rot(theta, Eigen::Vector3d::UnitZ()), tz = trans({0, 0, d});
     const Eigen::Matrix4d tx = trans({j.dh.a, 0, 0}), rx = rot(j.dh.alpha, Eigen::Vector3d::UnitX());
-    t = robot.convention() == DhConvention::standard ? Eigen::Matrix4d(t * rz * tz * tx * rx) : Eigen::Matrix4d(t * rx * tx * rz * tz);
+    t = robot.convention() == DhConvention::standard ? Eigen::Matrix4d(t * rz * tz * tx * rx)
+                                                     : Eigen::Matrix4d(t * rx * tx * rz * tz);
   }
   return t * robot.tool().matrix();
 }

@@ -62,7 +62,8 @@ TEST(Targets, ErrorsNameFileLineColumnAndValue) {
 
 TEST(Targets, KeepGoingReportsBadRowsAndReadsTheRest) {
   const Robot r = io::load_robot("puma560");
-  const auto rows = io::parse_targets_csv("x,y,z,A,B,C\n450,200,200,0,60,-30\nbad\n150,200,250,60,-45,0\n", "t.csv", r, true);
+  const auto rows =
+      io::parse_targets_csv("x,y,z,A,B,C\n450,200,200,0,60,-30\nbad\n150,200,250,60,-45,0\n", "t.csv", r, true);
   ASSERT_EQ(rows.size(), 3u);
   EXPECT_TRUE(rows[0].error.empty());
   EXPECT_FALSE(rows[1].error.empty());
@@ -72,7 +73,8 @@ TEST(Targets, KeepGoingReportsBadRowsAndReadsTheRest) {
   results[0] = LmSolver().solve(r, rows[0].request);
   results[2] = LmSolver().solve(r, rows[2].request);
   const std::string csv = io::results_csv(r, rows, results);
-  EXPECT_NE(csv.find("line,status,iterations,position_error,orientation_error,time_us,q1,q2,q3,q4,q5,q6\n"), std::string::npos);
+  EXPECT_NE(csv.find("line,status,iterations,position_error,orientation_error,time_us,q1,q2,q3,q4,q5,q6\n"),
+            std::string::npos);
   EXPECT_NE(csv.find("\n3,invalid_input,"), std::string::npos);
   EXPECT_NE(csv.find("\n2,converged,"), std::string::npos);
   const std::string json = io::results_json(r, rows, results);

@@ -20,7 +20,8 @@ void add_fk(CLI::App& app, Outcome& /*out*/) {
     Workspace ws(r);
     const Transform pose = fk_frames(r, q, ws);
     if (*json) {
-      nlohmann::ordered_json doc = {{"robot", r.name()}, {"units", units_json(r)}, {"q", to_json(io::to_robot_units(r, q))}};
+      nlohmann::ordered_json doc = {
+          {"robot", r.name()}, {"units", units_json(r)}, {"q", to_json(io::to_robot_units(r, q))}};
       doc.update(pose_json(r, pose));
       if (*frames) {
         nlohmann::ordered_json fr = nlohmann::ordered_json::array();
@@ -34,14 +35,16 @@ void add_fk(CLI::App& app, Outcome& /*out*/) {
     const Units& u = r.units();
     fmt::print("robot:      {} ({}, {})\n", r.name(), to_string(u.length), to_string(u.angle));
     fmt::print("q:          {}\n", join(io::to_robot_units(r, q)));
-    fmt::print("position:   {:.6f} {:.6f} {:.6f}\n", p["position"][0].get<double>(), p["position"][1].get<double>(), p["position"][2].get<double>());
-    fmt::print("A B C:      {:.6f} {:.6f} {:.6f}   (R = RotZ(A) RotY(B) RotX(C))\n", p["abc"][0].get<double>(), p["abc"][1].get<double>(),
-               p["abc"][2].get<double>());
-    fmt::print("quaternion: {:.9f} {:.9f} {:.9f} {:.9f}   (w x y z)\n", p["quaternion"][0].get<double>(), p["quaternion"][1].get<double>(),
-               p["quaternion"][2].get<double>(), p["quaternion"][3].get<double>());
+    fmt::print("position:   {:.6f} {:.6f} {:.6f}\n", p["position"][0].get<double>(), p["position"][1].get<double>(),
+               p["position"][2].get<double>());
+    fmt::print("A B C:      {:.6f} {:.6f} {:.6f}   (R = RotZ(A) RotY(B) RotX(C))\n", p["abc"][0].get<double>(),
+               p["abc"][1].get<double>(), p["abc"][2].get<double>());
+    fmt::print("quaternion: {:.9f} {:.9f} {:.9f} {:.9f}   (w x y z)\n", p["quaternion"][0].get<double>(),
+               p["quaternion"][1].get<double>(), p["quaternion"][2].get<double>(), p["quaternion"][3].get<double>());
     fmt::print("matrix:\n");
     for (const auto& row : p["matrix"])
-      fmt::print("  {:12.6f} {:12.6f} {:12.6f} {:14.6f}\n", row[0].get<double>(), row[1].get<double>(), row[2].get<double>(), row[3].get<double>());
+      fmt::print("  {:12.6f} {:12.6f} {:12.6f} {:14.6f}\n", row[0].get<double>(), row[1].get<double>(),
+                 row[2].get<double>(), row[3].get<double>());
     if (*frames) {
       for (std::size_t i = 0; i < ws.frames.size(); ++i)
         fmt::print("frame {}: xyz [{}] abc [{}]\n", i, join(ws.frames[i].translation() / u.length_to_si()),

@@ -32,13 +32,16 @@ IkRequest base_request(const Robot& r, const IkArgs& a) {
   req.random_seed = a.seed;
   if (a.position_only) req.weights << 1, 1, 1, 0, 0, 0;
   if (!a.weights.empty()) {
-    if (a.weights.size() != 6) throw Error(ErrorContext{{}, {}, {}, "--weights", fmt::format("{} values", a.weights.size())}, "needs 6 values");
+    if (a.weights.size() != 6)
+      throw Error(ErrorContext{{}, {}, {}, "--weights", fmt::format("{} values", a.weights.size())}, "needs 6 values");
     for (int i = 0; i < 6; ++i) {
       if (!std::isfinite(a.weights[static_cast<std::size_t>(i)]) || a.weights[static_cast<std::size_t>(i)] < 0)
-        throw Error(ErrorContext{{}, {}, {}, "--weights", fmt::format("{}", a.weights[static_cast<std::size_t>(i)])}, "weights must be finite and >= 0");
+        throw Error(ErrorContext{{}, {}, {}, "--weights", fmt::format("{}", a.weights[static_cast<std::size_t>(i)])},
+                    "weights must be finite and >= 0");
       req.weights[i] = a.weights[static_cast<std::size_t>(i)];
     }
-    if (req.weights.maxCoeff() <= 0) throw Error(ErrorContext{{}, {}, {}, "--weights", "all 0"}, "at least one weight must be positive");
+    if (req.weights.maxCoeff() <= 0)
+      throw Error(ErrorContext{{}, {}, {}, "--weights", "all 0"}, "at least one weight must be positive");
   }
   return req;
 }
@@ -46,7 +49,9 @@ IkRequest base_request(const Robot& r, const IkArgs& a) {
 Transform target_from_args(const Robot& r, const IkArgs& a) {
   const Units& u = r.units();
   for (double v : a.pose.empty() ? a.quat : a.pose)
-    if (!std::isfinite(v)) throw Error(ErrorContext{{}, {}, {}, a.pose.empty() ? "--quat" : "--pose", fmt::format("{}", v)}, "must be finite");
+    if (!std::isfinite(v))
+      throw Error(ErrorContext{{}, {}, {}, a.pose.empty() ? "--quat" : "--pose", fmt::format("{}", v)},
+                  "must be finite");
   Transform t = Transform::Identity();
   if (!a.pose.empty()) {
     t.translation() = Eigen::Vector3d(a.pose[0], a.pose[1], a.pose[2]) * u.length_to_si();
@@ -54,7 +59,8 @@ Transform target_from_args(const Robot& r, const IkArgs& a) {
   } else {
     const Eigen::Vector4d q(a.quat[3], a.quat[4], a.quat[5], a.quat[6]);
     if (std::abs(q.norm() - 1.0) > 1e-3)
-      throw Error(ErrorContext{{}, {}, {}, "--quat", fmt::format("norm {:.6g}", q.norm())}, "not a unit quaternion (norm must be within 1e-3 of 1)");
+      throw Error(ErrorContext{{}, {}, {}, "--quat", fmt::format("norm {:.6g}", q.norm())},
+                  "not a unit quaternion (norm must be within 1e-3 of 1)");
     t.translation() = Eigen::Vector3d(a.quat[0], a.quat[1], a.quat[2]) * u.length_to_si();
     t.linear() = rotation_from_quaternion(q[0], q[1], q[2], q[3]);
   }
@@ -71,9 +77,11 @@ void write_output(const std::string& path, const std::string& content) {
 
 std::string trace_csv(const Robot& r, const std::vector<TraceRow>& rows) {
   const Units& u = r.units();
-  std::string s = fmt::format("iteration,position_error_{},orientation_error_{},alpha\n", to_string(u.length), to_string(u.angle));
+  std::string s =
+      fmt::format("iteration,position_error_{},orientation_error_{},alpha\n", to_string(u.length), to_string(u.angle));
   for (const auto& row : rows)
-    s += fmt::format("{},{:.9g},{:.9g},{:.6g}\n", row.iteration, row.position_error / u.length_to_si(), row.orientation_error / u.angle_to_si(), row.alpha);
+    s += fmt::format("{},{:.9g},{:.9g},{:.6g}\n", row.iteration, row.position_error / u.length_to_si(),
+                     row.orientation_error / u.angle_to_si(), row.alpha);
   return s;
 }
 
@@ -90,21 +98,28 @@ int run_single(const IkArgs& a) {
   const Units& u = r.units();
   const Eigen::VectorXd q = io::to_robot_units(r, res.q);
   if (a.json) {
-    const nlohmann::ordered_json doc = {{"robot", r.name()}, {"units", units_json(r)}, {"solver", std::string(solver->name())},
-                                {"status", to_string(res.status)}, {"q", to_json(q)}, {"iterations", res.iterations},
-                                {"attempts", res.attempts}, {"position_error", res.position_error / u.length_to_si()},
-                                {"orientation_error", res.orientation_error / u.angle_to_si()}, {"time_us", res.time_us},
-                                {"reached", pose_json(r, fk(r, res.q))}};
+    const nlohmann::ordered_json doc = {{"robot", r.name()},
+                                        {"units", units_json(r)},
+                                        {"solver", std::string(solver->name())},
+                                        {"status", to_string(res.status)},
+                                        {"q", to_json(q)},
+                                        {"iterations", res.iterations},
+                                        {"attempts", res.attempts},
+                                        {"position_error", res.position_error / u.length_to_si()},
+                                        {"orientation_error", res.orientation_error / u.angle_to_si()},
+                                        {"time_us", res.time_us},
+                                        {"reached", pose_json(r, fk(r, res.q))}};
     fmt::print("{}\n", doc.dump(2));
   } else {
-    fmt::print("robot:             {} ({}, {})\nsolver:            {}\nstatus:            {}\n", r.name(), to_string(u.length),
-               to_string(u.angle), solver->name(), to_string(res.status));
+    fmt::print("robot:             {} ({}, {})\nsolver:            {}\nstatus:            {}\n", r.name(),
+               to_string(u.length), to_string(u.angle), solver->name(), to_string(res.status));
     fmt::print("q:                 {}\n", join(q, 6));
     fmt::print("iterations:        {} ({} attempt{})\n", res.iterations, res.attempts, res.attempts == 1 ? "" : "s");
     fmt::print("position error:    {:.3g} {}\norientation error: {:.3g} {}\ntime:              {:.1f} us\n",
-               res.position_error / u.length_to_si(), to_string(u.length), res.orientation_error / u.angle_to_si(), to_string(u.angle),
-               res.time_us);
-    if (req.seed.size() == 0 && a.solver.name != "lm") fmt::print("start:             home, taken as q = 0 (the paper never prints it)\n");
+               res.position_error / u.length_to_si(), to_string(u.length), res.orientation_error / u.angle_to_si(),
+               to_string(u.angle), res.time_us);
+    if (req.seed.size() == 0 && a.solver.name != "lm")
+      fmt::print("start:             home, taken as q = 0 (the paper never prints it)\n");
   }
   return res.ok() ? kExitOk : kExitNotConverged;
 }
@@ -150,7 +165,8 @@ int run_batch(const IkArgs& a) {
   std::string format = a.format;
   if (format.empty()) format = a.out.size() > 5 && a.out.ends_with(".json") ? "json" : "csv";
   write_output(a.out, format == "json" ? io::results_json(r, rows, results) : io::results_csv(r, rows, results));
-  fmt::print(stderr, "dhik: {} targets, {} converged, {} not converged, {} unreadable\n", rows.size(), ok, rows.size() - ok - bad, bad);
+  fmt::print(stderr, "dhik: {} targets, {} converged, {} not converged, {} unreadable\n", rows.size(), ok,
+             rows.size() - ok - bad, bad);
   if (bad > 0) return kExitBadInput;
   return ok == rows.size() ? kExitOk : kExitNotConverged;
 }
@@ -158,23 +174,29 @@ int run_batch(const IkArgs& a) {
 }  // namespace
 
 void add_ik(CLI::App& app, Outcome& out) {
-  auto* cmd = app.add_subcommand("ik", "Inverse kinematics of one pose (--pose / --quat) or a file of targets (--targets)");
+  auto* cmd =
+      app.add_subcommand("ik", "Inverse kinematics of one pose (--pose / --quat) or a file of targets (--targets)");
   auto a = std::make_shared<IkArgs>();
   cmd->add_option("robot", a->robot, "Built-in robot name or YAML file")->required();
-  auto* pose = cmd->add_option("--pose", a->pose, "Target x y z A B C (robot units; R = RotZ(A) RotY(B) RotX(C))")->expected(6);
+  auto* pose =
+      cmd->add_option("--pose", a->pose, "Target x y z A B C (robot units; R = RotZ(A) RotY(B) RotX(C))")->expected(6);
   auto* quat = cmd->add_option("--quat", a->quat, "Target x y z qw qx qy qz (robot units)")->expected(7);
-  auto* targets = cmd->add_option("--targets", a->targets, "CSV of targets: x,y,z,A,B,C or x,y,z,qw,qx,qy,qz [,q1..qn]");
+  auto* targets =
+      cmd->add_option("--targets", a->targets, "CSV of targets: x,y,z,A,B,C or x,y,z,qw,qx,qy,qz [,q1..qn]");
   pose->excludes(quat)->excludes(targets);
   quat->excludes(targets);
   cmd->add_option("--start", a->start, "Start configuration q1 ... qn (robot units)");
   add_solver_options(*cmd, a->solver);
   cmd->add_option("--tol", a->tol, "Position tolerance in the robot's length unit (default 1e-6 m)");
   cmd->add_option("--angle-tol", a->angle_tol, "Orientation tolerance in the robot's angle unit (default 1e-6 rad)");
-  cmd->add_option("--budget-ms", a->budget_ms, "Time budget per solve in ms (default 5 for lm, 2000 for the paper's solvers; 0 = none)");
+  cmd->add_option("--budget-ms", a->budget_ms,
+                  "Time budget per solve in ms (default 5 for lm, 2000 for the paper's solvers; 0 = none)");
   cmd->add_option("--max-iterations", a->max_iterations, "Iteration budget per solve");
-  cmd->add_option("--threads", a->solver.threads, "Single pose: threads for the solver (lm: racing restarts; parallel: candidates)")
+  cmd->add_option("--threads", a->solver.threads,
+                  "Single pose: threads for the solver (lm: racing restarts; parallel: candidates)")
       ->check(CLI::Range(1, 256));
-  cmd->add_option("--batch-threads", a->batch_threads, "Targets file: worker threads (default: all cores)")->check(CLI::Range(0, 256));
+  cmd->add_option("--batch-threads", a->batch_threads, "Targets file: worker threads (default: all cores)")
+      ->check(CLI::Range(0, 256));
   cmd->add_option("--seed", a->seed, "Random seed: the same seed gives the same result");
   cmd->add_option("--weights", a->weights, "Weights of (vx vy vz wx wy wz); 0 masks a component")->expected(6);
   cmd->add_flag("--position-only", a->position_only, "Ignore the orientation");

@@ -13,7 +13,8 @@ void add_robots(CLI::App& app, Outcome& /*out*/) {
     for (const auto& name : io::builtin_robot_names()) {
       const Robot r = io::load_robot(name);
       if (*json) {
-        arr.push_back({{"name", name}, {"dof", r.dof()}, {"convention", to_string(r.convention())}, {"source", r.source()}});
+        arr.push_back(
+            {{"name", name}, {"dof", r.dof()}, {"convention", to_string(r.convention())}, {"source", r.source()}});
       } else {
         std::string types;
         for (const auto& j : r.joints()) types += j.type == JointType::revolute ? 'R' : 'P';

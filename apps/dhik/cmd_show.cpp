@@ -17,33 +17,44 @@ void add_show(CLI::App& app, Outcome& /*out*/) {
     if (*json) {
       nlohmann::ordered_json joints = nlohmann::ordered_json::array();
       for (const auto& j : r.joints()) {
-        nlohmann::ordered_json jj = {{"name", j.name}, {"type", to_string(j.type)}, {"a", j.dh.a / L}, {"alpha", j.dh.alpha / A},
-                             {"d", j.dh.d / L}, {"theta", j.dh.theta / A}};
+        nlohmann::ordered_json jj = {{"name", j.name},          {"type", to_string(j.type)}, {"a", j.dh.a / L},
+                                     {"alpha", j.dh.alpha / A}, {"d", j.dh.d / L},           {"theta", j.dh.theta / A}};
         const double unit = u.joint_to_si(j.type);
-        if (j.limits) jj["limits"] = {j.limits->lower / unit, j.limits->upper / unit};
-        else jj["limits"] = nullptr;
+        if (j.limits)
+          jj["limits"] = {j.limits->lower / unit, j.limits->upper / unit};
+        else
+          jj["limits"] = nullptr;
         joints.push_back(jj);
       }
-      const nlohmann::ordered_json doc = {{"robot", r.name()}, {"source", r.source()}, {"dof", r.dof()},
-                                  {"convention", to_string(r.convention())}, {"units", units_json(r)}, {"joints", joints},
-                                  {"base", pose_json(r, r.base())}, {"tool", pose_json(r, r.tool())}};
+      const nlohmann::ordered_json doc = {{"robot", r.name()},
+                                          {"source", r.source()},
+                                          {"dof", r.dof()},
+                                          {"convention", to_string(r.convention())},
+                                          {"units", units_json(r)},
+                                          {"joints", joints},
+                                          {"base", pose_json(r, r.base())},
+                                          {"tool", pose_json(r, r.tool())}};
       fmt::print("{}\n", doc.dump(2));
       return;
     }
-    fmt::print("robot:      {}\nsource:     {}\nDoF:        {}\nconvention: {} ({})\nunits:      {}, {}\n\n", r.name(), r.source(),
-               r.dof(), to_string(r.convention()),
+    fmt::print("robot:      {}\nsource:     {}\nDoF:        {}\nconvention: {} ({})\nunits:      {}, {}\n\n", r.name(),
+               r.source(), r.dof(), to_string(r.convention()),
                r.convention() == DhConvention::standard ? "RotZ(theta) TransZ(d) TransX(a) RotX(alpha)"
                                                         : "RotX(alpha) TransX(a) RotZ(theta) TransZ(d)",
                to_string(u.length), to_string(u.angle));
-    fmt::print("{:>3} {:<8} {:<9} {:>10} {:>10} {:>10} {:>10}   limits\n", "#", "name", "type", "theta", "d", "a", "alpha");
+    fmt::print("{:>3} {:<8} {:<9} {:>10} {:>10} {:>10} {:>10}   limits\n", "#", "name", "type", "theta", "d", "a",
+               "alpha");
     for (std::size_t i = 0; i < r.dof(); ++i) {
       const Joint& j = r.joints()[i];
       const double unit = u.joint_to_si(j.type);
-      const std::string lim = j.limits ? fmt::format("[{:g}, {:g}]", j.limits->lower / unit, j.limits->upper / unit) : "continuous";
-      const std::string theta = j.type == JointType::revolute ? fmt::format("q{}{:+g}", i + 1, j.dh.theta / A) : fmt::format("{:g}", j.dh.theta / A);
-      const std::string d = j.type == JointType::prismatic ? fmt::format("q{}{:+g}", i + 1, j.dh.d / L) : fmt::format("{:g}", j.dh.d / L);
-      fmt::print("{:>3} {:<8} {:<9} {:>10} {:>10} {:>10g} {:>10g}   {}\n", i + 1, j.name, to_string(j.type), theta, d, j.dh.a / L,
-                 j.dh.alpha / A, lim);
+      const std::string lim =
+          j.limits ? fmt::format("[{:g}, {:g}]", j.limits->lower / unit, j.limits->upper / unit) : "continuous";
+      const std::string theta = j.type == JointType::revolute ? fmt::format("q{}{:+g}", i + 1, j.dh.theta / A)
+                                                              : fmt::format("{:g}", j.dh.theta / A);
+      const std::string d =
+          j.type == JointType::prismatic ? fmt::format("q{}{:+g}", i + 1, j.dh.d / L) : fmt::format("{:g}", j.dh.d / L);
+      fmt::print("{:>3} {:<8} {:<9} {:>10} {:>10} {:>10g} {:>10g}   {}\n", i + 1, j.name, to_string(j.type), theta, d,
+                 j.dh.a / L, j.dh.alpha / A, lim);
     }
     if (!r.base_is_identity() || !r.tool_is_identity()) {
       auto show = [&](const char* what, const Transform& t) {

@@ -11,7 +11,8 @@ Eigen::VectorXd joints_from_cli(const Robot& robot, const std::vector<double>& v
   Eigen::VectorXd q(static_cast<Eigen::Index>(values.size()));
   for (std::size_t i = 0; i < values.size(); ++i) {
     if (!std::isfinite(values[i]))
-      throw Error(ErrorContext{{}, {}, static_cast<int>(i) + 1, option, fmt::format("{}", values[i])}, "must be finite");
+      throw Error(ErrorContext{{}, {}, static_cast<int>(i) + 1, option, fmt::format("{}", values[i])},
+                  "must be finite");
     q[static_cast<Eigen::Index>(i)] = values[i];
   }
   return io::from_robot_units(robot, q);
@@ -32,7 +33,9 @@ nlohmann::ordered_json pose_json(const Robot& robot, const Transform& pose) {
   Eigen::Matrix4d mat = pose.matrix();
   mat.block<3, 1>(0, 3) /= u.length_to_si();
   for (int r = 0; r < 4; ++r) m.push_back({mat(r, 0), mat(r, 1), mat(r, 2), mat(r, 3)});
-  return {{"position", {p[0], p[1], p[2]}}, {"abc", {abc[0], abc[1], abc[2]}}, {"quaternion", {quat[0], quat[1], quat[2], quat[3]}},
+  return {{"position", {p[0], p[1], p[2]}},
+          {"abc", {abc[0], abc[1], abc[2]}},
+          {"quaternion", {quat[0], quat[1], quat[2], quat[3]}},
           {"matrix", m}};
 }
 
@@ -47,14 +50,19 @@ std::string join(const Eigen::VectorXd& v, int precision) {
 namespace dhik::cli {
 
 void add_solver_options(CLI::App& cmd, SolverChoice& c) {
-  cmd.add_option("--solver", c.name, "lm (default: damped least squares with restarts), jacobian (paper, Algorithm 1), parallel (paper, Algorithm 2)")
+  cmd.add_option("--solver", c.name,
+                 "lm (default: damped least squares with restarts), jacobian (paper, Algorithm 1), parallel (paper, "
+                 "Algorithm 2)")
       ->check(CLI::IsMember({"lm", "jacobian", "parallel"}));
   cmd.add_option("--attenuation", c.attenuation, "Paper solvers: alpha_t schedule")
       ->check(CLI::IsMember({"constant", "exponential", "error_ratio"}));
-  cmd.add_option("--candidates", c.candidates, "Parallel solver: noisy Jacobians per step (m)")->check(CLI::Range(1, 1024));
-  cmd.add_option("--sigma", c.sigma, "Parallel solver: noise, as a fraction of the Jacobian's RMS entry")->check(CLI::Range(0.0, 10.0));
+  cmd.add_option("--candidates", c.candidates, "Parallel solver: noisy Jacobians per step (m)")
+      ->check(CLI::Range(1, 1024));
+  cmd.add_option("--sigma", c.sigma, "Parallel solver: noise, as a fraction of the Jacobian's RMS entry")
+      ->check(CLI::Range(0.0, 10.0));
   cmd.add_option("--paper-tol", c.paper_tolerance,
-                 "Paper solvers: stop when |X - X_final| < this (pose vector in the robot's units, the paper's eps_r); 0 = use --tol/--angle-tol")
+                 "Paper solvers: stop when |X - X_final| < this (pose vector in the robot's units, the paper's eps_r); "
+                 "0 = use --tol/--angle-tol")
       ->check(CLI::Range(0.0, 1e6));
 }
 

@@ -11,15 +11,15 @@ namespace dhik {
 /// Where an error was found and what was wrong. Every field but `message` is optional, so a
 /// builder error can name a joint and field, and a file error adds the file and line.
 struct ErrorContext {
-  std::string file;             ///< the file, when the error comes from one
-  std::optional<int> line;      ///< 1-based line in that file
-  std::optional<int> joint;     ///< 1-based joint index
-  std::string field;            ///< the field, e.g. "alpha" or "limits"
-  std::string value;            ///< the offending value as written
+  std::string file;          ///< the file, when the error comes from one
+  std::optional<int> line;   ///< 1-based line in that file
+  std::optional<int> joint;  ///< 1-based joint index
+  std::string field;         ///< the field, e.g. "alpha" or "limits"
+  std::string value;         ///< the offending value as written
 };
 
 class Error : public std::runtime_error {
-public:
+ public:
   Error(ErrorContext context, const std::string& message);
 
   [[nodiscard]] const ErrorContext& context() const noexcept { return context_; }
@@ -29,7 +29,7 @@ public:
   /// A copy with the file (and line, where this error has none) filled in.
   [[nodiscard]] Error with_location(const std::string& file, std::optional<int> line) const;
 
-private:
+ private:
   ErrorContext context_;
   std::string message_;
 };

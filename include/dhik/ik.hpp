@@ -64,7 +64,7 @@ struct IkResult {
 
 /// Buffers for one solver call at a time, one robot. Make one per thread and reuse it.
 class IkWorkspace {
-public:
+ public:
   explicit IkWorkspace(const Robot& robot);
   Workspace kin;
   Jacobian jacobian;
@@ -72,7 +72,7 @@ public:
 };
 
 class Solver {
-public:
+ public:
   virtual ~Solver() = default;
   [[nodiscard]] virtual std::string_view name() const noexcept = 0;
   /// Solves one request. Thread-safe: many threads may call one solver with their own workspaces.
@@ -100,14 +100,14 @@ struct LmOptions {
 };
 
 class LmSolver final : public Solver {
-public:
+ public:
   explicit LmSolver(LmOptions options = {});
   [[nodiscard]] std::string_view name() const noexcept override { return "lm"; }
   using Solver::solve;
   IkResult solve(const Robot& robot, const IkRequest& request, IkWorkspace& ws) const override;
   [[nodiscard]] const LmOptions& options() const noexcept { return options_; }
 
-private:
+ private:
   IkResult solve_serial(const Robot& robot, const IkRequest& request, IkWorkspace& ws) const;
   IkResult solve_racing(const Robot& robot, const IkRequest& request, IkWorkspace& ws) const;
   LmOptions options_;
@@ -143,13 +143,13 @@ struct PaperOptions {
 
 /// Algorithm 1: one finite-difference Jacobian per step, its inverse or pseudo-inverse (eq. 6).
 class JacobianSolver final : public Solver {
-public:
+ public:
   explicit JacobianSolver(PaperOptions options = {});
   [[nodiscard]] std::string_view name() const noexcept override { return "jacobian"; }
   using Solver::solve;
   IkResult solve(const Robot& robot, const IkRequest& request, IkWorkspace& ws) const override;
 
-private:
+ private:
   PaperOptions options_;
 };
 
@@ -180,13 +180,13 @@ struct ParallelOptions {
 /// Algorithm 2: m noisy Jacobians per step (eq. 7), one step each (eq. 8), evaluated on threads
 /// (eq. 9), the closest kept (eq. 10).
 class ParallelSolver final : public Solver {
-public:
+ public:
   explicit ParallelSolver(ParallelOptions options = {});
   [[nodiscard]] std::string_view name() const noexcept override { return "parallel"; }
   using Solver::solve;
   IkResult solve(const Robot& robot, const IkRequest& request, IkWorkspace& ws) const override;
 
-private:
+ private:
   ParallelOptions options_;
 };
 

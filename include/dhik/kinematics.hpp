@@ -21,13 +21,14 @@ void random_configuration(const Robot& robot, Rng& rng, Vector& q) {
   q.resize(static_cast<Eigen::Index>(robot.dof()));
   for (std::size_t i = 0; i < robot.dof(); ++i) {
     const auto& lim = robot.joints()[i].limits;
-    q[static_cast<Eigen::Index>(i)] = lim ? rng.uniform(lim->lower, lim->upper) : rng.uniform(-std::numbers::pi, std::numbers::pi);
+    q[static_cast<Eigen::Index>(i)] =
+        lim ? rng.uniform(lim->lower, lim->upper) : rng.uniform(-std::numbers::pi, std::numbers::pi);
   }
 }
 
 /// Buffers for one robot, one thread.
 class Workspace {
-public:
+ public:
   explicit Workspace(const Robot& robot);
   /// frames[i] = base_T_frame_i for i = 0..n (frame 0 is the base frame after the base transform,
   /// frame n the flange before the tool transform); filled by fk_frames and jacobian.
@@ -42,7 +43,8 @@ Transform fk(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, Wor
 /// base_T_tool, and every joint frame into ws.frames.
 Transform fk_frames(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, Workspace& ws);
 /// base_T_tool and the geometric Jacobian at the tool point in one pass.
-Transform fk_jacobian(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, Workspace& ws, Jacobian& jacobian);
+Transform fk_jacobian(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, Workspace& ws,
+                      Jacobian& jacobian);
 
 /// The paper's pose vector X = (x, y, z, A, B, C), in the given units (the paper uses mm and deg).
 Vector6 pose_vector(const Transform& pose, const Units& units);

@@ -11,9 +11,9 @@ namespace dhik::paper {
 
 /// One printed row, in the paper's units (mm, deg).
 struct Case {
-  std::string robot;  ///< puma260, kuka, puma560, scara, or redundant7 (Table IV, no D-H table)
-  std::string table;  ///< II-a ... IV
-  Vector6 target;     ///< x, y, z, A, B, C
+  std::string robot;                     ///< puma260, kuka, puma560, scara, or redundant7 (Table IV, no D-H table)
+  std::string table;                     ///< II-a ... IV
+  Vector6 target;                        ///< x, y, z, A, B, C
   std::optional<Eigen::VectorXd> start;  ///< absent: "home", which the paper never prints
   Eigen::VectorXd paper_q;
   int paper_iterations_parallel = 0;

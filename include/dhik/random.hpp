@@ -24,7 +24,7 @@ constexpr std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t index) noe
 }
 
 class Rng {
-public:
+ public:
   explicit constexpr Rng(std::uint64_t seed = 0) noexcept {
     std::uint64_t s = seed;
     for (auto& word : s_) word = splitmix64(s);
@@ -53,7 +53,7 @@ public:
     return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
   }
 
-private:
+ private:
   static constexpr std::uint64_t rotl(std::uint64_t x, int k) noexcept { return (x << k) | (x >> (64 - k)); }
   std::uint64_t s_[4]{};
 };

@@ -69,7 +69,7 @@ inline constexpr std::size_t kMaxJoints = 32;
 
 /// An immutable serial manipulator. Cheap to copy; safe to share between threads.
 class Robot {
-public:
+ public:
   [[nodiscard]] const std::string& name() const noexcept { return name_; }
   [[nodiscard]] std::size_t dof() const noexcept { return joints_.size(); }
   [[nodiscard]] const std::vector<Joint>& joints() const noexcept { return joints_; }
@@ -97,7 +97,7 @@ public:
   [[nodiscard]] bool base_is_identity() const noexcept { return base_identity_; }
   [[nodiscard]] bool tool_is_identity() const noexcept { return tool_identity_; }
 
-private:
+ private:
   friend class RobotBuilder;
   Robot() = default;
 
@@ -117,7 +117,7 @@ private:
 /// Collects a robot's description in SI units and validates it in build(). Throws dhik::Error
 /// naming the joint (1-based), the field and the value on the first problem found.
 class RobotBuilder {
-public:
+ public:
   RobotBuilder& name(std::string name);
   RobotBuilder& source(std::string source);
   RobotBuilder& convention(DhConvention convention);
@@ -131,7 +131,7 @@ public:
 
   [[nodiscard]] Robot build() const;
 
-private:
+ private:
   Robot robot_;
 };
 

@@ -13,9 +13,9 @@
 namespace dhik::io {
 
 struct TargetRow {
-  int line = 0;        ///< 1-based line in the file
-  IkRequest request;   ///< target and seed filled in (SI); the rest left at defaults
-  std::string error;   ///< non-empty when the row could not be read (with keep_going)
+  int line = 0;       ///< 1-based line in the file
+  IkRequest request;  ///< target and seed filled in (SI); the rest left at defaults
+  std::string error;  ///< non-empty when the row could not be read (with keep_going)
 };
 
 /// Reads a target CSV. Without keep_going the first bad row throws dhik::Error (file, line, column,

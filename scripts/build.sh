@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# Installs the Debian packages (scripts/deps.sh) and builds dhik in Release into build/.
+#   scripts/build.sh [extra cmake arguments]
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+bash "$root/scripts/deps.sh"
+build="${DHIK_BUILD_DIR:-$root/build}"
+cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
+cmake --build "$build" -j "$(nproc)"
