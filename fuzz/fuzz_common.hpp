@@ -37,13 +37,13 @@ namespace dhik::fuzz {
   std::fflush(stderr);
   std::abort();
 }
-#define DHIK_FUZZ_CHECK(cond)                                         \
-  do {                                                                \
-    if (!(cond)) ::dhik::fuzz::finding(#cond, __FILE__, __LINE__);    \
+#define DHIK_FUZZ_CHECK(...)                                                     \
+  do {                                                                           \
+    if (!(__VA_ARGS__)) ::dhik::fuzz::finding(#__VA_ARGS__, __FILE__, __LINE__); \
   } while (0)
 
 class Reader {
-public:
+ public:
   Reader(const std::uint8_t* data, std::size_t size) : data_(data), size_(size) {}
 
   std::uint8_t u8() { return pos_ < size_ ? data_[pos_++] : 0; }
@@ -76,23 +76,28 @@ public:
     switch (tag % 8) {
       case 0:
       case 1:
-      case 2: return i16(1e-3);
-      case 3: return i16(1e-1);
-      case 4: return i16(1e-6);
+      case 2:
+        return i16(1e-3);
+      case 3:
+        return i16(1e-1);
+      case 4:
+        return i16(1e-6);
       case 5: {
         const std::uint64_t bits = u64();
         double v;
         std::memcpy(&v, &bits, sizeof v);
         return v;
       }
-      case 6: return special[u8() % 12];
-      default: return i16(1.0);
+      case 6:
+        return special[u8() % 12];
+      default:
+        return i16(1.0);
     }
   }
 
   [[nodiscard]] bool empty() const { return pos_ >= size_; }
 
-private:
+ private:
   const std::uint8_t* data_;
   std::size_t size_;
   std::size_t pos_ = 0;
@@ -139,9 +144,12 @@ inline std::optional<Robot> decode_robot(Reader& in) {
     DHIK_FUZZ_CHECK(r.dof() >= 1 && r.dof() <= kMaxJoints);
     DHIK_FUZZ_CHECK(std::isfinite(r.reach_bound()) && r.reach_bound() >= 0);
     for (const Joint& j : r.joints()) {
-      DHIK_FUZZ_CHECK(std::isfinite(j.dh.a) && std::isfinite(j.dh.alpha) && std::isfinite(j.dh.d) && std::isfinite(j.dh.theta));
+      DHIK_FUZZ_CHECK(std::isfinite(j.dh.a) && std::isfinite(j.dh.alpha) && std::isfinite(j.dh.d) &&
+                      std::isfinite(j.dh.theta));
       if (j.type == JointType::prismatic) DHIK_FUZZ_CHECK(j.limits.has_value());
-      if (j.limits) DHIK_FUZZ_CHECK(std::isfinite(j.limits->lower) && std::isfinite(j.limits->upper) && j.limits->lower <= j.limits->upper);
+      if (j.limits)
+        DHIK_FUZZ_CHECK(std::isfinite(j.limits->lower) && std::isfinite(j.limits->upper) &&
+                        j.limits->lower <= j.limits->upper);
     }
     return r;
   } catch (const Error&) {

@@ -38,8 +38,47 @@ bool obviously_invalid(const Robot& robot, const IkRequest& r) {
   return false;
 }
 
-void check_result(const char* solver, const Robot& robot, const IkRequest& req, const IkResult& res, bool proper_rotation) {
-  (void)solver;
+/// DHIK_FUZZ_VERBOSE=1: what was decoded and what each solver returned, to turn a finding into a report.
+bool verbose() {
+  static const bool v = std::getenv("DHIK_FUZZ_VERBOSE") != nullptr;
+  return v;
+}
+
+void dump(const Robot& robot, const IkRequest& r) {
+  if (!verbose()) return;
+  std::fprintf(stderr, "robot: %zu joints, %s, reach_bound %.17g\n", robot.dof(), to_string(robot.convention()),
+               robot.reach_bound());
+  for (const Joint& j : robot.joints()) {
+    std::fprintf(stderr, "  %s a=%.17g alpha=%.17g d=%.17g theta=%.17g", to_string(j.type), j.dh.a, j.dh.alpha, j.dh.d,
+                 j.dh.theta);
+    if (j.limits) std::fprintf(stderr, " limits=[%.17g, %.17g]", j.limits->lower, j.limits->upper);
+    std::fprintf(stderr, "\n");
+  }
+  const auto& m = r.target.matrix();
+  std::fprintf(stderr, "target:\n");
+  for (int i = 0; i < 3; ++i) std::fprintf(stderr, "  %.17g %.17g %.17g %.17g\n", m(i, 0), m(i, 1), m(i, 2), m(i, 3));
+  std::fprintf(stderr, "seed (%td):", r.seed.size());
+  for (Eigen::Index i = 0; i < r.seed.size(); ++i) std::fprintf(stderr, " %.17g", r.seed[i]);
+  std::fprintf(stderr, "\nweights:");
+  for (int i = 0; i < 6; ++i) std::fprintf(stderr, " %.17g", r.weights[i]);
+  std::fprintf(stderr, "\ntolerances: %.17g %.17g, random_seed %llu\n", r.position_tolerance, r.orientation_tolerance,
+               static_cast<unsigned long long>(r.random_seed));
+}
+
+void dump(const char* solver, const IkRequest& req, const IkResult& res) {
+  if (!verbose()) return;
+  std::fprintf(
+      stderr,
+      "%s (max_iterations %d, time_budget_s %g): %s, %d iterations, %d attempts, errors %.17g m %.17g rad, %.0f us, q:",
+      solver, req.max_iterations, req.time_budget_s, to_string(res.status), res.iterations, res.attempts,
+      res.position_error, res.orientation_error, res.time_us);
+  for (Eigen::Index i = 0; i < res.q.size(); ++i) std::fprintf(stderr, " %.17g", res.q[i]);
+  std::fprintf(stderr, "\n");
+}
+
+void check_result(const char* solver, const Robot& robot, const IkRequest& req, const IkResult& res,
+                  bool proper_rotation) {
+  dump(solver, req, res);
   DHIK_FUZZ_CHECK(res.q.size() == static_cast<Eigen::Index>(robot.dof()));
   DHIK_FUZZ_CHECK(res.q.allFinite());
   DHIK_FUZZ_CHECK(res.iterations >= 0 && res.iterations <= req.max_iterations);
@@ -85,7 +124,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       proper_rotation = true;
       break;
     }
-    case 1: req.target = fuzz::decode_xyz_abc(in); proper_rotation = true; break;
+    case 1:
+      req.target = fuzz::decode_xyz_abc(in);
+      proper_rotation = true;
+      break;
     case 2: {
       Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
       for (int r = 0; r < 3; ++r)
@@ -136,6 +178,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const bool known_hang = false;
 #endif
 
+  dump(robot, req);
   // 1. LM, small iteration budget, no time limit: the iteration budget alone must end it.
   const LmSolver lm;
   req.max_iterations = 200;
@@ -145,7 +188,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   check_result("lm", robot, req, r_lm, proper_rotation);
   if (r_lm.status != IkStatus::invalid_input) {
     DHIK_FUZZ_CHECK(r_lm.within_limits);  // LM keeps joint limits as box constraints
-    if (req.weights.head<3>().maxCoeff() > 0 &&
+    // Beyond the reach bound on all three (weighted) position components: nothing can converge.
+    if ((req.weights.head<3>().array() > 0).all() &&
         (req.target.translation() - robot.base().translation()).norm() > robot.reach_bound() + req.position_tolerance)
       DHIK_FUZZ_CHECK(r_lm.status == IkStatus::unreachable || r_lm.status == IkStatus::non_finite);
   }

@@ -98,7 +98,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       const Eigen::Matrix4d ref = reference_fk(*robot, q);
       const double ptol = 1e-9 * scale * static_cast<double>(n + 2);
       DHIK_FUZZ_CHECK((ref.block<3, 1>(0, 3) - t_fk.translation()).cwiseAbs().maxCoeff() <= ptol);
-      DHIK_FUZZ_CHECK((ref.block<3, 3>(0, 0) - t_fk.linear()).cwiseAbs().maxCoeff() <= 1e-9 * static_cast<double>(n + 2));
+      DHIK_FUZZ_CHECK((ref.block<3, 3>(0, 0) - t_fk.linear()).cwiseAbs().maxCoeff() <=
+                      1e-9 * static_cast<double>(n + 2));
     }
   }
 

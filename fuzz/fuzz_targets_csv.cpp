@@ -18,6 +18,42 @@ const Robot& robot_for(int i) {
   return robots[i];
 }
 
+/// RFC 3629 UTF-8 (no overlongs, no surrogates, at most U+10FFFF).
+[[maybe_unused]] bool valid_utf8(const std::string& s) {
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    int len = 0;
+    std::uint32_t cp = 0;
+    if (c < 0x80) {
+      ++i;
+      continue;
+    }
+    if ((c & 0xE0) == 0xC0) {
+      len = 2;
+      cp = c & 0x1F;
+    } else if ((c & 0xF0) == 0xE0) {
+      len = 3;
+      cp = c & 0x0F;
+    } else if ((c & 0xF8) == 0xF0) {
+      len = 4;
+      cp = c & 0x07;
+    } else
+      return false;
+    if (i + static_cast<std::size_t>(len) > s.size()) return false;
+    for (int k = 1; k < len; ++k) {
+      const auto cc = static_cast<unsigned char>(s[i + static_cast<std::size_t>(k)]);
+      if ((cc & 0xC0) != 0x80) return false;
+      cp = (cp << 6) | (cc & 0x3F);
+    }
+    if ((len == 2 && cp < 0x80) || (len == 3 && cp < 0x800) || (len == 4 && cp < 0x10000) || cp > 0x10FFFF ||
+        (cp >= 0xD800 && cp <= 0xDFFF))
+      return false;
+    i += static_cast<std::size_t>(len);
+  }
+  return true;
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -64,8 +100,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       results[i].status = IkStatus::iteration_limit;
     }
     const std::string csv = io::results_csv(robot, rows, results);
-    const std::string json = io::results_json(robot, rows, results);
-    DHIK_FUZZ_CHECK(!csv.empty() && !json.empty());
+    bool utf8 = true;
+#ifdef DHIK_FUZZ_MASK_KNOWN_BUGS
+    // Known library bug (FUZZING.md, finding 3): a bad row's error message echoes the raw cell, and
+    // results_json then throws nlohmann::json::type_error (316, invalid UTF-8) instead of writing it.
+    for (const io::TargetRow& row : rows)
+      if (!valid_utf8(row.error)) utf8 = false;
+#endif
+    DHIK_FUZZ_CHECK(!csv.empty());
+    if (utf8) DHIK_FUZZ_CHECK(!io::results_json(robot, rows, results).empty());
   }
   return 0;
 }

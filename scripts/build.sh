@@ -6,4 +6,5 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bash "$root/scripts/deps.sh"
 build="${DHIK_BUILD_DIR:-$root/build}"
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
-cmake --build "$build" -j "$(nproc)"
+# DHIK_BUILD_TARGETS: build only these targets (CI's ThreadSanitizer step), else everything.
+cmake --build "$build" -j "$(nproc)" ${DHIK_BUILD_TARGETS:+--target $DHIK_BUILD_TARGETS}

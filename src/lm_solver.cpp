@@ -186,8 +186,10 @@ AttemptResult run_attempt(const LmProblem& p, IkWorkspace& ws, int max_iteration
 /// The start of attempt k: the seed (or the middle of the limits) first, then uniform draws.
 void attempt_start(const Robot& robot, const IkRequest& request, int k, IkWorkspace& ws) {
   const auto n = static_cast<Eigen::Index>(robot.dof());
-  if (k == 0) {
-    if (request.seed.size() == n) {
+  // With a seed given, attempt 1 starts from the middle of the limits: a better generic start than
+  // a random draw (it is what TRAC-IK's benchmark seeds with).
+  if (k == 0 || (k == 1 && request.seed.size() == n)) {
+    if (k == 0 && request.seed.size() == n) {
       ws.q = request.seed;
     } else {  // the middle of the limits, without allocating
       ws.q.resize(n);

@@ -196,23 +196,26 @@ IkResult JacobianSolver::solve(const Robot& robot, const IkRequest& request, IkW
 
 namespace {
 
-/// A reusable barrier that spins briefly before yielding: an iteration of Algorithm 2 lasts a few
-/// microseconds, and a futex sleep and wake-up (std::barrier) cost more than that.
+/// A reusable barrier that spins briefly, then sleeps: an iteration of Algorithm 2 lasts a few
+/// microseconds, less than a futex sleep and wake-up (std::barrier), but on a loaded machine
+/// spinning alone would burn the time slice that the other threads need.
 class SpinBarrier {
- public:
+public:
   explicit SpinBarrier(int count) : count_(count), waiting_(count) {}
   void arrive_and_wait() {
     const unsigned gen = generation_.load(std::memory_order_acquire);
     if (waiting_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
       waiting_.store(count_, std::memory_order_relaxed);
       generation_.fetch_add(1, std::memory_order_acq_rel);
+      generation_.notify_all();
       return;
     }
-    for (int spins = 0; generation_.load(std::memory_order_acquire) == gen; ++spins)
-      if (spins > 256) std::this_thread::yield();
+    for (int spins = 0; spins < 2000; ++spins)
+      if (generation_.load(std::memory_order_acquire) != gen) return;
+    while (generation_.load(std::memory_order_acquire) == gen) generation_.wait(gen, std::memory_order_acquire);
   }
 
- private:
+private:
   const int count_;
   std::atomic<int> waiting_;
   std::atomic<unsigned> generation_{0};

@@ -107,7 +107,7 @@ void add_paper(CLI::App& app, Outcome& /*out*/) {
     doc["settings"] = {{"eps_r", a->eps_r},
                        {"threads", threads},
                        {"candidates", 16},
-                       {"sigma", 0.1},
+                       {"sigma", ParallelOptions{}.sigma},
                        {"seed", a->seed},
                        {"attenuation", "exponential: alpha_t = max(0.2, 0.995^t)"},
                        {"home", "q = 0 (the paper never prints it)"}};
@@ -125,7 +125,7 @@ void add_paper(CLI::App& app, Outcome& /*out*/) {
           "and\n",
           a->eps_r);
       fmt::print(
-          "the rotation angle of R_target^T R. Parallel: m = 16 noisy Jacobians, sigma = 0.1 rms(J), {} threads.\n",
+          "the rotation angle of R_target^T R. Parallel: m = 16 noisy Jacobians, sigma = {} rms(J), {} threads.\n", ParallelOptions{}.sigma,
           threads);
       fmt::print("Start: as printed, or home, taken as q = 0 (the paper never prints the manufacturer's home).\n");
       fmt::print("'printed q' is the paper's own solution run through FK: how far it really is from its target.\n\n");

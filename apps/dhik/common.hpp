@@ -49,7 +49,7 @@ struct SolverChoice {
   int threads = 1;
   std::string attenuation = "exponential";
   int candidates = 16;
-  double sigma = 0.1;
+  double sigma = ParallelOptions{}.sigma;
   double paper_tolerance = 0.0;  ///< eps_r on the pose vector (robot units); 0: true errors
 };
 void add_solver_options(CLI::App& cmd, SolverChoice& choice);

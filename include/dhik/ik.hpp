@@ -169,7 +169,7 @@ struct ParallelOptions {
   PaperOptions paper;
   int candidates = 16;  ///< m
   /// Sigma_J: each noise entry is N(0, (sigma * rms(J))^2), rms(J) the root mean square entry.
-  double sigma = 0.1;
+  double sigma = 0.01;
   int threads = 16;  ///< worker threads for the candidates (1 = serial); results do not depend on it
   /// Not in the paper: candidate 0 takes the Jacobian without noise, so a step is never worse than
   /// Algorithm 1's. Off by default (faithful); measured in bench_paper.

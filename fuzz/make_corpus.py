@@ -1,0 +1,124 @@
+#!/usr/bin/env python3
+"""Writes the binary seed corpora of fuzz_kinematics and fuzz_ik (layout: fuzz/fuzz_common.hpp and
+fuzz/fuzz_ik.cpp) into fuzz/corpus/<target>/. Deterministic; rerun after a layout change.
+The robot-file and target-file corpora are plain text files kept by hand in the same folders."""
+
+import math
+import os
+import struct
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def i16(v, scale):
+    return struct.pack("<h", max(-32768, min(32767, int(round(v / scale)))))
+
+
+def num(v):
+    """The shortest exact-enough encoding of a number."""
+    specials = {"0": 0, "-0": 1, "1": 2, "-1": 3, "pi": 4, "-pi": 5, "1e300": 6, "-1e300": 7, "inf": 8, "-inf": 9,
+                "nan": 10, "denorm": 11}
+    if isinstance(v, str):
+        return bytes([6, specials[v]])
+    if abs(v) <= 32.767 and abs(v / 1e-3 - round(v / 1e-3)) < 1e-9:
+        return bytes([0]) + i16(v, 1e-3)
+    if abs(v) <= 3276.7 and abs(v / 0.1 - round(v / 0.1)) < 1e-9:
+        return bytes([3]) + i16(v, 0.1)
+    return bytes([5]) + struct.pack("<d", float(v))
+
+
+def robot(joints, modified=False, mm=False, deg=False, base=None, tool=None):
+    """joints: list of (type, a, alpha, d, theta, limits or None); SI values."""
+    flags = (1 if modified else 0) | (2 if mm else 0) | (4 if deg else 0) | (8 if base else 0) | (16 if tool else 0)
+    out = bytes([len(joints), flags])
+    for t in (base, tool):
+        if t:
+            out += b"".join(num(v) for v in t)
+    for typ, a, alpha, d, theta, lim in joints:
+        jf = (1 if typ == "P" else 0) | (2 if lim else 0)
+        out += bytes([jf]) + num(a) + num(alpha) + num(d) + num(theta)
+        if lim or typ == "P":
+            lo, hi = lim if lim else (0, 0)
+            out += num(lo) + num(hi)
+    return out
+
+
+D = math.pi / 180
+PUMA560 = [("R", 0, -90 * D, 0, 0, None), ("R", 0.4318, 0, 0.14909, 0, None), ("R", -0.02032, 90 * D, 0, 0, None),
+           ("R", 0, -90 * D, 0.43307, 0, None), ("R", 0, 90 * D, 0, 0, None), ("R", 0, 0, 0.05625, 0, None)]
+IIWA = [("R", 0, (-90 if i % 2 == 0 else 90) * D if i < 6 else 0, d, 0, (-lim * D, lim * D))
+        for i, (d, lim) in enumerate([(0.34, 170), (0, 120), (0.4, 170), (0, 120), (0.4, 170), (0, 120), (0.126, 175)])]
+SCARA = [("R", 0.25, 0, 0, 0, None), ("R", 0.35, math.pi, 0, 0, None), ("P", 0, 0, 0, 0, (0, 0.3)),
+         ("R", 0, 0, 0.1145, 0, None)]
+CARTESIAN = [("P", 0, -90 * D, 0, 0, (-1, 1)), ("P", 0, -90 * D, 0, -90 * D, (-1, 1)), ("P", 0, 0, 0, 0, (-1, 1))]
+PLANAR6 = [("R", 0.3, 0, 0, 0, (-3, 3))] * 6
+ZERO_LINKS = [("R", 0, 0, 0, 0, None)] * 3
+ONE_DOF = [("R", 0.5, 0, 0, 0, None)]
+LONG = [("R", 0.05, (90 if i % 2 else -90) * D, 0.02, 0, (-2, 2)) for i in range(32)]
+
+ROBOTS = {
+    "puma560": robot(PUMA560, mm=True, deg=True),
+    "iiwa7": robot(IIWA, mm=True, deg=True),
+    "scara": robot(SCARA, mm=True, deg=True),
+    "cartesian": robot(CARTESIAN),
+    "planar6": robot(PLANAR6, modified=True),
+    "zero_links": robot(ZERO_LINKS),
+    "one_dof": robot(ONE_DOF),
+    "dof32": robot(LONG),
+    "puma_base_tool": robot(PUMA560, base=(0.1, 0.2, 0.3, 0.5, 0.1, -0.2), tool=(0, 0, 0.1, 0, 0, math.pi / 2)),
+    "huge": robot([("R", 1e4, 1e3, -1e4, -1e3, None), ("P", 0, 0, 0, 0, (-1e4, 1e4))]),
+    "rejected_nan": robot([("R", "nan", 0, 0, 0, None)]),
+    "rejected_empty": bytes([0, 0]),
+}
+
+
+def write(target, name, data):
+    d = os.path.join(HERE, "corpus", target)
+    os.makedirs(d, exist_ok=True)
+    with open(os.path.join(d, name), "wb") as f:
+        f.write(data)
+
+
+def qvec(values):
+    return b"".join(num(v) for v in values)
+
+
+def main():
+    dofs = {"puma560": 6, "iiwa7": 7, "scara": 4, "cartesian": 3, "planar6": 6, "zero_links": 3, "one_dof": 1,
+            "dof32": 32, "puma_base_tool": 6, "huge": 2}
+    # fuzz_kinematics: robot, u8 step, q, u8 units.
+    for name, r in ROBOTS.items():
+        n = dofs.get(name, 1)
+        write("fuzz_kinematics", name, r + bytes([0]) + qvec([0.1 * (i + 1) for i in range(n)]) + bytes([1]))
+    write("fuzz_kinematics", "puma560_specials", ROBOTS["puma560"] + bytes([1]) +
+          qvec(["nan", "inf", "1e300", "-0", "denorm", "pi"]) + bytes([2]))
+
+    # fuzz_ik: robot, u8 mode, target..., [seed], [weights], [tolerances], u64 random seed, u8 paper options.
+    def ik(name, mode, target=b"", seed=b"", weights=b"", tol=b"", popts=0):
+        return ROBOTS[name] + bytes([mode]) + target + seed + weights + tol + struct.pack("<Q", 12345) + bytes([popts])
+
+    for name in ["puma560", "iiwa7", "scara", "cartesian", "planar6", "zero_links", "one_dof", "dof32"]:
+        n = dofs[name]
+        # A reachable target from FK, default seed.
+        write("fuzz_ik", name + "_reachable", ik(name, 0, qvec([0.3 * ((-1) ** i) for i in range(n)])))
+    write("fuzz_ik", "puma_xyzabc", ik("puma560", 1, qvec([0.45, 0.2, 0.2, 0, 1.0, -0.5])))
+    write("fuzz_ik", "puma_far", ik("puma560", 1 | 64, qvec([5, 0, 0, 0, 0, 0])))
+    write("fuzz_ik", "puma_nan_target", ik("puma560", 1, qvec(["nan", 0, 0, 0, 0, 0])))
+    write("fuzz_ik", "puma_huge_target", ik("puma560", 1, qvec(["1e300", 0, 0, 0, 0, 0])))
+    write("fuzz_ik", "puma_raw_matrix", ik("puma560", 2, qvec([1, 0, 0, 0, 2, 0, 0, 0, 1, 0.3, 0.1, 0.2])))
+    write("fuzz_ik", "puma_reflection", ik("puma560", 2, qvec([1, 0, 0, 0, 1, 0, 0, 0, -1, 0.3, 0.1, 0.2])))
+    write("fuzz_ik", "puma_quaternion", ik("puma560", 3, qvec([0.5, 0.5, 0.5, 0.5, 0.3, 0.1, 0.4])))
+    write("fuzz_ik", "puma_zero_quaternion", ik("puma560", 3, qvec([0, 0, 0, 0, 0.3, 0.1, 0.4])))
+    write("fuzz_ik", "puma_seed", ik("puma560", 1 | 4, qvec([0.45, 0.2, 0.2, 0, 1.0, -0.5]), qvec([0.1] * 6)))
+    write("fuzz_ik", "puma_seed_wrong_size",
+          ik("puma560", 1 | 4 | 8, qvec([0.45, 0.2, 0.2, 0, 1.0, -0.5]), bytes([1]) + qvec([0.1] * 7)))
+    write("fuzz_ik", "puma_weights", ik("puma560", 1 | 16, qvec([0.45, 0.2, 0.2, 0, 1.0, -0.5]), b"",
+                                        qvec([1, 1, 1, 0, 0, 1])))
+    write("fuzz_ik", "puma_zero_tolerance", ik("puma560", 1 | 32, qvec([0.45, 0.2, 0.2, 0, 1.0, -0.5]), b"", b"",
+                                               qvec([0, 1e-3])))
+    write("fuzz_ik", "scara_position_only", ik("scara", 1 | 128, qvec([0.3, 0.2, -0.1, 0, 0, 0]), popts=4 | 8))
+    write("fuzz_ik", "iiwa_timed", ik("iiwa7", 0 | 64, qvec([0.5, -0.5, 0.5, -0.5, 0.5, -0.5, 0.5]), popts=2))
+
+
+if __name__ == "__main__":
+    main()
