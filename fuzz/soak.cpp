@@ -7,8 +7,8 @@
 //   soak [solves (default 1000000)] [--max-growth-kb N (default 4096)]
 //
 // Build (Release, against a build directory's libdhik.a), e.g.:
-//   g++ -std=c++20 -O2 -I include -isystem /usr/include/eigen3 fuzz/soak.cpp build-hostile/src/libdhik.a \
-//     -lyaml-cpp -lfmt -pthread -o build-hostile/soak
+//   g++ -std=c++20 -O2 -I include -isystem /usr/include/eigen3 fuzz/soak.cpp
+//       build-hostile/src/libdhik.a -lyaml-cpp -lfmt -pthread -o build-hostile/soak
 
 #include <chrono>
 #include <cstdio>
@@ -35,8 +35,10 @@ int main(int argc, char** argv) {
   long total = 1000000;
   long max_growth_kb = 4096;
   for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--max-growth-kb") == 0 && i + 1 < argc) max_growth_kb = std::atol(argv[++i]);
-    else total = std::atol(argv[i]);
+    if (std::strcmp(argv[i], "--max-growth-kb") == 0 && i + 1 < argc)
+      max_growth_kb = std::atol(argv[++i]);
+    else
+      total = std::atol(argv[i]);
   }
   const dhik::Robot robots[2] = {dhik::io::load_robot("puma560"), dhik::io::load_robot("iiwa7")};
   dhik::IkWorkspace spaces[2] = {dhik::IkWorkspace(robots[0]), dhik::IkWorkspace(robots[1])};
@@ -57,8 +59,10 @@ int main(int argc, char** argv) {
     req.target = dhik::fk(robots[r], q);
     req.random_seed = static_cast<std::uint64_t>(k);
     const dhik::IkResult res = (k % 10 == 0) ? lm.solve(robots[r], req) : lm.solve(robots[r], req, spaces[r]);
-    if (res.ok()) ++converged;
-    else ++other;
+    if (res.ok())
+      ++converged;
+    else
+      ++other;
     if (k == 1000) rss_after_first = vm_rss_kb();  // after warm-up: first-touch of the allocator's pages
     if (k == 100000 || k == 500000 || k == total) {
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <limits>
 #include <mutex>
@@ -59,6 +60,7 @@ struct LmProblem {
   const IkRequest& request;
   const LmOptions& options;
   Vector6 sqrt_w;
+  bool weighted;  ///< some weight differs from 1
   detail::Deadline deadline;
   const std::atomic<bool>* cancel = nullptr;  ///< racing: another attempt already won
 };
@@ -106,32 +108,38 @@ inline bool cholesky_solve6(Eigen::Matrix<double, 6, 6>& a, Vector6& x) {
 }
 
 /// One damped step: dq = Jw^T (Jw Jw^T + lambda I)^-1 ew. Joints resting on a bound whose step would
-/// push them further out are frozen (their column removed) and the step is solved once more without
+/// push them further out are frozen (their column dropped) and the step is solved once more without
 /// them; what is still outward after that is clamped by the projection that follows.
-inline void damped_step(const Jacobian& jac, const Vector6& sqrt_w, const Vector6& ew, double lambda,
+/// Jw Jw^T is accumulated column by column in fixed-size 6 x 6 arithmetic, which vectorises.
+inline void damped_step(const Jacobian& jac, const Vector6& sqrt_w, bool weighted, const Vector6& ew, double lambda,
                         const JointVector& q, const JointVector& lower, const JointVector& upper, JointVector& dq) {
-  Jacobian jw = sqrt_w.asDiagonal() * jac;
-  const Eigen::Index n = jw.cols();
+  const Eigen::Index n = jac.cols();
+  std::array<bool, kMaxJoints> frozen{};
+  dq.resize(n);
   for (int pass = 0; pass < 2; ++pass) {
-    Eigen::Matrix<double, 6, 6> a;
-    for (int i = 0; i < 6; ++i)
-      for (int j = 0; j <= i; ++j) a(i, j) = jw.row(i).dot(jw.row(j));
-    a.diagonal().array() += lambda;
+    Eigen::Matrix<double, 6, 6> a = Eigen::Matrix<double, 6, 6>::Identity() * lambda;
+    for (Eigen::Index k = 0; k < n; ++k) {
+      if (frozen[static_cast<std::size_t>(k)]) continue;
+      const Vector6 c = weighted ? Vector6(sqrt_w.cwiseProduct(jac.col(k))) : Vector6(jac.col(k));
+      a.noalias() += c * c.transpose();
+    }
     Vector6 y = ew;
     if (!cholesky_solve6(a, y)) {
-      dq.setZero(n);
+      dq.setZero();
       return;
     }
-    dq.noalias() = jw.transpose() * y;
-    bool frozen = false;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const bool outward = (q[i] <= lower[i] && dq[i] < 0) || (q[i] >= upper[i] && dq[i] > 0);
-      if (outward && jw.col(i).squaredNorm() > 0) {
-        jw.col(i).setZero();
-        frozen = true;
+    if (weighted) y = y.cwiseProduct(sqrt_w);
+    bool more = false;
+    for (Eigen::Index k = 0; k < n; ++k) {
+      const auto kk = static_cast<std::size_t>(k);
+      dq[k] = frozen[kk] ? 0.0 : jac.col(k).dot(y);
+      const bool outward = (q[k] <= lower[k] && dq[k] < 0) || (q[k] >= upper[k] && dq[k] > 0);
+      if (outward && !frozen[kk]) {
+        frozen[kk] = true;
+        more = true;
       }
     }
-    if (!frozen) break;
+    if (!more) break;
   }
 }
 
@@ -155,7 +163,7 @@ AttemptResult run_attempt(const LmProblem& p, IkWorkspace& ws, int max_iteration
     if ((it & 3) == 3 && (p.deadline.passed() || (p.cancel && p.cancel->load(std::memory_order_relaxed))))
       return {AttemptEnd::out_of_budget, it, e2};
     const double lambda = c * e2 + o.damping_bias;
-    damped_step(ws.jacobian, p.sqrt_w, ew, lambda, ws.q, ws.lower, ws.upper, ws.step);
+    damped_step(ws.jacobian, p.sqrt_w, p.weighted, ew, lambda, ws.q, ws.lower, ws.upper, ws.step);
     ws.q_trial = ws.q + ws.step;
     detail::project(ws.q_trial, ws.lower, ws.upper);
     const Transform pose_trial = fk_jacobian(p.robot, ws.q_trial, ws.kin, jac_trial);
@@ -206,7 +214,12 @@ void attempt_start(const Robot& robot, const IkRequest& request, int k, IkWorksp
 
 LmProblem make_problem(const Robot& robot, const IkRequest& request, const LmOptions& options,
                        Clock::time_point start) {
-  return {robot,  request, options, request.weights.cwiseSqrt(), detail::Deadline::after(start, request.time_budget_s),
+  return {robot,
+          request,
+          options,
+          request.weights.cwiseSqrt(),
+          (request.weights.array() != 1.0).any(),
+          detail::Deadline::after(start, request.time_budget_s),
           nullptr};
 }
 
