@@ -200,7 +200,7 @@ namespace {
 /// microseconds, less than a futex sleep and wake-up (std::barrier), but on a loaded machine
 /// spinning alone would burn the time slice that the other threads need.
 class SpinBarrier {
-public:
+ public:
   explicit SpinBarrier(int count) : count_(count), waiting_(count) {}
   void arrive_and_wait() {
     const unsigned gen = generation_.load(std::memory_order_acquire);
@@ -215,7 +215,7 @@ public:
     while (generation_.load(std::memory_order_acquire) == gen) generation_.wait(gen, std::memory_order_acquire);
   }
 
-private:
+ private:
   const int count_;
   std::atomic<int> waiting_;
   std::atomic<unsigned> generation_{0};

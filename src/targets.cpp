@@ -213,6 +213,7 @@ std::string results_json(const Robot& robot, const std::vector<TargetRow>& rows,
     j["position_error"] = res.position_error / u.length_to_si();
     j["orientation_error"] = res.orientation_error / u.angle_to_si();
     j["time_us"] = res.time_us;
+    j["within_limits"] = res.within_limits;
     const Eigen::VectorXd q = to_robot_units(robot, res.q);
     j["q"] = std::vector<double>(q.data(), q.data() + q.size());
     arr.push_back(j);

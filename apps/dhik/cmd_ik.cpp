@@ -108,6 +108,7 @@ int run_single(const IkArgs& a) {
                                         {"position_error", res.position_error / u.length_to_si()},
                                         {"orientation_error", res.orientation_error / u.angle_to_si()},
                                         {"time_us", res.time_us},
+                                        {"within_limits", res.within_limits},
                                         {"reached", pose_json(r, fk(r, res.q))}};
     fmt::print("{}\n", doc.dump(2));
   } else {
@@ -118,6 +119,7 @@ int run_single(const IkArgs& a) {
     fmt::print("position error:    {:.3g} {}\norientation error: {:.3g} {}\ntime:              {:.1f} us\n",
                res.position_error / u.length_to_si(), to_string(u.length), res.orientation_error / u.angle_to_si(),
                to_string(u.angle), res.time_us);
+    if (!res.within_limits) fmt::print("within limits:     no (the paper's methods ignore joint limits)\n");
     if (req.seed.size() == 0 && a.solver.name != "lm")
       fmt::print("start:             home, taken as q = 0 (the paper never prints it)\n");
   }

@@ -37,9 +37,13 @@ Run run(const Solver& solver, const Robot& robot, const IkRequest& req) {
 }
 
 nlohmann::ordered_json run_json(const Run& r, const Robot& robot) {
-  return {{"status", to_string(r.result.status)}, {"iterations", r.result.iterations},
-          {"position_error_mm", r.position_mm},   {"orientation_error_deg", r.orientation_deg},
-          {"time_ms", r.result.time_us * 1e-3},   {"q", to_json(io::to_robot_units(robot, r.result.q))}};
+  return {{"status", to_string(r.result.status)},
+          {"iterations", r.result.iterations},
+          {"position_error_mm", r.position_mm},
+          {"orientation_error_deg", r.orientation_deg},
+          {"time_ms", r.result.time_us * 1e-3},
+          {"within_limits", r.result.within_limits},
+          {"q", to_json(io::to_robot_units(robot, r.result.q))}};
 }
 
 /// The three solvers of one comparison, at one tolerance.
@@ -125,8 +129,8 @@ void add_paper(CLI::App& app, Outcome& /*out*/) {
           "and\n",
           a->eps_r);
       fmt::print(
-          "the rotation angle of R_target^T R. Parallel: m = 16 noisy Jacobians, sigma = {} rms(J), {} threads.\n", ParallelOptions{}.sigma,
-          threads);
+          "the rotation angle of R_target^T R. Parallel: m = 16 noisy Jacobians, sigma = {} rms(J), {} threads.\n",
+          ParallelOptions{}.sigma, threads);
       fmt::print("Start: as printed, or home, taken as q = 0 (the paper never prints the manufacturer's home).\n");
       fmt::print("'printed q' is the paper's own solution run through FK: how far it really is from its target.\n\n");
     }
