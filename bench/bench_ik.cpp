@@ -47,6 +47,10 @@ Args parse(int argc, char** argv) {
       a.lm.max_iterations_per_attempt = std::stoi(value());
     else if (k == "--stall")
       a.lm.stall_iterations = std::stoi(value());
+    else if (k == "--down")
+      a.lm.damping_decrease = std::stod(value());
+    else if (k == "--up")
+      a.lm.damping_increase = std::stod(value());
     else if (k == "--robots") {
       a.robots.clear();
       std::stringstream ss(value());

@@ -86,8 +86,14 @@ void check_result(const char* solver, const Robot& robot, const IkRequest& req, 
   DHIK_FUZZ_CHECK(std::isfinite(res.time_us) && res.time_us >= 0);
   if (obviously_invalid(robot, req)) DHIK_FUZZ_CHECK(res.status == IkStatus::invalid_input);
   if (proper_rotation && !obviously_invalid(robot, req)) DHIK_FUZZ_CHECK(res.status != IkStatus::invalid_input);
+  bool huge_target = false;
+#ifdef DHIK_FUZZ_MASK_KNOWN_BUGS
+  // Known library bug (FUZZING.md, finding 4): with the far-off component masked by a zero weight,
+  // a target at ~1e300 m is "unreachable" but position_error = |p - p_target| overflows to inf.
+  huge_target = !(req.target.translation().cwiseAbs().maxCoeff() < 1e150);
+#endif
   if (!is_failure_status(res.status)) {
-    DHIK_FUZZ_CHECK(std::isfinite(res.position_error) && res.position_error >= 0);
+    DHIK_FUZZ_CHECK(huge_target || (std::isfinite(res.position_error) && res.position_error >= 0));
     DHIK_FUZZ_CHECK(std::isfinite(res.orientation_error) && res.orientation_error >= 0);
   }
   if (res.status == IkStatus::converged && (req.weights.array() > 0).all()) {
@@ -218,8 +224,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (po.respect_limits && r_par.status != IkStatus::invalid_input) DHIK_FUZZ_CHECK(r_par.within_limits);
 
   // 3. No state between calls: LM on the used workspace gives what it gave on a fresh one.
+  // (Only without a time budget: with one, the number of attempts depends on the clock.)
   const IkResult r_lm2 = lm.solve(robot, req, ws);
-  DHIK_FUZZ_CHECK(same(r_lm, r_lm2));
+  if (req.time_budget_s <= 0) DHIK_FUZZ_CHECK(same(r_lm, r_lm2));
 
   // 4. A time budget with a large iteration budget: the solve must stop near the deadline.
   if (mode & 64) {

@@ -155,7 +155,9 @@ AttemptResult run_attempt(const LmProblem& p, IkWorkspace& ws, int max_iteration
   double e2 = ew.squaredNorm();
   if (!std::isfinite(e2)) return {AttemptEnd::non_finite, 0, e2};
   double c = o.damping_initial;  // damping multiplier: lambda = c * |e|^2 + bias
-  double e2_ref = e2;
+  // Progress is judged on the position and the rotation apart: one stuck at a large value (an
+  // unreachable orientation) must not hide that the other still converges.
+  double p2_ref = ew.head<3>().squaredNorm(), r2_ref = ew.tail<3>().squaredNorm();
   int since_progress = 0;
   int it = 0;
   for (; it < max_iterations; ++it) {
@@ -174,14 +176,16 @@ AttemptResult run_attempt(const LmProblem& p, IkWorkspace& ws, int max_iteration
       ws.jacobian = jac_trial;
       ew = ew_trial;
       e2 = e2_trial;
-      c = std::max(c * 0.25, o.damping_min);
+      c = std::max(c * o.damping_decrease, o.damping_min);
     } else {
-      c = std::min(c * 8.0, 1e12);
+      c = std::min(c * o.damping_increase, 1e12);
     }
     if (trace)
       trace->push_back({trace_offset + it + 1, ew.head<3>().norm(), ew.tail<3>().norm(), c * e2 + o.damping_bias});
-    if (e2 < o.progress_ratio * e2_ref) {
-      e2_ref = e2;
+    const double p2 = ew.head<3>().squaredNorm(), r2 = ew.tail<3>().squaredNorm();
+    if (p2 < o.progress_ratio * p2_ref || r2 < o.progress_ratio * r2_ref) {
+      p2_ref = std::min(p2_ref, p2);
+      r2_ref = std::min(r2_ref, r2);
       since_progress = 0;
     } else if (++since_progress >= o.stall_iterations) {
       return {AttemptEnd::stalled, it + 1, e2};

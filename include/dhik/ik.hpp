@@ -87,10 +87,12 @@ class Solver {
 
 struct LmOptions {
   int max_iterations_per_attempt = 30;  ///< iterations before a restart
-  double damping_initial = 0.01;        ///< c at the start of an attempt: lambda = c * |e|^2 + bias
+  double damping_initial = 0.1;         ///< c at the start of an attempt: lambda = c * |e|^2 + bias
   double damping_min = 1e-10;           ///< the lowest c
+  double damping_decrease = 0.6;        ///< c is multiplied by this after an accepted step
+  double damping_increase = 4.0;        ///< and by this after a rejected one
   double damping_bias = 1e-9;           ///< keeps the damped system regular at singular poses
-  int stall_iterations = 6;             ///< restart after this many iterations without progress
+  int stall_iterations = 4;             ///< restart after this many iterations without progress
   double progress_ratio = 0.999;        ///< "progress" means error^2 fell below this ratio
   /// Restarts race on this many threads (1 = serial in the caller). The first converged wins.
   int threads = 1;
