@@ -11,7 +11,8 @@ int main() {
   request.target = dhik::transform_from_xyz_abc({0.4, 0.2, 0.6}, {0.0, M_PI / 2, 0.0});
   request.position_tolerance = 1e-6;     // m
   request.orientation_tolerance = 1e-6;  // rad
-  request.time_budget_s = 5e-3;
+  request.time_budget_s = 0;             // no wall-clock limit here (a 1 kHz loop would give 5e-4)...
+  request.max_iterations = 100000;       // ...an iteration budget instead, the same on any machine
   request.random_seed = 42;  // restarts are reproducible
 
   const dhik::IkResult result = solver.solve(robot, request, workspace);

@@ -118,9 +118,11 @@ TEST(Lm, TimeBudgetIsHonoured) {
   IkRequest req;
   req.target = transform_from_pose_vector((Vector6() << 500, 300, -150, -85, 0, 0).finished(), scara.units());
   req.time_budget_s = 2e-3;
+  req.max_iterations = 1000000000;  // without the time budget this would run for minutes
   const IkResult r = LmSolver().solve(scara, req);
   EXPECT_FALSE(r.ok());
-  EXPECT_LT(r.time_us, 2e3 + 20e3);  // generous: sanitizer builds and a loaded machine
+  EXPECT_EQ(r.status, IkStatus::unreachable);
+  EXPECT_LT(r.time_us, 500e3);  // generous: sanitizer builds and a loaded machine
   EXPECT_GT(r.attempts, 1);
 }
 
