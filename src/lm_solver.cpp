@@ -183,7 +183,11 @@ AttemptResult run_attempt(const LmProblem& p, IkWorkspace& ws, int max_iteration
     if (trace)
       trace->push_back({trace_offset + it + 1, ew.head<3>().norm(), ew.tail<3>().norm(), c * e2 + o.damping_bias});
     const double p2 = ew.head<3>().squaredNorm(), r2 = ew.tail<3>().squaredNorm();
-    if (p2 < o.progress_ratio * p2_ref || r2 < o.progress_ratio * r2_ref) {
+    // A component already within its tolerance makes no progress that counts (its last digits
+    // wander); the tolerances stand in for the weighted ones here.
+    const double pt2 = p.request.position_tolerance * p.request.position_tolerance;
+    const double rt2 = p.request.orientation_tolerance * p.request.orientation_tolerance;
+    if ((p2_ref > pt2 && p2 < o.progress_ratio * p2_ref) || (r2_ref > rt2 && r2 < o.progress_ratio * r2_ref)) {
       p2_ref = std::min(p2_ref, p2);
       r2_ref = std::min(r2_ref, r2);
       since_progress = 0;
