@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <atomic>
+
 #include "test_support.hpp"
 
 using namespace dhik;
@@ -167,7 +169,7 @@ TEST(PaperMethods, SelectionRuleCanBeReplaced) {
   const Robot r = io::load_robot("puma560");
   const Transform target = fk(r, test::deg({5, -40, 30, 10, 50, -20}));
   ParallelOptions o = parallel_options(2);
-  int calls = 0;
+  std::atomic<int> calls{0};  // the rule runs on the worker threads, concurrently
   o.selection = [&calls](const Candidate& c, const IkRequest&) {
     ++calls;
     return c.pose_vector_error + 100.0 * std::abs((*c.q)[0]);

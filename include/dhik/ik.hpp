@@ -162,7 +162,8 @@ struct Candidate {
   const JointVector* q;      ///< Q_t + dQ_t^k
   double pose_vector_error;  ///< |X_final - X_t^k| in the robot's units (eq. 10's distance)
 };
-/// Lower is better; the candidate with the lowest score is kept (ties: lowest index).
+/// Lower is better; the candidate with the lowest score is kept (ties: lowest index). It is called
+/// from the worker threads, concurrently: it must be thread-safe.
 using SelectionRule = std::function<double(const Candidate&, const IkRequest&)>;
 /// Eq. 10: the candidate closest to the target.
 double select_closest(const Candidate& candidate, const IkRequest& request);
