@@ -36,9 +36,13 @@ inline bool request_is_valid(const Robot& robot, const IkRequest& r) {
   if (!r.weights.allFinite() || (r.weights.array() < 0).any() || r.weights.maxCoeff() <= 0) return false;
   if (r.seed.size() != 0 && (static_cast<std::size_t>(r.seed.size()) != robot.dof() || !r.seed.allFinite()))
     return false;
+  // Weights whose squares overflow, and targets farther than any robot file allows (1e4 m per
+  // field), are typing errors, not requests.
+  if (r.weights.maxCoeff() > 1e12) return false;
+  if (r.target.translation().cwiseAbs().maxCoeff() > 1e9) return false;
   if (r.max_iterations < 0 || std::isnan(r.time_budget_s)) return false;
   const double orth = (r.target.linear().transpose() * r.target.linear() - Eigen::Matrix3d::Identity()).norm();
-  return orth < 1e-6;
+  return orth < 1e-6 && r.target.linear().determinant() > 0;  // a rotation, not a reflection
 }
 
 /// Joint bounds for the solvers: the limits, or +-infinity for continuous joints.
@@ -99,9 +103,11 @@ inline MaskedError masked_error(const Vector6& e, const Vector6& weights) {
 }
 
 /// The target is farther from the base than the chain can reach.
+/// Only the position components the weights select count: a masked axis may be anywhere.
 inline bool beyond_reach(const Robot& robot, const IkRequest& request) {
   if (request.weights.head<3>().maxCoeff() <= 0) return false;
-  const double dist = (request.target.translation() - robot.base().translation()).norm();
+  const Eigen::Vector3d mask = (request.weights.head<3>().array() > 0).cast<double>();
+  const double dist = (request.target.translation() - robot.base().translation()).cwiseProduct(mask).norm();
   return dist > robot.reach_bound() + request.position_tolerance;
 }
 

@@ -257,13 +257,18 @@ IkResult LmSolver::solve_serial(const Robot& robot, const IkRequest& request, Ik
   IkResult result;
   double best_e2 = INFINITY;
   bool all_stalled = true, time_out = false, done = false;
-  int iterations = 0, attempts = 0, stalled = 0;
+  int iterations = 0, attempts = 0, stalled = 0, non_finite_in_a_row = 0;
+  attempt_start(robot, request, 0, ws);  // the answer when no attempt runs (max_iterations = 0)
+  ws.q_best = ws.q;
   while (!done && attempts < max_attempts && iterations < request.max_iterations) {
     attempt_start(robot, request, attempts, ws);
     const int cap = std::min(options_.max_iterations_per_attempt, request.max_iterations - iterations);
     const AttemptResult a = run_attempt(p, ws, cap, request.trace, iterations);
     ++attempts;
-    iterations += a.iterations;
+    // An attempt that fails at once still uses budget, so a request that is non-finite everywhere ends.
+    iterations += std::max(a.iterations, 1);
+    non_finite_in_a_row = a.end == AttemptEnd::non_finite ? non_finite_in_a_row + 1 : 0;
+    if (non_finite_in_a_row >= 8) break;
     if (a.end != AttemptEnd::non_finite && a.error2 < best_e2) {
       best_e2 = a.error2;
       ws.q_best = ws.q;
@@ -281,9 +286,12 @@ IkResult LmSolver::solve_serial(const Robot& robot, const IkRequest& request, Ik
     }
   }
   if (!done) {
-    result.status =
-        std::isinf(best_e2) ? IkStatus::non_finite : final_status(false, all_stalled, stalled, beyond, time_out);
-    if (std::isinf(best_e2)) ws.q_best = ws.q;
+    if (attempts == 0)
+      result.status = request.max_iterations == 0 ? IkStatus::iteration_limit : IkStatus::time_limit;
+    else if (std::isinf(best_e2))
+      result.status = IkStatus::non_finite;  // q_best: the start, finite
+    else
+      result.status = final_status(false, all_stalled, stalled, beyond, time_out);
   }
   result.q = ws.q_best;
   result.iterations = iterations;
@@ -323,7 +331,7 @@ IkResult LmSolver::solve_racing(const Robot& robot, const IkRequest& request, Ik
       const int cap =
           std::min(options_.max_iterations_per_attempt, std::max(0, request.max_iterations - iterations.load()));
       const AttemptResult a = run_attempt(p, w, cap, nullptr, 0);
-      iterations.fetch_add(a.iterations);
+      iterations.fetch_add(std::max(a.iterations, 1));  // an attempt that fails at once still uses budget
       std::lock_guard lock(mutex);
       if (a.end == AttemptEnd::converged) {
         if (k < winner.load()) {

@@ -80,7 +80,7 @@ Eigen::Vector3d log_so3(const Eigen::Matrix3d& r) {
 }
 
 PoseError pose_error(const Transform& target, const Transform& reached) {
-  return {(reached.translation() - target.translation()).norm(),
+  return {(reached.translation() - target.translation()).stableNorm(),
           rotation_angle(target.linear().transpose() * reached.linear())};
 }
 

@@ -222,7 +222,7 @@ std::string results_json(const Robot& robot, const std::vector<TargetRow>& rows,
   doc["robot"] = robot.name();
   doc["units"] = {{"length", to_string(u.length)}, {"angle", to_string(u.angle)}};
   doc["results"] = arr;
-  return doc.dump(2) + "\n";
+  return doc.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
 }
 
 }  // namespace dhik::io

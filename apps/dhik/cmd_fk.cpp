@@ -28,7 +28,7 @@ void add_fk(CLI::App& app, Outcome& /*out*/) {
         for (const auto& f : ws.frames) fr.push_back(pose_json(r, f));
         doc["frames"] = fr;
       }
-      fmt::print("{}\n", doc.dump(2));
+      fmt::print("{}\n", doc.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace));
       return;
     }
     const nlohmann::ordered_json p = pose_json(r, pose);

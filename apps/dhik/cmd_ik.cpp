@@ -110,7 +110,7 @@ int run_single(const IkArgs& a) {
                                         {"time_us", res.time_us},
                                         {"within_limits", res.within_limits},
                                         {"reached", pose_json(r, fk(r, res.q))}};
-    fmt::print("{}\n", doc.dump(2));
+    fmt::print("{}\n", doc.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace));
   } else {
     fmt::print("robot:             {} ({}, {})\nsolver:            {}\nstatus:            {}\n", r.name(),
                to_string(u.length), to_string(u.angle), solver->name(), to_string(res.status));

@@ -273,7 +273,7 @@ void add_paper(CLI::App& app, Outcome& /*out*/) {
     }
     doc["averages"] = averages;
     if (a->json) {
-      fmt::print("{}\n", doc.dump(2));
+      fmt::print("{}\n", doc.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace));
     } else {
       fmt::print("\nconv lm: dhik's default solver (lm) on the same targets, always at 1e-6 m and 1e-6 rad.\n");
       fmt::print(

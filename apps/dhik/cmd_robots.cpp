@@ -21,7 +21,9 @@ void add_robots(CLI::App& app, Outcome& /*out*/) {
         fmt::print("{:<10} {} DoF  {:<7}  {:<8}  {}\n", name, r.dof(), types, to_string(r.convention()), r.source());
       }
     }
-    if (*json) fmt::print("{}\n", nlohmann::ordered_json{{"robots", arr}}.dump(2));
+    if (*json)
+      fmt::print("{}\n", nlohmann::ordered_json{{"robots", arr}}.dump(
+                             2, ' ', false, nlohmann::ordered_json::error_handler_t::replace));
   });
 }
 

@@ -34,7 +34,7 @@ void add_show(CLI::App& app, Outcome& /*out*/) {
                                           {"joints", joints},
                                           {"base", pose_json(r, r.base())},
                                           {"tool", pose_json(r, r.tool())}};
-      fmt::print("{}\n", doc.dump(2));
+      fmt::print("{}\n", doc.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace));
       return;
     }
     fmt::print("robot:      {}\nsource:     {}\nDoF:        {}\nconvention: {} ({})\nunits:      {}, {}\n\n", r.name(),
