@@ -23,3 +23,8 @@ if(DHIK_BUILD_KDL_COMPARISON)
   target_link_libraries(bench_kdl_compare PRIVATE dhik::dhik fmt::fmt ${orocos_kdl_LIBRARIES})
   dhik_set_warnings(bench_kdl_compare)
 endif()
+
+# A million solves in one process; exits 1 when the resident memory grows (FUZZING.md, "Soak").
+add_executable(bench_soak ${PROJECT_SOURCE_DIR}/fuzz/soak.cpp)
+target_link_libraries(bench_soak PRIVATE dhik::dhik)
+dhik_set_warnings(bench_soak)

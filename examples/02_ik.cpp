@@ -13,7 +13,7 @@ int main() {
   request.orientation_tolerance = 1e-6;  // rad
   request.time_budget_s = 0;             // no wall-clock limit here (a 1 kHz loop would give 5e-4)...
   request.max_iterations = 100000;       // ...an iteration budget instead, the same on any machine
-  request.random_seed = 42;  // restarts are reproducible
+  request.random_seed = 42;              // restarts are reproducible
 
   const dhik::IkResult result = solver.solve(robot, request, workspace);
   std::cout << "status " << dhik::to_string(result.status) << ", " << result.iterations << " iterations, "

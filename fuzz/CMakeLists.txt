@@ -12,7 +12,7 @@ if(NOT DHIK_SANITIZE MATCHES "address")
   message(STATUS "dhik fuzzers: DHIK_SANITIZE does not include address; findings will be less precise")
 endif()
 
-option(DHIK_FUZZ_MASK_KNOWN_BUGS "Steer the fuzzers around library bugs already reported in FUZZING.md" ON)
+option(DHIK_FUZZ_MASK_KNOWN_BUGS "Steer the fuzzers around library bugs already reported in FUZZING.md" OFF)
 
 target_compile_options(dhik PRIVATE -fsanitize=fuzzer-no-link)
 

@@ -85,7 +85,10 @@ void check_result(const char* solver, const Robot& robot, const IkRequest& req, 
   DHIK_FUZZ_CHECK(res.attempts >= 0);
   DHIK_FUZZ_CHECK(std::isfinite(res.time_us) && res.time_us >= 0);
   if (obviously_invalid(robot, req)) DHIK_FUZZ_CHECK(res.status == IkStatus::invalid_input);
-  if (proper_rotation && !obviously_invalid(robot, req)) DHIK_FUZZ_CHECK(res.status != IkStatus::invalid_input);
+  // Weights above 1e12 or a target beyond 1e9 m may be rejected as typing errors (either is fine).
+  const bool sane_magnitudes = req.weights.maxCoeff() <= 1e12 && req.target.translation().cwiseAbs().maxCoeff() <= 1e9;
+  if (proper_rotation && sane_magnitudes && !obviously_invalid(robot, req))
+    DHIK_FUZZ_CHECK(res.status != IkStatus::invalid_input);
   bool huge_target = false;
 #ifdef DHIK_FUZZ_MASK_KNOWN_BUGS
   // Known library bug (FUZZING.md, finding 4): with the far-off component masked by a zero weight,

@@ -88,7 +88,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     req.max_iterations = 20;
     req.time_budget_s = 0;
     const IkResult res = lm.solve(robot, req, ws);
-    DHIK_FUZZ_CHECK(res.status != IkStatus::invalid_input);
+    // A target beyond 1e9 m may be rejected by the solver as a typing error; anything else read must be solvable.
+    if (r.target.translation().cwiseAbs().maxCoeff() <= 1e9) DHIK_FUZZ_CHECK(res.status != IkStatus::invalid_input);
     DHIK_FUZZ_CHECK(res.q.size() == static_cast<Eigen::Index>(robot.dof()) && res.q.allFinite());
     DHIK_FUZZ_CHECK(res.iterations <= req.max_iterations);
   }

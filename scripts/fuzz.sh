@@ -6,7 +6,7 @@
 #   scripts/fuzz.sh [seconds-per-target]       (default 60)
 #
 # Environment: DHIK_FUZZ_BUILD_DIR (default build-fuzz), DHIK_FUZZ_TARGETS (default all four),
-# DHIK_FUZZ_JOBS (parallel build jobs, default 1), DHIK_FUZZ_MASK_KNOWN_BUGS=ON|OFF (default ON:
+# DHIK_FUZZ_JOBS (parallel build jobs, default 1), DHIK_FUZZ_MASK_KNOWN_BUGS=ON|OFF (default OFF, the bugs being fixed; ON:
 # steer around the library bugs already reported in FUZZING.md; OFF reproduces them).
 # Findings and logs: <build>/findings/<target>/, <build>/logs/<target>.log. The corpus run happens in
 # <build>/corpus-run/<target>/, so the repository's fuzz/corpus/ is never modified.
@@ -15,7 +15,7 @@
 #   CC=clang-14 CXX=clang++-14 cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 #     -DDHIK_BUILD_FUZZERS=ON -DDHIK_SANITIZE=address,undefined -DDHIK_WARNINGS_AS_ERRORS=OFF \
 #     -DDHIK_BUILD_TESTS=OFF -DDHIK_BUILD_CLI=OFF -DDHIK_BUILD_BENCHMARKS=OFF \
-#     -DDHIK_BUILD_KDL_COMPARISON=OFF -DDHIK_BUILD_EXAMPLES=OFF -DDHIK_FUZZ_MASK_KNOWN_BUGS=ON
+#     -DDHIK_BUILD_KDL_COMPARISON=OFF -DDHIK_BUILD_EXAMPLES=OFF -DDHIK_FUZZ_MASK_KNOWN_BUGS=OFF
 # (fuzz/CMakeLists.txt adds -fsanitize=fuzzer-no-link to the dhik library, -fsanitize=fuzzer to the targets.)
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -27,7 +27,7 @@ build=${DHIK_FUZZ_BUILD_DIR:-build-fuzz}
 case "$build" in /*) ;; *) build="$root/$build" ;; esac
 targets=${DHIK_FUZZ_TARGETS:-"fuzz_robot_file fuzz_kinematics fuzz_ik fuzz_targets_csv"}
 jobs=${DHIK_FUZZ_JOBS:-1}
-mask=${DHIK_FUZZ_MASK_KNOWN_BUGS:-ON}
+mask=${DHIK_FUZZ_MASK_KNOWN_BUGS:-OFF}
 
 for tool in clang-14 clang++-14 cmake ninja; do
   command -v "$tool" >/dev/null || { echo "fuzz.sh: $tool not found (run scripts/deps.sh)" >&2; exit 2; }

@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 add_executable(dhik_tests test_pose.cpp test_fk.cpp test_jacobian.cpp test_robot_file.cpp test_ik_lm.cpp
-                          test_paper_solvers.cpp test_targets.cpp)
+                          test_paper_solvers.cpp test_targets.cpp test_hostile.cpp)
 target_link_libraries(dhik_tests PRIVATE dhik::dhik GTest::gtest_main)
 target_compile_definitions(dhik_tests PRIVATE DHIK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 dhik_set_warnings(dhik_tests)

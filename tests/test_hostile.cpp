@@ -389,18 +389,20 @@ TEST(HostileTargets, HugeAndTinyNumbers) {
     }
     EXPECT_EQ(lm.solve(r, req).status, IkStatus::unreachable);
   }
-  {  // 1e300 m: finite, but its square is not; the solver must notice, not return NaN
+  {  // 1e300 m: finite, but its square is not. Either answer is fine: rejected up front as
+     // invalid_input, or solved and found unreachable / non_finite. Never converged, never NaN.
     IkRequest req;
     req.target = translated(1e300, 0, 0);
     for (const Solver* solver : s.all()) {
       const IkResult res = solver->solve(r, req);
       expect_sane(r, req, res, std::string(solver->name()) + " 1e300");
       EXPECT_NE(res.status, IkStatus::converged);
-      EXPECT_NE(res.status, IkStatus::invalid_input);
       EXPECT_FALSE(std::isnan(res.position_error));
     }
     const IkResult res = lm.solve(r, req);
-    EXPECT_TRUE(res.status == IkStatus::unreachable || res.status == IkStatus::non_finite) << to_string(res.status);
+    EXPECT_TRUE(res.status == IkStatus::unreachable || res.status == IkStatus::non_finite ||
+                res.status == IkStatus::invalid_input)
+        << to_string(res.status);
     EXPECT_LE(res.attempts, 4);
   }
   {  // denormal tolerances are still tolerances (> 0): valid, and nothing converges that tightly
@@ -533,14 +535,14 @@ TEST(HostileBudgets, TimeBudgetIsKept) {
   std::exit(res.q.allFinite() && res.iterations <= 200 ? 0 : 1);
 }
 
-TEST(HostileBugsDeathTest, DISABLED_HugeWeightsWithoutTimeBudgetEnd) {
+TEST(HostileBugsDeathTest, HugeWeightsWithoutTimeBudgetEnd) {
   GTEST_FLAG_SET(death_test_style, "threadsafe");
   EXPECT_EXIT(solve_with_huge_weights(), ::testing::ExitedWithCode(0), "");
 }
 
 // Finding 2: max_iterations = 0 gives status non_finite, and q is whatever the workspace held from
 // the previous solve (state leaks between calls).
-TEST(HostileBugs, DISABLED_ZeroIterationBudgetReturnsTheSeedNotStaleState) {
+TEST(HostileBugs, ZeroIterationBudgetReturnsTheSeedNotStaleState) {
   const Robot r = planar6();
   const LmSolver lm;
   IkWorkspace ws(r);
@@ -557,7 +559,7 @@ TEST(HostileBugs, DISABLED_ZeroIterationBudgetReturnsTheSeedNotStaleState) {
 
 // Finding 3: a reflection (det = -1) passes the request check (only R^T R = I is tested), so LM
 // spends its whole time budget on a target no robot can reach instead of returning invalid_input.
-TEST(HostileBugs, DISABLED_ReflectionTargetIsInvalidInput) {
+TEST(HostileBugs, ReflectionTargetIsInvalidInput) {
   const Robot r = planar6();
   IkRequest req;
   req.target = fk(r, Eigen::VectorXd::Constant(6, 0.2));
