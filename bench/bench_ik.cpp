@@ -132,7 +132,7 @@ int main(int argc, char** argv) try {
     }
   }
   if (args.batch) {
-    fmt::print("\nbatch throughput (solve_batch, mid seeds), solves per second\n");
+    fmt::print("\nbatch throughput (solve_batch, mid seeds), solves per second, medians of 5 alternating runs\n");
     fmt::print("{:<9} {:>12} {:>12} {:>8}\n", "robot", "1 thread", "all cores", "ratio");
     const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     for (const auto& name : args.robots) {
@@ -146,15 +146,20 @@ int main(int argc, char** argv) try {
         reqs[i].random_seed = i;
         reqs[i].time_budget_s = args.budget_ms * 1e-3;
       }
-      double rate[2];
-      for (int k = 0; k < 2; ++k) {
-        dhik::BatchOptions opts;
-        opts.threads = k == 0 ? 1 : cores;
-        const auto t0 = std::chrono::steady_clock::now();
-        const auto res = dhik::solve_batch(solver, robot, reqs, opts);
-        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        rate[k] = static_cast<double>(res.size()) / s;
+      // 1 thread and all cores alternately, 5 times each; the medians are compared, so that one
+      // disturbed run on this shared machine does not decide the ratio.
+      std::vector<double> rates[2];
+      for (int rep = 0; rep < 5; ++rep) {
+        for (int k = 0; k < 2; ++k) {
+          dhik::BatchOptions opts;
+          opts.threads = k == 0 ? 1 : cores;
+          const auto t0 = std::chrono::steady_clock::now();
+          const auto res = dhik::solve_batch(solver, robot, reqs, opts);
+          const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          rates[k].push_back(static_cast<double>(res.size()) / s);
+        }
       }
+      const double rate[2] = {percentile(rates[0], 0.5), percentile(rates[1], 0.5)};
       fmt::print("{:<9} {:>12.0f} {:>12.0f} {:>8.2f}\n", name, rate[0], rate[1], rate[1] / rate[0]);
     }
   }
