@@ -1,4 +1,5 @@
 find_package(benchmark REQUIRED)
+find_package(CLI11 REQUIRED)
 
 # Micro-benchmarks: FK, FK + Jacobian, IK per call, for every built-in robot.
 add_executable(bench_kinematics bench_kinematics.cpp)
@@ -7,7 +8,7 @@ dhik_set_warnings(bench_kinematics)
 
 # The issue-4 protocol for dhik alone: success, median/mean/p99 per solve, batch throughput.
 add_executable(bench_ik bench_ik.cpp)
-target_link_libraries(bench_ik PRIVATE dhik::dhik fmt::fmt)
+target_link_libraries(bench_ik PRIVATE dhik::dhik fmt::fmt CLI11::CLI11)
 dhik_set_warnings(bench_ik)
 
 # The paper's methods: attenuation schedules and Sigma_J compared.
@@ -20,7 +21,7 @@ if(DHIK_BUILD_KDL_COMPARISON)
   find_package(orocos_kdl REQUIRED)
   add_executable(bench_kdl_compare kdl_compare.cpp)
   target_include_directories(bench_kdl_compare SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
-  target_link_libraries(bench_kdl_compare PRIVATE dhik::dhik fmt::fmt ${orocos_kdl_LIBRARIES})
+  target_link_libraries(bench_kdl_compare PRIVATE dhik::dhik fmt::fmt CLI11::CLI11 ${orocos_kdl_LIBRARIES})
   dhik_set_warnings(bench_kdl_compare)
 endif()
 

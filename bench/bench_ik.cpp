@@ -12,84 +12,39 @@
 #include <sstream>
 #include <thread>
 
+#include "bench_common.hpp"
 #include "dhik/dhik.hpp"
 
 namespace {
 
 struct Args {
   int n = 10000;
-  std::vector<std::string> robots = {"puma560", "ur5", "iiwa7", "panda", "stanford"};
+  std::vector<std::string> robots;
   double budget_ms = 5;
   std::uint64_t seed = 7;
   bool batch = true;
   dhik::LmOptions lm;
 };
 
-Args parse(int argc, char** argv) {
-  Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string k = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::runtime_error("missing value for " + k);
-      return argv[++i];
-    };
-    if (k == "--n")
-      a.n = std::stoi(value());
-    else if (k == "--budget-ms")
-      a.budget_ms = std::stod(value());
-    else if (k == "--seed")
-      a.seed = std::stoull(value());
-    else if (k == "--no-batch")
-      a.batch = false;
-    else if (k == "--c0")
-      a.lm.damping_initial = std::stod(value());
-    else if (k == "--per-attempt")
-      a.lm.max_iterations_per_attempt = std::stoi(value());
-    else if (k == "--stall")
-      a.lm.stall_iterations = std::stoi(value());
-    else if (k == "--down")
-      a.lm.damping_decrease = std::stod(value());
-    else if (k == "--up")
-      a.lm.damping_increase = std::stod(value());
-    else if (k == "--robots") {
-      a.robots.clear();
-      std::stringstream ss(value());
-      for (std::string r; std::getline(ss, r, ',');) a.robots.push_back(r);
-    } else
-      throw std::runtime_error("unknown option " + k);
-  }
-  return a;
-}
-
-double percentile(std::vector<double> v, double p) {
-  std::sort(v.begin(), v.end());
-  const auto idx = static_cast<std::size_t>(
-      std::min<double>(static_cast<double>(v.size()) - 1, p * static_cast<double>(v.size() - 1) + 0.5));
-  return v[idx];
-}
-
-std::string cpu_model() {
-  FILE* f = std::fopen("/proc/cpuinfo", "r");
-  if (!f) return "unknown";
-  char line[512];
-  std::string model = "unknown";
-  while (std::fgets(line, sizeof line, f))
-    if (std::strncmp(line, "model name", 10) == 0) {
-      model = std::strchr(line, ':') + 2;
-      model.pop_back();
-      break;
-    }
-  std::fclose(f);
-  return model;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) try {
-  const Args args = parse(argc, argv);
+  Args args;
+  CLI::App app{"dhik's default solver on the IK protocol"};
+  app.add_option("--n", args.n, "Targets per robot")->check(CLI::PositiveNumber);
+  app.add_option("--budget-ms", args.budget_ms, "Time budget per solve")->check(CLI::PositiveNumber);
+  app.add_option("--seed", args.seed, "Seed of the targets");
+  app.add_flag("!--no-batch", args.batch, "Skip the batch throughput part");
+  dhik::bench::add_robots_option(app, args.robots);
+  app.add_option("--c0", args.lm.damping_initial, "LM: initial damping multiplier");
+  app.add_option("--down", args.lm.damping_decrease, "LM: damping factor after an accepted step");
+  app.add_option("--up", args.lm.damping_increase, "LM: damping factor after a rejected step");
+  app.add_option("--stall", args.lm.stall_iterations, "LM: restart after this many iterations without progress");
+  app.add_option("--per-attempt", args.lm.max_iterations_per_attempt, "LM: iterations per attempt");
+  CLI11_PARSE(app, argc, argv);
   fmt::print("bench_ik: dhik LmSolver, N = {}, budget {} ms, success = 1e-6 m and 1e-6 rad within limits\n", args.n,
              args.budget_ms);
-  fmt::print("machine: {}, {} hardware threads\n\n", cpu_model(), std::thread::hardware_concurrency());
+  fmt::print("machine: {}, {} hardware threads\n\n", dhik::bench::cpu_model(), std::thread::hardware_concurrency());
   fmt::print("{:<9} {:<6} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8} {:>8}\n", "robot", "seed", "success%", "median", "mean",
              "p99", "max", "iters", "attempts");
   const dhik::LmSolver solver(args.lm);
@@ -127,8 +82,9 @@ int main(int argc, char** argv) try {
       }
       const double mean = std::accumulate(times.begin(), times.end(), 0.0) / static_cast<double>(times.size());
       fmt::print("{:<9} {:<6} {:>9.3f} {:>9.2f} {:>9.2f} {:>9.2f} {:>9.1f} {:>8.1f} {:>8.2f}\n", name,
-                 random_seed ? "random" : "mid", 100.0 * ok / args.n, percentile(times, 0.5), mean,
-                 percentile(times, 0.99), percentile(times, 1.0), iters / args.n, attempts / args.n);
+                 random_seed ? "random" : "mid", 100.0 * ok / args.n, dhik::bench::percentile(times, 0.5), mean,
+                 dhik::bench::percentile(times, 0.99), dhik::bench::percentile(times, 1.0), iters / args.n,
+                 attempts / args.n);
     }
   }
   if (args.batch) {
@@ -159,7 +115,7 @@ int main(int argc, char** argv) try {
           rates[k].push_back(static_cast<double>(res.size()) / s);
         }
       }
-      const double rate[2] = {percentile(rates[0], 0.5), percentile(rates[1], 0.5)};
+      const double rate[2] = {dhik::bench::percentile(rates[0], 0.5), dhik::bench::percentile(rates[1], 0.5)};
       fmt::print("{:<9} {:>12.0f} {:>12.0f} {:>8.2f}\n", name, rate[0], rate[1], rate[1] / rate[0]);
     }
   }

@@ -47,6 +47,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "bench_common.hpp"
 #include "dhik/dhik.hpp"
 
 namespace {
@@ -61,7 +62,7 @@ constexpr int kFkChecks = 100;
 
 struct Args {
   int n = 10000;
-  std::vector<std::string> robots = {"puma560", "ur5", "iiwa7", "panda", "stanford"};
+  std::vector<std::string> robots;
   double budget_ms = 5;
   std::uint64_t seed = 7;
   // LMA stops when the norm of the weighted 6-vector twist error is below eps; with unit weights
@@ -85,67 +86,6 @@ std::string command_line(int argc, char** argv) {
     s += argv[i];
   }
   return s;
-}
-
-Args parse(int argc, char** argv) {
-  Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string k = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::runtime_error("missing value for " + k);
-      return argv[++i];
-    };
-    if (k == "--n")
-      a.n = std::stoi(value());
-    else if (k == "--budget-ms")
-      a.budget_ms = std::stod(value());
-    else if (k == "--seed")
-      a.seed = std::stoull(value());
-    else if (k == "--lma-eps")
-      a.lma_eps = std::stod(value());
-    else if (k == "--nrjl-eps")
-      a.nrjl_eps = std::stod(value());
-    else if (k == "--warmup")
-      a.warmup = std::stoi(value());
-    else if (k == "--kdl-wrap")
-      a.kdl_wrap = true;
-    else if (k == "--robots") {
-      a.robots.clear();
-      std::stringstream ss(value());
-      for (std::string r; std::getline(ss, r, ',');)
-        if (!r.empty()) a.robots.push_back(r);
-    } else if (k == "--help" || k == "-h") {
-      fmt::print(
-          "usage: bench_kdl_compare [N] [--n N] [--robots a,b,...] [--budget-ms MS] [--seed S]\n"
-          "                         [--lma-eps EPS] [--nrjl-eps EPS] [--warmup W] [--kdl-wrap]\n");
-      std::exit(0);
-    } else if (!k.empty() && k[0] != '-')
-      a.n = std::stoi(k);  // N as a bare number
-    else
-      throw std::runtime_error("unknown option " + k);
-  }
-  if (a.n <= 0) throw std::runtime_error("N must be positive");
-  if (a.budget_ms <= 0) throw std::runtime_error("--budget-ms must be positive");
-  if (a.robots.empty()) throw std::runtime_error("no robots given");
-  return a;
-}
-
-std::string cpu_model() {
-  FILE* f = std::fopen("/proc/cpuinfo", "r");
-  if (!f) return "unknown";
-  char line[512];
-  std::string model = "unknown";
-  while (std::fgets(line, sizeof line, f)) {
-    if (std::strncmp(line, "model name", 10) != 0) continue;
-    if (const char* colon = std::strchr(line, ':')) {
-      model = colon + 1;
-      model.erase(0, model.find_first_not_of(" \t"));
-      while (!model.empty() && (model.back() == '\n' || model.back() == ' ')) model.pop_back();
-    }
-    break;
-  }
-  std::fclose(f);
-  return model;
 }
 
 std::string utc_now() {
@@ -385,12 +325,6 @@ Solve dhik_solve(const dhik::LmSolver& solver, Judge& judge, dhik::IkWorkspace& 
   return s;
 }
 
-// Nearest-rank percentile of a sorted vector.
-double percentile(const std::vector<double>& sorted, double p) {
-  const double pos = p * static_cast<double>(sorted.size() - 1);
-  return sorted[static_cast<std::size_t>(std::min(pos + 0.5, static_cast<double>(sorted.size() - 1)))];
-}
-
 struct Summary {
   double success_pct, median, mean, p99, max, attempts;
 };
@@ -406,8 +340,12 @@ Summary summarise(const std::vector<Solve>& solves) {
   }
   std::sort(t.begin(), t.end());
   const auto n = static_cast<double>(solves.size());
-  return {100.0 * ok / n,      percentile(t, 0.5), std::accumulate(t.begin(), t.end(), 0.0) / n,
-          percentile(t, 0.99), t.back(),           attempts / n};
+  return {100.0 * ok / n,
+          dhik::bench::percentile_sorted(t, 0.5),
+          std::accumulate(t.begin(), t.end(), 0.0) / n,
+          dhik::bench::percentile_sorted(t, 0.99),
+          t.back(),
+          attempts / n};
 }
 
 enum SolverId { kDhik = 0, kLma = 1, kNrJl = 2, kSolvers = 3 };
@@ -416,13 +354,24 @@ constexpr std::array<const char*, kSolvers> kSolverNames = {"dhik LM", "KDL LMA"
 }  // namespace
 
 int main(int argc, char** argv) try {
-  const Args args = parse(argc, argv);
+  Args args;
+  CLI::App app{"dhik's default solver side by side with Orocos KDL's LMA and NR_JL"};
+  app.add_option("--n,N", args.n, "Targets per robot")->check(CLI::PositiveNumber);
+  app.add_option("--budget-ms", args.budget_ms, "Time budget per target and solver")->check(CLI::PositiveNumber);
+  app.add_option("--seed", args.seed, "Seed of the targets (the same targets as bench_ik)");
+  dhik::bench::add_robots_option(app, args.robots);
+  app.add_option("--lma-eps", args.lma_eps, "KDL LMA's eps");
+  app.add_option("--nrjl-eps", args.nrjl_eps, "KDL NR_JL's eps (per twist component)");
+  app.add_option("--warmup", args.warmup, "Untimed solves per solver and robot first");
+  app.add_flag("--kdl-wrap", args.kdl_wrap,
+               "Move KDL results outside the limits by whole turns first (not the protocol)");
+  CLI11_PARSE(app, argc, argv);
   const double budget_s = args.budget_ms * 1e-3;
   const auto n = static_cast<std::size_t>(args.n);
 
   fmt::print("## dhik vs Orocos KDL {}\n\n", KDL_VERSION_STRING);
   fmt::print("- command: `{}`\n", command_line(argc, argv));
-  fmt::print("- machine: {}\n", cpu_model());
+  fmt::print("- machine: {}\n", dhik::bench::cpu_model());
   fmt::print("- date: {}\n", utc_now());
   fmt::print(
       "- N = {} targets per robot, seed {}, budget {} ms per target and solver (wall clock, restarts included)\n",

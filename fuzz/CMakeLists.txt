@@ -19,6 +19,7 @@ target_compile_options(dhik PRIVATE -fsanitize=fuzzer-no-link)
 foreach(name fuzz_robot_file fuzz_kinematics fuzz_ik fuzz_targets_csv)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE dhik::dhik)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # test_support.hpp: the reference FK
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   if(DHIK_FUZZ_MASK_KNOWN_BUGS)

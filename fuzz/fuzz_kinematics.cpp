@@ -6,35 +6,13 @@
 #include <cstdint>
 
 #include "fuzz_common.hpp"
+#include "test_support.hpp"
 
 using namespace dhik;
 
 namespace {
 
-Eigen::Matrix4d reference_fk(const Robot& robot, const Eigen::VectorXd& q) {
-  auto rot = [](double angle, const Eigen::Vector3d& axis) {
-    Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
-    m.block<3, 3>(0, 0) = Eigen::AngleAxisd(angle, axis).toRotationMatrix();
-    return m;
-  };
-  auto trans = [](const Eigen::Vector3d& t) {
-    Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
-    m.block<3, 1>(0, 3) = t;
-    return m;
-  };
-  Eigen::Matrix4d t = robot.base().matrix();
-  for (std::size_t i = 0; i < robot.dof(); ++i) {
-    const Joint& j = robot.joints()[i];
-    const double qi = q[static_cast<Eigen::Index>(i)];
-    const double theta = j.dh.theta + (j.type == JointType::revolute ? qi : 0.0);
-    const double d = j.dh.d + (j.type == JointType::prismatic ? qi : 0.0);
-    const Eigen::Matrix4d rz = rot(theta, Eigen::Vector3d::UnitZ()), tz = trans({0, 0, d});
-    const Eigen::Matrix4d tx = trans({j.dh.a, 0, 0}), rx = rot(j.dh.alpha, Eigen::Vector3d::UnitX());
-    t = robot.convention() == DhConvention::standard ? Eigen::Matrix4d(t * rz * tz * tx * rx)
-                                                     : Eigen::Matrix4d(t * rx * tx * rz * tz);
-  }
-  return t * robot.tool().matrix();
-}
+using dhik::test::reference_fk;  // the tests' independent FK (Eigen AngleAxis 4 x 4 products)
 
 }  // namespace
 
