@@ -207,12 +207,8 @@ void attempt_start(const Robot& robot, const IkRequest& request, int k, IkWorksp
   if (k == 0 || (k == 1 && request.seed.size() == n)) {
     if (k == 0 && request.seed.size() == n) {
       ws.q = request.seed;
-    } else {  // the middle of the limits, without allocating
-      ws.q.resize(n);
-      for (Eigen::Index i = 0; i < n; ++i) {
-        const auto& lim = robot.joints()[static_cast<std::size_t>(i)].limits;
-        ws.q[i] = lim ? 0.5 * (lim->lower + lim->upper) : 0.0;
-      }
+    } else {
+      mid_configuration(robot, ws.q);  // no allocation: ws.q has fixed capacity
     }
     return;
   }

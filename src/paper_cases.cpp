@@ -5,6 +5,7 @@
 
 #include "dhik/error.hpp"
 #include "dhik/paper.hpp"
+#include "parse_number.hpp"
 
 namespace dhik::paper {
 namespace {
@@ -20,11 +21,7 @@ std::vector<std::string> split(const std::string& s, char sep) {
 
 double number(const std::string& s, const std::string& file, int line, const char* field) {
   double v = 0;
-  const char* first = s.data();
-  if (!s.empty() && s[0] == '+') ++first;
-  const auto [p, ec] = std::from_chars(first, s.data() + s.size(), v);
-  if (s.empty() || ec != std::errc() || p != s.data() + s.size())
-    throw Error(ErrorContext{file, line, {}, field, s}, "not a number");
+  if (detail::parse_double(s, v) != std::errc()) throw Error(ErrorContext{file, line, {}, field, s}, "not a number");
   return v;
 }
 

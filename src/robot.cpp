@@ -30,11 +30,8 @@ bool Robot::within_limits(const Eigen::Ref<const Eigen::VectorXd>& q, double tol
 }
 
 Eigen::VectorXd Robot::mid_configuration() const {
-  Eigen::VectorXd q(static_cast<Eigen::Index>(joints_.size()));
-  for (std::size_t i = 0; i < joints_.size(); ++i) {
-    const auto& lim = joints_[i].limits;
-    q[static_cast<Eigen::Index>(i)] = lim ? 0.5 * (lim->lower + lim->upper) : 0.0;
-  }
+  Eigen::VectorXd q;
+  dhik::mid_configuration(*this, q);
   return q;
 }
 

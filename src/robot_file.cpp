@@ -15,6 +15,7 @@
 #include "builtin_data.hpp"
 #include "dhik/error.hpp"
 #include "dhik/io.hpp"
+#include "parse_number.hpp"
 
 namespace dhik::io {
 namespace {
@@ -111,12 +112,9 @@ class Reader {
         lower == "inf" || lower == "-inf" || lower == "infinity" || lower == "-infinity")
       fail(n, joint, field, "must be a finite number", s);
     double v = 0.0;
-    const char* first = s.data();
-    const char* last = s.data() + s.size();
-    if (first != last && *first == '+') ++first;
-    const auto [ptr, ec] = std::from_chars(first, last, v);
+    const std::errc ec = dhik::detail::parse_double(s, v);
     if (ec == std::errc::result_out_of_range) fail(n, joint, field, "is out of the range of a double", s);
-    if (ec != std::errc() || ptr != last || s.empty()) fail(n, joint, field, "must be a number", s);
+    if (ec != std::errc()) fail(n, joint, field, "must be a number", s);
     if (!std::isfinite(v)) fail(n, joint, field, "must be a finite number", s);
     return v;
   }

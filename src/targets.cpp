@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "dhik/error.hpp"
+#include "parse_number.hpp"
 
 namespace dhik::io {
 namespace {
@@ -76,11 +77,7 @@ Layout read_header(const std::vector<std::string>& h, const std::string& file, i
 
 double cell(const std::string& s, const std::string& column, const std::string& file, int line) {
   double v = 0;
-  const char* first = s.data();
-  const char* last = s.data() + s.size();
-  if (first != last && *first == '+') ++first;
-  const auto [ptr, ec] = std::from_chars(first, last, v);
-  if (s.empty() || ec != std::errc() || ptr != last)
+  if (detail::parse_double(s, v) != std::errc())
     throw Error(ErrorContext{file, line, {}, column, s.empty() ? "(empty)" : s}, "not a number");
   if (!std::isfinite(v)) throw Error(ErrorContext{file, line, {}, column, s}, "must be finite");
   return v;

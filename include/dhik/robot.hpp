@@ -114,6 +114,17 @@ class Robot {
   bool tool_identity_ = true;
 };
 
+/// The middle of the limits (0 for continuous joints) into q, resized to the robot's DoF.
+/// Allocation-free for a fixed-capacity vector such as JointVector.
+template <class Vector>
+void mid_configuration(const Robot& robot, Vector& q) {
+  q.resize(static_cast<Eigen::Index>(robot.dof()));
+  for (std::size_t i = 0; i < robot.dof(); ++i) {
+    const auto& lim = robot.joints()[i].limits;
+    q[static_cast<Eigen::Index>(i)] = lim ? 0.5 * (lim->lower + lim->upper) : 0.0;
+  }
+}
+
 /// Collects a robot's description in SI units and validates it in build(). Throws dhik::Error
 /// naming the joint (1-based), the field and the value on the first problem found.
 class RobotBuilder {
