@@ -41,12 +41,13 @@ int main(int argc, char** argv) try {
   app.add_option("--up", args.lm.damping_increase, "LM: damping factor after a rejected step");
   app.add_option("--stall", args.lm.stall_iterations, "LM: restart after this many iterations without progress");
   app.add_option("--per-attempt", args.lm.max_iterations_per_attempt, "LM: iterations per attempt");
+  app.add_option("--centring", args.lm.centring, "LM: null-space pull to the middle of the limits (redundant tasks)");
   CLI11_PARSE(app, argc, argv);
   fmt::print("bench_ik: dhik LmSolver, N = {}, budget {} ms, success = 1e-6 m and 1e-6 rad within limits\n", args.n,
              args.budget_ms);
   fmt::print("machine: {}, {} hardware threads\n\n", dhik::bench::cpu_model(), std::thread::hardware_concurrency());
-  fmt::print("{:<9} {:<6} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8} {:>8}\n", "robot", "seed", "success%", "median", "mean",
-             "p99", "max", "iters", "attempts");
+  fmt::print("{:<9} {:<6} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8} {:>8} {:>8}\n", "robot", "seed", "success%", "median",
+             "mean", "p99", "max", "iters", "med.it", "attempts");
   const dhik::LmSolver solver(args.lm);
   for (const auto& name : args.robots) {
     const dhik::Robot robot = dhik::io::load_robot(name);
@@ -62,7 +63,7 @@ int main(int argc, char** argv) try {
     for (auto& q : random_seeds) dhik::random_configuration(robot, seed_rng, q);
     dhik::IkWorkspace ws(robot);
     for (const bool random_seed : {false, true}) {
-      std::vector<double> times;
+      std::vector<double> times, iteration_counts;
       double iters = 0, attempts = 0;
       int ok = 0;
       for (int i = 0; i < args.n; ++i) {
@@ -78,13 +79,14 @@ int main(int argc, char** argv) try {
         const dhik::PoseError e = dhik::pose_error(req.target, dhik::fk(robot, r.q));
         ok += (e.position <= 1e-6 && e.orientation <= 1e-6 && robot.within_limits(r.q, 1e-9)) ? 1 : 0;
         iters += r.iterations;
+        iteration_counts.push_back(r.iterations);
         attempts += r.attempts;
       }
       const double mean = std::accumulate(times.begin(), times.end(), 0.0) / static_cast<double>(times.size());
-      fmt::print("{:<9} {:<6} {:>9.3f} {:>9.2f} {:>9.2f} {:>9.2f} {:>9.1f} {:>8.1f} {:>8.2f}\n", name,
+      fmt::print("{:<9} {:<6} {:>9.3f} {:>9.2f} {:>9.2f} {:>9.2f} {:>9.1f} {:>8.1f} {:>8.0f} {:>8.2f}\n", name,
                  random_seed ? "random" : "mid", 100.0 * ok / args.n, dhik::bench::percentile(times, 0.5), mean,
                  dhik::bench::percentile(times, 0.99), dhik::bench::percentile(times, 1.0), iters / args.n,
-                 attempts / args.n);
+                 dhik::bench::percentile(iteration_counts, 0.5), attempts / args.n);
     }
   }
   if (args.batch) {

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "fast_sincos.hpp"
+
 namespace dhik {
 
 Workspace::Workspace(const Robot& robot) : frames(robot.dof() + 1, Transform::Identity()), dof(robot.dof()) {}
@@ -17,7 +19,8 @@ struct Chain {
 /// Frame i-1 -> frame i of a standard D-H row, applied in place: RotZ(theta) TransZ(d) TransX(a) RotX(alpha).
 /// Before the call, c.r's z column and c.p are the joint's axis and a point on it.
 inline void apply_standard(Chain& c, const Robot::Precomputed& j, double theta, double d) {
-  const double ct = std::cos(theta), st = std::sin(theta);
+  double st, ct;
+  detail::sincos(theta, st, ct);
   const Eigen::Vector3d x = c.r.col(0) * ct + c.r.col(1) * st;
   const Eigen::Vector3d y = c.r.col(1) * ct - c.r.col(0) * st;
   const Eigen::Vector3d z = c.r.col(2);
@@ -39,7 +42,8 @@ inline void apply_modified_fixed(Chain& c, const Robot::Precomputed& j) {
 
 /// The second half: RotZ(theta) TransZ(d).
 inline void apply_modified_joint(Chain& c, double theta, double d) {
-  const double ct = std::cos(theta), st = std::sin(theta);
+  double st, ct;
+  detail::sincos(theta, st, ct);
   const Eigen::Vector3d x = c.r.col(0) * ct + c.r.col(1) * st;
   const Eigen::Vector3d y = c.r.col(1) * ct - c.r.col(0) * st;
   c.p += d * c.r.col(2);

@@ -3,6 +3,7 @@
 #include <atomic>
 #include <limits>
 #include <mutex>
+#include <numbers>
 #include <thread>
 
 #include "dhik/random.hpp"
@@ -31,7 +32,7 @@ const char* to_string(IkStatus status) noexcept {
 IkWorkspace::IkWorkspace(const Robot& robot) : kin(robot) {
   const auto n = static_cast<Eigen::Index>(robot.dof());
   jacobian.resize(6, n);
-  for (JointVector* v : {&q, &q_trial, &q_best, &step, &lower, &upper}) v->setZero(n);
+  for (JointVector* v : {&q, &q_trial, &q_best, &step, &lower, &upper, &mid, &centring_scale}) v->setZero(n);
 }
 
 IkResult Solver::solve(const Robot& robot, const IkRequest& request) const {
@@ -60,7 +61,8 @@ struct LmProblem {
   const IkRequest& request;
   const LmOptions& options;
   Vector6 sqrt_w;
-  bool weighted;  ///< some weight differs from 1
+  bool weighted;   ///< some weight differs from 1
+  bool redundant;  ///< more joints than task components with a weight
   detail::Deadline deadline;
   const std::atomic<bool>* cancel = nullptr;  ///< racing: another attempt already won
 };
@@ -77,43 +79,55 @@ inline bool converged(const LmProblem& p, const Vector6& ew) {
   return m.position <= p.request.position_tolerance && m.orientation <= p.request.orientation_tolerance;
 }
 
-/// Solves A x = b for a symmetric positive definite 6 x 6 A (lower triangle used) by Cholesky.
+/// Cholesky factor of a symmetric positive definite 6 x 6 matrix, in place (lower triangle read
+/// and written), with the inverses of the diagonal kept so that solves multiply, not divide.
 /// Hand-written because Eigen's general LLT took a quarter of a solve's time at this size.
 /// Returns false when A is not numerically positive definite.
-inline bool cholesky_solve6(Eigen::Matrix<double, 6, 6>& a, Vector6& x) {
+inline bool cholesky_factor6(Eigen::Matrix<double, 6, 6>& a, Vector6& inv_diag) {
+#pragma GCC unroll 6
   for (int j = 0; j < 6; ++j) {
     double d = a(j, j);
     for (int k = 0; k < j; ++k) d -= a(j, k) * a(j, k);
     if (!(d > 0)) return false;
-    const double l = std::sqrt(d);
-    a(j, j) = l;
-    const double inv = 1.0 / l;
+    const double inv = 1.0 / std::sqrt(d);
+    inv_diag[j] = inv;
     for (int i = j + 1; i < 6; ++i) {
       double v = a(i, j);
       for (int k = 0; k < j; ++k) v -= a(i, k) * a(j, k);
       a(i, j) = v * inv;
     }
   }
+  return true;
+}
+
+/// Solves L L^T x = b with the factor of cholesky_factor6; x holds b on entry.
+inline void cholesky_solve6(const Eigen::Matrix<double, 6, 6>& l, const Vector6& inv_diag, Vector6& x) {
+#pragma GCC unroll 6
   for (int i = 0; i < 6; ++i) {  // L y = b
     double v = x[i];
-    for (int k = 0; k < i; ++k) v -= a(i, k) * x[k];
-    x[i] = v / a(i, i);
+    for (int k = 0; k < i; ++k) v -= l(i, k) * x[k];
+    x[i] = v * inv_diag[i];
   }
+#pragma GCC unroll 6
   for (int i = 5; i >= 0; --i) {  // L^T x = y
     double v = x[i];
-    for (int k = i + 1; k < 6; ++k) v -= a(k, i) * x[k];
-    x[i] = v / a(i, i);
+    for (int k = i + 1; k < 6; ++k) v -= l(k, i) * x[k];
+    x[i] = v * inv_diag[i];
   }
-  return true;
 }
 
 /// One damped step: dq = Jw^T (Jw Jw^T + lambda I)^-1 ew. Joints resting on a bound whose step would
 /// push them further out are frozen (their column dropped) and the step is solved once more without
 /// them; what is still outward after that is clamped by the projection that follows.
 /// Jw Jw^T is accumulated column by column in fixed-size 6 x 6 arithmetic, which vectorises.
+///
+/// With centring > 0 (a redundant task) the step also moves in the (damped) null space of Jw towards
+/// the middle of the limits: dq += z - Jw^T (Jw Jw^T + lambda I)^-1 Jw z, z_k = -centring * (q_k -
+/// mid_k) * scale_k. That is the minimiser of |Jw dq - ew|^2 + lambda |dq - z|^2.
 inline void damped_step(const Jacobian& jac, const Vector6& sqrt_w, bool weighted, const Vector6& ew, double lambda,
-                        const JointVector& q, const JointVector& lower, const JointVector& upper, JointVector& dq) {
+                        const IkWorkspace& ws, double centring, JointVector& dq) {
   const Eigen::Index n = jac.cols();
+  const JointVector &q = ws.q, &lower = ws.lower, &upper = ws.upper;
   std::array<bool, kMaxJoints> frozen{};
   dq.resize(n);
   for (int pass = 0; pass < 2; ++pass) {
@@ -123,11 +137,13 @@ inline void damped_step(const Jacobian& jac, const Vector6& sqrt_w, bool weighte
       const Vector6 c = weighted ? Vector6(sqrt_w.cwiseProduct(jac.col(k))) : Vector6(jac.col(k));
       a.noalias() += c * c.transpose();
     }
-    Vector6 y = ew;
-    if (!cholesky_solve6(a, y)) {
+    Vector6 inv_diag;
+    if (!cholesky_factor6(a, inv_diag)) {
       dq.setZero();
       return;
     }
+    Vector6 y = ew;
+    cholesky_solve6(a, inv_diag, y);
     if (weighted) y = y.cwiseProduct(sqrt_w);
     bool more = false;
     for (Eigen::Index k = 0; k < n; ++k) {
@@ -139,13 +155,27 @@ inline void damped_step(const Jacobian& jac, const Vector6& sqrt_w, bool weighte
         more = true;
       }
     }
-    if (!more) break;
+    if (more) continue;
+    if (centring > 0) {
+      JointVector z(n);  // fixed capacity: no allocation
+      Vector6 u = Vector6::Zero();
+      for (Eigen::Index k = 0; k < n; ++k) {
+        z[k] = frozen[static_cast<std::size_t>(k)] ? 0.0 : -centring * (q[k] - ws.mid[k]) * ws.centring_scale[k];
+        u += jac.col(k) * z[k];
+      }
+      if (weighted) u = u.cwiseProduct(sqrt_w);
+      cholesky_solve6(a, inv_diag, u);
+      if (weighted) u = u.cwiseProduct(sqrt_w);
+      for (Eigen::Index k = 0; k < n; ++k)
+        if (!frozen[static_cast<std::size_t>(k)]) dq[k] += z[k] - jac.col(k).dot(u);
+    }
+    return;
   }
 }
 
 /// Runs Levenberg-Marquardt from ws.q; leaves the final configuration in ws.q.
 AttemptResult run_attempt(const LmProblem& p, IkWorkspace& ws, int max_iterations, std::vector<TraceRow>* trace,
-                          int trace_offset) {
+                          int trace_offset, int attempt) {
   const LmOptions& o = p.options;
   Jacobian jac_trial;
   jac_trial.resize(6, ws.jacobian.cols());
@@ -165,7 +195,12 @@ AttemptResult run_attempt(const LmProblem& p, IkWorkspace& ws, int max_iteration
     if ((it & 3) == 3 && (p.deadline.passed() || (p.cancel && p.cancel->load(std::memory_order_relaxed))))
       return {AttemptEnd::out_of_budget, it, e2};
     const double lambda = c * e2 + o.damping_bias;
-    damped_step(ws.jacobian, p.sqrt_w, p.weighted, ew, lambda, ws.q, ws.lower, ws.upper, ws.step);
+    // Centring: only in the first attempt (later starts are spread on purpose), scaled down with the
+    // error (it must not hold the last digits back) and with the damping (rejected steps shrink it).
+    const double centring = attempt == 0 && p.redundant
+                                ? o.centring * std::min(1.0, std::sqrt(e2)) * std::min(1.0, o.damping_initial / c)
+                                : 0.0;
+    damped_step(ws.jacobian, p.sqrt_w, p.weighted, ew, lambda, ws, centring, ws.step);
     ws.q_trial = ws.q + ws.step;
     detail::project(ws.q_trial, ws.lower, ws.upper);
     const Transform pose_trial = fk_jacobian(p.robot, ws.q_trial, ws.kin, jac_trial);
@@ -216,6 +251,21 @@ void attempt_start(const Robot& robot, const IkRequest& request, int k, IkWorksp
   random_configuration(robot, rng, ws.q);
 }
 
+/// The joint bounds, and the middle and scale the centring pulls with.
+void prepare_bounds(const Robot& robot, IkWorkspace& ws) {
+  detail::joint_bounds(robot, ws.lower, ws.upper);
+  const auto n = ws.lower.size();
+  ws.mid.resize(n);
+  ws.centring_scale.resize(n);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const bool continuous = std::isinf(ws.lower[k]);
+    const bool prismatic = robot.joints()[static_cast<std::size_t>(k)].type == JointType::prismatic;
+    const double half = 0.5 * (ws.upper[k] - ws.lower[k]);
+    ws.mid[k] = continuous ? 0.0 : 0.5 * (ws.lower[k] + ws.upper[k]);
+    ws.centring_scale[k] = continuous || !(half > 0) ? 0.0 : prismatic ? 1.0 / std::numbers::pi : 1.0 / half;
+  }
+}
+
 LmProblem make_problem(const Robot& robot, const IkRequest& request, const LmOptions& options,
                        Clock::time_point start) {
   return {robot,
@@ -223,6 +273,7 @@ LmProblem make_problem(const Robot& robot, const IkRequest& request, const LmOpt
           options,
           request.weights.cwiseSqrt(),
           (request.weights.array() != 1.0).any(),
+          robot.dof() > static_cast<std::size_t>((request.weights.array() > 0.0).count()),
           detail::Deadline::after(start, request.time_budget_s),
           nullptr};
 }
@@ -245,7 +296,7 @@ IkResult LmSolver::solve(const Robot& robot, const IkRequest& request, IkWorkspa
 IkResult LmSolver::solve_serial(const Robot& robot, const IkRequest& request, IkWorkspace& ws) const {
   const auto start = Clock::now();
   if (!detail::request_is_valid(robot, request)) return detail::invalid_result(robot, request, start);
-  detail::joint_bounds(robot, ws.lower, ws.upper);
+  prepare_bounds(robot, ws);
   const LmProblem p = make_problem(robot, request, options_, start);
   const bool beyond = detail::beyond_reach(robot, request);
   const int max_attempts = beyond ? 4 : std::numeric_limits<int>::max();
@@ -259,7 +310,7 @@ IkResult LmSolver::solve_serial(const Robot& robot, const IkRequest& request, Ik
   while (!done && attempts < max_attempts && iterations < request.max_iterations) {
     attempt_start(robot, request, attempts, ws);
     const int cap = std::min(options_.max_iterations_per_attempt, request.max_iterations - iterations);
-    const AttemptResult a = run_attempt(p, ws, cap, request.trace, iterations);
+    const AttemptResult a = run_attempt(p, ws, cap, request.trace, iterations, attempts);
     ++attempts;
     // An attempt that fails at once still uses budget, so a request that is non-finite everywhere ends.
     iterations += std::max(a.iterations, 1);
@@ -318,7 +369,7 @@ IkResult LmSolver::solve_racing(const Robot& robot, const IkRequest& request, Ik
   JointVector best_q = robot.mid_configuration();
 
   auto worker = [&](IkWorkspace& w) {
-    detail::joint_bounds(robot, w.lower, w.upper);
+    prepare_bounds(robot, w);
     while (true) {
       const int k = next.fetch_add(1);
       if (k >= max_attempts || k > winner.load() || iterations.load() >= request.max_iterations) return;
@@ -326,7 +377,7 @@ IkResult LmSolver::solve_racing(const Robot& robot, const IkRequest& request, Ik
       attempt_start(robot, request, k, w);
       const int cap =
           std::min(options_.max_iterations_per_attempt, std::max(0, request.max_iterations - iterations.load()));
-      const AttemptResult a = run_attempt(p, w, cap, nullptr, 0);
+      const AttemptResult a = run_attempt(p, w, cap, nullptr, 0, k);
       iterations.fetch_add(std::max(a.iterations, 1));  // an attempt that fails at once still uses budget
       std::lock_guard lock(mutex);
       if (a.end == AttemptEnd::converged) {

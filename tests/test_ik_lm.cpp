@@ -243,3 +243,68 @@ TEST(Lm, TraceRecordsEveryIteration) {
   EXPECT_EQ(static_cast<int>(trace.size()), r.iterations);
   EXPECT_LT(trace.back().position_error, trace.front().position_error);
 }
+
+namespace {
+
+struct FirstAttemptStats {
+  int first_attempt = 0;  ///< solves that converged in their first attempt
+  long iterations = 0;
+  int converged = 0;
+};
+
+FirstAttemptStats random_seed_solves(const Robot& robot, const LmSolver& solver, int n) {
+  IkWorkspace ws(robot);
+  Rng rng(303);
+  FirstAttemptStats s;
+  for (int i = 0; i < n; ++i) {
+    Eigen::VectorXd q_true;
+    random_configuration(robot, rng, q_true);
+    IkRequest req = request_for(fk(robot, q_true), static_cast<std::uint64_t>(i));
+    random_configuration(robot, rng, req.seed);
+    const IkResult r = solver.solve(robot, req, ws);
+    s.converged += r.ok() ? 1 : 0;
+    s.first_attempt += (r.ok() && r.attempts == 1) ? 1 : 0;
+    s.iterations += r.iterations;
+  }
+  return s;
+}
+
+}  // namespace
+
+// The null-space centring only acts on redundant tasks: a 6-DoF arm on a full pose is untouched.
+TEST(Lm, CentringLeavesNonRedundantSolvesBitIdentical) {
+  const Robot robot = io::load_robot("puma560");
+  LmOptions off;
+  off.centring = 0;
+  const LmSolver with{LmOptions{}}, without{off};
+  IkWorkspace ws(robot);
+  Rng rng(17);
+  for (int i = 0; i < 50; ++i) {
+    Eigen::VectorXd q_true;
+    random_configuration(robot, rng, q_true);
+    IkRequest req = request_for(fk(robot, q_true), static_cast<std::uint64_t>(i));
+    random_configuration(robot, rng, req.seed);
+    const IkResult a = with.solve(robot, req, ws), b = without.solve(robot, req, ws);
+    ASSERT_EQ(a.iterations, b.iterations) << "target " << i;
+    ASSERT_EQ(a.q, b.q) << "target " << i;
+  }
+}
+
+// On the 7-DoF arms, pulling towards the middle of the limits in the first attempt makes that
+// attempt succeed more often from random seeds (measured on these targets: panda 157 -> 224 of 300,
+// iiwa7 216 -> 260; iterations -18 to -21 %).
+TEST(Lm, CentringHelpsRedundantArmsFromRandomSeeds) {
+  for (const char* name : {"panda", "iiwa7"}) {
+    const Robot robot = io::load_robot(name);
+    LmOptions off;
+    off.centring = 0;
+    const FirstAttemptStats with = random_seed_solves(robot, LmSolver{}, 300);
+    const FirstAttemptStats without = random_seed_solves(robot, LmSolver{off}, 300);
+    EXPECT_EQ(with.converged, 300) << name;
+    EXPECT_EQ(without.converged, 300) << name;
+    EXPECT_GT(with.first_attempt, without.first_attempt + 30) << name;
+    EXPECT_LT(with.iterations, without.iterations) << name;
+    std::printf("%s: first attempt %d -> %d of 300, iterations %ld -> %ld\n", name, without.first_attempt,
+                with.first_attempt, without.iterations, with.iterations);
+  }
+}

@@ -1,0 +1,58 @@
+// The inline sincos of the kinematics against libm.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <random>
+
+#include "fast_sincos.hpp"
+
+namespace {
+
+double ulps_of_one(double a, double b) { return std::abs(a - b) / std::numeric_limits<double>::epsilon(); }
+
+void expect_close_to_libm(double x, double& worst) {
+  double s = 0, c = 0;
+  dhik::detail::sincos(x, s, c);
+  const double es = ulps_of_one(s, std::sin(x)), ec = ulps_of_one(c, std::cos(x));
+  worst = std::max({worst, es, ec});
+  ASSERT_LE(es, 2.0) << "sin(" << x << ")";
+  ASSERT_LE(ec, 2.0) << "cos(" << x << ")";
+}
+
+}  // namespace
+
+TEST(FastSincos, MatchesLibmOverJointAngles) {
+  std::mt19937_64 gen(5);
+  double worst = 0;
+  for (const double range : {std::numbers::pi / 4, 4.0, 50.0, 1e5}) {
+    std::uniform_real_distribution<double> u(-range, range);
+    for (int i = 0; i < 200000; ++i) expect_close_to_libm(u(gen), worst);
+  }
+  EXPECT_LT(worst, 2.0);
+  ::testing::Test::RecordProperty("worst_ulps", std::to_string(worst));
+}
+
+TEST(FastSincos, QuadrantEdgesAndSpecialValues) {
+  double worst = 0;
+  for (int k = -400; k <= 400; ++k) {
+    const double edge = k * std::numbers::pi / 4;
+    for (const double x : {std::nextafter(edge, -1e9), edge, std::nextafter(edge, 1e9)}) expect_close_to_libm(x, worst);
+  }
+  for (const double x : {0.0, -0.0, 1e-300, -1e-300, 5e-324, 1e5, -1e5}) expect_close_to_libm(x, worst);
+  double s = 0, c = 0;
+  dhik::detail::sincos(-0.0, s, c);  // the sign of a zero sine is not kept (no use to kinematics)
+  EXPECT_EQ(s, 0.0);
+  EXPECT_EQ(c, 1.0);
+  // Outside the fast range libm answers, bit for bit.
+  for (const double x : {1e5 + 1, -3e7, 1e300}) {
+    dhik::detail::sincos(x, s, c);
+    EXPECT_EQ(s, std::sin(x));
+    EXPECT_EQ(c, std::cos(x));
+  }
+  dhik::detail::sincos(std::numeric_limits<double>::infinity(), s, c);
+  EXPECT_TRUE(std::isnan(s) && std::isnan(c));
+  dhik::detail::sincos(std::numeric_limits<double>::quiet_NaN(), s, c);
+  EXPECT_TRUE(std::isnan(s) && std::isnan(c));
+}
