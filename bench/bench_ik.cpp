@@ -40,6 +40,7 @@ int main(int argc, char** argv) try {
   app.add_option("--down", args.lm.damping_decrease, "LM: damping factor after an accepted step");
   app.add_option("--up", args.lm.damping_increase, "LM: damping factor after a rejected step");
   app.add_option("--stall", args.lm.stall_iterations, "LM: restart after this many iterations without progress");
+  app.add_option("--progress", args.lm.progress_ratio, "LM: progress means error^2 fell below this ratio");
   app.add_option("--per-attempt", args.lm.max_iterations_per_attempt, "LM: iterations per attempt");
   app.add_option("--centring", args.lm.centring, "LM: null-space pull to the middle of the limits (redundant tasks)");
   CLI11_PARSE(app, argc, argv);

@@ -93,13 +93,13 @@ struct LmOptions {
   double damping_decrease = 0.6;        ///< c is multiplied by this after an accepted step
   double damping_increase = 4.0;        ///< and by this after a rejected one
   double damping_bias = 1e-9;           ///< keeps the damped system regular at singular poses
-  int stall_iterations = 4;             ///< restart after this many iterations without progress
+  int stall_iterations = 3;             ///< restart after this many iterations without progress
+  double progress_ratio = 0.9;          ///< "progress" means error^2 fell below this ratio
   /// Redundant tasks (more joints than weighted task components): in the first attempt, a
   /// null-space motion pulls the joints towards the middle of their limits, z_k = -centring *
   /// (q_k - mid_k) / half-range_k (prismatic: / pi instead, in metres), scaled by min(1, |error|)
   /// and by the damping, so it fades out as the attempt converges. 0 switches it off.
   double centring = 2.0;
-  double progress_ratio = 0.999;  ///< "progress" means error^2 fell below this ratio
   /// Restarts race on this many threads (1 = serial in the caller). The first converged wins.
   int threads = 1;
   /// With threads > 1: wait for lower-numbered attempts so that the result depends only on the
