@@ -6,13 +6,16 @@
 
 namespace dhik {
 
+std::size_t batch_threads(const BatchOptions& options, std::size_t requests) {
+  const std::size_t cores = std::max(1u, std::thread::hardware_concurrency());
+  return std::clamp<std::size_t>(options.threads > 0 ? static_cast<std::size_t>(options.threads) : cores, 1,
+                                 std::max<std::size_t>(1, requests));
+}
+
 std::vector<IkResult> solve_batch(const Solver& solver, const Robot& robot, std::span<const IkRequest> requests,
                                   const BatchOptions& options) {
   std::vector<IkResult> results(requests.size());
-  const std::size_t cores = std::max(1u, std::thread::hardware_concurrency());
-  const std::size_t threads =
-      std::clamp<std::size_t>(options.threads > 0 ? static_cast<std::size_t>(options.threads) : cores, 1,
-                              std::max<std::size_t>(1, requests.size()));
+  const std::size_t threads = batch_threads(options, requests.size());
   constexpr std::size_t chunk = 16;
   std::atomic<std::size_t> next{0}, done{0};
   auto work = [&](bool reports) {

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include <fstream>
 
 #include "test_support.hpp"
@@ -61,6 +63,15 @@ TEST(RobotFile, MalformedYamlNamesTheLine) {
   EXPECT_EQ(e.context().file, "bad.yaml");
   ASSERT_TRUE(e.context().line.has_value());
   EXPECT_NE(std::string(e.what()).find("malformed YAML"), std::string::npos);
+}
+
+// yaml-cpp quotes the offending byte raw; a NUL must not cut what() short (fuzzing finding 5).
+TEST(RobotFile, ANulByteInTheInputDoesNotCutTheMessage) {
+  const Error e = error_of(std::string("name: \"a\\") + '\0' + "\"\n");
+  const std::string what = e.what();
+  EXPECT_EQ(what.size(), std::strlen(e.what()));
+  EXPECT_NE(what.find("unknown escape character: \\0"), std::string::npos) << what;
+  EXPECT_EQ(e.message().find('\0'), std::string::npos);
 }
 
 TEST(RobotFile, MissingFieldNamesJointFieldAndLine) {

@@ -19,7 +19,8 @@ struct IkArgs {
   std::uint64_t seed = 0;
   std::string trace, targets, out, format;
   bool json = false, position_only = false, keep_going = false, deterministic = false;
-  int batch_threads = 0;
+  int batch_threads = 0;       // --batch-threads (an older spelling of --threads with --targets)
+  bool threads_given = false;  // --threads on the command line
 };
 
 IkRequest base_request(const Robot& r, const IkArgs& a) {
@@ -72,7 +73,7 @@ void write_output(const std::string& path, const std::string& content) {
     std::fwrite(content.data(), 1, content.size(), stdout);
     return;
   }
-  io::write_file_atomically(path, content);
+  write_file_uninterrupted(path, content);
 }
 
 std::string trace_csv(const Robot& r, const std::vector<TraceRow>& rows) {
@@ -94,7 +95,7 @@ int run_single(const IkArgs& a) {
   if (!a.trace.empty()) req.trace = &trace;
   const auto solver = make_solver(a.solver);
   const IkResult res = solver->solve(r, req);
-  if (!a.trace.empty()) io::write_file_atomically(a.trace, trace_csv(r, trace));
+  if (!a.trace.empty()) write_file_uninterrupted(a.trace, trace_csv(r, trace));
   const Units& u = r.units();
   const Eigen::VectorXd q = io::to_robot_units(r, res.q);
   if (a.json) {
@@ -143,7 +144,7 @@ int run_batch(const IkArgs& a) {
   single.threads = 1;  // the batch uses the cores across targets
   const auto solver = make_solver(single);
   BatchOptions opts;
-  opts.threads = a.batch_threads;
+  opts.threads = a.threads_given ? a.solver.threads : a.batch_threads;  // 0: all cores
   const bool show_progress = rows.size() >= 10000 && isatty(STDERR_FILENO);
   std::size_t last = 0;
   if (show_progress)
@@ -167,8 +168,8 @@ int run_batch(const IkArgs& a) {
   std::string format = a.format;
   if (format.empty()) format = a.out.size() > 5 && a.out.ends_with(".json") ? "json" : "csv";
   write_output(a.out, format == "json" ? io::results_json(r, rows, results) : io::results_csv(r, rows, results));
-  fmt::print(stderr, "dhik: {} targets, {} converged, {} not converged, {} unreadable\n", rows.size(), ok,
-             rows.size() - ok - bad, bad);
+  fmt::print(stderr, "dhik: {} targets, {} converged, {} not converged, {} unreadable ({} threads)\n", rows.size(), ok,
+             rows.size() - ok - bad, bad, batch_threads(opts, requests.size()));
   if (bad > 0) return kExitBadInput;
   return ok == rows.size() ? kExitOk : kExitNotConverged;
 }
@@ -194,11 +195,14 @@ void add_ik(CLI::App& app, Outcome& out) {
   cmd->add_option("--budget-ms", a->budget_ms,
                   "Time budget per solve in ms (default 5 for lm, 2000 for the paper's solvers; 0 = none)");
   cmd->add_option("--max-iterations", a->max_iterations, "Iteration budget per solve");
-  cmd->add_option("--threads", a->solver.threads,
-                  "Single pose: threads for the solver (lm: racing restarts; parallel: candidates)")
-      ->check(CLI::Range(1, 256));
-  cmd->add_option("--batch-threads", a->batch_threads, "Targets file: worker threads (default: all cores)")
-      ->check(CLI::Range(0, 256));
+  auto* threads = cmd->add_option("--threads", a->solver.threads,
+                                  "Single pose: threads for the solver (lm: racing restarts; parallel: candidates). "
+                                  "Targets file: worker threads across the targets (default: all cores)")
+                      ->check(CLI::Range(1, 256));
+  auto* batch_threads =
+      cmd->add_option("--batch-threads", a->batch_threads, "Targets file: the same as --threads (0: all cores)")
+          ->check(CLI::Range(0, 256));
+  threads->excludes(batch_threads);
   cmd->add_option("--seed", a->seed, "Random seed: the same seed gives the same result");
   cmd->add_option("--weights", a->weights, "Weights of (vx vy vz wx wy wz); 0 masks a component")->expected(6);
   cmd->add_flag("--position-only", a->position_only, "Ignore the orientation");
@@ -208,8 +212,9 @@ void add_ik(CLI::App& app, Outcome& out) {
       ->check(CLI::IsMember({"csv", "json"}));
   cmd->add_flag("--keep-going", a->keep_going, "Targets file: solve the readable rows and report the bad ones");
   cmd->add_flag("--json", a->json, "Print JSON");
-  cmd->callback([a, &out] {
+  cmd->callback([a, &out, threads] {
     if (!a->targets.empty()) {
+      a->threads_given = threads->count() > 0;
       out.exit_code = run_batch(*a);
       return;
     }

@@ -217,7 +217,7 @@ void add_paper(CLI::App& app, Outcome& /*out*/) {
       for (const bool is_tight : {false, true}) {
         const Solvers& s = is_tight ? tight : loose;
         Stats st;
-        Rng rng(derive_seed(a->seed, std::hash<std::string>{}(h.robot) & 0xffff));
+        Rng rng(derive_seed(a->seed, seed_from_text(h.robot)));
         for (int t = 0; t < h.trials; ++t) {
           Eigen::VectorXd q;
           random_configuration(r, rng, q);

@@ -1,8 +1,21 @@
 #include "common.hpp"
 
 #include <fmt/format.h>
+#include <signal.h>
 
 namespace dhik::cli {
+
+void write_file_uninterrupted(const std::string& path, const std::string& content) {
+  sigset_t held, previous;
+  sigemptyset(&held);
+  for (const int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&held, sig);
+  pthread_sigmask(SIG_BLOCK, &held, &previous);
+  struct Restore {  // also when the write throws
+    sigset_t* mask;
+    ~Restore() { pthread_sigmask(SIG_SETMASK, mask, nullptr); }
+  } restore{&previous};
+  io::write_file_atomically(path, content);
+}
 
 Eigen::VectorXd joints_from_cli(const Robot& robot, const std::vector<double>& values, const std::string& option) {
   if (values.size() != robot.dof())

@@ -36,6 +36,10 @@ nlohmann::ordered_json units_json(const Robot& robot);
 /// Pose as the robot's units: position, abc, quaternion, matrix.
 nlohmann::ordered_json pose_json(const Robot& robot, const Transform& pose);
 
+/// io::write_file_atomically with SIGINT, SIGTERM and SIGHUP held back until the file is in place:
+/// an interrupt mid-write then ends the program after the rename, leaving no temporary file behind.
+void write_file_uninterrupted(const std::string& path, const std::string& content);
+
 /// Formats numbers with a fixed precision, separated by spaces.
 std::string join(const Eigen::VectorXd& v, int precision = 4);
 

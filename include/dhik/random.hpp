@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numbers>
+#include <string_view>
 
 namespace dhik {
 
@@ -21,6 +22,16 @@ constexpr std::uint64_t splitmix64(std::uint64_t& state) noexcept {
 constexpr std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t index) noexcept {
   std::uint64_t s = seed ^ (index * 0xD1B54A32D192ED03ull + 0x8CB92BA72F3D8DD7ull);
   return splitmix64(s);
+}
+
+/// A seed from a text (FNV-1a, 64 bits): the same on every platform, unlike std::hash.
+constexpr std::uint64_t seed_from_text(std::string_view text) noexcept {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (const char c : text) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 0x100000001b3ull;
+  }
+  return h;
 }
 
 class Rng {
