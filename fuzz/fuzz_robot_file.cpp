@@ -16,13 +16,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     robot = io::parse_robot_yaml(text, "fuzz.yaml");
   } catch (const Error& e) {
-    // The message must be usable: non-empty, and what() carries it (unless an echoed input byte is
-    // a NUL, which cuts the C string what() short: a cosmetic finding noted in FUZZING.md).
+    // The message must be usable: non-empty, and what() carries it whole (echoed NUL bytes are
+    // written as \0, so the C string is not cut short: FUZZING.md finding 5).
     DHIK_FUZZ_CHECK(!e.message().empty());
-    const auto& c = e.context();
-    const std::string all = c.file + c.field + c.value + e.message();
-    const bool nul = all.find('\0') != std::string::npos;
-    if (!nul) DHIK_FUZZ_CHECK(std::string(e.what()).find(e.message()) != std::string::npos);
+    DHIK_FUZZ_CHECK(std::string(e.what()).find(e.message()) != std::string::npos);
     return 0;
   }
   DHIK_FUZZ_CHECK(robot->dof() >= 1 && robot->dof() <= kMaxJoints);

@@ -4,6 +4,20 @@
 
 namespace dhik {
 namespace {
+/// Messages echo input bytes (yaml-cpp quotes offending characters raw); a NUL would cut the C
+/// string what() short, so it is written as \0.
+std::string printable(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    if (c == '\0')
+      out += "\\0";
+    else
+      out += c;
+  }
+  return out;
+}
+
 std::string describe(const ErrorContext& c, const std::string& message) {
   std::string out;
   if (!c.file.empty()) {
@@ -15,12 +29,12 @@ std::string describe(const ErrorContext& c, const std::string& message) {
   if (!c.field.empty()) out += fmt::format("field '{}': ", c.field);
   out += message;
   if (!c.value.empty()) out += fmt::format(" (value: {})", c.value);
-  return out;
+  return printable(out);
 }
 }  // namespace
 
 Error::Error(ErrorContext context, const std::string& message)
-    : std::runtime_error(describe(context, message)), context_(std::move(context)), message_(message) {}
+    : std::runtime_error(describe(context, message)), context_(std::move(context)), message_(printable(message)) {}
 
 Error Error::with_location(const std::string& file, std::optional<int> line) const {
   ErrorContext c = context_;

@@ -202,32 +202,19 @@ class Reader {
 
 }  // namespace
 
-/// yaml-cpp quotes offending characters raw; a NUL would cut what() short.
-std::string printable(const std::string& text) {
-  std::string out;
-  out.reserve(text.size());
-  for (const char c : text) {
-    if (c == '\0')
-      out += "\\0";
-    else
-      out += c;
-  }
-  return out;
-}
-
 Robot parse_robot_yaml(const std::string& text, const std::string& file) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw Error(ErrorContext{file, e.mark.line >= 0 ? std::optional<int>(e.mark.line + 1) : std::nullopt, {}, {}, {}},
-                fmt::format("malformed YAML: {}", printable(e.msg)));
+                fmt::format("malformed YAML: {}", e.msg));
   }
   try {
     return Reader(file).read(root);
   } catch (const YAML::Exception& e) {  // yaml-cpp's own conversion errors, should any slip through
     throw Error(ErrorContext{file, e.mark.line >= 0 ? std::optional<int>(e.mark.line + 1) : std::nullopt, {}, {}, {}},
-                fmt::format("invalid robot description: {}", printable(e.msg)));
+                fmt::format("invalid robot description: {}", e.msg));
   }
 }
 
