@@ -42,6 +42,9 @@ int main(int argc, char** argv) try {
   app.add_option("--stall", args.lm.stall_iterations, "LM: restart after this many iterations without progress");
   app.add_option("--progress", args.lm.progress_ratio, "LM: progress means error^2 fell below this ratio");
   app.add_option("--per-attempt", args.lm.max_iterations_per_attempt, "LM: iterations per attempt");
+  app.add_option("--threads", args.lm.threads, "LM: racing restarts on this many threads (1: serial)");
+  app.add_option("--race-after", args.lm.race_after_us, "LM racing: helpers join after this many us");
+  app.add_flag("!--first-wins", args.lm.deterministic, "LM racing: the first converged attempt wins");
   app.add_option("--centring", args.lm.centring, "LM: null-space pull to the middle of the limits (redundant tasks)");
   CLI11_PARSE(app, argc, argv);
   fmt::print("bench_ik: dhik LmSolver, N = {}, budget {} ms, success = 1e-6 m and 1e-6 rad within limits\n", args.n,

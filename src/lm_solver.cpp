@@ -2,6 +2,7 @@
 #include <array>
 #include <atomic>
 #include <limits>
+#include <memory>
 #include <mutex>
 #include <numbers>
 #include <thread>
@@ -29,11 +30,111 @@ const char* to_string(IkStatus status) noexcept {
   return "unknown";
 }
 
+namespace detail {
+
+/// The helper threads of racing solves. Each helper has its own IkWorkspace and sleeps until it is
+/// offered a job: a function pointer and a context on the caller's stack, so handing one over
+/// allocates nothing. A helper that wakes too late finds its offer withdrawn and sleeps again, so
+/// the caller never waits for a wake-up, only for a helper that is running the job.
+class RacePool {
+ public:
+  using Job = void (*)(void* context, IkWorkspace& ws);
+
+  RacePool(const Robot& robot, int helpers) : dof_(robot.dof()), helpers_(static_cast<std::size_t>(helpers)) {
+    for (auto& h : helpers_) h.ws = std::make_unique<IkWorkspace>(robot);
+    for (auto& h : helpers_) h.thread = std::thread([this, &h] { loop(h); });
+  }
+  RacePool(const RacePool&) = delete;
+  RacePool& operator=(const RacePool&) = delete;
+  ~RacePool() {
+    stop_.store(true, std::memory_order_release);
+    generation_.fetch_add(1, std::memory_order_acq_rel);
+    generation_.notify_all();
+    for (auto& h : helpers_) h.thread.join();
+  }
+
+  [[nodiscard]] bool fits(const Robot& robot, int helpers) const {
+    return robot.dof() == dof_ && static_cast<std::size_t>(helpers) == helpers_.size();
+  }
+  /// Offers the job to every helper and returns at once. finish() must follow before the next offer.
+  void offer(Job job, void* context) {
+    job_ = job;
+    context_ = context;
+    for (auto& h : helpers_) h.state.store(kOffered, std::memory_order_release);
+    generation_.fetch_add(1, std::memory_order_acq_rel);
+    generation_.notify_all();
+  }
+  /// Withdraws the offer from helpers that have not taken it, and waits for those that have.
+  void finish() {
+    for (auto& h : helpers_) {
+      int expected = kOffered;
+      if (h.state.compare_exchange_strong(expected, kIdle, std::memory_order_acq_rel)) continue;
+      for (int s = h.state.load(std::memory_order_acquire); s != kIdle; s = h.state.load(std::memory_order_acquire))
+        h.state.wait(s, std::memory_order_acquire);
+    }
+  }
+
+ private:
+  static constexpr int kIdle = 0, kOffered = 1, kRunning = 2;
+  struct Helper {
+    std::unique_ptr<IkWorkspace> ws;
+    std::thread thread;
+    std::atomic<int> state{kIdle};
+  };
+
+  void loop(Helper& h) {
+    unsigned seen = 0;
+    while (true) {
+      unsigned g = generation_.load(std::memory_order_acquire);
+      while (g == seen) {
+        generation_.wait(seen, std::memory_order_acquire);
+        g = generation_.load(std::memory_order_acquire);
+      }
+      seen = g;
+      if (stop_.load(std::memory_order_acquire)) return;
+      int expected = kOffered;
+      if (!h.state.compare_exchange_strong(expected, kRunning, std::memory_order_acq_rel)) continue;  // withdrawn
+      job_(context_, *h.ws);
+      h.state.store(kIdle, std::memory_order_release);
+      h.state.notify_all();
+    }
+  }
+
+  std::size_t dof_;
+  std::vector<Helper> helpers_;
+  std::atomic<unsigned> generation_{0};
+  std::atomic<bool> stop_{false};
+  Job job_ = nullptr;
+  void* context_ = nullptr;
+};
+
+}  // namespace detail
+
 IkWorkspace::IkWorkspace(const Robot& robot) : kin(robot) {
   const auto n = static_cast<Eigen::Index>(robot.dof());
   jacobian.resize(6, n);
   for (JointVector* v : {&q, &q_trial, &q_best, &step, &lower, &upper, &mid, &centring_scale}) v->setZero(n);
 }
+
+// A copy shares no threads: it starts its own helpers when it first races.
+IkWorkspace::IkWorkspace(const IkWorkspace& o)
+    : kin(o.kin),
+      jacobian(o.jacobian),
+      q(o.q),
+      q_trial(o.q_trial),
+      q_best(o.q_best),
+      step(o.step),
+      lower(o.lower),
+      upper(o.upper),
+      mid(o.mid),
+      centring_scale(o.centring_scale) {}
+IkWorkspace& IkWorkspace::operator=(const IkWorkspace& o) {
+  if (this != &o) *this = IkWorkspace(o);
+  return *this;
+}
+IkWorkspace::IkWorkspace(IkWorkspace&&) noexcept = default;
+IkWorkspace& IkWorkspace::operator=(IkWorkspace&&) noexcept = default;
+IkWorkspace::~IkWorkspace() = default;
 
 IkResult Solver::solve(const Robot& robot, const IkRequest& request) const {
   IkWorkspace ws(robot);
@@ -64,7 +165,10 @@ struct LmProblem {
   bool weighted;   ///< some weight differs from 1
   bool redundant;  ///< more joints than task components with a weight
   detail::Deadline deadline;
-  const std::atomic<bool>* cancel = nullptr;  ///< racing: another attempt already won
+  /// Racing: the number of the winning attempt so far (INT_MAX: none). An attempt stops when a
+  /// lower-numbered one has won, or, when any_winner_stops, when any has.
+  const std::atomic<int>* winner = nullptr;
+  bool any_winner_stops = false;
 };
 
 inline Vector6 weighted_error(const LmProblem& p, const Transform& pose) {
@@ -173,6 +277,13 @@ inline void damped_step(const Jacobian& jac, const Vector6& sqrt_w, bool weighte
   }
 }
 
+/// Racing: whether attempt k can no longer win.
+inline bool beaten(const LmProblem& p, int k) {
+  if (!p.winner) return false;
+  const int w = p.winner->load(std::memory_order_relaxed);
+  return p.any_winner_stops ? w != std::numeric_limits<int>::max() : w < k;
+}
+
 /// Runs Levenberg-Marquardt from ws.q; leaves the final configuration in ws.q.
 AttemptResult run_attempt(const LmProblem& p, IkWorkspace& ws, int max_iterations, std::vector<TraceRow>* trace,
                           int trace_offset, int attempt) {
@@ -192,8 +303,7 @@ AttemptResult run_attempt(const LmProblem& p, IkWorkspace& ws, int max_iteration
   int it = 0;
   for (; it < max_iterations; ++it) {
     if (converged(p, ew)) return {AttemptEnd::converged, it, e2};
-    if ((it & 3) == 3 && (p.deadline.passed() || (p.cancel && p.cancel->load(std::memory_order_relaxed))))
-      return {AttemptEnd::out_of_budget, it, e2};
+    if ((it & 3) == 3 && (p.deadline.passed() || beaten(p, attempt))) return {AttemptEnd::out_of_budget, it, e2};
     const double lambda = c * e2 + o.damping_bias;
     // Centring: only in the first attempt (later starts are spread on purpose), scaled down with the
     // error (it must not hold the last digits back) and with the damping (rejected steps shrink it).
@@ -275,7 +385,8 @@ LmProblem make_problem(const Robot& robot, const IkRequest& request, const LmOpt
           (request.weights.array() != 1.0).any(),
           robot.dof() > static_cast<std::size_t>((request.weights.array() > 0.0).count()),
           detail::Deadline::after(start, request.time_budget_s),
-          nullptr};
+          nullptr,
+          false};
 }
 
 /// Unreachable needs evidence: the target is beyond reach, or at least two attempts ran until they
@@ -352,29 +463,46 @@ IkResult LmSolver::solve_racing(const Robot& robot, const IkRequest& request, Ik
   if (!detail::request_is_valid(robot, request)) return detail::invalid_result(robot, request, start);
   const bool beyond = detail::beyond_reach(robot, request);
   const int max_attempts = beyond ? 4 : std::numeric_limits<int>::max();
-  LmProblem p = make_problem(robot, request, options_, start);
-  std::atomic<bool> cancel{false};
-  p.cancel = options_.deterministic ? nullptr : &cancel;
+  const int helpers = options_.threads - 1;
+  if (!ws.race || !ws.race->fits(robot, helpers)) {
+    ws.race.reset();  // its threads first, then the new ones
+    ws.race = std::make_unique<detail::RacePool>(robot, helpers);
+  }
 
   // Attempts are numbered; each takes the next number. In deterministic mode the winner is the
   // lowest-numbered converged attempt, so attempts above a converged one stop, lower ones finish.
+  // Otherwise the first to converge wins and every other stops.
   std::atomic<int> next{0};
   std::atomic<int> winner{std::numeric_limits<int>::max()};
-  std::atomic<int> iterations{0};
+  std::atomic<int> iterations{0}, attempts_run{0};
+  LmProblem p = make_problem(robot, request, options_, start);
+  p.winner = &winner;
+  p.any_winner_stops = !options_.deterministic;
   std::mutex mutex;
   double best_e2 = INFINITY;
   int best_k = -1;
   bool all_stalled = true, time_out = false;
   int stalled = 0;
-  JointVector best_q = robot.mid_configuration();
+  JointVector best_q;
+  mid_configuration(robot, best_q);
 
-  auto worker = [&](IkWorkspace& w) {
+  // The caller and the helpers run the same loop. The caller hands it to the helpers once
+  // race_after_us has passed, at the start of an attempt.
+  void* self = nullptr;
+  detail::RacePool::Job helper_job = nullptr;
+  bool helpers_started = false;
+  const auto race_after = std::chrono::duration<double, std::micro>(options_.race_after_us);
+  auto worker = [&](IkWorkspace& w, bool caller) {
     prepare_bounds(robot, w);
     while (true) {
+      if (caller && !helpers_started && Clock::now() - start >= race_after) {
+        ws.race->offer(helper_job, self);
+        helpers_started = true;
+      }
       const int k = next.fetch_add(1);
-      if (k >= max_attempts || k > winner.load() || iterations.load() >= request.max_iterations) return;
-      if (!options_.deterministic && cancel.load()) return;
+      if (k >= max_attempts || beaten(p, k) || iterations.load() >= request.max_iterations) return;
       attempt_start(robot, request, k, w);
+      attempts_run.fetch_add(1);
       const int cap =
           std::min(options_.max_iterations_per_attempt, std::max(0, request.max_iterations - iterations.load()));
       const AttemptResult a = run_attempt(p, w, cap, nullptr, 0, k);
@@ -386,8 +514,7 @@ IkResult LmSolver::solve_racing(const Robot& robot, const IkRequest& request, Ik
           best_q = w.q;
           best_k = k;
         }
-        cancel.store(true);
-      } else {
+      } else if (!beaten(p, k)) {  // an attempt stopped because another won says nothing
         if (a.end == AttemptEnd::iteration_cap && cap == options_.max_iterations_per_attempt) all_stalled = false;
         if (a.end == AttemptEnd::stalled) ++stalled;
         if (a.end == AttemptEnd::out_of_budget) time_out = true;
@@ -404,13 +531,11 @@ IkResult LmSolver::solve_racing(const Robot& robot, const IkRequest& request, Ik
       }
     }
   };
-
-  std::vector<std::unique_ptr<IkWorkspace>> spaces;
-  std::vector<std::thread> threads;
-  for (int t = 1; t < options_.threads; ++t) spaces.push_back(std::make_unique<IkWorkspace>(robot));
-  for (auto& s : spaces) threads.emplace_back(worker, std::ref(*s));
-  worker(ws);
-  for (auto& t : threads) t.join();
+  using Worker = decltype(worker);
+  self = &worker;
+  helper_job = [](void* context, IkWorkspace& hw) { (*static_cast<Worker*>(context))(hw, false); };
+  worker(ws, true);
+  if (helpers_started) ws.race->finish();
 
   IkResult result;
   const bool ok = winner.load() != std::numeric_limits<int>::max();
@@ -419,7 +544,7 @@ IkResult LmSolver::solve_racing(const Robot& robot, const IkRequest& request, Ik
          : (best_k < 0 ? IkStatus::non_finite : final_status(false, all_stalled, stalled, beyond, time_out));
   result.q = best_q;
   result.iterations = iterations.load();
-  result.attempts = std::min(next.load(), max_attempts);
+  result.attempts = attempts_run.load();  // begun, including those stopped because another won
   detail::finish_result(robot, request, result, start);
   return result;
 }

@@ -199,9 +199,9 @@ namespace {
 /// A reusable barrier that spins briefly, then sleeps: an iteration of Algorithm 2 lasts a few
 /// microseconds, less than a futex sleep and wake-up (std::barrier), but on a loaded machine
 /// spinning alone would burn the time slice that the other threads need.
-class SpinBarrier {
+class SpinThenWaitBarrier {
  public:
-  explicit SpinBarrier(int count) : count_(count), waiting_(count) {}
+  explicit SpinThenWaitBarrier(int count) : count_(count), waiting_(count) {}
   void arrive_and_wait() {
     const unsigned gen = generation_.load(std::memory_order_acquire);
     if (waiting_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
@@ -266,7 +266,7 @@ IkResult ParallelSolver::solve(const Robot& robot, const IkRequest& request, IkW
     s.score = std::isfinite(s.pose_vector_error) ? select(cand, request) : INFINITY;
   };
 
-  SpinBarrier sync(threads);
+  SpinThenWaitBarrier sync(threads);
   std::vector<std::thread> workers;
   for (int t = 1; t < threads; ++t) {
     workers.emplace_back([&, t] {

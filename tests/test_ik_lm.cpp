@@ -181,28 +181,41 @@ TEST(Lm, DeterministicForASeed) {
 TEST(Lm, RacingRestartsAreDeterministicWhateverTheThreadCount) {
   const Robot robot = io::load_robot("panda");
   Rng rng(9);
-  LmOptions o1, o2, o4;
+  LmOptions o1, o2, o4, late;
   o2.threads = 2;
   o4.threads = 4;
+  o2.race_after_us = o4.race_after_us = 0;  // the helpers join every solve at once
+  late.threads = 2;                         // the default: they join after 20 us
+  IkWorkspace shared(robot);                // its helpers are rebuilt when the thread count changes
+  IkWorkspace reused(robot);                // and reused when it does not
   for (int i = 0; i < 20; ++i) {
     Eigen::VectorXd q;
     random_configuration(robot, rng, q);
     IkRequest req = request_for(fk(robot, q), 99 + static_cast<std::uint64_t>(i));
     random_configuration(robot, rng, req.seed);
     const IkResult a = LmSolver(o1).solve(robot, req);
-    const IkResult b = LmSolver(o2).solve(robot, req);
-    const IkResult c = LmSolver(o4).solve(robot, req);
-    ASSERT_TRUE(a.ok() && b.ok() && c.ok());
+    const IkResult b = LmSolver(o2).solve(robot, req, shared);
+    const IkResult c = LmSolver(o4).solve(robot, req, shared);
+    const IkResult d = LmSolver(late).solve(robot, req, reused);
+    ASSERT_TRUE(a.ok() && b.ok() && c.ok() && d.ok());
     EXPECT_EQ(a.q, b.q) << i;
     EXPECT_EQ(a.q, c.q) << i;
+    EXPECT_EQ(a.q, d.q) << i;
   }
   LmOptions fast;
   fast.threads = 2;
+  fast.race_after_us = 0;
   fast.deterministic = false;
-  Eigen::VectorXd q;
-  random_configuration(robot, rng, q);
-  const IkResult r = LmSolver(fast).solve(robot, request_for(fk(robot, q), 1));
-  EXPECT_TRUE(r.ok());
+  IkWorkspace ws(robot);
+  for (int i = 0; i < 50; ++i) {
+    Eigen::VectorXd q;
+    random_configuration(robot, rng, q);
+    IkRequest req = request_for(fk(robot, q), static_cast<std::uint64_t>(i));
+    random_configuration(robot, rng, req.seed);
+    const IkResult r = LmSolver(fast).solve(robot, req, ws);
+    ASSERT_TRUE(r.ok()) << i;
+    EXPECT_LE(pose_error(req.target, fk(robot, r.q)).position, 1e-6);
+  }
 }
 
 TEST(Lm, InvalidRequests) {

@@ -22,6 +22,23 @@ void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 using namespace dhik;
 
+namespace {
+/// 50 reachable targets with random seeds, iteration budgets only.
+std::vector<IkRequest> random_requests(const Robot& robot, std::uint64_t seed) {
+  Rng rng(seed);
+  std::vector<IkRequest> reqs(50);
+  for (auto& r : reqs) {
+    Eigen::VectorXd q;
+    random_configuration(robot, rng, q);
+    r.target = fk(robot, q);
+    random_configuration(robot, rng, r.seed);
+    r.time_budget_s = 0;
+    r.max_iterations = 3000;
+  }
+  return reqs;
+}
+}  // namespace
+
 TEST(NoAllocation, FkJacobianAndSerialSolves) {
   for (const std::string name : {"puma560", "iiwa7", "panda", "scara", "stanford"}) {
     const Robot robot = io::load_robot(name);
@@ -29,16 +46,7 @@ TEST(NoAllocation, FkJacobianAndSerialSolves) {
     IkWorkspace iws(robot);
     Jacobian jac;
     const LmSolver lm;
-    Rng rng(1);
-    std::vector<IkRequest> reqs(50);
-    for (auto& r : reqs) {
-      Eigen::VectorXd q;
-      random_configuration(robot, rng, q);
-      r.target = fk(robot, q);
-      random_configuration(robot, rng, r.seed);
-      r.time_budget_s = 0;
-      r.max_iterations = 3000;
-    }
+    const std::vector<IkRequest> reqs = random_requests(robot, 1);
     const Eigen::VectorXd q0 = reqs[0].seed;
     g_allocations = 0;
     g_counting = true;
@@ -53,4 +61,25 @@ TEST(NoAllocation, FkJacobianAndSerialSolves) {
     EXPECT_EQ(g_allocations.load(), 0) << name;
     EXPECT_TRUE(std::isfinite(sink));
   }
+}
+
+// Racing solves keep their helper threads in the workspace: the first one starts them, the
+// following ones allocate nothing.
+TEST(NoAllocation, RacingSolvesAfterTheFirst) {
+  const Robot robot = io::load_robot("panda");
+  IkWorkspace iws(robot);
+  LmOptions o;
+  o.threads = 2;
+  o.race_after_us = 0;  // the helper joins every solve
+  const LmSolver lm(o);
+  const std::vector<IkRequest> reqs = random_requests(robot, 2);
+  ASSERT_TRUE(lm.solve(robot, reqs[0], iws).ok());  // starts the helper
+  ASSERT_TRUE(iws.race);
+  g_allocations = 0;
+  g_counting = true;
+  int converged = 0;
+  for (const auto& r : reqs) converged += lm.solve(robot, r, iws).ok() ? 1 : 0;
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_EQ(converged, 50);
 }

@@ -62,14 +62,27 @@ struct IkResult {
   [[nodiscard]] bool ok() const noexcept { return status == IkStatus::converged; }
 };
 
+namespace detail {
+class RacePool;
+}
+
 /// Buffers for one solver call at a time, one robot. Make one per thread and reuse it.
+/// Racing LM solves (LmOptions::threads > 1) also keep their helper threads here, started on the
+/// first such solve and reused by the next ones; a copy gets its own (none until it races).
 class IkWorkspace {
  public:
   explicit IkWorkspace(const Robot& robot);
+  IkWorkspace(const IkWorkspace& other);
+  IkWorkspace& operator=(const IkWorkspace& other);
+  IkWorkspace(IkWorkspace&&) noexcept;
+  IkWorkspace& operator=(IkWorkspace&&) noexcept;
+  ~IkWorkspace();
+
   Workspace kin;
   Jacobian jacobian;
   JointVector q, q_trial, q_best, step, lower, upper;
-  JointVector mid, centring_scale;  ///< the middle of the limits, and 1 / half-range (0: continuous)
+  JointVector mid, centring_scale;         ///< the middle of the limits, and 1 / half-range (0: continuous)
+  std::unique_ptr<detail::RacePool> race;  ///< helper threads of racing solves, or none
 };
 
 class Solver {
@@ -101,7 +114,13 @@ struct LmOptions {
   /// and by the damping, so it fades out as the attempt converges. 0 switches it off.
   double centring = 2.0;
   /// Restarts race on this many threads (1 = serial in the caller). The first converged wins.
+  /// The helper threads live in the IkWorkspace and are reused, so only the first racing solve on
+  /// a workspace allocates.
   int threads = 1;
+  /// With threads > 1: the caller alone runs the attempts for this long, then the helpers join.
+  /// Most solves end within a few microseconds, sooner than a sleeping thread wakes up; the helpers
+  /// are for the hard ones. 0: they join at once.
+  double race_after_us = 20.0;
   /// With threads > 1: wait for lower-numbered attempts so that the result depends only on the
   /// seed, not on scheduling (slower). Serial solves are always deterministic.
   bool deterministic = true;

@@ -36,9 +36,9 @@ class Workspace {
   std::size_t dof;
 };
 
-/// base_T_tool at q (q in SI: rad for revolute joints, m for prismatic ones).
+/// base_T_tool at q (q in SI: rad for revolute joints, m for prismatic ones). Allocation-free.
 Transform fk(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q);
-/// Same, with no allocation; ws must have been made for this robot.
+/// The same; the workspace is not used (FK needs none), the overload matches fk_frames and fk_jacobian.
 Transform fk(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, Workspace& ws);
 /// base_T_tool, and every joint frame into ws.frames.
 Transform fk_frames(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, Workspace& ws);
