@@ -539,9 +539,15 @@ IkResult LmSolver::solve_racing(const Robot& robot, const IkRequest& request, Ik
 
   IkResult result;
   const bool ok = winner.load() != std::numeric_limits<int>::max();
-  result.status =
-      ok ? IkStatus::converged
-         : (best_k < 0 ? IkStatus::non_finite : final_status(false, all_stalled, stalled, beyond, time_out));
+  if (attempts_run.load() == 0) {  // no budget for any attempt: the start is the answer, as in a serial solve
+    attempt_start(robot, request, 0, ws);
+    best_q = ws.q;
+    result.status = request.max_iterations == 0 ? IkStatus::iteration_limit : IkStatus::time_limit;
+  } else {
+    result.status =
+        ok ? IkStatus::converged
+           : (best_k < 0 ? IkStatus::non_finite : final_status(false, all_stalled, stalled, beyond, time_out));
+  }
   result.q = best_q;
   result.iterations = iterations.load();
   result.attempts = attempts_run.load();  // begun, including those stopped because another won

@@ -555,6 +555,13 @@ TEST(HostileBugs, ZeroIterationBudgetReturnsTheSeedNotStaleState) {
   const IkResult res = lm.solve(r, req, ws);
   EXPECT_EQ(res.status, IkStatus::iteration_limit) << to_string(res.status);
   EXPECT_TRUE(res.q.isApprox(r.mid_configuration())) << res.q.transpose();
+  // The racing solver answers the same (it said non_finite before, having run no attempt).
+  LmOptions racing;
+  racing.threads = 2;
+  const IkResult raced = LmSolver(racing).solve(r, req, ws);
+  EXPECT_EQ(raced.status, IkStatus::iteration_limit) << to_string(raced.status);
+  EXPECT_TRUE(raced.q.isApprox(r.mid_configuration())) << raced.q.transpose();
+  EXPECT_EQ(raced.attempts, 0);
 }
 
 // Finding 3: a reflection (det = -1) passes the request check (only R^T R = I is tested), so LM
