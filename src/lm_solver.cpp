@@ -116,25 +116,17 @@ IkWorkspace::IkWorkspace(const Robot& robot) : kin(robot) {
   for (JointVector* v : {&q, &q_trial, &q_best, &step, &lower, &upper, &mid, &centring_scale}) v->setZero(n);
 }
 
-// A copy shares no threads: it starts its own helpers when it first races.
-IkWorkspace::IkWorkspace(const IkWorkspace& o)
-    : kin(o.kin),
-      jacobian(o.jacobian),
-      q(o.q),
-      q_trial(o.q_trial),
-      q_best(o.q_best),
-      step(o.step),
-      lower(o.lower),
-      upper(o.upper),
-      mid(o.mid),
-      centring_scale(o.centring_scale) {}
-IkWorkspace& IkWorkspace::operator=(const IkWorkspace& o) {
-  if (this != &o) *this = IkWorkspace(o);
+namespace detail {
+RaceSlot::RaceSlot() noexcept = default;
+RaceSlot::RaceSlot(const RaceSlot&) noexcept {}  // a copy shares no threads
+RaceSlot& RaceSlot::operator=(const RaceSlot&) {
+  pool.reset();
   return *this;
 }
-IkWorkspace::IkWorkspace(IkWorkspace&&) noexcept = default;
-IkWorkspace& IkWorkspace::operator=(IkWorkspace&&) noexcept = default;
-IkWorkspace::~IkWorkspace() = default;
+RaceSlot::RaceSlot(RaceSlot&&) noexcept = default;
+RaceSlot& RaceSlot::operator=(RaceSlot&&) noexcept = default;
+RaceSlot::~RaceSlot() = default;
+}  // namespace detail
 
 IkResult Solver::solve(const Robot& robot, const IkRequest& request) const {
   IkWorkspace ws(robot);
@@ -364,14 +356,13 @@ void attempt_start(const Robot& robot, const IkRequest& request, int k, IkWorksp
 /// The joint bounds, and the middle and scale the centring pulls with.
 void prepare_bounds(const Robot& robot, IkWorkspace& ws) {
   detail::joint_bounds(robot, ws.lower, ws.upper);
+  mid_configuration(robot, ws.mid);
   const auto n = ws.lower.size();
-  ws.mid.resize(n);
   ws.centring_scale.resize(n);
   for (Eigen::Index k = 0; k < n; ++k) {
     const bool continuous = std::isinf(ws.lower[k]);
     const bool prismatic = robot.joints()[static_cast<std::size_t>(k)].type == JointType::prismatic;
     const double half = 0.5 * (ws.upper[k] - ws.lower[k]);
-    ws.mid[k] = continuous ? 0.0 : 0.5 * (ws.lower[k] + ws.upper[k]);
     ws.centring_scale[k] = continuous || !(half > 0) ? 0.0 : prismatic ? 1.0 / std::numbers::pi : 1.0 / half;
   }
 }
@@ -464,9 +455,10 @@ IkResult LmSolver::solve_racing(const Robot& robot, const IkRequest& request, Ik
   const bool beyond = detail::beyond_reach(robot, request);
   const int max_attempts = beyond ? 4 : std::numeric_limits<int>::max();
   const int helpers = options_.threads - 1;
-  if (!ws.race || !ws.race->fits(robot, helpers)) {
-    ws.race.reset();  // its threads first, then the new ones
-    ws.race = std::make_unique<detail::RacePool>(robot, helpers);
+  auto& pool = ws.race.pool;
+  if (!pool || !pool->fits(robot, helpers)) {
+    pool.reset();  // its threads first, then the new ones
+    pool = std::make_unique<detail::RacePool>(robot, helpers);
   }
 
   // Attempts are numbered; each takes the next number. In deterministic mode the winner is the
@@ -496,7 +488,7 @@ IkResult LmSolver::solve_racing(const Robot& robot, const IkRequest& request, Ik
     prepare_bounds(robot, w);
     while (true) {
       if (caller && !helpers_started && Clock::now() - start >= race_after) {
-        ws.race->offer(helper_job, self);
+        pool->offer(helper_job, self);
         helpers_started = true;
       }
       const int k = next.fetch_add(1);
@@ -535,7 +527,7 @@ IkResult LmSolver::solve_racing(const Robot& robot, const IkRequest& request, Ik
   self = &worker;
   helper_job = [](void* context, IkWorkspace& hw) { (*static_cast<Worker*>(context))(hw, false); };
   worker(ws, true);
-  if (helpers_started) ws.race->finish();
+  if (helpers_started) pool->finish();
 
   IkResult result;
   const bool ok = winner.load() != std::numeric_limits<int>::max();

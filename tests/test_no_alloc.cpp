@@ -74,7 +74,7 @@ TEST(NoAllocation, RacingSolvesAfterTheFirst) {
   const LmSolver lm(o);
   const std::vector<IkRequest> reqs = random_requests(robot, 2);
   ASSERT_TRUE(lm.solve(robot, reqs[0], iws).ok());  // starts the helper
-  ASSERT_TRUE(iws.race);
+  ASSERT_TRUE(iws.race.pool);
   g_allocations = 0;
   g_counting = true;
   int converged = 0;

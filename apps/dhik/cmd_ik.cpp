@@ -19,8 +19,7 @@ struct IkArgs {
   std::uint64_t seed = 0;
   std::string trace, targets, out, format;
   bool json = false, position_only = false, keep_going = false, deterministic = false;
-  int batch_threads = 0;       // --batch-threads (an older spelling of --threads with --targets)
-  bool threads_given = false;  // --threads on the command line
+  int batch_threads = 0;  // targets file: --threads, or its older spelling --batch-threads (0: all cores)
 };
 
 IkRequest base_request(const Robot& r, const IkArgs& a) {
@@ -144,7 +143,7 @@ int run_batch(const IkArgs& a) {
   single.threads = 1;  // the batch uses the cores across targets
   const auto solver = make_solver(single);
   BatchOptions opts;
-  opts.threads = a.threads_given ? a.solver.threads : a.batch_threads;  // 0: all cores
+  opts.threads = a.batch_threads;
   const bool show_progress = rows.size() >= 10000 && isatty(STDERR_FILENO);
   std::size_t last = 0;
   if (show_progress)
@@ -214,7 +213,7 @@ void add_ik(CLI::App& app, Outcome& out) {
   cmd->add_flag("--json", a->json, "Print JSON");
   cmd->callback([a, &out, threads] {
     if (!a->targets.empty()) {
-      a->threads_given = threads->count() > 0;
+      if (threads->count() > 0) a->batch_threads = a->solver.threads;
       out.exit_code = run_batch(*a);
       return;
     }

@@ -64,7 +64,19 @@ struct IkResult {
 
 namespace detail {
 class RacePool;
-}
+/// A workspace's racing helper threads, none until it first races. Threads are not shared: a copy
+/// starts with none, and assigning one drops the helpers held.
+class RaceSlot {
+ public:
+  RaceSlot() noexcept;
+  RaceSlot(const RaceSlot&) noexcept;
+  RaceSlot& operator=(const RaceSlot&);
+  RaceSlot(RaceSlot&&) noexcept;
+  RaceSlot& operator=(RaceSlot&&) noexcept;
+  ~RaceSlot();
+  std::unique_ptr<RacePool> pool;
+};
+}  // namespace detail
 
 /// Buffers for one solver call at a time, one robot. Make one per thread and reuse it.
 /// Racing LM solves (LmOptions::threads > 1) also keep their helper threads here, started on the
@@ -72,17 +84,12 @@ class RacePool;
 class IkWorkspace {
  public:
   explicit IkWorkspace(const Robot& robot);
-  IkWorkspace(const IkWorkspace& other);
-  IkWorkspace& operator=(const IkWorkspace& other);
-  IkWorkspace(IkWorkspace&&) noexcept;
-  IkWorkspace& operator=(IkWorkspace&&) noexcept;
-  ~IkWorkspace();
 
   Workspace kin;
   Jacobian jacobian;
   JointVector q, q_trial, q_best, step, lower, upper;
-  JointVector mid, centring_scale;         ///< the middle of the limits, and 1 / half-range (0: continuous)
-  std::unique_ptr<detail::RacePool> race;  ///< helper threads of racing solves, or none
+  JointVector mid, centring_scale;  ///< the middle of the limits, and 1 / half-range (0: continuous)
+  detail::RaceSlot race;            ///< helper threads of racing solves
 };
 
 class Solver {
