@@ -75,7 +75,7 @@ int main(int argc, char** argv) try {
         req.target = targets[static_cast<std::size_t>(i)];
         req.time_budget_s = args.budget_ms * 1e-3;
         req.random_seed = static_cast<std::uint64_t>(i);
-        if (random_seed) req.seed = random_seeds[static_cast<std::size_t>(i)];
+        if (random_seed) req.start = random_seeds[static_cast<std::size_t>(i)];
         const auto t0 = std::chrono::steady_clock::now();
         const dhik::IkResult r = solver.solve(robot, req, ws);
         const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();

@@ -20,7 +20,7 @@ void BM_fk(benchmark::State& state, const std::string& name) {
   dhik::Workspace ws(robot);
   std::size_t i = 0;
   for (auto _ : state) {
-    const dhik::Transform t = dhik::fk(robot, qs[i++ & 63], ws);
+    const dhik::Transform t = dhik::fk(robot, qs[i++ & 63]);
     benchmark::DoNotOptimize(t);
   }
 }
@@ -32,7 +32,7 @@ void BM_fk_jacobian(benchmark::State& state, const std::string& name) {
   dhik::Jacobian jac;
   std::size_t i = 0;
   for (auto _ : state) {
-    const dhik::Transform t = dhik::fk_jacobian(robot, qs[i++ & 63], ws, jac);
+    const dhik::Transform t = dhik::fk_jacobian(robot, qs[i++ & 63], jac);
     benchmark::DoNotOptimize(t);
     benchmark::DoNotOptimize(jac.data());
   }

@@ -168,7 +168,7 @@ struct Judge {
   explicit Judge(const dhik::Robot& r) : robot(r), ws(r) {}
 
   bool pose_ok(const dhik::Transform& target, const Eigen::Ref<const Eigen::VectorXd>& q) {
-    const dhik::PoseError e = dhik::pose_error(target, dhik::fk(robot, q, ws));
+    const dhik::PoseError e = dhik::pose_error(target, dhik::fk(robot, q));
     return e.position <= kPositionTolerance && e.orientation <= kOrientationTolerance;
   }
   bool success(const dhik::Transform& target, const Eigen::Ref<const Eigen::VectorXd>& q) {
@@ -311,7 +311,7 @@ Solve dhik_solve(const dhik::LmSolver& solver, Judge& judge, dhik::IkWorkspace& 
                  const Eigen::VectorXd& seed, std::uint64_t random_seed, double budget_s) {
   dhik::IkRequest req;
   req.target = target;
-  req.seed = seed;
+  req.start = seed;
   req.position_tolerance = kPositionTolerance;
   req.orientation_tolerance = kOrientationTolerance;
   req.time_budget_s = budget_s;

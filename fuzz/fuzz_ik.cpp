@@ -33,8 +33,8 @@ bool obviously_invalid(const Robot& robot, const IkRequest& r) {
   if (!(r.position_tolerance > 0) || !(r.orientation_tolerance > 0)) return true;
   if (!std::isfinite(r.position_tolerance) || !std::isfinite(r.orientation_tolerance)) return true;
   if (!r.weights.allFinite() || (r.weights.array() < 0).any() || !(r.weights.maxCoeff() > 0)) return true;
-  if (r.seed.size() != 0 && static_cast<std::size_t>(r.seed.size()) != robot.dof()) return true;
-  if (r.seed.size() != 0 && !r.seed.allFinite()) return true;
+  if (r.start.size() != 0 && static_cast<std::size_t>(r.start.size()) != robot.dof()) return true;
+  if (r.start.size() != 0 && !r.start.allFinite()) return true;
   return false;
 }
 
@@ -57,8 +57,8 @@ void dump(const Robot& robot, const IkRequest& r) {
   const auto& m = r.target.matrix();
   std::fprintf(stderr, "target:\n");
   for (int i = 0; i < 3; ++i) std::fprintf(stderr, "  %.17g %.17g %.17g %.17g\n", m(i, 0), m(i, 1), m(i, 2), m(i, 3));
-  std::fprintf(stderr, "seed (%td):", r.seed.size());
-  for (Eigen::Index i = 0; i < r.seed.size(); ++i) std::fprintf(stderr, " %.17g", r.seed[i]);
+  std::fprintf(stderr, "seed (%td):", r.start.size());
+  for (Eigen::Index i = 0; i < r.start.size(); ++i) std::fprintf(stderr, " %.17g", r.start[i]);
   std::fprintf(stderr, "\nweights:");
   for (int i = 0; i < 6; ++i) std::fprintf(stderr, " %.17g", r.weights[i]);
   std::fprintf(stderr, "\ntolerances: %.17g %.17g, random_seed %llu\n", r.position_tolerance, r.orientation_tolerance,
@@ -161,8 +161,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       const int delta = in.u8() % 3;  // n - 1, n + 1 or n + 5 entries (an empty seed means "default")
       len = delta == 0 ? len - 1 : (delta == 1 ? len + 1 : len + 5);
     }
-    req.seed.resize(len);
-    for (Eigen::Index i = 0; i < len; ++i) req.seed[i] = in.num();
+    req.start.resize(len);
+    for (Eigen::Index i = 0; i < len; ++i) req.start[i] = in.num();
   }
   if (mode & 128) req.weights << 1, 1, 1, 0, 0, 0;
   if (mode & 16)

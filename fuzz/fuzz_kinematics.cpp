@@ -41,11 +41,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
   Workspace ws(*robot);
   Jacobian jac;
-  const Transform t_fk = fk(*robot, q, ws);
+  const Transform t_fk = fk(*robot, q);
   const Transform t_fk_alloc = fk(*robot, q);
   const Transform t_frames = fk_frames(*robot, q, ws);
-  const Transform t_jac = fk_jacobian(*robot, q, ws, jac);
-  DHIK_FUZZ_CHECK(ws.frames.size() == robot->dof() + 1);
+  const Transform t_jac = fk_jacobian(*robot, q, jac);
+  DHIK_FUZZ_CHECK(ws.frames().size() == robot->dof() + 1);
   DHIK_FUZZ_CHECK(jac.rows() == 6 && jac.cols() == n);
 
   if (finite_q) {
@@ -53,7 +53,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     DHIK_FUZZ_CHECK(fuzz::finite(t_frames));
     DHIK_FUZZ_CHECK(fuzz::finite(t_jac));
     DHIK_FUZZ_CHECK(jac.allFinite());
-    for (const Transform& f : ws.frames) DHIK_FUZZ_CHECK(fuzz::finite(f));
+    for (const Transform& f : ws.frames()) DHIK_FUZZ_CHECK(fuzz::finite(f));
     DHIK_FUZZ_CHECK(fuzz::orthonormality_error(t_fk) < 1e-8);
     // The three FK entry points walk the same chain: the same pose, to rounding.
     const double tol = 1e-12 * scale;
@@ -61,7 +61,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     DHIK_FUZZ_CHECK((t_fk.matrix() - t_frames.matrix()).cwiseAbs().maxCoeff() <= tol);
     DHIK_FUZZ_CHECK((t_fk.matrix() - t_jac.matrix()).cwiseAbs().maxCoeff() <= tol);
     // The last frame, times the tool, is the tool pose.
-    const Transform flange_tool = ws.frames.back() * robot->tool();
+    const Transform flange_tool = ws.frames().back() * robot->tool();
     DHIK_FUZZ_CHECK((flange_tool.matrix() - t_fk.matrix()).cwiseAbs().maxCoeff() <= 1e-9 * scale);
     // Jacobian columns: a revolute joint's angular part is its unit axis, a prismatic joint's linear part.
     for (Eigen::Index i = 0; i < n; ++i) {
@@ -88,7 +88,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                                  {LengthUnit::mm, AngleUnit::rad}};
   const Units& u = units[in.u8() % 4];
   Jacobian pj;
-  const Vector6 x0 = paper_jacobian(*robot, q, u, step, ws, pj);
+  const Vector6 x0 = paper_jacobian(*robot, q, u, step, pj);
   DHIK_FUZZ_CHECK(pj.rows() == 6 && pj.cols() == n);
   if (finite_q) {
     DHIK_FUZZ_CHECK(x0.allFinite());

@@ -39,7 +39,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   DHIK_FUZZ_CHECK(mid.allFinite());
   DHIK_FUZZ_CHECK(robot->within_limits(mid, 1e-9));
   for (const Eigen::VectorXd* q : {&zero, &mid}) {
-    const Transform t = fk(*robot, *q, ws);
+    const Transform t = fk(*robot, *q);
     DHIK_FUZZ_CHECK(fuzz::finite(t));
     DHIK_FUZZ_CHECK(fuzz::orthonormality_error(t) < 1e-6);
     // Every point of the chain lies within the reach bound of the base (up to rounding).

@@ -82,8 +82,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     DHIK_FUZZ_CHECK(fuzz::finite(r.target));
     DHIK_FUZZ_CHECK(fuzz::orthonormality_error(r.target) < 1e-9);
     DHIK_FUZZ_CHECK(r.target.linear().determinant() > 0);
-    DHIK_FUZZ_CHECK(r.seed.size() == 0 || static_cast<std::size_t>(r.seed.size()) == robot.dof());
-    DHIK_FUZZ_CHECK(r.seed.allFinite());
+    DHIK_FUZZ_CHECK(r.start.size() == 0 || static_cast<std::size_t>(r.start.size()) == robot.dof());
+    DHIK_FUZZ_CHECK(r.start.allFinite());
     IkRequest req = r;
     req.max_iterations = 20;
     req.time_budget_s = 0;

@@ -21,6 +21,8 @@ add_library(dhik
   pose.cpp
   robot.cpp
   kinematics.cpp
+  ik.cpp
+  helper_pool.cpp
   lm_solver.cpp
   paper_solvers.cpp
   batch.cpp

@@ -1,10 +1,18 @@
 #include "dhik/batch.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <atomic>
 #include <thread>
 
+#include "dhik/error.hpp"
+#include "helper_pool.hpp"
+
 namespace dhik {
+namespace {
+constexpr std::size_t kChunk = 16;  // requests a thread takes at a time
+}  // namespace
 
 std::size_t batch_threads(const BatchOptions& options, std::size_t requests) {
   const std::size_t cores = std::max(1u, std::thread::hardware_concurrency());
@@ -12,28 +20,61 @@ std::size_t batch_threads(const BatchOptions& options, std::size_t requests) {
                                  std::max<std::size_t>(1, requests));
 }
 
+BatchSolver::BatchSolver(const Robot& robot, BatchOptions options)
+    : robot_(robot), options_(std::move(options)), ws_(robot_) {
+  ws_.max_helper_threads = 0;
+}
+
+BatchSolver::~BatchSolver() = default;
+
+void BatchSolver::solve(const Solver& solver, std::span<const IkRequest> requests, std::span<IkResult> results) {
+  if (requests.size() != results.size())
+    throw Error(ErrorContext{{}, {}, {}, "results", fmt::format("{} entries", results.size())},
+                fmt::format("BatchSolver::solve: expected one result per request ({}), got {}", requests.size(),
+                            results.size()));
+  const int helpers = static_cast<int>(batch_threads(options_, requests.size())) - 1;
+  if (helpers > 0 && (!pool_ || pool_->size() < helpers)) {
+    pool_.reset();
+    pool_ = std::make_unique<detail::HelperPool>(robot_, helpers);
+  }
+  std::atomic<std::size_t> next{0}, done{0};
+  struct Context {
+    const Solver& solver;
+    const Robot& robot;
+    std::span<const IkRequest> requests;
+    std::span<IkResult> results;
+    std::atomic<std::size_t>& next;
+    std::atomic<std::size_t>& done;
+    const std::function<void(std::size_t, std::size_t)>* progress;  ///< the caller's thread reports
+    /// Takes chunks until none is left.
+    void run(IkWorkspace& ws, bool caller) const {
+      std::size_t reported = 0;
+      while (true) {
+        const std::size_t begin = next.fetch_add(kChunk, std::memory_order_relaxed);
+        if (begin >= requests.size()) return;
+        const std::size_t end = std::min(begin + kChunk, requests.size());
+        for (std::size_t i = begin; i < end; ++i) results[i] = solver.solve(robot, requests[i], ws);
+        const std::size_t total = done.fetch_add(end - begin, std::memory_order_relaxed) + (end - begin);
+        if (caller && *progress && total - reported >= std::max<std::size_t>(kChunk, requests.size() / 100)) {
+          reported = total;
+          (*progress)(total, requests.size());
+        }
+      }
+    }
+  } context{solver, robot_, requests, results, next, done, &options_.progress};
+  // The helpers' workspaces have no helpers of their own (HelperPool makes them so).
+  if (helpers > 0)
+    pool_->offer([](void* c, IkWorkspace& ws) { static_cast<Context*>(c)->run(ws, false); }, &context, helpers);
+  context.run(ws_, true);
+  if (helpers > 0) pool_->finish();
+  if (options_.progress) options_.progress(requests.size(), requests.size());
+}
+
 std::vector<IkResult> solve_batch(const Solver& solver, const Robot& robot, std::span<const IkRequest> requests,
                                   const BatchOptions& options) {
   std::vector<IkResult> results(requests.size());
-  const std::size_t threads = batch_threads(options, requests.size());
-  constexpr std::size_t chunk = 16;
-  std::atomic<std::size_t> next{0}, done{0};
-  auto work = [&](bool reports) {
-    IkWorkspace ws(robot);
-    while (true) {
-      const std::size_t begin = next.fetch_add(chunk);
-      if (begin >= requests.size()) return;
-      const std::size_t end = std::min(begin + chunk, requests.size());
-      for (std::size_t i = begin; i < end; ++i) results[i] = solver.solve(robot, requests[i], ws);
-      const std::size_t total = done.fetch_add(end - begin) + (end - begin);
-      if (reports && options.progress) options.progress(total, requests.size());
-    }
-  };
-  std::vector<std::thread> pool;
-  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work, false);
-  work(true);
-  for (auto& t : pool) t.join();
-  if (options.progress) options.progress(requests.size(), requests.size());
+  BatchSolver batch(robot, options);
+  batch.solve(solver, requests, results);
   return results;
 }
 

@@ -44,3 +44,19 @@ Error Error::with_location(const std::string& file, std::optional<int> line) con
 }
 
 }  // namespace dhik
+
+namespace dhik::detail {
+
+void throw_size_error(const char* function, const char* argument, std::size_t expected, std::size_t given) {
+  throw Error(ErrorContext{{}, {}, {}, argument, fmt::format("{} entries", given)},
+              fmt::format("{}: expected {} entries (one per joint), got {}", function, expected, given));
+}
+
+void throw_workspace_error(const char* function, std::size_t workspace_dof, std::size_t robot_dof) {
+  throw Error(ErrorContext{{}, {}, {}, "workspace", fmt::format("made for a {}-joint robot", workspace_dof)},
+              fmt::format("{}: the workspace was made for another robot than the one given ({} joints); make one "
+                          "per robot",
+                          function, robot_dof));
+}
+
+}  // namespace dhik::detail

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "dhik/ik.hpp"
+#include "kinematics_detail.hpp"
 
 namespace dhik::detail {
 
@@ -27,23 +28,10 @@ struct Deadline {
   [[nodiscard]] bool passed() const { return active && Clock::now() >= at; }
 };
 
-/// Checks a request against a robot. Returns false when it cannot be solved as given.
-inline bool request_is_valid(const Robot& robot, const IkRequest& r) {
-  const auto& m = r.target.matrix();
-  if (!m.allFinite()) return false;
-  if (!(r.position_tolerance > 0) || !(r.orientation_tolerance > 0)) return false;
-  if (!std::isfinite(r.position_tolerance) || !std::isfinite(r.orientation_tolerance)) return false;
-  if (!r.weights.allFinite() || (r.weights.array() < 0).any() || r.weights.maxCoeff() <= 0) return false;
-  if (r.seed.size() != 0 && (static_cast<std::size_t>(r.seed.size()) != robot.dof() || !r.seed.allFinite()))
-    return false;
-  // Weights whose squares overflow, and targets farther than any robot file allows (1e4 m per
-  // field), are typing errors, not requests.
-  if (r.weights.maxCoeff() > 1e12) return false;
-  if (r.target.translation().cwiseAbs().maxCoeff() > 1e9) return false;
-  if (r.max_iterations < 0 || std::isnan(r.time_budget_s)) return false;
-  const double orth = (r.target.linear().transpose() * r.target.linear() - Eigen::Matrix3d::Identity()).norm();
-  return orth < 1e-6 && r.target.linear().determinant() > 0;  // a rotation, not a reflection
-}
+/// What is wrong with a request (or its workspace) for this robot, with a message naming the sizes
+/// in `message` (at least 160 characters); InputError::none when it can be solved as given.
+InputError validate_request(const Robot& robot, const IkRequest& request, const IkWorkspace& ws, char* message,
+                            std::size_t size) noexcept;
 
 /// Joint bounds for the solvers: the limits, or +-infinity for continuous joints.
 inline void joint_bounds(const Robot& robot, JointVector& lower, JointVector& upper) {
@@ -70,7 +58,7 @@ inline void project(JointVector& q, const JointVector& lower, const JointVector&
 /// Fills the errors and the time of a result from its q.
 inline void finish_result(const Robot& robot, const IkRequest& request, IkResult& result, Clock::time_point start) {
   if (result.q.size() == static_cast<Eigen::Index>(robot.dof()) && result.q.allFinite()) {
-    const PoseError e = pose_error(request.target, fk(robot, result.q));
+    const PoseError e = pose_error(request.target, fk_unchecked(robot, result.q));
     result.position_error = e.position;
     result.orientation_error = e.orientation;
     result.within_limits = robot.within_limits(result.q, 1e-12);
@@ -78,14 +66,19 @@ inline void finish_result(const Robot& robot, const IkRequest& request, IkResult
   result.time_us = elapsed_us(start);
 }
 
-inline IkResult invalid_result(const Robot& robot, const IkRequest& request, Clock::time_point start) {
-  IkResult r;
-  r.status = IkStatus::invalid_input;
-  r.q = request.seed.size() == static_cast<Eigen::Index>(robot.dof()) && request.seed.allFinite()
-            ? request.seed
-            : Eigen::VectorXd(robot.mid_configuration());
-  finish_result(robot, request, r, start);
-  return r;
+/// The answer to a malformed request: invalid_input with the reason, and q the start (when it is
+/// usable) or the middle of the limits.
+IkResult invalid_result(const Robot& robot, const IkRequest& request, InputError error, const char* message,
+                        Clock::time_point start) noexcept;
+
+/// Validates the request; on failure fills `out` with invalid_result and returns false.
+inline bool accept_request(const Robot& robot, const IkRequest& request, const IkWorkspace& ws, IkResult& out,
+                           Clock::time_point start) noexcept {
+  char message[160];
+  const InputError e = validate_request(robot, request, ws, message, sizeof message);
+  if (e == InputError::none) return true;
+  out = invalid_result(robot, request, e, message, start);
+  return false;
 }
 
 /// Position and orientation errors of a twist error on the components that the weights select.

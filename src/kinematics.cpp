@@ -2,13 +2,19 @@
 
 #include <cmath>
 
+#include "checks.hpp"
 #include "fast_sincos.hpp"
+#include "kinematics_detail.hpp"
+#include "robot_access.hpp"
 
 namespace dhik {
 
-Workspace::Workspace(const Robot& robot) : frames(robot.dof() + 1, Transform::Identity()), dof(robot.dof()) {}
+Workspace::Workspace(const Robot& robot)
+    : frames_(robot.dof() + 1, Transform::Identity()), dof_(robot.dof()), fingerprint_(robot.fingerprint()) {}
 
 namespace {
+
+using Precomputed = detail::RobotAccess::Precomputed;
 
 /// The running transform of the chain, as a rotation and a position: cheaper than 4x4 products.
 struct Chain {
@@ -18,7 +24,7 @@ struct Chain {
 
 /// Frame i-1 -> frame i of a standard D-H row, applied in place: RotZ(theta) TransZ(d) TransX(a) RotX(alpha).
 /// Before the call, c.r's z column and c.p are the joint's axis and a point on it.
-inline void apply_standard(Chain& c, const Robot::Precomputed& j, double theta, double d) {
+inline void apply_standard(Chain& c, const Precomputed& j, double theta, double d) {
   double st, ct;
   detail::sincos(theta, st, ct);
   const Eigen::Vector3d x = c.r.col(0) * ct + c.r.col(1) * st;
@@ -32,7 +38,7 @@ inline void apply_standard(Chain& c, const Robot::Precomputed& j, double theta, 
 
 /// The first half of a modified (Craig) row: RotX(alpha) TransX(a). Afterwards the z column and the
 /// position are the joint's axis and a point on it.
-inline void apply_modified_fixed(Chain& c, const Robot::Precomputed& j) {
+inline void apply_modified_fixed(Chain& c, const Precomputed& j) {
   const Eigen::Vector3d y = c.r.col(1);
   const Eigen::Vector3d z = c.r.col(2);
   c.p += j.a * c.r.col(0);
@@ -80,7 +86,7 @@ template <class OnAxis, class OnFrame>
 inline Chain walk(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, OnAxis&& on_axis,
                   OnFrame&& on_frame) {
   Chain c = start(robot);
-  const auto& pre = robot.precomputed();
+  const auto& pre = detail::RobotAccess::precomputed(robot);
   const bool standard = robot.convention() == DhConvention::standard;
   for (std::size_t i = 0; i < pre.size(); ++i) {
     const auto& j = pre[i];
@@ -107,28 +113,19 @@ struct Nothing {
 
 }  // namespace
 
-Transform fk(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q) {
+namespace detail {
+
+Transform fk_unchecked(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
   return finish(robot, walk(robot, q, Nothing{}, Nothing{}));
 }
 
-Transform fk(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, Workspace& /*ws*/) {
-  return finish(robot, walk(robot, q, Nothing{}, Nothing{}));
-}
-
-Transform fk_frames(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, Workspace& ws) {
-  ws.frames[0] = to_transform(start(robot));
-  const Chain c =
-      walk(robot, q, Nothing{}, [&](std::size_t i, const Chain& ch) { ws.frames[i + 1] = to_transform(ch); });
-  return finish(robot, c);
-}
-
-Transform fk_jacobian(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, Workspace& /*ws*/,
-                      Jacobian& jac) {
+Transform fk_jacobian_unchecked(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                Jacobian& jac) noexcept {
   const auto n = static_cast<Eigen::Index>(robot.dof());
   jac.resize(6, n);
   // First pass: store each joint's axis in the angular rows and the point on it in the linear rows;
   // the second pass turns the points into lever arms once the tool point is known.
-  const auto& pre = robot.precomputed();
+  const auto& pre = RobotAccess::precomputed(robot);
   const Chain c = walk(
       robot, q,
       [&](std::size_t i, const Chain& ch) {
@@ -152,6 +149,27 @@ Transform fk_jacobian(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd
   return tool;
 }
 
+}  // namespace detail
+
+Transform fk(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q) {
+  detail::check_size("fk", "q", q.size(), robot.dof());
+  return detail::fk_unchecked(robot, q);
+}
+
+Transform fk_frames(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, Workspace& ws) {
+  detail::check_size("fk_frames", "q", q.size(), robot.dof());
+  detail::check_workspace("fk_frames", ws.fingerprint_, ws.dof_, robot.fingerprint(), robot.dof());
+  ws.frames_[0] = to_transform(start(robot));
+  const Chain c =
+      walk(robot, q, Nothing{}, [&](std::size_t i, const Chain& ch) { ws.frames_[i + 1] = to_transform(ch); });
+  return finish(robot, c);
+}
+
+Transform fk_jacobian(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, Jacobian& jac) {
+  detail::check_size("fk_jacobian", "q", q.size(), robot.dof());
+  return detail::fk_jacobian_unchecked(robot, q, jac);
+}
+
 Vector6 pose_vector(const Transform& pose, const Units& units) {
   Vector6 x;
   x.head<3>() = pose.translation() / units.length_to_si();
@@ -163,22 +181,32 @@ Transform transform_from_pose_vector(const Vector6& x, const Units& units) {
   return transform_from_xyz_abc(x.head<3>() * units.length_to_si(), x.tail<3>() * units.angle_to_si());
 }
 
-Vector6 paper_jacobian(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, const Units& units, double step,
-                       Workspace& ws, Jacobian& jac) {
+namespace detail {
+
+Vector6 paper_jacobian_unchecked(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, const Units& units,
+                                 double step, Jacobian& jac) noexcept {
   const auto n = static_cast<Eigen::Index>(robot.dof());
   jac.resize(6, n);
-  const Vector6 x0 = pose_vector(fk(robot, q, ws), units);
+  const Vector6 x0 = pose_vector(fk_unchecked(robot, q), units);
   JointVector qs = q;
   const double angle_si = units.angle_to_si();
   for (Eigen::Index c = 0; c < n; ++c) {
     const double h = step * units.joint_to_si(robot.joints()[static_cast<std::size_t>(c)].type);
     qs[c] = q[c] + h;
-    Vector6 dx = pose_vector(fk(robot, qs, ws), units) - x0;
+    Vector6 dx = pose_vector(fk_unchecked(robot, qs), units) - x0;
     for (int k = 3; k < 6; ++k) dx[k] = wrap_angle(dx[k] * angle_si) / angle_si;
     jac.col(c) = dx / step;  // eq. 5, in pose units per joint unit
     qs[c] = q[c];
   }
   return x0;
+}
+
+}  // namespace detail
+
+Vector6 paper_jacobian(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, const Units& units, double step,
+                       Jacobian& jac) {
+  detail::check_size("paper_jacobian", "q", q.size(), robot.dof());
+  return detail::paper_jacobian_unchecked(robot, q, units, step, jac);
 }
 
 }  // namespace dhik

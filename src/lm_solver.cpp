@@ -8,130 +8,11 @@
 #include <thread>
 
 #include "dhik/random.hpp"
+#include "helper_pool.hpp"
 #include "ik_common.hpp"
+#include "kinematics_detail.hpp"
 
 namespace dhik {
-
-const char* to_string(IkStatus status) noexcept {
-  switch (status) {
-    case IkStatus::converged:
-      return "converged";
-    case IkStatus::iteration_limit:
-      return "iteration_limit";
-    case IkStatus::time_limit:
-      return "time_limit";
-    case IkStatus::unreachable:
-      return "unreachable";
-    case IkStatus::non_finite:
-      return "non_finite";
-    case IkStatus::invalid_input:
-      return "invalid_input";
-  }
-  return "unknown";
-}
-
-namespace detail {
-
-/// The helper threads of racing solves. Each helper has its own IkWorkspace and sleeps until it is
-/// offered a job: a function pointer and a context on the caller's stack, so handing one over
-/// allocates nothing. A helper that wakes too late finds its offer withdrawn and sleeps again, so
-/// the caller never waits for a wake-up, only for a helper that is running the job.
-class RacePool {
- public:
-  using Job = void (*)(void* context, IkWorkspace& ws);
-
-  RacePool(const Robot& robot, int helpers) : dof_(robot.dof()), helpers_(static_cast<std::size_t>(helpers)) {
-    for (auto& h : helpers_) h.ws = std::make_unique<IkWorkspace>(robot);
-    for (auto& h : helpers_) h.thread = std::thread([this, &h] { loop(h); });
-  }
-  RacePool(const RacePool&) = delete;
-  RacePool& operator=(const RacePool&) = delete;
-  ~RacePool() {
-    stop_.store(true, std::memory_order_release);
-    generation_.fetch_add(1, std::memory_order_acq_rel);
-    generation_.notify_all();
-    for (auto& h : helpers_) h.thread.join();
-  }
-
-  [[nodiscard]] bool fits(const Robot& robot, int helpers) const {
-    return robot.dof() == dof_ && static_cast<std::size_t>(helpers) == helpers_.size();
-  }
-  /// Offers the job to every helper and returns at once. finish() must follow before the next offer.
-  void offer(Job job, void* context) {
-    job_ = job;
-    context_ = context;
-    for (auto& h : helpers_) h.state.store(kOffered, std::memory_order_release);
-    generation_.fetch_add(1, std::memory_order_acq_rel);
-    generation_.notify_all();
-  }
-  /// Withdraws the offer from helpers that have not taken it, and waits for those that have.
-  void finish() {
-    for (auto& h : helpers_) {
-      int expected = kOffered;
-      if (h.state.compare_exchange_strong(expected, kIdle, std::memory_order_acq_rel)) continue;
-      for (int s = h.state.load(std::memory_order_acquire); s != kIdle; s = h.state.load(std::memory_order_acquire))
-        h.state.wait(s, std::memory_order_acquire);
-    }
-  }
-
- private:
-  static constexpr int kIdle = 0, kOffered = 1, kRunning = 2;
-  struct Helper {
-    std::unique_ptr<IkWorkspace> ws;
-    std::thread thread;
-    std::atomic<int> state{kIdle};
-  };
-
-  void loop(Helper& h) {
-    unsigned seen = 0;
-    while (true) {
-      unsigned g = generation_.load(std::memory_order_acquire);
-      while (g == seen) {
-        generation_.wait(seen, std::memory_order_acquire);
-        g = generation_.load(std::memory_order_acquire);
-      }
-      seen = g;
-      if (stop_.load(std::memory_order_acquire)) return;
-      int expected = kOffered;
-      if (!h.state.compare_exchange_strong(expected, kRunning, std::memory_order_acq_rel)) continue;  // withdrawn
-      job_(context_, *h.ws);
-      h.state.store(kIdle, std::memory_order_release);
-      h.state.notify_all();
-    }
-  }
-
-  std::size_t dof_;
-  std::vector<Helper> helpers_;
-  std::atomic<unsigned> generation_{0};
-  std::atomic<bool> stop_{false};
-  Job job_ = nullptr;
-  void* context_ = nullptr;
-};
-
-}  // namespace detail
-
-IkWorkspace::IkWorkspace(const Robot& robot) : kin(robot) {
-  const auto n = static_cast<Eigen::Index>(robot.dof());
-  jacobian.resize(6, n);
-  for (JointVector* v : {&q, &q_trial, &q_best, &step, &lower, &upper, &mid, &centring_scale}) v->setZero(n);
-}
-
-namespace detail {
-RaceSlot::RaceSlot() noexcept = default;
-RaceSlot::RaceSlot(const RaceSlot&) noexcept {}  // a copy shares no threads
-RaceSlot& RaceSlot::operator=(const RaceSlot&) {
-  pool.reset();
-  return *this;
-}
-RaceSlot::RaceSlot(RaceSlot&&) noexcept = default;
-RaceSlot& RaceSlot::operator=(RaceSlot&&) noexcept = default;
-RaceSlot::~RaceSlot() = default;
-}  // namespace detail
-
-IkResult Solver::solve(const Robot& robot, const IkRequest& request) const {
-  IkWorkspace ws(robot);
-  return solve(robot, request, ws);
-}
 
 LmSolver::LmSolver(LmOptions options) : options_(options) {}
 
@@ -280,10 +161,9 @@ inline bool beaten(const LmProblem& p, int k) {
 AttemptResult run_attempt(const LmProblem& p, IkWorkspace& ws, int max_iterations, std::vector<TraceRow>* trace,
                           int trace_offset, int attempt) {
   const LmOptions& o = p.options;
-  Jacobian jac_trial;
-  jac_trial.resize(6, ws.jacobian.cols());
+  Jacobian& jac_trial = ws.jacobian_trial;
   detail::project(ws.q, ws.lower, ws.upper);
-  Transform pose = fk_jacobian(p.robot, ws.q, ws.kin, ws.jacobian);
+  Transform pose = detail::fk_jacobian_unchecked(p.robot, ws.q, ws.jacobian);
   Vector6 ew = weighted_error(p, pose);
   double e2 = ew.squaredNorm();
   if (!std::isfinite(e2)) return {AttemptEnd::non_finite, 0, e2};
@@ -305,12 +185,12 @@ AttemptResult run_attempt(const LmProblem& p, IkWorkspace& ws, int max_iteration
     damped_step(ws.jacobian, p.sqrt_w, p.weighted, ew, lambda, ws, centring, ws.step);
     ws.q_trial = ws.q + ws.step;
     detail::project(ws.q_trial, ws.lower, ws.upper);
-    const Transform pose_trial = fk_jacobian(p.robot, ws.q_trial, ws.kin, jac_trial);
+    const Transform pose_trial = detail::fk_jacobian_unchecked(p.robot, ws.q_trial, jac_trial);
     const Vector6 ew_trial = weighted_error(p, pose_trial);
     const double e2_trial = ew_trial.squaredNorm();
     if (std::isfinite(e2_trial) && e2_trial < e2) {
       ws.q = ws.q_trial;
-      ws.jacobian = jac_trial;
+      std::swap(ws.jacobian, jac_trial);
       ew = ew_trial;
       e2 = e2_trial;
       c = std::max(c * o.damping_decrease, o.damping_min);
@@ -341,9 +221,9 @@ void attempt_start(const Robot& robot, const IkRequest& request, int k, IkWorksp
   const auto n = static_cast<Eigen::Index>(robot.dof());
   // With a seed given, attempt 1 starts from the middle of the limits: a better generic start than
   // a random draw (it is what TRAC-IK's benchmark seeds with).
-  if (k == 0 || (k == 1 && request.seed.size() == n)) {
-    if (k == 0 && request.seed.size() == n) {
-      ws.q = request.seed;
+  if (k == 0 || (k == 1 && request.start.size() == n)) {
+    if (k == 0 && request.start.size() == n) {
+      ws.q = request.start;
     } else {
       mid_configuration(robot, ws.q);  // no allocation: ws.q has fixed capacity
     }
@@ -391,19 +271,20 @@ IkStatus final_status(bool converged, bool all_stalled, int stalled, bool beyond
 }  // namespace
 
 IkResult LmSolver::solve(const Robot& robot, const IkRequest& request, IkWorkspace& ws) const {
-  if (options_.threads > 1) return solve_racing(robot, request, ws);
+  if (!request.record_trace && detail::allowed_helpers(options_.threads - 1, ws) > 0)
+    return solve_racing(robot, request, ws);
   return solve_serial(robot, request, ws);
 }
 
 IkResult LmSolver::solve_serial(const Robot& robot, const IkRequest& request, IkWorkspace& ws) const {
   const auto start = Clock::now();
-  if (!detail::request_is_valid(robot, request)) return detail::invalid_result(robot, request, start);
+  IkResult result;
+  if (!detail::accept_request(robot, request, ws, result, start)) return result;
   prepare_bounds(robot, ws);
   const LmProblem p = make_problem(robot, request, options_, start);
   const bool beyond = detail::beyond_reach(robot, request);
   const int max_attempts = beyond ? 4 : std::numeric_limits<int>::max();
 
-  IkResult result;
   double best_e2 = INFINITY;
   bool all_stalled = true, time_out = false, done = false;
   int iterations = 0, attempts = 0, stalled = 0, non_finite_in_a_row = 0;
@@ -412,7 +293,8 @@ IkResult LmSolver::solve_serial(const Robot& robot, const IkRequest& request, Ik
   while (!done && attempts < max_attempts && iterations < request.max_iterations) {
     attempt_start(robot, request, attempts, ws);
     const int cap = std::min(options_.max_iterations_per_attempt, request.max_iterations - iterations);
-    const AttemptResult a = run_attempt(p, ws, cap, request.trace, iterations, attempts);
+    const AttemptResult a =
+        run_attempt(p, ws, cap, request.record_trace ? &result.trace : nullptr, iterations, attempts);
     ++attempts;
     // An attempt that fails at once still uses budget, so a request that is non-finite everywhere ends.
     iterations += std::max(a.iterations, 1);
@@ -451,15 +333,12 @@ IkResult LmSolver::solve_serial(const Robot& robot, const IkRequest& request, Ik
 
 IkResult LmSolver::solve_racing(const Robot& robot, const IkRequest& request, IkWorkspace& ws) const {
   const auto start = Clock::now();
-  if (!detail::request_is_valid(robot, request)) return detail::invalid_result(robot, request, start);
+  IkResult result;
+  if (!detail::accept_request(robot, request, ws, result, start)) return result;
   const bool beyond = detail::beyond_reach(robot, request);
   const int max_attempts = beyond ? 4 : std::numeric_limits<int>::max();
-  const int helpers = options_.threads - 1;
-  auto& pool = ws.race.pool;
-  if (!pool || !pool->fits(robot, helpers)) {
-    pool.reset();  // its threads first, then the new ones
-    pool = std::make_unique<detail::RacePool>(robot, helpers);
-  }
+  const int helpers = detail::allowed_helpers(options_.threads - 1, ws);
+  detail::HelperPool& pool = detail::helper_pool(robot, ws, helpers);
 
   // Attempts are numbered; each takes the next number. In deterministic mode the winner is the
   // lowest-numbered converged attempt, so attempts above a converged one stop, lower ones finish.
@@ -481,14 +360,14 @@ IkResult LmSolver::solve_racing(const Robot& robot, const IkRequest& request, Ik
   // The caller and the helpers run the same loop. The caller hands it to the helpers once
   // race_after_us has passed, at the start of an attempt.
   void* self = nullptr;
-  detail::RacePool::Job helper_job = nullptr;
+  detail::HelperPool::Job helper_job = nullptr;
   bool helpers_started = false;
   const auto race_after = std::chrono::duration<double, std::micro>(options_.race_after_us);
   auto worker = [&](IkWorkspace& w, bool caller) {
     prepare_bounds(robot, w);
     while (true) {
       if (caller && !helpers_started && Clock::now() - start >= race_after) {
-        pool->offer(helper_job, self);
+        pool.offer(helper_job, self, helpers);
         helpers_started = true;
       }
       const int k = next.fetch_add(1);
@@ -527,9 +406,8 @@ IkResult LmSolver::solve_racing(const Robot& robot, const IkRequest& request, Ik
   self = &worker;
   helper_job = [](void* context, IkWorkspace& hw) { (*static_cast<Worker*>(context))(hw, false); };
   worker(ws, true);
-  if (helpers_started) pool->finish();
+  if (helpers_started) pool.finish();
 
-  IkResult result;
   const bool ok = winner.load() != std::numeric_limits<int>::max();
   if (attempts_run.load() == 0) {  // no budget for any attempt: the start is the answer, as in a serial solve
     attempt_start(robot, request, 0, ws);

@@ -2,10 +2,11 @@
 // per step) and Algorithm 2 (m noisy Jacobians per step on worker threads, the closest kept).
 
 #include <atomic>
-#include <thread>
 
 #include "dhik/random.hpp"
+#include "helper_pool.hpp"
 #include "ik_common.hpp"
+#include "kinematics_detail.hpp"
 
 namespace dhik {
 
@@ -70,6 +71,7 @@ struct PaperRun {
   Vector6 x_final;
   double alpha = 1.0;
   double last_error = INFINITY;
+  std::vector<TraceRow>* trace_rows = nullptr;  ///< the result's trace, when the request asks for one
 
   PaperRun(const Robot& r, const IkRequest& q, const PaperOptions& o)
       : robot(r), request(q), options(o), units(o.units.value_or(r.units())), x_final(pose_vector(q.target, units)) {}
@@ -108,9 +110,9 @@ struct PaperRun {
   }
 
   void trace(int t, const Transform& pose) const {
-    if (!request.trace) return;
+    if (!trace_rows) return;
     const PoseError e = pose_error(request.target, pose);
-    request.trace->push_back({t, e.position, e.orientation, alpha});
+    trace_rows->push_back({t, e.position, e.orientation, alpha});
   }
 };
 
@@ -119,9 +121,11 @@ template <class Step>
 IkResult paper_loop(const Robot& robot, const IkRequest& request, const PaperOptions& options, IkWorkspace& ws,
                     Step&& step) {
   const auto start = Clock::now();
-  if (!detail::request_is_valid(robot, request)) return detail::invalid_result(robot, request, start);
+  IkResult result;
+  if (!detail::accept_request(robot, request, ws, result, start)) return result;
   const auto n = static_cast<Eigen::Index>(robot.dof());
   PaperRun run(robot, request, options);
+  if (request.record_trace) run.trace_rows = &result.trace;
   detail::joint_bounds(robot, ws.lower, ws.upper);
   if (!options.respect_limits) {
     for (Eigen::Index i = 0; i < n; ++i) {
@@ -130,19 +134,18 @@ IkResult paper_loop(const Robot& robot, const IkRequest& request, const PaperOpt
       ws.upper[i] = INFINITY;
     }
   }
-  if (request.seed.size() == n)
-    ws.q = request.seed;
+  if (request.start.size() == n)
+    ws.q = request.start;
   else
     ws.q.setZero(n);  // the paper's "home", never printed: q = 0
   detail::project(ws.q, ws.lower, ws.upper);
   const auto deadline = detail::Deadline::after(start, request.time_budget_s);
 
-  Transform pose = fk(robot, ws.q, ws.kin);
+  Transform pose = detail::fk_unchecked(robot, ws.q);
   Vector6 diff = pose_vector_difference(run.x_final, pose_vector(pose, run.units), run.units);
   double best = diff.norm();
   ws.q_best = ws.q;
   int since_best = 0, t = 0;
-  IkResult result;
   result.status = IkStatus::iteration_limit;
   run.trace(0, pose);
   while (true) {
@@ -186,68 +189,32 @@ IkResult paper_loop(const Robot& robot, const IkRequest& request, const PaperOpt
 
 IkResult JacobianSolver::solve(const Robot& robot, const IkRequest& request, IkWorkspace& ws) const {
   return paper_loop(robot, request, options_, ws, [&](PaperRun& run, const Vector6& v, int) {
-    paper_jacobian(robot, ws.q, run.units, options_.fd_step, ws.kin, ws.jacobian);  // eq. 5
-    paper_inverse_step(ws.jacobian, v, ws.step);                                    // eq. 6
+    detail::paper_jacobian_unchecked(robot, ws.q, run.units, options_.fd_step, ws.jacobian);  // eq. 5
+    paper_inverse_step(ws.jacobian, v, ws.step);                                              // eq. 6
     run.apply(ws.q, ws.step, ws.lower, ws.upper, ws.q_trial);
     ws.q = ws.q_trial;
-    return fk(robot, ws.q, ws.kin);
+    return detail::fk_unchecked(robot, ws.q);
   });
 }
 
-namespace {
-
-/// A reusable barrier that spins briefly, then sleeps: an iteration of Algorithm 2 lasts a few
-/// microseconds, less than a futex sleep and wake-up (std::barrier), but on a loaded machine
-/// spinning alone would burn the time slice that the other threads need.
-class SpinThenWaitBarrier {
- public:
-  explicit SpinThenWaitBarrier(int count) : count_(count), waiting_(count) {}
-  void arrive_and_wait() {
-    const unsigned gen = generation_.load(std::memory_order_acquire);
-    if (waiting_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
-      waiting_.store(count_, std::memory_order_relaxed);
-      generation_.fetch_add(1, std::memory_order_acq_rel);
-      generation_.notify_all();
-      return;
-    }
-    for (int spins = 0; spins < 2000; ++spins)
-      if (generation_.load(std::memory_order_acquire) != gen) return;
-    while (generation_.load(std::memory_order_acquire) == gen) generation_.wait(gen, std::memory_order_acquire);
-  }
-
- private:
-  const int count_;
-  std::atomic<int> waiting_;
-  std::atomic<unsigned> generation_{0};
-};
-
-/// Everything one candidate of Algorithm 2 produces.
-struct CandidateSlot {
-  JointVector q;
-  Transform pose;
-  double score = INFINITY;
-  double pose_vector_error = INFINITY;
-};
-
-}  // namespace
-
 IkResult ParallelSolver::solve(const Robot& robot, const IkRequest& request, IkWorkspace& ws) const {
   const int m = std::max(1, options_.candidates);
-  const int threads = std::clamp(options_.threads, 1, m);
-  std::vector<CandidateSlot> slots(static_cast<std::size_t>(m));
-  std::vector<std::unique_ptr<Workspace>> spaces;
-  for (int i = 0; i < threads; ++i) spaces.push_back(std::make_unique<Workspace>(robot));
+  const int helpers = detail::allowed_helpers(std::clamp(options_.threads, 1, m) - 1, ws);
+  if (ws.candidates.size() < static_cast<std::size_t>(m)) ws.candidates.resize(static_cast<std::size_t>(m));
+  auto& slots = ws.candidates;
+  detail::HelperPool* pool = helpers > 0 ? &detail::helper_pool(robot, ws, helpers) : nullptr;
 
-  // Shared state of the current iteration, written by the caller's thread between barriers.
+  // Shared state of the current iteration, written by the caller's thread before the helpers are
+  // offered the candidates and read by them until finish().
   const PaperRun* current = nullptr;
   Vector6 v = Vector6::Zero();
   int iteration = 0;
-  bool stop = false;
-  const SelectionRule& select = options_.selection ? options_.selection : SelectionRule(select_closest);
+  std::atomic<int> next{0};
+  const SelectionRule& select = options_.selection;
 
   // Candidate k: J + N_k(0, Sigma_J) (eq. 7), its step (eq. 8), FK (eq. 9). The noise comes from
-  // (seed, iteration, k) alone, so the result does not depend on the number of threads.
-  auto evaluate = [&](int k, Workspace& kin) {
+  // (seed, iteration, k) alone, so the result does not depend on the threads or on who takes k.
+  auto evaluate = [&](int k) {
     const PaperRun& run = *current;
     Rng rng(derive_seed(derive_seed(request.random_seed, static_cast<std::uint64_t>(iteration)),
                         static_cast<std::uint64_t>(k)));
@@ -258,46 +225,36 @@ IkResult ParallelSolver::solve(const Robot& robot, const IkRequest& request, IkW
         for (Eigen::Index r = 0; r < 6; ++r) jk(r, c) += options_.sigma * rms * rng.normal();
     JointVector dq;
     paper_inverse_step(jk, v, dq);
-    CandidateSlot& s = slots[static_cast<std::size_t>(k)];
+    detail::CandidateSlot& s = slots[static_cast<std::size_t>(k)];
     run.apply(ws.q, dq, ws.lower, ws.upper, s.q);
-    s.pose = fk(robot, s.q, kin);
+    s.pose = detail::fk_unchecked(robot, s.q);
     s.pose_vector_error = pose_vector_difference(run.x_final, pose_vector(s.pose, run.units), run.units).norm();
     const Candidate cand{k, &s.pose, &s.q, s.pose_vector_error};
-    s.score = std::isfinite(s.pose_vector_error) ? select(cand, request) : INFINITY;
+    s.score = std::isfinite(s.pose_vector_error) ? (select ? select(cand, request) : select_closest(cand, request))
+                                                 : INFINITY;
   };
+  auto take_candidates = [&] {
+    for (int k = next.fetch_add(1, std::memory_order_relaxed); k < m; k = next.fetch_add(1, std::memory_order_relaxed))
+      evaluate(k);
+  };
+  using Take = decltype(take_candidates);
+  const detail::HelperPool::Job job = [](void* context, IkWorkspace&) { (*static_cast<Take*>(context))(); };
 
-  SpinThenWaitBarrier sync(threads);
-  std::vector<std::thread> workers;
-  for (int t = 1; t < threads; ++t) {
-    workers.emplace_back([&, t] {
-      while (true) {
-        sync.arrive_and_wait();  // an iteration's inputs are ready (or stop)
-        if (stop) return;
-        for (int k = t; k < m; k += threads) evaluate(k, *spaces[static_cast<std::size_t>(t)]);
-        sync.arrive_and_wait();  // candidates done
-      }
-    });
-  }
-
-  IkResult result = paper_loop(robot, request, options_.paper, ws, [&](PaperRun& run, const Vector6& step_v, int t) {
-    paper_jacobian(robot, ws.q, run.units, options_.paper.fd_step, ws.kin, ws.jacobian);
+  return paper_loop(robot, request, options_.paper, ws, [&](PaperRun& run, const Vector6& step_v, int t) {
+    detail::paper_jacobian_unchecked(robot, ws.q, run.units, options_.paper.fd_step, ws.jacobian);
     current = &run;
     v = step_v;
     iteration = t;
-    if (threads > 1) sync.arrive_and_wait();
-    for (int k = 0; k < m; k += threads) evaluate(k, *spaces[0]);
-    if (threads > 1) sync.arrive_and_wait();
+    next.store(0, std::memory_order_relaxed);
+    if (pool) pool->offer(job, &take_candidates, helpers);
+    take_candidates();
+    if (pool) pool->finish();
     int best = 0;  // eq. 10: the lowest score, ties to the lowest k
     for (int k = 1; k < m; ++k)
       if (slots[static_cast<std::size_t>(k)].score < slots[static_cast<std::size_t>(best)].score) best = k;
     ws.q = slots[static_cast<std::size_t>(best)].q;
     return slots[static_cast<std::size_t>(best)].pose;
   });
-
-  stop = true;
-  if (threads > 1) sync.arrive_and_wait();
-  for (auto& w : workers) w.join();
-  return result;
 }
 
 }  // namespace dhik

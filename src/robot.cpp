@@ -3,9 +3,11 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <set>
 
+#include "checks.hpp"
 #include "dhik/error.hpp"
 
 namespace dhik {
@@ -19,7 +21,7 @@ const char* to_string(AngleUnit unit) noexcept { return unit == AngleUnit::deg ?
 double Units::angle_to_si() const noexcept { return angle == AngleUnit::deg ? std::numbers::pi / 180.0 : 1.0; }
 
 bool Robot::within_limits(const Eigen::Ref<const Eigen::VectorXd>& q, double tolerance) const {
-  if (static_cast<std::size_t>(q.size()) != joints_.size()) return false;
+  detail::check_size("Robot::within_limits", "q", q.size(), joints_.size());
   for (std::size_t i = 0; i < joints_.size(); ++i) {
     const double v = q[static_cast<Eigen::Index>(i)];
     if (!std::isfinite(v)) return false;
@@ -103,6 +105,28 @@ void check_transform(const std::string& field, const Transform& t) {
 
 bool is_identity(const Transform& t) { return t.isApprox(Transform::Identity(), 1e-15); }
 
+/// FNV-1a over the bytes of the values the kinematics depend on.
+class Fingerprint {
+ public:
+  void add(double v) {
+    if (v == 0.0) v = 0.0;  // -0 and +0 are the same robot
+    unsigned char bytes[sizeof(double)];
+    std::memcpy(bytes, &v, sizeof v);
+    for (const unsigned char b : bytes) {
+      h_ ^= b;
+      h_ *= 0x100000001b3ull;
+    }
+  }
+  void add(const Transform& t) {
+    for (Eigen::Index i = 0; i < 3; ++i)
+      for (Eigen::Index j = 0; j < 4; ++j) add(t.matrix()(i, j));
+  }
+  [[nodiscard]] std::uint64_t value() const { return h_; }
+
+ private:
+  std::uint64_t h_ = 0xcbf29ce484222325ull;
+};
+
 }  // namespace
 
 Robot RobotBuilder::build() const {
@@ -150,6 +174,17 @@ Robot RobotBuilder::build() const {
   r.reach_bound_ = reach;
   r.base_identity_ = is_identity(r.base_);
   r.tool_identity_ = is_identity(r.tool_);
+  Fingerprint f;
+  f.add(r.convention_ == DhConvention::standard ? 0.0 : 1.0);
+  f.add(r.base_);
+  f.add(r.tool_);
+  for (const Joint& j : r.joints_) {
+    f.add(j.type == JointType::revolute ? 0.0 : 1.0);
+    for (const double v : {j.dh.a, j.dh.alpha, j.dh.d, j.dh.theta}) f.add(v);
+    f.add(j.limits ? j.limits->lower : -INFINITY);
+    f.add(j.limits ? j.limits->upper : INFINITY);
+  }
+  r.fingerprint_ = f.value();
   r.pre_.clear();
   for (const Joint& j : r.joints_)
     r.pre_.push_back(

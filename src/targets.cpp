@@ -109,7 +109,7 @@ TargetRow read_row(const std::vector<std::string>& cells, const std::vector<std:
     const std::size_t first = layout.quaternion ? 7 : 6;
     Eigen::VectorXd q(static_cast<Eigen::Index>(robot.dof()));
     for (std::size_t i = 0; i < robot.dof(); ++i) q[static_cast<Eigen::Index>(i)] = v[first + i];
-    row.request.seed = from_robot_units(robot, q);
+    row.request.start = from_robot_units(robot, q);
   }
   return row;
 }

@@ -18,11 +18,11 @@ TEST_P(EveryRobot, FkMatchesIndependentProductOfElementaryTransforms) {
     Eigen::VectorXd q;
     random_configuration(robot, rng, q);
     const Eigen::Matrix4d ref = test::reference_fk(robot, q);
-    const Transform t = fk(robot, q, ws);
+    const Transform t = fk(robot, q);
     EXPECT_LT((t.matrix() - ref).cwiseAbs().maxCoeff(), 1e-12) << GetParam() << " q = " << q.transpose();
     const Transform tf = fk_frames(robot, q, ws);
     EXPECT_TRUE(tf.isApprox(t, 1e-14));
-    EXPECT_TRUE((ws.frames.back() * robot.tool()).isApprox(t, 1e-12));
+    EXPECT_TRUE((ws.frames().back() * robot.tool()).isApprox(t, 1e-12));
   }
 }
 
@@ -107,8 +107,8 @@ TEST(Fk, StandardAndModifiedTablesOfOneRobotAgree) {
       EXPECT_TRUE(fk(s, q).isApprox(fk(m, q), 1e-12)) << name;
       Workspace ws(s), wm(m);
       Jacobian js, jm;
-      fk_jacobian(s, q, ws, js);
-      fk_jacobian(m, q, wm, jm);
+      fk_jacobian(s, q, js);
+      fk_jacobian(m, q, jm);
       EXPECT_LT((js - jm).cwiseAbs().maxCoeff(), 1e-12) << name;
     }
   }

@@ -147,7 +147,7 @@ TEST(HostileRobots, ForwardKinematicsHasTheExpectedShape) {
     const Robot r = planar6();
     Workspace ws(r);
     Jacobian j;
-    const Transform t = fk_jacobian(r, random_q(r, 7), ws, j);
+    const Transform t = fk_jacobian(r, random_q(r, 7), j);
     EXPECT_NEAR(t.translation().z(), 0.0, 1e-15);
     for (Eigen::Index c = 0; c < j.cols(); ++c) {
       EXPECT_NEAR((j.block<3, 1>(3, c) - Eigen::Vector3d::UnitZ()).norm(), 0.0, 1e-15) << c;
@@ -158,7 +158,7 @@ TEST(HostileRobots, ForwardKinematicsHasTheExpectedShape) {
     const Robot r = cartesian();
     Workspace ws(r);
     Jacobian j;
-    const Transform t0 = fk_jacobian(r, Eigen::Vector3d(0.3, -0.7, 0.9), ws, j);
+    const Transform t0 = fk_jacobian(r, Eigen::Vector3d(0.3, -0.7, 0.9), j);
     const Eigen::Matrix3d lin = j.topRows<3>();
     EXPECT_NEAR(std::abs(lin.determinant()), 1.0, 1e-12);
     EXPECT_NEAR((lin.transpose() * lin - Eigen::Matrix3d::Identity()).norm(), 0.0, 1e-12);
@@ -254,7 +254,7 @@ TEST(HostileTargets, OutsideTheBoxOfAPrismaticRobotStopsAtTheLimit) {
   Workspace ws(r);
   Jacobian j;
   const Eigen::Vector3d q_edge(1.0, 0.2, -0.3);
-  Transform target = fk_jacobian(r, q_edge, ws, j);
+  Transform target = fk_jacobian(r, q_edge, j);
   target.translation() += 0.5 * j.block<3, 1>(0, 0);
   IkRequest req;
   req.target = target;
@@ -333,13 +333,13 @@ TEST(HostileTargets, MalformedRequestsAreInvalidInput) {
   add("rotation sheared", [](IkRequest& q) { q.target.linear()(0, 1) += 0.01; });
   add("zero rotation", [](IkRequest& q) { q.target.linear().setZero(); });
   add("last row not (0 0 0 1)", [](IkRequest& q) { q.target.matrix()(3, 0) = kNaN; });
-  add("seed too short", [](IkRequest& q) { q.seed = Eigen::VectorXd::Zero(5); });
-  add("seed too long", [](IkRequest& q) { q.seed = Eigen::VectorXd::Zero(7); });
+  add("seed too short", [](IkRequest& q) { q.start = Eigen::VectorXd::Zero(5); });
+  add("seed too long", [](IkRequest& q) { q.start = Eigen::VectorXd::Zero(7); });
   add("NaN in the seed", [](IkRequest& q) {
-    q.seed = Eigen::VectorXd::Zero(6);
-    q.seed[3] = kNaN;
+    q.start = Eigen::VectorXd::Zero(6);
+    q.start[3] = kNaN;
   });
-  add("infinite seed", [](IkRequest& q) { q.seed = Eigen::VectorXd::Constant(6, -kInf); });
+  add("infinite seed", [](IkRequest& q) { q.start = Eigen::VectorXd::Constant(6, -kInf); });
   add("zero position tolerance", [](IkRequest& q) { q.position_tolerance = 0.0; });
   add("zero orientation tolerance", [](IkRequest& q) { q.orientation_tolerance = 0.0; });
   add("negative tolerance", [](IkRequest& q) { q.position_tolerance = -1e-6; });
@@ -362,8 +362,8 @@ TEST(HostileTargets, MalformedRequestsAreInvalidInput) {
       ASSERT_EQ(res.q.size(), 6);
       EXPECT_TRUE(res.q.allFinite());
       // The q of an invalid request is the seed when it is usable, else the middle of the limits.
-      const bool usable_seed = c.req.seed.size() == 6 && c.req.seed.allFinite();
-      EXPECT_TRUE(res.q.isApprox(usable_seed ? Eigen::VectorXd(c.req.seed) : mid) || (res.q - mid).norm() == 0.0);
+      const bool usable_seed = c.req.start.size() == 6 && c.req.start.allFinite();
+      EXPECT_TRUE(res.q.isApprox(usable_seed ? Eigen::VectorXd(c.req.start) : mid) || (res.q - mid).norm() == 0.0);
       EXPECT_LE(res.time_us, kSlackUs);
     }
   }
@@ -424,7 +424,7 @@ TEST(HostileTargets, HugeAndTinyNumbers) {
     const Robot p = planar6();
     IkRequest req;
     req.target = fk(p, random_q(p, 11));
-    req.seed = Eigen::VectorXd::Constant(6, 1e200);
+    req.start = Eigen::VectorXd::Constant(6, 1e200);
     req.time_budget_s = 0.5;
     const IkResult res = lm.solve(p, req);
     expect_sane(p, req, res, "huge seed");

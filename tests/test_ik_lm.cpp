@@ -31,7 +31,7 @@ TEST_P(LmRoundTrip, ReachesEveryRandomTargetWithinLimits) {
     Eigen::VectorXd q_true, seed;
     random_configuration(robot, rng, q_true);
     IkRequest req = request_for(fk(robot, q_true), static_cast<std::uint64_t>(i));
-    if (i % 2) random_configuration(robot, rng, req.seed);
+    if (i % 2) random_configuration(robot, rng, req.start);
     const IkResult r = solver.solve(robot, req, ws);
     const PoseError e = pose_error(req.target, fk(robot, r.q));
     if (r.ok()) {
@@ -157,7 +157,7 @@ TEST(Lm, TargetsAtTheJointLimits) {
 TEST(Lm, ContinuousJointsComeBackWrapped) {
   const Robot robot = io::load_robot("puma560");
   IkRequest req = request_for(fk(robot, test::deg({170, -60, 40, 170, 30, -170})), 5);
-  req.seed = test::deg({900, 0, 0, -700, 0, 0});
+  req.start = test::deg({900, 0, 0, -700, 0, 0});
   const IkResult r = LmSolver().solve(robot, req);
   ASSERT_TRUE(r.ok());
   EXPECT_LE(r.q.cwiseAbs().maxCoeff(), M_PI + 1e-12);
@@ -171,7 +171,7 @@ TEST(Lm, DeterministicForASeed) {
     Eigen::VectorXd q;
     random_configuration(robot, rng, q);
     IkRequest req = request_for(fk(robot, q), 1234 + static_cast<std::uint64_t>(i));
-    random_configuration(robot, rng, req.seed);
+    random_configuration(robot, rng, req.start);
     const IkResult a = solver.solve(robot, req), b = solver.solve(robot, req);
     EXPECT_EQ(a.q, b.q);
     EXPECT_EQ(a.iterations, b.iterations);
@@ -192,7 +192,7 @@ TEST(Lm, RacingRestartsAreDeterministicWhateverTheThreadCount) {
     Eigen::VectorXd q;
     random_configuration(robot, rng, q);
     IkRequest req = request_for(fk(robot, q), 99 + static_cast<std::uint64_t>(i));
-    random_configuration(robot, rng, req.seed);
+    random_configuration(robot, rng, req.start);
     const IkResult a = LmSolver(o1).solve(robot, req);
     const IkResult b = LmSolver(o2).solve(robot, req, shared);
     const IkResult c = LmSolver(o4).solve(robot, req, shared);
@@ -211,7 +211,7 @@ TEST(Lm, RacingRestartsAreDeterministicWhateverTheThreadCount) {
     Eigen::VectorXd q;
     random_configuration(robot, rng, q);
     IkRequest req = request_for(fk(robot, q), static_cast<std::uint64_t>(i));
-    random_configuration(robot, rng, req.seed);
+    random_configuration(robot, rng, req.start);
     const IkResult r = LmSolver(fast).solve(robot, req, ws);
     ASSERT_TRUE(r.ok()) << i;
     EXPECT_LE(pose_error(req.target, fk(robot, r.q)).position, 1e-6);
@@ -222,9 +222,9 @@ TEST(Lm, InvalidRequests) {
   const Robot robot = io::load_robot("ur5");
   const LmSolver solver;
   IkRequest req;
-  req.seed = Eigen::VectorXd::Zero(5);
+  req.start = Eigen::VectorXd::Zero(5);
   EXPECT_EQ(solver.solve(robot, req).status, IkStatus::invalid_input);
-  req.seed = Eigen::VectorXd();
+  req.start = Eigen::VectorXd();
   req.target.translation().x() = std::nan("");
   IkResult r = solver.solve(robot, req);
   EXPECT_EQ(r.status, IkStatus::invalid_input);
@@ -248,12 +248,12 @@ TEST(Lm, StatusNames) {
 
 TEST(Lm, TraceRecordsEveryIteration) {
   const Robot robot = io::load_robot("puma560");
-  std::vector<TraceRow> trace;
   IkRequest req = request_for(fk(robot, test::deg({10, -50, 30, 20, 40, 50})), 1);
-  req.trace = &trace;
+  req.record_trace = true;
   const IkResult r = LmSolver().solve(robot, req);
   ASSERT_TRUE(r.ok());
-  EXPECT_EQ(static_cast<int>(trace.size()), r.iterations);
+  const std::vector<TraceRow>& trace = r.trace;
+  ASSERT_EQ(static_cast<int>(trace.size()), r.iterations);
   EXPECT_LT(trace.back().position_error, trace.front().position_error);
 }
 
@@ -273,7 +273,7 @@ FirstAttemptStats random_seed_solves(const Robot& robot, const LmSolver& solver,
     Eigen::VectorXd q_true;
     random_configuration(robot, rng, q_true);
     IkRequest req = request_for(fk(robot, q_true), static_cast<std::uint64_t>(i));
-    random_configuration(robot, rng, req.seed);
+    random_configuration(robot, rng, req.start);
     const IkResult r = solver.solve(robot, req, ws);
     s.converged += r.ok() ? 1 : 0;
     s.first_attempt += (r.ok() && r.attempts == 1) ? 1 : 0;
@@ -296,7 +296,7 @@ TEST(Lm, CentringLeavesNonRedundantSolvesBitIdentical) {
     Eigen::VectorXd q_true;
     random_configuration(robot, rng, q_true);
     IkRequest req = request_for(fk(robot, q_true), static_cast<std::uint64_t>(i));
-    random_configuration(robot, rng, req.seed);
+    random_configuration(robot, rng, req.start);
     const IkResult a = with.solve(robot, req, ws), b = without.solve(robot, req, ws);
     ASSERT_EQ(a.iterations, b.iterations) << "target " << i;
     ASSERT_EQ(a.q, b.q) << "target " << i;

@@ -17,7 +17,7 @@ TEST_P(JacobianOf, MatchesCentralFiniteDifferences) {
   for (int trial = 0; trial < test::cases(50); ++trial) {
     Eigen::VectorXd q;
     random_configuration(robot, rng, q);
-    const Transform t = fk_jacobian(robot, q, ws, jac);
+    const Transform t = fk_jacobian(robot, q, jac);
     EXPECT_TRUE(t.isApprox(fk(robot, q), 1e-14));
     for (Eigen::Index c = 0; c < q.size(); ++c) {
       Eigen::VectorXd qp = q, qm = q;
@@ -39,7 +39,7 @@ TEST_P(JacobianOf, PaperForwardDifferenceJacobianApproximatesThePoseVectorDeriva
   Rng rng(23);
   Eigen::VectorXd q;
   random_configuration(robot, rng, q);
-  const Vector6 x = paper_jacobian(robot, q, robot.units(), 0.01, ws, paper_j);
+  const Vector6 x = paper_jacobian(robot, q, robot.units(), 0.01, paper_j);
   EXPECT_TRUE(x.isApprox(pose_vector(fk(robot, q), robot.units()), 1e-12));
   // Against a much finer central difference of the same pose vector (mm and deg per joint unit).
   for (Eigen::Index c = 0; c < q.size(); ++c) {
@@ -60,6 +60,6 @@ TEST(Jacobian, PrismaticColumnIsTheAxis) {
   const Robot scara = io::load_robot("scara");
   Workspace ws(scara);
   Jacobian jac;
-  fk_jacobian(scara, Eigen::Vector4d(0.3, -0.2, 0.05, 1.0), ws, jac);
+  fk_jacobian(scara, Eigen::Vector4d(0.3, -0.2, 0.05, 1.0), jac);
   EXPECT_TRUE(jac.col(2).isApprox((Vector6() << 0, 0, -1, 0, 0, 0).finished(), 1e-12));
 }

@@ -31,7 +31,7 @@ std::vector<IkRequest> random_requests(const Robot& robot, std::uint64_t seed) {
     Eigen::VectorXd q;
     random_configuration(robot, rng, q);
     r.target = fk(robot, q);
-    random_configuration(robot, rng, r.seed);
+    random_configuration(robot, rng, r.start);
     r.time_budget_s = 0;
     r.max_iterations = 3000;
   }
@@ -47,13 +47,13 @@ TEST(NoAllocation, FkJacobianAndSerialSolves) {
     Jacobian jac;
     const LmSolver lm;
     const std::vector<IkRequest> reqs = random_requests(robot, 1);
-    const Eigen::VectorXd q0 = reqs[0].seed;
+    const Eigen::VectorXd q0 = reqs[0].start;
     g_allocations = 0;
     g_counting = true;
     double sink = 0;
     for (const auto& r : reqs) {
-      sink += fk(robot, q0, ws).translation().x();
-      sink += fk_jacobian(robot, q0, ws, jac)(0, 0);
+      sink += fk(robot, q0).translation().x();
+      sink += fk_jacobian(robot, q0, jac)(0, 0);
       const IkResult res = lm.solve(robot, r, iws);
       sink += res.q[0];
     }
@@ -74,7 +74,7 @@ TEST(NoAllocation, RacingSolvesAfterTheFirst) {
   const LmSolver lm(o);
   const std::vector<IkRequest> reqs = random_requests(robot, 2);
   ASSERT_TRUE(lm.solve(robot, reqs[0], iws).ok());  // starts the helper
-  ASSERT_TRUE(iws.race.pool);
+  ASSERT_TRUE(iws.helpers.pool);
   g_allocations = 0;
   g_counting = true;
   int converged = 0;

@@ -55,7 +55,7 @@ TEST(PaperMethods, SolveEveryReachablePrintedCase) {
       continue;
     }
     IkRequest req = request(target);
-    if (c.start) req.seed = io::from_robot_units(r, *c.start);
+    if (c.start) req.start = io::from_robot_units(r, *c.start);
     for (const Solver* s : {static_cast<const Solver*>(&single), static_cast<const Solver*>(&parallel)}) {
       const IkResult res = s->solve(r, req);
       EXPECT_TRUE(res.ok()) << s->name() << " " << c.table << " " << c.target.transpose() << " "
@@ -106,10 +106,10 @@ TEST(PaperMethods, SingularStartConverges) {
   // Table III(a): the Puma 560 starts at (90, -90, 92.6864, 0, 90, 0), a singular configuration.
   const Robot r = io::load_robot("puma560");
   IkRequest req = request(transform_from_pose_vector((Vector6() << -100, 150, 850, 30, 60, 0).finished(), r.units()));
-  req.seed = test::deg({90, -90, 92.6864, 0, 90, 0});
+  req.start = test::deg({90, -90, 92.6864, 0, 90, 0});
   Workspace ws(r);
   Jacobian j;
-  fk_jacobian(r, req.seed, ws, j);
+  fk_jacobian(r, req.start, j);
   const Eigen::MatrixXd jd = j;
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(jd);
   EXPECT_LT(svd.singularValues()[5] / svd.singularValues()[0], 1e-3);  // it really is singular
@@ -187,12 +187,11 @@ TEST(PaperMethods, AttenuationSchedules) {
   for (const auto a : {Attenuation::constant, Attenuation::exponential, Attenuation::error_ratio}) {
     PaperOptions p = paper_tolerance();
     p.attenuation = a;
-    std::vector<TraceRow> trace;
     IkRequest traced = req;
-    traced.trace = &trace;
+    traced.record_trace = true;
     const IkResult res = JacobianSolver(p).solve(r, traced);
     EXPECT_TRUE(res.ok()) << to_string(a);
-    EXPECT_EQ(static_cast<int>(trace.size()), res.iterations + 1);  // the start, then every iteration
-    EXPECT_DOUBLE_EQ(trace[1].alpha, 1.0);
+    ASSERT_EQ(static_cast<int>(res.trace.size()), res.iterations + 1);  // the start, then every iteration
+    EXPECT_DOUBLE_EQ(res.trace[1].alpha, 1.0);
   }
 }

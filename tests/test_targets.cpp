@@ -23,9 +23,9 @@ TEST(Targets, ReadsAbcAndQuaternionRowsInRobotUnits) {
 TEST(Targets, SeedColumns) {
   const Robot r = io::load_robot("scara");
   const auto rows = io::parse_targets_csv("x,y,z,A,B,C,q1,q2,q3,q4\n500,300,-150,-85,0,180,10,20,30,40\n", "t.csv", r);
-  ASSERT_EQ(rows[0].request.seed.size(), 4);
-  EXPECT_NEAR(rows[0].request.seed[2], 0.03, 1e-15);  // prismatic: mm -> m
-  EXPECT_NEAR(rows[0].request.seed[0], 10 * M_PI / 180, 1e-15);
+  ASSERT_EQ(rows[0].request.start.size(), 4);
+  EXPECT_NEAR(rows[0].request.start[2], 0.03, 1e-15);  // prismatic: mm -> m
+  EXPECT_NEAR(rows[0].request.start[0], 10 * M_PI / 180, 1e-15);
 }
 
 TEST(Targets, ErrorsNameFileLineColumnAndValue) {

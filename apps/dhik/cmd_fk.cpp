@@ -25,7 +25,7 @@ void add_fk(CLI::App& app, Outcome& /*out*/) {
       doc.update(pose_json(r, pose));
       if (*frames) {
         nlohmann::ordered_json fr = nlohmann::ordered_json::array();
-        for (const auto& f : ws.frames) fr.push_back(pose_json(r, f));
+        for (const auto& f : ws.frames()) fr.push_back(pose_json(r, f));
         doc["frames"] = fr;
       }
       fmt::print("{}\n", doc.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace));
@@ -46,9 +46,9 @@ void add_fk(CLI::App& app, Outcome& /*out*/) {
       fmt::print("  {:12.6f} {:12.6f} {:12.6f} {:14.6f}\n", row[0].get<double>(), row[1].get<double>(),
                  row[2].get<double>(), row[3].get<double>());
     if (*frames) {
-      for (std::size_t i = 0; i < ws.frames.size(); ++i)
-        fmt::print("frame {}: xyz [{}] abc [{}]\n", i, join(ws.frames[i].translation() / u.length_to_si()),
-                   join(abc_from_rotation(ws.frames[i].linear()) / u.angle_to_si()));
+      for (std::size_t i = 0; i < ws.frames().size(); ++i)
+        fmt::print("frame {}: xyz [{}] abc [{}]\n", i, join(ws.frames()[i].translation() / u.length_to_si()),
+                   join(abc_from_rotation(ws.frames()[i].linear()) / u.angle_to_si()));
     }
   });
 }

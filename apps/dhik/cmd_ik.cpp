@@ -89,12 +89,11 @@ int run_single(const IkArgs& a) {
   const Robot r = io::load_robot(a.robot);
   IkRequest req = base_request(r, a);
   req.target = target_from_args(r, a);
-  if (!a.start.empty()) req.seed = joints_from_cli(r, a.start, "--start");
-  std::vector<TraceRow> trace;
-  if (!a.trace.empty()) req.trace = &trace;
+  if (!a.start.empty()) req.start = joints_from_cli(r, a.start, "--start");
+  req.record_trace = !a.trace.empty();
   const auto solver = make_solver(a.solver);
   const IkResult res = solver->solve(r, req);
-  if (!a.trace.empty()) write_file_uninterrupted(a.trace, trace_csv(r, trace));
+  if (!a.trace.empty()) write_file_uninterrupted(a.trace, trace_csv(r, res.trace));
   const Units& u = r.units();
   const Eigen::VectorXd q = io::to_robot_units(r, res.q);
   if (a.json) {
@@ -120,7 +119,7 @@ int run_single(const IkArgs& a) {
                res.position_error / u.length_to_si(), to_string(u.length), res.orientation_error / u.angle_to_si(),
                to_string(u.angle), res.time_us);
     if (!res.within_limits) fmt::print("within limits:     no (the paper's methods ignore joint limits)\n");
-    if (req.seed.size() == 0 && a.solver.name != "lm")
+    if (req.start.size() == 0 && a.solver.name != "lm")
       fmt::print("start:             home, taken as q = 0 (the paper never prints it)\n");
   }
   return res.ok() ? kExitOk : kExitNotConverged;
@@ -135,7 +134,7 @@ int run_batch(const IkArgs& a) {
   for (std::size_t i = 0; i < rows.size(); ++i) {
     IkRequest q = base;
     q.target = rows[i].request.target;
-    q.seed = rows[i].request.seed;
+    q.start = rows[i].request.start;
     q.random_seed = derive_seed(a.seed, i);
     requests.push_back(std::move(q));
   }

@@ -142,7 +142,7 @@ void add_paper(CLI::App& app, Outcome& /*out*/) {
       const Units& u = r.units();
       const Transform target = transform_from_pose_vector(c.target, u);
       IkRequest req = paper_request(target, derive_seed(a->seed, i), false);
-      if (c.start) req.seed = io::from_robot_units(r, *c.start);
+      if (c.start) req.start = io::from_robot_units(r, *c.start);
       const Run par = run(*loose.parallel, r, req);
       const Run sgl = run(*loose.single, r, req);
       nlohmann::ordered_json row = {{"robot", c.robot},

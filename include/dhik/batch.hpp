@@ -1,8 +1,10 @@
 #pragma once
-/// Many requests at once, on all cores: one workspace per thread, results in input order.
+/// Many requests at once, on several cores: one workspace per thread, results in input order.
 
 #include <cstddef>
+#include <cstdint>
 #include <functional>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -11,16 +13,52 @@
 namespace dhik {
 
 struct BatchOptions {
-  int threads = 0;  ///< 0: std::thread::hardware_concurrency()
-  /// Called now and then from one worker thread with (solved, total); may be empty.
+  int threads = 0;  ///< threads, the caller's included; 0: std::thread::hardware_concurrency()
+  /// Called now and then, from the calling thread, with (solved, total); may be empty.
   std::function<void(std::size_t, std::size_t)> progress;
 };
 
-/// The number of threads solve_batch runs for `requests` requests: options.threads (or the cores),
+/// The random seed of the target with global index `index` in a batch seeded with `seed`: the CLI's
+/// `--targets` with `--seed`/`--first-index` and Python's `ik_batch(seed=, first_index=)` use it, so
+/// that a file cut into shards gives the same results as the whole.
+constexpr std::uint64_t batch_random_seed(std::uint64_t seed, std::uint64_t index) noexcept {
+  return derive_seed(seed, index);
+}
+
+/// The number of threads a batch of `requests` requests runs on: options.threads (or the cores),
 /// at most one per request, at least one.
 std::size_t batch_threads(const BatchOptions& options, std::size_t requests);
 
-/// Solves every request with `solver`. The solver must be thread-safe (every dhik solver is).
+namespace detail {
+class HelperPool;
+}
+
+/// A reusable batch runner for one robot: its worker threads and their workspaces are made once,
+/// so batches after the first allocate nothing (with the results given by the caller). Solves
+/// inside a batch use no helper threads of their own (IkWorkspace::max_helper_threads = 0): the
+/// batch's threads are all the threads there are.
+class BatchSolver {
+ public:
+  explicit BatchSolver(const Robot& robot, BatchOptions options = {});
+  BatchSolver(const BatchSolver&) = delete;
+  BatchSolver& operator=(const BatchSolver&) = delete;
+  ~BatchSolver();
+
+  /// Solves requests[i] into results[i]. Throws dhik::Error when the sizes differ. The solver must
+  /// be thread-safe (every dhik solver is).
+  void solve(const Solver& solver, std::span<const IkRequest> requests, std::span<IkResult> results);
+  [[nodiscard]] const Robot& robot() const noexcept { return robot_; }
+  /// Threads, the caller's included, that a batch of this size would run on.
+  [[nodiscard]] std::size_t threads(std::size_t requests) const { return batch_threads(options_, requests); }
+
+ private:
+  Robot robot_;
+  BatchOptions options_;
+  IkWorkspace ws_;
+  std::unique_ptr<detail::HelperPool> pool_;
+};
+
+/// Solves every request with `solver` on a BatchSolver made for the call.
 std::vector<IkResult> solve_batch(const Solver& solver, const Robot& robot, std::span<const IkRequest> requests,
                                   const BatchOptions& options = {});
 

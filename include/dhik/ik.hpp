@@ -3,6 +3,7 @@
 /// struct; they keep no state between calls, never throw and never allocate inside a solve (unless a
 /// trace is asked for). Everything a call needs is in the request and the IkWorkspace.
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -20,9 +21,25 @@ enum class IkStatus {
   unreachable,      ///< every attempt stalled at a local minimum of the error above tolerance, or the
                     ///< target lies beyond the robot's reach; q is the closest pose found
   non_finite,       ///< a NaN or infinity appeared (degenerate robot or target); q is the last finite one
-  invalid_input,    ///< the request was malformed (seed size, non-finite target or tolerances)
+  invalid_input,    ///< the request or the workspace was malformed: IkResult::input_error says why
 };
 const char* to_string(IkStatus status) noexcept;
+
+/// Why a solve answered invalid_input. Solvers never throw: a malformed request or a workspace made
+/// for another robot comes back as a result with this reason and a message naming the sizes.
+enum class InputError {
+  none,
+  workspace,            ///< the IkWorkspace was made for another robot
+  start_size,           ///< IkRequest::start has neither 0 nor one entry per joint
+  start_not_finite,     ///< IkRequest::start holds a NaN or an infinity
+  target_not_finite,    ///< the target holds a NaN or an infinity
+  target_not_rotation,  ///< the target's rotation is not orthonormal with determinant +1
+  target_too_far,       ///< the target is more than 1e9 m away: a typing error, not a request
+  tolerance,            ///< a tolerance is not a finite number > 0
+  weights,              ///< a weight is negative, not finite, above 1e12, or all are 0
+  budget,               ///< max_iterations < 0 or time_budget_s is NaN
+};
+const char* to_string(InputError error) noexcept;
 
 /// One row of a solve's trace: the error after each iteration (the paper's Figs. 2 and 3).
 struct TraceRow {
@@ -34,9 +51,10 @@ struct TraceRow {
 
 struct IkRequest {
   Transform target = Transform::Identity();  ///< base_T_tool wanted
-  /// Start configuration (SI). Empty: the solver's default (the middle of the limits for the
-  /// default solver, q = 0 for the paper's methods, whose "home" the paper never prints).
-  Eigen::VectorXd seed;
+  /// Start configuration (SI), one entry per joint. Empty: the solver's default (the middle of the
+  /// limits for the default solver, q = 0 for the paper's methods, whose "home" the paper never
+  /// prints). Not to be confused with random_seed.
+  Eigen::VectorXd start;
   double position_tolerance = 1e-6;     ///< m
   double orientation_tolerance = 1e-6;  ///< rad
   int max_iterations = 100000;          ///< over all attempts
@@ -45,51 +63,86 @@ struct IkRequest {
   /// Position only: (1,1,1,0,0,0). A SCARA (x, y, z, A): (1,1,1,0,0,1).
   Vector6 weights = Vector6::Ones();
   std::uint64_t random_seed = 0;  ///< every random draw comes from this
-  /// When set, one row per iteration is appended (this allocates).
-  std::vector<TraceRow>* trace = nullptr;
+  /// Record one TraceRow per iteration into IkResult::trace (this allocates). A traced LM solve
+  /// runs its attempts in order on the caller's thread.
+  bool record_trace = false;
 };
 
 struct IkResult {
   IkStatus status = IkStatus::invalid_input;
-  JointVector q;                   ///< solution (SI), or the closest configuration found; inline storage
-  int iterations = 0;              ///< over all attempts
-  int attempts = 0;                ///< starts tried (1 + restarts)
-  double position_error = 0.0;     ///< m, of q, on the full pose
-  double orientation_error = 0.0;  ///< rad, rotation angle of R_target^T R(q)
-  double time_us = 0.0;            ///< wall time of the solve
-  bool within_limits = false;      ///< q lies within the joint limits (the paper's methods may leave them)
+  JointVector q;                              ///< solution (SI), or the closest configuration found; inline storage
+  int iterations = 0;                         ///< over all attempts
+  int attempts = 0;                           ///< starts tried (1 + restarts)
+  double position_error = 0.0;                ///< m, of q, on the full pose
+  double orientation_error = 0.0;             ///< rad, rotation angle of R_target^T R(q)
+  double time_us = 0.0;                       ///< wall time of the solve
+  bool within_limits = false;                 ///< q lies within the joint limits (the paper's methods may leave them)
+  InputError input_error = InputError::none;  ///< why the status is invalid_input
+  std::vector<TraceRow> trace;                ///< with IkRequest::record_trace: one row per iteration
 
   [[nodiscard]] bool ok() const noexcept { return status == IkStatus::converged; }
+  /// With invalid_input: what was wrong, with the sizes (e.g. "start has 3 entries, the robot 7
+  /// joints"); empty otherwise.
+  [[nodiscard]] std::string_view message() const noexcept { return {message_.data()}; }
+  /// Sets the status to invalid_input with a reason and a message (truncated to 159 characters).
+  void set_invalid(InputError error, std::string_view text) noexcept;
+
+ private:
+  std::array<char, 160> message_{};
 };
 
 namespace detail {
-class RacePool;
-/// A workspace's racing helper threads, none until it first races. Threads are not shared: a copy
-/// starts with none, and assigning one drops the helpers held.
-class RaceSlot {
+class HelperPool;
+/// A workspace's helper threads, none until a solve first asks for them. Threads are not shared: a
+/// copy starts with none, and assigning one drops the helpers held.
+class HelperSlot {
  public:
-  RaceSlot() noexcept;
-  RaceSlot(const RaceSlot&) noexcept;
-  RaceSlot& operator=(const RaceSlot&);
-  RaceSlot(RaceSlot&&) noexcept;
-  RaceSlot& operator=(RaceSlot&&) noexcept;
-  ~RaceSlot();
-  std::unique_ptr<RacePool> pool;
+  HelperSlot() noexcept;
+  HelperSlot(const HelperSlot&) noexcept;
+  HelperSlot& operator=(const HelperSlot&);
+  HelperSlot(HelperSlot&&) noexcept;
+  HelperSlot& operator=(HelperSlot&&) noexcept;
+  ~HelperSlot();
+  std::unique_ptr<HelperPool> pool;
+};
+
+/// One candidate of Algorithm 2 (ParallelSolver), kept in the workspace between iterations.
+struct CandidateSlot {
+  JointVector q;
+  Transform pose = Transform::Identity();
+  double score = 0.0;
+  double pose_vector_error = 0.0;
 };
 }  // namespace detail
 
-/// Buffers for one solver call at a time, one robot. Make one per thread and reuse it.
-/// Racing LM solves (LmOptions::threads > 1) also keep their helper threads here, started on the
-/// first such solve and reused by the next ones; a copy gets its own (none until it races).
+/// Buffers for one solver call at a time, for one robot. Make one per thread and reuse it: after
+/// the first solve of a kind on it, solves allocate nothing. A solve given a workspace made for
+/// another robot answers invalid_input (InputError::workspace).
 class IkWorkspace {
  public:
   explicit IkWorkspace(const Robot& robot);
+  /// True when this workspace was made for `robot` (or an identical one: see Robot::fingerprint).
+  [[nodiscard]] bool fits(const Robot& robot) const noexcept {
+    return robot.fingerprint() == fingerprint_ && robot.dof() == dof_;
+  }
+  [[nodiscard]] std::size_t dof() const noexcept { return dof_; }
 
-  Workspace kin;
-  Jacobian jacobian;
+  /// The most helper threads a solve on this workspace may use (LM's racing restarts, the parallel
+  /// method's candidates), beyond the caller's own: -1 leaves it to the solver's options, 0 allows
+  /// none. solve_batch sets 0 on its workers' workspaces, so threads never multiply; deterministic
+  /// solvers give the same q either way.
+  int max_helper_threads = -1;
+
+  // Solver buffers: each solver uses what it needs.
+  Jacobian jacobian, jacobian_trial;
   JointVector q, q_trial, q_best, step, lower, upper;
-  JointVector mid, centring_scale;  ///< the middle of the limits, and 1 / half-range (0: continuous)
-  detail::RaceSlot race;            ///< helper threads of racing solves
+  JointVector mid, centring_scale;                ///< the middle of the limits, and 1 / half-range (0: continuous)
+  std::vector<detail::CandidateSlot> candidates;  ///< ParallelSolver's, sized on its first solve
+  detail::HelperSlot helpers;                     ///< helper threads, started on the first solve that uses them
+
+ private:
+  std::size_t dof_;
+  std::uint64_t fingerprint_;
 };
 
 class Solver {
@@ -98,7 +151,7 @@ class Solver {
   [[nodiscard]] virtual std::string_view name() const noexcept = 0;
   /// Solves one request. Thread-safe: many threads may call one solver with their own workspaces.
   virtual IkResult solve(const Robot& robot, const IkRequest& request, IkWorkspace& ws) const = 0;
-  /// Convenience: makes a workspace (allocates).
+  /// Convenience: makes a workspace (allocates, and starts helper threads anew if the solver uses any).
   IkResult solve(const Robot& robot, const IkRequest& request) const;
 };
 
@@ -120,9 +173,9 @@ struct LmOptions {
   /// (q_k - mid_k) / half-range_k (prismatic: / pi instead, in metres), scaled by min(1, |error|)
   /// and by the damping, so it fades out as the attempt converges. 0 switches it off.
   double centring = 2.0;
-  /// Restarts race on this many threads (1 = serial in the caller). The first converged wins.
-  /// The helper threads live in the IkWorkspace and are reused, so only the first racing solve on
-  /// a workspace allocates.
+  /// Restarts race on this many threads (1 = serial in the caller), fewer where the workspace's
+  /// max_helper_threads says so. The helper threads live in the IkWorkspace and are reused, so only
+  /// the first racing solve on a workspace allocates.
   int threads = 1;
   /// With threads > 1: the caller alone runs the attempts for this long, then the helpers join.
   /// Most solves end within a few microseconds, sooner than a sleeping thread wakes up; the helpers
@@ -205,7 +258,10 @@ struct ParallelOptions {
   int candidates = 16;  ///< m
   /// Sigma_J: each noise entry is N(0, (sigma * rms(J))^2), rms(J) the root mean square entry.
   double sigma = 0.01;
-  int threads = 16;  ///< worker threads for the candidates (1 = serial); results do not depend on it
+  /// Threads for the candidates, the caller's included (1 = serial), fewer where the workspace's
+  /// max_helper_threads says so; results do not depend on it. The helpers live in the IkWorkspace
+  /// and are reused, as LM's racing ones.
+  int threads = 16;
   /// Not in the paper: candidate 0 takes the Jacobian without noise, so a step is never worse than
   /// Algorithm 1's. Off by default (faithful); measured in bench_paper.
   bool keep_unperturbed = false;

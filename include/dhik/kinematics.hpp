@@ -1,7 +1,8 @@
 #pragma once
-/// Forward kinematics and Jacobians. Every function takes a Workspace that holds all buffers, so a
-/// call allocates nothing once the workspace exists. One workspace per thread.
+/// Forward kinematics and Jacobians. No function allocates; fk_frames writes into a Workspace (one
+/// per thread).
 
+#include <cstdint>
 #include <vector>
 
 #include "dhik/random.hpp"
@@ -26,25 +27,37 @@ void random_configuration(const Robot& robot, Rng& rng, Vector& q) {
   }
 }
 
-/// Buffers for one robot, one thread.
+/// Buffers for fk_frames, for one robot and one thread. It remembers the robot it was made for:
+/// passing it with another robot throws dhik::Error.
 class Workspace {
  public:
   explicit Workspace(const Robot& robot);
-  /// frames[i] = base_T_frame_i for i = 0..n (frame 0 is the base frame after the base transform,
-  /// frame n the flange before the tool transform); filled by fk_frames and jacobian.
-  std::vector<Transform> frames;
-  std::size_t dof;
+  /// frames()[i] = base_T_frame_i for i = 0..n, as the last fk_frames left them: frame 0 is the
+  /// base frame after the base transform, frame n the flange before the tool transform.
+  [[nodiscard]] const std::vector<Transform>& frames() const noexcept { return frames_; }
+  [[nodiscard]] std::size_t dof() const noexcept { return dof_; }
+  /// True when this workspace was made for `robot` (or an identical one: see Robot::fingerprint).
+  [[nodiscard]] bool fits(const Robot& robot) const noexcept {
+    return robot.fingerprint() == fingerprint_ && robot.dof() == dof_;
+  }
+
+ private:
+  friend Transform fk_frames(const Robot&, const Eigen::Ref<const Eigen::VectorXd>&, Workspace&);
+  std::vector<Transform> frames_;
+  std::size_t dof_;
+  std::uint64_t fingerprint_;
 };
 
-/// base_T_tool at q (q in SI: rad for revolute joints, m for prismatic ones). Allocation-free.
+// Every function below checks its arguments and throws dhik::Error, naming the argument, the
+// expected and the given size, when q does not have one entry per joint or the workspace was made
+// for another robot. None allocates; q is in SI (rad for revolute joints, m for prismatic ones).
+
+/// base_T_tool at q.
 Transform fk(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q);
-/// The same; the workspace is not used (FK needs none), the overload matches fk_frames and fk_jacobian.
-Transform fk(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, Workspace& ws);
-/// base_T_tool, and every joint frame into ws.frames.
+/// base_T_tool, and every joint frame into ws.frames().
 Transform fk_frames(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, Workspace& ws);
-/// base_T_tool and the geometric Jacobian at the tool point in one pass.
-Transform fk_jacobian(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, Workspace& ws,
-                      Jacobian& jacobian);
+/// base_T_tool and the geometric Jacobian at the tool point (base frame) in one pass.
+Transform fk_jacobian(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, Jacobian& jacobian);
 
 /// The paper's pose vector X = (x, y, z, A, B, C), in the given units (the paper uses mm and deg).
 Vector6 pose_vector(const Transform& pose, const Units& units);
@@ -56,6 +69,6 @@ Transform transform_from_pose_vector(const Vector6& x, const Units& units);
 /// Euler-angle differences are wrapped to (-180, 180] deg. Column c = (f(q + step e_c) - f(q)) / step,
 /// i.e. dX per joint unit. Returns X at q.
 Vector6 paper_jacobian(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, const Units& units, double step,
-                       Workspace& ws, Jacobian& jacobian);
+                       Jacobian& jacobian);
 
 }  // namespace dhik

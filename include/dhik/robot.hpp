@@ -3,6 +3,7 @@
 /// Built once through RobotBuilder, which validates every field; shared read-only by every thread.
 
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -10,6 +11,10 @@
 #include "dhik/pose.hpp"
 
 namespace dhik {
+
+namespace detail {
+struct RobotAccess;  // the library's own access to a Robot's precomputed constants (src/robot_access.hpp)
+}  // namespace detail
 
 enum class JointType { revolute, prismatic };
 const char* to_string(JointType type) noexcept;
@@ -83,23 +88,28 @@ class Robot {
   /// Sum of |a| + |d| over the chain plus base and tool offsets: an upper bound on the reach, m.
   [[nodiscard]] double reach_bound() const noexcept { return reach_bound_; }
 
-  /// True when q has dof() finite entries within the limits (tolerance in SI units).
+  /// True when q's entries are finite and within the limits (tolerance in SI units). Throws
+  /// dhik::Error when q does not have dof() entries.
   [[nodiscard]] bool within_limits(const Eigen::Ref<const Eigen::VectorXd>& q, double tolerance = 0.0) const;
   /// The middle of the limits (0 for continuous joints).
   [[nodiscard]] Eigen::VectorXd mid_configuration() const;
+  [[nodiscard]] bool base_is_identity() const noexcept { return base_identity_; }
+  [[nodiscard]] bool tool_is_identity() const noexcept { return tool_identity_; }
+  /// A hash of everything the kinematics depend on (convention, joint types, D-H rows, limits, base,
+  /// tool): equal for two loads of the same robot, different for different robots. Workspaces
+  /// remember it, so that one made for another robot is refused.
+  [[nodiscard]] std::uint64_t fingerprint() const noexcept { return fingerprint_; }
 
-  // Precomputed per-joint constants for the kinematics (cos/sin of alpha).
+ private:
+  friend class RobotBuilder;
+  friend struct detail::RobotAccess;
+  Robot() = default;
+
+  // Per-joint constants for the kinematics (cos/sin of alpha), read through detail::RobotAccess.
   struct Precomputed {
     double ca, sa, a, d, theta;
     bool revolute;
   };
-  [[nodiscard]] const std::vector<Precomputed>& precomputed() const noexcept { return pre_; }
-  [[nodiscard]] bool base_is_identity() const noexcept { return base_identity_; }
-  [[nodiscard]] bool tool_is_identity() const noexcept { return tool_identity_; }
-
- private:
-  friend class RobotBuilder;
-  Robot() = default;
 
   std::string name_;
   std::string source_;
@@ -112,6 +122,7 @@ class Robot {
   double reach_bound_ = 0.0;
   bool base_identity_ = true;
   bool tool_identity_ = true;
+  std::uint64_t fingerprint_ = 0;
 };
 
 /// The middle of the limits (0 for continuous joints) into q, resized to the robot's DoF.

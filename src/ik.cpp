@@ -1,0 +1,139 @@
+// What every solver shares: statuses, request validation, workspaces, invalid results.
+#include <cinttypes>
+#include <cstdio>
+#include <cstring>
+
+#include "ik_common.hpp"
+
+namespace dhik {
+
+const char* to_string(IkStatus status) noexcept {
+  switch (status) {
+    case IkStatus::converged:
+      return "converged";
+    case IkStatus::iteration_limit:
+      return "iteration_limit";
+    case IkStatus::time_limit:
+      return "time_limit";
+    case IkStatus::unreachable:
+      return "unreachable";
+    case IkStatus::non_finite:
+      return "non_finite";
+    case IkStatus::invalid_input:
+      return "invalid_input";
+  }
+  return "unknown";
+}
+
+const char* to_string(InputError error) noexcept {
+  switch (error) {
+    case InputError::none:
+      return "none";
+    case InputError::workspace:
+      return "workspace";
+    case InputError::start_size:
+      return "start_size";
+    case InputError::start_not_finite:
+      return "start_not_finite";
+    case InputError::target_not_finite:
+      return "target_not_finite";
+    case InputError::target_not_rotation:
+      return "target_not_rotation";
+    case InputError::target_too_far:
+      return "target_too_far";
+    case InputError::tolerance:
+      return "tolerance";
+    case InputError::weights:
+      return "weights";
+    case InputError::budget:
+      return "budget";
+  }
+  return "unknown";
+}
+
+void IkResult::set_invalid(InputError error, std::string_view text) noexcept {
+  status = IkStatus::invalid_input;
+  input_error = error;
+  const std::size_t n = std::min(text.size(), message_.size() - 1);
+  std::memcpy(message_.data(), text.data(), n);
+  message_[n] = '\0';
+}
+
+IkWorkspace::IkWorkspace(const Robot& robot) : dof_(robot.dof()), fingerprint_(robot.fingerprint()) {
+  const auto n = static_cast<Eigen::Index>(robot.dof());
+  jacobian.resize(6, n);
+  jacobian_trial.resize(6, n);
+  for (JointVector* v : {&q, &q_trial, &q_best, &step, &lower, &upper, &mid, &centring_scale}) v->setZero(n);
+}
+
+IkResult Solver::solve(const Robot& robot, const IkRequest& request) const {
+  IkWorkspace ws(robot);
+  return solve(robot, request, ws);
+}
+
+namespace detail {
+
+InputError validate_request(const Robot& robot, const IkRequest& r, const IkWorkspace& ws, char* message,
+                            std::size_t size) noexcept {
+  auto fail = [&](InputError e, const char* text) {
+    std::snprintf(message, size, "%s", text);
+    return e;
+  };
+  if (!ws.fits(robot)) {
+    std::snprintf(message, size,
+                  "the workspace was made for another robot (%zu joints) than the one given (%zu joints)", ws.dof(),
+                  robot.dof());
+    return InputError::workspace;
+  }
+  const auto n = static_cast<Eigen::Index>(robot.dof());
+  if (r.start.size() != 0 && r.start.size() != n) {
+    std::snprintf(message, size, "start has %td entries, the robot has %td joints (give one per joint, or none)",
+                  r.start.size(), n);
+    return InputError::start_size;
+  }
+  if (!r.start.allFinite()) return fail(InputError::start_not_finite, "start holds a NaN or an infinity");
+  const auto& m = r.target.matrix();
+  if (!m.allFinite()) return fail(InputError::target_not_finite, "the target holds a NaN or an infinity");
+  // Targets farther than any robot file allows (1e4 m per field) are typing errors, not requests.
+  if (r.target.translation().cwiseAbs().maxCoeff() > 1e9)
+    return fail(InputError::target_too_far, "the target is more than 1e9 m away");
+  const double orth = (r.target.linear().transpose() * r.target.linear() - Eigen::Matrix3d::Identity()).norm();
+  if (!(orth < 1e-6) || !(r.target.linear().determinant() > 0)) {
+    std::snprintf(message, size,
+                  "the target's rotation is not a rotation (|R^T R - I| = %.3g, det = %.3g; need < 1e-6 and > 0)", orth,
+                  r.target.linear().determinant());
+    return InputError::target_not_rotation;
+  }
+  if (!(r.position_tolerance > 0) || !(r.orientation_tolerance > 0) || !std::isfinite(r.position_tolerance) ||
+      !std::isfinite(r.orientation_tolerance)) {
+    std::snprintf(message, size, "tolerances must be finite and > 0 (position %.3g m, orientation %.3g rad)",
+                  r.position_tolerance, r.orientation_tolerance);
+    return InputError::tolerance;
+  }
+  // Weights whose squares overflow are typing errors too.
+  if (!r.weights.allFinite() || (r.weights.array() < 0).any() || !(r.weights.maxCoeff() > 0) ||
+      r.weights.maxCoeff() > 1e12)
+    return fail(InputError::weights, "weights must be finite, in [0, 1e12], and at least one > 0");
+  if (r.max_iterations < 0 || std::isnan(r.time_budget_s)) {
+    std::snprintf(message, size, "max_iterations must be >= 0 (%d) and time_budget_s a number", r.max_iterations);
+    return InputError::budget;
+  }
+  return InputError::none;
+}
+
+IkResult invalid_result(const Robot& robot, const IkRequest& request, InputError error, const char* message,
+                        Clock::time_point start) noexcept {
+  IkResult r;
+  const auto n = static_cast<Eigen::Index>(robot.dof());
+  if (request.start.size() == n && request.start.allFinite())
+    r.q = request.start;
+  else
+    mid_configuration(robot, r.q);
+  if (error != InputError::workspace) finish_result(robot, request, r, start);
+  r.time_us = elapsed_us(start);
+  r.set_invalid(error, message);
+  return r;
+}
+
+}  // namespace detail
+}  // namespace dhik
