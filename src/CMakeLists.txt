@@ -21,6 +21,7 @@ add_library(dhik
   pose.cpp
   robot.cpp
   kinematics.cpp
+  geometry.cpp
   ik.cpp
   helper_pool.cpp
   lm_solver.cpp

@@ -1,7 +1,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_executable(dhik_tests test_pose.cpp test_fk.cpp test_jacobian.cpp test_robot_file.cpp test_ik_lm.cpp
+add_executable(dhik_tests test_pose.cpp test_fk.cpp test_geometry.cpp test_jacobian.cpp test_robot_file.cpp test_ik_lm.cpp
                           test_paper_solvers.cpp test_targets.cpp test_hostile.cpp test_math.cpp)
 target_link_libraries(dhik_tests PRIVATE dhik::dhik GTest::gtest_main)
 target_include_directories(dhik_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)  # test_math.cpp tests an internal header

@@ -2,6 +2,7 @@
 /// dhik: exact, fast inverse kinematics for serial manipulators from their D-H table.
 #include "dhik/batch.hpp"
 #include "dhik/error.hpp"
+#include "dhik/geometry.hpp"
 #include "dhik/ik.hpp"
 #include "dhik/io.hpp"
 #include "dhik/kinematics.hpp"
