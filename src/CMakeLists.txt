@@ -29,7 +29,9 @@ add_library(dhik
   batch.cpp
   targets.cpp
   robot_file.cpp
+  output_file.cpp
   paper_cases.cpp
+  paper_experiments.cpp
   ${DHIK_EMBEDDED_CASES}
   ${DHIK_EMBEDDED_ROBOTS})
 add_library(dhik::dhik ALIAS dhik)

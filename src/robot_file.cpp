@@ -261,29 +261,4 @@ Robot load_robot(const std::string& name_or_path) {
   return load_robot_file(name_or_path);
 }
 
-void write_file_atomically(const std::string& path, const std::string& content) {
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  fs::path tmp = target;
-  tmp += fmt::format(".tmp{}", static_cast<long>(::getpid()));
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error(ErrorContext{path, {}, {}, {}, {}}, "cannot write the output file");
-    out << content;
-    out.flush();
-    if (!out) {
-      out.close();
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw Error(ErrorContext{path, {}, {}, {}, {}}, "writing the output file failed");
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw Error(ErrorContext{path, {}, {}, {}, {}}, fmt::format("cannot replace the output file: {}", ec.message()));
-  }
-}
-
 }  // namespace dhik::io

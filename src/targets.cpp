@@ -32,12 +32,7 @@ std::vector<std::string> split(const std::string& line) {
   }
 }
 
-/// The meaning of each column, found from the header.
-struct Layout {
-  bool quaternion = false;
-  bool seed = false;
-  std::size_t columns = 0;
-};
+using Layout = TargetReader::Layout;
 
 Layout read_header(const std::vector<std::string>& h, const std::string& file, int line, std::size_t dof) {
   auto fail = [&](const std::string& what, const std::string& value) {
@@ -70,7 +65,7 @@ Layout read_header(const std::vector<std::string>& h, const std::string& file, i
   for (std::size_t i = 0; i < extra; ++i)
     if (h[first_seed + i] != fmt::format("q{}", i + 1))
       fail(fmt::format("expected column q{}", i + 1), h[first_seed + i]);
-  l.seed = extra != 0;
+  l.start = extra != 0;
   l.columns = h.size();
   return l;
 }
@@ -105,7 +100,7 @@ TargetRow read_row(const std::vector<std::string>& cells, const std::vector<std:
   } else {
     t.linear() = rotation_from_abc(Eigen::Vector3d(v[3], v[4], v[5]) * u.angle_to_si());
   }
-  if (layout.seed) {
+  if (layout.start) {
     const std::size_t first = layout.quaternion ? 7 : 6;
     Eigen::VectorXd q(static_cast<Eigen::Index>(robot.dof()));
     for (std::size_t i = 0; i < robot.dof(); ++i) q[static_cast<Eigen::Index>(i)] = v[first + i];
@@ -130,96 +125,168 @@ Eigen::VectorXd from_robot_units(const Robot& robot, const Eigen::VectorXd& q_un
   return q;
 }
 
-std::vector<TargetRow> parse_targets_csv(const std::string& text, const std::string& file, const Robot& robot,
-                                         bool keep_going) {
-  std::istringstream in(text);
+TargetReader::TargetReader(std::istream& in, std::string file, const Robot& robot, bool keep_going)
+    : in_(in), file_(std::move(file)), robot_(robot), keep_going_(keep_going) {}
+
+bool TargetReader::read(std::size_t max_rows, std::vector<TargetRow>& rows) {
+  rows.clear();
   std::string raw;
-  int line = 0;
-  std::vector<std::string> header;
-  Layout layout;
-  std::vector<TargetRow> rows;
-  while (std::getline(in, raw)) {
-    ++line;
+  while (rows.size() < max_rows && std::getline(in_, raw)) {
+    ++line_;
     const std::string t = trim(raw);
     if (t.empty() || t[0] == '#') continue;
-    if (header.empty()) {
-      header = split(t);
-      layout = read_header(header, file, line, robot.dof());
+    if (header_.empty()) {
+      header_ = split(t);
+      layout_ = read_header(header_, file_, line_, robot_.dof());
       continue;
     }
+    ++rows_read_;
     try {
-      rows.push_back(read_row(split(t), header, layout, robot, file, line));
+      rows.push_back(read_row(split(t), header_, layout_, robot_, file_, line_));
     } catch (const Error& e) {
-      if (!keep_going) throw;
+      if (!keep_going_) throw;
       TargetRow bad;
-      bad.line = line;
+      bad.line = line_;
       bad.error = e.what();
       rows.push_back(std::move(bad));
     }
   }
-  if (header.empty())
-    throw Error(ErrorContext{file, {}, {}, "header", "(none)"}, "the target file is empty: it needs a header row");
-  return rows;
+  if (in_.bad()) throw Error(ErrorContext{file_, line_, {}, {}, {}}, "reading the target file failed");
+  if (header_.empty() && rows.empty())
+    throw Error(ErrorContext{file_, {}, {}, "header", "(none)"}, "the target file is empty: it needs a header row");
+  return !rows.empty();
+}
+
+std::vector<TargetRow> parse_targets_csv(const std::string& text, const std::string& file, const Robot& robot,
+                                         bool keep_going) {
+  std::istringstream in(text);
+  TargetReader reader(in, file, robot, keep_going);
+  std::vector<TargetRow> all, chunk;
+  while (reader.read(4096, chunk)) std::move(chunk.begin(), chunk.end(), std::back_inserter(all));
+  return all;
 }
 
 std::vector<TargetRow> load_targets_csv(const std::string& path, const Robot& robot, bool keep_going) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(ErrorContext{path, {}, {}, {}, {}}, "cannot open the target file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_targets_csv(ss.str(), path, robot, keep_going);
+  TargetReader reader(in, path, robot, keep_going);
+  std::vector<TargetRow> all, chunk;
+  while (reader.read(4096, chunk)) std::move(chunk.begin(), chunk.end(), std::back_inserter(all));
+  return all;
 }
 
-std::string results_csv(const Robot& robot, const std::vector<TargetRow>& rows, const std::vector<IkResult>& results) {
-  const Units& u = robot.units();
-  std::string out = "line,status,iterations,position_error,orientation_error,time_us";
-  for (std::size_t i = 0; i < robot.dof(); ++i) out += fmt::format(",q{}", i + 1);
-  out += "\n";
-  for (std::size_t r = 0; r < rows.size(); ++r) {
-    if (!rows[r].error.empty()) {
-      out += fmt::format("{},invalid_input,,,,", rows[r].line);
-      for (std::size_t i = 0; i < robot.dof(); ++i) out += ",";
-      out += "\n";
-      continue;
-    }
-    const IkResult& res = results[r];
-    out += fmt::format("{},{},{},{:.9g},{:.9g},{:.3f}", rows[r].line, to_string(res.status), res.iterations,
-                       res.position_error / u.length_to_si(), res.orientation_error / u.angle_to_si(), res.time_us);
-    const Eigen::VectorXd q = to_robot_units(robot, res.q);
-    for (Eigen::Index i = 0; i < q.size(); ++i) out += fmt::format(",{:.12g}", q[i]);
-    out += "\n";
+const char* to_string(ResultFormat format) noexcept {
+  switch (format) {
+    case ResultFormat::csv:
+      return "csv";
+    case ResultFormat::json:
+      return "json";
+    case ResultFormat::jsonl:
+      return "jsonl";
   }
-  return out;
+  return "unknown";
+}
+
+namespace {
+
+/// A JSON number; NaN and infinities, which JSON cannot hold, as null.
+void json_number(std::string& out, double v) {
+  if (std::isfinite(v))
+    fmt::format_to(std::back_inserter(out), "{}", v);
+  else
+    out += "null";
+}
+
+void json_string(std::string& out, const std::string& s) {
+  out += nlohmann::json(s).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+}  // namespace
+
+ResultWriter::ResultWriter(const Robot& robot, ResultFormat format) : robot_(robot), format_(format) {
+  if (format_ == ResultFormat::csv) {
+    out_ = "line,status,iterations,position_error,orientation_error,time_us";
+    for (std::size_t i = 0; i < robot.dof(); ++i) fmt::format_to(std::back_inserter(out_), ",q{}", i + 1);
+    out_ += "\n";
+  } else if (format_ == ResultFormat::json) {
+    out_ = "{\n  \"robot\": ";
+    json_string(out_, robot.name());
+    fmt::format_to(std::back_inserter(out_), ",\n  \"units\": {{\"length\": \"{}\", \"angle\": \"{}\"}},\n  \"results\": [",
+                   to_string(robot.units().length), to_string(robot.units().angle));
+  }
+}
+
+void ResultWriter::append(const TargetRow& row, const IkResult& res) {
+  const Units& u = robot_.units();
+  auto it = std::back_inserter(out_);
+  if (format_ == ResultFormat::csv) {
+    if (!row.error.empty()) {
+      fmt::format_to(it, "{},invalid_input,,,,", row.line);
+      for (std::size_t i = 0; i < robot_.dof(); ++i) out_ += ',';
+      out_ += '\n';
+      return;
+    }
+    fmt::format_to(it, "{},{},{},{:.9g},{:.9g},{:.3f}", row.line, to_string(res.status), res.iterations,
+                   res.position_error / u.length_to_si(), res.orientation_error / u.angle_to_si(), res.time_us);
+    for (Eigen::Index i = 0; i < res.q.size(); ++i)
+      fmt::format_to(it, ",{:.12g}", res.q[i] / u.joint_to_si(robot_.joints()[static_cast<std::size_t>(i)].type));
+    out_ += '\n';
+    return;
+  }
+  if (format_ == ResultFormat::json) out_ += first_ ? "\n    " : ",\n    ";
+  first_ = false;
+  fmt::format_to(it, "{{\"line\": {}, \"status\": ", row.line);
+  if (!row.error.empty()) {
+    out_ += "\"invalid_input\", \"error\": ";
+    json_string(out_, row.error);
+  } else {
+    fmt::format_to(it, "\"{}\", \"iterations\": {}, \"position_error\": ", to_string(res.status), res.iterations);
+    json_number(out_, res.position_error / u.length_to_si());
+    out_ += ", \"orientation_error\": ";
+    json_number(out_, res.orientation_error / u.angle_to_si());
+    out_ += ", \"time_us\": ";
+    json_number(out_, res.time_us);
+    fmt::format_to(it, ", \"within_limits\": {}, \"q\": [", res.within_limits);
+    for (Eigen::Index i = 0; i < res.q.size(); ++i) {
+      if (i) out_ += ", ";
+      json_number(out_, res.q[i] / u.joint_to_si(robot_.joints()[static_cast<std::size_t>(i)].type));
+    }
+    out_ += ']';
+    if (res.status == IkStatus::invalid_input) {
+      fmt::format_to(it, ", \"input_error\": \"{}\", \"error\": ", to_string(res.input_error));
+      json_string(out_, std::string(res.message()));
+    }
+  }
+  out_ += '}';
+  if (format_ == ResultFormat::jsonl) out_ += '\n';
+}
+
+void ResultWriter::finish() {
+  if (format_ == ResultFormat::json) out_ += first_ ? "]\n}\n" : "\n  ]\n}\n";
+}
+
+std::string ResultWriter::take() {
+  std::string s;
+  s.swap(out_);
+  return s;
+}
+
+namespace {
+std::string write_all(const Robot& robot, ResultFormat format, const std::vector<TargetRow>& rows,
+                      const std::vector<IkResult>& results) {
+  ResultWriter w(robot, format);
+  for (std::size_t r = 0; r < rows.size(); ++r) w.append(rows[r], results[r]);
+  w.finish();
+  return w.take();
+}
+}  // namespace
+
+std::string results_csv(const Robot& robot, const std::vector<TargetRow>& rows, const std::vector<IkResult>& results) {
+  return write_all(robot, ResultFormat::csv, rows, results);
 }
 
 std::string results_json(const Robot& robot, const std::vector<TargetRow>& rows, const std::vector<IkResult>& results) {
-  const Units& u = robot.units();
-  nlohmann::ordered_json arr = nlohmann::ordered_json::array();
-  for (std::size_t r = 0; r < rows.size(); ++r) {
-    nlohmann::ordered_json j;
-    j["line"] = rows[r].line;
-    if (!rows[r].error.empty()) {
-      j["status"] = "invalid_input";
-      j["error"] = rows[r].error;
-      arr.push_back(j);
-      continue;
-    }
-    const IkResult& res = results[r];
-    j["status"] = to_string(res.status);
-    j["iterations"] = res.iterations;
-    j["position_error"] = res.position_error / u.length_to_si();
-    j["orientation_error"] = res.orientation_error / u.angle_to_si();
-    j["time_us"] = res.time_us;
-    j["within_limits"] = res.within_limits;
-    const Eigen::VectorXd q = to_robot_units(robot, res.q);
-    j["q"] = std::vector<double>(q.data(), q.data() + q.size());
-    arr.push_back(j);
-  }
-  nlohmann::ordered_json doc;
-  doc["robot"] = robot.name();
-  doc["units"] = {{"length", to_string(u.length)}, {"angle", to_string(u.angle)}};
-  doc["results"] = arr;
-  return doc.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
+  return write_all(robot, ResultFormat::json, rows, results);
 }
 
 }  // namespace dhik::io

@@ -1,8 +1,8 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_executable(dhik_tests test_pose.cpp test_fk.cpp test_geometry.cpp test_jacobian.cpp test_robot_file.cpp test_ik_lm.cpp
-                          test_paper_solvers.cpp test_targets.cpp test_hostile.cpp test_math.cpp)
+add_executable(dhik_tests test_pose.cpp test_random.cpp test_fk.cpp test_geometry.cpp test_jacobian.cpp test_robot_file.cpp test_ik_lm.cpp
+                          test_paper_solvers.cpp test_targets.cpp test_hostile.cpp test_math.cpp test_contracts.cpp)
 target_link_libraries(dhik_tests PRIVATE dhik::dhik GTest::gtest_main)
 target_include_directories(dhik_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)  # test_math.cpp tests an internal header
 target_compile_definitions(dhik_tests PRIVATE DHIK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
@@ -52,17 +52,31 @@ if(DHIK_BUILD_CLI)
   cli_test(batch_threads "3 targets, 3 converged, 0 not converged, 0 unreadable .2 threads." ik puma560 --targets ${CMAKE_CURRENT_SOURCE_DIR}/data/targets_puma560.csv --budget-ms 0 --threads 2)
   cli_test(batch_bad_row "targets_bad.csv:3: field 'z': not a number .value: abc." ik puma560 --targets ${CMAKE_CURRENT_SOURCE_DIR}/data/targets_bad.csv)
   cli_test(batch_keep_going "3,invalid_input" ik puma560 --targets ${CMAKE_CURRENT_SOURCE_DIR}/data/targets_bad.csv --keep-going --budget-ms 0)
+  if(DHIK_BUILD_BENCHMARKS)
+    add_test(NAME cli.batch_streaming COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/batch_streaming.sh ${DHIK}
+                                              $<TARGET_FILE:make_targets> ${CMAKE_CURRENT_BINARY_DIR}/batch_streaming)
+    set_tests_properties(cli.batch_streaming PROPERTIES PASS_REGULAR_EXPRESSION "batch streaming: ok")
+  endif()
   cli_test(paper "Table II-a.*Table IV.*Averages over random reachable targets.*iiwa7" paper --threads 2)
   set_tests_properties(cli.paper PROPERTIES TIMEOUT 900)
 endif()
 
-# find_package(dhik) from an installed tree, proved by building and running a consumer.
+# find_package(dhik) from an installed tree, proved by building a consumer in Release and in Debug
+# (under the sanitizers too when the tree is built with them) that checks every contract.
 add_test(NAME consumer.install COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --prefix ${PROJECT_BINARY_DIR}/consumer-prefix)
-add_test(NAME consumer.configure COMMAND ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_SOURCE_DIR}/consumer -B ${PROJECT_BINARY_DIR}/consumer-build
-                                         -DCMAKE_PREFIX_PATH=${PROJECT_BINARY_DIR}/consumer-prefix -DCMAKE_BUILD_TYPE=Release)
-add_test(NAME consumer.build COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR}/consumer-build)
-add_test(NAME consumer.run COMMAND ${PROJECT_BINARY_DIR}/consumer-build/consumer)
 set_tests_properties(consumer.install PROPERTIES FIXTURES_SETUP installed)
-set_tests_properties(consumer.configure PROPERTIES FIXTURES_REQUIRED installed FIXTURES_SETUP configured)
-set_tests_properties(consumer.build PROPERTIES FIXTURES_REQUIRED configured FIXTURES_SETUP built TIMEOUT 300)
-set_tests_properties(consumer.run PROPERTIES FIXTURES_REQUIRED built)
+set(DHIK_CONSUMER_FLAGS "")
+if(DHIK_SANITIZE)
+  set(DHIK_CONSUMER_FLAGS "-fsanitize=${DHIK_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all")
+endif()
+foreach(config Release Debug)
+  set(dir ${PROJECT_BINARY_DIR}/consumer-${config})
+  add_test(NAME consumer.${config}.configure COMMAND ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_SOURCE_DIR}/consumer -B ${dir}
+                                                    -DCMAKE_PREFIX_PATH=${PROJECT_BINARY_DIR}/consumer-prefix -DCMAKE_BUILD_TYPE=${config}
+                                                    "-DCMAKE_CXX_FLAGS=${DHIK_CONSUMER_FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${DHIK_CONSUMER_FLAGS}")
+  add_test(NAME consumer.${config}.build COMMAND ${CMAKE_COMMAND} --build ${dir})
+  add_test(NAME consumer.${config}.run COMMAND ${dir}/consumer)
+  set_tests_properties(consumer.${config}.configure PROPERTIES FIXTURES_REQUIRED installed FIXTURES_SETUP configured.${config})
+  set_tests_properties(consumer.${config}.build PROPERTIES FIXTURES_REQUIRED configured.${config} FIXTURES_SETUP built.${config} TIMEOUT 300)
+  set_tests_properties(consumer.${config}.run PROPERTIES FIXTURES_REQUIRED built.${config} PASS_REGULAR_EXPRESSION "every contract holds")
+endforeach()

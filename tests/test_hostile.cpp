@@ -318,38 +318,39 @@ TEST(HostileTargets, MalformedRequestsAreInvalidInput) {
   struct Case {
     std::string name;
     IkRequest req;
+    InputError expected;
   };
   std::vector<Case> cases;
-  auto add = [&](std::string name, auto&& edit) {
+  auto add = [&](std::string name, InputError expected, auto&& edit) {
     IkRequest req;
     req.target = good;
     edit(req);
-    cases.push_back({std::move(name), req});
+    cases.push_back({std::move(name), req, expected});
   };
-  add("NaN in the target position", [](IkRequest& q) { q.target.translation().x() = kNaN; });
-  add("infinity in the target position", [](IkRequest& q) { q.target.translation().y() = kInf; });
-  add("NaN in the target rotation", [](IkRequest& q) { q.target.linear()(1, 2) = kNaN; });
-  add("rotation scaled by 2", [](IkRequest& q) { q.target.linear() *= 2.0; });
-  add("rotation sheared", [](IkRequest& q) { q.target.linear()(0, 1) += 0.01; });
-  add("zero rotation", [](IkRequest& q) { q.target.linear().setZero(); });
-  add("last row not (0 0 0 1)", [](IkRequest& q) { q.target.matrix()(3, 0) = kNaN; });
-  add("seed too short", [](IkRequest& q) { q.start = Eigen::VectorXd::Zero(5); });
-  add("seed too long", [](IkRequest& q) { q.start = Eigen::VectorXd::Zero(7); });
-  add("NaN in the seed", [](IkRequest& q) {
+  add("NaN in the target position", InputError::target_not_finite, [](IkRequest& q) { q.target.translation().x() = kNaN; });
+  add("infinity in the target position", InputError::target_not_finite, [](IkRequest& q) { q.target.translation().y() = kInf; });
+  add("NaN in the target rotation", InputError::target_not_finite, [](IkRequest& q) { q.target.linear()(1, 2) = kNaN; });
+  add("rotation scaled by 2", InputError::target_not_rotation, [](IkRequest& q) { q.target.linear() *= 2.0; });
+  add("rotation sheared", InputError::target_not_rotation, [](IkRequest& q) { q.target.linear()(0, 1) += 0.01; });
+  add("zero rotation", InputError::target_not_rotation, [](IkRequest& q) { q.target.linear().setZero(); });
+  add("last row not (0 0 0 1)", InputError::target_not_finite, [](IkRequest& q) { q.target.matrix()(3, 0) = kNaN; });
+  add("seed too short", InputError::start_size, [](IkRequest& q) { q.start = Eigen::VectorXd::Zero(5); });
+  add("seed too long", InputError::start_size, [](IkRequest& q) { q.start = Eigen::VectorXd::Zero(7); });
+  add("NaN in the seed", InputError::start_not_finite, [](IkRequest& q) {
     q.start = Eigen::VectorXd::Zero(6);
     q.start[3] = kNaN;
   });
-  add("infinite seed", [](IkRequest& q) { q.start = Eigen::VectorXd::Constant(6, -kInf); });
-  add("zero position tolerance", [](IkRequest& q) { q.position_tolerance = 0.0; });
-  add("zero orientation tolerance", [](IkRequest& q) { q.orientation_tolerance = 0.0; });
-  add("negative tolerance", [](IkRequest& q) { q.position_tolerance = -1e-6; });
-  add("NaN tolerance", [](IkRequest& q) { q.orientation_tolerance = kNaN; });
-  add("infinite tolerance", [](IkRequest& q) { q.position_tolerance = kInf; });
-  add("all weights zero", [](IkRequest& q) { q.weights.setZero(); });
-  add("negative weight", [](IkRequest& q) { q.weights[2] = -1.0; });
-  add("NaN weight", [](IkRequest& q) { q.weights[4] = kNaN; });
-  add("negative iteration budget", [](IkRequest& q) { q.max_iterations = -1; });
-  add("NaN time budget", [](IkRequest& q) { q.time_budget_s = kNaN; });
+  add("infinite seed", InputError::start_not_finite, [](IkRequest& q) { q.start = Eigen::VectorXd::Constant(6, -kInf); });
+  add("zero position tolerance", InputError::tolerance, [](IkRequest& q) { q.position_tolerance = 0.0; });
+  add("zero orientation tolerance", InputError::tolerance, [](IkRequest& q) { q.orientation_tolerance = 0.0; });
+  add("negative tolerance", InputError::tolerance, [](IkRequest& q) { q.position_tolerance = -1e-6; });
+  add("NaN tolerance", InputError::tolerance, [](IkRequest& q) { q.orientation_tolerance = kNaN; });
+  add("infinite tolerance", InputError::tolerance, [](IkRequest& q) { q.position_tolerance = kInf; });
+  add("all weights zero", InputError::weights, [](IkRequest& q) { q.weights.setZero(); });
+  add("negative weight", InputError::weights, [](IkRequest& q) { q.weights[2] = -1.0; });
+  add("NaN weight", InputError::weights, [](IkRequest& q) { q.weights[4] = kNaN; });
+  add("negative iteration budget", InputError::budget, [](IkRequest& q) { q.max_iterations = -1; });
+  add("NaN time budget", InputError::budget, [](IkRequest& q) { q.time_budget_s = kNaN; });
 
   SolverSet s;
   const Eigen::VectorXd mid = r.mid_configuration();
@@ -358,6 +359,8 @@ TEST(HostileTargets, MalformedRequestsAreInvalidInput) {
       SCOPED_TRACE(c.name + " / " + std::string(solver->name()));
       const IkResult res = solver->solve(r, c.req);
       EXPECT_EQ(res.status, IkStatus::invalid_input) << to_string(res.status);
+      EXPECT_EQ(res.input_error, c.expected) << to_string(res.input_error) << ": " << res.message();
+      EXPECT_FALSE(res.message().empty());
       EXPECT_EQ(res.iterations, 0);
       ASSERT_EQ(res.q.size(), 6);
       EXPECT_TRUE(res.q.allFinite());

@@ -83,3 +83,53 @@ TEST(NoAllocation, RacingSolvesAfterTheFirst) {
   EXPECT_EQ(g_allocations.load(), 0);
   EXPECT_EQ(converged, 50);
 }
+
+// The paper's methods: after the first solve on a workspace (which sizes the parallel method's
+// candidates and starts its helper thread), solves allocate nothing.
+TEST(NoAllocation, PaperSolversAfterTheFirst) {
+  for (const std::string name : {"puma560", "iiwa7", "scara"}) {
+    const Robot robot = io::load_robot(name);
+    IkWorkspace iws(robot);
+    PaperOptions paper;
+    paper.pose_vector_tolerance = 1.0;
+    ParallelOptions par;
+    par.paper = paper;
+    par.threads = 2;
+    const JacobianSolver single(paper);
+    const ParallelSolver parallel(par);
+    std::vector<IkRequest> reqs = random_requests(robot, 3);
+    reqs.resize(10);
+    for (auto& r : reqs) r.max_iterations = 300;
+    (void)parallel.solve(robot, reqs[0], iws);
+    ASSERT_TRUE(iws.helpers.pool);
+    g_allocations = 0;
+    g_counting = true;
+    int iterations = 0;
+    for (const auto& r : reqs) {
+      iterations += single.solve(robot, r, iws).iterations;
+      iterations += parallel.solve(robot, r, iws).iterations;
+    }
+    g_counting = false;
+    EXPECT_EQ(g_allocations.load(), 0) << name;
+    EXPECT_GT(iterations, 20) << name;
+  }
+}
+
+// A BatchSolver keeps its threads and workspaces: a batch after the first allocates nothing when the
+// caller provides the results.
+TEST(NoAllocation, BatchAfterTheFirst) {
+  const Robot robot = io::load_robot("ur5");
+  BatchOptions opts;
+  opts.threads = 2;
+  BatchSolver batch(robot, opts);
+  const LmSolver lm;
+  const std::vector<IkRequest> reqs = random_requests(robot, 4);
+  std::vector<IkResult> results(reqs.size());
+  batch.solve(lm, reqs, results);
+  g_allocations = 0;
+  g_counting = true;
+  batch.solve(lm, reqs, results);
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+  for (const auto& r : results) EXPECT_TRUE(r.ok());
+}

@@ -125,3 +125,84 @@ TEST(Io, AtomicWriteReplacesWholeOrNothing) {
   for (const auto& entry : std::filesystem::directory_iterator(::testing::TempDir()))
     EXPECT_EQ(entry.path().string().find("dhik_atomic.txt.tmp"), std::string::npos);
 }
+
+namespace {
+std::vector<IkRequest> batch_requests(const Robot& r, std::size_t n, std::uint64_t seed) {
+  Rng rng(seed);
+  std::vector<IkRequest> reqs(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    Eigen::VectorXd q;
+    random_configuration(r, rng, q);
+    reqs[i].target = fk(r, q);
+    reqs[i].random_seed = batch_random_seed(seed, i);
+    reqs[i].time_budget_s = 0;
+    reqs[i].max_iterations = 20000;
+  }
+  return reqs;
+}
+
+int threads_of_this_process() {
+  int n = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator("/proc/self/task")) ++n;
+  return n;
+}
+}  // namespace
+
+// Each result owns its trace: a batch with traces shares nothing between threads (run under TSan).
+TEST(Batch, TracesBelongToTheirResults) {
+  const Robot r = io::load_robot("puma560");
+  std::vector<IkRequest> reqs = batch_requests(r, 64, 5);
+  for (auto& q : reqs) q.record_trace = true;
+  BatchOptions two;
+  two.threads = 2;
+  const auto res = solve_batch(LmSolver(), r, reqs, two);
+  for (std::size_t i = 0; i < res.size(); ++i) {
+    ASSERT_TRUE(res[i].ok());
+    EXPECT_EQ(static_cast<int>(res[i].trace.size()), res[i].iterations) << i;
+    const IkResult alone = LmSolver().solve(r, reqs[i]);
+    ASSERT_EQ(alone.trace.size(), res[i].trace.size());
+    for (std::size_t k = 0; k < alone.trace.size(); ++k)
+      EXPECT_EQ(alone.trace[k].position_error, res[i].trace[k].position_error);
+  }
+}
+
+// Solvers that start helper threads of their own (LM racing, the parallel method) start none inside
+// a batch: the batch's threads are all the threads there are, and q is the same as serially.
+TEST(Batch, SolverThreadsDoNotMultiply) {
+  const Robot r = io::load_robot("panda");
+  const std::vector<IkRequest> reqs = batch_requests(r, 48, 6);
+  LmOptions racing;
+  racing.threads = 8;
+  racing.race_after_us = 0;
+  ParallelOptions par;
+  par.threads = 16;
+  par.paper.pose_vector_tolerance = 1.0;
+  BatchOptions opts;
+  opts.threads = 2;
+  BatchSolver batch(r, opts);
+  std::vector<IkResult> results(reqs.size());
+  const int before = threads_of_this_process();
+  batch.solve(LmSolver(racing), reqs, results);
+  EXPECT_EQ(threads_of_this_process(), before + 1);  // the batch's one helper, kept for the next batch
+  std::vector<IkRequest> paper_reqs(reqs.begin(), reqs.begin() + 8);
+  for (auto& q : paper_reqs) q.max_iterations = 300;
+  std::vector<IkResult> paper_results(paper_reqs.size());
+  batch.solve(ParallelSolver(par), paper_reqs, paper_results);
+  EXPECT_EQ(threads_of_this_process(), before + 1);
+  for (std::size_t i = 0; i < reqs.size(); ++i) {
+    ASSERT_TRUE(results[i].ok()) << i;
+    EXPECT_EQ(results[i].q, LmSolver().solve(r, reqs[i]).q) << i;  // deterministic racing = serial
+  }
+  for (std::size_t i = 0; i < paper_reqs.size(); ++i) {
+    par.threads = 1;
+    EXPECT_EQ(paper_results[i].q, ParallelSolver(par).solve(r, paper_reqs[i]).q) << i;
+  }
+}
+
+TEST(Batch, SizesMustMatch) {
+  const Robot r = io::load_robot("ur5");
+  BatchSolver batch(r);
+  const std::vector<IkRequest> reqs(3);
+  std::vector<IkResult> results(2);
+  EXPECT_THROW(batch.solve(LmSolver(), reqs, results), Error);
+}

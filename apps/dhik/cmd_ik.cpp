@@ -1,7 +1,10 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <csignal>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 
 #include "common.hpp"
@@ -20,6 +23,7 @@ struct IkArgs {
   std::string trace, targets, out, format;
   bool json = false, position_only = false, keep_going = false, deterministic = false;
   int batch_threads = 0;  // targets file: --threads, or its older spelling --batch-threads (0: all cores)
+  std::uint64_t first_index = 0;  // targets file: the global index of its first row
 };
 
 IkRequest base_request(const Robot& r, const IkArgs& a) {
@@ -65,14 +69,6 @@ Transform target_from_args(const Robot& r, const IkArgs& a) {
     t.linear() = rotation_from_quaternion(q[0], q[1], q[2], q[3]);
   }
   return t;
-}
-
-void write_output(const std::string& path, const std::string& content) {
-  if (path.empty() || path == "-") {
-    std::fwrite(content.data(), 1, content.size(), stdout);
-    return;
-  }
-  write_file_uninterrupted(path, content);
 }
 
 std::string trace_csv(const Robot& r, const std::vector<TraceRow>& rows) {
@@ -125,51 +121,109 @@ int run_single(const IkArgs& a) {
   return res.ok() ? kExitOk : kExitNotConverged;
 }
 
+/// SIGINT, SIGTERM and SIGHUP set a flag while a batch streams; the loop stops between chunks,
+/// the temporary output file is removed and the old one is left as it was.
+std::atomic<int> g_interrupted{0};
+extern "C" void on_interrupt(int sig) { g_interrupted.store(sig); }
+
+struct InterruptGuard {
+  struct sigaction old[3];
+  static constexpr int kSignals[3] = {SIGINT, SIGTERM, SIGHUP};
+  InterruptGuard() {
+    struct sigaction sa {};
+    sa.sa_handler = on_interrupt;
+    sigemptyset(&sa.sa_mask);
+    for (int i = 0; i < 3; ++i) sigaction(kSignals[i], &sa, &old[i]);
+  }
+  ~InterruptGuard() {
+    for (int i = 0; i < 3; ++i) sigaction(kSignals[i], &old[i], nullptr);
+  }
+};
+
+io::ResultFormat result_format(const IkArgs& a) {
+  std::string f = a.format;
+  if (f.empty()) f = a.out.ends_with(".jsonl") ? "jsonl" : a.out.ends_with(".json") ? "json" : "csv";
+  return f == "jsonl" ? io::ResultFormat::jsonl : f == "json" ? io::ResultFormat::json : io::ResultFormat::csv;
+}
+
+/// Reads, solves and writes a chunk at a time: memory stays flat whatever the number of targets,
+/// rows come out in input order, and target i (0-based, counting bad rows) draws its random numbers
+/// from batch_random_seed(--seed, --first-index + i), so shards of a file give the results of the whole.
 int run_batch(const IkArgs& a) {
   const Robot r = io::load_robot(a.robot);
-  std::vector<io::TargetRow> rows = io::load_targets_csv(a.targets, r, a.keep_going);
-  const IkRequest base = base_request(r, a);
-  std::vector<IkRequest> requests;
-  requests.reserve(rows.size());
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    IkRequest q = base;
-    q.target = rows[i].request.target;
-    q.start = rows[i].request.start;
-    q.random_seed = derive_seed(a.seed, i);
-    requests.push_back(std::move(q));
+  std::ifstream file;
+  std::istream* in = &std::cin;
+  if (a.targets != "-") {
+    file.open(a.targets, std::ios::binary);
+    if (!file) throw Error(ErrorContext{a.targets, {}, {}, {}, {}}, "cannot open the target file");
+    in = &file;
   }
+  io::TargetReader reader(*in, a.targets == "-" ? "<stdin>" : a.targets, r, a.keep_going);
+  const IkRequest base = base_request(r, a);
   SolverChoice single = a.solver;
-  single.threads = 1;  // the batch uses the cores across targets
+  single.threads = 1;  // the batch uses the cores across targets (BatchSolver enforces it too)
   const auto solver = make_solver(single);
   BatchOptions opts;
   opts.threads = a.batch_threads;
-  const bool show_progress = rows.size() >= 10000 && isatty(STDERR_FILENO);
-  std::size_t last = 0;
-  if (show_progress)
-    opts.progress = [&](std::size_t done, std::size_t total) {
-      if (done == total || done - last >= total / 20) {
-        last = done;
-        fmt::print(stderr, "\rdhik: {}/{} targets", done, total);
-        if (done == total) fmt::print(stderr, "\n");
+  BatchSolver batch(r, opts);
+  io::OutputFile out(a.out);
+  io::ResultWriter writer(r, result_format(a));
+  InterruptGuard guard;
+
+  constexpr std::size_t kChunk = 8192;
+  std::vector<io::TargetRow> rows;
+  std::vector<IkRequest> requests;
+  std::vector<IkResult> results;
+  std::size_t total = 0, bad = 0, ok = 0, threads = 1;
+  const bool show_progress = isatty(STDERR_FILENO) && !out.is_stdout();
+  while (true) {
+    const std::size_t first = reader.rows_read();
+    if (!reader.read(kChunk, rows)) break;
+    requests.resize(rows.size());
+    results.resize(rows.size());
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      IkRequest& q = requests[i];
+      q = base;
+      q.target = rows[i].request.target;
+      q.start = std::move(rows[i].request.start);
+      q.random_seed = batch_random_seed(a.seed, a.first_index + first + i);
+    }
+    batch.solve(*solver, requests, results);
+    threads = std::max(threads, batch.threads(rows.size()));
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      if (!rows[i].error.empty()) {
+        ++bad;
+        fmt::print(stderr, "dhik: skipped: {}\n", rows[i].error);
+      } else if (results[i].ok()) {
+        ++ok;
       }
-    };
-  std::vector<IkResult> results = solve_batch(*solver, r, requests, opts);
-  std::size_t bad = 0, ok = 0;
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    if (!rows[i].error.empty()) {
-      ++bad;
-      fmt::print(stderr, "dhik: skipped: {}\n", rows[i].error);
-    } else if (results[i].ok()) {
-      ++ok;
+      writer.append(rows[i], results[i]);
+    }
+    out.write(writer.take());
+    total += rows.size();
+    if (show_progress) fmt::print(stderr, "\rdhik: {} targets", total);
+    if (const int sig = g_interrupted.load()) {
+      if (show_progress) fmt::print(stderr, "\n");
+      fmt::print(stderr, "dhik: interrupted after {} targets; {} left as it was\n", total, a.out);
+      return 128 + sig;
     }
   }
-  std::string format = a.format;
-  if (format.empty()) format = a.out.size() > 5 && a.out.ends_with(".json") ? "json" : "csv";
-  write_output(a.out, format == "json" ? io::results_json(r, rows, results) : io::results_csv(r, rows, results));
-  fmt::print(stderr, "dhik: {} targets, {} converged, {} not converged, {} unreadable ({} threads)\n", rows.size(), ok,
-             rows.size() - ok - bad, bad, batch_threads(opts, requests.size()));
+  writer.finish();
+  out.write(writer.take());
+  {
+    // Hold the signals across the rename, so that an interrupt cannot leave half a file behind.
+    sigset_t held, previous;
+    sigemptyset(&held);
+    for (const int sig : InterruptGuard::kSignals) sigaddset(&held, sig);
+    pthread_sigmask(SIG_BLOCK, &held, &previous);
+    out.commit();
+    pthread_sigmask(SIG_SETMASK, &previous, nullptr);
+  }
+  if (show_progress) fmt::print(stderr, "\n");
+  fmt::print(stderr, "dhik: {} targets, {} converged, {} not converged, {} unreadable ({} threads)\n", total, ok,
+             total - ok - bad, bad, threads);
   if (bad > 0) return kExitBadInput;
-  return ok == rows.size() ? kExitOk : kExitNotConverged;
+  return ok == total ? kExitOk : kExitNotConverged;
 }
 
 }  // namespace
@@ -183,7 +237,8 @@ void add_ik(CLI::App& app, Outcome& out) {
       cmd->add_option("--pose", a->pose, "Target x y z A B C (robot units; R = RotZ(A) RotY(B) RotX(C))")->expected(6);
   auto* quat = cmd->add_option("--quat", a->quat, "Target x y z qw qx qy qz (robot units)")->expected(7);
   auto* targets =
-      cmd->add_option("--targets", a->targets, "CSV of targets: x,y,z,A,B,C or x,y,z,qw,qx,qy,qz [,q1..qn]");
+      cmd->add_option("--targets", a->targets,
+                      "CSV of targets: x,y,z,A,B,C or x,y,z,qw,qx,qy,qz [,q1..qn]; - reads standard input");
   pose->excludes(quat)->excludes(targets);
   quat->excludes(targets);
   cmd->add_option("--start", a->start, "Start configuration q1 ... qn (robot units)");
@@ -205,9 +260,15 @@ void add_ik(CLI::App& app, Outcome& out) {
   cmd->add_option("--weights", a->weights, "Weights of (vx vy vz wx wy wz); 0 masks a component")->expected(6);
   cmd->add_flag("--position-only", a->position_only, "Ignore the orientation");
   cmd->add_option("--trace", a->trace, "Write the error at every iteration to this CSV file");
-  cmd->add_option("--out", a->out, "Targets file: write the results here (atomically) instead of stdout");
-  cmd->add_option("--format", a->format, "Targets file: csv or json (default: from --out's extension, else csv)")
-      ->check(CLI::IsMember({"csv", "json"}));
+  cmd->add_option("--out", a->out,
+                  "Targets file: write the results here (streamed to a temporary file, renamed when complete) "
+                  "instead of stdout");
+  cmd->add_option("--format", a->format,
+                  "Targets file: csv, json or jsonl (one object per line; default: from --out's extension, else csv)")
+      ->check(CLI::IsMember({"csv", "json", "jsonl"}));
+  cmd->add_option("--first-index", a->first_index,
+                  "Targets file: the global index of its first row, for shards of a larger file: target i draws "
+                  "its random numbers from (--seed, first-index + i)");
   cmd->add_flag("--keep-going", a->keep_going, "Targets file: solve the readable rows and report the bad ones");
   cmd->add_flag("--json", a->json, "Print JSON");
   cmd->callback([a, &out, threads] {

@@ -3,6 +3,7 @@
 /// else: a file's lengths and angles are read in its declared units and stored in SI.
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "dhik/robot.hpp"
@@ -24,8 +25,35 @@ const std::string& builtin_robot_yaml(const std::string& name);
 /// A built-in robot by name, or else a robot file by path.
 Robot load_robot(const std::string& name_or_path);
 
-/// Writes `content` to `path` atomically: a temporary file beside it, then a rename. On failure the
-/// old file (if any) is untouched and dhik::Error names the path.
+/// An output file written in pieces and put in place atomically and durably. The data go to a
+/// temporary file beside `path`; commit() flushes and fsyncs it, renames it over `path` and fsyncs
+/// the directory, so that a completed run survives a power cut. Destroyed without commit() (an
+/// error, an interrupt), it removes the temporary file and leaves `path` as it was. The path "-"
+/// (or an empty one) writes to standard output, where what was written stays written. Errors
+/// throw dhik::Error naming the path.
+class OutputFile {
+ public:
+  explicit OutputFile(std::string path);
+  OutputFile(const OutputFile&) = delete;
+  OutputFile& operator=(const OutputFile&) = delete;
+  ~OutputFile();
+
+  void write(std::string_view data);
+  /// Puts the file in place (stdout: flushes). Nothing may be written after.
+  void commit();
+  [[nodiscard]] bool is_stdout() const noexcept { return fd_ == 1; }
+  [[nodiscard]] const std::string& path() const noexcept { return path_; }
+
+ private:
+  void flush();
+  std::string path_, tmp_;
+  int fd_ = -1;
+  std::string buffer_;
+  bool committed_ = false;
+};
+
+/// Writes `content` to `path` atomically and durably with an OutputFile. On failure the old file
+/// (if any) is untouched and dhik::Error names the path.
 void write_file_atomically(const std::string& path, const std::string& content);
 
 }  // namespace dhik::io

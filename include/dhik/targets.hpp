@@ -5,6 +5,7 @@
 /// Euler) or `qw, qx, qy, qz`, and optionally a seed `q1 ... qn`. A quaternion whose norm is within
 /// 1e-3 of 1 is normalised; any other is rejected (it is more likely a typing error than a rotation).
 
+#include <istream>
 #include <string>
 #include <vector>
 
@@ -18,14 +19,69 @@ struct TargetRow {
   std::string error;  ///< non-empty when the row could not be read (with keep_going)
 };
 
-/// Reads a target CSV. Without keep_going the first bad row throws dhik::Error (file, line, column,
-/// value); with it, bad rows come back with `error` set and the others are read.
+/// Reads a target CSV a chunk at a time, so that files of any size stream in constant memory.
+/// Without keep_going the first bad row throws dhik::Error (file, line, column, value); with it,
+/// bad rows come back with `error` set, in their place, and the others are read.
+class TargetReader {
+ public:
+  /// `in` must outlive the reader; `file` names it in errors ("-" for standard input).
+  TargetReader(std::istream& in, std::string file, const Robot& robot, bool keep_going = false);
+  /// Reads up to `max_rows` rows into `rows` (cleared first). Returns false once the input is
+  /// exhausted and no row was read. Throws when the input has no header.
+  bool read(std::size_t max_rows, std::vector<TargetRow>& rows);
+  /// Data rows read so far (bad ones included): the next row's index in the file.
+  [[nodiscard]] std::size_t rows_read() const noexcept { return rows_read_; }
+
+  /// The meaning of the columns, from the header.
+  struct Layout {
+    bool quaternion = false;
+    bool start = false;
+    std::size_t columns = 0;
+  };
+
+ private:
+  std::istream& in_;
+  std::string file_;
+  const Robot& robot_;
+  bool keep_going_;
+  std::vector<std::string> header_;
+  Layout layout_;
+  int line_ = 0;
+  std::size_t rows_read_ = 0;
+};
+
+/// Reads a whole target CSV from text or a file (small files; TargetReader streams).
 std::vector<TargetRow> parse_targets_csv(const std::string& text, const std::string& file, const Robot& robot,
                                          bool keep_going = false);
 std::vector<TargetRow> load_targets_csv(const std::string& path, const Robot& robot, bool keep_going = false);
 
-/// `status, iterations, position_error, orientation_error, time_us, q1 ... qn` per row, in the
-/// robot's units; a row that could not be read has status `invalid_input` and empty numbers.
+enum class ResultFormat {
+  csv,    ///< a header, then `line, status, iterations, position_error, orientation_error, time_us, q1..qn`
+  json,   ///< {"robot", "units", "results": [ {...}, ... ]}, streamed
+  jsonl,  ///< one result object per line (JSON Lines)
+};
+const char* to_string(ResultFormat format) noexcept;
+
+/// Writes results a row at a time, in the robot's units, to a string the caller drains (append(),
+/// then take()), so that output streams in constant memory. A row that could not be read has
+/// status `invalid_input` and empty numbers (CSV) or its error (JSON).
+class ResultWriter {
+ public:
+  ResultWriter(const Robot& robot, ResultFormat format);
+  void append(const TargetRow& row, const IkResult& result);
+  /// Closes the document (JSON's array); call once, after the last row.
+  void finish();
+  /// What has been written since the last take().
+  [[nodiscard]] std::string take();
+  [[nodiscard]] std::string& buffer() noexcept { return out_; }
+
+ private:
+  const Robot& robot_;
+  ResultFormat format_;
+  std::string out_;
+  bool first_ = true;
+};
+
 std::string results_csv(const Robot& robot, const std::vector<TargetRow>& rows, const std::vector<IkResult>& results);
 std::string results_json(const Robot& robot, const std::vector<TargetRow>& rows, const std::vector<IkResult>& results);
 
