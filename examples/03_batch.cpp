@@ -23,7 +23,7 @@ int main() {
     batch.solve(solver, requests, results);
     for (const auto& r : results) ok += r.ok();
   }
-  std::cout << ok << " of " << total << " targets solved to 1e-6 m and 1e-6 rad on "
-            << batch.threads(requests.size()) << " threads\n";
+  std::cout << ok << " of " << total << " targets solved to 1e-6 m and 1e-6 rad on " << batch.threads(requests.size())
+            << " threads\n";
   return ok == total ? 0 : 1;
 }

@@ -29,8 +29,7 @@ Solvers make_solvers(int threads, double eps_r) {
   ParallelOptions par;
   par.paper = paper;
   par.threads = threads;
-  return {std::make_unique<ParallelSolver>(par), std::make_unique<JacobianSolver>(paper),
-          std::make_unique<LmSolver>()};
+  return {std::make_unique<ParallelSolver>(par), std::make_unique<JacobianSolver>(paper), std::make_unique<LmSolver>()};
 }
 
 IkRequest paper_request(const Transform& target, std::uint64_t seed, bool tight) {
@@ -100,13 +99,14 @@ ExperimentReport run_experiments(const ExperimentOptions& options) {
     if (c.start) run.request.start = io::from_robot_units(r, *c.start);
     run.parallel = loose.parallel->solve(r, run.request, ws);
     run.single = loose.single->solve(r, run.request, ws);
-    if (c.robot != "redundant7") run.paper_q_reaches = pose_error(run.target, fk(r, io::from_robot_units(r, c.paper_q)));
+    if (c.robot != "redundant7")
+      run.paper_q_reaches = pose_error(run.target, fk(r, io::from_robot_units(r, c.paper_q)));
     if (c.robot == "scara") {
       CaseRun::Flipped f;
       f.target = c.target;
       f.target[5] = 180;
-      const IkRequest rq = paper_request(transform_from_pose_vector(f.target, r.units()), derive_seed(options.seed, i),
-                                         false);
+      const IkRequest rq =
+          paper_request(transform_from_pose_vector(f.target, r.units()), derive_seed(options.seed, i), false);
       f.parallel = loose.parallel->solve(r, rq, ws);
       f.single = loose.single->solve(r, rq, ws);
       run.c180 = std::move(f);

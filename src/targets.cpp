@@ -211,7 +211,8 @@ ResultWriter::ResultWriter(const Robot& robot, ResultFormat format) : robot_(rob
   } else if (format_ == ResultFormat::json) {
     out_ = "{\n  \"robot\": ";
     json_string(out_, robot.name());
-    fmt::format_to(std::back_inserter(out_), ",\n  \"units\": {{\"length\": \"{}\", \"angle\": \"{}\"}},\n  \"results\": [",
+    fmt::format_to(std::back_inserter(out_),
+                   ",\n  \"units\": {{\"length\": \"{}\", \"angle\": \"{}\"}},\n  \"results\": [",
                    to_string(robot.units().length), to_string(robot.units().angle));
   }
 }

@@ -327,9 +327,12 @@ TEST(HostileTargets, MalformedRequestsAreInvalidInput) {
     edit(req);
     cases.push_back({std::move(name), req, expected});
   };
-  add("NaN in the target position", InputError::target_not_finite, [](IkRequest& q) { q.target.translation().x() = kNaN; });
-  add("infinity in the target position", InputError::target_not_finite, [](IkRequest& q) { q.target.translation().y() = kInf; });
-  add("NaN in the target rotation", InputError::target_not_finite, [](IkRequest& q) { q.target.linear()(1, 2) = kNaN; });
+  add("NaN in the target position", InputError::target_not_finite,
+      [](IkRequest& q) { q.target.translation().x() = kNaN; });
+  add("infinity in the target position", InputError::target_not_finite,
+      [](IkRequest& q) { q.target.translation().y() = kInf; });
+  add("NaN in the target rotation", InputError::target_not_finite,
+      [](IkRequest& q) { q.target.linear()(1, 2) = kNaN; });
   add("rotation scaled by 2", InputError::target_not_rotation, [](IkRequest& q) { q.target.linear() *= 2.0; });
   add("rotation sheared", InputError::target_not_rotation, [](IkRequest& q) { q.target.linear()(0, 1) += 0.01; });
   add("zero rotation", InputError::target_not_rotation, [](IkRequest& q) { q.target.linear().setZero(); });
@@ -340,7 +343,8 @@ TEST(HostileTargets, MalformedRequestsAreInvalidInput) {
     q.start = Eigen::VectorXd::Zero(6);
     q.start[3] = kNaN;
   });
-  add("infinite seed", InputError::start_not_finite, [](IkRequest& q) { q.start = Eigen::VectorXd::Constant(6, -kInf); });
+  add("infinite seed", InputError::start_not_finite,
+      [](IkRequest& q) { q.start = Eigen::VectorXd::Constant(6, -kInf); });
   add("zero position tolerance", InputError::tolerance, [](IkRequest& q) { q.position_tolerance = 0.0; });
   add("zero orientation tolerance", InputError::tolerance, [](IkRequest& q) { q.orientation_tolerance = 0.0; });
   add("negative tolerance", InputError::tolerance, [](IkRequest& q) { q.position_tolerance = -1e-6; });

@@ -17,12 +17,12 @@ TEST(Random, SplitMix64MatchesThePublishedFirstOutput) {
 
 TEST(Random, XoshiroKnownAnswers) {
   Rng zero(0);
-  for (const std::uint64_t want : {0x53175d61490b23dfull, 0x61da6f3dc380d507ull, 0x5c0fdf91ec9a7bfcull,
-                                   0x02eebf8c3bbe5e1aull})
+  for (const std::uint64_t want :
+       {0x53175d61490b23dfull, 0x61da6f3dc380d507ull, 0x5c0fdf91ec9a7bfcull, 0x02eebf8c3bbe5e1aull})
     EXPECT_EQ(zero.next(), want);
   Rng r42(42);
-  for (const std::uint64_t want : {0xd0764d4f4476689full, 0x519e4174576f3791ull, 0xfbe07cfb0c24ed8cull,
-                                   0xb37d9f600cd835b8ull})
+  for (const std::uint64_t want :
+       {0xd0764d4f4476689full, 0x519e4174576f3791ull, 0xfbe07cfb0c24ed8cull, 0xb37d9f600cd835b8ull})
     EXPECT_EQ(r42.next(), want);
 }
 

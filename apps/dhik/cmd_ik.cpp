@@ -22,7 +22,7 @@ struct IkArgs {
   std::uint64_t seed = 0;
   std::string trace, targets, out, format;
   bool json = false, position_only = false, keep_going = false, deterministic = false;
-  int batch_threads = 0;  // targets file: --threads, or its older spelling --batch-threads (0: all cores)
+  int batch_threads = 0;          // targets file: --threads, or its older spelling --batch-threads (0: all cores)
   std::uint64_t first_index = 0;  // targets file: the global index of its first row
 };
 
@@ -236,9 +236,8 @@ void add_ik(CLI::App& app, Outcome& out) {
   auto* pose =
       cmd->add_option("--pose", a->pose, "Target x y z A B C (robot units; R = RotZ(A) RotY(B) RotX(C))")->expected(6);
   auto* quat = cmd->add_option("--quat", a->quat, "Target x y z qw qx qy qz (robot units)")->expected(7);
-  auto* targets =
-      cmd->add_option("--targets", a->targets,
-                      "CSV of targets: x,y,z,A,B,C or x,y,z,qw,qx,qy,qz [,q1..qn]; - reads standard input");
+  auto* targets = cmd->add_option("--targets", a->targets,
+                                  "CSV of targets: x,y,z,A,B,C or x,y,z,qw,qx,qy,qz [,q1..qn]; - reads standard input");
   pose->excludes(quat)->excludes(targets);
   quat->excludes(targets);
   cmd->add_option("--start", a->start, "Start configuration q1 ... qn (robot units)");

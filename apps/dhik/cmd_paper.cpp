@@ -109,10 +109,9 @@ void print_report(const paper::ExperimentReport& rep) {
       fmt::print("  {:<34} {:>11} {:>13} {:>13} {:>17} {:>9} {:>14} {:>9} {:>9}\n", "target x y z A B C", "status",
                  "iter par/sgl", "paper iter", "err mm/deg (par)", "ms (par)", "paper err", "paper ms", "printed q");
     }
-    const std::string printed =
-        run.paper_q_reaches
-            ? fmt::format("{:.2f}/{:.1f}", mm(run.paper_q_reaches->position), deg(run.paper_q_reaches->orientation))
-            : "-";
+    const std::string printed = run.paper_q_reaches ? fmt::format("{:.2f}/{:.1f}", mm(run.paper_q_reaches->position),
+                                                                  deg(run.paper_q_reaches->orientation))
+                                                    : "-";
     std::string note;
     if (run.c180)
       note = fmt::format("  C=180 reading: {} {}/{} it, {:.2f} mm/{:.2f} deg", to_string(run.c180->parallel.status),
@@ -140,10 +139,9 @@ void print_report(const paper::ExperimentReport& rep) {
         a.robot, a.trials, a.tight ? "1e-6 m/rad" : fmt::format("eps_r={:g}", rep.options.eps_r),
         fmt::format("{}/{}", a.converged_parallel, a.trials), fmt::format("{}/{}", a.converged_single, a.trials),
         fmt::format("{}/{}", a.converged_lm, a.trials),
-        fmt::format("{:.1f}/{:.1f}", a.mean_iterations_parallel, a.mean_iterations_single),
-        mm(a.mean_position_error), deg(a.mean_orientation_error), a.mean_time_parallel_us * 1e-3,
-        a.mean_time_single_us * 1e-3, fmt::format("{:.2f}/{:.2f}", a.paper.iterations_parallel, a.paper.iterations_single),
-        a.paper.time_ms);
+        fmt::format("{:.1f}/{:.1f}", a.mean_iterations_parallel, a.mean_iterations_single), mm(a.mean_position_error),
+        deg(a.mean_orientation_error), a.mean_time_parallel_us * 1e-3, a.mean_time_single_us * 1e-3,
+        fmt::format("{:.2f}/{:.2f}", a.paper.iterations_parallel, a.paper.iterations_single), a.paper.time_ms);
   fmt::print("\nconv lm: dhik's default solver (lm) on the same targets, always at 1e-6 m and 1e-6 rad.\n");
   fmt::print(
       "iiwa7 stands in for the paper's 7-DoF robot (Ivlev and Graser, 1998), whose D-H table is not published.\n");

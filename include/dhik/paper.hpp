@@ -47,9 +47,9 @@ std::string builtin_robot_for(const std::string& paper_robot);
 // the caller converts for printing.
 
 struct ExperimentOptions {
-  std::uint64_t seed = 1;  ///< random targets and the parallel method's noise
-  int threads = 0;         ///< the parallel method's threads, the caller's included; 0: all cores
-  double eps_r = 1.0;      ///< the paper's stop threshold on |X - X_final| (mm and deg)
+  std::uint64_t seed = 1;      ///< random targets and the parallel method's noise
+  int threads = 0;             ///< the parallel method's threads, the caller's included; 0: all cores
+  double eps_r = 1.0;          ///< the paper's stop threshold on |X - X_final| (mm and deg)
   bool record_traces = false;  ///< keep each printed case's traces (IkResult::trace), for the figures
   bool averages = true;        ///< also run the averages over random reachable targets
 };
@@ -57,9 +57,9 @@ struct ExperimentOptions {
 /// One printed case solved by both methods from the printed start (or home, q = 0).
 struct CaseRun {
   Case paper_case;
-  std::string robot;        ///< the built-in that ran it
-  Transform target;         ///< the printed target, SI
-  IkRequest request;        ///< as solved (iteration budget, no time budget)
+  std::string robot;  ///< the built-in that ran it
+  Transform target;   ///< the printed target, SI
+  IkRequest request;  ///< as solved (iteration budget, no time budget)
   IkResult parallel, single;
   std::optional<PoseError> paper_q_reaches;  ///< FK of the printed solution against the target
   /// SCARA rows: the printed (A, 0, 0) is unreachable with alpha2 = 180; the (A, 0, 180) reading.
