@@ -3,20 +3,22 @@
 # a bad row leaving --out as it was, and shards with --first-index giving the results of the whole.
 #   tests/cli/batch_streaming.sh DHIK MAKE_TARGETS WORKDIR
 set -euo pipefail
+# Iteration budgets only (--budget-ms 0): the outcome must not depend on the machine's load.
+trap 'echo "FAIL: line $LINENO exited $?" >&2' ERR
 dhik=$1 make_targets=$2 work=$3
 rm -rf "$work" && mkdir -p "$work" && cd "$work"
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
 "$make_targets" puma560 300 --seed 5 > all.csv
 # 1. A pipe: targets from stdin, CSV to stdout, in input order.
-"$dhik" ik puma560 --targets - --seed 9 < all.csv > piped.csv 2> /dev/null
+"$dhik" ik puma560 --targets - --seed 9 --budget-ms 0 < all.csv > piped.csv 2> /dev/null
 [ "$(wc -l < piped.csv)" -eq 301 ] || fail "piped CSV has $(wc -l < piped.csv) lines, expected 301"
 [ "$(cut -d, -f1 piped.csv | tail -n +2 | paste -sd, -)" = "$(seq -s, 2 301)" ] || fail "rows out of order"
 
 # 2. JSON Lines: one object per line; JSON: one document (checked by a JSON parser: node or python3).
-"$dhik" ik puma560 --targets all.csv --format jsonl --seed 9 > out.jsonl 2> /dev/null
+"$dhik" ik puma560 --targets all.csv --format jsonl --seed 9 --budget-ms 0 > out.jsonl 2> /dev/null
 [ "$(wc -l < out.jsonl)" -eq 300 ] || fail "jsonl has $(wc -l < out.jsonl) lines"
-"$dhik" ik puma560 --targets all.csv --out out.json --seed 9 2> /dev/null
+"$dhik" ik puma560 --targets all.csv --out out.json --seed 9 --budget-ms 0 2> /dev/null
 if command -v node > /dev/null; then
   node -e 'const d=JSON.parse(require("fs").readFileSync("out.json"));if(d.results.length!==300)process.exit(1);
            for(const l of require("fs").readFileSync("out.jsonl","utf8").trim().split("\n"))JSON.parse(l);' ||
@@ -37,10 +39,8 @@ diff <(strip whole.out) <(strip a.out; strip b.out) > /dev/null || fail "shards 
 # 4. A bad row without --keep-going: exit 2, --out untouched, no temporary file left.
 echo "previous results" > kept.csv
 { cat a.csv; echo "1,2,abc,0,0,0"; } > bad.csv
-set +e
-"$dhik" ik puma560 --targets bad.csv --out kept.csv 2> err.txt
-rc=$?
-set -e
+rc=0
+"$dhik" ik puma560 --targets bad.csv --out kept.csv 2> err.txt || rc=$?
 [ "$rc" -eq 2 ] || fail "bad row: exit $rc, expected 2"
 grep -q "bad.csv:152: field 'z': not a number (value: abc)" err.txt || fail "bad row: message $(cat err.txt)"
 [ "$(cat kept.csv)" = "previous results" ] || fail "--out was touched"
