@@ -34,3 +34,8 @@ dhik_set_warnings(bench_soak)
 add_executable(make_targets make_targets.cpp)
 target_link_libraries(make_targets PRIVATE dhik::dhik fmt::fmt CLI11::CLI11)
 dhik_set_warnings(make_targets)
+
+# Path following (issue 12): generated paths and straight lines, against independent solves.
+add_executable(bench_path bench_path.cpp)
+target_link_libraries(bench_path PRIVATE dhik::dhik fmt::fmt CLI11::CLI11)
+dhik_set_warnings(bench_path)

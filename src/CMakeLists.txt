@@ -32,6 +32,7 @@ add_library(dhik
   output_file.cpp
   paper_cases.cpp
   paper_experiments.cpp
+  path.cpp
   ${DHIK_EMBEDDED_CASES}
   ${DHIK_EMBEDDED_ROBOTS})
 add_library(dhik::dhik ALIAS dhik)

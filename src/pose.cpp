@@ -98,4 +98,12 @@ double wrap_angle(double angle) {
   return w;
 }
 
+Transform interpolate(const Transform& a, const Transform& b, double s) {
+  const Eigen::Quaterniond qa(a.linear()), qb(b.linear());
+  Transform t = Transform::Identity();
+  t.linear() = qa.slerp(s, qb).normalized().toRotationMatrix();
+  t.translation() = (1.0 - s) * a.translation() + s * b.translation();
+  return t;
+}
+
 }  // namespace dhik

@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 add_executable(dhik_tests test_pose.cpp test_random.cpp test_fk.cpp test_geometry.cpp test_jacobian.cpp test_robot_file.cpp test_ik_lm.cpp
-                          test_paper_solvers.cpp test_targets.cpp test_hostile.cpp test_math.cpp test_contracts.cpp)
+                          test_paper_solvers.cpp test_targets.cpp test_hostile.cpp test_math.cpp test_contracts.cpp test_path.cpp)
 target_link_libraries(dhik_tests PRIVATE dhik::dhik GTest::gtest_main)
 target_include_directories(dhik_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)  # test_math.cpp tests an internal header
 target_compile_definitions(dhik_tests PRIVATE DHIK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
@@ -57,6 +57,9 @@ if(DHIK_BUILD_CLI)
                                               $<TARGET_FILE:make_targets> ${CMAKE_CURRENT_BINARY_DIR}/batch_streaming)
     set_tests_properties(cli.batch_streaming PROPERTIES PASS_REGULAR_EXPRESSION "batch streaming: ok")
   endif()
+  cli_test(path_json "\"status\": \"complete\",\n +\"waypoints\": 20,\n +\"followed\": 20" path puma560 --start 10 -40 30 0 45 0 --line 500 100 300 0 90 0 --steps 20 --json)
+  cli_test(path_refused "path discontinuous at waypoint 0 of 1" path puma560 --start 10 -40 30 0 45 0 --line 500 100 300 0 90 0 --steps 1 --max-depth 0)
+  cli_test(path_bad_start "--start needs exactly 6 joint values" path puma560 --start 1 2 --line 1 2 3 4 5 6)
   cli_test(paper "Table II-a.*Table IV.*Averages over random reachable targets.*iiwa7" paper --threads 2)
   set_tests_properties(cli.paper PROPERTIES TIMEOUT 900)
 endif()

@@ -25,6 +25,7 @@ void add_show(CLI::App& app, Outcome& out);
 void add_fk(CLI::App& app, Outcome& out);
 void add_ik(CLI::App& app, Outcome& out);
 void add_paper(CLI::App& app, Outcome& out);
+void add_path(CLI::App& app, Outcome& out);
 
 /// Joint values given on the command line (robot units) -> SI; checks the count.
 Eigen::VectorXd joints_from_cli(const Robot& robot, const std::vector<double>& values, const std::string& option);

@@ -7,6 +7,7 @@
 #include "dhik/io.hpp"
 #include "dhik/kinematics.hpp"
 #include "dhik/paper.hpp"
+#include "dhik/path.hpp"
 #include "dhik/pose.hpp"
 #include "dhik/random.hpp"
 #include "dhik/robot.hpp"

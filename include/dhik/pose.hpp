@@ -52,6 +52,10 @@ PoseError pose_error(const Transform& target, const Transform& reached);
 /// Jacobian expressed in the base frame maps joint steps onto.
 Vector6 twist_error(const Transform& target, const Transform& reached);
 
+/// The pose a fraction s in [0, 1] of the way from a to b: the position linearly, the orientation
+/// by spherical linear interpolation (the shorter way round).
+Transform interpolate(const Transform& a, const Transform& b, double s);
+
 /// Wraps an angle to (-pi, pi].
 double wrap_angle(double angle);
 

@@ -1,0 +1,154 @@
+// `dhik path`: follow a straight line or a list of poses continuously from a start configuration.
+#include <fmt/format.h>
+
+#include <fstream>
+
+#include "common.hpp"
+
+namespace dhik::cli {
+namespace {
+
+struct PathArgs {
+  std::string robot, waypoints, out, secondary = "near-start";
+  std::vector<double> start, line;
+  int steps = 100;
+  double max_joint_step = 5.0;      // robot units (deg, or the length unit for prismatic joints)
+  double tol = -1, angle_tol = -1;  // robot units; < 0: 1e-6 m and 1e-6 rad
+  int max_depth = PathOptions{}.max_subdivision_depth;
+  bool json = false;
+};
+
+std::vector<Transform> read_waypoints(const std::string& path, const Robot& r) {
+  std::vector<Transform> poses;
+  for (const auto& row : io::load_targets_csv(path, r)) poses.push_back(row.request.target);
+  return poses;
+}
+
+std::string csv(const Robot& r, const PathResult& p) {
+  const Units& u = r.units();
+  std::string s = "index,status,position_error,orientation_error,max_step,max_step_joint,subdivisions";
+  for (std::size_t i = 0; i < r.dof(); ++i) s += fmt::format(",q{}", i + 1);
+  s += "\n";
+  for (std::size_t k = 0; k < p.points.size(); ++k) {
+    const PathPoint& pt = p.points[k];
+    const double step_unit =
+        pt.max_step_joint >= 0 ? u.joint_to_si(r.joints()[static_cast<std::size_t>(pt.max_step_joint)].type) : 1.0;
+    s += fmt::format("{},{},{:.9g},{:.9g},{:.9g},{},{}", k, to_string(pt.status), pt.position_error / u.length_to_si(),
+                     pt.orientation_error / u.angle_to_si(), pt.max_step / step_unit, pt.max_step_joint + 1,
+                     pt.subdivisions);
+    const Eigen::VectorXd q = io::to_robot_units(r, pt.q);
+    for (Eigen::Index i = 0; i < q.size(); ++i) s += fmt::format(",{:.12g}", q[i]);
+    s += "\n";
+  }
+  return s;
+}
+
+nlohmann::ordered_json json(const Robot& r, const PathResult& p, std::size_t waypoints) {
+  const Units& u = r.units();
+  nlohmann::ordered_json points = nlohmann::ordered_json::array();
+  for (std::size_t k = 0; k < p.points.size(); ++k) {
+    const PathPoint& pt = p.points[k];
+    const double step_unit =
+        pt.max_step_joint >= 0 ? u.joint_to_si(r.joints()[static_cast<std::size_t>(pt.max_step_joint)].type) : 1.0;
+    points.push_back({{"index", k},
+                      {"status", to_string(pt.status)},
+                      {"position_error", pt.position_error / u.length_to_si()},
+                      {"orientation_error", pt.orientation_error / u.angle_to_si()},
+                      {"max_step", pt.max_step / step_unit},
+                      {"max_step_joint", pt.max_step_joint + 1},
+                      {"subdivisions", pt.subdivisions},
+                      {"q", to_json(io::to_robot_units(r, pt.q))}});
+  }
+  nlohmann::ordered_json doc = {{"robot", r.name()},
+                                {"units", units_json(r)},
+                                {"status", to_string(p.status)},
+                                {"waypoints", waypoints},
+                                {"followed", p.points.size()}};
+  if (!p.ok()) {
+    doc["failed_index"] = p.failed_index;
+    doc["issue"] = to_string(p.issue);
+    doc["joint"] = p.joint >= 0 ? nlohmann::ordered_json(p.joint + 1) : nlohmann::ordered_json(nullptr);
+    doc["message"] = p.message;
+  }
+  doc["iterations"] = p.iterations;
+  doc["time_us"] = p.time_us;
+  doc["points"] = points;
+  return doc;
+}
+
+int run(const PathArgs& a) {
+  const Robot r = io::load_robot(a.robot);
+  const Units& u = r.units();
+  const Eigen::VectorXd start = joints_from_cli(r, a.start, "--start");
+  std::vector<Transform> poses;
+  if (!a.line.empty()) {
+    for (const double v : a.line)
+      if (!std::isfinite(v)) throw Error(ErrorContext{{}, {}, {}, "--line", fmt::format("{}", v)}, "must be finite");
+    const Transform to = transform_from_xyz_abc(Eigen::Vector3d(a.line[0], a.line[1], a.line[2]) * u.length_to_si(),
+                                                Eigen::Vector3d(a.line[3], a.line[4], a.line[5]) * u.angle_to_si());
+    poses = line_poses(fk(r, start), to, a.steps);
+    poses.erase(poses.begin());  // the start's own pose is where the path begins
+  } else {
+    poses = read_waypoints(a.waypoints, r);
+  }
+  PathOptions o;
+  o.max_revolute_step = a.max_joint_step * u.angle_to_si();
+  o.max_prismatic_step = a.max_joint_step * u.length_to_si();
+  if (a.tol > 0) o.position_tolerance = a.tol * u.length_to_si();
+  if (a.angle_tol > 0) o.orientation_tolerance = a.angle_tol * u.angle_to_si();
+  o.max_subdivision_depth = a.max_depth;
+  o.secondary = a.secondary == "mid-limits"       ? SecondaryGoal::mid_limits
+                : a.secondary == "manipulability" ? SecondaryGoal::manipulability
+                                                  : SecondaryGoal::near_start;
+  IkWorkspace ws(r);
+  const PathResult p = solve_path(r, poses, start, o, ws);
+  if (p.status == PathStatus::invalid_input)
+    throw Error(ErrorContext{{}, {}, {}, a.line.empty() ? "--waypoints" : "--line", {}}, p.message);
+  const std::string text =
+      a.json ? json(r, p, poses.size()).dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n"
+             : csv(r, p);
+  if (a.out.empty())
+    fmt::print("{}", text);
+  else
+    write_file_uninterrupted(a.out, text);
+  if (p.ok())
+    fmt::print(stderr, "dhik: path followed: {} waypoints, {} iterations, {:.1f} us\n", poses.size(), p.iterations,
+               p.time_us);
+  else
+    fmt::print(stderr, "dhik: path discontinuous at waypoint {} of {} ({}{}): {}\n", p.failed_index, poses.size(),
+               to_string(p.issue), p.joint >= 0 ? fmt::format(", joint {}", p.joint + 1) : "", p.message);
+  return p.ok() ? kExitOk : kExitNotConverged;
+}
+
+}  // namespace
+
+void add_path(CLI::App& app, Outcome& out) {
+  auto* cmd = app.add_subcommand(
+      "path", "Follow a straight line (--line) or a list of poses (--waypoints) continuously from --start");
+  auto a = std::make_shared<PathArgs>();
+  cmd->add_option("robot", a->robot, "Built-in robot name or robot file")->required();
+  cmd->add_option("--start", a->start, "Start configuration q1 ... qn (robot units)")->required();
+  auto* line = cmd->add_option("--line", a->line, "Straight line to x y z A B C (robot units), orientation slerped")
+                   ->expected(6);
+  auto* waypoints = cmd->add_option("--waypoints", a->waypoints, "Target CSV (as --targets takes it): poses in order");
+  line->excludes(waypoints);
+  cmd->add_option("--steps", a->steps, "--line: the number of steps")->check(CLI::Range(1, 10000000));
+  cmd->add_option("--max-joint-step", a->max_joint_step,
+                  "Largest joint step between points, robot units (deg; the length unit for prismatic joints); "
+                  "larger steps are subdivided")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--max-depth", a->max_depth, "Subdivisions of a step, at most this deep")->check(CLI::Range(0, 30));
+  cmd->add_option("--secondary", a->secondary, "Redundant robots: near-start, mid-limits or manipulability")
+      ->check(CLI::IsMember({"near-start", "mid-limits", "manipulability"}));
+  cmd->add_option("--tol", a->tol, "Position tolerance in the robot's length unit (default 1e-6 m)");
+  cmd->add_option("--angle-tol", a->angle_tol, "Orientation tolerance in the robot's angle unit (default 1e-6 rad)");
+  cmd->add_option("--out", a->out, "Write the rows here (atomically) instead of stdout");
+  cmd->add_flag("--json", a->json, "Print JSON");
+  cmd->callback([a, &out] {
+    if (a->line.empty() && a->waypoints.empty())
+      throw Error(ErrorContext{{}, {}, {}, "--line", "(none)"}, "give the path with --line or --waypoints");
+    out.exit_code = run(*a);
+  });
+}
+
+}  // namespace dhik::cli

@@ -1,0 +1,91 @@
+#pragma once
+/// Cartesian paths: a list of poses followed continuously, each solved from the previous solution,
+/// steps too large subdivided, and where the path cannot be followed without a jump, the waypoint,
+/// the reason and the joint named. Never a silent jump.
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "dhik/ik.hpp"
+
+namespace dhik {
+
+/// What the redundant joints do while the task is tracked: each pose is solved from the previous
+/// solution shifted in the null space of the task towards the goal, by at most half the previous
+/// step, so that the steps stay of the path's own size.
+enum class SecondaryGoal {
+  near_start,      ///< the solution nearest the previous one, moved away from a limit closer than 5 % of its range
+  mid_limits,      ///< drift towards the middle of the joint limits
+  manipulability,  ///< drift up the manipulability sqrt(det(J J^T)), away from singularities
+};
+const char* to_string(SecondaryGoal goal) noexcept;
+
+struct PathOptions {
+  double max_revolute_step = 5.0 * 3.14159265358979323846 / 180.0;  ///< rad, per joint between points
+  double max_prismatic_step = 5e-3;                                 ///< m
+  /// A step above the maximum is split in two at the middle pose (position linear, orientation
+  /// slerped), recursively, at most this deep (2^depth pieces).
+  int max_subdivision_depth = 8;
+  double position_tolerance = 1e-6;     ///< m
+  double orientation_tolerance = 1e-6;  ///< rad
+  Vector6 weights = Vector6::Ones();    ///< as IkRequest::weights
+  int max_iterations_per_pose = 40;     ///< LM iterations from the previous solution
+  SecondaryGoal secondary = SecondaryGoal::near_start;
+  /// The null-space shift is this fraction of the goal's gradient (mid_limits: of the distance to the
+  /// middle of the limits), capped at half the previous step.
+  double secondary_gain = 0.5;
+};
+
+enum class PathStatus {
+  complete,       ///< every waypoint reached with every joint step within the maximum
+  discontinuous,  ///< followed up to PathResult::failed_index, where it cannot go on continuously
+  invalid_input,  ///< the start or a pose is malformed (PathResult::message says which)
+};
+const char* to_string(PathStatus status) noexcept;
+
+/// Why a path stopped.
+enum class PathIssue {
+  none,
+  unreachable,   ///< the next pose is outside the workspace (a global search finds no solution)
+  joint_limit,   ///< a joint would have to pass its limit (PathResult::joint)
+  singularity,   ///< the joints would have to jump for a tiny motion of the tool (a wrist flip, say)
+  other_branch,  ///< the next pose has solutions, but only on another branch or posture: a jump
+};
+const char* to_string(PathIssue issue) noexcept;
+
+struct PathPoint {
+  IkStatus status = IkStatus::invalid_input;
+  JointVector q;
+  double position_error = 0.0;     ///< m
+  double orientation_error = 0.0;  ///< rad
+  /// The largest joint step from the previous point (joint units: rad or m), and its joint (0-based).
+  double max_step = 0.0;
+  int max_step_joint = -1;
+  int subdivisions = 0;  ///< intermediate poses solved between the previous point and this one
+};
+
+struct PathResult {
+  PathStatus status = PathStatus::invalid_input;
+  /// One point per waypoint reached, in order: all of them when complete.
+  std::vector<PathPoint> points;
+  int failed_index = -1;  ///< the first waypoint that could not be reached continuously
+  PathIssue issue = PathIssue::none;
+  int joint = -1;  ///< the joint (0-based) the issue is about, where there is one
+  std::string message;
+  int iterations = 0;  ///< LM iterations over the whole path
+  double time_us = 0.0;
+
+  [[nodiscard]] bool ok() const noexcept { return status == PathStatus::complete; }
+};
+
+/// Follows `poses` (base_T_tool) from `start` (SI, one entry per joint): each pose is solved from the
+/// previous solution. Allocates the result's points; the solver's buffers come from `ws`.
+PathResult solve_path(const Robot& robot, std::span<const Transform> poses, const Eigen::VectorXd& start,
+                      const PathOptions& options, IkWorkspace& ws);
+
+/// `steps` + 1 poses on the straight line from `from` to `to` (both included): positions evenly
+/// spaced, orientations slerped. steps >= 1.
+std::vector<Transform> line_poses(const Transform& from, const Transform& to, int steps);
+
+}  // namespace dhik

@@ -1,0 +1,408 @@
+// Cartesian path following: each pose from the previous solution, too-large steps subdivided, and
+// where the path cannot go on continuously, the waypoint, the reason and the joint named.
+#include "dhik/path.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include "ik_common.hpp"
+#include "kinematics_detail.hpp"
+
+namespace dhik {
+
+const char* to_string(SecondaryGoal goal) noexcept {
+  switch (goal) {
+    case SecondaryGoal::near_start:
+      return "near-start";
+    case SecondaryGoal::mid_limits:
+      return "mid-limits";
+    case SecondaryGoal::manipulability:
+      return "manipulability";
+  }
+  return "unknown";
+}
+
+const char* to_string(PathStatus status) noexcept {
+  switch (status) {
+    case PathStatus::complete:
+      return "complete";
+    case PathStatus::discontinuous:
+      return "discontinuous";
+    case PathStatus::invalid_input:
+      return "invalid_input";
+  }
+  return "unknown";
+}
+
+const char* to_string(PathIssue issue) noexcept {
+  switch (issue) {
+    case PathIssue::none:
+      return "none";
+    case PathIssue::unreachable:
+      return "unreachable";
+    case PathIssue::joint_limit:
+      return "joint_limit";
+    case PathIssue::singularity:
+      return "singularity";
+    case PathIssue::other_branch:
+      return "other_branch";
+  }
+  return "unknown";
+}
+
+std::vector<Transform> line_poses(const Transform& from, const Transform& to, int steps) {
+  std::vector<Transform> out;
+  const int n = std::max(1, steps);
+  out.reserve(static_cast<std::size_t>(n) + 1);
+  for (int i = 0; i <= n; ++i) out.push_back(interpolate(from, to, static_cast<double>(i) / n));
+  return out;
+}
+
+namespace {
+
+using detail::Clock;
+
+/// Everything one path solve shares.
+class Tracker {
+ public:
+  Tracker(const Robot& robot, const PathOptions& options, IkWorkspace& ws)
+      : robot_(robot), options_(options), ws_(ws), solver_(lm_options(options)) {
+    request_.position_tolerance = options.position_tolerance;
+    request_.orientation_tolerance = options.orientation_tolerance;
+    request_.weights = options.weights;
+    request_.time_budget_s = 0;  // iterations only: the same path on any machine
+    request_.max_iterations = options.max_iterations_per_pose;
+    detail::joint_bounds(robot, lower_, upper_);
+    redundant_ = robot.dof() > static_cast<std::size_t>((options.weights.array() > 0.0).count());
+  }
+
+  /// The largest joint step from a to b relative to its joint's maximum, and that joint.
+  [[nodiscard]] std::pair<double, int> step(const JointVector& a, const JointVector& b) const {
+    double worst = 0.0;
+    int joint = -1;
+    for (Eigen::Index i = 0; i < a.size(); ++i) {
+      const bool revolute = robot_.joints()[static_cast<std::size_t>(i)].type == JointType::revolute;
+      const double limit = revolute ? options_.max_revolute_step : options_.max_prismatic_step;
+      const double s = std::abs(b[i] - a[i]) / limit;
+      if (s > worst) {
+        worst = s;
+        joint = static_cast<int>(i);
+      }
+    }
+    return {worst, joint};
+  }
+
+  /// IK of `target` from `from` alone (one attempt's budget: no restarts elsewhere). Continuous
+  /// joints come back unwrapped next to `from` (the solver wraps them to a half-turn), so that a
+  /// path through +-180 deg does not jump by a turn.
+  IkResult solve(const Transform& target, const JointVector& from) {
+    request_.target = target;
+    request_.start = from;
+    IkResult r = solver_.solve(robot_, request_, ws_);
+    for (Eigen::Index i = 0; i < r.q.size(); ++i)
+      if (std::isinf(lower_[i])) r.q[i] = from[i] + wrap_angle(r.q[i] - from[i]);
+    iterations_ += r.iterations;
+    return r;
+  }
+
+  struct Failure {
+    PathIssue issue = PathIssue::none;
+    int joint = -1;
+    std::string why;
+  };
+
+  /// Moves from q (at pose `from`) to pose `to`: directly when the step is small, else through the
+  /// middle pose, recursively. On success q is the solution at `to`. A `predicted` start (the
+  /// previous step continued) is tried first: near a singularity, where two branches of solutions
+  /// come close, it keeps the path on its own branch.
+  bool reach(const Transform& from, const Transform& to, JointVector& q, int depth, PathPoint& point, Failure& f,
+             const JointVector* predicted = nullptr) {
+    if (predicted) {
+      const IkResult r = solve(to, *predicted);
+      if (r.ok() && step(q, r.q).first <= 1.0) {
+        q = r.q;
+        return true;
+      }
+    }
+    const IkResult r = solve(to, q);
+    const auto [ratio, joint] = step(q, r.q);
+    if (r.ok() && ratio <= 1.0) {
+      q = r.q;
+      return true;
+    }
+    if (redundant_ && !r.ok() && at_limit(r.q) >= 0) {  // redundant: step aside from the limit and retry
+      const IkResult aside = solve(to, away_from_limits(q, 0.5 * max_step_of(at_limit(r.q))));
+      if (aside.ok() && step(q, aside.q).first <= 1.0) {
+        q = aside.q;
+        return true;
+      }
+    }
+    if (depth < options_.max_subdivision_depth) {
+      const Transform mid = interpolate(from, to, 0.5);
+      ++point.subdivisions;
+      return reach(from, mid, q, depth + 1, point, f) && reach(mid, to, q, depth + 1, point, f);
+    }
+    f = classify(r, ratio, joint);
+    return false;
+  }
+
+  /// The first joint of q on one of its limits, or -1.
+  [[nodiscard]] int at_limit(const JointVector& q) const {
+    for (Eigen::Index i = 0; i < q.size(); ++i) {
+      const double tol = 1e-9 * std::max(1.0, std::abs(q[i]));
+      if ((std::isfinite(lower_[i]) && q[i] <= lower_[i] + tol) ||
+          (std::isfinite(upper_[i]) && q[i] >= upper_[i] - tol))
+        return static_cast<int>(i);
+    }
+    return -1;
+  }
+  [[nodiscard]] double max_step_of(int joint) const {
+    return robot_.joints()[static_cast<std::size_t>(joint)].type == JointType::revolute ? options_.max_revolute_step
+                                                                                        : options_.max_prismatic_step;
+  }
+
+  /// Why the step from q to the pose r was solved for cannot be made continuously.
+  Failure classify(const IkResult& r, double ratio, int joint) {
+    Failure f;
+    if (r.ok()) {  // reached, but only by a jump: the joints move a lot for a tiny tool motion
+      f.issue = PathIssue::singularity;
+      f.joint = joint;
+      f.why = fmt::format("joint {} would jump by {:.3g} times the largest step allowed for a tiny motion of the tool",
+                          joint + 1, ratio);
+      return f;
+    }
+    if (const int i = at_limit(r.q); i >= 0) {
+      const auto k = static_cast<Eigen::Index>(i);
+      f.issue = PathIssue::joint_limit;
+      f.joint = i;
+      f.why = fmt::format("joint {} is at its limit ({:.6g}) and the path would take it beyond", i + 1,
+                          std::abs(r.q[k] - lower_[k]) < std::abs(r.q[k] - upper_[k]) ? lower_[k] : upper_[k]);
+      return f;
+    }
+    // Reachable at all? A global search (restarts anywhere) tells a pose outside the workspace from
+    // one that only another branch or posture reaches.
+    IkRequest global = request_;
+    global.start = Eigen::VectorXd();
+    global.max_iterations = 3000;
+    if (LmSolver().solve(robot_, global).ok()) {
+      f.issue = PathIssue::other_branch;
+      f.why = fmt::format(
+          "the next pose has solutions, but none continuously from here (the closest is {:.3g} m and {:.3g} rad "
+          "away): the path leaves this branch's workspace",
+          r.position_error, r.orientation_error);
+    } else {
+      f.issue = PathIssue::unreachable;
+      f.why = fmt::format("the next pose is outside the workspace (the closest is {:.3g} m and {:.3g} rad away)",
+                          r.position_error, r.orientation_error);
+    }
+    return f;
+  }
+
+  /// Redundant tasks: the start for the next pose, shifted from q in the (damped) null space of the
+  /// task Jacobian towards the secondary goal, by at most `cap` per joint: the solve from there keeps
+  /// the shift, since it moves the task. Cheaper than a second solve after each pose.
+  JointVector shifted_start(const JointVector& q, double cap) { return shift(q, options_.secondary, cap); }
+
+  /// Redundant tasks, a joint stuck on its limit: q moved in the null space away from the limits
+  /// (every joint within 5 % of its range of one), by at most `cap`.
+  JointVector away_from_limits(const JointVector& q, double cap) { return shift(q, std::nullopt, cap); }
+
+ private:
+  JointVector shift(const JointVector& q, std::optional<SecondaryGoal> goal, double cap) {
+    const auto n = q.size();
+    JointVector z(n);
+    if (!goal) {
+      for (Eigen::Index i = 0; i < n; ++i) {
+        const double range = upper_[i] - lower_[i], margin = 0.05 * range;
+        z[i] = 0.0;
+        if (!std::isfinite(range)) continue;
+        if (q[i] - lower_[i] < margin) z[i] = margin - (q[i] - lower_[i]);
+        if (upper_[i] - q[i] < margin) z[i] = -(margin - (upper_[i] - q[i]));
+      }
+    } else {
+      switch (*goal) {
+        case SecondaryGoal::near_start:
+          return q;
+        case SecondaryGoal::mid_limits:
+          for (Eigen::Index i = 0; i < n; ++i) {
+            const double mid = 0.5 * (upper_[i] + lower_[i]);
+            z[i] = std::isfinite(mid) ? mid - q[i] : 0.0;
+          }
+          break;
+        case SecondaryGoal::manipulability: {  // the gradient of log det(J J^T), central differences
+          const double h = 1e-6;
+          JointVector qh = q;
+          for (Eigen::Index i = 0; i < n; ++i) {
+            qh[i] = q[i] + h;
+            const double up = log_manipulability(qh);
+            qh[i] = q[i] - h;
+            const double down = log_manipulability(qh);
+            qh[i] = q[i];
+            z[i] = std::isfinite(up) && std::isfinite(down) ? (up - down) / (2 * h) : 0.0;
+          }
+          break;
+        }
+      }
+    }
+    Jacobian& jac = ws_.jacobian;
+    detail::fk_jacobian_unchecked(robot_, q, jac);
+    const Vector6 w = options_.weights.cwiseSqrt();
+    const Jacobian jw = w.asDiagonal() * jac;
+    const Eigen::Matrix<double, 6, 6> a = jw * jw.transpose() + 1e-9 * Eigen::Matrix<double, 6, 6>::Identity();
+    const Vector6 y = a.ldlt().solve(Vector6(jw * z));
+    JointVector shifted(n);
+    double largest = 0.0;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      shifted[i] = options_.secondary_gain * (z[i] - jw.col(i).dot(y));
+      largest = std::max(largest, std::abs(shifted[i]));
+    }
+    if (!std::isfinite(largest) || !(largest > 0)) return q;
+    if (largest > cap || !goal) shifted *= cap / largest;
+    shifted += q;
+    detail::project(shifted, lower_, upper_);
+    return shifted;
+  }
+
+ public:
+  [[nodiscard]] int iterations() const noexcept { return iterations_; }
+  [[nodiscard]] bool redundant() const noexcept { return redundant_; }
+  [[nodiscard]] const JointVector& lower() const noexcept { return lower_; }
+  [[nodiscard]] const JointVector& upper() const noexcept { return upper_; }
+
+ private:
+  static LmOptions lm_options(const PathOptions& o) {
+    LmOptions lm;
+    lm.centring = 0.0;  // the smallest step from the previous solution
+    // One attempt from the given start, never a restart elsewhere: no stall rule, and the request's
+    // budget is one attempt's.
+    lm.max_iterations_per_attempt = o.max_iterations_per_pose;
+    lm.stall_iterations = std::numeric_limits<int>::max();
+    lm.damping_bias = 1e-12;  // near a singularity the last digits need the small singular directions
+    return lm;
+  }
+
+  double log_manipulability(const JointVector& q) {
+    Jacobian j;
+    detail::fk_jacobian_unchecked(robot_, q, j);
+    const Vector6 w = options_.weights.cwiseSqrt();
+    const Jacobian jw = w.asDiagonal() * j;
+    // Only the weighted task rows count: a masked row is all zeros, and gets a 1 on the diagonal.
+    Eigen::Matrix<double, 6, 6> a = jw * jw.transpose();
+    for (int k = 0; k < 6; ++k)
+      if (w[k] == 0.0) a(k, k) = 1.0;
+    double logdet = 0.0;
+    const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(a);
+    for (int k = 0; k < 6; ++k) logdet += std::log(std::abs(ldlt.vectorD()[k]));
+    return logdet;
+  }
+
+  const Robot& robot_;
+  const PathOptions& options_;
+  IkWorkspace& ws_;
+  const LmSolver solver_;
+  IkRequest request_;
+  JointVector lower_, upper_;
+  bool redundant_ = false;
+  int iterations_ = 0;
+};
+
+/// A length for the step between two poses: the distance plus the rotation angle times 0.1 m.
+double pose_distance(const Transform& a, const Transform& b) {
+  const PoseError e = pose_error(a, b);
+  return e.position + 0.1 * e.orientation;
+}
+
+PathPoint point_from(const Robot& robot, const Transform& target, const JointVector& q, const JointVector& previous) {
+  PathPoint p;
+  p.q = q;
+  const PoseError e = pose_error(target, detail::fk_unchecked(robot, q));
+  p.position_error = e.position;
+  p.orientation_error = e.orientation;
+  p.status = IkStatus::converged;
+  p.max_step = 0.0;
+  for (Eigen::Index i = 0; i < q.size(); ++i) {
+    const double s = std::abs(q[i] - previous[i]);
+    if (s > p.max_step) {
+      p.max_step = s;
+      p.max_step_joint = static_cast<int>(i);
+    }
+  }
+  return p;
+}
+
+}  // namespace
+
+PathResult solve_path(const Robot& robot, std::span<const Transform> poses, const Eigen::VectorXd& start,
+                      const PathOptions& options, IkWorkspace& ws) {
+  const auto t0 = Clock::now();
+  PathResult result;
+  auto invalid = [&](std::string why) {
+    result.status = PathStatus::invalid_input;
+    result.message = std::move(why);
+    result.time_us = detail::elapsed_us(t0);
+    return result;
+  };
+  if (!ws.fits(robot)) return invalid("the workspace was made for another robot");
+  if (static_cast<std::size_t>(start.size()) != robot.dof())
+    return invalid(fmt::format("start has {} entries, the robot has {} joints", start.size(), robot.dof()));
+  if (!start.allFinite()) return invalid("start holds a NaN or an infinity");
+  if (!robot.within_limits(start, 1e-9)) return invalid("start lies outside the joint limits");
+  if (!(options.max_revolute_step > 0) || !(options.max_prismatic_step > 0) || options.max_subdivision_depth < 0 ||
+      options.max_subdivision_depth > 30)
+    return invalid("the step limits must be > 0 and the subdivision depth in [0, 30]");
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    const auto& m = poses[k].matrix();
+    const double orth = (poses[k].linear().transpose() * poses[k].linear() - Eigen::Matrix3d::Identity()).norm();
+    if (!m.allFinite() || !(orth < 1e-6) || !(poses[k].linear().determinant() > 0))
+      return invalid(fmt::format("pose {} is not a finite rigid transform", k));
+  }
+
+  Tracker tracker(robot, options, ws);
+  result.points.reserve(poses.size());
+  JointVector q = start, before = start, predicted;
+  Transform from = detail::fk_unchecked(robot, q), before_pose = from;
+  result.status = PathStatus::complete;
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    const JointVector previous = q;
+    PathPoint point;
+    Tracker::Failure failure;
+    // Non-redundant tasks: the previous joint step, continued in proportion to the tool's next step
+    // (a secant predictor), keeps the branch near singularities. Redundant ones take the solution
+    // nearest the previous one instead: a predictor would carry the null-space motion along.
+    bool predict = !tracker.redundant() && k > 0 && (previous - before).cwiseAbs().maxCoeff() > 0;
+    if (predict) {
+      const double last = pose_distance(before_pose, from), next = pose_distance(from, poses[k]);
+      predicted = previous + (previous - before) * std::clamp(last > 0 ? next / last : 0.0, 0.0, 1.5);
+      detail::project(predicted, tracker.lower(), tracker.upper());
+    }
+    // Redundant tasks: the start shifted in the null space towards the secondary goal.
+    const double last_step = (previous - before).cwiseAbs().maxCoeff();
+    if (tracker.redundant() && options.secondary != SecondaryGoal::near_start && k > 0 && last_step > 0) {
+      predicted = tracker.shifted_start(previous, 0.5 * last_step);
+      predict = true;
+    }
+    if (!tracker.reach(from, poses[k], q, 0, point, failure, predict ? &predicted : nullptr)) {
+      result.status = PathStatus::discontinuous;
+      result.failed_index = static_cast<int>(k);
+      result.issue = failure.issue;
+      result.joint = failure.joint;
+      result.message = fmt::format("waypoint {}: {}", k, failure.why);
+      break;
+    }
+    const int subdivisions = point.subdivisions;
+    point = point_from(robot, poses[k], q, previous);
+    point.subdivisions = subdivisions;
+    result.points.push_back(point);
+    before = previous;
+    before_pose = from;
+    from = poses[k];
+  }
+  result.iterations = tracker.iterations();
+  result.time_us = detail::elapsed_us(t0);
+  return result;
+}
+
+}  // namespace dhik

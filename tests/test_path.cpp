@@ -1,0 +1,225 @@
+// Path following: paths with a known continuous solution are followed without jumps, paths that
+// cannot be followed are refused with the waypoint, the reason and the joint.
+#include <gtest/gtest.h>
+
+#include <Eigen/SVD>
+
+#include "test_support.hpp"
+
+using namespace dhik;
+
+namespace {
+
+/// A joint-space segment at least `margin` inside the limits, at most `spread` per joint long,
+/// sampled at `points` configurations: FK of each is a waypoint with a known continuous solution.
+std::vector<Eigen::VectorXd> joint_segment(const Robot& r, Rng& rng, int points, double margin, double spread) {
+  const auto n = static_cast<Eigen::Index>(r.dof());
+  Eigen::VectorXd a(n), b(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const auto& lim = r.joints()[static_cast<std::size_t>(i)].limits;
+    const double lo = lim ? lim->lower + margin : -M_PI, hi = lim ? lim->upper - margin : M_PI;
+    a[i] = rng.uniform(lo, hi);
+    b[i] = std::clamp(a[i] + rng.uniform(-spread, spread), lo, hi);
+  }
+  std::vector<Eigen::VectorXd> qs;
+  for (int k = 0; k < points; ++k) qs.push_back(a + (b - a) * (static_cast<double>(k) / (points - 1)));
+  return qs;
+}
+
+std::vector<Transform> poses_of(const Robot& r, const std::vector<Eigen::VectorXd>& qs, std::size_t first = 1) {
+  std::vector<Transform> poses;
+  for (std::size_t k = first; k < qs.size(); ++k) poses.push_back(fk(r, qs[k]));
+  return poses;
+}
+
+double largest_step(const std::vector<Eigen::VectorXd>& qs) {
+  double s = 0;
+  for (std::size_t k = 1; k < qs.size(); ++k) s = std::max(s, (qs[k] - qs[k - 1]).cwiseAbs().maxCoeff());
+  return s;
+}
+
+}  // namespace
+
+TEST(Path, FollowsGeneratedPathsWithoutJumps) {
+  const double deg = M_PI / 180;
+  for (const std::string name : {"puma560", "ur5", "stanford", "iiwa7", "panda"}) {
+    const Robot r = io::load_robot(name);
+    IkWorkspace ws(r);
+    Rng rng(seed_from_text(name));
+    const bool redundant = r.dof() > 6;
+    int trials = 0, followed = 0;
+    for (int trial = 0; trial < test::cases(6); ++trial, ++trials) {
+      SCOPED_TRACE(name + " trial " + std::to_string(trial));
+      const auto qs = joint_segment(r, rng, 200, 10 * deg, 30 * deg);
+      // Tight tolerances, so that q is pinned to 1e-6 near singular poses too (q's error is the pose
+      // error over the smallest singular value).
+      PathOptions tight;
+      tight.position_tolerance = tight.orientation_tolerance = 1e-9;
+      tight.max_iterations_per_pose = 200;  // near a singularity the last digits come slowly
+      const PathResult p = solve_path(r, poses_of(r, qs), qs[0], tight, ws);
+      // Whatever happens, no jump: every point reached is within the step limit of the previous.
+      for (const auto& pt : p.points) {
+        if (pt.subdivisions == 0) {
+          EXPECT_LE(pt.max_step, 5 * deg);
+        }
+      }
+      if (redundant && !p.ok()) {
+        // A redundant arm follows the tool with the smallest steps, which can drift in the null
+        // space away from the generating path and into a limit or a singularity; then it says so.
+        EXPECT_EQ(p.status, PathStatus::discontinuous);
+        EXPECT_NE(p.issue, PathIssue::none);
+        EXPECT_FALSE(p.message.empty());
+        continue;
+      }
+      ASSERT_TRUE(p.ok()) << p.message;
+      ++followed;
+      ASSERT_EQ(p.points.size(), qs.size() - 1);
+      const double generating = largest_step(qs);
+      for (std::size_t k = 0; k < p.points.size(); ++k) {
+        EXPECT_LE(p.points[k].position_error, 1e-9);
+        EXPECT_LE(p.points[k].orientation_error, 1e-9);
+        if (redundant) continue;  // bench_path reports how their steps compare with the generating ones
+        // Non-redundant arms follow the generating path itself: the same steps, the same q to 1e-6;
+        // near a singularity q is only pinned to the pose error over the smallest singular value.
+        EXPECT_LE(p.points[k].max_step, 3 * generating) << k;
+        Jacobian j;
+        fk_jacobian(r, qs[k + 1], j);
+        const double sigma = Eigen::JacobiSVD<Eigen::MatrixXd>(j).singularValues().minCoeff();
+        EXPECT_LE((p.points[k].q - qs[k + 1]).cwiseAbs().maxCoeff(), std::max(1e-6, 1e-8 / sigma)) << k;
+      }
+    }
+    EXPECT_GE(followed, redundant ? trials * 9 / 10 : trials) << name;
+  }
+}
+
+TEST(Path, LargeStepsAreSubdivided) {
+  const Robot r = io::load_robot("puma560");
+  IkWorkspace ws(r);
+  Rng rng(4);
+  const auto qs = joint_segment(r, rng, 6, 0.2, 1.0);  // steps up to 0.2 rad = 11 deg
+  ASSERT_GT(largest_step(qs), 5 * M_PI / 180);
+  const PathResult p = solve_path(r, poses_of(r, qs), qs[0], PathOptions{}, ws);
+  ASSERT_TRUE(p.ok()) << p.message;
+  int subdivisions = 0;
+  for (const auto& pt : p.points) subdivisions += pt.subdivisions;
+  EXPECT_GT(subdivisions, 0);
+  EXPECT_LE((p.points.back().q - qs.back()).cwiseAbs().maxCoeff(), 1e-6);
+  // The same path with subdivision forbidden must be refused, not followed by a jump.
+  PathOptions strict;
+  strict.max_subdivision_depth = 0;
+  const PathResult refused = solve_path(r, poses_of(r, qs), qs[0], strict, ws);
+  EXPECT_EQ(refused.status, PathStatus::discontinuous);
+  EXPECT_GE(refused.failed_index, 0);
+  EXPECT_FALSE(refused.message.empty());
+}
+
+// A PUMA wrist path through its singularity (q5 = 0) with a corner there: the tool turns about x
+// until the wrist is straight, then about y. Before the corner q4 = 90 deg, after it q4 = 0: the
+// wrist would have to turn q4 and q6 by a quarter turn while the tool stands still. The path is
+// refused at the corner, naming a wrist joint, and followed without a jump before it.
+TEST(Path, WristFlipIsReported) {
+  const Robot r = io::load_robot("puma560");
+  IkWorkspace ws(r);
+  Workspace kin(r);
+  fk_frames(r, test::deg({20, -40, 30, 0, 0, 0}), kin);
+  const Transform base_T_3 = kin.frames()[3];
+  const double d4 = r.joints()[3].dh.d, d6 = r.joints()[5].dh.d;
+  // The PUMA's wrist turns as R_36 = Rz(q4) Ry(q5) Rz(q6) (alpha4 = -90, alpha5 = 90 deg).
+  std::vector<Transform> poses;
+  for (int k = -20; k <= 20; ++k) {
+    const Eigen::Vector3d axis = k <= 0 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+    const Eigen::Matrix3d w = Eigen::AngleAxisd(k * M_PI / 180, axis).toRotationMatrix();
+    Transform t36 = Transform::Identity();
+    t36.linear() = w;
+    t36.translation() = Eigen::Vector3d(0, 0, d4) + w * Eigen::Vector3d(0, 0, d6);
+    poses.push_back(base_T_3 * t36);
+  }
+  // The first pose, Rx(-20 deg) = Rz(90) Ry(20) Rz(-90).
+  const Eigen::VectorXd start = test::deg({20, -40, 30, 90, 20, -90});
+  ASSERT_LT(pose_error(poses[0], fk(r, start)).position, 1e-9);
+  ASSERT_LT(pose_error(poses[0], fk(r, start)).orientation, 1e-9);
+  const PathResult p = solve_path(r, poses, start, PathOptions{}, ws);
+  EXPECT_EQ(p.status, PathStatus::discontinuous);
+  EXPECT_EQ(p.issue, PathIssue::singularity) << p.message;
+  EXPECT_TRUE(p.joint == 3 || p.joint == 5) << p.joint;
+  EXPECT_EQ(p.failed_index, 21) << p.message;  // the first pose after the corner
+  ASSERT_EQ(p.points.size(), 21u);
+  for (const auto& pt : p.points) EXPECT_LE(pt.max_step, 5 * M_PI / 180);  // no jump before it
+  // Without the corner (about x all the way), the same wrist passes straight through q5 = 0.
+  std::vector<Transform> straight;
+  for (int k = -20; k <= 20; ++k) {
+    const Eigen::Matrix3d w = Eigen::AngleAxisd(k * M_PI / 180, Eigen::Vector3d::UnitX()).toRotationMatrix();
+    Transform t36 = Transform::Identity();
+    t36.linear() = w;
+    t36.translation() = Eigen::Vector3d(0, 0, d4) + w * Eigen::Vector3d(0, 0, d6);
+    straight.push_back(base_T_3 * t36);
+  }
+  EXPECT_TRUE(solve_path(r, straight, start, PathOptions{}, ws).ok());
+}
+
+TEST(Path, JointLimitIsNamed) {
+  const Robot r = io::load_robot("stanford");  // joint 1 within +-170 deg
+  IkWorkspace ws(r);
+  std::vector<Eigen::VectorXd> qs;
+  for (int k = 0; k <= 30; ++k) qs.push_back(test::deg({150.0 + k, 30, 0, 20, 40, 10}));
+  for (auto& q : qs) q[2] = 0.6;  // the prismatic joint, m
+  const PathResult p = solve_path(r, poses_of(r, qs), qs[0], PathOptions{}, ws);
+  EXPECT_EQ(p.status, PathStatus::discontinuous);
+  EXPECT_EQ(p.issue, PathIssue::joint_limit) << p.message;
+  EXPECT_EQ(p.joint, 0);
+  EXPECT_EQ(p.failed_index, 20);  // the waypoint at 171 deg (the first is qs[1], at 151)
+}
+
+TEST(Path, SecondaryGoalsMoveTheNullSpace) {
+  const Robot r = io::load_robot("iiwa7");
+  IkWorkspace ws(r);
+  Rng rng(11);
+  const auto qs = joint_segment(r, rng, 100, 0.2, 0.5);
+  const auto poses = poses_of(r, qs);
+  PathOptions near, mid, manip;
+  mid.secondary = SecondaryGoal::mid_limits;
+  manip.secondary = SecondaryGoal::manipulability;
+  const PathResult a = solve_path(r, poses, qs[0], near, ws);
+  const PathResult b = solve_path(r, poses, qs[0], mid, ws);
+  const PathResult c = solve_path(r, poses, qs[0], manip, ws);
+  ASSERT_TRUE(a.ok() && b.ok() && c.ok()) << a.message << b.message << c.message;
+  auto centred = [&](const JointVector& q) {
+    double s = 0;
+    for (std::size_t i = 0; i < r.dof(); ++i)
+      s += std::pow(q[static_cast<Eigen::Index>(i)] / r.joints()[i].limits->upper, 2);
+    return s;
+  };
+  auto manipulability = [&](const JointVector& q) {
+    Jacobian j;
+    fk_jacobian(r, q, j);
+    return std::sqrt((j * j.transpose()).determinant());
+  };
+  EXPECT_LT(centred(b.points.back().q), centred(a.points.back().q));
+  EXPECT_GT(manipulability(c.points.back().q), manipulability(a.points.back().q));
+  for (const PathResult* p : {&b, &c})
+    for (const auto& pt : p->points) {
+      EXPECT_LE(pt.position_error, 1e-6);
+      EXPECT_LE(pt.max_step, 5 * M_PI / 180);
+    }
+}
+
+TEST(Path, LinesAndBadInput) {
+  const Transform a = transform_from_xyz_abc({0.1, 0.2, 0.3}, {0, 0, 0});
+  const Transform b = transform_from_xyz_abc({0.3, 0.2, 0.3}, {M_PI / 2, 0, 0});
+  const auto line = line_poses(a, b, 4);
+  ASSERT_EQ(line.size(), 5u);
+  EXPECT_TRUE(line.front().isApprox(a));
+  EXPECT_TRUE(line.back().isApprox(b));
+  EXPECT_NEAR(line[2].translation().x(), 0.2, 1e-15);
+  EXPECT_NEAR(rotation_angle(a.linear().transpose() * line[2].linear()), M_PI / 4, 1e-12);
+  const Robot r = io::load_robot("ur5");
+  IkWorkspace ws(r);
+  EXPECT_EQ(solve_path(r, line, Eigen::VectorXd::Zero(3), {}, ws).status, PathStatus::invalid_input);
+  std::vector<Transform> bad = line;
+  bad[1].translation().x() = NAN;
+  const PathResult p = solve_path(r, bad, Eigen::VectorXd::Zero(6), {}, ws);
+  EXPECT_EQ(p.status, PathStatus::invalid_input);
+  EXPECT_NE(p.message.find("pose 1"), std::string::npos);
+  IkWorkspace other(io::load_robot("puma560"));
+  EXPECT_EQ(solve_path(r, line, Eigen::VectorXd::Zero(6), {}, other).status, PathStatus::invalid_input);
+}
