@@ -13,6 +13,10 @@ option(DHIK_BUILD_KDL_COMPARISON "Build the side-by-side benchmark against Oroco
 option(DHIK_BUILD_EXAMPLES "Build the examples" ${DHIK_TOP_LEVEL})
 option(DHIK_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
 option(DHIK_WARNINGS_AS_ERRORS "Treat warnings as errors" ${DHIK_TOP_LEVEL})
+# The 3D view (dhik view) bundles web/src with three.js by esbuild (npm ci --prefix web) at build time.
+# AUTO: ON when node and web/node_modules are found at configure time (checked again at every configure).
+set(DHIK_BUILD_VIEWER AUTO CACHE STRING "Build dhik view's page into the CLI: ON, OFF or AUTO")
+set_property(CACHE DHIK_BUILD_VIEWER PROPERTY STRINGS AUTO ON OFF)
 set(DHIK_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined or thread")
 
 set(CMAKE_CXX_STANDARD 20)

@@ -30,6 +30,10 @@ add_library(dhik
   targets.cpp
   robot_file.cpp
   paper_cases.cpp
+  csv.cpp
+  text.cpp
+  plot.cpp
+  view.cpp
   ${DHIK_EMBEDDED_CASES}
   ${DHIK_EMBEDDED_ROBOTS})
 add_library(dhik::dhik ALIAS dhik)

@@ -2,8 +2,9 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 add_executable(dhik_tests test_pose.cpp test_fk.cpp test_geometry.cpp test_jacobian.cpp test_robot_file.cpp test_ik_lm.cpp
-                          test_paper_solvers.cpp test_targets.cpp test_hostile.cpp test_math.cpp)
-target_link_libraries(dhik_tests PRIVATE dhik::dhik GTest::gtest_main)
+                          test_paper_solvers.cpp test_targets.cpp test_hostile.cpp test_math.cpp
+                          test_plot.cpp test_view.cpp)
+target_link_libraries(dhik_tests PRIVATE dhik::dhik GTest::gtest_main nlohmann_json::nlohmann_json)
 target_include_directories(dhik_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)  # test_math.cpp tests an internal header
 target_compile_definitions(dhik_tests PRIVATE DHIK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 dhik_set_warnings(dhik_tests)
@@ -54,6 +55,49 @@ if(DHIK_BUILD_CLI)
   cli_test(batch_keep_going "3,invalid_input" ik puma560 --targets ${CMAKE_CURRENT_SOURCE_DIR}/data/targets_bad.csv --keep-going --budget-ms 0)
   cli_test(paper "Table II-a.*Table IV.*Averages over random reachable targets.*iiwa7" paper --threads 2)
   set_tests_properties(cli.paper PROPERTIES TIMEOUT 900)
+endif()
+
+# Pictures: dhik plot against its golden SVG and with bad traces; dhik view's options.
+if(DHIK_BUILD_CLI)
+  set(data ${CMAKE_CURRENT_SOURCE_DIR}/data)
+  set(traces ${data}/trace_II-a_row3_single.csv ${data}/trace_II-a_row3_parallel.csv)
+  add_test(NAME cli.plot_write COMMAND ${DHIK} plot ${traces} --labels "single (Algorithm 1)" "parallel (Algorithm 2)"
+                                       --title "puma260, Table II-a, row 3" -o ${CMAKE_CURRENT_BINARY_DIR}/plot.svg)
+  add_test(NAME cli.plot_golden COMMAND ${CMAKE_COMMAND} -E compare_files ${CMAKE_CURRENT_BINARY_DIR}/plot.svg
+                                        ${data}/plot_golden.svg)
+  set_tests_properties(cli.plot_write PROPERTIES FIXTURES_SETUP plot_svg)
+  set_tests_properties(cli.plot_golden PROPERTIES FIXTURES_REQUIRED plot_svg)
+  cli_test(plot_paper_case "Table II-a, row 3: puma260" plot ${traces} --paper-case II-a 3)
+  cli_test(plot_bad_trace "targets_bad.csv:1: field 'header': a trace starts with the header" plot ${data}/targets_bad.csv)
+  cli_test(plot_missing_trace "nosuch.csv: cannot open the trace file" plot nosuch.csv)
+  cli_test(plot_labels "give one label per trace .2 traces." plot ${traces} --labels one)
+  cli_test(plot_paper_case_one_trace "needs two traces" plot ${data}/trace_II-a_row3_single.csv --paper-case II-a 3)
+  if(DHIK_VIEWER_BUILT)
+    cli_test(view_writes "wrote .*view.html .puma560: 2 configurations, a target, [0-9]+ KB." view puma560 --q 0 0 0 0 0 0
+             --pose 450 200 200 0 60 -30 -o ${CMAKE_CURRENT_BINARY_DIR}/view.html)
+    cli_test(view_all "--all': not available yet: it needs solve_all" view puma560 --pose 450 200 200 0 60 -30 --all -o
+             ${CMAKE_CURRENT_BINARY_DIR}/view_all.html)
+    cli_test(view_bad_configurations "targets_bad.csv:1: field 'header': no column q1" view puma560 --configurations
+             ${data}/targets_bad.csv -o ${CMAKE_CURRENT_BINARY_DIR}/view_bad.html)
+  else()
+    cli_test(view_without_viewer "built without the viewer" view puma560 -o ${CMAKE_CURRENT_BINARY_DIR}/view.html)
+  endif()
+  cli_test(view_wrong_q "--q needs exactly 6 joint values" view puma560 --q 1 2 -o ${CMAKE_CURRENT_BINARY_DIR}/v.html)
+endif()
+
+# The view in a real browser: Debian's Chromium driven by playwright-core from web/node_modules
+# (node --test, one browser per file). They need the viewer built in; not run under sanitizers.
+if(DHIK_BUILD_CLI AND DHIK_VIEWER_BUILT AND NOT DHIK_SANITIZE)
+  find_program(DHIK_CHROMIUM chromium)
+  if(DHIK_CHROMIUM AND EXISTS ${PROJECT_SOURCE_DIR}/web/node_modules/playwright-core/package.json)
+    foreach(t view view_data)
+      add_test(NAME browser.${t} COMMAND ${DHIK_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/browser/${t}.test.mjs)
+      set_tests_properties(browser.${t} PROPERTIES TIMEOUT 300 ENVIRONMENT
+                           "DHIK=$<TARGET_FILE:dhik_cli>;DHIK_CHROMIUM=${DHIK_CHROMIUM}")
+    endforeach()
+  else()
+    message(STATUS "browser tests: skipped (chromium: ${DHIK_CHROMIUM}; web/node_modules/playwright-core: run npm ci --prefix web)")
+  endif()
 endif()
 
 # find_package(dhik) from an installed tree, proved by building and running a consumer.

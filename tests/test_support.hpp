@@ -41,6 +41,17 @@ inline Eigen::Matrix4d reference_fk(const Robot& robot, const Eigen::VectorXd& q
   return t * robot.tool().matrix();
 }
 
+/// What the dhik::Error that f throws says (its what()), or "" when f throws none.
+template <class F>
+std::string error_message(F&& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
 inline Eigen::VectorXd deg(std::initializer_list<double> v) {
   Eigen::VectorXd q(static_cast<Eigen::Index>(v.size()));
   Eigen::Index i = 0;

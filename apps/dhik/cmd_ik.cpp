@@ -75,16 +75,6 @@ void write_output(const std::string& path, const std::string& content) {
   write_file_uninterrupted(path, content);
 }
 
-std::string trace_csv(const Robot& r, const std::vector<TraceRow>& rows) {
-  const Units& u = r.units();
-  std::string s =
-      fmt::format("iteration,position_error_{},orientation_error_{},alpha\n", to_string(u.length), to_string(u.angle));
-  for (const auto& row : rows)
-    s += fmt::format("{},{:.9g},{:.9g},{:.6g}\n", row.iteration, row.position_error / u.length_to_si(),
-                     row.orientation_error / u.angle_to_si(), row.alpha);
-  return s;
-}
-
 int run_single(const IkArgs& a) {
   const Robot r = io::load_robot(a.robot);
   IkRequest req = base_request(r, a);
@@ -93,7 +83,7 @@ int run_single(const IkArgs& a) {
   req.record_trace = !a.trace.empty();
   const auto solver = make_solver(a.solver);
   const IkResult res = solver->solve(r, req);
-  if (!a.trace.empty()) write_file_uninterrupted(a.trace, trace_csv(r, res.trace));
+  if (!a.trace.empty()) write_file_uninterrupted(a.trace, plot::trace_csv(res.trace, r.units()));
   const Units& u = r.units();
   const Eigen::VectorXd q = io::to_robot_units(r, res.q);
   if (a.json) {

@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 #include <signal.h>
 
+#include <cstdio>
+
 namespace dhik::cli {
 
 void write_file_uninterrupted(const std::string& path, const std::string& content) {
@@ -15,6 +17,14 @@ void write_file_uninterrupted(const std::string& path, const std::string& conten
     ~Restore() { pthread_sigmask(SIG_SETMASK, mask, nullptr); }
   } restore{&previous};
   io::write_file_atomically(path, content);
+}
+
+void write_file_or_stdout(const std::string& path, const std::string& content) {
+  if (path.empty() || path == "-") {
+    std::fwrite(content.data(), 1, content.size(), stdout);
+    return;
+  }
+  write_file_uninterrupted(path, content);
 }
 
 Eigen::VectorXd joints_from_cli(const Robot& robot, const std::vector<double>& values, const std::string& option) {

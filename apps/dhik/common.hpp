@@ -25,6 +25,8 @@ void add_show(CLI::App& app, Outcome& out);
 void add_fk(CLI::App& app, Outcome& out);
 void add_ik(CLI::App& app, Outcome& out);
 void add_paper(CLI::App& app, Outcome& out);
+void add_plot(CLI::App& app, Outcome& out);
+void add_view(CLI::App& app, Outcome& out);
 
 /// Joint values given on the command line (robot units) -> SI; checks the count.
 Eigen::VectorXd joints_from_cli(const Robot& robot, const std::vector<double>& values, const std::string& option);
@@ -39,6 +41,8 @@ nlohmann::ordered_json pose_json(const Robot& robot, const Transform& pose);
 /// io::write_file_atomically with SIGINT, SIGTERM and SIGHUP held back until the file is in place:
 /// an interrupt mid-write then ends the program after the rename, leaving no temporary file behind.
 void write_file_uninterrupted(const std::string& path, const std::string& content);
+/// write_file_uninterrupted, or stdout when the path is empty or "-".
+void write_file_or_stdout(const std::string& path, const std::string& content);
 
 /// Formats numbers with a fixed precision, separated by spaces.
 std::string join(const Eigen::VectorXd& v, int precision = 4);

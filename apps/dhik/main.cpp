@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
   add_fk(app, outcome);
   add_ik(app, outcome);
   add_paper(app, outcome);
+  add_plot(app, outcome);
+  add_view(app, outcome);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

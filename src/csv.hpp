@@ -1,0 +1,39 @@
+#pragma once
+// Small pieces every CSV reader shares: reading a whole file, trimming, splitting a line at commas,
+// and reading one cell as a finite number with the file, line, column and value in the error.
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace dhik::detail {
+
+/// The whole file as text; throws dhik::Error "cannot open the <what>" naming the path.
+std::string read_text_file(const std::string& path, std::string_view what);
+
+/// `s` without leading and trailing spaces, tabs and carriage returns.
+std::string trim(std::string_view s);
+
+/// The comma-separated cells of one line, each trimmed (no quoting: dhik's files need none).
+std::vector<std::string> split_csv_line(std::string_view line);
+
+/// One cell as a finite number; throws dhik::Error naming the file, the line, the column and the value.
+double finite_cell(const std::string& cell, const std::string& column, const std::string& file, int line);
+
+/// The 1-based lines of a text: calls on_line(line_number, trimmed_text) for every line that is not
+/// empty and does not start with '#'.
+template <class OnLine>
+void for_each_csv_line(const std::string& text, OnLine&& on_line) {
+  std::size_t start = 0;
+  int number = 0;
+  while (start < text.size()) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    ++number;
+    const std::string line = trim(std::string_view(text).substr(start, end - start));
+    if (!line.empty() && line[0] != '#') on_line(number, line);
+    start = end + 1;
+  }
+}
+
+}  // namespace dhik::detail
