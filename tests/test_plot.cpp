@@ -61,7 +61,9 @@ TEST(TraceCsv, ReadsWhatDhikIkWrites) {
 
 TEST(TraceCsv, BadTracesSayWhereAndWhat) {
   const std::string h = "iteration,position_error_mm,orientation_error_deg,alpha\n";
-  const auto fails = [](const std::string& text) { return error_message([&] { plot::parse_trace_csv(text, "t.csv"); }); };
+  const auto fails = [](const std::string& text) {
+    return error_message([&] { plot::parse_trace_csv(text, "t.csv"); });
+  };
   EXPECT_EQ(fails(""), "t.csv: field 'header': the trace is empty: it needs a header row (value: (none))");
   EXPECT_EQ(fails(h), "t.csv: field 'rows': the trace has a header but no rows (value: (none))");
   EXPECT_NE(fails("iteration,position_error_cm,orientation_error_deg\n0,1,1\n")
