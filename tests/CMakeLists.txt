@@ -77,6 +77,8 @@ if(DHIK_BUILD_CLI)
              --pose 450 200 200 0 60 -30 -o ${CMAKE_CURRENT_BINARY_DIR}/view.html)
     cli_test(view_all "--all': not available yet: it needs solve_all" view puma560 --pose 450 200 200 0 60 -30 --all -o
              ${CMAKE_CURRENT_BINARY_DIR}/view_all.html)
+    cli_test(view_unreachable "IK did not converge .unreachable.; the view shows the closest configuration found" view
+             scara --pose 500 300 -150 -85 0 0 -o ${CMAKE_CURRENT_BINARY_DIR}/view_unreachable.html)
     cli_test(view_bad_configurations "targets_bad.csv:1: field 'header': no column q1" view puma560 --configurations
              ${data}/targets_bad.csv -o ${CMAKE_CURRENT_BINARY_DIR}/view_bad.html)
   else()

@@ -92,3 +92,21 @@ test('a robot named "</script>..." is shown by name and runs no script of its ow
   assert.equal((await page.evaluate(() => window.dhikView.counts())).frame, 3);
   await page.close();
 });
+
+test('--all: as many configurations as dhik ik --all returns solutions', { timeout: 60000 }, async (t) => {
+  // Waits for solve_all: until `dhik view --all` is available this test is skipped, then it runs.
+  const pose = ['450', '200', '200', '0', '60', '-30'];
+  let file;
+  try {
+    file = writeView('all', 'puma560', '--pose', ...pose, '--all');
+  } catch (e) {
+    if (String(e.stderr).includes('not available yet')) return t.skip('--all waits for solve_all');
+    throw e;
+  }
+  const solutions = JSON.parse(run('ik', 'puma560', '--pose', ...pose, '--all', '--json')).solutions;
+  const { page, errors } = await open(browser.context, file);
+  assert.deepEqual(errors, []);
+  const shown = await page.evaluate(() => window.dhikView.configurations());
+  assert.equal(shown.length, 1 + solutions.length, "the default solver's solution, then every one of --all");
+  await page.close();
+});
