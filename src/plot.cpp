@@ -141,7 +141,7 @@ std::array<int, 2> decades(const std::vector<double>& values) {
   if (!(hi > 0)) return {-1, 0};  // nothing positive: every value is drawn on the lower edge
   int a = static_cast<int>(std::floor(std::log10(lo)));
   int b = static_cast<int>(std::ceil(std::log10(hi)));
-  if (b <= a) b = a + 1;
+  if (b <= a) return {a - 1, a + 1};  // one power of ten: put it in the middle, clear of the lower edge
   return {a, b};
 }
 

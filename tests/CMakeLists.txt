@@ -81,10 +81,10 @@ if(DHIK_BUILD_CLI)
              scara --pose 500 300 -150 -85 0 0 -o ${CMAKE_CURRENT_BINARY_DIR}/view_unreachable.html)
     cli_test(view_bad_configurations "targets_bad.csv:1: field 'header': no column q1" view puma560 --configurations
              ${data}/targets_bad.csv -o ${CMAKE_CURRENT_BINARY_DIR}/view_bad.html)
+    cli_test(view_wrong_q "--q needs exactly 6 joint values" view puma560 --q 1 2 -o ${CMAKE_CURRENT_BINARY_DIR}/v.html)
   else()
     cli_test(view_without_viewer "built without the viewer" view puma560 -o ${CMAKE_CURRENT_BINARY_DIR}/view.html)
   endif()
-  cli_test(view_wrong_q "--q needs exactly 6 joint values" view puma560 --q 1 2 -o ${CMAKE_CURRENT_BINARY_DIR}/v.html)
 endif()
 
 # The view in a real browser: Debian's Chromium driven by playwright-core from web/node_modules

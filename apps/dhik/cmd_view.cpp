@@ -47,9 +47,11 @@ std::string page_html(const std::string& data_json) {
 
 int run_view(const ViewArgs& a) {
   if (!DHIK_HAVE_VIEWER)
-    throw Error(ErrorContext{{}, {}, {}, "view", "DHIK_BUILD_VIEWER=OFF"},
-                "this dhik was built without the viewer: node or web/node_modules was missing when it was "
-                "configured. Run `npm ci --prefix web` (scripts/deps.sh does), then configure and build again");
+    throw Error(
+        ErrorContext{{}, {}, {}, "view", "DHIK_BUILD_VIEWER=OFF"},
+        "this dhik was built without the viewer (DHIK_BUILD_VIEWER=OFF, or AUTO with node or web/node_modules "
+        "missing when it was configured): run `npm ci --prefix web` (scripts/deps.sh does), configure again and "
+        "build");
   const Robot r = io::load_robot(a.robot);
   const Units& u = r.units();
   view::Scene scene;
