@@ -33,6 +33,10 @@ add_library(dhik
   paper_cases.cpp
   paper_experiments.cpp
   path.cpp
+  csv.cpp
+  text.cpp
+  plot.cpp
+  view.cpp
   ${DHIK_EMBEDDED_CASES}
   ${DHIK_EMBEDDED_ROBOTS})
 add_library(dhik::dhik ALIAS dhik)
