@@ -3,6 +3,9 @@
 // library's paper module runs them; this file prints what it returns.
 #include <fmt/format.h>
 
+#include <filesystem>
+#include <map>
+
 #include "common.hpp"
 
 namespace dhik::cli {
@@ -11,7 +14,25 @@ namespace {
 struct PaperArgs {
   paper::ExperimentOptions options;
   bool json = false;
+  std::string plots;  ///< a folder for the figures, one SVG per printed case
 };
+
+/// The paper's figures: for each printed case, the single method against the parallel one on the
+/// same target, named after its table and row. Returns the number written.
+int write_figures(const paper::ExperimentReport& rep, const std::string& dir) {
+  std::filesystem::create_directories(dir);
+  std::map<std::string, int> rows;  // 1-based row within each table
+  int written = 0;
+  for (const auto& run : rep.cases) {
+    const int row = ++rows[run.paper_case.table];
+    const Robot r = io::load_robot(run.robot);
+    const plot::Trace single{"", "", r.units(), run.single.trace}, parallel{"", "", r.units(), run.parallel.trace};
+    io::write_file_atomically((std::filesystem::path(dir) / plot::paper_figure_file_name(run.paper_case, row)).string(),
+                              plot::paper_figure_svg(run.paper_case, row, single, parallel));
+    ++written;
+  }
+  return written;
+}
 
 /// The paper's units, mm and degrees, for printing the library's SI results.
 const Units kPaperUnits{LengthUnit::mm, AngleUnit::deg};
@@ -160,8 +181,14 @@ void add_paper(CLI::App& app, Outcome& /*out*/) {
   cmd->add_option("--eps", a->options.eps_r, "The paper's stop threshold eps_r on |X - X_final| (mm and deg)")
       ->check(CLI::Range(1e-9, 1e3));
   cmd->add_flag("--json", a->json, "Print JSON");
+  cmd->add_option("--plots", a->plots,
+                  "Also write the paper's figures into this folder: one SVG per printed case, single against parallel "
+                  "method, named after its table and row (table_II-a_row3.svg)");
   cmd->callback([a] {
+    a->options.record_traces = !a->plots.empty();
     const paper::ExperimentReport rep = paper::run_experiments(a->options);
+    if (!a->plots.empty())
+      fmt::print(stderr, "dhik: wrote {} figures into {}\n", write_figures(rep, a->plots), a->plots);
     if (a->json)
       fmt::print("{}\n", report_json(rep).dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace));
     else
