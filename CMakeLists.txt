@@ -15,6 +15,23 @@ option(DHIK_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
 option(DHIK_WARNINGS_AS_ERRORS "Treat warnings as errors" ${DHIK_TOP_LEVEL})
 set(DHIK_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined or thread")
 
+# Python bindings (python/, tests/python/): ON when Python 3 with its headers, numpy and pybind11 are
+# found. Give the interpreter with -DPython3_EXECUTABLE=/usr/bin/python3 (scripts/build.sh does):
+# a python3 earlier on PATH may lack numpy.
+find_package(Python3 COMPONENTS Interpreter Development NumPy QUIET)
+if(Python3_FOUND)
+  find_package(pybind11 CONFIG QUIET)
+endif()
+set(DHIK_PYTHON_FOUND OFF)
+if(Python3_FOUND AND pybind11_FOUND)
+  set(DHIK_PYTHON_FOUND ON)
+endif()
+option(DHIK_BUILD_PYTHON "Build the Python package (pybind11)" ${DHIK_PYTHON_FOUND})
+if(DHIK_BUILD_PYTHON AND NOT DHIK_PYTHON_FOUND)
+  message(FATAL_ERROR "DHIK_BUILD_PYTHON needs Python 3 (Interpreter, Development, NumPy) and pybind11: "
+                      "apt-get install python3-dev python3-numpy pybind11-dev (scripts/deps.sh)")
+endif()
+
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
@@ -46,6 +63,11 @@ endif()
 
 if(DHIK_BUILD_EXAMPLES)
   add_subdirectory(examples)
+endif()
+
+if(DHIK_BUILD_PYTHON)
+  message(STATUS "dhik: Python package with ${Python3_EXECUTABLE} (${Python3_VERSION}), pybind11 ${pybind11_VERSION}")
+  add_subdirectory(python)
 endif()
 
 if(DHIK_BUILD_TESTS)

@@ -66,3 +66,8 @@ set_tests_properties(consumer.install PROPERTIES FIXTURES_SETUP installed)
 set_tests_properties(consumer.configure PROPERTIES FIXTURES_REQUIRED installed FIXTURES_SETUP configured)
 set_tests_properties(consumer.build PROPERTIES FIXTURES_REQUIRED configured FIXTURES_SETUP built TIMEOUT 300)
 set_tests_properties(consumer.run PROPERTIES FIXTURES_REQUIRED built)
+
+# The Python package: pytest files and the Python examples (tests/python/CMakeLists.txt).
+if(DHIK_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()

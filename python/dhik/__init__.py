@@ -1,0 +1,37 @@
+"""dhik: exact, fast inverse kinematics for serial robots from their Denavit-Hartenberg table.
+
+SI units throughout: metres and radians. A pose is a 4x4 numpy array (base_T_tool); batches add a
+leading dimension.
+
+    import dhik
+    robot = dhik.Robot.load("ur5")            # a built-in (dhik.robots()) or a robot file (YAML)
+    pose = robot.fk([0, -1.57, 0, -1.57, 0, 0])
+    result = robot.ik(pose)                   # result.q, result.status, result.ok, ...
+    batch = robot.ik_batch(poses)             # (N, 4, 4) or (N, 7): numpy arrays, the GIL released
+
+See help(dhik.Robot.ik) and help(dhik.Robot.ik_batch).
+"""
+
+from ._dhik import (
+    INPUT_ERROR_NAMES,
+    STATUS_NAMES,
+    BatchResult,
+    Error,
+    IkResult,
+    Robot,
+    __version__,
+    batch_random_seed,
+    robots,
+)
+
+__all__ = [
+    "INPUT_ERROR_NAMES",
+    "STATUS_NAMES",
+    "BatchResult",
+    "Error",
+    "IkResult",
+    "Robot",
+    "__version__",
+    "batch_random_seed",
+    "robots",
+]

@@ -1,0 +1,172 @@
+# Type stubs of the dhik package (the compiled module dhik._dhik, re-exported by __init__.py).
+# SI units: metres and radians. A pose is a (4, 4) float64 array; batches add a leading dimension.
+import os
+from typing import Literal, Sequence, Tuple, TypedDict, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+#: The names of IkResult.status_code and BatchResult.status values, by code.
+STATUS_NAMES: Tuple[str, ...]
+#: The names of BatchResult.input_error values, by code ('none' = 0).
+INPUT_ERROR_NAMES: Tuple[str, ...]
+
+ArrayLike = npt.ArrayLike
+FloatArray = npt.NDArray[np.float64]
+SolverName = Literal["lm", "jacobian", "parallel"]
+#: A (4, 4) pose, or (position (3,), quaternion (w, x, y, z) (4,)).
+Target = Union[ArrayLike, Tuple[ArrayLike, ArrayLike]]
+
+class Error(ValueError):
+    """A robot file, a model or a file of targets is wrong; str(e) is the CLI's message."""
+
+    file: str | None
+    line: int | None
+    joint: int | None
+    field: str | None
+    value: str | None
+    message: str
+
+def robots() -> list[str]:
+    """The names of the built-in robots, sorted."""
+
+def batch_random_seed(seed: int, index: int) -> int:
+    """The random seed ik_batch gives the target with global index `index` (first_index + i)."""
+
+class Trace(TypedDict):
+    iteration: npt.NDArray[np.int32]
+    position_error: FloatArray
+    orientation_error: FloatArray
+    alpha: FloatArray
+
+class IkResult:
+    """The result of Robot.ik."""
+
+    @property
+    def q(self) -> FloatArray: ...
+    @property
+    def status(
+        self,
+    ) -> Literal["converged", "iteration_limit", "time_limit", "unreachable", "non_finite", "invalid_input"]: ...
+    @property
+    def status_code(self) -> int: ...
+    @property
+    def ok(self) -> bool: ...
+    @property
+    def iterations(self) -> int: ...
+    @property
+    def attempts(self) -> int: ...
+    @property
+    def position_error(self) -> float: ...
+    @property
+    def orientation_error(self) -> float: ...
+    @property
+    def time_us(self) -> float: ...
+    @property
+    def within_limits(self) -> bool: ...
+    @property
+    def input_error(self) -> str: ...
+    @property
+    def message(self) -> str: ...
+    @property
+    def trace(self) -> Trace | None: ...
+    def __bool__(self) -> bool: ...
+
+class BatchResult:
+    """The result of Robot.ik_batch: numpy arrays, one entry per target."""
+
+    q: FloatArray
+    status: npt.NDArray[np.uint8]
+    ok: npt.NDArray[np.bool_]
+    iterations: npt.NDArray[np.int32]
+    attempts: npt.NDArray[np.int32]
+    position_error: FloatArray
+    orientation_error: FloatArray
+    time_us: FloatArray
+    within_limits: npt.NDArray[np.bool_]
+    input_error: npt.NDArray[np.uint8]
+    def __len__(self) -> int: ...
+
+class Robot:
+    """A serial robot from its Denavit-Hartenberg table: immutable, SI units inside."""
+
+    @staticmethod
+    def load(name_or_path: Union[str, bytes, os.PathLike[str]]) -> Robot: ...
+    @staticmethod
+    def from_yaml(text: str, file: str = "<string>") -> Robot: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def source(self) -> str: ...
+    @property
+    def dof(self) -> int: ...
+    @property
+    def convention(self) -> Literal["standard", "modified"]: ...
+    @property
+    def joint_names(self) -> list[str]: ...
+    @property
+    def joint_types(self) -> list[Literal["revolute", "prismatic"]]: ...
+    @property
+    def lower(self) -> FloatArray:
+        """Lower limits (n,); -inf for continuous joints."""
+    @property
+    def upper(self) -> FloatArray:
+        """Upper limits (n,); +inf for continuous joints."""
+    @property
+    def continuous(self) -> npt.NDArray[np.bool_]: ...
+    @property
+    def base(self) -> FloatArray: ...
+    @property
+    def tool(self) -> FloatArray: ...
+    @property
+    def units(self) -> dict[str, str]: ...
+    @property
+    def reach_bound(self) -> float: ...
+    @property
+    def fingerprint(self) -> int: ...
+    def dh_table(self) -> FloatArray:
+        """(n, 4): a (m), alpha (rad), d (m), theta (rad) per joint."""
+    def mid_configuration(self) -> FloatArray: ...
+    def random_configurations(self, count: int, seed: int = 0) -> FloatArray: ...
+    def within_limits(self, q: ArrayLike, tolerance: float = 0.0) -> Union[bool, npt.NDArray[np.bool_]]: ...
+    def fk(self, q: ArrayLike) -> FloatArray:
+        """(n,) -> (4, 4); (N, n) -> (N, 4, 4)."""
+    def fk_frames(self, q: ArrayLike) -> FloatArray:
+        """(n,) -> (n + 1, 4, 4); (N, n) -> (N, n + 1, 4, 4)."""
+    def jacobian(self, q: ArrayLike) -> FloatArray:
+        """(n,) -> (6, n); (N, n) -> (N, 6, n)."""
+    def ik(
+        self,
+        target: Target,
+        q0: ArrayLike | None = None,
+        *,
+        tol: float = 1e-6,
+        angle_tol: float = 1e-6,
+        budget_ms: float | None = None,
+        max_iterations: int | None = None,
+        weights: ArrayLike | None = None,
+        seed: int = 0,
+        solver: SolverName = "lm",
+        record_trace: bool = False,
+        **solver_options: object,
+    ) -> IkResult:
+        """Inverse kinematics of one pose; see help(dhik.Robot.ik) for the options."""
+    def ik_batch(
+        self,
+        targets: ArrayLike,
+        q0: ArrayLike | None = None,
+        *,
+        threads: int = 0,
+        seed: int = 0,
+        first_index: int = 0,
+        tol: float = 1e-6,
+        angle_tol: float = 1e-6,
+        budget_ms: float | None = None,
+        max_iterations: int | None = None,
+        weights: ArrayLike | None = None,
+        solver: SolverName = "lm",
+        **solver_options: object,
+    ) -> BatchResult:
+        """Many targets, (N, 4, 4) or (N, 7) (x y z qw qx qy qz), on several threads, the GIL released."""

@@ -1,0 +1,89 @@
+// dhik._dhik._bench: the C++ side of bench/python/bench_python.py, timed on the very inputs the
+// Python side gets, in the same process: per-solve wall times measured as bench_ik measures them,
+// solve_batch's wall time, and an FK loop. Not part of the API.
+#include <fmt/format.h>
+
+#include <chrono>
+
+#include "arrays.hpp"
+#include "bindings.hpp"
+
+namespace dhik::python {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::vector<Transform> read_targets(const Doubles& t) {
+  if (t.ndim() != 3 || t.shape(1) != 4 || t.shape(2) != 4) t.shape_error("(N, 4, 4)");
+  std::vector<Transform> out(static_cast<std::size_t>(t.shape(0)), Transform::Identity());
+  for (py::ssize_t i = 0; i < t.shape(0); ++i)
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 4; ++c) out[static_cast<std::size_t>(i)].matrix()(r, c) = t(i, r, c);
+  return out;
+}
+
+}  // namespace
+
+void bind_bench(py::module_& bench) {
+  bench.def(
+      "solve_times",
+      [](const PyRobot& self, const py::object& targets_obj, double budget_ms) {
+        const std::vector<Transform> targets = read_targets(Doubles(targets_obj, "targets"));
+        py::array_t<double> out(static_cast<py::ssize_t>(targets.size()));
+        double* o = out.mutable_data();
+        py::gil_scoped_release release;
+        const LmSolver solver;
+        IkWorkspace ws(self.robot);
+        for (std::size_t i = 0; i < targets.size(); ++i) {
+          IkRequest req;  // built inside the timed loop, as bench_ik does
+          req.target = targets[i];
+          req.time_budget_s = budget_ms * 1e-3;
+          req.random_seed = i;
+          const auto t0 = Clock::now();
+          const IkResult r = solver.solve(self.robot, req, ws);
+          o[i] = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+          if (r.iterations < 0) o[i] = -1;  // keeps the result alive
+        }
+        return out;
+      },
+      py::arg("robot"), py::arg("targets"), py::arg("budget_ms") = 5.0,
+      "Wall time (us) of LmSolver::solve on each target, default options, start at the middle of the limits, "
+      "random_seed = i, one IkWorkspace: robot.ik(targets[i], seed=i) solves the same problems.");
+  bench.def(
+      "solve_batch_seconds",
+      [](const PyRobot& self, const py::object& targets_obj, int threads, std::uint64_t seed, double budget_ms) {
+        const std::vector<Transform> targets = read_targets(Doubles(targets_obj, "targets"));
+        std::vector<IkRequest> requests(targets.size());
+        for (std::size_t i = 0; i < targets.size(); ++i) {
+          requests[i].target = targets[i];
+          requests[i].time_budget_s = budget_ms * 1e-3;
+          requests[i].random_seed = batch_random_seed(seed, i);
+        }
+        py::gil_scoped_release release;
+        const auto t0 = Clock::now();
+        const std::vector<IkResult> results = solve_batch(LmSolver(), self.robot, requests, BatchOptions{threads, {}});
+        return std::chrono::duration<double>(Clock::now() - t0).count();
+      },
+      py::arg("robot"), py::arg("targets"), py::arg("threads"), py::arg("seed") = 0, py::arg("budget_ms") = 5.0,
+      "Wall time (s) of dhik::solve_batch (a BatchSolver made for the call) on the targets, the requests built "
+      "beforehand: the same solves as robot.ik_batch(targets, threads=threads, seed=seed).");
+  bench.def(
+      "fk_seconds",
+      [](const PyRobot& self, const py::object& q_obj) {
+        const Doubles q(q_obj, "q");
+        const auto n = static_cast<py::ssize_t>(self.robot.dof());
+        if (q.ndim() != 2 || q.shape(1) != n) q.shape_error(fmt::format("(N, {})", n));
+        std::vector<JointVector> qs(static_cast<std::size_t>(q.shape(0)), JointVector(n));
+        for (py::ssize_t i = 0; i < q.shape(0); ++i)
+          for (py::ssize_t j = 0; j < n; ++j) qs[static_cast<std::size_t>(i)][j] = q(i, j);
+        std::vector<double> poses(16 * qs.size());
+        py::gil_scoped_release release;
+        const auto t0 = Clock::now();
+        for (std::size_t i = 0; i < qs.size(); ++i) write_pose(fk(self.robot, qs[i]), poses.data() + 16 * i);
+        const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+        return poses.empty() || poses[0] == poses[0] ? s : -s;  // the poses are used
+      },
+      py::arg("robot"), py::arg("q"), "Wall time (s) of dhik::fk over the rows of q, poses written to a C++ buffer.");
+}
+
+}  // namespace dhik::python

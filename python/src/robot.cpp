@@ -1,0 +1,348 @@
+// dhik.Robot: loading, the model's attributes, FK, every frame, Jacobians, pickling.
+#include <fmt/format.h>
+#include <pybind11/stl.h>
+
+#include <limits>
+
+#include "arrays.hpp"
+#include "bindings.hpp"
+
+namespace dhik::python {
+namespace {
+
+// Batches at least this large run with the GIL released.
+constexpr py::ssize_t kReleaseGilFrom = 256;
+
+std::string fs_path(const py::handle& path) {
+  // str, bytes and os.PathLike alike, as open() takes them.
+  return py::module_::import("os").attr("fsencode")(path).cast<std::string>();
+}
+
+/// q as (n,) or (N, n): the count N, or -1 for a single configuration. ValueError otherwise.
+py::ssize_t configurations(const Robot& robot, const Doubles& q) {
+  const auto n = static_cast<py::ssize_t>(robot.dof());
+  if (q.ndim() == 1 && q.shape(0) == n) return -1;
+  if (q.ndim() == 2 && q.shape(1) == n) return q.shape(0);
+  q.shape_error(fmt::format("({},) or (N, {}) for {}", n, n, robot.name()));
+}
+
+/// Row i of q (or q itself when i < 0) into v.
+void read_q(const Doubles& q, py::ssize_t i, JointVector& v) {
+  const auto n = static_cast<py::ssize_t>(v.size());
+  for (py::ssize_t j = 0; j < n; ++j) v[j] = i < 0 ? q(j) : q(i, j);
+}
+
+/// Runs f(i) for i in [0, count), without the GIL for large counts.
+template <class F>
+void for_each_row(py::ssize_t count, F f) {
+  if (count >= kReleaseGilFrom) {
+    py::gil_scoped_release release;
+    for (py::ssize_t i = 0; i < count; ++i) f(i);
+  } else {
+    for (py::ssize_t i = 0; i < count; ++i) f(i);
+  }
+}
+
+/// (n+1, 4, 4) or (N, n+1, 4, 4): every frame.
+py::array_t<double> frames_of(const Robot& robot, const Doubles& q) {
+  const py::ssize_t count = configurations(robot, q);
+  const auto n = static_cast<py::ssize_t>(robot.dof());
+  std::vector<py::ssize_t> shape{n + 1, 4, 4};
+  if (count >= 0) shape.insert(shape.begin(), count);
+  py::array_t<double> out(shape);
+  double* o = out.mutable_data();
+  Workspace ws(robot);
+  JointVector v(n);
+  for_each_row(count < 0 ? 1 : count, [&](py::ssize_t i) {
+    read_q(q, count < 0 ? -1 : i, v);
+    (void)fk_frames(robot, v, ws);
+    for (py::ssize_t k = 0; k <= n; ++k)
+      write_pose(ws.frames()[static_cast<std::size_t>(k)], o + 16 * ((n + 1) * i + k));
+  });
+  return out;
+}
+
+py::array_t<double> jacobians_of(const Robot& robot, const Doubles& q) {
+  const py::ssize_t count = configurations(robot, q);
+  const auto n = static_cast<py::ssize_t>(robot.dof());
+  std::vector<py::ssize_t> shape{6, n};
+  if (count >= 0) shape.insert(shape.begin(), count);
+  py::array_t<double> out(shape);
+  double* o = out.mutable_data();
+  JointVector v(n);
+  Jacobian jac;
+  for_each_row(count < 0 ? 1 : count, [&](py::ssize_t i) {
+    read_q(q, count < 0 ? -1 : i, v);
+    (void)fk_jacobian(robot, v, jac);
+    double* row = o + 6 * n * i;
+    for (py::ssize_t r = 0; r < 6; ++r)
+      for (py::ssize_t c = 0; c < n; ++c) row[r * n + c] = jac(r, c);
+  });
+  return out;
+}
+
+py::array_t<double> poses_of(const Robot& robot, const Doubles& q) {
+  const py::ssize_t count = configurations(robot, q);
+  JointVector v(static_cast<Eigen::Index>(robot.dof()));
+  if (count < 0) {
+    read_q(q, -1, v);
+    return pose_array(fk(robot, v));
+  }
+  py::array_t<double> out({count, py::ssize_t{4}, py::ssize_t{4}});
+  double* o = out.mutable_data();
+  for_each_row(count, [&](py::ssize_t i) {
+    read_q(q, i, v);
+    write_pose(fk(robot, v), o + 16 * i);
+  });
+  return out;
+}
+
+py::array_t<double> limits_of(const Robot& robot, bool lower) {
+  py::array_t<double> out(static_cast<py::ssize_t>(robot.dof()));
+  double* o = out.mutable_data();
+  const double inf = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < robot.dof(); ++i) {
+    const auto& lim = robot.joints()[i].limits;
+    o[i] = lim ? (lower ? lim->lower : lim->upper) : (lower ? -inf : inf);
+  }
+  return out;
+}
+
+Transform transform_from(const Doubles& m) {
+  if (m.ndim() != 2 || m.shape(0) != 4 || m.shape(1) != 4) m.shape_error("(4, 4)");
+  Transform t = Transform::Identity();
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) t.matrix()(r, c) = m(r, c);
+  return t;
+}
+
+// Pickling: everything RobotBuilder takes, in SI, so that the copy is the same robot bit for bit
+// (the same fingerprint). Version 1 of the state.
+py::tuple robot_state(const PyRobot& self) {
+  const Robot& r = self.robot;
+  py::list joints;
+  for (const Joint& j : r.joints()) {
+    py::object lower = py::none(), upper = py::none();
+    if (j.limits) {
+      lower = py::float_(j.limits->lower);
+      upper = py::float_(j.limits->upper);
+    }
+    joints.append(
+        py::make_tuple(py::bytes(j.name), to_string(j.type), j.dh.a, j.dh.alpha, j.dh.d, j.dh.theta, lower, upper));
+  }
+  return py::make_tuple(1, py::bytes(r.name()), py::bytes(r.source()), to_string(r.convention()),
+                        to_string(r.units().length), to_string(r.units().angle), pose_array(r.base()),
+                        pose_array(r.tool()), joints);
+}
+
+std::unique_ptr<PyRobot> robot_from_state(const py::tuple& s) {
+  if (s.size() != 9 || s[0].cast<int>() != 1) throw py::value_error("not the state of a pickled dhik.Robot");
+  RobotBuilder b;
+  b.name(s[1].cast<std::string>()).source(s[2].cast<std::string>());
+  b.convention(s[3].cast<std::string>() == "modified" ? DhConvention::modified : DhConvention::standard);
+  b.units(Units{s[4].cast<std::string>() == "mm" ? LengthUnit::mm : LengthUnit::m,
+                s[5].cast<std::string>() == "deg" ? AngleUnit::deg : AngleUnit::rad});
+  b.base(transform_from(Doubles(s[6], "base")));
+  b.tool(transform_from(Doubles(s[7], "tool")));
+  for (const py::handle j : s[8].cast<py::list>()) {
+    const auto t = j.cast<py::tuple>();
+    Joint joint;
+    joint.name = t[0].cast<std::string>();
+    joint.type = t[1].cast<std::string>() == "prismatic" ? JointType::prismatic : JointType::revolute;
+    joint.dh = DhRow{t[2].cast<double>(), t[3].cast<double>(), t[4].cast<double>(), t[5].cast<double>()};
+    if (!t[6].is_none()) joint.limits = JointLimits{t[6].cast<double>(), t[7].cast<double>()};
+    b.add_joint(joint);
+  }
+  return std::make_unique<PyRobot>(b.build());
+}
+
+}  // namespace
+
+RobotClass bind_robot(py::module_& m) {
+  m.def("robots", &io::builtin_robot_names, "The names of the built-in robots, sorted.");
+
+  RobotClass cls(m, "Robot", R"doc(
+A serial robot from its Denavit-Hartenberg table: immutable, SI units inside (metres, radians).
+
+Make one with Robot.load(name_or_path) or Robot.from_yaml(text); dhik.robots() lists the built-ins.
+Every method is thread-safe; ik and ik_batch release the GIL while they solve. A Robot pickles
+(for multiprocessing and dask) into the same robot, bit for bit.
+
+Joint values are in SI: radians for revolute joints, metres for prismatic ones. A pose is a 4x4
+numpy array (base_T_tool); batches add a leading dimension.)doc");
+
+  cls.def_static(
+         "load",
+         [](const py::object& name_or_path) {
+           return std::make_unique<PyRobot>(io::load_robot(fs_path(name_or_path)));
+         },
+         py::arg("name_or_path"),
+         R"doc(A built-in robot by name (see dhik.robots()), or else a robot file (YAML) by path.
+
+Raises dhik.Error (a ValueError) naming the file, line, field and value of the first problem.)doc")
+      .def_static(
+          "from_yaml",
+          [](const std::string& text, const std::string& file) {
+            return std::make_unique<PyRobot>(io::parse_robot_yaml(text, file));
+          },
+          py::arg("text"), py::arg("file") = "<string>",
+          R"doc(A robot from the text of a robot file (YAML); `file` names it in error messages.
+
+Raises dhik.Error (a ValueError) naming the line, field and value of the first problem.)doc")
+      .def_property_readonly(
+          "name", [](const PyRobot& self) { return utf8(self.robot.name()); }, "The robot's name.")
+      .def_property_readonly(
+          "source", [](const PyRobot& self) { return utf8(self.robot.source()); }, "Where the numbers come from.")
+      .def_property_readonly(
+          "dof", [](const PyRobot& self) { return self.robot.dof(); }, "The number of joints, n.")
+      .def_property_readonly(
+          "convention", [](const PyRobot& self) { return std::string(to_string(self.robot.convention())); },
+          "'standard' (RotZ(theta) TransZ(d) TransX(a) RotX(alpha)) or 'modified' (Craig's: RotX(alpha) TransX(a) "
+          "RotZ(theta) TransZ(d)).")
+      .def_property_readonly(
+          "joint_names",
+          [](const PyRobot& self) {
+            py::list names;
+            for (const Joint& j : self.robot.joints()) names.append(utf8(j.name));
+            return names;
+          },
+          "The joints' names (j1, j2, ... where the file gives none).")
+      .def_property_readonly(
+          "joint_types",
+          [](const PyRobot& self) {
+            std::vector<std::string> types;
+            for (const Joint& j : self.robot.joints()) types.emplace_back(to_string(j.type));
+            return types;
+          },
+          "'revolute' or 'prismatic', per joint.")
+      .def_property_readonly(
+          "lower", [](const PyRobot& self) { return limits_of(self.robot, true); },
+          "Lower joint limits, (n,), rad or m. A continuous joint (a revolute joint without limits) has -inf.")
+      .def_property_readonly(
+          "upper", [](const PyRobot& self) { return limits_of(self.robot, false); },
+          "Upper joint limits, (n,), rad or m. A continuous joint has +inf.")
+      .def_property_readonly(
+          "continuous",
+          [](const PyRobot& self) {
+            py::array_t<bool> out(static_cast<py::ssize_t>(self.robot.dof()));
+            for (std::size_t i = 0; i < self.robot.dof(); ++i)
+              out.mutable_data()[i] = self.robot.joints()[i].is_continuous();
+            return out;
+          },
+          "(n,) bool: True for continuous joints (no limits; the solvers wrap them to (-pi, pi]).")
+      .def_property_readonly(
+          "base", [](const PyRobot& self) { return pose_array(self.robot.base()); }, "base_T_frame0, (4, 4).")
+      .def_property_readonly(
+          "tool", [](const PyRobot& self) { return pose_array(self.robot.tool()); }, "flange_T_tool, (4, 4).")
+      .def_property_readonly(
+          "units",
+          [](const PyRobot& self) {
+            py::dict d;
+            d["length"] = to_string(self.robot.units().length);
+            d["angle"] = to_string(self.robot.units().angle);
+            return d;
+          },
+          "The units the robot file was written in, e.g. {'length': 'mm', 'angle': 'deg'}. Everything dhik.Robot "
+          "takes and returns is SI regardless.")
+      .def_property_readonly(
+          "reach_bound", [](const PyRobot& self) { return self.robot.reach_bound(); },
+          "An upper bound on the reach, m: the sum of |a| + |d| over the chain plus the base and tool offsets.")
+      .def_property_readonly(
+          "fingerprint", [](const PyRobot& self) { return self.robot.fingerprint(); },
+          "A hash of everything the kinematics depend on: equal for two loads of the same robot.")
+      .def(
+          "dh_table",
+          [](const PyRobot& self) {
+            const auto n = static_cast<py::ssize_t>(self.robot.dof());
+            py::array_t<double> out({n, py::ssize_t{4}});
+            double* o = out.mutable_data();
+            for (py::ssize_t i = 0; i < n; ++i) {
+              const DhRow& dh = self.robot.joints()[static_cast<std::size_t>(i)].dh;
+              o[4 * i] = dh.a;
+              o[4 * i + 1] = dh.alpha;
+              o[4 * i + 2] = dh.d;
+              o[4 * i + 3] = dh.theta;
+            }
+            return out;
+          },
+          R"doc(The D-H table, (n, 4), one row per joint: a (m), alpha (rad), d (m), theta (rad).
+
+The joint variable adds to theta (revolute) or to d (prismatic); `convention` says the order of the
+four transforms. robot.fk(q) = base @ A_1(q_1) @ ... @ A_n(q_n) @ tool.)doc")
+      .def(
+          "mid_configuration",
+          [](const PyRobot& self) {
+            const Eigen::VectorXd mid = self.robot.mid_configuration();
+            return py::array_t<double>(mid.size(), mid.data());
+          },
+          "The middle of the limits, (n,) (0 for continuous joints): the default solver's start.")
+      .def(
+          "random_configurations",
+          [](const PyRobot& self, py::ssize_t count, std::uint64_t seed) {
+            if (count < 0) throw py::value_error(fmt::format("count must be >= 0, got {}", count));
+            const auto n = static_cast<py::ssize_t>(self.robot.dof());
+            py::array_t<double> out({count, n});
+            double* o = out.mutable_data();
+            Rng rng(seed);
+            JointVector v;
+            for (py::ssize_t i = 0; i < count; ++i) {
+              random_configuration(self.robot, rng, v);
+              for (py::ssize_t j = 0; j < n; ++j) o[i * n + j] = v[j];
+            }
+            return out;
+          },
+          py::arg("count"), py::arg("seed") = 0,
+          R"doc((count, n) configurations drawn uniformly within the limits ([-pi, pi) for continuous joints)
+with dhik's portable RNG: the same seed gives the same draws on every machine, and the same ones as
+the C++ benchmarks (bench_ik --seed).)doc")
+      .def(
+          "within_limits",
+          [](const PyRobot& self, const py::object& q_obj, double tolerance) -> py::object {
+            const Doubles q(q_obj, "q");
+            const py::ssize_t count = configurations(self.robot, q);
+            JointVector v(static_cast<Eigen::Index>(self.robot.dof()));
+            if (count < 0) {
+              read_q(q, -1, v);
+              return py::bool_(self.robot.within_limits(v, tolerance));
+            }
+            py::array_t<bool> out(count);
+            for (py::ssize_t i = 0; i < count; ++i) {
+              read_q(q, i, v);
+              out.mutable_data()[i] = self.robot.within_limits(v, tolerance);
+            }
+            return out;
+          },
+          py::arg("q"), py::arg("tolerance") = 0.0,
+          "True where q is finite and within the limits (tolerance in rad or m); q is (n,) or (N, n).")
+      .def(
+          "fk", [](const PyRobot& self, const py::object& q) { return poses_of(self.robot, Doubles(q, "q")); },
+          py::arg("q"),
+          R"doc(Forward kinematics: the tool pose base_T_tool.
+
+q: (n,) joint values (rad, m) -> a (4, 4) pose; (N, n) -> (N, 4, 4). Any real dtype, any strides.
+Raises ValueError when q's last dimension is not n.)doc")
+      .def(
+          "fk_frames", [](const PyRobot& self, const py::object& q) { return frames_of(self.robot, Doubles(q, "q")); },
+          py::arg("q"),
+          R"doc(Every frame: (n + 1, 4, 4) for q (n,), (N, n + 1, 4, 4) for q (N, n).
+
+frames[0] is the base frame after the base transform, frames[i] base_T_frame_i, frames[n] the
+flange; robot.fk(q) == frames[n] @ robot.tool.)doc")
+      .def(
+          "jacobian",
+          [](const PyRobot& self, const py::object& q) { return jacobians_of(self.robot, Doubles(q, "q")); },
+          py::arg("q"),
+          R"doc(The geometric Jacobian at the tool point in the base frame: (6, n) for q (n,), (N, 6, n) for
+q (N, n). Rows: v_x, v_y, v_z (m per joint unit), w_x, w_y, w_z (rad per joint unit).)doc")
+      .def("__repr__",
+           [](const PyRobot& self) {
+             return fmt::format("dhik.Robot({}, dof={}, convention='{}')",
+                                py::repr(utf8(self.robot.name())).cast<std::string>(), self.robot.dof(),
+                                to_string(self.robot.convention()));
+           })
+      .def(py::pickle([](const PyRobot& self) { return robot_state(self); },
+                      [](const py::tuple& state) { return robot_from_state(state); }));
+  return cls;
+}
+
+}  // namespace dhik::python
