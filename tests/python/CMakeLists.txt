@@ -2,6 +2,9 @@
 # interpreter and the package from the build tree (build/python). No cache or bytecode is written
 # into the source tree.
 set(DHIK_PYTHON_ENV "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "PYTHONDONTWRITEBYTECODE=1")
+if(DHIK_BUILD_CLI)
+  list(APPEND DHIK_PYTHON_ENV "DHIK_CLI=$<TARGET_FILE:dhik_cli>")  # to compare error messages with the CLI's
+endif()
 file(GLOB DHIK_PYTHON_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.py)
 foreach(file ${DHIK_PYTHON_TESTS})
   get_filename_component(name ${file} NAME_WE)

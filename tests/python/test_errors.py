@@ -1,0 +1,185 @@
+"""Wrong shapes, lengths, dtypes and arguments raise Python exceptions naming what was expected;
+nothing a caller passes crashes the interpreter."""
+
+import numpy as np
+import pytest
+
+import dhik
+
+ROBOT = dhik.Robot.load("ur5")
+T = ROBOT.fk(np.zeros(6))
+
+
+@pytest.mark.parametrize("method", ["fk", "fk_frames", "jacobian", "within_limits"])
+@pytest.mark.parametrize(
+    "q, given",
+    [
+        (np.zeros(5), "(5,)"),
+        (np.zeros(7), "(7,)"),
+        (np.zeros((3, 5)), "(3, 5)"),
+        (np.zeros((2, 3, 6)), "(2, 3, 6)"),
+        (np.zeros(0), "(0,)"),
+        (np.float64(1.0), "()"),
+        ([[1, 2], [3, 4]], "(2, 2)"),
+    ],
+)
+def test_a_wrong_q_shape_names_both_shapes(method, q, given):
+    with pytest.raises(ValueError, match=r"q must have shape \(6,\) or \(N, 6\) for ur5, got " + given.replace("(", r"\(").replace(")", r"\)")):
+        getattr(ROBOT, method)(q)
+
+
+def test_too_many_dimensions():
+    with pytest.raises(ValueError, match="too many dimensions"):
+        ROBOT.fk(np.zeros((1, 1, 1, 6)))
+
+
+@pytest.mark.parametrize(
+    "q, error",
+    [
+        (["a"] * 6, TypeError),
+        (np.array(["1"] * 6), TypeError),  # strings are not numbers, even numeric ones
+        (np.zeros(6, dtype=complex), TypeError),
+        (None, TypeError),
+        (object(), TypeError),
+        ([1, 2, [3]], (TypeError, ValueError)),  # ragged
+        ({"q": 1}, TypeError),
+    ],
+)
+def test_a_wrong_dtype_raises(q, error):
+    with pytest.raises(error):
+        ROBOT.fk(q)
+
+
+def test_int_bool_and_float16_arrays_are_converted():
+    np.testing.assert_array_equal(ROBOT.fk(np.zeros(6, dtype=np.int8)), ROBOT.fk(np.zeros(6)))
+    np.testing.assert_array_equal(ROBOT.fk(np.zeros(6, dtype=bool)), ROBOT.fk(np.zeros(6)))
+    np.testing.assert_array_equal(ROBOT.fk(np.ones(6, dtype=np.float16)), ROBOT.fk(np.ones(6)))
+    np.testing.assert_array_equal(ROBOT.fk(np.ones(6, dtype=np.longdouble)), ROBOT.fk(np.ones(6)))
+
+
+@pytest.mark.parametrize(
+    "target, message",
+    [
+        (np.eye(3), r"target must have shape \(4, 4\), or a pair .*, got \(3, 3\)"),
+        (np.zeros(16), r"got \(16,\)"),
+        (np.zeros((1, 4, 4)), r"got \(1, 4, 4\)"),
+        (([0, 0], [1, 0, 0, 0]), r"target position must have shape \(3,\), got \(2,\)"),
+        (([0, 0, 0], [1, 0, 0]), r"target quaternion must have shape \(4,\) \(w, x, y, z\), got \(3,\)"),
+    ],
+)
+def test_a_wrong_target_shape(target, message):
+    with pytest.raises(ValueError, match=message):
+        ROBOT.ik(target)
+
+
+def test_wrong_ik_arguments():
+    with pytest.raises(ValueError, match=r"q0 must have shape \(6,\) for ur5, got \(3,\)"):
+        ROBOT.ik(T, np.zeros(3))
+    with pytest.raises(ValueError, match=r"q0 must have shape \(6,\) for ur5, got \(2, 6\)"):
+        ROBOT.ik(T, np.zeros((2, 6)))
+    with pytest.raises(ValueError, match=r"weights must have shape \(6,\) .*, got \(3,\)"):
+        ROBOT.ik(T, weights=[1, 1, 1])
+    with pytest.raises(TypeError, match="target"):
+        ROBOT.ik()
+    with pytest.raises(TypeError, match="at most 2 positional"):
+        ROBOT.ik(T, None, 1e-6)
+    with pytest.raises(TypeError, match="multiple values for argument 'target'"):
+        ROBOT.ik(T, target=T)
+    with pytest.raises(TypeError, match="unexpected keyword argument 'tolerance'"):
+        ROBOT.ik(T, tolerance=1e-3)
+    with pytest.raises(TypeError, match="unexpected keyword argument 'candidates'.*solver 'lm' takes"):
+        ROBOT.ik(T, candidates=4)
+    with pytest.raises(ValueError, match="solver must be 'lm', 'jacobian' or 'parallel', got 'ikfast'"):
+        ROBOT.ik(T, solver="ikfast")
+    with pytest.raises(TypeError, match="solver must be a str"):
+        ROBOT.ik(T, solver=1)
+    with pytest.raises(TypeError, match="tol must be a number"):
+        ROBOT.ik(T, tol="1e-6")
+    with pytest.raises(TypeError, match="budget_ms must be a number"):
+        ROBOT.ik(T, budget_ms="5")
+    with pytest.raises(TypeError, match="max_iterations must be an integer"):
+        ROBOT.ik(T, max_iterations=1.5)
+    with pytest.raises(ValueError, match=r"seed must be an integer in \[0, 2\*\*64\)"):
+        ROBOT.ik(T, seed=-1)
+    with pytest.raises(ValueError, match=r"seed must be an integer in \[0, 2\*\*64\)"):
+        ROBOT.ik(T, seed=2**64)
+    with pytest.raises(TypeError, match="seed must be an integer"):
+        ROBOT.ik(T, seed=1.0)
+    assert ROBOT.ik(T, seed=2**64 - 1, tol=np.float32(1e-6), max_iterations=np.int64(1000)).ok
+
+
+@pytest.mark.parametrize(
+    "options, error, message",
+    [
+        ({"threads": 0}, ValueError, r"threads must be in \[1, 256\], got 0"),
+        ({"threads": 10**6}, ValueError, "threads must be in"),
+        ({"threads": 1.5}, TypeError, "threads must be an integer"),
+        ({"damping_initial": -1}, ValueError, r"damping_initial must be in \(0"),
+        ({"progress_ratio": float("nan")}, ValueError, "progress_ratio"),
+        ({"deterministic": "yes"}, TypeError, "deterministic must be True or False"),
+        ({"solver": "jacobian", "attenuation": "linear"}, ValueError, "attenuation must be"),
+        ({"solver": "jacobian", "fd_step": 0}, ValueError, "fd_step"),
+        ({"solver": "jacobian", "paper_tol": float("inf")}, ValueError, "paper_tol"),
+        ({"solver": "parallel", "candidates": 0}, ValueError, r"candidates must be in \[1, 1024\]"),
+        ({"solver": "parallel", "candidates": -(2**70)}, ValueError, "candidates must be in"),
+        ({"solver": "parallel", "sigma": -0.1}, ValueError, "sigma"),
+        ({"solver": "jacobian", "candidates": 4}, TypeError, "unexpected keyword argument 'candidates'"),
+    ],
+)
+def test_solver_options_are_checked(options, error, message):
+    with pytest.raises(error, match=message):
+        ROBOT.ik(T, **options)
+
+
+def test_wrong_batch_arguments():
+    targets = np.tile(T, (3, 1, 1))
+    with pytest.raises(ValueError, match=r"targets must have shape \(N, 4, 4\) or \(N, 7\) .*, got \(3, 3, 3\)"):
+        ROBOT.ik_batch(np.zeros((3, 3, 3)))
+    with pytest.raises(ValueError, match=r"got \(4, 4\)"):
+        ROBOT.ik_batch(T)  # one pose is not a batch
+    with pytest.raises(ValueError, match=r"got \(3, 6\)"):
+        ROBOT.ik_batch(np.zeros((3, 6)))
+    with pytest.raises(ValueError, match=r"q0 must have shape \(6,\) or \(3, 6\) for ur5 and 3 targets, got \(2, 6\)"):
+        ROBOT.ik_batch(targets, np.zeros((2, 6)))
+    with pytest.raises(ValueError, match=r"threads must be in \[0, 256\], got -1"):
+        ROBOT.ik_batch(targets, threads=-1)
+    with pytest.raises(ValueError, match="first_index"):
+        ROBOT.ik_batch(targets, first_index=-5)
+    with pytest.raises(TypeError):
+        ROBOT.ik_batch(targets, threads="2")
+    with pytest.raises(TypeError, match="unexpected keyword argument 'bogus'"):
+        ROBOT.ik_batch(targets, bogus=1)
+    with pytest.raises(TypeError):
+        ROBOT.ik_batch(np.array([["x"] * 7]))
+
+
+def test_hostile_numbers_in_a_batch_do_not_crash():
+    rng = np.random.default_rng(1)
+    targets = rng.standard_normal((200, 4, 4)) * 10.0 ** rng.integers(-300, 300, size=(200, 1, 1))
+    targets[::7] = np.nan
+    targets[::11] = np.inf
+    r = ROBOT.ik_batch(targets, budget_ms=1)
+    assert (np.array(dhik.STATUS_NAMES)[r.status] == "invalid_input").all()
+    rows = rng.standard_normal((200, 7)) * 1e200
+    rows[::3, 3:] = [1, 0, 0, 0]
+    r = ROBOT.ik_batch(rows, budget_ms=1, q0=np.full(6, 1e308))
+    assert len(r) == 200
+
+
+def test_huge_batches_fail_cleanly():
+    huge = np.broadcast_to(T, (2**40, 4, 4))  # a view: no memory behind it
+    with pytest.raises((MemoryError, ValueError)):
+        ROBOT.ik_batch(huge)
+    with pytest.raises((MemoryError, ValueError)):
+        ROBOT.fk(np.broadcast_to(np.zeros(6), (2**50, 6)))
+    with pytest.raises(ValueError, match="count must be >= 0"):
+        ROBOT.random_configurations(-1)
+    with pytest.raises((MemoryError, ValueError)):
+        ROBOT.random_configurations(2**60)
+
+
+def test_pickled_state_is_checked():
+    with pytest.raises((ValueError, TypeError)):
+        dhik.Robot.__new__(dhik.Robot).__setstate__((2,))
+    with pytest.raises((ValueError, TypeError, RuntimeError)):
+        dhik.Robot.__new__(dhik.Robot).__setstate__((1, b"x", b"", "standard", "m", "rad", np.eye(4), np.eye(4), []))
