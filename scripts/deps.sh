@@ -8,6 +8,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   liborocos-kdl-dev
   clang-14 libclang-rt-14-dev clang-format
+  python3-dev python3-numpy python3-pytest pybind11-dev python3-dask python3-distributed python3-pykdl
 )
 missing=()
 for p in "${packages[@]}"; do
