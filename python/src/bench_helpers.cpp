@@ -49,24 +49,41 @@ void bind_bench(py::module_& bench) {
       py::arg("robot"), py::arg("targets"), py::arg("budget_ms") = 5.0,
       "Wall time (us) of LmSolver::solve on each target, default options, start at the middle of the limits, "
       "random_seed = i, one IkWorkspace: robot.ik(targets[i], seed=i) solves the same problems.");
-  bench.def(
-      "solve_batch_seconds",
-      [](const PyRobot& self, const py::object& targets_obj, int threads, std::uint64_t seed, double budget_ms) {
-        const std::vector<Transform> targets = read_targets(Doubles(targets_obj, "targets"));
-        std::vector<IkRequest> requests(targets.size());
-        for (std::size_t i = 0; i < targets.size(); ++i) {
-          requests[i].target = targets[i];
-          requests[i].time_budget_s = budget_ms * 1e-3;
-          requests[i].random_seed = batch_random_seed(seed, i);
-        }
-        py::gil_scoped_release release;
-        const auto t0 = Clock::now();
-        const std::vector<IkResult> results = solve_batch(LmSolver(), self.robot, requests, BatchOptions{threads, {}});
-        return std::chrono::duration<double>(Clock::now() - t0).count();
-      },
-      py::arg("robot"), py::arg("targets"), py::arg("threads"), py::arg("seed") = 0, py::arg("budget_ms") = 5.0,
-      "Wall time (s) of dhik::solve_batch (a BatchSolver made for the call) on the targets, the requests built "
-      "beforehand: the same solves as robot.ik_batch(targets, threads=threads, seed=seed).");
+  // A BatchSolver with its requests and results made once, so that each run() times the solves
+  // alone, on reused threads: the strictest baseline for ik_batch (which keeps its runner too).
+  struct BatchTimer {
+    BatchTimer(const PyRobot& r, std::vector<IkRequest> q, int threads)
+        : robot(r.robot), requests(std::move(q)), results(requests.size()), batch(robot, BatchOptions{threads, {}}) {}
+    Robot robot;
+    std::vector<IkRequest> requests;
+    std::vector<IkResult> results;
+    BatchSolver batch;
+    LmSolver solver;
+  };
+  py::class_<BatchTimer>(bench, "BatchTimer",
+                         "dhik::BatchSolver on the targets with the requests built beforehand: the same solves as "
+                         "robot.ik_batch(targets, threads=threads, seed=seed).")
+      .def(py::init([](const PyRobot& self, const py::object& targets_obj, int threads, std::uint64_t seed,
+                       double budget_ms) {
+             const std::vector<Transform> targets = read_targets(Doubles(targets_obj, "targets"));
+             std::vector<IkRequest> requests(targets.size());
+             for (std::size_t i = 0; i < targets.size(); ++i) {
+               requests[i].target = targets[i];
+               requests[i].time_budget_s = budget_ms * 1e-3;
+               requests[i].random_seed = batch_random_seed(seed, i);
+             }
+             return std::make_unique<BatchTimer>(self, std::move(requests), threads);
+           }),
+           py::arg("robot"), py::arg("targets"), py::arg("threads"), py::arg("seed") = 0, py::arg("budget_ms") = 5.0)
+      .def(
+          "run",
+          [](BatchTimer& self) {
+            py::gil_scoped_release release;
+            const auto t0 = Clock::now();
+            self.batch.solve(self.solver, self.requests, self.results);
+            return std::chrono::duration<double>(Clock::now() - t0).count();
+          },
+          "Solves the batch once; its wall time, s.");
   bench.def(
       "fk_seconds",
       [](const PyRobot& self, const py::object& q_obj) {

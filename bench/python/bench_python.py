@@ -1,0 +1,309 @@
+"""The Python package's costs, measured against the C++ library in the same process and run, and
+PyKDL side by side. Writes Markdown for BENCHMARKS.md (stdout, and --out). Not a test: it checks
+nothing but that the KDL chains agree with dhik's FK.
+
+    PYTHONPATH=build/python /usr/bin/python3 bench/python/bench_python.py [--n 5000] [--out FILE]
+
+1. robot.ik's overhead: per target, the wall time of robot.ik(T, seed=i) (time.perf_counter_ns
+   around the call) against the C++ solve of the same request, LmSolver::solve timed with
+   steady_clock around the call as bench_ik does (dhik._dhik._bench.solve_times), on the same
+   targets (bench_ik's: FK of random configurations drawn with seed 7). The passes alternate
+   (C++, Python, C++, ...) so that a change in machine load hits both; medians of the passes'
+   medians. Also the median per call of (wall - IkResult.time_us), the time outside the solve.
+   Goal: at most +1.5 us.
+2. ik_batch's throughput against dhik's batch solver on the same targets and seeds: a
+   dhik::BatchSolver (what solve_batch runs) made once, its requests built before its clock
+   starts, so that only the solves are timed on reused threads; ik_batch keeps its runner too.
+   One warm-up run each, then alternating runs, medians. Goal: within 10 %.
+3. robot.fk on (N, n): poses per second on one core (fk does not use threads), against a C++ loop
+   of dhik::fk on the same q. Goal: at least 5 million poses per second.
+4. PyKDL (python3-pykdl), ChainIkSolverPos_LMA from Python on the same targets, beside robot.ik:
+   the chain built from the D-H table as bench/kdl_compare.cpp builds it, unit weights, eps
+   1e-6, maxiter 500; restarts from random q within the limits until success or the 5 ms budget,
+   success judged on dhik's FK for both (1e-6 m, 1e-6 rad, q within the limits).
+"""
+
+import argparse
+import datetime
+import os
+import platform
+import statistics
+import sys
+import time
+
+import numpy as np
+
+import dhik
+from dhik._dhik import _bench
+
+ROBOTS = ["puma560", "ur5", "iiwa7", "panda", "stanford"]
+
+
+def cpu_model():
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown"
+
+
+def targets_for(robot, n, seed=7):
+    """bench_ik's targets for --seed 7: FK of configurations drawn with dhik's RNG in order."""
+    return robot.fk(robot.random_configurations(n, seed))
+
+
+def ik_overhead(robot, targets, passes):
+    ts = list(targets)  # the (4, 4) views, made before any clock starts
+    pc = time.perf_counter_ns
+    cpp, py, inside, outside = [], [], [], []
+    wall = np.empty(len(ts))
+    solve = np.empty(len(ts))
+    for _ in range(passes):
+        cpp.append(float(np.median(_bench.solve_times(robot, targets))))
+        for i, t in enumerate(ts):
+            t0 = pc()
+            r = robot.ik(t, seed=i)
+            t1 = pc()
+            wall[i] = (t1 - t0) * 1e-3
+            solve[i] = r.time_us
+        py.append(float(np.median(wall)))
+        inside.append(float(np.median(solve)))
+        outside.append(float(np.median(wall - solve)))
+    return [statistics.median(v) for v in (cpp, py, inside, outside)]
+
+
+def timer_cost():
+    pc = time.perf_counter_ns
+    d = np.empty(10000)
+    for i in range(len(d)):
+        t0 = pc()
+        t1 = pc()
+        d[i] = (t1 - t0) * 1e-3
+    return float(np.median(d))
+
+
+def batch_throughput(robot, targets, threads, runs):
+    timer = _bench.BatchTimer(robot, targets, threads, 0)
+    timer.run()  # warm-up, both sides: threads started, workspaces used once
+    robot.ik_batch(targets, threads=threads, seed=0)
+    cpp, py = [], []
+    for _ in range(runs):
+        cpp.append(timer.run())
+        t0 = time.perf_counter()
+        r = robot.ik_batch(targets, threads=threads, seed=0)
+        py.append(time.perf_counter() - t0)
+        assert len(r) == len(targets)
+    n = len(targets)
+    return n / statistics.median(cpp), n / statistics.median(py)
+
+
+def fk_throughput(robot, qs, runs):
+    cpp, py = [], []
+    for _ in range(runs):
+        cpp.append(_bench.fk_seconds(robot, qs))
+        t0 = time.perf_counter()
+        poses = robot.fk(qs)
+        py.append(time.perf_counter() - t0)
+        assert poses.shape == (len(qs), 4, 4)
+    return len(qs) / statistics.median(cpp), len(qs) / statistics.median(py)
+
+
+# ---------------------------------------------------------------------------------------------
+# PyKDL
+
+
+def kdl_chain(kdl, robot):
+    """The chain bench/kdl_compare.cpp builds: each D-H row split as pre * joint(q) * post, the
+    constants between two joint motions folded into one segment's tip."""
+    dh = robot.dh_table()
+    n = robot.dof
+
+    def frame(m):
+        return kdl.Frame(kdl.Rotation(*m[:3, :3].ravel()), kdl.Vector(*m[:3, 3]))
+
+    pre, post = [], []
+    for a, alpha, d, theta in dh:
+        if robot.convention == "standard":
+            pre.append(kdl.Frame.Identity())
+            post.append(kdl.Frame.DH(a, alpha, d, theta))
+        else:
+            pre.append(kdl.Frame(kdl.Rotation.RotX(alpha), kdl.Vector(a, 0, 0)))
+            post.append(kdl.Frame(kdl.Rotation.RotZ(theta), kdl.Vector(0, 0, d)))
+    chain = kdl.Chain()
+    root = frame(robot.base) * pre[0]
+    if not kdl.Equal(root, kdl.Frame.Identity(), 1e-15):
+        chain.addSegment(kdl.Segment("base", kdl.Joint(kdl.Joint.Fixed), root))
+    for i, (name, kind) in enumerate(zip(robot.joint_names, robot.joint_types)):
+        axis = kdl.Joint.RotZ if kind == "revolute" else kdl.Joint.TransZ
+        tip = post[i] * (pre[i + 1] if i + 1 < n else frame(robot.tool))
+        chain.addSegment(kdl.Segment(name, kdl.Joint(name, axis), tip))
+    return chain
+
+
+def check_chain(kdl, robot, chain):
+    fk = kdl.ChainFkSolverPos_recursive(chain)
+    q = kdl.JntArray(robot.dof)
+    f = kdl.Frame()
+    worst = 0.0
+    for qs in robot.random_configurations(100, 0xF00D):
+        for j, v in enumerate(qs):
+            q[j] = v
+        fk.JntToCart(q, f)
+        m = np.array([[f.M[r, c] for c in range(3)] + [f.p[r]] for r in range(3)])
+        worst = max(worst, float(np.abs(m - robot.fk(qs)[:3]).max()))
+    if worst > 1e-9:
+        raise SystemExit(f"{robot.name}: the KDL chain's FK disagrees with dhik's by {worst:.3g}")
+    return worst
+
+
+def success(robot, target, q):
+    t = robot.fk(q)
+    p = np.linalg.norm(t[:3, 3] - target[:3, 3])
+    c = (np.trace(target[:3, :3].T @ t[:3, :3]) - 1) / 2
+    s = np.linalg.norm(target[:3, :3].T @ t[:3, :3] - t[:3, :3].T @ target[:3, :3]) / (2 * np.sqrt(2))
+    return p <= 1e-6 and np.arctan2(s, c) <= 1e-6 and robot.within_limits(q, 1e-9)
+
+
+def kdl_compare(kdl, robot, targets, budget_s, seed):
+    chain = kdl_chain(kdl, robot)
+    worst = check_chain(kdl, robot, chain)
+    lma = kdl.ChainIkSolverPos_LMA(chain, np.ones(6), 1e-6, 500, 1e-15)
+    n = robot.dof
+    mid = robot.mid_configuration()
+    lower = np.where(np.isfinite(robot.lower), robot.lower, -np.pi)
+    upper = np.where(np.isfinite(robot.upper), robot.upper, np.pi)
+    q_init, q_out = kdl.JntArray(n), kdl.JntArray(n)
+    rng = np.random.default_rng(seed)
+    times = {"dhik": [], "kdl": []}
+    ok = {"dhik": 0, "kdl": 0}
+    attempts = []
+    pc = time.perf_counter
+    for i, target in enumerate(targets):
+        t0 = pc()
+        r = robot.ik(target, seed=i)
+        t1 = pc()
+        times["dhik"].append((t1 - t0) * 1e6)
+        ok["dhik"] += bool(success(robot, target, r.q))
+        t0 = pc()
+        goal = kdl.Frame(kdl.Rotation(*target[:3, :3].ravel()), kdl.Vector(*target[:3, 3]))
+        start = mid
+        tries = 0
+        while True:
+            for j in range(n):
+                q_init[j] = start[j]
+            lma.CartToJnt(q_init, goal, q_out)
+            tries += 1
+            q = np.array([q_out[j] for j in range(n)])
+            if success(robot, target, q):
+                ok["kdl"] += 1
+                break
+            if pc() - t0 >= budget_s:
+                break
+            start = rng.uniform(lower, upper)
+        times["kdl"].append((pc() - t0) * 1e6)
+        attempts.append(tries)
+    return worst, times, ok, float(np.mean(attempts))
+
+
+# ---------------------------------------------------------------------------------------------
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--n", type=int, default=5000, help="targets per robot for robot.ik's overhead")
+    parser.add_argument("--passes", type=int, default=3, help="alternating passes for the overhead")
+    parser.add_argument("--batch-n", type=int, default=20000, help="targets per batch")
+    parser.add_argument("--fk-n", type=int, default=1_000_000, help="configurations per FK batch")
+    parser.add_argument("--kdl-n", type=int, default=1000, help="targets per robot for the PyKDL comparison")
+    parser.add_argument("--runs", type=int, default=5, help="alternating runs for batches and FK")
+    parser.add_argument("--robots", default=",".join(ROBOTS))
+    parser.add_argument("--out", help="also write the Markdown here")
+    args = parser.parse_args(argv)
+    robots = [dhik.Robot.load(name) for name in args.robots.split(",")]
+    lines = []
+
+    def emit(text=""):
+        lines.append(text)
+        print(text, flush=True)
+
+    emit("## Python (dhik package)")
+    emit()
+    given = sys.argv[1:] if argv is None else list(argv)
+    emit("- command: `PYTHONPATH=build/python /usr/bin/python3 bench/python/bench_python.py" +
+         "".join(" " + a for a in given) + "`")
+    emit(f"- machine: {cpu_model()}, {os.cpu_count()} hardware threads; Python {platform.python_version()}, "
+         f"numpy {np.__version__}")
+    emit(f"- date: {datetime.datetime.now(datetime.timezone.utc).strftime('%Y-%m-%d %H:%M UTC')}")
+    emit(f"- time.perf_counter_ns() itself: {timer_cost():.3f} us a pair (inside the Python figures)")
+    emit()
+
+    emit(f"### robot.ik against the C++ solve (N = {args.n} targets per robot, {args.passes} alternating passes, "
+         "median of the passes' medians, us)")
+    emit()
+    emit("| robot | C++ solve (bench_ik's timing) | robot.ik wall | IkResult.time_us | overhead: wall - C++ | "
+         "median of wall - time_us |")
+    emit("|---|--:|--:|--:|--:|--:|")
+    for robot in robots:
+        cpp, py, inside, outside = ik_overhead(robot, targets_for(robot, args.n), args.passes)
+        emit(f"| {robot.name} | {cpp:.2f} | {py:.2f} | {inside:.2f} | {py - cpp:+.2f} | {outside:.2f} |")
+    emit()
+
+    threads = sorted({1, os.cpu_count() or 1})
+    emit(f"### robot.ik_batch against dhik::BatchSolver (N = {args.batch_n}, same targets and seeds, "
+         f"{args.runs} alternating runs after a warm-up, medians)")
+    emit()
+    emit("| robot | threads | C++ solves/s | Python solves/s | Python / C++ |")
+    emit("|---|--:|--:|--:|--:|")
+    for robot in robots:
+        targets = targets_for(robot, args.batch_n)
+        for t in threads:
+            cpp, py = batch_throughput(robot, targets, t, args.runs)
+            emit(f"| {robot.name} | {t} | {cpp:,.0f} | {py:,.0f} | {py / cpp:.3f} |")
+    emit()
+
+    emit(f"### robot.fk on (N, n), N = {args.fk_n:,} (one core, {args.runs} alternating runs, medians)")
+    emit()
+    emit("| robot | C++ dhik::fk loop, poses/s | robot.fk, poses/s | Python / C++ |")
+    emit("|---|--:|--:|--:|")
+    for robot in robots:
+        qs = robot.random_configurations(args.fk_n, 3)
+        cpp, py = fk_throughput(robot, qs, args.runs)
+        emit(f"| {robot.name} | {cpp / 1e6:.2f} M | {py / 1e6:.2f} M | {py / cpp:.3f} |")
+    emit()
+
+    try:
+        import PyKDL as kdl
+    except ImportError:
+        emit("PyKDL is not installed (python3-pykdl): no comparison.")
+    else:
+        emit(f"### PyKDL ChainIkSolverPos_LMA beside robot.ik, from Python (N = {args.kdl_n} targets per robot, "
+             "start at the middle of the limits, 5 ms budget, us)")
+        emit()
+        emit("| robot | solver | success % | median | mean | p99 | KDL attempts | median ratio KDL / dhik |")
+        emit("|---|---|--:|--:|--:|--:|--:|--:|")
+        chains = []
+        for robot in robots:
+            worst, times, ok, attempts = kdl_compare(kdl, robot, targets_for(robot, args.kdl_n), 5e-3, 1)
+            chains.append(f"{robot.name} {worst:.1e}")
+            med = {k: float(np.median(v)) for k, v in times.items()}
+            for key, label in (("dhik", "dhik robot.ik"), ("kdl", "PyKDL LMA")):
+                v = np.array(times[key])
+                ratio = "" if key == "dhik" else f"{med[key] / med['dhik']:.1f}"
+                tries = "" if key == "dhik" else f"{attempts:.2f}"
+                emit(f"| {robot.name} | {label} | {100 * ok[key] / len(v):.1f} | {med[key]:.1f} | {v.mean():.1f} | "
+                     f"{np.percentile(v, 99):.1f} | {tries} | {ratio} |")
+        emit()
+        emit(f"KDL chains: FK agrees with dhik's on 100 random q, worst entry: {', '.join(chains)}. "
+             "Success for both: dhik's FK of the returned q within 1e-6 m and 1e-6 rad, q within the limits "
+             "(1e-9); the KDL loop converts and judges in Python, as a Python user has to.")
+    if args.out:
+        with open(args.out, "w") as f:
+            f.write("\n".join(lines) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
