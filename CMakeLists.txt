@@ -16,8 +16,9 @@ option(DHIK_WARNINGS_AS_ERRORS "Treat warnings as errors" ${DHIK_TOP_LEVEL})
 set(DHIK_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined or thread")
 
 # Python bindings (python/, tests/python/): ON when Python 3 with its headers, numpy and pybind11 are
-# found. Give the interpreter with -DPython3_EXECUTABLE=/usr/bin/python3 (scripts/build.sh does):
-# a python3 earlier on PATH may lack numpy.
+# found, and no sanitizer is asked for (a sanitized extension does not load into an unsanitized
+# interpreter). Give the interpreter with -DPython3_EXECUTABLE=/usr/bin/python3 (scripts/build.sh
+# does): a python3 earlier on PATH may lack numpy.
 find_package(Python3 COMPONENTS Interpreter Development NumPy QUIET)
 if(Python3_FOUND)
   find_package(pybind11 CONFIG QUIET)
@@ -26,7 +27,11 @@ set(DHIK_PYTHON_FOUND OFF)
 if(Python3_FOUND AND pybind11_FOUND)
   set(DHIK_PYTHON_FOUND ON)
 endif()
-option(DHIK_BUILD_PYTHON "Build the Python package (pybind11)" ${DHIK_PYTHON_FOUND})
+set(dhik_python_default OFF)
+if(DHIK_PYTHON_FOUND AND NOT DHIK_SANITIZE)
+  set(dhik_python_default ON)
+endif()
+option(DHIK_BUILD_PYTHON "Build the Python package (pybind11)" ${dhik_python_default})
 if(DHIK_BUILD_PYTHON AND NOT DHIK_PYTHON_FOUND)
   message(FATAL_ERROR "DHIK_BUILD_PYTHON needs Python 3 (Interpreter, Development, NumPy) and pybind11: "
                       "apt-get install python3-dev python3-numpy pybind11-dev (scripts/deps.sh)")

@@ -21,9 +21,11 @@ foreach(file ${DHIK_PYTHON_EXAMPLES})
 endforeach()
 
 # cmake --install puts an importable package into site-packages (here: the consumer test's prefix).
-add_test(NAME python.install COMMAND ${CMAKE_COMMAND} -E env
-                                     PYTHONPATH=${PROJECT_BINARY_DIR}/consumer-prefix/${DHIK_PYTHON_INSTALL_DIR}
-                                     PYTHONDONTWRITEBYTECODE=1 ${Python3_EXECUTABLE} -c
-                                     "import dhik, sys; assert dhik.__file__.startswith(sys.argv[1]), dhik.__file__; print(dhik.Robot.load('ur5'))"
-                                     ${PROJECT_BINARY_DIR}/consumer-prefix)
-set_tests_properties(python.install PROPERTIES FIXTURES_REQUIRED installed PASS_REGULAR_EXPRESSION "dhik.Robot\\('ur5'")
+if(NOT IS_ABSOLUTE "${DHIK_PYTHON_INSTALL_DIR}")
+  add_test(NAME python.install COMMAND ${CMAKE_COMMAND} -E env
+                                       PYTHONPATH=${PROJECT_BINARY_DIR}/consumer-prefix/${DHIK_PYTHON_INSTALL_DIR}
+                                       PYTHONDONTWRITEBYTECODE=1 ${Python3_EXECUTABLE} -c
+                                       "import dhik, sys; assert dhik.__file__.startswith(sys.argv[1]), dhik.__file__; print(dhik.Robot.load('ur5'))"
+                                       ${PROJECT_BINARY_DIR}/consumer-prefix)
+  set_tests_properties(python.install PROPERTIES FIXTURES_REQUIRED installed PASS_REGULAR_EXPRESSION "dhik.Robot\\('ur5'")
+endif()
