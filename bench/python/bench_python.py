@@ -16,7 +16,9 @@ nothing but that the KDL chains agree with dhik's FK.
    starts, so that only the solves are timed on reused threads; ik_batch keeps its runner too.
    One warm-up run each, then alternating runs, medians. Goal: within 10 %.
 3. robot.fk on (N, n): poses per second on one core (fk does not use threads), against a C++ loop
-   of dhik::fk on the same q. Goal: at least 5 million poses per second.
+   of dhik::fk on the same q writing into a buffer made beforehand; robot.fk(q) allocates its
+   (N, 4, 4) result (first-touch page faults included), robot.fk(q, out=buffer) writes into one
+   made beforehand as the C++ loop does. Goal: at least 5 million poses per second.
 4. PyKDL (python3-pykdl), ChainIkSolverPos_LMA from Python on the same targets, beside robot.ik:
    the chain built from the D-H table as bench/kdl_compare.cpp builds it, unit weights, eps
    1e-6, maxiter 500; restarts from random q within the limits until success or the 5 ms budget,
@@ -101,14 +103,19 @@ def batch_throughput(robot, targets, threads, runs):
 
 
 def fk_throughput(robot, qs, runs):
-    cpp, py = [], []
+    cpp, py, into = [], [], []
+    out = np.zeros((len(qs), 4, 4))  # touched before any clock starts, as the C++ side's buffer
     for _ in range(runs):
         cpp.append(_bench.fk_seconds(robot, qs))
         t0 = time.perf_counter()
         poses = robot.fk(qs)
         py.append(time.perf_counter() - t0)
         assert poses.shape == (len(qs), 4, 4)
-    return len(qs) / statistics.median(cpp), len(qs) / statistics.median(py)
+        del poses
+        t0 = time.perf_counter()
+        robot.fk(qs, out=out)
+        into.append(time.perf_counter() - t0)
+    return [len(qs) / statistics.median(v) for v in (cpp, py, into)]
 
 
 # ---------------------------------------------------------------------------------------------
@@ -266,12 +273,14 @@ def main(argv=None):
 
     emit(f"### robot.fk on (N, n), N = {args.fk_n:,} (one core, {args.runs} alternating runs, medians)")
     emit()
-    emit("| robot | C++ dhik::fk loop, poses/s | robot.fk, poses/s | Python / C++ |")
-    emit("|---|--:|--:|--:|")
+    emit("| robot | C++ dhik::fk loop, poses/s | robot.fk(q), poses/s | robot.fk(q, out=buffer), poses/s | "
+         "Python / C++ | with out= / C++ |")
+    emit("|---|--:|--:|--:|--:|--:|")
     for robot in robots:
         qs = robot.random_configurations(args.fk_n, 3)
-        cpp, py = fk_throughput(robot, qs, args.runs)
-        emit(f"| {robot.name} | {cpp / 1e6:.2f} M | {py / 1e6:.2f} M | {py / cpp:.3f} |")
+        cpp, py, into = fk_throughput(robot, qs, args.runs)
+        emit(f"| {robot.name} | {cpp / 1e6:.2f} M | {py / 1e6:.2f} M | {into / 1e6:.2f} M | {py / cpp:.3f} | "
+             f"{into / cpp:.3f} |")
     emit()
 
     try:

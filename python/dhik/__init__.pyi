@@ -131,11 +131,11 @@ class Robot:
     def mid_configuration(self) -> FloatArray: ...
     def random_configurations(self, count: int, seed: int = 0) -> FloatArray: ...
     def within_limits(self, q: ArrayLike, tolerance: float = 0.0) -> Union[bool, npt.NDArray[np.bool_]]: ...
-    def fk(self, q: ArrayLike) -> FloatArray:
-        """(n,) -> (4, 4); (N, n) -> (N, 4, 4)."""
-    def fk_frames(self, q: ArrayLike) -> FloatArray:
+    def fk(self, q: ArrayLike, *, out: FloatArray | None = None) -> FloatArray:
+        """(n,) -> (4, 4); (N, n) -> (N, 4, 4); into `out` when given."""
+    def fk_frames(self, q: ArrayLike, *, out: FloatArray | None = None) -> FloatArray:
         """(n,) -> (n + 1, 4, 4); (N, n) -> (N, n + 1, 4, 4)."""
-    def jacobian(self, q: ArrayLike) -> FloatArray:
+    def jacobian(self, q: ArrayLike, *, out: FloatArray | None = None) -> FloatArray:
         """(n,) -> (6, n); (N, n) -> (N, 6, n)."""
     def ik(
         self,

@@ -10,6 +10,7 @@
 #include <array>
 #include <cstring>
 #include <string>
+#include <utility>
 
 #include "dhik/pose.hpp"
 
@@ -57,6 +58,17 @@ class Doubles {
     for (int k = 0; k < ndim_; ++k) s *= shape(k);
     return s;
   }
+  /// The bytes the elements lie in, [first, last + 8): for telling whether an output overlaps.
+  [[nodiscard]] std::pair<const char*, const char*> byte_range() const noexcept {
+    const char* lo = base_;
+    const char* hi = base_;
+    for (int k = 0; k < ndim_; ++k) {
+      const py::ssize_t reach = (shape(k) - 1) * strides_[static_cast<std::size_t>(k)];
+      (reach < 0 ? lo : hi) += reach;
+    }
+    return {lo, hi + sizeof(double)};
+  }
+
   /// "(3,)", "(10, 4, 4)": numpy's spelling of the shape.
   [[nodiscard]] std::string shape_text() const {
     std::string s = "(";

@@ -43,58 +43,74 @@ void for_each_row(py::ssize_t count, F f) {
   }
 }
 
-/// (n+1, 4, 4) or (N, n+1, 4, 4): every frame.
-py::array_t<double> frames_of(const Robot& robot, const Doubles& q) {
-  const py::ssize_t count = configurations(robot, q);
-  const auto n = static_cast<py::ssize_t>(robot.dof());
-  std::vector<py::ssize_t> shape{n + 1, 4, 4};
-  if (count >= 0) shape.insert(shape.begin(), count);
-  py::array_t<double> out(shape);
-  double* o = out.mutable_data();
-  Workspace ws(robot);
-  JointVector v(n);
-  for_each_row(count < 0 ? 1 : count, [&](py::ssize_t i) {
-    read_q(q, count < 0 ? -1 : i, v);
-    (void)fk_frames(robot, v, ws);
-    for (py::ssize_t k = 0; k <= n; ++k)
-      write_pose(ws.frames()[static_cast<std::size_t>(k)], o + 16 * ((n + 1) * i + k));
-  });
-  return out;
-}
-
-py::array_t<double> jacobians_of(const Robot& robot, const Doubles& q) {
-  const py::ssize_t count = configurations(robot, q);
-  const auto n = static_cast<py::ssize_t>(robot.dof());
-  std::vector<py::ssize_t> shape{6, n};
-  if (count >= 0) shape.insert(shape.begin(), count);
-  py::array_t<double> out(shape);
-  double* o = out.mutable_data();
-  JointVector v(n);
-  Jacobian jac;
-  for_each_row(count < 0 ? 1 : count, [&](py::ssize_t i) {
-    read_q(q, count < 0 ? -1 : i, v);
-    (void)fk_jacobian(robot, v, jac);
-    double* row = o + 6 * n * i;
-    for (py::ssize_t r = 0; r < 6; ++r)
-      for (py::ssize_t c = 0; c < n; ++c) row[r * n + c] = jac(r, c);
-  });
-  return out;
-}
-
-py::array_t<double> poses_of(const Robot& robot, const Doubles& q) {
-  const py::ssize_t count = configurations(robot, q);
-  JointVector v(static_cast<Eigen::Index>(robot.dof()));
-  if (count < 0) {
-    read_q(q, -1, v);
-    return pose_array(fk(robot, v));
+/// The array a kinematics call writes: `out` when one is given (float64, C-contiguous, writeable,
+/// of exactly this shape, not overlapping q), else a new one.
+py::array_t<double> output_array(const py::object& out, const std::vector<py::ssize_t>& shape, const Doubles& q) {
+  std::string expected = "(";
+  for (std::size_t k = 0; k < shape.size(); ++k) expected += fmt::format("{}{}", k ? ", " : "", shape[k]);
+  expected += ")";
+  if (out.is_none()) return py::array_t<double>(shape);
+  if (!py::array_t<double>::check_(out))
+    throw py::type_error(fmt::format("out must be a float64 numpy array of shape {}", expected));
+  auto a = py::reinterpret_borrow<py::array_t<double>>(out);
+  const bool same_shape =
+      static_cast<std::size_t>(a.ndim()) == shape.size() && std::equal(shape.begin(), shape.end(), a.shape());
+  if (!same_shape || !(a.flags() & py::array::c_style) || !a.writeable()) {
+    std::string given = "(";
+    for (py::ssize_t k = 0; k < a.ndim(); ++k) given += fmt::format("{}{}", k ? ", " : "", a.shape(k));
+    throw py::value_error(fmt::format("out must be a C-contiguous, writeable float64 array of shape {}, got {}{}{}",
+                                      expected, given, a.ndim() == 1 ? ",)" : ")",
+                                      same_shape ? " (not C-contiguous or read-only)" : ""));
   }
-  py::array_t<double> out({count, py::ssize_t{4}, py::ssize_t{4}});
+  const auto* lo = reinterpret_cast<const char*>(a.data());
+  const auto [q_lo, q_hi] = q.byte_range();
+  if (q.size() > 0 && a.size() > 0 && q_lo < lo + a.nbytes() && lo < q_hi)
+    throw py::value_error("out must not share memory with q");
+  return a;
+}
+
+/// The kinematics of each configuration in q ((n,) or (N, n)) into an array of shape [N,] per_row:
+/// write(v, destination) for each row v. Large batches run without the GIL.
+template <class Write>
+py::array_t<double> per_configuration(const Robot& robot, const Doubles& q, std::vector<py::ssize_t> per_row,
+                                      const py::object& out_obj, Write write) {
+  const py::ssize_t count = configurations(robot, q);
+  py::ssize_t stride = 1;
+  for (const py::ssize_t d : per_row) stride *= d;
+  if (count >= 0) per_row.insert(per_row.begin(), count);
+  py::array_t<double> out = output_array(out_obj, per_row, q);
   double* o = out.mutable_data();
-  for_each_row(count, [&](py::ssize_t i) {
-    read_q(q, i, v);
-    write_pose(fk(robot, v), o + 16 * i);
+  JointVector v(static_cast<Eigen::Index>(robot.dof()));
+  for_each_row(count < 0 ? 1 : count, [&](py::ssize_t i) {
+    read_q(q, count < 0 ? -1 : i, v);
+    write(v, o + stride * i);
   });
   return out;
+}
+
+py::array_t<double> poses_of(const Robot& robot, const Doubles& q, const py::object& out) {
+  return per_configuration(robot, q, {4, 4}, out,
+                           [&](const JointVector& v, double* o) { write_pose(fk(robot, v), o); });
+}
+
+/// (n+1, 4, 4) or (N, n+1, 4, 4): every frame.
+py::array_t<double> frames_of(const Robot& robot, const Doubles& q, const py::object& out) {
+  const auto n = static_cast<py::ssize_t>(robot.dof());
+  Workspace ws(robot);
+  return per_configuration(robot, q, {n + 1, 4, 4}, out, [&](const JointVector& v, double* o) {
+    (void)fk_frames(robot, v, ws);
+    for (py::ssize_t k = 0; k <= n; ++k) write_pose(ws.frames()[static_cast<std::size_t>(k)], o + 16 * k);
+  });
+}
+
+py::array_t<double> jacobians_of(const Robot& robot, const Doubles& q, const py::object& out) {
+  const auto n = static_cast<py::ssize_t>(robot.dof());
+  Jacobian jac;
+  return per_configuration(robot, q, {6, n}, out, [&](const JointVector& v, double* o) {
+    (void)fk_jacobian(robot, v, jac);
+    for (py::ssize_t r = 0; r < 6; ++r)
+      for (py::ssize_t c = 0; c < n; ++c) o[r * n + c] = jac(r, c);
+  });
 }
 
 py::array_t<double> limits_of(const Robot& robot, bool lower) {
@@ -315,25 +331,35 @@ the C++ benchmarks (bench_ik --seed).)doc")
           py::arg("q"), py::arg("tolerance") = 0.0,
           "True where q is finite and within the limits (tolerance in rad or m); q is (n,) or (N, n).")
       .def(
-          "fk", [](const PyRobot& self, const py::object& q) { return poses_of(self.robot, Doubles(q, "q")); },
-          py::arg("q"),
+          "fk",
+          [](const PyRobot& self, const py::object& q, const py::object& out) {
+            return poses_of(self.robot, Doubles(q, "q"), out);
+          },
+          py::arg("q"), py::kw_only(), py::arg("out") = py::none(),
           R"doc(Forward kinematics: the tool pose base_T_tool.
 
 q: (n,) joint values (rad, m) -> a (4, 4) pose; (N, n) -> (N, 4, 4). Any real dtype, any strides.
-Raises ValueError when q's last dimension is not n.)doc")
+out: an array to write into instead of a new one (float64, C-contiguous, of that shape); it is
+    returned. Reusing one saves allocating (and the first-touch page faults of) a large result.
+Raises ValueError when q's last dimension is not n. Large batches release the GIL.)doc")
       .def(
-          "fk_frames", [](const PyRobot& self, const py::object& q) { return frames_of(self.robot, Doubles(q, "q")); },
-          py::arg("q"),
-          R"doc(Every frame: (n + 1, 4, 4) for q (n,), (N, n + 1, 4, 4) for q (N, n).
+          "fk_frames",
+          [](const PyRobot& self, const py::object& q, const py::object& out) {
+            return frames_of(self.robot, Doubles(q, "q"), out);
+          },
+          py::arg("q"), py::kw_only(), py::arg("out") = py::none(),
+          R"doc(Every frame: (n + 1, 4, 4) for q (n,), (N, n + 1, 4, 4) for q (N, n); `out` as in fk.
 
 frames[0] is the base frame after the base transform, frames[i] base_T_frame_i, frames[n] the
 flange; robot.fk(q) == frames[n] @ robot.tool.)doc")
       .def(
           "jacobian",
-          [](const PyRobot& self, const py::object& q) { return jacobians_of(self.robot, Doubles(q, "q")); },
-          py::arg("q"),
+          [](const PyRobot& self, const py::object& q, const py::object& out) {
+            return jacobians_of(self.robot, Doubles(q, "q"), out);
+          },
+          py::arg("q"), py::kw_only(), py::arg("out") = py::none(),
           R"doc(The geometric Jacobian at the tool point in the base frame: (6, n) for q (n,), (N, 6, n) for
-q (N, n). Rows: v_x, v_y, v_z (m per joint unit), w_x, w_y, w_z (rad per joint unit).)doc")
+q (N, n); `out` as in fk. Rows: v_x, v_y, v_z (m per joint unit), w_x, w_y, w_z (rad per joint unit).)doc")
       .def("__repr__",
            [](const PyRobot& self) {
              return fmt::format("dhik.Robot({}, dof={}, convention='{}')",

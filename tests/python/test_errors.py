@@ -28,6 +28,27 @@ def test_a_wrong_q_shape_names_both_shapes(method, q, given):
         getattr(ROBOT, method)(q)
 
 
+def test_a_wrong_out_array():
+    q = np.zeros((5, 6))
+    with pytest.raises(ValueError, match=r"out must be a C-contiguous, writeable float64 array of shape \(5, 4, 4\), got \(4, 4, 4\)"):
+        ROBOT.fk(q, out=np.empty((4, 4, 4)))
+    with pytest.raises(TypeError, match="out must be a float64 numpy array"):
+        ROBOT.fk(q, out=np.empty((5, 4, 4), dtype=np.float32))
+    with pytest.raises(TypeError, match="out must be a float64 numpy array"):
+        ROBOT.fk(q, out=[[0.0] * 4] * 4)
+    with pytest.raises(ValueError, match="not C-contiguous or read-only"):
+        ROBOT.fk(q, out=np.empty((5, 4, 4), order="F"))
+    read_only = np.empty((5, 4, 4))
+    read_only.flags.writeable = False
+    with pytest.raises(ValueError, match="not C-contiguous or read-only"):
+        ROBOT.fk(q, out=read_only)
+    buffer = np.zeros(200)
+    with pytest.raises(ValueError, match="out must not share memory with q"):
+        ROBOT.fk(buffer[:30].reshape(5, 6), out=buffer[10:90].reshape(5, 4, 4))
+    with pytest.raises(ValueError, match=r"shape \(6, 6\)"):
+        ROBOT.jacobian(q[0], out=np.empty((5, 6, 6)))
+
+
 def test_too_many_dimensions():
     with pytest.raises(ValueError, match="too many dimensions"):
         ROBOT.fk(np.zeros((1, 1, 1, 6)))

@@ -112,6 +112,18 @@ def test_any_layout_and_dtype_gives_the_same_poses():
     np.testing.assert_array_equal(robot.fk(unaligned), expected)
 
 
+def test_results_into_a_given_array(robot):
+    qs = random_q(robot, np.random.default_rng(16), 5)
+    n = robot.dof
+    for method, shape in (("fk", (5, 4, 4)), ("fk_frames", (5, n + 1, 4, 4)), ("jacobian", (5, 6, n))):
+        out = np.full(shape, np.nan)
+        assert getattr(robot, method)(qs, out=out) is out
+        np.testing.assert_array_equal(out, getattr(robot, method)(qs))
+        single = np.full(shape[1:], np.nan)
+        assert getattr(robot, method)(qs[0], out=single) is single
+        np.testing.assert_array_equal(single, out[0])
+
+
 def test_empty_batch():
     robot = dhik.Robot.load("ur5")
     assert robot.fk(np.zeros((0, 6))).shape == (0, 4, 4)
