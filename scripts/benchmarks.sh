@@ -16,4 +16,8 @@ mkdir -p "$out"
 "$b/bench/bench_paper" --trials 30 > "$out/paper_methods.txt"
 "$b/dhik" paper --threads 2 > "$out/paper.txt"
 "$b/dhik" paper --threads 1 > "$out/paper_1thread.txt"
+if [ -d "$b/python/dhik" ]; then  # the Python package against the C++ library, and PyKDL
+  PYTHONPATH="$b/python" "${DHIK_PYTHON:-/usr/bin/python3}" "$root/bench/python/bench_python.py" \
+    --out "$out/python.md" > /dev/null
+fi
 echo "results in $out" >&2
