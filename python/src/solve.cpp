@@ -346,15 +346,19 @@ std::string result_repr(const PyIkResult& self) {
   return s + ")";
 }
 
+/// A C-ordered array (an unpickled one is made so too).
+template <class T>
+using Array = py::array_t<T, py::array::c_style | py::array::forcecast>;
+
 /// What ik_batch returns: one entry per target, numpy arrays.
 struct BatchResult {
-  py::array_t<double> q;
-  py::array_t<std::uint8_t> status;
-  py::array_t<bool> ok;
-  py::array_t<std::int32_t> iterations, attempts;
-  py::array_t<double> position_error, orientation_error, time_us;
-  py::array_t<bool> within_limits;
-  py::array_t<std::uint8_t> input_error;
+  Array<double> q;
+  Array<std::uint8_t> status;
+  Array<bool> ok;
+  Array<std::int32_t> iterations, attempts;
+  Array<double> position_error, orientation_error, time_us;
+  Array<bool> within_limits;
+  Array<std::uint8_t> input_error;
 
   BatchResult(py::ssize_t count, py::ssize_t dof)
       : q({count, dof}),
@@ -410,16 +414,16 @@ struct BatchResult {
   static BatchResult from_state(const py::tuple& t) {
     if (t.size() != 10) throw py::value_error("not the state of a pickled dhik.BatchResult");
     BatchResult b;
-    b.q = t[0].cast<py::array_t<double>>();
-    b.status = t[1].cast<py::array_t<std::uint8_t>>();
-    b.ok = t[2].cast<py::array_t<bool>>();
-    b.iterations = t[3].cast<py::array_t<std::int32_t>>();
-    b.attempts = t[4].cast<py::array_t<std::int32_t>>();
-    b.position_error = t[5].cast<py::array_t<double>>();
-    b.orientation_error = t[6].cast<py::array_t<double>>();
-    b.time_us = t[7].cast<py::array_t<double>>();
-    b.within_limits = t[8].cast<py::array_t<bool>>();
-    b.input_error = t[9].cast<py::array_t<std::uint8_t>>();
+    b.q = t[0].cast<Array<double>>();
+    b.status = t[1].cast<Array<std::uint8_t>>();
+    b.ok = t[2].cast<Array<bool>>();
+    b.iterations = t[3].cast<Array<std::int32_t>>();
+    b.attempts = t[4].cast<Array<std::int32_t>>();
+    b.position_error = t[5].cast<Array<double>>();
+    b.orientation_error = t[6].cast<Array<double>>();
+    b.time_us = t[7].cast<Array<double>>();
+    b.within_limits = t[8].cast<Array<bool>>();
+    b.input_error = t[9].cast<Array<std::uint8_t>>();
     return b;
   }
 };
