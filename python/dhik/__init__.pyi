@@ -1,7 +1,7 @@
 # Type stubs of the dhik package (the compiled module dhik._dhik, re-exported by __init__.py).
 # SI units: metres and radians. A pose is a (4, 4) float64 array; batches add a leading dimension.
 import os
-from typing import Literal, Sequence, Tuple, TypedDict, Union
+from typing import Literal, Tuple, TypedDict, Union
 
 import numpy as np
 import numpy.typing as npt

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import dhik
-from conftest import cases, random_q, reference_fk
+from conftest import cases, random_q
 from test_ik import EXACT, quaternion_wxyz
 
 FIELDS = ["q", "status", "ok", "iterations", "attempts", "position_error", "orientation_error", "within_limits",

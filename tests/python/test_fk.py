@@ -1,7 +1,6 @@
 """FK, every frame and the Jacobian against the reference in conftest.py and published poses."""
 
 import numpy as np
-import pytest
 
 import dhik
 from conftest import BUILTINS, cases, random_q, reference_fk, reference_frames
