@@ -58,9 +58,11 @@ def targets_for(robot, n, seed=7):
 
 
 def ik_overhead(robot, targets, passes):
+    """Medians over the passes of: the C++ median, robot.ik's wall median, its time_us median, the
+    pass's (wall median - C++ median), and the pass's median of (wall - time_us) per call."""
     ts = list(targets)  # the (4, 4) views, made before any clock starts
     pc = time.perf_counter_ns
-    cpp, py, inside, outside = [], [], [], []
+    cpp, py, inside, overhead, outside = [], [], [], [], []
     wall = np.empty(len(ts))
     solve = np.empty(len(ts))
     for _ in range(passes):
@@ -73,8 +75,9 @@ def ik_overhead(robot, targets, passes):
             solve[i] = r.time_us
         py.append(float(np.median(wall)))
         inside.append(float(np.median(solve)))
+        overhead.append(py[-1] - cpp[-1])
         outside.append(float(np.median(wall - solve)))
-    return [statistics.median(v) for v in (cpp, py, inside, outside)]
+    return [statistics.median(v) for v in (cpp, py, inside, overhead, outside)]
 
 
 def timer_cost():
@@ -221,7 +224,7 @@ def kdl_compare(kdl, robot, targets, budget_s, seed):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--n", type=int, default=5000, help="targets per robot for robot.ik's overhead")
-    parser.add_argument("--passes", type=int, default=3, help="alternating passes for the overhead")
+    parser.add_argument("--passes", type=int, default=5, help="alternating passes for the overhead")
     parser.add_argument("--batch-n", type=int, default=20000, help="targets per batch")
     parser.add_argument("--fk-n", type=int, default=1_000_000, help="configurations per FK batch")
     parser.add_argument("--kdl-n", type=int, default=1000, help="targets per robot for the PyKDL comparison")
@@ -245,17 +248,18 @@ def main(argv=None):
          f"numpy {np.__version__}")
     emit(f"- date: {datetime.datetime.now(datetime.timezone.utc).strftime('%Y-%m-%d %H:%M UTC')}")
     emit(f"- time.perf_counter_ns() itself: {timer_cost():.3f} us a pair (inside the Python figures)")
+    emit("- load average at the start (1, 5, 15 min): " + ", ".join(f"{x:.2f}" for x in os.getloadavg()))
     emit()
 
-    emit(f"### robot.ik against the C++ solve (N = {args.n} targets per robot, {args.passes} alternating passes, "
-         "median of the passes' medians, us)")
+    emit(f"### robot.ik against the C++ solve (N = {args.n} targets per robot, {args.passes} alternating passes; "
+         "medians of the passes' medians, us)")
     emit()
     emit("| robot | C++ solve (bench_ik's timing) | robot.ik wall | IkResult.time_us | overhead: wall - C++ | "
-         "median of wall - time_us |")
+         "per call: wall - time_us |")
     emit("|---|--:|--:|--:|--:|--:|")
     for robot in robots:
-        cpp, py, inside, outside = ik_overhead(robot, targets_for(robot, args.n), args.passes)
-        emit(f"| {robot.name} | {cpp:.2f} | {py:.2f} | {inside:.2f} | {py - cpp:+.2f} | {outside:.2f} |")
+        cpp, py, inside, overhead, outside = ik_overhead(robot, targets_for(robot, args.n), args.passes)
+        emit(f"| {robot.name} | {cpp:.2f} | {py:.2f} | {inside:.2f} | {overhead:+.2f} | {outside:.2f} |")
     emit()
 
     threads = sorted({1, os.cpu_count() or 1})
@@ -308,6 +312,8 @@ def main(argv=None):
         emit(f"KDL chains: FK agrees with dhik's on 100 random q, worst entry: {', '.join(chains)}. "
              "Success for both: dhik's FK of the returned q within 1e-6 m and 1e-6 rad, q within the limits "
              "(1e-9); the KDL loop converts and judges in Python, as a Python user has to.")
+    emit()
+    emit("- load average at the end (1, 5, 15 min): " + ", ".join(f"{x:.2f}" for x in os.getloadavg()))
     if args.out:
         with open(args.out, "w") as f:
             f.write("\n".join(lines) + "\n")
