@@ -18,7 +18,9 @@ nothing but that the KDL chains agree with dhik's FK.
 3. robot.fk on (N, n): poses per second on one core (fk does not use threads), against a C++ loop
    of dhik::fk on the same q writing into a buffer made beforehand; robot.fk(q) allocates its
    (N, 4, 4) result (first-touch page faults included), robot.fk(q, out=buffer) writes into one
-   made beforehand as the C++ loop does. Goal: at least 5 million poses per second.
+   made beforehand as the C++ loop does. Wall time, and the calling thread's CPU time
+   (time.thread_time: what one core spends, whatever else the machine runs). Goal: at least 5
+   million poses per second on one core.
 4. PyKDL (python3-pykdl), ChainIkSolverPos_LMA from Python on the same targets, beside robot.ik:
    the chain built from the D-H table as bench/kdl_compare.cpp builds it, unit weights, eps
    1e-6, maxiter 500; restarts from random q within the limits until success or the 5 ms budget,
@@ -106,19 +108,26 @@ def batch_throughput(robot, targets, threads, runs):
 
 
 def fk_throughput(robot, qs, runs):
-    cpp, py, into = [], [], []
+    """Poses per second of wall time and per second of this thread's CPU time (user + system: the
+    page faults of a fresh result count), for the C++ loop, robot.fk(q) and robot.fk(q, out=)."""
+    wall = {"cpp": [], "py": [], "into": []}
+    cpu = {"cpp": [], "py": [], "into": []}
     out = np.zeros((len(qs), 4, 4))  # touched before any clock starts, as the C++ side's buffer
+    calls = {
+        "cpp": lambda: _bench.fk_seconds(robot, qs),
+        "py": lambda: robot.fk(qs),
+        "into": lambda: robot.fk(qs, out=out),
+    }
     for _ in range(runs):
-        cpp.append(_bench.fk_seconds(robot, qs))
-        t0 = time.perf_counter()
-        poses = robot.fk(qs)
-        py.append(time.perf_counter() - t0)
-        assert poses.shape == (len(qs), 4, 4)
-        del poses
-        t0 = time.perf_counter()
-        robot.fk(qs, out=out)
-        into.append(time.perf_counter() - t0)
-    return [len(qs) / statistics.median(v) for v in (cpp, py, into)]
+        for key, call in calls.items():
+            w0, c0 = time.perf_counter(), time.thread_time()
+            result = call()
+            c1, w1 = time.thread_time(), time.perf_counter()
+            del result
+            wall[key].append(w1 - w0)
+            cpu[key].append(c1 - c0)
+    n = len(qs)
+    return {k: (n / statistics.median(wall[k]), n / statistics.median(cpu[k])) for k in calls}
 
 
 # ---------------------------------------------------------------------------------------------
@@ -275,16 +284,17 @@ def main(argv=None):
             emit(f"| {robot.name} | {t} | {cpp:,.0f} | {py:,.0f} | {py / cpp:.3f} |")
     emit()
 
-    emit(f"### robot.fk on (N, n), N = {args.fk_n:,} (one core, {args.runs} alternating runs, medians)")
+    emit(f"### robot.fk on (N, n), N = {args.fk_n:,} (one core, {args.runs} alternating runs, medians; "
+         "millions of poses per second of wall time / of the thread's CPU time)")
     emit()
-    emit("| robot | C++ dhik::fk loop, poses/s | robot.fk(q), poses/s | robot.fk(q, out=buffer), poses/s | "
-         "Python / C++ | with out= / C++ |")
+    emit("| robot | C++ dhik::fk loop | robot.fk(q) | robot.fk(q, out=buffer) | Python / C++ (CPU) | "
+         "with out= / C++ (CPU) |")
     emit("|---|--:|--:|--:|--:|--:|")
     for robot in robots:
         qs = robot.random_configurations(args.fk_n, 3)
-        cpp, py, into = fk_throughput(robot, qs, args.runs)
-        emit(f"| {robot.name} | {cpp / 1e6:.2f} M | {py / 1e6:.2f} M | {into / 1e6:.2f} M | {py / cpp:.3f} | "
-             f"{into / cpp:.3f} |")
+        r = fk_throughput(robot, qs, args.runs)
+        cells = " | ".join(f"{r[k][0] / 1e6:.2f} / {r[k][1] / 1e6:.2f}" for k in ("cpp", "py", "into"))
+        emit(f"| {robot.name} | {cells} | {r['py'][1] / r['cpp'][1]:.3f} | {r['into'][1] / r['cpp'][1]:.3f} |")
     emit()
 
     try:
