@@ -204,3 +204,49 @@ def test_pickled_state_is_checked():
         dhik.Robot.__new__(dhik.Robot).__setstate__((2,))
     with pytest.raises((ValueError, TypeError, RuntimeError)):
         dhik.Robot.__new__(dhik.Robot).__setstate__((1, b"x", b"", "standard", "m", "rad", np.eye(4), np.eye(4), []))
+
+
+GARBAGE = [
+    None, True, 0, -1, 2**70, -(2**70), 1.5, float("nan"), float("inf"), 1j, "", "ur5", b"\xff", [], [[]], [1, [2]],
+    {}, object(), np.zeros(0), np.zeros((0, 0)), np.zeros((0, 4, 4)), np.zeros((0, 7)), np.full(6, np.nan),
+    np.full((4, 4), np.inf), np.zeros((2, 2, 2, 2)), np.array(["x"] * 6), np.zeros(6, dtype=object),
+    np.zeros(6, dtype=complex), np.zeros((3, 6), dtype=np.float32)[:, ::2], np.broadcast_to(np.eye(4), (3, 4, 4)),
+    np.eye(4)[::-1], np.full(7, 1e308), (np.zeros(3), np.zeros(4)), ([0, 0, 0], [1, 0, 0]), (1, 2),
+]
+ALLOWED = (TypeError, ValueError, OverflowError, MemoryError)
+
+
+# record_trace takes any object's truth value, as `if` does: numpy warns about an empty array's.
+@pytest.mark.filterwarnings("ignore:The truth value of an empty array:DeprecationWarning")
+def test_garbage_anywhere_raises_a_python_error_or_answers():
+    calls = [
+        lambda g: ROBOT.fk(g),
+        lambda g: ROBOT.fk_frames(g),
+        lambda g: ROBOT.jacobian(g),
+        lambda g: ROBOT.within_limits(g),
+        lambda g: ROBOT.ik(g),
+        lambda g: ROBOT.ik(T, g),
+        lambda g: ROBOT.ik_batch(g),
+        lambda g: ROBOT.ik_batch(np.tile(T, (2, 1, 1)), g),
+        lambda g: ROBOT.random_configurations(g),
+        lambda g: ROBOT.fk(np.zeros(6), out=g),
+        lambda g: dhik.Robot.load(g),
+        lambda g: dhik.Robot.from_yaml(g),
+        lambda g: dhik.batch_random_seed(g, 1),
+    ]
+    keywords = ["tol", "angle_tol", "budget_ms", "max_iterations", "weights", "seed", "solver", "record_trace",
+                "threads", "candidates", "attenuation", "paper_tol"]
+    for g in GARBAGE:
+        for call in calls:
+            try:
+                call(g)
+            except ALLOWED:
+                pass
+        for k in keywords:
+            for method in (ROBOT.ik, ROBOT.ik_batch):
+                target = T if method is ROBOT.ik else np.tile(T, (2, 1, 1))
+                try:
+                    r = method(target, **{k: g}, max_iterations=50) if k != "max_iterations" else method(target, **{k: g})
+                except ALLOWED:
+                    continue
+                assert r is not None
