@@ -1,9 +1,10 @@
 """FK, every frame and the Jacobian against the reference in conftest.py and published poses."""
 
 import numpy as np
+import pytest
 
 import dhik
-from conftest import BUILTINS, cases, random_q, reference_fk, reference_frames
+from conftest import BUILTINS, cases, random_q, reference_fk, reference_frames, rot_x, rot_z, trans
 
 
 def test_builtins_are_listed():
@@ -138,3 +139,35 @@ def test_non_finite_q_gives_non_finite_poses():
     q[2] = np.inf
     assert not np.isfinite(robot.fk(q)).all()
     np.testing.assert_allclose(robot.fk(np.full(6, 1e300)).shape, (4, 4))  # huge angles: no crash
+
+
+@pytest.mark.parametrize("convention", ["standard", "modified"])
+def test_base_tool_and_a_prismatic_joint_against_the_reference(convention):
+    robot = dhik.Robot.from_yaml(f"""
+name: mixed
+convention: {convention}
+units: {{length: mm, angle: deg}}
+base: {{xyz: [100, -50, 300], abc: [30, -20, 10]}}
+tool: {{xyz: [0, 10, 120], abc: [0, 90, 0]}}
+joints:
+  - {{type: revolute, a: 50, alpha: -90, d: 400, theta: 10, limits: [-170, 170]}}
+  - {{type: prismatic, a: 0, alpha: 90, d: 100, theta: 90, limits: [0, 500]}}
+  - {{type: revolute, a: 300, alpha: 0, d: 0, theta: -90}}
+  - {{type: revolute, a: 0, alpha: 45, d: 80, theta: 0, limits: [-120, 120]}}
+""")
+    assert robot.joint_types == ["revolute", "prismatic", "revolute", "revolute"]
+
+    def rot_y(t):
+        c, s = np.cos(t), np.sin(t)
+        return np.array([[c, 0, s, 0], [0, 1, 0, 0], [-s, 0, c, 0], [0, 0, 0, 1.0]])
+
+    # xyz then A, B, C: R = RotZ(A) RotY(B) RotX(C), in SI
+    d = np.radians
+    base = trans(0.1, -0.05, 0.3) @ rot_z(d(30)) @ rot_y(d(-20)) @ rot_x(d(10))
+    tool = trans(0, 0.01, 0.12) @ rot_y(d(90))
+    np.testing.assert_allclose(robot.base, base, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(robot.tool, tool, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(robot.dh_table()[1], [0, d(90), 0.1, d(90)], rtol=0, atol=1e-15)
+    for q in random_q(robot, np.random.default_rng(17), cases(30)):
+        np.testing.assert_allclose(robot.fk(q), reference_fk(robot, q), rtol=0, atol=1e-12)
+        np.testing.assert_allclose(robot.fk_frames(q), reference_frames(robot, q), rtol=0, atol=1e-12)
