@@ -18,9 +18,8 @@ nothing but that the KDL chains agree with dhik's FK.
 3. robot.fk on (N, n): poses per second on one core (fk does not use threads), against a C++ loop
    of dhik::fk on the same q writing into a buffer made beforehand; robot.fk(q) allocates its
    (N, 4, 4) result (first-touch page faults included), robot.fk(q, out=buffer) writes into one
-   made beforehand as the C++ loop does. Wall time, and the calling thread's CPU time
-   (time.thread_time: what one core spends, whatever else the machine runs). Goal: at least 5
-   million poses per second on one core.
+   made beforehand as the C++ loop does. From the median run and from the fastest (the least
+   disturbed by other work on a shared machine). Goal: at least 5 million poses per second.
 4. PyKDL (python3-pykdl), ChainIkSolverPos_LMA from Python on the same targets, beside robot.ik:
    the chain built from the D-H table as bench/kdl_compare.cpp builds it, unit weights, eps
    1e-6, maxiter 500; restarts from random q within the limits until success or the 5 ms budget,
@@ -108,10 +107,10 @@ def batch_throughput(robot, targets, threads, runs):
 
 
 def fk_throughput(robot, qs, runs):
-    """Poses per second of wall time and per second of this thread's CPU time (user + system: the
-    page faults of a fresh result count), for the C++ loop, robot.fk(q) and robot.fk(q, out=)."""
-    wall = {"cpp": [], "py": [], "into": []}
-    cpu = {"cpp": [], "py": [], "into": []}
+    """Poses per second, (from the median run, from the fastest run), for the C++ loop, robot.fk(q)
+    and robot.fk(q, out=), the three taking turns. The fastest run is the one least disturbed by
+    whatever else the machine runs (as timeit takes the minimum)."""
+    times = {"cpp": [], "py": [], "into": []}
     out = np.zeros((len(qs), 4, 4))  # touched before any clock starts, as the C++ side's buffer
     calls = {
         "cpp": lambda: _bench.fk_seconds(robot, qs),
@@ -120,14 +119,12 @@ def fk_throughput(robot, qs, runs):
     }
     for _ in range(runs):
         for key, call in calls.items():
-            w0, c0 = time.perf_counter(), time.thread_time()
+            t0 = time.perf_counter()
             result = call()
-            c1, w1 = time.thread_time(), time.perf_counter()
+            times[key].append(time.perf_counter() - t0)
             del result
-            wall[key].append(w1 - w0)
-            cpu[key].append(c1 - c0)
     n = len(qs)
-    return {k: (n / statistics.median(wall[k]), n / statistics.median(cpu[k])) for k in calls}
+    return {k: (n / statistics.median(v), n / min(v)) for k, v in times.items()}
 
 
 # ---------------------------------------------------------------------------------------------
@@ -237,7 +234,8 @@ def main(argv=None):
     parser.add_argument("--batch-n", type=int, default=20000, help="targets per batch")
     parser.add_argument("--fk-n", type=int, default=1_000_000, help="configurations per FK batch")
     parser.add_argument("--kdl-n", type=int, default=1000, help="targets per robot for the PyKDL comparison")
-    parser.add_argument("--runs", type=int, default=5, help="alternating runs for batches and FK")
+    parser.add_argument("--runs", type=int, default=5, help="alternating runs for batches")
+    parser.add_argument("--fk-runs", type=int, default=15, help="runs of each FK variant")
     parser.add_argument("--robots", default=",".join(ROBOTS))
     parser.add_argument("--out", help="also write the Markdown here")
     args = parser.parse_args(argv)
@@ -284,17 +282,17 @@ def main(argv=None):
             emit(f"| {robot.name} | {t} | {cpp:,.0f} | {py:,.0f} | {py / cpp:.3f} |")
     emit()
 
-    emit(f"### robot.fk on (N, n), N = {args.fk_n:,} (one core, {args.runs} alternating runs, medians; "
-         "millions of poses per second of wall time / of the thread's CPU time)")
+    emit(f"### robot.fk on (N, n), N = {args.fk_n:,} (one core, {args.fk_runs} runs taking turns; millions of "
+         "poses per second: median run / fastest run)")
     emit()
-    emit("| robot | C++ dhik::fk loop | robot.fk(q) | robot.fk(q, out=buffer) | Python / C++ (CPU) | "
-         "with out= / C++ (CPU) |")
+    emit("| robot | C++ dhik::fk loop | robot.fk(q) | robot.fk(q, out=buffer) | Python / C++ (median) | "
+         "with out= / C++ (median) |")
     emit("|---|--:|--:|--:|--:|--:|")
     for robot in robots:
         qs = robot.random_configurations(args.fk_n, 3)
-        r = fk_throughput(robot, qs, args.runs)
+        r = fk_throughput(robot, qs, args.fk_runs)
         cells = " | ".join(f"{r[k][0] / 1e6:.2f} / {r[k][1] / 1e6:.2f}" for k in ("cpp", "py", "into"))
-        emit(f"| {robot.name} | {cells} | {r['py'][1] / r['cpp'][1]:.3f} | {r['into'][1] / r['cpp'][1]:.3f} |")
+        emit(f"| {robot.name} | {cells} | {r['py'][0] / r['cpp'][0]:.3f} | {r['into'][0] / r['cpp'][0]:.3f} |")
     emit()
 
     try:

@@ -86,21 +86,20 @@ void bind_bench(py::module_& bench) {
           "Solves the batch once; its wall time, s.");
   bench.def(
       "fk_seconds",
-      [](const PyRobot& self, const py::object& q_obj) {
-        const Doubles q(q_obj, "q");
+      [](const PyRobot& self, const py::array_t<double, py::array::c_style | py::array::forcecast>& q) {
         const auto n = static_cast<py::ssize_t>(self.robot.dof());
-        if (q.ndim() != 2 || q.shape(1) != n) q.shape_error(fmt::format("(N, {})", n));
-        std::vector<JointVector> qs(static_cast<std::size_t>(q.shape(0)), JointVector(n));
-        for (py::ssize_t i = 0; i < q.shape(0); ++i)
-          for (py::ssize_t j = 0; j < n; ++j) qs[static_cast<std::size_t>(i)][j] = q(i, j);
-        std::vector<double> poses(16 * qs.size());
+        if (q.ndim() != 2 || q.shape(1) != n) throw py::value_error(fmt::format("q must have shape (N, {})", n));
+        const double* rows = q.data();
+        std::vector<double> poses(static_cast<std::size_t>(16 * q.shape(0)));  // touched here, before the clock
         py::gil_scoped_release release;
         const auto t0 = Clock::now();
-        for (std::size_t i = 0; i < qs.size(); ++i) write_pose(fk(self.robot, qs[i]), poses.data() + 16 * i);
+        for (py::ssize_t i = 0; i < q.shape(0); ++i)
+          write_pose(fk(self.robot, Eigen::Map<const Eigen::VectorXd>(rows + n * i, n)), poses.data() + 16 * i);
         const double s = std::chrono::duration<double>(Clock::now() - t0).count();
         return poses.empty() || poses[0] == poses[0] ? s : -s;  // the poses are used
       },
-      py::arg("robot"), py::arg("q"), "Wall time (s) of dhik::fk over the rows of q, poses written to a C++ buffer.");
+      py::arg("robot"), py::arg("q"),
+      "Wall time (s) of dhik::fk over the rows of q (C-ordered), each pose written to a buffer made beforehand.");
 }
 
 }  // namespace dhik::python
