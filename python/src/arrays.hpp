@@ -18,6 +18,14 @@ namespace dhik::python {
 
 namespace py = pybind11;
 
+/// numpy's spelling of a shape: "(3,)", "(10, 4, 4)".
+template <class Dims>
+std::string shape_text(const Dims& dims, std::size_t ndim) {
+  std::string s = "(";
+  for (std::size_t k = 0; k < ndim; ++k) s += fmt::format("{}{}", k ? ", " : "", dims[k]);
+  return s + (ndim == 1 ? ",)" : ")");
+}
+
 /// A read-only view of an array-like of real numbers as float64, up to 3 dimensions. The
 /// conversion happens once, holding the GIL; reading (operator()) needs no GIL, so a view may be
 /// read by a batch's threads while Python runs on. The source array is kept alive by the view.
@@ -71,9 +79,7 @@ class Doubles {
 
   /// "(3,)", "(10, 4, 4)": numpy's spelling of the shape.
   [[nodiscard]] std::string shape_text() const {
-    std::string s = "(";
-    for (py::ssize_t k = 0; k < keep_.ndim(); ++k) s += fmt::format("{}{}", k ? ", " : "", keep_.shape(k));
-    return s + (keep_.ndim() == 1 ? ",)" : ")");
+    return python::shape_text(keep_.shape(), static_cast<std::size_t>(keep_.ndim()));
   }
   [[nodiscard]] const char* what() const noexcept { return what_; }
 

@@ -46,22 +46,17 @@ void for_each_row(py::ssize_t count, F f) {
 /// The array a kinematics call writes: `out` when one is given (float64, C-contiguous, writeable,
 /// of exactly this shape, not overlapping q), else a new one.
 py::array_t<double> output_array(const py::object& out, const std::vector<py::ssize_t>& shape, const Doubles& q) {
-  std::string expected = "(";
-  for (std::size_t k = 0; k < shape.size(); ++k) expected += fmt::format("{}{}", k ? ", " : "", shape[k]);
-  expected += ")";
   if (out.is_none()) return py::array_t<double>(shape);
   if (!py::array_t<double>::check_(out))
-    throw py::type_error(fmt::format("out must be a float64 numpy array of shape {}", expected));
+    throw py::type_error(fmt::format("out must be a float64 numpy array of shape {}", shape_text(shape, shape.size())));
   auto a = py::reinterpret_borrow<py::array_t<double>>(out);
   const bool same_shape =
       static_cast<std::size_t>(a.ndim()) == shape.size() && std::equal(shape.begin(), shape.end(), a.shape());
-  if (!same_shape || !(a.flags() & py::array::c_style) || !a.writeable()) {
-    std::string given = "(";
-    for (py::ssize_t k = 0; k < a.ndim(); ++k) given += fmt::format("{}{}", k ? ", " : "", a.shape(k));
-    throw py::value_error(fmt::format("out must be a C-contiguous, writeable float64 array of shape {}, got {}{}{}",
-                                      expected, given, a.ndim() == 1 ? ",)" : ")",
+  if (!same_shape || !(a.flags() & py::array::c_style) || !a.writeable())
+    throw py::value_error(fmt::format("out must be a C-contiguous, writeable float64 array of shape {}, got {}{}",
+                                      shape_text(shape, shape.size()),
+                                      shape_text(a.shape(), static_cast<std::size_t>(a.ndim())),
                                       same_shape ? " (not C-contiguous or read-only)" : ""));
-  }
   const auto* lo = reinterpret_cast<const char*>(a.data());
   const auto [q_lo, q_hi] = q.byte_range();
   if (q.size() > 0 && a.size() > 0 && q_lo < lo + a.nbytes() && lo < q_hi)
