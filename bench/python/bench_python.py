@@ -18,8 +18,9 @@ nothing but that the KDL chains agree with dhik's FK.
 3. robot.fk on (N, n): poses per second on one core (fk does not use threads), against a C++ loop
    of dhik::fk on the same q writing into a buffer made beforehand; robot.fk(q) allocates its
    (N, 4, 4) result (first-touch page faults included), robot.fk(q, out=buffer) writes into one
-   made beforehand as the C++ loop does. From the median run and from the fastest (the least
-   disturbed by other work on a shared machine). Goal: at least 5 million poses per second.
+   made beforehand as the C++ loop does. Per second of the thread's CPU time (one core's speed,
+   as Google Benchmark's CPU column) and of wall time. Goal: at least 5 million poses per second
+   on one core.
 4. PyKDL (python3-pykdl), ChainIkSolverPos_LMA from Python on the same targets, beside robot.ik:
    the chain built from the D-H table as bench/kdl_compare.cpp builds it, unit weights, eps
    1e-6, maxiter 500; restarts from random q within the limits until success or the 5 ms budget,
@@ -107,24 +108,31 @@ def batch_throughput(robot, targets, threads, runs):
 
 
 def fk_throughput(robot, qs, runs):
-    """Poses per second, (from the median run, from the fastest run), for the C++ loop, robot.fk(q)
-    and robot.fk(q, out=), the three taking turns. The fastest run is the one least disturbed by
-    whatever else the machine runs (as timeit takes the minimum)."""
-    times = {"cpp": [], "py": [], "into": []}
+    """Poses per second of wall time and per second of the calling thread's CPU time (user and
+    system: a fresh result's page faults count; what Google Benchmark calls CPU), medians over
+    the runs, for the C++ loop, robot.fk(q) and robot.fk(q, out=), taking turns. On a shared
+    machine the CPU figure is the one core's speed; the wall figure also holds the time other
+    programs had the core."""
+    wall = {"cpp": [], "py": [], "into": []}
+    cpu = {"cpp": [], "py": [], "into": []}
     out = np.zeros((len(qs), 4, 4))  # touched before any clock starts, as the C++ side's buffer
     calls = {
-        "cpp": lambda: _bench.fk_seconds(robot, qs),
+        "cpp": lambda: _bench.fk_seconds(robot, qs),  # (wall, CPU) of its loop
         "py": lambda: robot.fk(qs),
         "into": lambda: robot.fk(qs, out=out),
     }
     for _ in range(runs):
         for key, call in calls.items():
-            t0 = time.perf_counter()
+            w0, c0 = time.perf_counter(), time.thread_time()
             result = call()
-            times[key].append(time.perf_counter() - t0)
+            c1, w1 = time.thread_time(), time.perf_counter()
+            if key == "cpp":  # the C++ side times its loop alone, not the making of its buffer
+                w0, w1, c0, c1 = 0.0, result[0], 0.0, result[1]
+            wall[key].append(w1 - w0)
+            cpu[key].append(c1 - c0)
             del result
     n = len(qs)
-    return {k: (n / statistics.median(v), n / min(v)) for k, v in times.items()}
+    return {k: (n / statistics.median(wall[k]), n / statistics.median(cpu[k])) for k in calls}
 
 
 # ---------------------------------------------------------------------------------------------
@@ -235,7 +243,7 @@ def main(argv=None):
     parser.add_argument("--fk-n", type=int, default=1_000_000, help="configurations per FK batch")
     parser.add_argument("--kdl-n", type=int, default=1000, help="targets per robot for the PyKDL comparison")
     parser.add_argument("--runs", type=int, default=5, help="alternating runs for batches")
-    parser.add_argument("--fk-runs", type=int, default=15, help="runs of each FK variant")
+    parser.add_argument("--fk-runs", type=int, default=9, help="runs of each FK variant")
     parser.add_argument("--robots", default=",".join(ROBOTS))
     parser.add_argument("--out", help="also write the Markdown here")
     args = parser.parse_args(argv)
@@ -282,17 +290,17 @@ def main(argv=None):
             emit(f"| {robot.name} | {t} | {cpp:,.0f} | {py:,.0f} | {py / cpp:.3f} |")
     emit()
 
-    emit(f"### robot.fk on (N, n), N = {args.fk_n:,} (one core, {args.fk_runs} runs taking turns; millions of "
-         "poses per second: median run / fastest run)")
+    emit(f"### robot.fk on (N, n), N = {args.fk_n:,} (one thread, {args.fk_runs} runs taking turns, medians; "
+         "millions of poses per second of CPU time / of wall time)")
     emit()
-    emit("| robot | C++ dhik::fk loop | robot.fk(q) | robot.fk(q, out=buffer) | Python / C++ (median) | "
-         "with out= / C++ (median) |")
+    emit("| robot | C++ dhik::fk loop | robot.fk(q) | robot.fk(q, out=buffer) | Python / C++ (CPU) | "
+         "with out= / C++ (CPU) |")
     emit("|---|--:|--:|--:|--:|--:|")
     for robot in robots:
         qs = robot.random_configurations(args.fk_n, 3)
         r = fk_throughput(robot, qs, args.fk_runs)
-        cells = " | ".join(f"{r[k][0] / 1e6:.2f} / {r[k][1] / 1e6:.2f}" for k in ("cpp", "py", "into"))
-        emit(f"| {robot.name} | {cells} | {r['py'][0] / r['cpp'][0]:.3f} | {r['into'][0] / r['cpp'][0]:.3f} |")
+        cells = " | ".join(f"{r[k][1] / 1e6:.2f} / {r[k][0] / 1e6:.2f}" for k in ("cpp", "py", "into"))
+        emit(f"| {robot.name} | {cells} | {r['py'][1] / r['cpp'][1]:.3f} | {r['into'][1] / r['cpp'][1]:.3f} |")
     emit()
 
     try:

@@ -3,7 +3,11 @@
 // solve_batch's wall time, and an FK loop. Not part of the API.
 #include <fmt/format.h>
 
+#include <pybind11/stl.h>
+#include <time.h>
+
 #include <chrono>
+#include <utility>
 
 #include "arrays.hpp"
 #include "bindings.hpp"
@@ -12,6 +16,12 @@ namespace dhik::python {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 std::vector<Transform> read_targets(const Doubles& t) {
   if (t.ndim() != 3 || t.shape(1) != 4 || t.shape(2) != 4) t.shape_error("(N, 4, 4)");
@@ -92,14 +102,17 @@ void bind_bench(py::module_& bench) {
         const double* rows = q.data();
         std::vector<double> poses(static_cast<std::size_t>(16 * q.shape(0)));  // touched here, before the clock
         py::gil_scoped_release release;
+        const double c0 = thread_cpu_seconds();
         const auto t0 = Clock::now();
         for (py::ssize_t i = 0; i < q.shape(0); ++i)
           write_pose(fk(self.robot, Eigen::Map<const Eigen::VectorXd>(rows + n * i, n)), poses.data() + 16 * i);
-        const double s = std::chrono::duration<double>(Clock::now() - t0).count();
-        return poses.empty() || poses[0] == poses[0] ? s : -s;  // the poses are used
+        const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+        const double cpu = thread_cpu_seconds() - c0;
+        return std::make_pair(poses.empty() || poses[0] == poses[0] ? wall : -wall, cpu);  // the poses are used
       },
       py::arg("robot"), py::arg("q"),
-      "Wall time (s) of dhik::fk over the rows of q (C-ordered), each pose written to a buffer made beforehand.");
+      "(wall, CPU) seconds of dhik::fk over the rows of q (C-ordered), each pose written to a buffer made "
+      "beforehand; CPU: this thread's (CLOCK_THREAD_CPUTIME_ID), as time.thread_time() measures.");
 }
 
 }  // namespace dhik::python
