@@ -93,6 +93,8 @@ def timer_cost():
 
 
 def batch_throughput(robot, targets, threads, runs):
+    """Solves per second (medians over the runs) of the C++ BatchSolver and of ik_batch, and the
+    median over the runs of each run's Python / C++ throughput (the two are adjacent in time)."""
     timer = _bench.BatchTimer(robot, targets, threads, 0)
     timer.run()  # warm-up, both sides: threads started, workspaces used once
     robot.ik_batch(targets, threads=threads, seed=0)
@@ -104,7 +106,7 @@ def batch_throughput(robot, targets, threads, runs):
         py.append(time.perf_counter() - t0)
         assert len(r) == len(targets)
     n = len(targets)
-    return n / statistics.median(cpp), n / statistics.median(py)
+    return n / statistics.median(cpp), n / statistics.median(py), statistics.median(c / p for c, p in zip(cpp, py))
 
 
 def fk_throughput(robot, qs, runs):
@@ -242,7 +244,7 @@ def main(argv=None):
     parser.add_argument("--batch-n", type=int, default=20000, help="targets per batch")
     parser.add_argument("--fk-n", type=int, default=1_000_000, help="configurations per FK batch")
     parser.add_argument("--kdl-n", type=int, default=1000, help="targets per robot for the PyKDL comparison")
-    parser.add_argument("--runs", type=int, default=5, help="alternating runs for batches")
+    parser.add_argument("--runs", type=int, default=9, help="alternating runs for batches")
     parser.add_argument("--fk-runs", type=int, default=9, help="runs of each FK variant")
     parser.add_argument("--robots", default=",".join(ROBOTS))
     parser.add_argument("--out", help="also write the Markdown here")
@@ -279,15 +281,15 @@ def main(argv=None):
 
     threads = sorted({1, os.cpu_count() or 1})
     emit(f"### robot.ik_batch against dhik::BatchSolver (N = {args.batch_n}, same targets and seeds, "
-         f"{args.runs} alternating runs after a warm-up, medians)")
+         f"{args.runs} alternating runs after a warm-up; medians, and the median of each run's ratio)")
     emit()
-    emit("| robot | threads | C++ solves/s | Python solves/s | Python / C++ |")
+    emit("| robot | threads | C++ solves/s | Python solves/s | Python / C++, paired runs |")
     emit("|---|--:|--:|--:|--:|")
     for robot in robots:
         targets = targets_for(robot, args.batch_n)
         for t in threads:
-            cpp, py = batch_throughput(robot, targets, t, args.runs)
-            emit(f"| {robot.name} | {t} | {cpp:,.0f} | {py:,.0f} | {py / cpp:.3f} |")
+            cpp, py, ratio = batch_throughput(robot, targets, t, args.runs)
+            emit(f"| {robot.name} | {t} | {cpp:,.0f} | {py:,.0f} | {ratio:.3f} |")
     emit()
 
     emit(f"### robot.fk on (N, n), N = {args.fk_n:,} (one thread, {args.fk_runs} runs taking turns, medians; "
