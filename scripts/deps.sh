@@ -9,6 +9,7 @@ packages=(
   liborocos-kdl-dev
   clang-14 libclang-rt-14-dev clang-format
   librsvg2-bin chromium  # the README's pictures (rsvg-convert); the browser tests of dhik view
+  python3-dev python3-numpy python3-pytest pybind11-dev python3-dask python3-distributed python3-pykdl
 )
 # Node.js and npm bundle dhik view's page (esbuild, three.js) and drive the browser tests; Debian's
 # only where the commands are missing, so that a Node.js installed otherwise is left alone.

@@ -130,3 +130,8 @@ foreach(config Release Debug)
   set_tests_properties(consumer.${config}.build PROPERTIES FIXTURES_REQUIRED configured.${config} FIXTURES_SETUP built.${config} TIMEOUT 300)
   set_tests_properties(consumer.${config}.run PROPERTIES FIXTURES_REQUIRED built.${config} PASS_REGULAR_EXPRESSION "every contract holds")
 endforeach()
+
+# The Python package: pytest files and the Python examples (tests/python/CMakeLists.txt).
+if(DHIK_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
