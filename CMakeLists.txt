@@ -30,6 +30,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(fmt REQUIRED)
 find_package(Threads REQUIRED)
 find_package(nlohmann_json REQUIRED)
+find_package(tinyxml2 REQUIRED)  # URDF (libtinyxml2-dev; Debian 12 ships its CMake config)
 
 if(DHIK_SANITIZE)
   add_compile_options(-fsanitize=${DHIK_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)

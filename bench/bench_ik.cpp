@@ -3,6 +3,7 @@
 // success = 1e-6 m and 1e-6 rad with q inside the limits; 5 ms budget. Then batch throughput on
 // 1 and on all cores.
 //   build/bench/bench_ik [--n 10000] [--robots puma560,ur5,iiwa7,panda,stanford] [--budget-ms 5]
+//                        [--urdf tests/data/urdf/iiwa7.urdf,...]   (URDF robots: root to the one tip, m-rad)
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -11,6 +12,8 @@
 #include <numeric>
 #include <sstream>
 #include <thread>
+
+#include <filesystem>
 
 #include "bench_common.hpp"
 #include "dhik/dhik.hpp"
@@ -26,6 +29,11 @@ struct Args {
   dhik::LmOptions lm;
 };
 
+/// A row's name: the robot's, or a URDF file's name.
+std::string label(const std::string& robot) {
+  return dhik::io::is_urdf_path(robot) ? std::filesystem::path(robot).filename().string() : robot;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) try {
@@ -36,6 +44,9 @@ int main(int argc, char** argv) try {
   app.add_option("--seed", args.seed, "Seed of the targets");
   app.add_flag("!--no-batch", args.batch, "Skip the batch throughput part");
   dhik::bench::add_robots_option(app, args.robots);
+  std::vector<std::string> urdf;
+  app.add_option("--urdf", urdf, "URDF files to add as rows (comma-separated; root link to the one tip)")
+      ->delimiter(',');
   app.add_option("--c0", args.lm.damping_initial, "LM: initial damping multiplier");
   app.add_option("--down", args.lm.damping_decrease, "LM: damping factor after an accepted step");
   app.add_option("--up", args.lm.damping_increase, "LM: damping factor after a rejected step");
@@ -47,10 +58,11 @@ int main(int argc, char** argv) try {
   app.add_flag("!--first-wins", args.lm.deterministic, "LM racing: the first converged attempt wins");
   app.add_option("--centring", args.lm.centring, "LM: null-space pull to the middle of the limits (redundant tasks)");
   CLI11_PARSE(app, argc, argv);
+  args.robots.insert(args.robots.end(), urdf.begin(), urdf.end());  // io::load_robot reads .urdf paths
   fmt::print("bench_ik: dhik LmSolver, N = {}, budget {} ms, success = 1e-6 m and 1e-6 rad within limits\n", args.n,
              args.budget_ms);
   fmt::print("machine: {}, {} hardware threads\n\n", dhik::bench::cpu_model(), std::thread::hardware_concurrency());
-  fmt::print("{:<9} {:<6} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8} {:>8} {:>8}\n", "robot", "seed", "success%", "median",
+  fmt::print("{:<11} {:<6} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8} {:>8} {:>8}\n", "robot", "seed", "success%", "median",
              "mean", "p99", "max", "iters", "med.it", "attempts");
   const dhik::LmSolver solver(args.lm);
   for (const auto& name : args.robots) {
@@ -87,7 +99,7 @@ int main(int argc, char** argv) try {
         attempts += r.attempts;
       }
       const double mean = std::accumulate(times.begin(), times.end(), 0.0) / static_cast<double>(times.size());
-      fmt::print("{:<9} {:<6} {:>9.3f} {:>9.2f} {:>9.2f} {:>9.2f} {:>9.1f} {:>8.1f} {:>8.0f} {:>8.2f}\n", name,
+      fmt::print("{:<11} {:<6} {:>9.3f} {:>9.2f} {:>9.2f} {:>9.2f} {:>9.1f} {:>8.1f} {:>8.0f} {:>8.2f}\n", label(name),
                  random_seed ? "random" : "mid", 100.0 * ok / args.n, dhik::bench::percentile(times, 0.5), mean,
                  dhik::bench::percentile(times, 0.99), dhik::bench::percentile(times, 1.0), iters / args.n,
                  dhik::bench::percentile(iteration_counts, 0.5), attempts / args.n);
@@ -95,7 +107,7 @@ int main(int argc, char** argv) try {
   }
   if (args.batch) {
     fmt::print("\nbatch throughput (solve_batch, mid seeds), solves per second, medians of 5 alternating runs\n");
-    fmt::print("{:<9} {:>12} {:>12} {:>8}\n", "robot", "1 thread", "all cores", "ratio");
+    fmt::print("{:<11} {:>12} {:>12} {:>8}\n", "robot", "1 thread", "all cores", "ratio");
     const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     for (const auto& name : args.robots) {
       const dhik::Robot robot = dhik::io::load_robot(name);
@@ -122,7 +134,7 @@ int main(int argc, char** argv) try {
         }
       }
       const double rate[2] = {dhik::bench::percentile(rates[0], 0.5), dhik::bench::percentile(rates[1], 0.5)};
-      fmt::print("{:<9} {:>12.0f} {:>12.0f} {:>8.2f}\n", name, rate[0], rate[1], rate[1] / rate[0]);
+      fmt::print("{:<11} {:>12.0f} {:>12.0f} {:>8.2f}\n", label(name), rate[0], rate[1], rate[1] / rate[0]);
     }
   }
   return 0;

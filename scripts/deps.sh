@@ -7,6 +7,7 @@ packages=(
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   liborocos-kdl-dev
+  libtinyxml2-dev
   clang-14 libclang-rt-14-dev clang-format
 )
 missing=()

@@ -29,6 +29,9 @@ add_library(dhik
   batch.cpp
   targets.cpp
   robot_file.cpp
+  robot_file_writer.cpp
+  io_urdf.cpp
+  urdf_to_dh.cpp
   paper_cases.cpp
   ${DHIK_EMBEDDED_CASES}
   ${DHIK_EMBEDDED_ROBOTS})
@@ -37,6 +40,7 @@ target_include_directories(dhik
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(dhik PUBLIC cxx_std_20)
-target_link_libraries(dhik PUBLIC Eigen3::Eigen Threads::Threads PRIVATE yaml-cpp fmt::fmt nlohmann_json::nlohmann_json)
+target_link_libraries(dhik PUBLIC Eigen3::Eigen Threads::Threads PRIVATE yaml-cpp fmt::fmt nlohmann_json::nlohmann_json
+                           tinyxml2::tinyxml2)
 set_target_properties(dhik PROPERTIES POSITION_INDEPENDENT_CODE ON)
 dhik_set_warnings(dhik)

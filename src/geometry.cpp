@@ -52,12 +52,10 @@ AxisPair relate(const Line& a, const Line& b, double angle_tolerance, double len
     out.relation = out.distance <= length_tolerance ? AxisRelation::coincident : AxisRelation::parallel;
     return out;
   }
-  // Closest points: a.point + t a.dir and b.point + u b.dir with the joining vector normal to both.
-  const double d_ab = a.direction.dot(b.direction);
-  const double wa = w.dot(a.direction), wb = w.dot(b.direction);
-  const double den = 1.0 - d_ab * d_ab;  // = s^2 for unit directions
-  const double t = (wa - d_ab * wb) / den;
-  const double u = (d_ab * wa - wb) / den;
+  // Closest points: a.point + t a.dir and b.point + u b.dir with the joining vector normal to both,
+  // from cross products (1 - (a.b)^2 would cancel for nearly parallel lines).
+  const double t = w.cross(b.direction).dot(cross) / (s * s);
+  const double u = w.cross(a.direction).dot(cross) / (s * s);
   out.on_a = a.point + t * a.direction;
   out.on_b = b.point + u * b.direction;
   out.distance = std::abs(w.dot(cross)) / s;

@@ -15,6 +15,7 @@
 #include "builtin_data.hpp"
 #include "dhik/error.hpp"
 #include "dhik/io.hpp"
+#include "dhik/urdf.hpp"
 #include "parse_number.hpp"
 
 namespace dhik::io {
@@ -258,6 +259,7 @@ Robot load_robot(const std::string& name_or_path) {
     throw Error(ErrorContext{{}, {}, {}, "robot", name_or_path},
                 fmt::format("neither a built-in robot ({}) nor an existing file", list));
   }
+  if (is_urdf_path(name_or_path)) return load_urdf(name_or_path);
   return load_robot_file(name_or_path);
 }
 

@@ -2,8 +2,9 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 add_executable(dhik_tests test_pose.cpp test_fk.cpp test_geometry.cpp test_jacobian.cpp test_robot_file.cpp test_ik_lm.cpp
-                          test_paper_solvers.cpp test_targets.cpp test_hostile.cpp test_math.cpp)
-target_link_libraries(dhik_tests PRIVATE dhik::dhik GTest::gtest_main)
+                          test_paper_solvers.cpp test_targets.cpp test_hostile.cpp test_math.cpp
+                          test_urdf.cpp)
+target_link_libraries(dhik_tests PRIVATE dhik::dhik GTest::gtest_main tinyxml2::tinyxml2 fmt::fmt)  # test_urdf: its own URDF reader
 target_include_directories(dhik_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)  # test_math.cpp tests an internal header
 target_compile_definitions(dhik_tests PRIVATE DHIK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 dhik_set_warnings(dhik_tests)
@@ -52,6 +53,26 @@ if(DHIK_BUILD_CLI)
   cli_test(batch_threads "3 targets, 3 converged, 0 not converged, 0 unreadable .2 threads." ik puma560 --targets ${CMAKE_CURRENT_SOURCE_DIR}/data/targets_puma560.csv --budget-ms 0 --threads 2)
   cli_test(batch_bad_row "targets_bad.csv:3: field 'z': not a number .value: abc." ik puma560 --targets ${CMAKE_CURRENT_SOURCE_DIR}/data/targets_bad.csv)
   cli_test(batch_keep_going "3,invalid_input" ik puma560 --targets ${CMAKE_CURRENT_SOURCE_DIR}/data/targets_bad.csv --keep-going --budget-ms 0)
+  # URDF in: import-urdf, and ROBOT as a .urdf path with --base/--tip/--units.
+  set(URDF ${CMAKE_CURRENT_SOURCE_DIR}/data/urdf)
+  cli_test(import_urdf "shoulder_lift_joint., type: revolute, a: -425, alpha: 0, d: 0, theta: 0, limits: .-360, 360..*residual: +[0-9.e-]+ m, [0-9.e-]+ rad"
+           import-urdf ${URDF}/ur5.urdf --base base --units mm-deg)
+  cli_test(import_urdf_out "convention: modified\nsnapping: .*residual: .*written: +.*panda_from_urdf.yaml"
+           import-urdf ${URDF}/panda.urdf --tip panda_link8 --convention modified -o ${CMAKE_CURRENT_BINARY_DIR}/panda_from_urdf.yaml)
+  cli_test(import_urdf_reads_back "panda_joint4 +revolute +q4.0 +0 +0.0825 +1.5708" show ${CMAKE_CURRENT_BINARY_DIR}/panda_from_urdf.yaml)
+  set_tests_properties(cli.import_urdf_out PROPERTIES FIXTURES_SETUP panda_yaml)
+  set_tests_properties(cli.import_urdf_reads_back PROPERTIES FIXTURES_REQUIRED panda_yaml)
+  cli_test(import_urdf_exact "snapping: +off .exact to 1e-12.\nresidual: +[0-9.]+e-1[3-9] m" import-urdf ${URDF}/ur5.urdf --no-snap -o ${CMAKE_CURRENT_BINARY_DIR}/ur5_exact.yaml)
+  cli_test(show_urdf "2-3 +parallel +425 mm apart\n +3-4 +parallel +392.25 mm apart\n +4-5 +intersecting at 90 deg" show ${URDF}/ur5.urdf --base base --units mm-deg)
+  cli_test(show_urdf_json ".joints.: .\n +3,\n +4\n +.,\n +.relation.: .coincident." show ${URDF}/stanford.urdf --json)
+  cli_test(show_axes_builtin "2-3 +parallel +431.8 mm apart\n +3-4 +skew +20.32 mm apart, at 90 deg" show puma560)
+  cli_test(fk_urdf "position:   -817.250000 -191.450000 -5.491000" fk ${URDF}/ur5.urdf --base base --tip tool0 --units mm-deg 0 0 0 0 0 0)
+  cli_test(ik_urdf "status: +converged" ik ${URDF}/iiwa7.urdf --tip left_arm/iiwa_link_7 --pose 0.855346 0.340940 1.345108 -2.773552 0.646559 2.406366 --tol 1e-5 --angle-tol 1e-5 --budget-ms 0)
+  cli_test(ik_urdf_targets "3 targets, 3 converged" ik ${URDF}/ur5.urdf --base base --units mm-deg --targets ${URDF}/targets_ur5.csv --tol 1e-3 --angle-tol 1e-3 --budget-ms 0 --threads 2)
+  cli_test(urdf_bad_file "bad_nan.urdf:9: field '<origin rpy> of joint \"j2\"': must be a finite number .value: 0 NaN 0." show ${URDF}/bad_nan.urdf)
+  cli_test(urdf_ambiguous_tip "the tip is ambiguous: 3 leaf links below the base 'panda_link0' .* give the tip link" fk ${URDF}/panda.urdf 0 0 0 0 0 0 0)
+  cli_test(urdf_unknown_link "field 'tip': no link of this name .links: panda_link0, panda_link1" ik ${URDF}/panda.urdf --tip nope --pose 0 0 0 0 0 0)
+  cli_test(urdf_options_not_urdf "--base is for URDF robots" fk ur5 --base base 0 0 0 0 0 0)
   cli_test(paper "Table II-a.*Table IV.*Averages over random reachable targets.*iiwa7" paper --threads 2)
   set_tests_properties(cli.paper PROPERTIES TIMEOUT 900)
 endif()

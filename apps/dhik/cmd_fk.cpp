@@ -6,16 +6,16 @@ namespace dhik::cli {
 
 void add_fk(CLI::App& app, Outcome& /*out*/) {
   auto* cmd = app.add_subcommand("fk", "Forward kinematics: the tool pose at joint values q1 ... qn (robot units)");
-  auto robot_arg = std::make_shared<std::string>();
+  auto robot_arg = std::make_shared<RobotArg>();
   auto q_arg = std::make_shared<std::vector<double>>();
   auto json = std::make_shared<bool>(false);
   auto frames = std::make_shared<bool>(false);
-  cmd->add_option("robot", *robot_arg, "Built-in robot name or YAML file")->required();
+  add_robot_options(*cmd, *robot_arg);
   cmd->add_option("q", *q_arg, "Joint values in the robot's units")->required();
   cmd->add_flag("--json", *json, "Print JSON");
   cmd->add_flag("--frames", *frames, "Also print every joint frame");
   cmd->callback([=] {
-    const Robot r = io::load_robot(*robot_arg);
+    const Robot r = load_robot(*robot_arg);
     const Eigen::VectorXd q = joints_from_cli(r, *q_arg, "q");
     Workspace ws(r);
     const Transform pose = fk_frames(r, q, ws);

@@ -10,7 +10,7 @@ namespace dhik::cli {
 namespace {
 
 struct IkArgs {
-  std::string robot;
+  RobotArg robot;
   std::vector<double> pose, quat, start, weights;
   SolverChoice solver;
   double tol = -1, angle_tol = -1;  // robot units; < 0: 1e-6 m and 1e-6 rad
@@ -86,7 +86,7 @@ std::string trace_csv(const Robot& r, const std::vector<TraceRow>& rows) {
 }
 
 int run_single(const IkArgs& a) {
-  const Robot r = io::load_robot(a.robot);
+  const Robot r = load_robot(a.robot);
   IkRequest req = base_request(r, a);
   req.target = target_from_args(r, a);
   if (!a.start.empty()) req.start = joints_from_cli(r, a.start, "--start");
@@ -126,7 +126,7 @@ int run_single(const IkArgs& a) {
 }
 
 int run_batch(const IkArgs& a) {
-  const Robot r = io::load_robot(a.robot);
+  const Robot r = load_robot(a.robot);
   std::vector<io::TargetRow> rows = io::load_targets_csv(a.targets, r, a.keep_going);
   const IkRequest base = base_request(r, a);
   std::vector<IkRequest> requests;
@@ -178,7 +178,7 @@ void add_ik(CLI::App& app, Outcome& out) {
   auto* cmd =
       app.add_subcommand("ik", "Inverse kinematics of one pose (--pose / --quat) or a file of targets (--targets)");
   auto a = std::make_shared<IkArgs>();
-  cmd->add_option("robot", a->robot, "Built-in robot name or YAML file")->required();
+  add_robot_options(*cmd, a->robot);
   auto* pose =
       cmd->add_option("--pose", a->pose, "Target x y z A B C (robot units; R = RotZ(A) RotY(B) RotX(C))")->expected(6);
   auto* quat = cmd->add_option("--quat", a->quat, "Target x y z qw qx qy qz (robot units)")->expected(7);

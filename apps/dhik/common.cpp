@@ -100,3 +100,37 @@ std::unique_ptr<Solver> make_solver(const SolverChoice& c) {
 }
 
 }  // namespace dhik::cli
+
+namespace dhik::cli {
+
+void add_urdf_options(CLI::App& cmd, RobotArg& arg) {
+  cmd.add_option("--base", arg.base, "URDF: the chain's base link (default: the root link)");
+  cmd.add_option("--tip", arg.tip, "URDF: the chain's tip link (default: the one leaf with movable joints above it)");
+  cmd.add_option("--units", arg.units, "URDF: the units to read and print values in (default m-rad)")
+      ->check(CLI::IsMember({"m-rad", "mm-deg"}));
+}
+
+void add_robot_options(CLI::App& cmd, RobotArg& arg) {
+  cmd.add_option("robot", arg.robot, "Built-in robot name, YAML robot file, or URDF file (.urdf)")->required();
+  add_urdf_options(cmd, arg);
+}
+
+io::UrdfOptions urdf_options(const RobotArg& arg) {
+  io::UrdfOptions o;
+  o.base = arg.base;
+  o.tip = arg.tip;
+  if (arg.units == "mm-deg") o.units = Units{LengthUnit::mm, AngleUnit::deg};
+  return o;
+}
+
+Robot load_robot(const RobotArg& arg) {
+  if (io::is_urdf_path(arg.robot)) return io::load_urdf(arg.robot, urdf_options(arg));
+  if (!arg.base.empty() || !arg.tip.empty() || !arg.units.empty()) {
+    const char* option = !arg.base.empty() ? "--base" : !arg.tip.empty() ? "--tip" : "--units";
+    throw Error(ErrorContext{{}, {}, {}, option, arg.robot},
+                fmt::format("{} is for URDF robots (a path ending in .urdf), not for this one", option));
+  }
+  return io::load_robot(arg.robot);
+}
+
+}  // namespace dhik::cli

@@ -25,6 +25,7 @@ void add_show(CLI::App& app, Outcome& out);
 void add_fk(CLI::App& app, Outcome& out);
 void add_ik(CLI::App& app, Outcome& out);
 void add_paper(CLI::App& app, Outcome& out);
+void add_import_urdf(CLI::App& app, Outcome& out);
 
 /// Joint values given on the command line (robot units) -> SI; checks the count.
 Eigen::VectorXd joints_from_cli(const Robot& robot, const std::vector<double>& values, const std::string& option);
@@ -58,5 +59,26 @@ struct SolverChoice {
 };
 void add_solver_options(CLI::App& cmd, SolverChoice& choice);
 std::unique_ptr<Solver> make_solver(const SolverChoice& choice);
+
+}  // namespace dhik::cli
+
+namespace dhik::cli {
+
+/// ROBOT on the command line: a built-in robot's name, a robot file, or a URDF file (a path ending in
+/// .urdf) with the links its chain runs between and the units to show it in.
+struct RobotArg {
+  std::string robot;
+  std::string base, tip;  ///< URDF: the chain's links (empty: the root, the one tip)
+  std::string units;      ///< URDF: m-rad (the default) or mm-deg
+};
+/// Registers the ROBOT positional and --base, --tip, --units.
+void add_robot_options(CLI::App& cmd, RobotArg& arg);
+/// Registers --base, --tip and --units alone (import-urdf has its own positional).
+void add_urdf_options(CLI::App& cmd, RobotArg& arg);
+/// The URDF options the arguments ask for (snapping at its defaults).
+io::UrdfOptions urdf_options(const RobotArg& arg);
+/// The robot the arguments name; --base, --tip and --units given for a robot that is not URDF are
+/// an error.
+Robot load_robot(const RobotArg& arg);
 
 }  // namespace dhik::cli

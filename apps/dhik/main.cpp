@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   add_fk(app, outcome);
   add_ik(app, outcome);
   add_paper(app, outcome);
+  add_import_urdf(app, outcome);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -11,3 +11,4 @@
 #include "dhik/random.hpp"
 #include "dhik/robot.hpp"
 #include "dhik/targets.hpp"
+#include "dhik/urdf.hpp"

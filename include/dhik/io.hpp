@@ -21,8 +21,13 @@ std::vector<std::string> builtin_robot_names();
 bool is_builtin_robot(const std::string& name);
 /// The YAML text of a built-in robot; throws dhik::Error for an unknown name.
 const std::string& builtin_robot_yaml(const std::string& name);
-/// A built-in robot by name, or else a robot file by path.
+/// A built-in robot by name, or else a robot file by path: YAML, or URDF for a path ending in .urdf
+/// (its root link to its one tip, with io::UrdfOptions' defaults: see urdf.hpp).
 Robot load_robot(const std::string& name_or_path);
+
+/// The robot file (the schema parse_robot_yaml reads) of `robot`, in the robot's units, reading back
+/// to the same robot. `comment`'s lines come first, each after "# ".
+std::string robot_yaml(const Robot& robot, const std::string& comment = {});
 
 /// Writes `content` to `path` atomically: a temporary file beside it, then a rename. On failure the
 /// old file (if any) is untouched and dhik::Error names the path.

@@ -1,0 +1,1 @@
+<robot name="x" xmlns:xacro="http://www.ros.org/wiki/xacro"><xacro:property name="d1" value="0.1"/><link name="a"/><link name="b"/><joint name="j" type="continuous"><parent link="a"/><child link="b"/><origin xyz="0 0 ${d1}"/></joint></robot>

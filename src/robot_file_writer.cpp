@@ -1,0 +1,89 @@
+// The robot file writer: the schema robot_file.cpp reads, in the robot's units, so that a written
+// robot reads back to the same one (the numbers chosen so that the reader's unit conversion gives
+// back the very doubles where it can).
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "dhik/io.hpp"
+
+namespace dhik::io {
+namespace {
+
+/// A double-quoted YAML scalar.
+std::string quoted(const std::string& s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '"' || c == '\\')
+      out += std::string("\\") + c;
+    else if (u < 0x20 || u == 0x7f)
+      out += fmt::format("\\x{:02x}", u);
+    else
+      out += c;
+  }
+  return out + "\"";
+}
+
+/// The value v (SI) in a unit whose reader multiplies by `to_si`: the decimal whose product with
+/// to_si gives v back exactly, where one of the nearest few does, shortest form.
+std::string number(double v, double to_si) {
+  double best = v / to_si;
+  if (best * to_si != v) {
+    double up = best, down = best;
+    for (int i = 0; i < 4; ++i) {
+      up = std::nextafter(up, INFINITY);
+      down = std::nextafter(down, -INFINITY);
+      if (up * to_si == v) {
+        best = up;
+        break;
+      }
+      if (down * to_si == v) {
+        best = down;
+        break;
+      }
+    }
+  }
+  if (best == 0.0) best = 0.0;  // no -0
+  return fmt::format("{}", best);
+}
+
+std::string transform(const Transform& t, const Units& u) {
+  const Eigen::Vector3d p = t.translation(), abc = abc_from_rotation(t.linear());
+  const double l = u.length_to_si(), a = u.angle_to_si();
+  return fmt::format("{{xyz: [{}, {}, {}], abc: [{}, {}, {}]}}", number(p[0], l), number(p[1], l), number(p[2], l),
+                     number(abc[0], a), number(abc[1], a), number(abc[2], a));
+}
+
+}  // namespace
+
+std::string robot_yaml(const Robot& robot, const std::string& comment) {
+  const Units& u = robot.units();
+  const double l = u.length_to_si(), a = u.angle_to_si();
+  std::string out;
+  std::istringstream lines(comment);
+  for (std::string line; std::getline(lines, line);) out += line.empty() ? "#\n" : "# " + line + "\n";
+  out += fmt::format("name: {}\n", quoted(robot.name()));
+  if (!robot.source().empty()) out += fmt::format("source: {}\n", quoted(robot.source()));
+  out += fmt::format("convention: {}\n", to_string(robot.convention()));
+  out += fmt::format("units: {{length: {}, angle: {}}}\n", to_string(u.length), to_string(u.angle));
+  if (!robot.base_is_identity()) out += fmt::format("base: {}\n", transform(robot.base(), u));
+  if (!robot.tool_is_identity()) out += fmt::format("tool: {}\n", transform(robot.tool(), u));
+  out += "joints:\n";
+  for (const Joint& j : robot.joints()) {
+    out +=
+        fmt::format("  - {{name: {}, type: {}, a: {}, alpha: {}, d: {}, theta: {}", quoted(j.name), to_string(j.type),
+                    number(j.dh.a, l), number(j.dh.alpha, a), number(j.dh.d, l), number(j.dh.theta, a));
+    const double unit = u.joint_to_si(j.type);
+    if (j.limits)
+      out += fmt::format(", limits: [{}, {}]}}\n", number(j.limits->lower, unit), number(j.limits->upper, unit));
+    else
+      out += ", continuous: true}\n";
+  }
+  return out;
+}
+
+}  // namespace dhik::io
