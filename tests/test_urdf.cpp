@@ -281,22 +281,33 @@ INSTANTIATE_TEST_SUITE_P(Files, UrdfFixtures,
 // ---------------------------------------------------------------------------------------------
 // Against the published tables in robots/.
 
+namespace {
+/// The same D-H rows (to 1e-12), types and limits (to `limit_tolerance`).
+void expect_same_table(const Robot& a, const Robot& b, double limit_tolerance) {
+  ASSERT_EQ(a.dof(), b.dof());
+  EXPECT_EQ(a.convention(), b.convention());
+  for (std::size_t i = 0; i < a.dof(); ++i) {
+    SCOPED_TRACE(i);
+    const Joint &x = a.joint(i), &y = b.joint(i);
+    EXPECT_EQ(x.type, y.type);
+    EXPECT_NEAR(x.dh.a, y.dh.a, 1e-12);
+    EXPECT_NEAR(x.dh.alpha, y.dh.alpha, 1e-12);
+    EXPECT_NEAR(x.dh.d, y.dh.d, 1e-12);
+    EXPECT_NEAR(x.dh.theta, y.dh.theta, 1e-12);
+    ASSERT_TRUE(x.limits && y.limits);
+    EXPECT_NEAR(x.limits->lower, y.limits->lower, limit_tolerance);
+    EXPECT_NEAR(x.limits->upper, y.limits->upper, limit_tolerance);
+  }
+}
+}  // namespace
+
 TEST(UrdfPublished, Ur5FromItsBaseFrameIsUrsDhTable) {
   // UR's 'base' frame is the frame of UR's D-H table, and tool0 its flange frame: from 'base' to
   // 'tool0' the conversion is robots/ur5.yaml row for row, with identity base and tool. The rounded
   // rpy values (3.14159 for the base, 1.570796 for the pitches) are what snapping removes.
   const Robot yaml = io::load_robot("ur5");
   const io::UrdfImport imp = io::import_urdf_file(data("ur5.urdf"), options("base", "tool0"));
-  ASSERT_EQ(imp.robot.dof(), 6u);
-  for (std::size_t i = 0; i < 6; ++i) {
-    SCOPED_TRACE(i);
-    EXPECT_NEAR(row(imp, i).a, yaml.joint(i).dh.a, 1e-12);
-    EXPECT_NEAR(row(imp, i).alpha, yaml.joint(i).dh.alpha, 1e-12);
-    EXPECT_NEAR(row(imp, i).d, yaml.joint(i).dh.d, 1e-12);
-    EXPECT_NEAR(row(imp, i).theta, yaml.joint(i).dh.theta, 1e-12);
-    EXPECT_NEAR(imp.robot.joint(i).limits->lower, yaml.joint(i).limits->lower, 1e-12);
-    EXPECT_NEAR(imp.robot.joint(i).limits->upper, yaml.joint(i).limits->upper, 1e-12);
-  }
+  expect_same_table(imp.robot, yaml, 1e-12);
   EXPECT_TRUE(imp.robot.base_is_identity());
   EXPECT_TRUE(imp.robot.tool_is_identity());
   EXPECT_GT(imp.residual_position, 1e-7);  // the snapping was real: 2.65e-6 rad at the base
@@ -329,15 +340,7 @@ TEST(UrdfPublished, PandaToItsFlangeIsFrankasModifiedTable) {
   const Robot yaml = io::load_robot("panda");
   const io::UrdfImport imp =
       io::import_urdf_file(data("panda.urdf"), options("", "panda_link8", DhConvention::modified));
-  ASSERT_EQ(imp.robot.dof(), 7u);
-  for (std::size_t i = 0; i < 7; ++i) {
-    SCOPED_TRACE(i);
-    EXPECT_NEAR(row(imp, i).a, yaml.joint(i).dh.a, 1e-12);
-    EXPECT_NEAR(row(imp, i).alpha, yaml.joint(i).dh.alpha, 1e-12);
-    EXPECT_NEAR(row(imp, i).d, yaml.joint(i).dh.d, 1e-12);
-    EXPECT_NEAR(row(imp, i).theta, yaml.joint(i).dh.theta, 1e-12);
-    EXPECT_NEAR(imp.robot.joint(i).limits->lower, yaml.joint(i).limits->lower, 1e-6);  // yaml: deg, 4 decimals
-  }
+  expect_same_table(imp.robot, yaml, 1e-6);  // the yaml's limits: deg with 4 decimals
   EXPECT_TRUE(imp.robot.base_is_identity());
   EXPECT_TRUE(imp.robot.tool().isApprox(yaml.tool(), 1e-12));  // the flange, d = 0.107
   EXPECT_LE(imp.residual_position, 1e-10);                     // pi/2 written 1.57079632679
