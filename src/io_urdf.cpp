@@ -496,6 +496,20 @@ UrdfImport import_urdf_file(const std::string& path, const UrdfOptions& options)
 
 Robot load_urdf(const std::string& path, const UrdfOptions& options) { return import_urdf_file(path, options).robot; }
 
+Robot load_robot(const std::string& name_or_path, const UrdfOptions& urdf) {
+  if (is_urdf_path(name_or_path)) return load_urdf(name_or_path, urdf);
+  const UrdfOptions defaults;
+  const char* field = !urdf.base.empty()  ? "base"
+                      : !urdf.tip.empty() ? "tip"
+                      : urdf.units.length != defaults.units.length || urdf.units.angle != defaults.units.angle
+                          ? "units"
+                          : nullptr;
+  if (field)
+    throw Error(ErrorContext{{}, {}, {}, field, name_or_path},
+                fmt::format("the {} option is for URDF robots (a path ending in .urdf), not for this one", field));
+  return load_robot(name_or_path);
+}
+
 bool is_urdf_path(const std::string& path) {
   if (path.size() < 5) return false;
   std::string ext = path.substr(path.size() - 5);

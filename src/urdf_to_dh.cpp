@@ -426,6 +426,11 @@ class Converter {
         note(off, kRoundOffAngle, fmt::format("{}: rotation {:.3g} rad from a quarter-turn one, snapped", what, off));
       }
     }
+    // Round-off dust in the Z-Y-X angles (5e-15 where a rotation about one axis was meant).
+    Eigen::Vector3d abc = abc_from_rotation(t.linear());
+    for (Eigen::Index i = 0; i < 3; ++i) abc[i] = clean_angle(abc[i]);
+    const Eigen::Matrix3d tidy = rotation_from_abc(abc);
+    if (rotation_angle(tidy.transpose() * t.linear()) <= kRoundOffAngle) t.linear() = tidy;
     return t;
   }
 

@@ -919,6 +919,18 @@ TEST(UrdfHostile, TenThousandJoints) {
   EXPECT_LT(std::string(s.what()).size(), 400u);
 }
 
+TEST(UrdfChain, LoadRobotWithOptions) {
+  const Robot r = io::load_robot(data("panda.urdf"), options("", "panda_link8", DhConvention::modified));
+  EXPECT_EQ(r.dof(), 7u);
+  EXPECT_EQ(r.convention(), DhConvention::modified);
+  EXPECT_EQ(io::load_robot("ur5", io::UrdfOptions{}).dof(), 6u);  // defaults: any robot
+  EXPECT_THROW(io::load_robot("ur5", options("base")), Error);
+  io::UrdfOptions mm;
+  mm.units = Units{LengthUnit::mm, AngleUnit::deg};
+  EXPECT_THROW(io::load_robot("ur5", mm), Error);
+  EXPECT_EQ(io::load_robot(data("ur5.urdf"), mm).units().length, LengthUnit::mm);
+}
+
 TEST(UrdfHostile, FilesOnDisk) {
   EXPECT_THROW(io::load_urdf(data("no_such_file.urdf")), Error);
   EXPECT_THROW(io::load_robot(data("no_such_file.urdf")), Error);  // "neither a built-in robot nor a file"

@@ -123,14 +123,5 @@ io::UrdfOptions urdf_options(const RobotArg& arg) {
   return o;
 }
 
-Robot load_robot(const RobotArg& arg) {
-  if (io::is_urdf_path(arg.robot)) return io::load_urdf(arg.robot, urdf_options(arg));
-  if (!arg.base.empty() || !arg.tip.empty() || !arg.units.empty()) {
-    const char* option = !arg.base.empty() ? "--base" : !arg.tip.empty() ? "--tip" : "--units";
-    throw Error(ErrorContext{{}, {}, {}, option, arg.robot},
-                fmt::format("{} is for URDF robots (a path ending in .urdf), not for this one", option));
-  }
-  return io::load_robot(arg.robot);
-}
-
+Robot load_robot(const RobotArg& arg) { return io::load_robot(arg.robot, urdf_options(arg)); }
 }  // namespace dhik::cli

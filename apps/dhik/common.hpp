@@ -77,8 +77,8 @@ void add_robot_options(CLI::App& cmd, RobotArg& arg);
 void add_urdf_options(CLI::App& cmd, RobotArg& arg);
 /// The URDF options the arguments ask for (snapping at its defaults).
 io::UrdfOptions urdf_options(const RobotArg& arg);
-/// The robot the arguments name; --base, --tip and --units given for a robot that is not URDF are
-/// an error.
+/// The robot the arguments name (io::load_robot with the URDF options): --base, --tip and --units
+/// given for a robot that is not URDF are an error.
 Robot load_robot(const RobotArg& arg);
 
 }  // namespace dhik::cli

@@ -74,4 +74,8 @@ Robot load_urdf(const std::string& path, const UrdfOptions& options = {});
 /// True when `path` ends in .urdf (any case): io::load_robot reads it as URDF.
 bool is_urdf_path(const std::string& path);
 
+/// io::load_robot with the options for a URDF path (load_urdf). For a built-in robot or a YAML file
+/// the options must be left as they are by default: a base, a tip or other units are an error.
+Robot load_robot(const std::string& name_or_path, const UrdfOptions& urdf);
+
 }  // namespace dhik::io
