@@ -7,6 +7,7 @@ packages=(
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   liborocos-kdl-dev
+  libtinyxml2-dev
   clang-14 libclang-rt-14-dev clang-format
   librsvg2-bin chromium  # the README's pictures (rsvg-convert); the browser tests of dhik view
   python3-dev python3-numpy python3-pytest pybind11-dev python3-dask python3-distributed python3-pykdl

@@ -13,7 +13,7 @@ namespace dhik::cli {
 namespace {
 
 struct IkArgs {
-  std::string robot;
+  RobotArg robot;
   std::vector<double> pose, quat, start, weights;
   SolverChoice solver;
   double tol = -1, angle_tol = -1;  // robot units; < 0: 1e-6 m and 1e-6 rad
@@ -72,7 +72,7 @@ Transform target_from_args(const Robot& r, const IkArgs& a) {
 }
 
 int run_single(const IkArgs& a) {
-  const Robot r = io::load_robot(a.robot);
+  const Robot r = load_robot(a.robot);
   IkRequest req = base_request(r, a);
   req.target = target_from_args(r, a);
   if (!a.start.empty()) req.start = joints_from_cli(r, a.start, "--start");
@@ -140,7 +140,7 @@ io::ResultFormat result_format(const IkArgs& a) {
 /// rows come out in input order, and target i (0-based, counting bad rows) draws its random numbers
 /// from batch_random_seed(--seed, --first-index + i), so shards of a file give the results of the whole.
 int run_batch(const IkArgs& a) {
-  const Robot r = io::load_robot(a.robot);
+  const Robot r = load_robot(a.robot);
   std::ifstream file;
   std::istream* in = &std::cin;
   if (a.targets != "-") {
@@ -222,7 +222,7 @@ void add_ik(CLI::App& app, Outcome& out) {
   auto* cmd =
       app.add_subcommand("ik", "Inverse kinematics of one pose (--pose / --quat) or a file of targets (--targets)");
   auto a = std::make_shared<IkArgs>();
-  cmd->add_option("robot", a->robot, "Built-in robot name or YAML file")->required();
+  add_robot_options(*cmd, a->robot);
   auto* pose =
       cmd->add_option("--pose", a->pose, "Target x y z A B C (robot units; R = RotZ(A) RotY(B) RotX(C))")->expected(6);
   auto* quat = cmd->add_option("--quat", a->quat, "Target x y z qw qx qy qz (robot units)")->expected(7);

@@ -9,7 +9,8 @@ namespace dhik::cli {
 namespace {
 
 struct PathArgs {
-  std::string robot, waypoints, out, secondary = "near-start";
+  RobotArg robot;
+  std::string waypoints, out, secondary = "near-start";
   std::vector<double> start, line;
   int steps = 100;
   double max_joint_step = 5.0;      // robot units (deg, or the length unit for prismatic joints)
@@ -77,7 +78,7 @@ nlohmann::ordered_json json(const Robot& r, const PathResult& p, std::size_t way
 }
 
 int run(const PathArgs& a) {
-  const Robot r = io::load_robot(a.robot);
+  const Robot r = load_robot(a.robot);
   const Units& u = r.units();
   const Eigen::VectorXd start = joints_from_cli(r, a.start, "--start");
   std::vector<Transform> poses;
@@ -126,7 +127,7 @@ void add_path(CLI::App& app, Outcome& out) {
   auto* cmd = app.add_subcommand(
       "path", "Follow a straight line (--line) or a list of poses (--waypoints) continuously from --start");
   auto a = std::make_shared<PathArgs>();
-  cmd->add_option("robot", a->robot, "Built-in robot name or robot file")->required();
+  add_robot_options(*cmd, a->robot);
   cmd->add_option("--start", a->start, "Start configuration q1 ... qn (robot units)")->required();
   auto* line = cmd->add_option("--line", a->line, "Straight line to x y z A B C (robot units), orientation slerped")
                    ->expected(6);

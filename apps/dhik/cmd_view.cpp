@@ -11,7 +11,8 @@ namespace dhik::cli {
 namespace {
 
 struct ViewArgs {
-  std::string robot, out, title, configurations, path;
+  RobotArg robot;
+  std::string out, title, configurations, path;
   std::vector<double> q, pose;
   bool all = false;
 };
@@ -52,7 +53,7 @@ int run_view(const ViewArgs& a) {
         "this dhik was built without the viewer (DHIK_BUILD_VIEWER=OFF, or AUTO with node or web/node_modules "
         "missing when it was configured): run `npm ci --prefix web` (scripts/deps.sh does), configure again and "
         "build");
-  const Robot r = io::load_robot(a.robot);
+  const Robot r = load_robot(a.robot);
   const Units& u = r.units();
   view::Scene scene;
   scene.title = a.title.empty() ? fmt::format("dhik view: {}", r.name()) : a.title;
@@ -113,7 +114,7 @@ void add_view(CLI::App& app, Outcome& out) {
       "A 3D view of the arm in one self-contained HTML file (opens from file://, no network): sliders per "
       "joint, the target and IK solution, configurations to switch between, a path to animate");
   auto a = std::make_shared<ViewArgs>();
-  cmd->add_option("robot", a->robot, "Built-in robot name or YAML file")->required();
+  add_robot_options(*cmd, a->robot);
   cmd->add_option("--q", a->q, "Joint values q1 ... qn to show (robot units)");
   cmd->add_option("--pose", a->pose, "A target x y z A B C (robot units): drawn, and solved with the default solver")
       ->expected(6);

@@ -110,3 +110,28 @@ std::unique_ptr<Solver> make_solver(const SolverChoice& c) {
 }
 
 }  // namespace dhik::cli
+
+namespace dhik::cli {
+
+void add_urdf_options(CLI::App& cmd, RobotArg& arg) {
+  cmd.add_option("--base", arg.base, "URDF: the chain's base link (default: the root link)");
+  cmd.add_option("--tip", arg.tip, "URDF: the chain's tip link (default: the one leaf with movable joints above it)");
+  cmd.add_option("--units", arg.units, "URDF: the units to read and print values in (default m-rad)")
+      ->check(CLI::IsMember({"m-rad", "mm-deg"}));
+}
+
+void add_robot_options(CLI::App& cmd, RobotArg& arg) {
+  cmd.add_option("robot", arg.robot, "Built-in robot name, YAML robot file, or URDF file (.urdf)")->required();
+  add_urdf_options(cmd, arg);
+}
+
+io::UrdfOptions urdf_options(const RobotArg& arg) {
+  io::UrdfOptions o;
+  o.base = arg.base;
+  o.tip = arg.tip;
+  if (arg.units == "mm-deg") o.units = Units{LengthUnit::mm, AngleUnit::deg};
+  return o;
+}
+
+Robot load_robot(const RobotArg& arg) { return io::load_robot(arg.robot, urdf_options(arg)); }
+}  // namespace dhik::cli

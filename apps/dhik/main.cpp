@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   add_path(app, outcome);
   add_plot(app, outcome);
   add_view(app, outcome);
+  add_import_urdf(app, outcome);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -14,3 +14,4 @@
 #include "dhik/robot.hpp"
 #include "dhik/targets.hpp"
 #include "dhik/view.hpp"
+#include "dhik/urdf.hpp"
