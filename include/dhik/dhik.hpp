@@ -13,5 +13,5 @@
 #include "dhik/random.hpp"
 #include "dhik/robot.hpp"
 #include "dhik/targets.hpp"
-#include "dhik/view.hpp"
 #include "dhik/urdf.hpp"
+#include "dhik/view.hpp"
