@@ -1,16 +1,13 @@
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <limits>
-#include <memory>
-#include <mutex>
 #include <numbers>
-#include <thread>
 
 #include "dhik/random.hpp"
-#include "helper_pool.hpp"
 #include "ik_common.hpp"
 #include "kinematics_detail.hpp"
+#include "lm_internal.hpp"
+#include "restart_policy.hpp"
 
 namespace dhik {
 
@@ -18,16 +15,9 @@ LmSolver::LmSolver(LmOptions options) : options_(options) {}
 
 namespace {
 
+using detail::AttemptEnd;
+using detail::AttemptResult;
 using detail::Clock;
-
-/// How one attempt (one start) ended.
-enum class AttemptEnd { converged, stalled, iteration_cap, out_of_budget, non_finite };
-
-struct AttemptResult {
-  AttemptEnd end;
-  int iterations;
-  double error2;  ///< weighted squared error of the final q
-};
 
 /// What an attempt needs besides the workspace; shared by serial and racing solves.
 struct LmProblem {
@@ -37,11 +27,6 @@ struct LmProblem {
   Vector6 sqrt_w;
   bool weighted;   ///< some weight differs from 1
   bool redundant;  ///< more joints than task components with a weight
-  detail::Deadline deadline;
-  /// Racing: the number of the winning attempt so far (INT_MAX: none). An attempt stops when a
-  /// lower-numbered one has won, or, when any_winner_stops, when any has.
-  const std::atomic<int>* winner = nullptr;
-  bool any_winner_stops = false;
 };
 
 inline Vector6 weighted_error(const LmProblem& p, const Transform& pose) {
@@ -150,16 +135,9 @@ inline void damped_step(const Jacobian& jac, const Vector6& sqrt_w, bool weighte
   }
 }
 
-/// Racing: whether attempt k can no longer win.
-inline bool beaten(const LmProblem& p, int k) {
-  if (!p.winner) return false;
-  const int w = p.winner->load(std::memory_order_relaxed);
-  return p.any_winner_stops ? w != std::numeric_limits<int>::max() : w < k;
-}
-
 /// Runs Levenberg-Marquardt from ws.q; leaves the final configuration in ws.q.
 AttemptResult run_attempt(const LmProblem& p, IkWorkspace& ws, int max_iterations, std::vector<TraceRow>* trace,
-                          int trace_offset, int attempt) {
+                          int trace_offset, int attempt, const detail::StopSignal& stop) {
   const LmOptions& o = p.options;
   Jacobian& jac_trial = ws.jacobian_trial;
   detail::project(ws.q, ws.lower, ws.upper);
@@ -175,7 +153,7 @@ AttemptResult run_attempt(const LmProblem& p, IkWorkspace& ws, int max_iteration
   int it = 0;
   for (; it < max_iterations; ++it) {
     if (converged(p, ew)) return {AttemptEnd::converged, it, e2};
-    if ((it & 3) == 3 && (p.deadline.passed() || beaten(p, attempt))) return {AttemptEnd::out_of_budget, it, e2};
+    if ((it & 3) == 3 && stop.should_stop(attempt)) return {AttemptEnd::out_of_budget, it, e2};
     const double lambda = c * e2 + o.damping_bias;
     // Centring: only in the first attempt (later starts are spread on purpose), scaled down with the
     // error (it must not hold the last digits back) and with the damping (rejected steps shrink it).
@@ -216,13 +194,28 @@ AttemptResult run_attempt(const LmProblem& p, IkWorkspace& ws, int max_iteration
   return {AttemptEnd::iteration_cap, it, e2};
 }
 
-/// The start of attempt k: the seed (or the middle of the limits) first, then uniform draws.
-void attempt_start(const Robot& robot, const IkRequest& request, int k, IkWorkspace& ws) {
+/// The start of attempt k: the seed (or the middle of the limits) first, then uniform draws; with
+/// restart_near_start and a start given, draws around the start instead.
+void attempt_start(const Robot& robot, const IkRequest& request, const LmOptions& options, int k, IkWorkspace& ws) {
   const auto n = static_cast<Eigen::Index>(robot.dof());
+  const bool has_start = request.start.size() == n;
+  if (options.restart_near_start && has_start && k > 0) {
+    // Normal steps around the start, growing with k: 5 % of the half-range (pi for a continuous
+    // joint) at attempt 1, the whole half-range from attempt 20 on. run_attempt projects into the limits.
+    Rng rng(derive_seed(request.random_seed, static_cast<std::uint64_t>(k)));
+    const double spread = std::min(1.0, 0.05 * k);
+    ws.q = request.start;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const auto& lim = robot.joints()[static_cast<std::size_t>(i)].limits;
+      const double half = lim ? 0.5 * (lim->upper - lim->lower) : std::numbers::pi;
+      ws.q[i] += spread * half * rng.normal();
+    }
+    return;
+  }
   // With a seed given, attempt 1 starts from the middle of the limits: a better generic start than
   // a random draw (it is what TRAC-IK's benchmark seeds with).
-  if (k == 0 || (k == 1 && request.start.size() == n)) {
-    if (k == 0 && request.start.size() == n) {
+  if (k == 0 || (k == 1 && has_start)) {
+    if (k == 0 && has_start) {
       ws.q = request.start;
     } else {
       mid_configuration(robot, ws.q);  // no allocation: ws.q has fixed capacity
@@ -247,182 +240,68 @@ void prepare_bounds(const Robot& robot, IkWorkspace& ws) {
   }
 }
 
-LmProblem make_problem(const Robot& robot, const IkRequest& request, const LmOptions& options,
-                       Clock::time_point start) {
+LmProblem make_problem(const Robot& robot, const IkRequest& request, const LmOptions& options) {
   return {robot,
           request,
           options,
           request.weights.cwiseSqrt(),
           (request.weights.array() != 1.0).any(),
-          robot.dof() > static_cast<std::size_t>((request.weights.array() > 0.0).count()),
-          detail::Deadline::after(start, request.time_budget_s),
-          nullptr,
-          false};
+          robot.dof() > static_cast<std::size_t>((request.weights.array() > 0.0).count())};
 }
 
-/// Unreachable needs evidence: the target is beyond reach, or at least two attempts ran until they
-/// stalled at a local minimum and none ran out of iterations while still making progress.
-IkStatus final_status(bool converged, bool all_stalled, int stalled, bool beyond, bool time_out) {
-  if (converged) return IkStatus::converged;
-  if (beyond || (all_stalled && stalled >= 2)) return IkStatus::unreachable;
-  return time_out ? IkStatus::time_limit : IkStatus::iteration_limit;
+/// LM's calculator for the restart policy (src/restart_policy.hpp).
+struct LmAttempts {
+  const LmProblem& p;
+  void prepare(IkWorkspace& ws) const { prepare_bounds(p.robot, ws); }
+  void start(int k, IkWorkspace& ws) const { attempt_start(p.robot, p.request, p.options, k, ws); }
+  AttemptResult run(int k, int cap, IkWorkspace& ws, std::vector<TraceRow>* trace, int trace_offset,
+                    const detail::StopSignal& stop) const {
+    return run_attempt(p, ws, cap, trace, trace_offset, k, stop);
+  }
+};
+
+detail::RestartLimits restart_limits(const LmOptions& options, bool beyond, int max_attempts) {
+  // Beyond the reach bound, four attempts are evidence enough.
+  return {options.max_iterations_per_attempt, beyond ? std::min(4, max_attempts) : max_attempts};
 }
 
 }  // namespace
 
 IkResult LmSolver::solve(const Robot& robot, const IkRequest& request, IkWorkspace& ws) const {
-  if (!request.record_trace && detail::allowed_helpers(options_.threads - 1, ws) > 0)
-    return solve_racing(robot, request, ws);
-  return solve_serial(robot, request, ws);
-}
-
-IkResult LmSolver::solve_serial(const Robot& robot, const IkRequest& request, IkWorkspace& ws) const {
   const auto start = Clock::now();
   IkResult result;
   if (!detail::accept_request(robot, request, ws, result, start)) return result;
-  prepare_bounds(robot, ws);
-  const LmProblem p = make_problem(robot, request, options_, start);
+  const LmProblem p = make_problem(robot, request, options_);
+  const LmAttempts attempts{p};
   const bool beyond = detail::beyond_reach(robot, request);
-  const int max_attempts = beyond ? 4 : std::numeric_limits<int>::max();
-
-  double best_e2 = INFINITY;
-  bool all_stalled = true, time_out = false, done = false;
-  int iterations = 0, attempts = 0, stalled = 0, non_finite_in_a_row = 0;
-  attempt_start(robot, request, 0, ws);  // the answer when no attempt runs (max_iterations = 0)
-  ws.q_best = ws.q;
-  while (!done && attempts < max_attempts && iterations < request.max_iterations) {
-    attempt_start(robot, request, attempts, ws);
-    const int cap = std::min(options_.max_iterations_per_attempt, request.max_iterations - iterations);
-    const AttemptResult a =
-        run_attempt(p, ws, cap, request.record_trace ? &result.trace : nullptr, iterations, attempts);
-    ++attempts;
-    // An attempt that fails at once still uses budget, so a request that is non-finite everywhere ends.
-    iterations += std::max(a.iterations, 1);
-    non_finite_in_a_row = a.end == AttemptEnd::non_finite ? non_finite_in_a_row + 1 : 0;
-    if (non_finite_in_a_row >= 8) break;
-    if (a.end != AttemptEnd::non_finite && a.error2 < best_e2) {
-      best_e2 = a.error2;
-      ws.q_best = ws.q;
-    }
-    // An attempt cut short by the overall budget says nothing about the target.
-    if (a.end == AttemptEnd::iteration_cap && cap == options_.max_iterations_per_attempt) all_stalled = false;
-    if (a.end == AttemptEnd::stalled) ++stalled;
-    if (a.end == AttemptEnd::converged) {
-      ws.q_best = ws.q;
-      done = true;
-      result.status = IkStatus::converged;
-    } else if (a.end == AttemptEnd::out_of_budget || p.deadline.passed()) {
-      time_out = true;
-      break;
-    }
-  }
-  if (!done) {
-    if (attempts == 0)
-      result.status = request.max_iterations == 0 ? IkStatus::iteration_limit : IkStatus::time_limit;
-    else if (std::isinf(best_e2))
-      result.status = IkStatus::non_finite;  // q_best: the start, finite
-    else
-      result.status = final_status(false, all_stalled, stalled, beyond, time_out);
-  }
-  result.q = ws.q_best;
-  result.iterations = iterations;
-  result.attempts = attempts;
+  const detail::RestartLimits limits = restart_limits(options_, beyond, std::numeric_limits<int>::max());
+  const detail::Deadline deadline = detail::Deadline::after(start, request.time_budget_s);
+  const int helpers = request.record_trace ? 0 : detail::allowed_helpers(options_.threads - 1, ws);
+  if (helpers > 0)
+    detail::run_racing(robot, attempts, request, ws, limits, deadline, beyond, helpers,
+                       std::chrono::duration<double, std::micro>(options_.race_after_us), options_.deterministic, start,
+                       result);
+  else
+    detail::run_serial(attempts, request, ws, limits, detail::StopSignal{deadline}, beyond, result);
   detail::finish_result(robot, request, result, start);
   return result;
 }
 
-IkResult LmSolver::solve_racing(const Robot& robot, const IkRequest& request, IkWorkspace& ws) const {
+namespace detail {
+
+IkResult lm_restarts(const Robot& robot, const IkRequest& request, IkWorkspace& ws, const LmOptions& options,
+                     int max_attempts, ConvergedCallback on_converged, void* context) {
   const auto start = Clock::now();
   IkResult result;
-  if (!detail::accept_request(robot, request, ws, result, start)) return result;
-  const bool beyond = detail::beyond_reach(robot, request);
-  const int max_attempts = beyond ? 4 : std::numeric_limits<int>::max();
-  const int helpers = detail::allowed_helpers(options_.threads - 1, ws);
-  detail::HelperPool& pool = detail::helper_pool(robot, ws, helpers);
-
-  // Attempts are numbered; each takes the next number. In deterministic mode the winner is the
-  // lowest-numbered converged attempt, so attempts above a converged one stop, lower ones finish.
-  // Otherwise the first to converge wins and every other stops.
-  std::atomic<int> next{0};
-  std::atomic<int> winner{std::numeric_limits<int>::max()};
-  std::atomic<int> iterations{0}, attempts_run{0};
-  LmProblem p = make_problem(robot, request, options_, start);
-  p.winner = &winner;
-  p.any_winner_stops = !options_.deterministic;
-  std::mutex mutex;
-  double best_e2 = INFINITY;
-  int best_k = -1;
-  bool all_stalled = true, time_out = false;
-  int stalled = 0;
-  JointVector best_q;
-  mid_configuration(robot, best_q);
-
-  // The caller and the helpers run the same loop. The caller hands it to the helpers once
-  // race_after_us has passed, at the start of an attempt.
-  void* self = nullptr;
-  detail::HelperPool::Job helper_job = nullptr;
-  bool helpers_started = false;
-  const auto race_after = std::chrono::duration<double, std::micro>(options_.race_after_us);
-  auto worker = [&](IkWorkspace& w, bool caller) {
-    prepare_bounds(robot, w);
-    while (true) {
-      if (caller && !helpers_started && Clock::now() - start >= race_after) {
-        pool.offer(helper_job, self, helpers);
-        helpers_started = true;
-      }
-      const int k = next.fetch_add(1);
-      if (k >= max_attempts || beaten(p, k) || iterations.load() >= request.max_iterations) return;
-      attempt_start(robot, request, k, w);
-      attempts_run.fetch_add(1);
-      const int cap =
-          std::min(options_.max_iterations_per_attempt, std::max(0, request.max_iterations - iterations.load()));
-      const AttemptResult a = run_attempt(p, w, cap, nullptr, 0, k);
-      iterations.fetch_add(std::max(a.iterations, 1));  // an attempt that fails at once still uses budget
-      std::lock_guard lock(mutex);
-      if (a.end == AttemptEnd::converged) {
-        if (k < winner.load()) {
-          winner.store(k);
-          best_q = w.q;
-          best_k = k;
-        }
-      } else if (!beaten(p, k)) {  // an attempt stopped because another won says nothing
-        if (a.end == AttemptEnd::iteration_cap && cap == options_.max_iterations_per_attempt) all_stalled = false;
-        if (a.end == AttemptEnd::stalled) ++stalled;
-        if (a.end == AttemptEnd::out_of_budget) time_out = true;
-        if (winner.load() == std::numeric_limits<int>::max() && a.end != AttemptEnd::non_finite &&
-            (a.error2 < best_e2 || (a.error2 == best_e2 && k < best_k))) {
-          best_e2 = a.error2;
-          best_q = w.q;
-          best_k = k;
-        }
-      }
-      if (p.deadline.passed()) {
-        time_out = true;
-        return;
-      }
-    }
-  };
-  using Worker = decltype(worker);
-  self = &worker;
-  helper_job = [](void* context, IkWorkspace& hw) { (*static_cast<Worker*>(context))(hw, false); };
-  worker(ws, true);
-  if (helpers_started) pool.finish();
-
-  const bool ok = winner.load() != std::numeric_limits<int>::max();
-  if (attempts_run.load() == 0) {  // no budget for any attempt: the start is the answer, as in a serial solve
-    attempt_start(robot, request, 0, ws);
-    best_q = ws.q;
-    result.status = request.max_iterations == 0 ? IkStatus::iteration_limit : IkStatus::time_limit;
-  } else {
-    result.status =
-        ok ? IkStatus::converged
-           : (best_k < 0 ? IkStatus::non_finite : final_status(false, all_stalled, stalled, beyond, time_out));
-  }
-  result.q = best_q;
-  result.iterations = iterations.load();
-  result.attempts = attempts_run.load();  // begun, including those stopped because another won
-  detail::finish_result(robot, request, result, start);
+  if (!accept_request(robot, request, ws, result, start)) return result;
+  const LmProblem p = make_problem(robot, request, options);
+  const bool beyond = beyond_reach(robot, request);
+  run_serial(LmAttempts{p}, request, ws, restart_limits(options, beyond, max_attempts),
+             StopSignal{Deadline::after(start, request.time_budget_s)}, beyond, result,
+             [&](int k, const IkWorkspace& w) { return on_converged(context, k, w); });
+  finish_result(robot, request, result, start);
   return result;
 }
 
+}  // namespace detail
 }  // namespace dhik

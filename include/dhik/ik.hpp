@@ -184,6 +184,11 @@ struct LmOptions {
   /// With threads > 1: wait for lower-numbered attempts so that the result depends only on the
   /// seed, not on scheduling (slower). Serial solves are always deterministic.
   bool deterministic = true;
+  /// Path following: with a start given, later attempts restart near it (the start plus a normal
+  /// step of 5 % of the joint's half-range at attempt 1, growing by 5 % per attempt to the whole
+  /// half-range; pi for a continuous joint) instead of at the middle of the limits and at uniform
+  /// draws, so that the solution found tends to be one near the start. Off by default.
+  bool restart_near_start = false;
 };
 
 class LmSolver final : public Solver {
@@ -195,8 +200,6 @@ class LmSolver final : public Solver {
   [[nodiscard]] const LmOptions& options() const noexcept { return options_; }
 
  private:
-  IkResult solve_serial(const Robot& robot, const IkRequest& request, IkWorkspace& ws) const;
-  IkResult solve_racing(const Robot& robot, const IkRequest& request, IkWorkspace& ws) const;
   LmOptions options_;
 };
 
