@@ -29,3 +29,8 @@ endif()
 add_executable(bench_soak ${PROJECT_SOURCE_DIR}/fuzz/soak.cpp)
 target_link_libraries(bench_soak PRIVATE dhik::dhik)
 dhik_set_warnings(bench_soak)
+
+# Every solution (issue 11): solve_all's closed forms beside lm and auto on the same targets.
+add_executable(bench_solve_all bench_solve_all.cpp)
+target_link_libraries(bench_solve_all PRIVATE dhik::dhik fmt::fmt CLI11::CLI11)
+dhik_set_warnings(bench_solve_all)

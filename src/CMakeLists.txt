@@ -25,6 +25,11 @@ add_library(dhik
   ik.cpp
   helper_pool.cpp
   lm_solver.cpp
+  analytic_model.cpp
+  analytic_solvers.cpp
+  closed_form.cpp
+  solve_all.cpp
+  auto_solver.cpp
   paper_solvers.cpp
   batch.cpp
   targets.cpp

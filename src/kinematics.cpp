@@ -24,9 +24,8 @@ struct Chain {
 
 /// Frame i-1 -> frame i of a standard D-H row, applied in place: RotZ(theta) TransZ(d) TransX(a) RotX(alpha).
 /// Before the call, c.r's z column and c.p are the joint's axis and a point on it.
-inline void apply_standard(Chain& c, const Precomputed& j, double theta, double d) {
-  double st, ct;
-  detail::sincos(theta, st, ct);
+// Always inlined: the chain walks (LM's FK included) must compile as they did before the split.
+[[gnu::always_inline]] inline void apply_standard_cs(Chain& c, const Precomputed& j, double ct, double st, double d) {
   const Eigen::Vector3d x = c.r.col(0) * ct + c.r.col(1) * st;
   const Eigen::Vector3d y = c.r.col(1) * ct - c.r.col(0) * st;
   const Eigen::Vector3d z = c.r.col(2);
@@ -34,6 +33,12 @@ inline void apply_standard(Chain& c, const Precomputed& j, double theta, double 
   c.r.col(0) = x;
   c.r.col(1) = y * j.ca + z * j.sa;
   c.r.col(2) = z * j.ca - y * j.sa;
+}
+
+inline void apply_standard(Chain& c, const Precomputed& j, double theta, double d) {
+  double st, ct;
+  detail::sincos(theta, st, ct);
+  apply_standard_cs(c, j, ct, st, d);
 }
 
 /// The first half of a modified (Craig) row: RotX(alpha) TransX(a). Afterwards the z column and the
@@ -47,14 +52,18 @@ inline void apply_modified_fixed(Chain& c, const Precomputed& j) {
 }
 
 /// The second half: RotZ(theta) TransZ(d).
-inline void apply_modified_joint(Chain& c, double theta, double d) {
-  double st, ct;
-  detail::sincos(theta, st, ct);
+[[gnu::always_inline]] inline void apply_modified_joint_cs(Chain& c, double ct, double st, double d) {
   const Eigen::Vector3d x = c.r.col(0) * ct + c.r.col(1) * st;
   const Eigen::Vector3d y = c.r.col(1) * ct - c.r.col(0) * st;
   c.p += d * c.r.col(2);
   c.r.col(0) = x;
   c.r.col(1) = y;
+}
+
+inline void apply_modified_joint(Chain& c, double theta, double d) {
+  double st, ct;
+  detail::sincos(theta, st, ct);
+  apply_modified_joint_cs(c, ct, st, d);
 }
 
 inline Chain start(const Robot& robot) {
@@ -117,6 +126,39 @@ namespace detail {
 
 Transform fk_unchecked(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
   return finish(robot, walk(robot, q, Nothing{}, Nothing{}));
+}
+
+Transform FkCosSin::operator()(const Robot& robot, const double* ct, const double* st, const double* d) noexcept {
+  const auto& pre = RobotAccess::precomputed(robot);
+  const std::size_t n = pre.size();
+  // Rows equal to the previous call's keep its chain up to the first that differs (of the first kRows).
+  std::size_t i = 0;
+  while (i < valid_ && ct[i] == ct_[i] && st[i] == st_[i] && d[i] == d_[i]) ++i;
+  Chain c;
+  if (i == 0) {
+    c = start(robot);
+  } else {
+    c.r = r_[i - 1];
+    c.p = p_[i - 1];
+  }
+  const bool standard = robot.convention() == DhConvention::standard;
+  for (; i < n; ++i) {
+    if (standard) {
+      apply_standard_cs(c, pre[i], ct[i], st[i], d[i]);
+    } else {
+      apply_modified_fixed(c, pre[i]);
+      apply_modified_joint_cs(c, ct[i], st[i], d[i]);
+    }
+    if (i < kRows) {
+      ct_[i] = ct[i];
+      st_[i] = st[i];
+      d_[i] = d[i];
+      r_[i] = c.r;
+      p_[i] = c.p;
+    }
+  }
+  valid_ = std::min(n, kRows);
+  return finish(robot, c);
 }
 
 Transform fk_jacobian_unchecked(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q,

@@ -1,12 +1,29 @@
 #pragma once
 // The kinematics without the argument checks, for the solvers, which validate a request once.
 
+#include <array>
+
 #include "dhik/kinematics.hpp"
 
 namespace dhik::detail {
 
 /// fk without the size check: q must have robot.dof() entries.
 Transform fk_unchecked(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
+/// fk from each row's cos(theta_i), sin(theta_i) and d_i, offsets included (the closed forms have
+/// the cosines and sines of their angles already: no sincos). It keeps the chain of its last call
+/// over the first three rows and starts again at the first row that differs: the closed forms'
+/// solutions come in runs that share their first joints (a spherical wrist's two flips).
+class FkCosSin {
+ public:
+  static constexpr std::size_t kRows = 3;
+  Transform operator()(const Robot& robot, const double* ct, const double* st, const double* d) noexcept;
+
+ private:
+  std::size_t valid_ = 0;
+  std::array<double, kRows> ct_, st_, d_;
+  std::array<Eigen::Matrix3d, kRows> r_;
+  std::array<Eigen::Vector3d, kRows> p_;
+};
 /// fk_jacobian without the size check.
 Transform fk_jacobian_unchecked(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q,
                                 Jacobian& jacobian) noexcept;

@@ -7,6 +7,7 @@
 #include <numbers>
 #include <set>
 
+#include "analytic_model.hpp"
 #include "checks.hpp"
 #include "dhik/error.hpp"
 
@@ -189,6 +190,7 @@ Robot RobotBuilder::build() const {
   for (const Joint& j : r.joints_)
     r.pre_.push_back(
         {std::cos(j.dh.alpha), std::sin(j.dh.alpha), j.dh.a, j.dh.d, j.dh.theta, j.type == JointType::revolute});
+  r.closed_form_ = detail::analyse(r);  // the kinematic class, once, from the finished robot
   return r;
 }
 

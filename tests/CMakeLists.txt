@@ -2,7 +2,8 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 add_executable(dhik_tests test_pose.cpp test_fk.cpp test_geometry.cpp test_jacobian.cpp test_robot_file.cpp test_ik_lm.cpp
-                          test_paper_solvers.cpp test_targets.cpp test_hostile.cpp test_math.cpp)
+                          test_paper_solvers.cpp test_targets.cpp test_hostile.cpp test_math.cpp
+                          test_analytic.cpp)
 target_link_libraries(dhik_tests PRIVATE dhik::dhik GTest::gtest_main)
 target_include_directories(dhik_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)  # test_math.cpp tests an internal header
 target_compile_definitions(dhik_tests PRIVATE DHIK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")

@@ -30,7 +30,7 @@ INSTANTIATE_TEST_SUITE_P(BuiltIns, EveryRobot, ::testing::ValuesIn(io::builtin_r
 
 TEST(Fk, BuiltInsAreTheOnesAskedFor) {
   EXPECT_EQ(io::builtin_robot_names(),
-            (std::vector<std::string>{"iiwa7", "kuka", "panda", "puma260", "puma560", "scara", "stanford", "ur5"}));
+            (std::vector<std::string>{"iiwa7", "kuka", "panda", "puma260", "puma560", "scara", "stanford", "ur10", "ur5"}));
 }
 
 TEST(Fk, Ur5AtZeroIsThePublishedPose) {
@@ -38,6 +38,16 @@ TEST(Fk, Ur5AtZeroIsThePublishedPose) {
   const Robot ur5 = io::load_robot("ur5");
   const Transform t = fk(ur5, Eigen::VectorXd::Zero(6));
   EXPECT_TRUE(t.translation().isApprox(Eigen::Vector3d(-0.81725, -0.19145, -0.005491), 1e-12));
+  Eigen::Matrix3d r;
+  r << 1, 0, 0, 0, 0, -1, 0, 1, 0;
+  EXPECT_TRUE(t.linear().isApprox(r, 1e-12));
+}
+
+TEST(Fk, Ur10AtZeroIsThePublishedPose) {
+  // The same layout with UR10's D-H: x = a2 + a3 = -1.1843, y = -(d4 + d6) = -0.256141, z = d1 - d5 = 0.0116.
+  const Robot ur10 = io::load_robot("ur10");
+  const Transform t = fk(ur10, Eigen::VectorXd::Zero(6));
+  EXPECT_TRUE(t.translation().isApprox(Eigen::Vector3d(-1.1843, -0.256141, 0.0116), 1e-12));
   Eigen::Matrix3d r;
   r << 1, 0, 0, 0, 0, -1, 0, 1, 0;
   EXPECT_TRUE(t.linear().isApprox(r, 1e-12));

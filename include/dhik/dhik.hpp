@@ -1,5 +1,6 @@
 #pragma once
 /// dhik: exact, fast inverse kinematics for serial manipulators from their D-H table.
+#include "dhik/analytic.hpp"
 #include "dhik/batch.hpp"
 #include "dhik/error.hpp"
 #include "dhik/geometry.hpp"

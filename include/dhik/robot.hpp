@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -13,8 +14,11 @@
 namespace dhik {
 
 namespace detail {
-struct RobotAccess;  // the library's own access to a Robot's precomputed constants (src/robot_access.hpp)
+struct RobotAccess;      // the library's own access to a Robot's precomputed constants (src/robot_access.hpp)
+struct ClosedFormModel;  // the closed forms' model of the robot (src/analytic_model.hpp)
 }  // namespace detail
+
+enum class KinematicClass : std::uint8_t;  // dhik/analytic.hpp
 
 enum class JointType { revolute, prismatic };
 const char* to_string(JointType type) noexcept;
@@ -99,6 +103,8 @@ class Robot {
   /// tool): equal for two loads of the same robot, different for different robots. Workspaces
   /// remember it, so that one made for another robot is refused.
   [[nodiscard]] std::uint64_t fingerprint() const noexcept { return fingerprint_; }
+  /// The kinematic class recognised from the D-H table when the robot was built (dhik/analytic.hpp).
+  [[nodiscard]] KinematicClass kinematic_class() const noexcept;
 
  private:
   friend class RobotBuilder;
@@ -123,6 +129,7 @@ class Robot {
   bool base_identity_ = true;
   bool tool_identity_ = true;
   std::uint64_t fingerprint_ = 0;
+  std::shared_ptr<const detail::ClosedFormModel> closed_form_;
 };
 
 /// The middle of the limits (0 for continuous joints) into q, resized to the robot's DoF.

@@ -1,0 +1,174 @@
+#pragma once
+/// Every solution, in closed form where the geometry allows. The kinematic class is recognised from
+/// the D-H table (any convention, base and tool included) when the robot is built; solve_all then
+/// returns every solution of a class's closed form, or, for any other robot, the distinct solutions
+/// that seeded restarts of the default solver find. AutoSolver answers one solution: the closed
+/// form's nearest to the start within the limits, else LM's.
+
+#include <cstdint>
+#include <limits>
+#include <string_view>
+#include <vector>
+
+#include "dhik/ik.hpp"
+
+namespace dhik {
+
+/// What the D-H table allows. Recognised with the tolerances of geometry.hpp (1e-10 rad, 1e-10 m on
+/// the joint axes at q = 0): an arm 1e-9 away from a class is not in it and is solved numerically.
+enum class KinematicClass : std::uint8_t {
+  general,                   ///< none of the below: solved numerically
+  spherical_wrist,           ///< 6 joints, the last three revolute with axes meeting in one point (Pieper's
+                             ///< case: the first three any mix of revolute and prismatic, with any offsets)
+  three_parallel,            ///< 6 revolute joints, axes 2, 3 and 4 parallel (the UR family)
+  planar,                    ///< 2 or 3 revolute joints, all axes parallel
+  scara,                     ///< 2 or 3 revolute joints with parallel axes and one prismatic joint along them
+  spherical_shoulder_wrist,  ///< 7 revolute joints, axes 1-3 meeting in a point and 5-7 meeting in another
+                             ///< (the iiwa): closed form for a fixed value of joint 1, 2 or 3
+};
+const char* to_string(KinematicClass kind) noexcept;
+/// One line for people: what the class is and how many solutions its closed form gives.
+const char* describe(KinematicClass kind) noexcept;
+/// The class of the robot, recognised when it was built (costs nothing).
+KinematicClass classify(const Robot& robot) noexcept;
+
+enum class SolveMethod : std::uint8_t {
+  closed_form,  ///< the class's closed form: the set is complete
+  numerical,    ///< seeded restarts of the default solver: the set is what was found
+};
+const char* to_string(SolveMethod method) noexcept;
+
+/// Branch labels, where the geometry has them: +1 or -1, 0 where the class has no such branch.
+/// They are signs of the configuration's geometry (base frame, joints 1-based):
+///  - shoulder: +1 "right" when the wrist point lies on the positive side of axis 1 along
+///    axis2 x axis1 (the arm reaches forward), -1 "left" (it reaches over the back);
+///  - elbow: +1 "up" when the triangle (axis 2, axis 3, wrist point) turns positively about
+///    axis 3 (for UR arms: the triangle of axes 2, 3, 4 about their common direction), -1 "down";
+///  - wrist: +1 when det[axis 4, axis 5, axis 6] > 0 ("no flip"), -1 ("flip").
+/// The wrist point is the wrist centre (spherical wrists) or the point where axes 5 and 6 come
+/// closest (UR). Planar and SCARA arms have an elbow only.
+struct Branch {
+  std::int8_t shoulder = 0;
+  std::int8_t elbow = 0;
+  std::int8_t wrist = 0;
+  friend bool operator==(const Branch&, const Branch&) = default;
+};
+/// "right"/"left", "up"/"down", "noflip"/"flip", "-" for 0.
+const char* shoulder_name(int sign) noexcept;
+const char* elbow_name(int sign) noexcept;
+const char* wrist_name(int sign) noexcept;
+
+struct IkSolution {
+  JointVector q;                   ///< SI; revolute joints as placed by the limits (see IkSolutions)
+  double position_error = 0.0;     ///< m, of the full pose
+  double orientation_error = 0.0;  ///< rad, of the full pose
+  double distance = 0.0;           ///< |q - start| (Euclidean, SI units)
+  bool within_limits = false;      ///< every joint within its limits (1e-10 tolerance)
+  /// A singular configuration: a stretched or folded elbow, a wrist with axes 4 and 6 in line, the
+  /// wrist point on axis 1. Singular solutions found twice are listed once.
+  bool singular = false;
+  /// Bit i: joint i (0-based) lies on a continuum of solutions (the wrist singularity frees axes 4
+  /// and 6 together; the wrist point on axis 1 frees joint 1). This q is the member of the continuum
+  /// with those joints at their start values.
+  std::uint32_t free_joints = 0;
+  Branch branch;
+  /// Which geometrically distinct solution this is (0-based, in the order found); the 2-pi-shifted
+  /// copies of one solution share it.
+  int family = 0;
+};
+
+/// Every solution of one request, with fixed capacity: the storage is reserved at construction, so
+/// solve_all allocates nothing.
+class IkSolutions {
+ public:
+  static constexpr std::size_t kDefaultCapacity = 512;
+  explicit IkSolutions(std::size_t capacity = kDefaultCapacity);
+
+  /// Sorted: the solutions within the limits first, then those outside; each group by distance from
+  /// the start (IkRequest::start, or the middle of the limits when none is given).
+  [[nodiscard]] const std::vector<IkSolution>& solutions() const noexcept { return solutions_; }
+  [[nodiscard]] std::size_t size() const noexcept { return solutions_.size(); }
+  [[nodiscard]] bool empty() const noexcept { return solutions_.empty(); }
+  [[nodiscard]] std::size_t capacity() const noexcept { return capacity_; }
+  [[nodiscard]] const IkSolution& operator[](std::size_t i) const { return solutions_[i]; }
+  [[nodiscard]] auto begin() const noexcept { return solutions_.begin(); }
+  [[nodiscard]] auto end() const noexcept { return solutions_.end(); }
+  /// The solution nearest the start within the limits, or nullptr.
+  [[nodiscard]] const IkSolution* nearest() const noexcept;
+  [[nodiscard]] bool ok() const noexcept { return status == IkStatus::converged; }
+  [[nodiscard]] std::string_view message() const noexcept { return {message_.data()}; }
+
+  /// converged: at least one solution within the limits. The closed form: unreachable when there is
+  /// none (the set is complete); numerical: LM's status when it found none (iteration_limit,
+  /// time_limit, unreachable, non_finite). invalid_input with input_error and message().
+  IkStatus status = IkStatus::invalid_input;
+  InputError input_error = InputError::none;
+  SolveMethod method = SolveMethod::numerical;
+  KinematicClass kinematic_class = KinematicClass::general;
+  /// True when the set is known to be every solution: the closed form, with no candidate that came
+  /// within 1e-6 of the target but could not be verified to 1e-10 (a target at the edge of the
+  /// workspace), and nothing dropped for want of capacity. False for the numerical method.
+  bool complete = false;
+  bool truncated = false;  ///< the capacity was too small: the nearest copies were kept
+  int distinct = 0;        ///< geometrically distinct solutions, before 2-pi copies
+  int iterations = 0;      ///< numerical method: LM iterations over all attempts
+  int attempts = 0;        ///< numerical method: attempts (starts) run
+  double time_us = 0.0;
+
+ private:
+  friend struct SolutionsAccess;
+  std::vector<IkSolution> solutions_;
+  std::size_t capacity_;
+  std::array<char, 160> message_{};
+};
+
+struct SolveAllOptions {
+  /// A revolute joint's 2-pi-shifted copies that fit inside its limits count as distinct solutions
+  /// (UR arms with +-360 deg limits: 2^6 copies of each). false: one copy of each, nearest the start.
+  bool periodic_copies = true;
+  /// false: the numerical method even where a closed form exists (for comparisons).
+  bool closed_form = true;
+  /// Numerical method: at most this many LM attempts (within the request's iteration and time budget).
+  int max_attempts = 50;
+  LmOptions lm;  ///< numerical method: LM's options (serial: threads are not used)
+  /// spherical_shoulder_wrist: the joint (0-based: 0, 1 or 2) held fixed, and its value (NaN: the
+  /// start's value, else the middle of its limits). The set is complete for that value.
+  int locked_joint = 2;
+  double locked_value = std::numeric_limits<double>::quiet_NaN();
+};
+
+/// Every solution of the request: the closed form of the robot's class where it applies (all six
+/// task components weighted for the 6- and 7-joint classes; for planar and SCARA arms at least the
+/// components they control), else the numerical method. The closed form verifies every solution by
+/// FK (within 1e-10 m and 1e-10 rad on the weighted components, after a Newton polish where the
+/// closed form left more than 1e-12) and drops any that fails. Never throws; allocates nothing when
+/// `ws` was made for this robot and has solved before.
+void solve_all(const Robot& robot, const IkRequest& request, IkWorkspace& ws, IkSolutions& out,
+               const SolveAllOptions& options = {});
+/// Convenience: makes the workspace and the set (allocates).
+IkSolutions solve_all(const Robot& robot, const IkRequest& request, const SolveAllOptions& options = {});
+
+struct AutoOptions {
+  LmOptions lm;  ///< the fallback's options
+  /// spherical_shoulder_wrist arms: as SolveAllOptions.
+  int locked_joint = 2;
+  double locked_value = std::numeric_limits<double>::quiet_NaN();
+};
+
+/// The closed form where the robot's class and the request's weights allow it, returning the
+/// solution nearest the start within the limits (iterations 0, attempts 1); else, or when the
+/// closed form has no solution within the limits, LmSolver with the options' lm.
+class AutoSolver final : public Solver {
+ public:
+  explicit AutoSolver(AutoOptions options = {});
+  [[nodiscard]] std::string_view name() const noexcept override { return "auto"; }
+  using Solver::solve;
+  IkResult solve(const Robot& robot, const IkRequest& request, IkWorkspace& ws) const override;
+  [[nodiscard]] const AutoOptions& options() const noexcept { return options_; }
+
+ private:
+  AutoOptions options_;
+  LmSolver lm_;
+};
+
+}  // namespace dhik

@@ -1,0 +1,500 @@
+#pragma once
+// The closed-form solvers' mathematics: real roots of polynomials up to degree 4, roots of
+// trigonometric polynomials of degree 1 and 2 in one angle, rotations about an axis, the
+// subproblems (Paden-Kahan's: rotate a vector onto another, SP1; a dot product equation, SP4) and
+// rigid motions. Everything is inline, fixed-size and allocation-free.
+//
+// Angles are carried as (cos, sin) pairs wherever possible: a subproblem's answer is the pair, the
+// next rotation uses it directly, and atan2 is taken once, for the output.
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+
+#include "dhik/pose.hpp"
+#include "fast_atan2.hpp"
+#include "fast_sincos.hpp"
+
+namespace dhik::detail {
+
+// ---------------------------------------------------------------------------------------------
+// Polynomials
+
+/// Real roots, and the real parts of complex pairs whose imaginary part is below the tolerance:
+/// a near-double real root that rounding has pushed off the real axis must not be lost. The caller
+/// polishes and verifies every candidate, so a spurious one costs time, not correctness.
+struct RealRoots {
+  int count = 0;
+  std::array<double, 4> x{};
+  std::array<bool, 4> near_double{};  ///< from a (near-)double root: a singular configuration
+  void push(double v, bool near) {
+    if (count < 4) {
+      x[static_cast<std::size_t>(count)] = v;
+      near_double[static_cast<std::size_t>(count)] = near;
+      ++count;
+    }
+  }
+};
+
+/// sqrt(a^2 + b^2) without libm's hypot: the closed forms' values are far from overflow.
+inline double norm2(double a, double b) { return std::sqrt(a * a + b * b); }
+
+/// Relative imaginary part below which a complex root counts as a (near-double) real one.
+inline constexpr double kNearRealTolerance = 1e-5;
+
+/// a x^2 + b x + c = 0 with a != 0.
+inline void quadratic_roots(double a, double b, double c, RealRoots& out) {
+  const double disc = b * b - 4 * a * c;
+  const double scale = b * b + std::abs(4 * a * c);
+  if (disc < 0) {
+    const double re = -b / (2 * a), im = std::sqrt(-disc) / (2 * std::abs(a));
+    if (im <= kNearRealTolerance * (1 + std::abs(re))) out.push(re, true);
+    return;
+  }
+  const double sq = std::sqrt(disc);
+  const bool near = disc <= 1e-12 * scale;
+  const double q = -0.5 * (b + std::copysign(sq, b));
+  if (q == 0) {  // b = 0 and disc = 0: a double root at 0
+    out.push(0.0, true);
+    return;
+  }
+  out.push(q / a, near);
+  out.push(c / q, near);
+}
+
+inline double cubic_value(double b, double c, double d, double x) { return ((x + b) * x + c) * x + d; }
+
+/// The largest real root of x^3 + b x^2 + c x + d (Cardano or the trigonometric form, then Newton).
+inline double cubic_largest_root(double b, double c, double d) {
+  const double b3 = b / 3.0;
+  const double p = c - b * b3;                         // depressed: z^3 + p z + q, x = z - b/3
+  const double q = (2.0 * b3 * b3 - c) * b3 + d;       // 2b^3/27 - bc/3 + d
+  const double delta = 0.25 * q * q + p * p * p / 27;  // (q/2)^2 + (p/3)^3
+  double z;
+  if (delta > 0) {
+    const double t = -(0.5 * q + std::copysign(std::sqrt(delta), q));
+    const double u = std::cbrt(t);
+    z = u != 0 ? u - p / (3 * u) : 0.0;
+  } else if (p < 0) {
+    const double r = std::sqrt(-p / 3);
+    const double arg = std::clamp(-0.5 * q / (r * r * r), -1.0, 1.0);
+    z = 2 * r * std::cos(std::acos(arg) / 3);
+  } else {
+    z = 0;  // p = q = 0: a triple root
+  }
+  double x = z - b3;
+  for (int i = 0; i < 2; ++i) {  // Newton, only while it improves
+    const double f = cubic_value(b, c, d, x);
+    const double df = (3 * x + 2 * b) * x + c;
+    if (df == 0) break;
+    const double nx = x - f / df;
+    if (!(std::abs(cubic_value(b, c, d, nx)) < std::abs(f))) break;
+    x = nx;
+  }
+  return x;
+}
+
+inline double poly_value(const std::array<double, 5>& c, int degree, double x, double& derivative) {
+  double v = c[static_cast<std::size_t>(degree)], dv = 0;
+  for (int k = degree - 1; k >= 0; --k) {
+    dv = dv * x + v;
+    v = v * x + c[static_cast<std::size_t>(k)];
+  }
+  derivative = dv;
+  return v;
+}
+
+/// Newton steps on the polynomial, kept only while they lower |p(x)|.
+inline double polish_root(const std::array<double, 5>& c, int degree, double x) {
+  for (int i = 0; i < 3; ++i) {
+    double df;
+    const double f = poly_value(c, degree, x, df);
+    if (f == 0 || df == 0) break;
+    const double nx = x - f / df;
+    double dummy;
+    if (!(std::abs(poly_value(c, degree, nx, dummy)) < std::abs(f))) break;
+    x = nx;
+  }
+  return x;
+}
+
+/// Real (and near-real) roots of c[4] x^4 + c[3] x^3 + c[2] x^2 + c[1] x + c[0], c[4] != 0, by
+/// Ferrari's factorisation into two quadratics (the resolvent cubic's largest root), each root
+/// polished by Newton on the quartic.
+inline void quartic_roots(const std::array<double, 5>& c, RealRoots& out) {
+  const double inv = 1.0 / c[4];
+  const double a = c[3] * inv, b = c[2] * inv, cc = c[1] * inv, d = c[0] * inv;
+  // Depressed: x = y - a/4, y^4 + p y^2 + q y + r.
+  const double a2 = a * a;
+  const double p = b - 0.375 * a2;
+  const double q = cc - 0.5 * a * b + 0.125 * a2 * a;
+  const double r = d - 0.25 * a * cc + 0.0625 * a2 * b - 3.0 / 256.0 * a2 * a2;
+  RealRoots ys;
+  const double scale = std::abs(p) + std::sqrt(std::abs(r)) + std::cbrt(std::abs(q)) + 1e-300;
+  if (std::abs(q) <= 1e-14 * scale * scale * scale) {
+    // Biquadratic: y^2 = w for the roots w of w^2 + p w + r.
+    RealRoots ws;
+    const double disc = p * p - 4 * r;
+    if (disc < 0) {
+      // Complex w: y = +-sqrt(w) are complex too, near-real only when w is near the positive axis.
+      const double re = -0.5 * p, im = 0.5 * std::sqrt(-disc);
+      const double mod = norm2(re, im);
+      const double yr = std::sqrt(0.5 * (mod + re)), yi = std::sqrt(0.5 * (mod - re));
+      if (yi <= kNearRealTolerance * (1 + yr)) {
+        ys.push(yr, true);
+        ys.push(-yr, true);
+      }
+    } else {
+      quadratic_roots(1.0, p, r, ws);
+      for (int i = 0; i < ws.count; ++i) {
+        const double w = ws.x[static_cast<std::size_t>(i)];
+        const bool nd = ws.near_double[static_cast<std::size_t>(i)];
+        if (w >= 0) {
+          const double s = std::sqrt(w);
+          ys.push(s, nd || s <= 1e-7 * scale);
+          ys.push(-s, nd || s <= 1e-7 * scale);
+        } else if (std::sqrt(-w) <= kNearRealTolerance) {
+          ys.push(0.0, true);
+        }
+      }
+    }
+  } else {
+    // y^4 + p y^2 + q y + r = (y^2 + m + p/2)^2 - (2m y^2 - q y + m^2 + m p + p^2/4 - r), a perfect
+    // square on the right for the resolvent's root m > 0: m^3 + p m^2 + (p^2/4 - r) m - q^2/8 = 0.
+    const double m = std::max(cubic_largest_root(p, 0.25 * p * p - r, -0.125 * q * q), 0.0);
+    const double s = std::sqrt(2 * m);
+    const double t = 0.5 * p + m;
+    // w = q / (2 s); w^2 = t^2 - r at the root, the better form when s is small.
+    const double w = s > 1e-4 * std::sqrt(scale) ? q / (2 * s) : std::copysign(std::sqrt(std::max(0.0, t * t - r)), q);
+    quadratic_roots(1.0, -s, t + w, ys);
+    quadratic_roots(1.0, s, t - w, ys);
+  }
+  for (int i = 0; i < ys.count; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    out.push(polish_root(c, 4, ys.x[k] - 0.25 * a), ys.near_double[k]);
+  }
+}
+
+/// Real roots of a polynomial of degree <= 4 (c[0] the constant term); degree is the highest
+/// power whose coefficient is not negligible against the others. No roots when all vanish.
+inline void poly_roots(const std::array<double, 5>& c, RealRoots& out) {
+  double big = 0;
+  for (const double v : c) big = std::max(big, std::abs(v));
+  int degree = 4;
+  while (degree > 0 && std::abs(c[static_cast<std::size_t>(degree)]) <= 1e-13 * big) --degree;
+  if (degree == 0) return;
+  if (degree == 1) {
+    out.push(-c[0] / c[1], false);
+  } else if (degree == 2) {
+    quadratic_roots(c[2], c[1], c[0], out);
+  } else if (degree == 3) {
+    // One real root for sure; deflate to a quadratic for the other two.
+    const double inv = 1.0 / c[3];
+    const double b = c[2] * inv, cc = c[1] * inv, d = c[0] * inv;
+    const double x0 = polish_root(c, 3, cubic_largest_root(b, cc, d));
+    out.push(x0, false);
+    // x^3 + b x^2 + cc x + d = (x - x0)(x^2 + (b + x0) x + e), e = cc + x0 (b + x0)
+    RealRoots rest;
+    quadratic_roots(1.0, b + x0, cc + x0 * (b + x0), rest);
+    for (int i = 0; i < rest.count; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      out.push(polish_root(c, 3, rest.x[k]), rest.near_double[k]);
+    }
+  } else {
+    quartic_roots(c, out);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Equations in one joint variable, sampled
+
+/// One evaluation of an equation E(t) = 0: its value and the size of the terms that made it, the
+/// scale against which "zero" is judged.
+struct Sample {
+  double value;
+  double magnitude;
+};
+
+/// Solutions t of E(t) = 0 for a revolute joint, as (cos t, sin t).
+struct AngleRoots {
+  int count = 0;
+  std::array<double, 4> c{}, s{};
+  std::array<bool, 4> near_double{};
+  bool identically_zero = false;  ///< E vanishes for every t: the joint is free
+  void push(double cv, double sv, bool near) {
+    if (count < 4) {
+      const auto k = static_cast<std::size_t>(count++);
+      c[k] = cv;
+      s[k] = sv;
+      near_double[k] = near;
+    }
+  }
+};
+
+/// Below this (relative to the terms' magnitude) a sampled equation is identically zero.
+inline constexpr double kIdenticallyZero = 1e-11;
+
+/// A cos t + B sin t = C: up to two solutions (SP4's core). `tolerance` is the relative amount by
+/// which |C| may exceed sqrt(A^2 + B^2) and still count as the double root (rounding); beyond it
+/// there is none. Returns false when A = B = 0 (no equation in t).
+inline bool solve_cos_sin(double a, double b, double c, double tolerance, AngleRoots& out) {
+  const double rho = norm2(a, b);
+  if (!(rho > 0)) return false;
+  double k = c / rho;
+  if (std::abs(k) > 1 + tolerance || !std::isfinite(k)) return true;
+  k = std::clamp(k, -1.0, 1.0);
+  const double ca = a / rho, sa = b / rho;  // t = phi +- delta, phi = atan2(b, a), cos delta = k
+  const double sd = std::sqrt(std::max(0.0, 1 - k * k));
+  const bool near = sd <= 1e-7;
+  out.push(ca * k - sa * sd, sa * k + ca * sd, near);
+  if (!near) out.push(ca * k + sa * sd, sa * k - ca * sd, false);
+  return true;
+}
+
+namespace trig {
+// Five equally spaced sample angles 2 pi k / 5, and their doubles.
+inline constexpr std::array<double, 5> kC = {1.0, 0.30901699437494745, -0.80901699437494734, -0.80901699437494756,
+                                             0.30901699437494723};
+inline constexpr std::array<double, 5> kS = {0.0, 0.95105651629515353, 0.58778525229247325, -0.58778525229247303,
+                                             -0.95105651629515364};
+// Three sample angles 0, 2 pi / 3, 4 pi / 3.
+inline constexpr std::array<double, 3> kC3 = {1.0, -0.5, -0.5};
+inline constexpr std::array<double, 3> kS3 = {0.0, 0.86602540378443865, -0.86602540378443865};
+}  // namespace trig
+
+/// Roots of E(t) = e0 + e1 cos t + f1 sin t (a trigonometric polynomial of degree 1), from three
+/// samples of the callable E(cos t, sin t) -> Sample.
+template <class F>
+AngleRoots trig1_roots(F&& e) {
+  AngleRoots out;
+  std::array<double, 3> v{};
+  double mag = 0, big = 0;
+  for (std::size_t k = 0; k < 3; ++k) {
+    const Sample smp = e(trig::kC3[k], trig::kS3[k]);
+    v[k] = smp.value;
+    mag = std::max(mag, smp.magnitude);
+    big = std::max(big, std::abs(smp.value));
+  }
+  if (!(big > kIdenticallyZero * mag)) {
+    out.identically_zero = std::isfinite(big);
+    return out;
+  }
+  const double e0 = (v[0] + v[1] + v[2]) / 3;
+  const double e1 = (2.0 / 3.0) * (v[0] * trig::kC3[0] + v[1] * trig::kC3[1] + v[2] * trig::kC3[2]);
+  const double f1 = (2.0 / 3.0) * (v[0] * trig::kS3[0] + v[1] * trig::kS3[1] + v[2] * trig::kS3[2]);
+  solve_cos_sin(e1, f1, -e0, 1e-9, out);
+  return out;
+}
+
+/// Roots of E(t) = a0 + a1 cos t + b1 sin t + a2 cos 2t + b2 sin 2t (degree <= 2), from five
+/// samples of the callable E(cos t, sin t) -> Sample. With x = tan((t - t_ref) / 2) it is a quartic
+/// in x; t_ref is put half a turn from the sample of largest |E|, so that the quartic's leading
+/// coefficient is that sample and no root hides at infinity. Each root is polished by a Newton step
+/// on the sampled E itself.
+template <class F>
+AngleRoots trig2_roots(F&& e) {
+  using trig::kC;
+  using trig::kS;
+  AngleRoots out;
+  std::array<double, 5> v{};
+  double mag = 0, big = 0;
+  std::size_t kmax = 0;
+  for (std::size_t k = 0; k < 5; ++k) {
+    const Sample smp = e(kC[k], kS[k]);
+    v[k] = smp.value;
+    mag = std::max(mag, smp.magnitude);
+    if (std::abs(smp.value) > big) {
+      big = std::abs(smp.value);
+      kmax = k;
+    }
+  }
+  if (!(big > kIdenticallyZero * mag)) {
+    out.identically_zero = std::isfinite(big);
+    return out;
+  }
+  double a0 = 0, a1 = 0, b1 = 0, a2 = 0, b2 = 0;
+  for (std::size_t k = 0; k < 5; ++k) {
+    const std::size_t k2 = (2 * k) % 5;  // the double angle of sample k is sample 2k mod 5
+    a0 += v[k];
+    a1 += v[k] * kC[k];
+    b1 += v[k] * kS[k];
+    a2 += v[k] * kC[k2];
+    b2 += v[k] * kS[k2];
+  }
+  a0 *= 0.2;
+  a1 *= 0.4;
+  b1 *= 0.4;
+  a2 *= 0.4;
+  b2 *= 0.4;
+  // t = t_ref + phi with t_ref = t_kmax + pi: cos t_ref = -cos t_kmax, sin t_ref = -sin t_kmax.
+  const double cr = -kC[kmax], sr = -kS[kmax];
+  const double c2r = cr * cr - sr * sr, s2r = 2 * cr * sr;
+  const double a1p = a1 * cr + b1 * sr, b1p = b1 * cr - a1 * sr;
+  const double a2p = a2 * c2r + b2 * s2r, b2p = b2 * c2r - a2 * s2r;
+  // (1 + x^2)^2 E with cos phi = (1 - x^2) / (1 + x^2), sin phi = 2x / (1 + x^2).
+  const std::array<double, 5> poly = {a0 + a1p + a2p, 2 * b1p + 4 * b2p, 2 * a0 - 6 * a2p, 2 * b1p - 4 * b2p,
+                                      a0 - a1p + a2p};
+  RealRoots xs;
+  poly_roots(poly, xs);
+  for (int i = 0; i < xs.count; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const double x = xs.x[k];
+    const double den = 1.0 / (1 + x * x);
+    const double cp = (1 - x * x) * den, sp = 2 * x * den;
+    double c = cp * cr - sp * sr, s = sp * cr + cp * sr;
+    // A Newton step on the exact E; its derivative from the fitted coefficients.
+    const double f = e(c, s).value;
+    const double df = -a1 * s + b1 * c - 4 * a2 * s * c + 2 * b2 * (c * c - s * s);
+    const double step = df != 0 ? -f / df : 0.0;
+    if (std::abs(step) < 1e-3 && !xs.near_double[k]) {
+      const double cd = 1 - 0.5 * step * step, sd = step - step * step * step / 6;
+      const double nc = c * cd - s * sd, ns = s * cd + c * sd;
+      const double norm = 1.0 / norm2(nc, ns);
+      c = nc * norm;
+      s = ns * norm;
+    }
+    out.push(c, s, xs.near_double[k]);
+  }
+  return out;
+}
+
+/// Solutions t of E(t) = 0 for a prismatic joint.
+struct LinearRoots {
+  int count = 0;
+  std::array<double, 4> t{};
+  std::array<bool, 4> near_double{};
+  bool identically_zero = false;
+};
+
+/// Roots of a polynomial E(t) of degree <= 4, from five samples of the callable E(t) -> Sample at
+/// Chebyshev points of [center - half, center + half] (the joint's range: the fit is best
+/// conditioned there; roots outside it are found too), each polished by Newton on the sampled E.
+template <class F>
+LinearRoots poly4_roots(F&& e, double center, double half) {
+  // Chebyshev extrema cos(k pi / 4) and the inverse of their Vandermonde matrix.
+  static constexpr double r = 0.70710678118654752;
+  static constexpr std::array<double, 5> u = {1.0, r, 0.0, -r, -1.0};
+  LinearRoots out;
+  std::array<double, 5> v{};
+  double mag = 0, big = 0;
+  for (std::size_t k = 0; k < 5; ++k) {
+    const Sample smp = e(center + half * u[k]);
+    v[k] = smp.value;
+    mag = std::max(mag, smp.magnitude);
+    big = std::max(big, std::abs(smp.value));
+  }
+  if (!(big > kIdenticallyZero * mag)) {
+    out.identically_zero = std::isfinite(big);
+    return out;
+  }
+  // Interpolation at u = 1, r, 0, -r, -1 (Newton's divided differences, then the monomial form).
+  std::array<double, 5> dd = v;
+  for (std::size_t j = 1; j < 5; ++j)
+    for (std::size_t i = 4; i >= j; --i) dd[i] = (dd[i] - dd[i - 1]) / (u[i] - u[i - j]);
+  std::array<double, 5> poly{};  // monomial coefficients in u, from the Newton form
+  for (std::size_t i = 5; i-- > 0;) {
+    // poly = poly * (u - u[i]) + dd[i]
+    for (std::size_t k = 4; k > 0; --k) poly[k] = poly[k - 1] - u[i] * poly[k];
+    poly[0] = -u[i] * poly[0] + dd[i];
+  }
+  RealRoots us;
+  poly_roots(poly, us);
+  for (int i = 0; i < us.count; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    double x = center + half * us.x[k];
+    double dp;
+    poly_value(poly, 4, us.x[k], dp);
+    const double f = e(x).value;
+    if (dp != 0 && !us.near_double[k]) {
+      const double step = -f / dp * half;
+      if (std::abs(step) < 1e-3 * half) x += step;
+    }
+    out.t[static_cast<std::size_t>(out.count)] = x;
+    out.near_double[static_cast<std::size_t>(out.count)] = us.near_double[k];
+    ++out.count;
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Rotations and subproblems
+
+/// R(h, t) v for a unit axis h, t given as (cos t, sin t): Rodrigues' formula.
+inline Eigen::Vector3d rotate(const Eigen::Vector3d& h, double c, double s, const Eigen::Vector3d& v) {
+  return c * v + s * h.cross(v) + ((1 - c) * h.dot(v)) * h;
+}
+
+inline Eigen::Matrix3d rotation(const Eigen::Vector3d& h, double c, double s) {
+  Eigen::Matrix3d k;
+  k << 0, -h.z(), h.y(), h.z(), 0, -h.x(), -h.y(), h.x(), 0;
+  return Eigen::Matrix3d::Identity() * c + s * k + (1 - c) * h * h.transpose();
+}
+
+/// Below this (relative) a vector's component normal to an axis counts as zero: the subproblem's
+/// angle is free (a singular configuration).
+inline constexpr double kFreeTolerance = 1e-9;
+
+/// SP1: the angle t about the unit axis h with R(h, t) p = q, from the components normal to h
+/// (the components along h must agree; the caller's equations see to that). Returns false, and
+/// leaves (c, s) alone, when either normal component is zero: any t does.
+inline bool sp1(const Eigen::Vector3d& h, const Eigen::Vector3d& p, const Eigen::Vector3d& q, double& c, double& s) {
+  const Eigen::Vector3d pp = p - h.dot(p) * h, qp = q - h.dot(q) * h;
+  const double cc = pp.dot(qp), ss = h.dot(pp.cross(qp));
+  const double n = norm2(cc, ss);
+  if (!(n > 0) || !(pp.norm() > kFreeTolerance * p.norm()) || !(qp.norm() > kFreeTolerance * q.norm())) return false;
+  c = cc / n;
+  s = ss / n;
+  return true;
+}
+
+/// SP4: the angles t with h^T R(k, t) p = d; up to two, appended to out (tolerance as for
+/// solve_cos_sin). Returns false when h^T R(k, t) p does not depend on t.
+inline bool sp4(const Eigen::Vector3d& h, const Eigen::Vector3d& k, const Eigen::Vector3d& p, double d,
+                double tolerance, AngleRoots& out) {
+  const double kp = k.dot(p);
+  const Eigen::Vector3d pp = p - kp * k;
+  return solve_cos_sin(h.dot(pp), h.dot(k.cross(pp)), d - kp * h.dot(k), tolerance, out);
+}
+
+/// A rigid motion x -> r x + p.
+struct Rigid {
+  Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  [[nodiscard]] Eigen::Vector3d operator()(const Eigen::Vector3d& x) const { return r * x + p; }
+  [[nodiscard]] Rigid operator*(const Rigid& o) const { return {r * o.r, r * o.p + p}; }
+  [[nodiscard]] Rigid inverse() const { return {r.transpose(), -(r.transpose() * p)}; }
+};
+
+inline Rigid rigid(const Transform& t) { return {t.linear(), t.translation()}; }
+
+/// Rotation by (c, s) about the line through o along h.
+inline Rigid revolute_motion(const Eigen::Vector3d& h, const Eigen::Vector3d& o, double c, double s) {
+  Rigid m;
+  m.r = rotation(h, c, s);
+  m.p = o - m.r * o;
+  return m;
+}
+
+/// Translation by t along h.
+inline Rigid prismatic_motion(const Eigen::Vector3d& h, double t) {
+  Rigid m;
+  m.p = t * h;
+  return m;
+}
+
+/// An angle from its (cos, sin) pair.
+inline double angle_of(double c, double s) { return detail::atan2(s, c); }
+
+/// x rounded to the nearest integer (ties to even), |x| < 2^51, without a libm call.
+inline double round_nearest(double x) {
+  constexpr double kShift = 6755399441055744.0;  // 1.5 * 2^52
+  return std::abs(x) < 0x1p51 ? (x + kShift) - kShift : x;
+}
+
+inline double floor_fast(double x) {
+  const double r = round_nearest(x);
+  return r > x ? r - 1 : r;
+}
+
+}  // namespace dhik::detail

@@ -1,0 +1,150 @@
+#pragma once
+// The closed-form layer's model of a robot: its joints as screws (product of exponentials: each
+// axis as a unit direction and a point in the base frame at q = 0, and the home pose M = fk(0)),
+// the kinematic class, and the constants each class's solver needs. Made once, when the robot is
+// built (RobotBuilder::build calls analyse), and shared read-only by every thread.
+//
+// With the joints as screws, fk(q) = e^(S1 q1) ... e^(Sn qn) M for any D-H convention, base and tool,
+// so the solvers work on lines and points (Paden-Kahan subproblems, Pieper's elimination) and never
+// on D-H parameters, and nothing assumes alpha = +-90 deg.
+
+#include <array>
+#include <cstdint>
+#include <memory>
+
+#include "analytic_math.hpp"
+#include "dhik/analytic.hpp"
+
+namespace dhik::detail {
+
+/// The most joints a closed-form class has.
+inline constexpr int kMaxClosedFormJoints = 7;
+
+struct PoeJoint {
+  Eigen::Vector3d h = Eigen::Vector3d::UnitZ();  ///< unit direction at q = 0, base frame
+  Eigen::Vector3d o = Eigen::Vector3d::Zero();   ///< a point on the axis, m
+  bool revolute = true;
+  double lower = -INFINITY, upper = INFINITY;  ///< limits (+-inf: continuous)
+};
+
+struct PoeChain {
+  int n = 0;
+  std::array<PoeJoint, kMaxClosedFormJoints> joints{};
+  Transform home = Transform::Identity();  ///< fk at q = 0
+};
+
+/// The three joints that place a point (the wrist centre), any mix of revolute and prismatic.
+struct PositionerSetup {
+  std::array<bool, 3> rev{};
+  std::array<Eigen::Vector3d, 3> h, o;
+  Eigen::Vector3d w0 = Eigen::Vector3d::Zero();  ///< the point at q = 0
+  // Joint 0 prismatic: an orthonormal pair normal to its axis.
+  Eigen::Vector3d u0 = Eigen::Vector3d::Zero(), v0 = Eigen::Vector3d::Zero();
+  // Joint 1 revolute: a basis (ea, eb = h1 x ea) of the plane normal to axis 1; the two invariant
+  // equations of joint 0 read mu_i . U = sigma_i for U, the rotated normal part of the point.
+  Eigen::Vector3d ea = Eigen::Vector3d::Zero(), eb = Eigen::Vector3d::Zero();
+  std::array<std::array<double, 2>, 2> mu{};
+  std::array<double, 2> mh{};  ///< the equations' vectors along axis 1
+  double det = 0;
+  enum class Rank : std::uint8_t { two, two_ill, one } rank = Rank::two;
+  int dominant = 0;    ///< rank one (or ill): the row with the larger vector
+  double kappa = 0.0;  ///< rank one: mu_other = kappa mu_dominant
+  double o10 = 0.0;    ///< |o1 - o0|^2
+  // Joint 1 prismatic.
+  double hh = 0.0;        ///< h0 . h1 (joint 0 revolute)
+  bool linear = false;    ///< |h0 . h1| large enough to solve for t1 from the height equation
+  double k0 = 0, k1 = 0;  ///< joint 0 prismatic: h1's components along (u0, v0)
+  // Joint 2: revolute, the point turns on a circle: centre + cos t a + sin t b.
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero(), a = Eigen::Vector3d::Zero(), b = Eigen::Vector3d::Zero();
+  double t_centre = 0.0, t_half = 1.0;  ///< joint 2 prismatic: its range, for sampling
+  /// Where the elbow label's triangle starts: axis 1's point nearest axis 2.
+  Eigen::Vector3d elbow_base = Eigen::Vector3d::Zero();
+};
+
+/// A spherical wrist: joints 3, 4, 5 revolute with axes through one point.
+struct SphericalSetup {
+  PositionerSetup pos;
+  Eigen::Vector3d h3, h4, h5;
+  Eigen::Vector3d x5;  ///< a unit vector normal to h5
+};
+
+/// The UR family: joints 1, 2, 3 parallel.
+struct ParallelSetup {
+  Eigen::Vector3d h, ea, eb;     ///< the common direction (axis 1's) and a basis normal to it
+  std::array<double, 3> sign{};  ///< h_k . h for k = 1, 2, 3
+  Eigen::Vector3d o4, o5;        ///< the closest points of axes 4 and 5
+  std::array<std::array<double, 2>, 2> mu{};
+  std::array<double, 2> b0{};
+  double det = 0;
+  PositionerSetup::Rank rank = PositionerSetup::Rank::two;
+  int dominant = 0;
+  double kappa = 0;
+  double delta1 = 0;                       ///< h . (o4 - o0)
+  std::array<double, 2> a2{}, b2{}, c2{};  ///< axes 1, 2 and the point of axis 3, in (ea, eb)
+};
+
+/// Planar and SCARA arms.
+struct PlanarSetup {
+  Eigen::Vector3d h, ea, eb;
+  std::array<int, 3> rev{-1, -1, -1};
+  int revolute_count = 0;
+  int prismatic = -1;
+  std::array<double, kMaxClosedFormJoints> sign{};  ///< h_i . h
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();  ///< the point the first two revolute joints place
+  std::array<double, 2> a2{}, b2{};                 ///< their axes in (ea, eb)
+};
+
+struct ClosedFormModel {
+  KinematicClass kind = KinematicClass::general;
+  PoeChain chain;
+  /// Each D-H row's offsets: cos and sin of theta, and d, for fk_cos_sin.
+  std::array<double, kMaxClosedFormJoints> cos_theta{}, sin_theta{}, d{};
+  SphericalSetup spherical;
+  ParallelSetup parallel;
+  PlanarSetup planar;
+  std::uint32_t lockable = 0;  ///< spherical_shoulder_wrist: the joints that may be held fixed
+};
+
+/// Recognises the class and prepares its constants. Never throws on a valid robot.
+std::shared_ptr<const ClosedFormModel> analyse(const Robot& robot);
+
+/// The model made when the robot was built.
+const ClosedFormModel& closed_form_model(const Robot& robot) noexcept;
+
+/// The constants of a spherical-wrist solve of a 6-joint chain; false when the chain is not one
+/// (or its positioner is degenerate).
+bool prepare_spherical(const PoeChain& chain, SphericalSetup& setup);
+
+/// `chain` (7 joints) with joint `locked` held at (cos, sin) or t: a 6-joint chain.
+PoeChain lock_joint(const PoeChain& chain, int locked, double value);
+
+// ---------------------------------------------------------------------------------------------
+// The solvers' output: candidates, polished and verified by the caller.
+
+/// Left uninitialised until a solver stores it (the solvers' hot path: no 5 KB of zeroing).
+struct Candidate {
+  std::array<double, kMaxClosedFormJoints> q;  ///< in the chain's joint order
+  /// cos and sin of the revolute joints' values (prismatic: 1, 0), for the verifying FK
+  std::array<double, kMaxClosedFormJoints> c, s;
+  std::uint32_t free;  ///< bit i: joint i free
+  bool singular;
+  Branch branch;
+};
+
+struct Candidates {
+  static constexpr int kCapacity = 32;
+  std::array<Candidate, kCapacity> items;
+  int count = 0;
+  Candidate* add() { return count < kCapacity ? &items[static_cast<std::size_t>(count++)] : nullptr; }
+};
+
+/// Each solver: every candidate solution of target (base_T_tool) into out, free joints set from
+/// `preferred` (chain order).
+void solve_spherical(const PoeChain& chain, const SphericalSetup& setup, const Transform& target,
+                     const double* preferred, Candidates& out);
+void solve_parallel(const PoeChain& chain, const ParallelSetup& setup, const Transform& target, const double* preferred,
+                    Candidates& out);
+void solve_planar(const PoeChain& chain, const PlanarSetup& setup, const Transform& target, const double* preferred,
+                  Candidates& out);
+
+}  // namespace dhik::detail

@@ -1,0 +1,542 @@
+// The closed forms, one per class, on the robot's screws (src/analytic_model.hpp). Each returns
+// every candidate; the caller polishes, verifies by FK, and drops what fails.
+//
+//  - Spherical wrist (Pieper): the wrist centre depends on joints 1-3 only. Joint 1's invariants
+//    (for a revolute joint: the distance from its axis and the height along it; for a prismatic
+//    one: the two components normal to it) give two equations in joints 2 and 3; joint 2's angle
+//    is eliminated (a revolute joint 2 rotates a vector of known length, |U| = |Y_perp|), leaving
+//    one equation in joint 3: a trigonometric polynomial of degree 2 (a quartic in tan(t/2)), or a
+//    polynomial of degree 4 for a prismatic joint 3. Then joints 2 and 1 by back-substitution, and
+//    the wrist's three angles by subproblems 4 and 1.
+//  - Three parallel axes (UR): joints 2-4 leave the component along their direction unchanged,
+//    which gives two equations in joints 1 and 5 alone (IK-Geo's subproblem 6): eliminating joint
+//    5 leaves one trigonometric polynomial of degree 2 in joint 1 (of degree 1 when axes 5 and 6
+//    meet, as in UR arms). Then joint 6 by subproblem 1 and joints 2-4 as a planar 2R arm.
+//  - Planar and SCARA: a planar 2R arm, the prismatic joint from the height, the last revolute
+//    joint from the rotation about the common direction.
+#include <cmath>
+
+#include "analytic_model.hpp"
+
+namespace dhik::detail {
+
+namespace {
+
+using Eigen::Vector3d;
+
+/// A joint's value, with the (cos, sin) pair of a revolute one.
+struct JointValue {
+  double c = 1, s = 0, t = 0;
+};
+
+JointValue from_angle(double angle) {
+  JointValue v;
+  sincos(angle, v.s, v.c);
+  v.t = angle;
+  return v;
+}
+
+/// Tolerance on |C| / sqrt(A^2 + B^2) - 1 for a back-substitution: its inputs come from a root that
+/// may be a near-double one, so the answer is taken as the double root a little beyond; the polish
+/// and the verification judge it.
+constexpr double kBackTolerance = 1e-6;
+
+struct PositionSolution {
+  std::array<JointValue, 3> j;
+  std::uint32_t free = 0;
+  bool singular = false;
+};
+
+double sign_of(double v) { return v > 0 ? 1.0 : v < 0 ? -1.0 : 0.0; }
+std::int8_t label(double v) { return static_cast<std::int8_t>(sign_of(v)); }
+
+Rigid motion(const PoeJoint& j, const JointValue& v) {
+  return j.revolute ? revolute_motion(j.h, j.o, v.c, v.s) : prismatic_motion(j.h, v.t);
+}
+
+/// Every (t0, t1, t2) that takes ps.w0 to wt; emit(PositionSolution) for each.
+template <class Emit>
+void solve_positioner(const PositionerSetup& ps, const Vector3d& wt, const double* preferred, Emit&& emit) {
+  const Vector3d &h0 = ps.h[0], &h1 = ps.h[1], &o0 = ps.o[0], &o1 = ps.o[1];
+  const bool rev0 = ps.rev[0];
+
+  // Joint 0 last: rotate (or slide) z, where joints 1 and 2 put the point, onto wt.
+  auto finish = [&](const Vector3d& z, PositionSolution sol) {
+    if (rev0) {
+      JointValue& v = sol.j[0];
+      if (!sp1(h0, z - o0, wt - o0, v.c, v.s)) {  // the point on axis 1: joint 1 is free
+        v = from_angle(preferred[0]);
+        sol.free |= 1u;
+        sol.singular = true;
+      }
+    } else {
+      sol.j[0].t = h0.dot(wt - z);
+    }
+    emit(sol);
+  };
+
+  // The two invariant equations of joint 0, as functions of the point v that joint 2 places.
+  double k1 = 0, k2 = 0, zeta = 0, rho = 0;
+  if (ps.rev[1]) {
+    if (rev0) {
+      k1 = (wt - o0).squaredNorm() - ps.o10;
+      k2 = h0.dot(wt - o1);
+    } else {
+      k1 = ps.u0.dot(wt - o1);
+      k2 = ps.v0.dot(wt - o1);
+    }
+  } else if (rev0) {
+    zeta = h0.dot(wt - o0);
+    rho = (wt - o0).squaredNorm();
+  }
+  const double mu_size = norm2(norm2(ps.mu[0][0], ps.mu[0][1]), norm2(ps.mu[1][0], ps.mu[1][1]));
+
+  struct Parts {
+    double s0, s1, ya, yb, yh, mag;
+  };
+  auto parts = [&](const Vector3d& v) {
+    const Vector3d y = v - o1;
+    Parts p;
+    p.yh = h1.dot(y);
+    p.ya = ps.ea.dot(y);
+    p.yb = ps.eb.dot(y);
+    const double y2 = y.squaredNorm();
+    p.s0 = (rev0 ? k1 - y2 : k1) - ps.mh[0] * p.yh;
+    p.s1 = k2 - ps.mh[1] * p.yh;
+    p.mag = std::abs(k1) + y2 + std::abs(k2) + (std::abs(ps.mh[0]) + std::abs(ps.mh[1])) * std::abs(p.yh);
+    return p;
+  };
+  using Rank = PositionerSetup::Rank;
+  auto equation = [&](const Vector3d& v) -> Sample {
+    if (ps.rev[1]) {
+      const Parts p = parts(v);
+      if (ps.rank == Rank::one) {
+        const double sd = ps.dominant == 0 ? p.s0 : p.s1, so = ps.dominant == 0 ? p.s1 : p.s0;
+        return {so - ps.kappa * sd, p.mag * (1 + std::abs(ps.kappa))};
+      }
+      const double ad0 = ps.mu[1][1] * p.s0 - ps.mu[0][1] * p.s1, ad1 = -ps.mu[1][0] * p.s0 + ps.mu[0][0] * p.s1;
+      const double lhs = ad0 * ad0 + ad1 * ad1, rhs = ps.det * ps.det * (p.ya * p.ya + p.yb * p.yb);
+      return {lhs - rhs, lhs + rhs + (mu_size * p.mag) * (mu_size * p.mag)};
+    }
+    if (rev0) {
+      const Vector3d x = v - o0;
+      if (ps.linear) {
+        const Vector3d w = x + ((zeta - h0.dot(x)) / ps.hh) * h1;
+        return {w.squaredNorm() - rho, w.squaredNorm() + rho};
+      }
+      return {h0.dot(x) - zeta, std::abs(h0.dot(x)) + std::abs(zeta) + x.norm()};
+    }
+    const double r0 = ps.u0.dot(wt - v), r1 = ps.v0.dot(wt - v);
+    return {ps.k0 * r1 - ps.k1 * r0, (std::abs(ps.k0) + std::abs(ps.k1)) * (std::abs(r0) + std::abs(r1))};
+  };
+
+  // Joints 1 and 0 once joint 2 has placed the point at v.
+  auto back = [&](const Vector3d& v, PositionSolution sol) {
+    if (ps.rev[1]) {
+      const Parts p = parts(v);
+      auto with = [&](double c1, double s1) {
+        PositionSolution out = sol;
+        out.j[1].c = c1;
+        out.j[1].s = s1;
+        const Vector3d z = o1 + p.yh * h1 + (c1 * p.ya - s1 * p.yb) * ps.ea + (s1 * p.ya + c1 * p.yb) * ps.eb;
+        finish(z, out);
+      };
+      const double yp = norm2(p.ya, p.yb);
+      if (!(yp > kFreeTolerance * (v - o1).norm())) {  // the point on axis 2: joint 2 is free
+        const JointValue f = from_angle(preferred[1]);
+        sol.free |= 2u;
+        sol.singular = true;
+        with(f.c, f.s);
+        return;
+      }
+      if (ps.rank != Rank::one) {  // U = adj(mu) sigma / det, the rotated normal part
+        const double u0 = (ps.mu[1][1] * p.s0 - ps.mu[0][1] * p.s1) / ps.det;
+        const double u1 = (-ps.mu[1][0] * p.s0 + ps.mu[0][0] * p.s1) / ps.det;
+        const double c1 = p.ya * u0 + p.yb * u1, s1 = p.ya * u1 - p.yb * u0;
+        const double n = norm2(c1, s1);
+        if (n > 0) with(c1 / n, s1 / n);
+      }
+      if (ps.rank != Rank::two) {  // subproblem 4 on the dominant equation
+        const auto& m = ps.mu[static_cast<std::size_t>(ps.dominant)];
+        const double sd = ps.dominant == 0 ? p.s0 : p.s1;
+        AngleRoots r;
+        solve_cos_sin(m[0] * p.ya + m[1] * p.yb, m[1] * p.ya - m[0] * p.yb, sd, kBackTolerance, r);
+        for (int i = 0; i < r.count; ++i) {
+          const auto k = static_cast<std::size_t>(i);
+          if (r.near_double[k]) sol.singular = true;
+          with(r.c[k], r.s[k]);
+        }
+      }
+      return;
+    }
+    auto with_t = [&](double t1) {
+      PositionSolution out = sol;
+      out.j[1].t = t1;
+      finish(v + t1 * h1, out);
+    };
+    if (rev0) {
+      const Vector3d x = v - o0;
+      if (ps.linear) {
+        with_t((zeta - h0.dot(x)) / ps.hh);
+        return;
+      }
+      // |x + t1 h1|^2 = rho: t1^2 + 2 (x . h1) t1 + |x|^2 - rho = 0
+      const double b = x.dot(h1), c = x.squaredNorm() - rho;
+      double disc = b * b - c;
+      if (disc < 0) {
+        if (disc < -kBackTolerance * (b * b + std::abs(c) + rho)) return;
+        disc = 0;
+      }
+      const double sq = std::sqrt(disc);
+      if (sq <= 1e-7 * (std::abs(b) + std::sqrt(std::abs(c) + rho))) {
+        sol.singular = true;
+        with_t(-b);
+      } else {
+        with_t(-b + sq);
+        with_t(-b - sq);
+      }
+      return;
+    }
+    const double r0 = ps.u0.dot(wt - v), r1 = ps.v0.dot(wt - v);
+    with_t((ps.k0 * r0 + ps.k1 * r1) / (ps.k0 * ps.k0 + ps.k1 * ps.k1));
+  };
+
+  // Joint 2's equation: its degree in (cos, sin) or in t decides the root finder.
+  PositionSolution base;
+  if (ps.rev[2]) {
+    auto e = [&](double c, double s) { return equation(ps.centre + c * ps.a + s * ps.b); };
+    const bool linear_in_cs = ps.rev[1] ? ps.rank == Rank::one : !(rev0 && ps.linear);
+    const AngleRoots roots = linear_in_cs ? trig1_roots(e) : trig2_roots(e);
+    if (roots.identically_zero) {
+      const JointValue f = from_angle(preferred[2]);
+      base.j[2] = f;
+      base.free |= 4u;
+      base.singular = true;
+      back(ps.centre + f.c * ps.a + f.s * ps.b, base);
+      return;
+    }
+    for (int i = 0; i < roots.count; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      PositionSolution sol = base;
+      sol.j[2].c = roots.c[k];
+      sol.j[2].s = roots.s[k];
+      sol.singular = roots.near_double[k];
+      back(ps.centre + roots.c[k] * ps.a + roots.s[k] * ps.b, sol);
+    }
+    return;
+  }
+  const LinearRoots roots =
+      poly4_roots([&](double t) { return equation(ps.w0 + t * ps.h[2]); }, ps.t_centre, ps.t_half);
+  if (roots.identically_zero) {
+    base.j[2].t = preferred[2];
+    base.free |= 4u;
+    base.singular = true;
+    back(ps.w0 + preferred[2] * ps.h[2], base);
+    return;
+  }
+  for (int i = 0; i < roots.count; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    PositionSolution sol = base;
+    sol.j[2].t = roots.t[k];
+    sol.singular = roots.near_double[k];
+    back(ps.w0 + roots.t[k] * ps.h[2], sol);
+  }
+}
+
+/// The angle of a revolute joint's value, once.
+void set_angle(JointValue& v) { v.t = angle_of(v.c, v.s); }
+
+/// Appends a candidate; revolute joints' angles must be set (set_angle).
+void store(const PoeChain& chain, const std::array<JointValue, kMaxClosedFormJoints>& v, std::uint32_t free,
+           bool singular, Branch branch, Candidates& out) {
+  Candidate* c = out.add();
+  if (!c) return;
+  for (int i = 0; i < chain.n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    c->q[k] = v[k].t;
+    if (chain.joints[k].revolute) {  // unit pairs already (subproblems and roots normalise)
+      c->c[k] = v[k].c;
+      c->s[k] = v[k].s;
+    } else {
+      c->c[k] = 1;
+      c->s[k] = 0;
+    }
+  }
+  c->free = free;
+  c->singular = singular;
+  c->branch = branch;
+}
+
+/// x moved by joint j at value v: o + R (x - o), or x + t h.
+Vector3d move(const PoeJoint& j, const JointValue& v, const Vector3d& x) {
+  return j.revolute ? Vector3d(j.o + rotate(j.h, v.c, v.s, x - j.o)) : Vector3d(x + v.t * j.h);
+}
+/// A direction turned by joint j at value v.
+Vector3d turn(const PoeJoint& j, const JointValue& v, const Vector3d& x) {
+  return j.revolute ? rotate(j.h, v.c, v.s, x) : x;
+}
+Vector3d unturn(const PoeJoint& j, const JointValue& v, const Vector3d& x) {
+  return j.revolute ? rotate(j.h, v.c, -v.s, x) : x;
+}
+
+/// The target as the rigid motion T_target M^-1 = e^(S1 q1) ... e^(Sn qn).
+Rigid chain_motion(const PoeChain& chain, const Transform& target) {
+  return rigid(target) * rigid(chain.home).inverse();
+}
+
+/// The planar 2R problem: angles (phi_a, phi_b) about the common direction that take the point c
+/// (rotating first about b, then about a) to target; 2D coordinates. emit(ca, sa, cb, sb, free_a,
+/// singular, elbow) for each.
+template <class Emit>
+void planar_2r(const std::array<double, 2>& a, const std::array<double, 2>& b, const std::array<double, 2>& c,
+               const std::array<double, 2>& target, Emit&& emit) {
+  const double ux = c[0] - b[0], uy = c[1] - b[1];  // second link
+  const double vx = b[0] - a[0], vy = b[1] - a[1];  // first link
+  const double ex = target[0] - a[0], ey = target[1] - a[1];
+  const double k = 0.5 * (ex * ex + ey * ey - (vx * vx + vy * vy) - (ux * ux + uy * uy));
+  // v . R(phi_b) u = k: cos (v . u) + sin (v . J u) = k, J u = (-uy, ux)
+  AngleRoots rb;
+  solve_cos_sin(vx * ux + vy * uy, -vx * uy + vy * ux, k, kBackTolerance, rb);
+  for (int i = 0; i < rb.count; ++i) {
+    const auto n = static_cast<std::size_t>(i);
+    const double cb = rb.c[n], sb = rb.s[n];
+    const double dx = vx + cb * ux - sb * uy, dy = vy + sb * ux + cb * uy;  // a -> the placed point
+    const double ca = dx * ex + dy * ey, sa = dx * ey - dy * ex;
+    const double norm = norm2(ca, sa);
+    const double elbow = vx * (sb * ux + cb * uy) - vy * (cb * ux - sb * uy);
+    if (!(norm > kFreeTolerance * (dx * dx + dy * dy + ex * ex + ey * ey)))
+      emit(1.0, 0.0, cb, sb, true, true, elbow);
+    else
+      emit(ca / norm, sa / norm, cb, sb, false, rb.near_double[n], elbow);
+  }
+}
+
+}  // namespace
+
+void solve_spherical(const PoeChain& chain, const SphericalSetup& setup, const Transform& target,
+                     const double* preferred, Candidates& out) {
+  const PositionerSetup& ps = setup.pos;
+  const Rigid tm = chain_motion(chain, target);
+  const Vector3d wt = tm(ps.w0);
+  const auto& js = chain.joints;
+  const Vector3d &h3 = setup.h3, &h4 = setup.h4, &h5 = setup.h5;
+  const Vector3d th5 = tm.r * h5, tx5 = tm.r * setup.x5;
+  solve_positioner(ps, wt, preferred, [&](const PositionSolution& pos) {
+    std::array<JointValue, kMaxClosedFormJoints> v{};
+    for (std::size_t k = 0; k < 3; ++k) {
+      v[k] = pos.j[k];
+      if (js[k].revolute) set_angle(v[k]);
+    }
+    // Rd = R03^T Tr = R(h3, q3) R(h4, q4) R(h5, q5), used on vectors only: Rd h5 and Rd^T h3.
+    auto to_wrist = [&](Vector3d x) {  // R03^T x
+      for (std::size_t k = 0; k < 3; ++k) x = unturn(js[k], v[k], x);
+      return x;
+    };
+    Vector3d r03h3 = h3;  // R03 h3
+    for (std::size_t k = 3; k-- > 0;) r03h3 = turn(js[k], v[k], r03h3);
+    const Vector3d rd_h5 = to_wrist(th5);
+    const Vector3d rdt_h3 = tm.r.transpose() * r03h3;
+    // Branch labels shared by the wrist's two solutions.
+    Branch branch;
+    if (js[0].revolute) branch.shoulder = label((wt - ps.o[0]).dot(turn(js[0], v[0], js[1].h).cross(js[0].h)));
+    if (js[1].revolute && js[2].revolute) {
+      const Vector3d p1 = move(js[0], v[0], ps.elbow_base);
+      const Vector3d p2 = move(js[0], v[0], move(js[1], v[1], ps.centre));
+      const Vector3d h2q = turn(js[0], v[0], turn(js[1], v[1], js[2].h));
+      branch.elbow = label(h2q.dot((p2 - p1).cross(wt - p2)));
+    }
+    // q4 from h3 . R(h4, q4) h5 = h3 . Rd h5 (subproblem 4).
+    AngleRoots r4;
+    sp4(h3, h4, h5, h3.dot(rd_h5), kBackTolerance, r4);
+    for (int i = 0; i < r4.count; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      std::array<JointValue, kMaxClosedFormJoints> w = v;
+      std::uint32_t free = pos.free;
+      bool singular = pos.singular || r4.near_double[k];
+      w[4].c = r4.c[k];
+      w[4].s = r4.s[k];
+      const Vector3d r4h5 = rotate(h4, w[4].c, w[4].s, h5);
+      if (sp1(h3, r4h5, rd_h5, w[3].c, w[3].s)) {
+        // R(h5, -q5) R(h4, q4)^T h3 = Rd^T h3
+        double c, s;
+        if (sp1(h5, rotate(h4, w[4].c, -w[4].s, h3), rdt_h3, c, s)) {
+          w[5].c = c;
+          w[5].s = -s;
+        } else {
+          w[5] = from_angle(preferred[5]);
+          free |= 32u;
+          singular = true;
+        }
+      } else {
+        // Axes 4 and 6 in line: q4 + q6 (or their difference) is fixed, q4 is taken from the start;
+        // q6 from R(h5, q6) x5 = R(h4, q4)^T R(h3, q3)^T Rd x5.
+        w[3] = from_angle(preferred[3]);
+        const Vector3d target_x5 = rotate(h4, w[4].c, -w[4].s, rotate(h3, w[3].c, -w[3].s, to_wrist(tx5)));
+        if (!sp1(h5, setup.x5, target_x5, w[5].c, w[5].s)) w[5] = from_angle(preferred[5]);
+        free |= 8u | 32u;
+        singular = true;
+      }
+      for (std::size_t j = 3; j < 6; ++j) set_angle(w[j]);
+      Branch b = branch;
+      b.wrist = label(h3.dot(h4.cross(r4h5)));
+      store(chain, w, free, singular, b, out);
+    }
+  });
+}
+
+void solve_parallel(const PoeChain& chain, const ParallelSetup& s, const Transform& target, const double* preferred,
+                    Candidates& out) {
+  const auto& js = chain.joints;
+  const Rigid tm = chain_motion(chain, target);
+  const Vector3d &h = s.h, &h0 = js[0].h, &h4 = js[4].h, &h5 = js[5].h, &o0 = js[0].o;
+  const Vector3d p6 = tm(s.o5);
+  // alpha_i(q0) = h . R(h0, -q0) a_i = A0 + Ac cos q0 + As sin q0
+  const std::array<Vector3d, 2> a = {p6 - o0, tm.r * h5};
+  std::array<std::array<double, 3>, 2> al{};
+  const double hh0 = h.dot(h0);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const double h0a = h0.dot(a[i]);
+    al[i] = {h0a * hh0, h.dot(a[i]) - h0a * hh0, -h.dot(h0.cross(a[i]))};
+  }
+  const std::array<double, 2> delta = {s.delta1, 0.0};
+  auto sigma = [&](double c0, double s0, std::size_t i) {
+    return al[i][0] + al[i][1] * c0 + al[i][2] * s0 - s.b0[i] - delta[i];
+  };
+  using Rank = PositionerSetup::Rank;
+  const double mag = std::abs(al[0][0]) + std::abs(al[0][1]) + std::abs(al[0][2]) + std::abs(s.b0[0]) +
+                     std::abs(s.delta1) + std::abs(al[1][0]) + std::abs(al[1][1]) + std::abs(al[1][2]) +
+                     std::abs(s.b0[1]);
+  const double mu_size = norm2(norm2(s.mu[0][0], s.mu[0][1]), norm2(s.mu[1][0], s.mu[1][1]));
+  auto equation = [&](double c0, double s0) -> Sample {
+    const double s0v = sigma(c0, s0, 0), s1v = sigma(c0, s0, 1);
+    if (s.rank == Rank::one) {
+      const double sd = s.dominant == 0 ? s0v : s1v, so = s.dominant == 0 ? s1v : s0v;
+      return {so - s.kappa * sd, mag * (1 + std::abs(s.kappa))};
+    }
+    const double ad0 = s.mu[1][1] * s0v - s.mu[0][1] * s1v, ad1 = -s.mu[1][0] * s0v + s.mu[0][0] * s1v;
+    const double lhs = ad0 * ad0 + ad1 * ad1, rhs = s.det * s.det;
+    return {lhs - rhs, lhs + rhs + (mu_size * mag) * (mu_size * mag)};
+  };
+  AngleRoots r0 = s.rank == Rank::one ? trig1_roots(equation) : trig2_roots(equation);
+  std::uint32_t free0 = 0;
+  if (r0.identically_zero) {  // the wrist point on axis 1
+    const JointValue f = from_angle(preferred[0]);
+    r0.push(f.c, f.s, true);
+    free0 = 1u;
+  }
+  for (int i0 = 0; i0 < r0.count; ++i0) {
+    const auto k0 = static_cast<std::size_t>(i0);
+    std::array<JointValue, kMaxClosedFormJoints> v{};
+    v[0].c = r0.c[k0];
+    v[0].s = r0.s[k0];
+    const double s0v = sigma(v[0].c, v[0].s, 0), s1v = sigma(v[0].c, v[0].s, 1);
+    // q4: (cos, sin) = adj(mu) sigma / det, and/or subproblem 4 on the dominant equation.
+    AngleRoots r4;
+    if (s.rank != Rank::one) {
+      const double c4 = (s.mu[1][1] * s0v - s.mu[0][1] * s1v) / s.det;
+      const double s4 = (-s.mu[1][0] * s0v + s.mu[0][0] * s1v) / s.det;
+      const double n = norm2(c4, s4);
+      if (n > 0) r4.push(c4 / n, s4 / n, false);
+    }
+    if (s.rank != Rank::two) {
+      const auto& m = s.mu[static_cast<std::size_t>(s.dominant)];
+      solve_cos_sin(m[0], m[1], s.dominant == 0 ? s0v : s1v, kBackTolerance, r4);
+    }
+    const Eigen::Matrix3d rot0 = rotation(h0, v[0].c, v[0].s);
+    const std::int8_t shoulder = label((p6 - o0).dot((rot0 * h).cross(h0)));
+    for (int i4 = 0; i4 < r4.count; ++i4) {
+      const auto k4 = static_cast<std::size_t>(i4);
+      std::array<JointValue, kMaxClosedFormJoints> w = v;
+      std::uint32_t free = free0;
+      bool singular = r0.near_double[k0] || r4.near_double[k4];
+      w[4].c = r4.c[k4];
+      w[4].s = r4.s[k4];
+      // q5: R(h5, -q5) R(h4, q4)^T h = Rd^T R0 h
+      double c, sn;
+      if (sp1(h5, rotate(h4, w[4].c, -w[4].s, h), tm.r.transpose() * (rot0 * h), c, sn)) {
+        w[5].c = c;
+        w[5].s = -sn;
+      } else {
+        w[5] = from_angle(preferred[5]);
+        free |= 32u;
+        singular = true;
+      }
+      // G = e1 e2 e3 = e0^-1 (T M^-1) e5^-1 e4^-1: a rotation about h by theta = sum sign_k q_k.
+      const Rigid g =
+          motion(js[0], w[0]).inverse() * tm * motion(js[5], w[5]).inverse() * motion(js[4], w[4]).inverse();
+      const Vector3d p3 = g(js[3].o);
+      const Vector3d gea = g.r * s.ea;
+      const double ct = s.ea.dot(gea), st = s.eb.dot(gea);
+      const double nt = norm2(ct, st);
+      const std::int8_t wrist = label(h.dot(h4.cross(rotate(h4, w[4].c, w[4].s, h5))));
+      planar_2r(s.a2, s.b2, s.c2, {s.ea.dot(p3), s.eb.dot(p3)},
+                [&](double ca, double sa, double cb, double sb, bool free_a, bool sing, double elbow) {
+                  std::array<JointValue, kMaxClosedFormJoints> x = w;
+                  std::uint32_t fr = free;
+                  if (free_a) {
+                    const double pa = s.sign[0] * preferred[1];
+                    ca = std::cos(pa);
+                    sa = std::sin(pa);
+                    fr |= 2u;
+                  }
+                  // phi3 = theta - phi1 - phi2
+                  const double c12 = ca * cb - sa * sb, s12 = sa * cb + ca * sb;
+                  const double c3 = (ct * c12 + st * s12) / nt, s3 = (st * c12 - ct * s12) / nt;
+                  x[1] = {ca, s.sign[0] * sa, 0};
+                  x[2] = {cb, s.sign[1] * sb, 0};
+                  x[3] = {c3, s.sign[2] * s3, 0};
+                  for (std::size_t j = 0; j < 6; ++j) set_angle(x[j]);
+                  store(chain, x, fr, singular || sing || free_a, {shoulder, label(elbow), wrist}, out);
+                });
+    }
+  }
+}
+
+void solve_planar(const PoeChain& chain, const PlanarSetup& s, const Transform& target, const double* preferred,
+                  Candidates& out) {
+  const Rigid tm = chain_motion(chain, target);
+  const Vector3d gea = tm.r * s.ea;
+  double ct = s.ea.dot(gea), st = s.eb.dot(gea);
+  const double nt = norm2(ct, st);
+  if (nt > 0) {
+    ct /= nt;
+    st /= nt;
+  } else {
+    ct = 1;
+    st = 0;
+  }
+  Vector3d placed = tm(s.point);
+  std::array<JointValue, kMaxClosedFormJoints> v{};
+  if (s.prismatic >= 0) {
+    const auto p = static_cast<std::size_t>(s.prismatic);
+    const double t = s.sign[p] * s.h.dot(placed - s.point);
+    v[p].t = t;
+    placed -= t * s.sign[p] * s.h;
+  }
+  const auto ra = static_cast<std::size_t>(s.rev[0]), rb = static_cast<std::size_t>(s.rev[1]);
+  planar_2r(s.a2, s.b2, {s.ea.dot(s.point), s.eb.dot(s.point)}, {s.ea.dot(placed), s.eb.dot(placed)},
+            [&](double ca, double sa, double cb, double sb, bool free_a, bool sing, double elbow) {
+              std::array<JointValue, kMaxClosedFormJoints> x = v;
+              std::uint32_t free = 0;
+              if (free_a) {
+                const double pa = s.sign[ra] * preferred[ra];
+                ca = std::cos(pa);
+                sa = std::sin(pa);
+                free |= 1u << ra;
+              }
+              x[ra] = {ca, s.sign[ra] * sa, 0};
+              x[rb] = {cb, s.sign[rb] * sb, 0};
+              if (s.revolute_count == 3) {
+                const auto rc = static_cast<std::size_t>(s.rev[2]);
+                const double c12 = ca * cb - sa * sb, s12 = sa * cb + ca * sb;
+                x[rc] = {ct * c12 + st * s12, s.sign[rc] * (st * c12 - ct * s12), 0};
+              }
+              for (int j = 0; j < chain.n; ++j)
+                if (chain.joints[static_cast<std::size_t>(j)].revolute) set_angle(x[static_cast<std::size_t>(j)]);
+              Branch b;
+              b.elbow = label(elbow);
+              store(chain, x, free, sing || free_a, b, out);
+            });
+}
+
+}  // namespace dhik::detail

@@ -1,0 +1,101 @@
+#pragma once
+// What solve_all and AutoSolver share: whether a closed form applies, running it, and turning its
+// candidates into verified, distinct solutions; the Newton polish; 2-pi copies within the limits.
+
+#include <array>
+
+#include "analytic_model.hpp"
+#include "ik_common.hpp"
+
+namespace dhik::detail {
+
+/// Verified solutions are within these of the target (on the weighted components).
+inline constexpr double kVerifyPosition = 1e-10;     ///< m
+inline constexpr double kVerifyOrientation = 1e-10;  ///< rad
+/// The closed form's answer is polished when it is further than these (a few hundred ulp of a
+/// metre-sized arm): near a singularity 1e-12 of pose is 1e-9 or more of joint angle, and the
+/// solution should be the one the target's digits define.
+inline constexpr double kPolishPosition = 1e-14;
+inline constexpr double kPolishOrientation = 1e-14;
+/// Two solutions closer than this (max over joints, revolute joints modulo 2 pi) are one.
+inline constexpr double kSameSolution = 1e-6;
+/// Joint limits are met within this.
+inline constexpr double kLimitTolerance = 1e-10;
+
+/// A verified, geometrically distinct solution (before its 2-pi copies).
+/// Set in full when stored (not zeroed on construction: BaseSolutions is made per solve).
+struct BaseSolution {
+  JointVector q;
+  double position_error, orientation_error;  ///< full pose
+  bool singular;
+  std::uint32_t free;
+  Branch branch;
+};
+
+struct BaseSolutions {
+  static constexpr int kCapacity = Candidates::kCapacity;
+  std::array<BaseSolution, kCapacity> items;
+  int count = 0;
+  /// A candidate came within 1e-6 of the target but could not be verified to 1e-10: a solution
+  /// may be missing (a target at the edge of the workspace).
+  bool doubtful = false;
+};
+
+/// The closed form applies to the robot's class with these weights: every task component the class
+/// controls is weighted (the 6- and 7-joint classes: all six).
+bool closed_form_applies(const ClosedFormModel& model, const Vector6& weights) noexcept;
+
+/// Polishes q by damped Newton steps (on the weighted components) until it is within kPolish*, a
+/// step no longer halves the error, or four steps have passed, and verifies it: true when within kVerify*. `errors`
+/// gets the full-pose errors; `near` is set when it failed but came within 1e-6.
+bool polish_and_verify(const Robot& robot, const IkRequest& request, JointVector& q, PoseError& errors,
+                       bool& near) noexcept;
+
+/// Runs the class's closed form: every verified, distinct solution of the request into out (q's
+/// revolute joints in (-pi, pi], or at the locked value). `start` (one entry per joint) gives the
+/// free joints' values and, for a 7-joint arm, the locked joint's value when locked_value is NaN.
+/// False when the closed form cannot run (the lock is not allowed): use the numerical method.
+bool closed_form_solutions(const Robot& robot, const ClosedFormModel& model, const IkRequest& request,
+                           const JointVector& start, int locked_joint, double locked_value,
+                           BaseSolutions& out) noexcept;
+
+/// Revolute joints differ by less than kSameSolution modulo 2 pi, prismatic ones by less outright.
+bool same_solution(const Robot& robot, const JointVector& a, const JointVector& b) noexcept;
+
+/// The copies of one joint's value within its limits: first + 2 pi k for k in [0, count).
+struct JointCopies {
+  double first = 0;
+  int count = 1;
+  int nearest = 0;  ///< the k nearest the start
+  bool within = true;
+};
+inline JointCopies joint_copies(const Joint& joint, double value, double start) noexcept {
+  constexpr double kTwoPi = 2 * std::numbers::pi;
+  JointCopies c;
+  c.first = value;
+  if (joint.type == JointType::prismatic) {
+    c.within = value >= joint.limits->lower - kLimitTolerance && value <= joint.limits->upper + kLimitTolerance;
+    return c;
+  }
+  if (!joint.limits) {  // continuous: the copy nearest the start
+    c.first = value + kTwoPi * round_nearest((start - value) / kTwoPi);
+    return c;
+  }
+  const double lo = joint.limits->lower - kLimitTolerance, hi = joint.limits->upper + kLimitTolerance;
+  const double kmin = -floor_fast((value - lo) / kTwoPi), kmax = floor_fast((hi - value) / kTwoPi);
+  if (kmin > kmax) {  // none fits: the copy nearest the range
+    c.within = false;
+    c.first = value + kTwoPi * round_nearest((0.5 * (lo + hi) - value) / kTwoPi);
+    return c;
+  }
+  c.first = value + kTwoPi * kmin;
+  const double span = std::min(kmax - kmin, 1e6);  // limits are below 1e4 rad: far fewer
+  c.count = static_cast<int>(span) + 1;
+  c.nearest = static_cast<int>(std::clamp(round_nearest((start - c.first) / kTwoPi), 0.0, span));
+  return c;
+}
+
+/// The start of a request: its start, or the middle of the limits.
+void request_start(const Robot& robot, const IkRequest& request, JointVector& start) noexcept;
+
+}  // namespace dhik::detail

@@ -1,0 +1,63 @@
+#pragma once
+/// atan2 inline, for the closed-form solvers, which take one per joint of every solution: libm's
+/// call was a sixth of solve_all's instructions. The argument is reduced to |t| < 7/16 around
+/// atan(0), atan(1/2), atan(1), atan(3/2) or atan(inf) and the odd minimax polynomial evaluated as
+/// in fdlibm's s_atan.c; the coefficients and the split constants are those published there (Sun
+/// Microsystems, 1993), the quadrant handling is e_atan2.c's. Error: within 2 ulp of libm
+/// (tests/test_math.cpp). Non-finite arguments and (0, 0) go to libm.
+
+#include <cmath>
+
+namespace dhik::detail {
+
+/// atan(x) for x >= 0.
+inline double atan_nonnegative(double x) noexcept {
+  static constexpr double kHi[4] = {4.63647609000806093515e-01, 7.85398163397448278999e-01, 9.82793723247329054082e-01,
+                                    1.57079632679489655800e+00};
+  static constexpr double kLo[4] = {2.26987774529616870924e-17, 3.06161699786838301793e-17, 1.39033110312309984516e-17,
+                                    6.12323399573676603587e-17};
+  static constexpr double kT[11] = {
+      3.33333333333329318027e-01, -1.99999999998764832476e-01, 1.42857142725034663711e-01, -1.11111104054623557880e-01,
+      9.09088713343650656196e-02, -7.69187620504482999495e-02, 6.66107313738753120669e-02, -5.83357013379057348645e-02,
+      4.97687799461593236017e-02, -3.65315727442169155270e-02, 1.62858201153657823623e-02};
+  int id;
+  double t;
+  if (x < 0.4375) {
+    id = -1;
+    t = x;
+  } else if (x < 0.6875) {
+    id = 0;
+    t = (2.0 * x - 1.0) / (2.0 + x);
+  } else if (x < 1.1875) {
+    id = 1;
+    t = (x - 1.0) / (x + 1.0);
+  } else if (x < 2.4375) {
+    id = 2;
+    t = (x - 1.5) / (1.0 + 1.5 * x);
+  } else {
+    id = 3;
+    t = -1.0 / x;
+  }
+  const double z = t * t, w = z * z;
+  const double s1 = z * (kT[0] + w * (kT[2] + w * (kT[4] + w * (kT[6] + w * (kT[8] + w * kT[10])))));
+  const double s2 = w * (kT[1] + w * (kT[3] + w * (kT[5] + w * (kT[7] + w * kT[9]))));
+  if (id < 0) return t - t * (s1 + s2);
+  return kHi[id] - ((t * (s1 + s2) - kLo[id]) - t);
+}
+
+inline double atan2(double y, double x) noexcept {
+  const double ax = std::abs(x), ay = std::abs(y);
+  if (!(ax < INFINITY && ay < INFINITY) || (ax == 0 && ay == 0)) return std::atan2(y, x);
+  constexpr double kPi = 3.1415926535897931160e+00, kPiLo = 1.2246467991473531772e-16;
+  double a;
+  if (ay <= ax) {
+    a = atan_nonnegative(ay / ax);
+  } else {  // atan(y/x) = pi/2 - atan(x/y): keeps the division's argument in [0, 1]
+    constexpr double kPio2Lo = 6.12323399573676603587e-17;
+    a = 1.57079632679489655800e+00 - (atan_nonnegative(ax / ay) - kPio2Lo);
+  }
+  if (x < 0) a = kPi - (a - kPiLo);
+  return std::copysign(a, y);
+}
+
+}  // namespace dhik::detail

@@ -1,0 +1,208 @@
+// solve_all: every solution, from the closed form where the class allows, else from seeded LM
+// restarts; 2-pi copies within the limits; sorted by distance from the start.
+#include <algorithm>
+#include <cstring>
+
+#include "closed_form.hpp"
+#include "lm_internal.hpp"
+
+namespace dhik {
+
+struct SolutionsAccess {
+  static std::vector<IkSolution>& list(IkSolutions& s) noexcept { return s.solutions_; }
+  static void set_message(IkSolutions& s, std::string_view text) noexcept {
+    const std::size_t n = std::min(text.size(), s.message_.size() - 1);
+    std::memcpy(s.message_.data(), text.data(), n);
+    s.message_[n] = '\0';
+  }
+};
+
+IkSolutions::IkSolutions(std::size_t capacity) : capacity_(std::max<std::size_t>(capacity, 1)) {
+  solutions_.reserve(capacity_);
+}
+
+const IkSolution* IkSolutions::nearest() const noexcept {
+  return !solutions_.empty() && solutions_.front().within_limits ? &solutions_.front() : nullptr;
+}
+
+const char* shoulder_name(int sign) noexcept { return sign > 0 ? "right" : sign < 0 ? "left" : "-"; }
+const char* elbow_name(int sign) noexcept { return sign > 0 ? "up" : sign < 0 ? "down" : "-"; }
+const char* wrist_name(int sign) noexcept { return sign > 0 ? "noflip" : sign < 0 ? "flip" : "-"; }
+
+namespace {
+
+using detail::Clock;
+
+void reset(IkSolutions& out) {
+  SolutionsAccess::list(out).clear();
+  SolutionsAccess::set_message(out, "");
+  out.status = IkStatus::invalid_input;
+  out.input_error = InputError::none;
+  out.method = SolveMethod::numerical;
+  out.kinematic_class = KinematicClass::general;
+  out.complete = false;
+  out.truncated = false;
+  out.distinct = 0;
+  out.iterations = 0;
+  out.attempts = 0;
+  out.time_us = 0;
+}
+
+/// Places entries [0, bases) at their copies nearest the start, then appends the other copies of
+/// those within the limits while capacity lasts.
+void expand_copies(const Robot& robot, const JointVector& start, bool periodic, IkSolutions& out) {
+  auto& list = SolutionsAccess::list(out);
+  const std::size_t bases = list.size();
+  const auto n = static_cast<std::size_t>(robot.dof());
+  std::array<detail::JointCopies, kMaxJoints> copies{};
+  auto distance = [&](const JointVector& q) { return (q - start).norm(); };
+  for (std::size_t b = 0; b < bases; ++b) {
+    IkSolution& s = list[b];
+    bool within = true;
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto ii = static_cast<Eigen::Index>(i);
+      copies[i] = detail::joint_copies(robot.joints()[i], s.q[ii], start[ii]);
+      within = within && copies[i].within;
+      s.q[ii] = copies[i].first + 2 * std::numbers::pi * copies[i].nearest;
+    }
+    s.within_limits = within;
+    s.distance = distance(s.q);
+  }
+  if (!periodic) return;
+  for (std::size_t b = 0; b < bases; ++b) {
+    if (!list[b].within_limits) continue;
+    double total = 1;
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto ii = static_cast<Eigen::Index>(i);
+      copies[i] = detail::joint_copies(robot.joints()[i], list[b].q[ii], start[ii]);
+      total *= copies[i].count;
+    }
+    if (total <= 1) continue;
+    // Every combination but the nearest one (already listed), as a mixed-radix counter.
+    std::array<int, kMaxJoints> k{};
+    while (true) {
+      bool nearest = true;
+      for (std::size_t i = 0; i < n; ++i) nearest = nearest && k[i] == copies[i].nearest;
+      if (!nearest) {
+        if (list.size() >= out.capacity()) {
+          out.truncated = true;
+          break;
+        }
+        IkSolution s = list[b];
+        for (std::size_t i = 0; i < n; ++i)
+          s.q[static_cast<Eigen::Index>(i)] = copies[i].first + 2 * std::numbers::pi * k[i];
+        s.distance = distance(s.q);
+        list.push_back(s);
+      }
+      std::size_t i = 0;
+      for (; i < n; ++i) {
+        if (++k[i] < copies[i].count) break;
+        k[i] = 0;
+      }
+      if (i == n) break;
+    }
+  }
+}
+
+void sort_solutions(IkSolutions& out) {
+  auto& list = SolutionsAccess::list(out);
+  std::sort(list.begin(), list.end(), [](const IkSolution& a, const IkSolution& b) {
+    if (a.within_limits != b.within_limits) return a.within_limits;
+    return a.distance < b.distance;
+  });
+}
+
+/// The numerical method's collector: each converged attempt, polished and de-duplicated.
+struct Collector {
+  const Robot& robot;
+  const IkRequest& request;
+  IkSolutions& out;
+  static bool add(void* context, int /*attempt*/, const IkWorkspace& ws) {
+    auto& self = *static_cast<Collector*>(context);
+    auto& list = SolutionsAccess::list(self.out);
+    JointVector q = ws.q;
+    PoseError errors;
+    bool near = false;
+    JointVector polished = q;
+    if (detail::polish_and_verify(self.robot, self.request, polished, errors, near) &&
+        self.robot.within_limits(polished, detail::kLimitTolerance))
+      q = polished;
+    else
+      errors = pose_error(self.request.target, detail::fk_unchecked(self.robot, q));
+    for (const IkSolution& s : list)
+      if (detail::same_solution(self.robot, s.q, q)) return false;
+    IkSolution s;
+    s.q = q;
+    s.position_error = errors.position;
+    s.orientation_error = errors.orientation;
+    s.family = static_cast<int>(list.size());
+    list.push_back(s);
+    return list.size() >= self.out.capacity();
+  }
+};
+
+}  // namespace
+
+void solve_all(const Robot& robot, const IkRequest& request, IkWorkspace& ws, IkSolutions& out,
+               const SolveAllOptions& options) {
+  const auto start_time = Clock::now();
+  reset(out);
+  {
+    char message[160];
+    const InputError e = detail::validate_request(robot, request, ws, message, sizeof message);
+    if (e != InputError::none) {
+      out.input_error = e;
+      SolutionsAccess::set_message(out, message);
+      out.time_us = detail::elapsed_us(start_time);
+      return;
+    }
+  }
+  const detail::ClosedFormModel& model = detail::closed_form_model(robot);
+  out.kinematic_class = model.kind;
+  JointVector start;
+  detail::request_start(robot, request, start);
+  auto& list = SolutionsAccess::list(out);
+
+  detail::BaseSolutions bases;
+  if (options.closed_form && detail::closed_form_applies(model, request.weights) &&
+      detail::closed_form_solutions(robot, model, request, start, options.locked_joint, options.locked_value, bases)) {
+    out.method = SolveMethod::closed_form;
+    for (int b = 0; b < bases.count && list.size() < out.capacity(); ++b) {
+      const detail::BaseSolution& base = bases.items[static_cast<std::size_t>(b)];
+      IkSolution s;
+      s.q = base.q;
+      s.position_error = base.position_error;
+      s.orientation_error = base.orientation_error;
+      s.singular = base.singular;
+      s.free_joints = base.free;
+      s.branch = base.branch;
+      s.family = b;
+      list.push_back(s);
+    }
+    out.distinct = static_cast<int>(list.size());
+    expand_copies(robot, start, options.periodic_copies, out);
+    out.complete = !bases.doubtful && !out.truncated && out.distinct == bases.count;
+    out.status = IkStatus::unreachable;
+  } else {
+    Collector collector{robot, request, out};
+    const IkResult r = detail::lm_restarts(robot, request, ws, options.lm, std::max(1, options.max_attempts),
+                                           &Collector::add, &collector);
+    out.iterations = r.iterations;
+    out.attempts = r.attempts;
+    out.distinct = static_cast<int>(list.size());
+    expand_copies(robot, start, options.periodic_copies, out);
+    out.status = r.status == IkStatus::converged ? IkStatus::unreachable : r.status;
+  }
+  sort_solutions(out);
+  if (!list.empty() && list.front().within_limits) out.status = IkStatus::converged;
+  out.time_us = detail::elapsed_us(start_time);
+}
+
+IkSolutions solve_all(const Robot& robot, const IkRequest& request, const SolveAllOptions& options) {
+  IkWorkspace ws(robot);
+  IkSolutions out;
+  solve_all(robot, request, ws, out, options);
+  return out;
+}
+
+}  // namespace dhik
