@@ -119,6 +119,44 @@ def main():
     write("fuzz_ik", "scara_position_only", ik("scara", 1 | 128, qvec([0.3, 0.2, -0.1, 0, 0, 0]), popts=4 | 8))
     write("fuzz_ik", "iiwa_timed", ik("iiwa7", 0 | 64, qvec([0.5, -0.5, 0.5, -0.5, 0.5, -0.5, 0.5]), popts=2))
 
+    # fuzz_analytic: u8 class, u8 flags, u8 shape, [base] [tool], per joint a alpha d theta [limits], q, [start].
+    def analytic(kind, flags, shape, joints, q, base=None, tool=None, start=None):
+        out = bytes([kind, flags | (2 if base else 0) | (4 if tool else 0), shape])
+        for t in (base, tool):
+            if t:
+                out += b"".join(num(v) for v in t)
+        for typ, a, alpha, d, theta, lim in joints:
+            out += num(a) + num(alpha) + num(d) + num(theta)
+            if typ == "P" or (flags & 8):
+                lo, hi = lim if lim else (-3, 3)
+                out += num(lo) + num(hi)
+        out += qvec(q)
+        if start is not None:
+            out += qvec(start)
+        return out
+
+    ur5 = [("R", 0, 90 * D, 0.089159, 0, None), ("R", -0.425, 0, 0, 0, None), ("R", -0.39225, 0, 0, 0, None),
+           ("R", 0, 90 * D, 0.10915, 0, None), ("R", 0, -90 * D, 0.09465, 0, None), ("R", 0, 0, 0.0823, 0, None)]
+    stanford = [("R", 0, -90 * D, 0.412, 0, None), ("R", 0, 90 * D, 0.154, 0, None), ("P", 0, 0, 0, -90 * D, (0.3, 1.27)),
+                ("R", 0, -90 * D, 0, 0, None), ("R", 0, 90 * D, 0, 0, None), ("R", 0, 0, 0.263, 0, None)]
+    q6 = [0.3, -0.4, 0.5, -0.6, 0.7, -0.8]
+    write("fuzz_analytic", "puma560", analytic(0, 0, 0, PUMA560, q6))
+    write("fuzz_analytic", "puma560_off_class", analytic(0, 16, 0, PUMA560, q6))
+    write("fuzz_analytic", "puma560_base_tool_start", analytic(0, 32, 0, PUMA560, q6, base=(0.1, 0.2, 0.3, 0.5, 0.1, -0.2),
+                                                               tool=(0, 0, 0.1, 0, 0, 1.5), start=[0.1] * 6))
+    write("fuzz_analytic", "puma560_wrist_singular", analytic(0, 0, 0, PUMA560, [0.3, -0.4, 0.5, -0.6, 0, -0.8]))
+    write("fuzz_analytic", "stanford", analytic(0, 8, 4, stanford, [0.3, -0.4, 0.5, -0.6, 0.7, -0.8]))
+    write("fuzz_analytic", "ur5", analytic(1, 8 | 128, 4, ur5, q6))
+    write("fuzz_analytic", "ur5_numerical", analytic(1, 64, 4, ur5, q6))
+    write("fuzz_analytic", "ur5_modified_off_class", analytic(1, 1 | 16, 0, ur5, q6))
+    write("fuzz_analytic", "iiwa7_q3_held", analytic(2, 8, 2, IIWA, [0.5, -0.5, 0.5, -0.5, 0.5, -0.5, 0.5]))
+    write("fuzz_analytic", "iiwa7_q1_held", analytic(2, 8, 0, IIWA, [0.5, -0.5, 0.5, -0.5, 0.5, -0.5, 0.5]))
+    write("fuzz_analytic", "scara", analytic(4, 0, 1 | (2 << 1) | (1 << 4), SCARA, [0.3, -0.4, 0.1, 0.5]))
+    write("fuzz_analytic", "planar2r_tool", analytic(3, 0, 0, [("R", 0.4, 0, 0, 0, None), ("R", 0.3, 0, 0, 0, None)],
+                                                     [0.3, 0.9], tool=(0.1, 0.05, 0, 0, 0, 0.3)))
+    write("fuzz_analytic", "planar3r_modified", analytic(3, 1, 1, [("R", 0.2, 0, 0.1, 0, None), ("R", 0.4, 0, 0, 0, None),
+                                                                  ("R", 0.3, 0, 0, 0, None)], [0.3, 0.9, -0.4]))
+
 
 if __name__ == "__main__":
     main()

@@ -457,6 +457,23 @@ inline bool sp4(const Eigen::Vector3d& h, const Eigen::Vector3d& k, const Eigen:
   return solve_cos_sin(h.dot(pp), h.dot(k.cross(pp)), d - kp * h.dot(k), tolerance, out);
 }
 
+/// The angle (as cos, sin) of the twist of r about the unit axis h = ea x eb: r = R(h, t) S with
+/// S a rotation about an axis normal to h (swing-twist). For r = R(h, t) it is t. Zero when r turns
+/// h half a turn (the twist is then undefined): cos = 1, sin = 0.
+inline void twist_about(const Eigen::Matrix3d& r, const Eigen::Vector3d& ea, const Eigen::Vector3d& eb, double& c,
+                        double& s) {
+  const Eigen::Vector3d rea = r * ea, reb = r * eb;
+  const double cc = ea.dot(rea) + eb.dot(reb), ss = eb.dot(rea) - ea.dot(reb);
+  const double n = norm2(cc, ss);
+  if (n > 0) {
+    c = cc / n;
+    s = ss / n;
+  } else {
+    c = 1;
+    s = 0;
+  }
+}
+
 /// A rigid motion x -> r x + p.
 struct Rigid {
   Eigen::Matrix3d r = Eigen::Matrix3d::Identity();

@@ -392,8 +392,10 @@ std::shared_ptr<const ClosedFormModel> analyse(const Robot& robot) {
     for (int i = 0; i < 7; ++i) all_revolute = all_revolute && chain.joints[static_cast<std::size_t>(i)].revolute;
     if (all_revolute && meet(chain, 0, 1, 2) && meet(chain, 4, 5, 6)) {
       SphericalSetup probe;
+      // Probed at a generic value: at some values (joint 2 at 0 lines axes 1 and 3 up) the held
+      // chain degenerates, and a solve there goes to the numerical method.
       for (int l = 0; l < 3; ++l)
-        if (prepare_spherical(lock_joint(chain, l, 0.0), probe)) model->lockable |= 1u << l;
+        if (prepare_spherical(lock_joint(chain, l, 0.7), probe)) model->lockable |= 1u << l;
       if (model->lockable & 4u) model->kind = KinematicClass::spherical_shoulder_wrist;
     }
   }

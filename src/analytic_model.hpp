@@ -126,7 +126,8 @@ struct Candidate {
   std::array<double, kMaxClosedFormJoints> q;  ///< in the chain's joint order
   /// cos and sin of the revolute joints' values (prismatic: 1, 0), for the verifying FK
   std::array<double, kMaxClosedFormJoints> c, s;
-  std::uint32_t free;  ///< bit i: joint i free
+  std::uint32_t free;    ///< bit i: joint i free
+  std::uint32_t preset;  ///< bit i: joint i free and set from the start (the polish keeps it there)
   bool singular;
   Branch branch;
 };

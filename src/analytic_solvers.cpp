@@ -248,7 +248,7 @@ void set_angle(JointValue& v) { v.t = angle_of(v.c, v.s); }
 
 /// Appends a candidate; revolute joints' angles must be set (set_angle).
 void store(const PoeChain& chain, const std::array<JointValue, kMaxClosedFormJoints>& v, std::uint32_t free,
-           bool singular, Branch branch, Candidates& out) {
+           std::uint32_t preset, bool singular, Branch branch, Candidates& out) {
   Candidate* c = out.add();
   if (!c) return;
   for (int i = 0; i < chain.n; ++i) {
@@ -263,6 +263,7 @@ void store(const PoeChain& chain, const std::array<JointValue, kMaxClosedFormJoi
     }
   }
   c->free = free;
+  c->preset = preset;
   c->singular = singular;
   c->branch = branch;
 }
@@ -351,7 +352,7 @@ void solve_spherical(const PoeChain& chain, const SphericalSetup& setup, const T
     for (int i = 0; i < r4.count; ++i) {
       const auto k = static_cast<std::size_t>(i);
       std::array<JointValue, kMaxClosedFormJoints> w = v;
-      std::uint32_t free = pos.free;
+      std::uint32_t free = pos.free, preset = pos.free;
       bool singular = pos.singular || r4.near_double[k];
       w[4].c = r4.c[k];
       w[4].s = r4.s[k];
@@ -365,6 +366,7 @@ void solve_spherical(const PoeChain& chain, const SphericalSetup& setup, const T
         } else {
           w[5] = from_angle(preferred[5]);
           free |= 32u;
+          preset |= 32u;
           singular = true;
         }
       } else {
@@ -374,12 +376,13 @@ void solve_spherical(const PoeChain& chain, const SphericalSetup& setup, const T
         const Vector3d target_x5 = rotate(h4, w[4].c, -w[4].s, rotate(h3, w[3].c, -w[3].s, to_wrist(tx5)));
         if (!sp1(h5, setup.x5, target_x5, w[5].c, w[5].s)) w[5] = from_angle(preferred[5]);
         free |= 8u | 32u;
+        preset |= 8u;
         singular = true;
       }
       for (std::size_t j = 3; j < 6; ++j) set_angle(w[j]);
       Branch b = branch;
       b.wrist = label(h3.dot(h4.cross(r4h5)));
-      store(chain, w, free, singular, b, out);
+      store(chain, w, free, preset, singular, b, out);
     }
   });
 }
@@ -465,9 +468,9 @@ void solve_parallel(const PoeChain& chain, const ParallelSetup& s, const Transfo
       const Rigid g =
           motion(js[0], w[0]).inverse() * tm * motion(js[5], w[5]).inverse() * motion(js[4], w[4]).inverse();
       const Vector3d p3 = g(js[3].o);
-      const Vector3d gea = g.r * s.ea;
-      const double ct = s.ea.dot(gea), st = s.eb.dot(gea);
-      const double nt = norm2(ct, st);
+      double ct, st;
+      twist_about(g.r, s.ea, s.eb, ct, st);
+      const double nt = 1.0;
       const std::int8_t wrist = label(h.dot(h4.cross(rotate(h4, w[4].c, w[4].s, h5))));
       planar_2r(s.a2, s.b2, s.c2, {s.ea.dot(p3), s.eb.dot(p3)},
                 [&](double ca, double sa, double cb, double sb, bool free_a, bool sing, double elbow) {
@@ -486,7 +489,7 @@ void solve_parallel(const PoeChain& chain, const ParallelSetup& s, const Transfo
                   x[2] = {cb, s.sign[1] * sb, 0};
                   x[3] = {c3, s.sign[2] * s3, 0};
                   for (std::size_t j = 0; j < 6; ++j) set_angle(x[j]);
-                  store(chain, x, fr, singular || sing || free_a, {shoulder, label(elbow), wrist}, out);
+                  store(chain, x, fr, fr, singular || sing || free_a, {shoulder, label(elbow), wrist}, out);
                 });
     }
   }
@@ -495,24 +498,22 @@ void solve_parallel(const PoeChain& chain, const ParallelSetup& s, const Transfo
 void solve_planar(const PoeChain& chain, const PlanarSetup& s, const Transform& target, const double* preferred,
                   Candidates& out) {
   const Rigid tm = chain_motion(chain, target);
-  const Vector3d gea = tm.r * s.ea;
-  double ct = s.ea.dot(gea), st = s.eb.dot(gea);
-  const double nt = norm2(ct, st);
-  if (nt > 0) {
-    ct /= nt;
-    st /= nt;
-  } else {
-    ct = 1;
-    st = 0;
-  }
-  Vector3d placed = tm(s.point);
+  // The turn about h: the twist of the target's rotation (its swing about an axis normal to h is
+  // what a masked request ignores): atan2(s . h, tr R - h^T R h) with s the skew part of R.
+  double ct, st;
+  twist_about(tm.r, s.ea, s.eb, ct, st);
+  // The tool point's height gives the prismatic joint; its place in the plane, less the last
+  // revolute joint's turn, the point the 2R part must reach.
+  const Vector3d tool = target.translation(), home_tool = chain.home.translation();
   std::array<JointValue, kMaxClosedFormJoints> v{};
+  double t = 0;
   if (s.prismatic >= 0) {
     const auto p = static_cast<std::size_t>(s.prismatic);
-    const double t = s.sign[p] * s.h.dot(placed - s.point);
+    t = s.sign[p] * s.h.dot(tool - home_tool);
     v[p].t = t;
-    placed -= t * s.sign[p] * s.h;
   }
+  Vector3d placed = tool - t * (s.prismatic >= 0 ? s.sign[static_cast<std::size_t>(s.prismatic)] : 0.0) * s.h;
+  if (s.revolute_count == 3) placed -= rotate(s.h, ct, st, home_tool - s.point);
   const auto ra = static_cast<std::size_t>(s.rev[0]), rb = static_cast<std::size_t>(s.rev[1]);
   planar_2r(s.a2, s.b2, {s.ea.dot(s.point), s.eb.dot(s.point)}, {s.ea.dot(placed), s.eb.dot(placed)},
             [&](double ca, double sa, double cb, double sb, bool free_a, bool sing, double elbow) {
@@ -535,7 +536,7 @@ void solve_planar(const PoeChain& chain, const PlanarSetup& s, const Transform& 
                 if (chain.joints[static_cast<std::size_t>(j)].revolute) set_angle(x[static_cast<std::size_t>(j)]);
               Branch b;
               b.elbow = label(elbow);
-              store(chain, x, free, sing || free_a, b, out);
+              store(chain, x, free, free, sing || free_a, b, out);
             });
 }
 

@@ -53,8 +53,8 @@ bool closed_form_applies(const ClosedFormModel& model, const Vector6& weights) n
   return false;
 }
 
-bool polish_and_verify(const Robot& robot, const IkRequest& request, JointVector& q, PoseError& errors,
-                       bool& near) noexcept {
+bool polish_and_verify(const Robot& robot, const IkRequest& request, JointVector& q, PoseError& errors, bool& near,
+                       std::uint32_t fixed) noexcept {
   near = false;
   const bool full = all_weighted(request.weights);
   Jacobian jac;
@@ -84,6 +84,8 @@ bool polish_and_verify(const Robot& robot, const IkRequest& request, JointVector
         e[r] = 0;
         jac.row(r).setZero();
       }
+    for (Eigen::Index c = 0; c < jac.cols(); ++c)
+      if (fixed & (1u << c)) jac.col(c).setZero();
     Eigen::Matrix<double, 6, 6> a = jac * jac.transpose();
     const double lambda = 1e-14 * (a.trace() + 1e-300);
     a.diagonal().array() += lambda;
@@ -161,7 +163,8 @@ bool closed_form_solutions(const Robot& robot, const ClosedFormModel& model, con
   for (int c = 0; c < cands.count; ++c) {
     const Candidate& cand = cands.items[static_cast<std::size_t>(c)];
     JointVector q(n);
-    std::uint32_t free = lock >= 0 ? 0u : cand.free;  // with a lock, the chain's bits move to the robot's
+    // With a lock, the chain's bits move to the robot's order.
+    std::uint32_t free = lock >= 0 ? 0u : cand.free, preset = lock >= 0 ? 1u << lock : cand.preset;
     // The verifying FK's inputs: each row's cos and sin of theta and its d, offsets included.
     std::array<double, kMaxClosedFormJoints> ct{}, st{}, dv{};
     for (int i = 0, k = 0; i < n; ++i) {
@@ -177,6 +180,7 @@ bool closed_form_solutions(const Robot& robot, const ClosedFormModel& model, con
         cq = cand.c[kk];
         sq = cand.s[kk];
         if (lock >= 0 && (cand.free & (1u << k))) free |= 1u << i;
+        if (lock >= 0 && (cand.preset & (1u << k))) preset |= 1u << i;
         ++k;
       }
       if (robot.joints()[ii].type == JointType::revolute) {
@@ -196,8 +200,11 @@ bool closed_form_solutions(const Robot& robot, const ClosedFormModel& model, con
     m = weighted_error(request, pose, full, errors);
     bool polished = false;
     if (!(m.position <= kPolishPosition && m.orientation <= kPolishOrientation)) {
+      // A polish, not a search: a candidate far off (another branch's position with the wrong
+      // orientation, say) is no solution.
+      if (!(m.position <= kPolishReach * (1 + robot.reach_bound()) && m.orientation <= kPolishReach)) continue;
       bool near = false;
-      if (!polish_and_verify(robot, request, q, errors, near)) {
+      if (!polish_and_verify(robot, request, q, errors, near, preset)) {
         out.doubtful = out.doubtful || near;
         continue;
       }
@@ -214,6 +221,11 @@ bool closed_form_solutions(const Robot& robot, const ClosedFormModel& model, con
         duplicate = true;
         other.singular = other.singular || cand.singular;
         other.free |= free;
+        if (errors.position + errors.orientation < other.position_error + other.orientation_error) {
+          other.q = q;  // keep the more accurate of the two
+          other.position_error = errors.position;
+          other.orientation_error = errors.orientation;
+        }
       }
     }
     if (duplicate || out.count == BaseSolutions::kCapacity) continue;

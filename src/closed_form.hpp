@@ -17,6 +17,8 @@ inline constexpr double kVerifyOrientation = 1e-10;  ///< rad
 /// solution should be the one the target's digits define.
 inline constexpr double kPolishPosition = 1e-14;
 inline constexpr double kPolishOrientation = 1e-14;
+/// Candidates further than this (relative to the reach for positions) are not polished but dropped.
+inline constexpr double kPolishReach = 1e-4;
 /// Two solutions closer than this (max over joints, revolute joints modulo 2 pi) are one.
 inline constexpr double kSameSolution = 1e-6;
 /// Joint limits are met within this.
@@ -48,8 +50,8 @@ bool closed_form_applies(const ClosedFormModel& model, const Vector6& weights) n
 /// Polishes q by damped Newton steps (on the weighted components) until it is within kPolish*, a
 /// step no longer halves the error, or four steps have passed, and verifies it: true when within kVerify*. `errors`
 /// gets the full-pose errors; `near` is set when it failed but came within 1e-6.
-bool polish_and_verify(const Robot& robot, const IkRequest& request, JointVector& q, PoseError& errors,
-                       bool& near) noexcept;
+bool polish_and_verify(const Robot& robot, const IkRequest& request, JointVector& q, PoseError& errors, bool& near,
+                       std::uint32_t fixed = 0) noexcept;
 
 /// Runs the class's closed form: every verified, distinct solution of the request into out (q's
 /// revolute joints in (-pi, pi], or at the locked value). `start` (one entry per joint) gives the

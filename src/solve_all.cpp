@@ -9,7 +9,9 @@
 namespace dhik {
 
 struct SolutionsAccess {
+  using Key = IkSolutions::Key;
   static std::vector<IkSolution>& list(IkSolutions& s) noexcept { return s.solutions_; }
+  static std::vector<Key>& order(IkSolutions& s) noexcept { return s.order_; }
   static void set_message(IkSolutions& s, std::string_view text) noexcept {
     const std::size_t n = std::min(text.size(), s.message_.size() - 1);
     std::memcpy(s.message_.data(), text.data(), n);
@@ -19,6 +21,7 @@ struct SolutionsAccess {
 
 IkSolutions::IkSolutions(std::size_t capacity) : capacity_(std::max<std::size_t>(capacity, 1)) {
   solutions_.reserve(capacity_);
+  order_.reserve(capacity_);
 }
 
 const IkSolution* IkSolutions::nearest() const noexcept {
@@ -78,38 +81,74 @@ void expand_copies(const Robot& robot, const JointVector& start, bool periodic, 
       total *= copies[i].count;
     }
     if (total <= 1) continue;
-    // Every combination but the nearest one (already listed), as a mixed-radix counter.
+    // Every combination but the nearest one (already listed), as a mixed-radix counter; each
+    // joint's squared distance term kept, so that a step updates one joint's value and term.
     std::array<int, kMaxJoints> k{};
+    std::array<double, kMaxJoints> value{}, term{};
+    double sum = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      value[i] = copies[i].first;
+      term[i] = (value[i] - start[static_cast<Eigen::Index>(i)]) * (value[i] - start[static_cast<Eigen::Index>(i)]);
+      sum += term[i];
+    }
     while (true) {
       bool nearest = true;
-      for (std::size_t i = 0; i < n; ++i) nearest = nearest && k[i] == copies[i].nearest;
+      for (std::size_t i = 0; i < n && nearest; ++i) nearest = k[i] == copies[i].nearest;
       if (!nearest) {
         if (list.size() >= out.capacity()) {
           out.truncated = true;
           break;
         }
-        IkSolution s = list[b];
-        for (std::size_t i = 0; i < n; ++i)
-          s.q[static_cast<Eigen::Index>(i)] = copies[i].first + 2 * std::numbers::pi * k[i];
-        s.distance = distance(s.q);
-        list.push_back(s);
+        list.push_back(list[b]);
+        IkSolution& s = list.back();
+        for (std::size_t i = 0; i < n; ++i) s.q[static_cast<Eigen::Index>(i)] = value[i];
+        s.distance = std::sqrt(std::max(sum, 0.0));
       }
       std::size_t i = 0;
       for (; i < n; ++i) {
-        if (++k[i] < copies[i].count) break;
-        k[i] = 0;
+        const auto ii = static_cast<Eigen::Index>(i);
+        const bool carry = ++k[i] == copies[i].count;
+        if (carry) k[i] = 0;
+        value[i] = copies[i].first + 2 * std::numbers::pi * k[i];
+        sum -= term[i];
+        term[i] = (value[i] - start[ii]) * (value[i] - start[ii]);
+        sum += term[i];
+        if (!carry) break;
       }
       if (i == n) break;
     }
   }
 }
 
+/// Within the limits first, each group by distance: the keys are sorted, then the solutions moved
+/// into place once each (following the permutation's cycles), not swapped at every step.
 void sort_solutions(IkSolutions& out) {
   auto& list = SolutionsAccess::list(out);
-  std::sort(list.begin(), list.end(), [](const IkSolution& a, const IkSolution& b) {
-    if (a.within_limits != b.within_limits) return a.within_limits;
-    return a.distance < b.distance;
+  auto& order = SolutionsAccess::order(out);
+  order.clear();
+  for (std::size_t i = 0; i < list.size(); ++i)
+    order.push_back(SolutionsAccess::Key{list[i].distance, static_cast<std::uint32_t>(i), list[i].within_limits});
+  std::sort(order.begin(), order.end(), [](const SolutionsAccess::Key& a, const SolutionsAccess::Key& b) {
+    if (a.within != b.within) return a.within;
+    if (a.distance != b.distance) return a.distance < b.distance;
+    return a.index < b.index;
   });
+  // order[k].index is the solution that belongs at k; follow each cycle once.
+  for (std::size_t start = 0; start < order.size(); ++start) {
+    if (order[start].index == start || order[start].index == UINT32_MAX) continue;
+    IkSolution held = list[start];
+    std::size_t k = start;
+    while (true) {
+      const std::size_t from = order[k].index;
+      order[k].index = UINT32_MAX;  // placed
+      if (from == start) {
+        list[k] = held;
+        break;
+      }
+      list[k] = list[from];
+      k = from;
+    }
+  }
 }
 
 /// The numerical method's collector: each converged attempt, polished and de-duplicated.

@@ -5,7 +5,9 @@
 
 #include <Eigen/SVD>
 #include <map>
+#include <set>
 #include <sstream>
+#include <tuple>
 
 #include "test_support.hpp"
 
@@ -33,14 +35,18 @@ bool contains(const Robot& robot, const IkSolutions& sols, const Eigen::VectorXd
 }
 
 /// How far apart two configurations that reach the same rounded target can be: the target's
-/// rounding (a few 1e-16 m or rad) through the Jacobian's smallest singular value, with a margin;
-/// at least 1e-9. Near a singularity no method can recover the generating configuration better.
-double recoverable(const Robot& robot, const Eigen::VectorXd& q) {
+/// rounding (`error`: a few 1e-16 m or rad) through the Jacobian's smallest singular value (of the
+/// joints not held), with a margin; at least 1e-9. Near a singularity no method can recover the
+/// generating configuration better.
+double recoverable(const Robot& robot, const Eigen::VectorXd& q, int held = -1, double error = 1e-15) {
   Jacobian jac;
   fk_jacobian(robot, q, jac);
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd{Eigen::MatrixXd(jac)};
+  Eigen::MatrixXd j(6, jac.cols() - (held >= 0 ? 1 : 0));
+  for (Eigen::Index c = 0, k = 0; c < jac.cols(); ++c)
+    if (c != held) j.col(k++) = jac.col(c);
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd{j};
   const double smallest = svd.singularValues()[svd.singularValues().size() - 1];
-  return std::max(1e-9, 1e-13 / smallest);
+  return std::max(1e-9, 100 * error / smallest);
 }
 
 /// The robot's table, for a failure's message.
@@ -84,8 +90,10 @@ void expect_all_verified(const Robot& robot, const IkRequest& req, const IkSolut
   }
   // Sorted: within the limits first, each group by distance.
   for (std::size_t i = 1; i < sols.size(); ++i) {
-    if (sols[i - 1].within_limits == sols[i].within_limits) EXPECT_LE(sols[i - 1].distance, sols[i].distance);
-    else EXPECT_TRUE(sols[i - 1].within_limits);
+    if (sols[i - 1].within_limits == sols[i].within_limits)
+      EXPECT_LE(sols[i - 1].distance, sols[i].distance);
+    else
+      EXPECT_TRUE(sols[i - 1].within_limits);
   }
 }
 
@@ -213,7 +221,8 @@ IkSolutions round_trip(const Robot& robot, Rng& rng, const SolveAllOptions& opti
   IkSolutions sols = solve_all(robot, req, options);
   EXPECT_EQ(sols.method, SolveMethod::closed_form) << robot.name();
   EXPECT_TRUE(sols.ok()) << robot.name();
-  const double tolerance = recoverable(robot, q);
+  const double tolerance =
+      recoverable(robot, q, robot.kinematic_class() == KinematicClass::spherical_shoulder_wrist ? 2 : -1);
   EXPECT_TRUE(contains(robot, sols, q, tolerance))
       << robot.name() << " q " << q.transpose() << " among " << sols.size() << ", tolerance " << tolerance << "\n"
       << table(robot);
@@ -224,12 +233,15 @@ IkSolutions round_trip(const Robot& robot, Rng& rng, const SolveAllOptions& opti
 }  // namespace
 
 TEST(Analytic, BuiltInRobotsAreRecognised) {
-  const std::map<std::string, KinematicClass> expected = {
-      {"puma560", KinematicClass::spherical_wrist}, {"puma260", KinematicClass::spherical_wrist},
-      {"kuka", KinematicClass::spherical_wrist},    {"stanford", KinematicClass::spherical_wrist},
-      {"ur5", KinematicClass::three_parallel},      {"ur10", KinematicClass::three_parallel},
-      {"scara", KinematicClass::scara},             {"iiwa7", KinematicClass::spherical_shoulder_wrist},
-      {"panda", KinematicClass::general}};
+  const std::map<std::string, KinematicClass> expected = {{"puma560", KinematicClass::spherical_wrist},
+                                                          {"puma260", KinematicClass::spherical_wrist},
+                                                          {"kuka", KinematicClass::spherical_wrist},
+                                                          {"stanford", KinematicClass::spherical_wrist},
+                                                          {"ur5", KinematicClass::three_parallel},
+                                                          {"ur10", KinematicClass::three_parallel},
+                                                          {"scara", KinematicClass::scara},
+                                                          {"iiwa7", KinematicClass::spherical_shoulder_wrist},
+                                                          {"panda", KinematicClass::general}};
   for (const auto& [name, kind] : expected) {
     const Robot robot = io::load_robot(name);
     EXPECT_EQ(classify(robot), kind) << name << ": " << to_string(classify(robot));
@@ -286,4 +298,450 @@ TEST(Analytic, RandomTablesOfEachClass) {
       }
     }
   }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Singular targets: valid solutions, no NaN, the free joints flagged and taken from the start.
+
+namespace {
+
+/// A PUMA without offsets: axes 1 and 2 meet, so the wrist centre can lie on axis 1.
+Robot plain_puma() {
+  RobotBuilder b;
+  b.name("plain_puma");
+  b.add_revolute({0, -M_PI / 2, 0, 0});
+  b.add_revolute({0.4, 0, 0, 0});
+  b.add_revolute({0, M_PI / 2, 0, 0});
+  b.add_revolute({0, -M_PI / 2, 0.4, 0});
+  b.add_revolute({0, M_PI / 2, 0, 0});
+  b.add_revolute({0, 0, 0.1, 0});
+  return b.build();
+}
+
+/// The wrist centre (frame 4's origin: a4 = 0) at q.
+Eigen::Vector3d wrist_centre(const Robot& robot, const Eigen::VectorXd& q) {
+  Workspace ws(robot);
+  fk_frames(robot, q, ws);
+  return ws.frames()[4].translation();
+}
+
+/// The solutions within `tol` of q on the joints in `joints` (0-based).
+int matching_on(const Robot& robot, const IkSolutions& sols, const Eigen::VectorXd& q, std::vector<int> joints,
+                double tol) {
+  int n = 0;
+  for (const IkSolution& s : sols) {
+    bool ok = true;
+    for (const int j : joints) ok = ok && std::abs(std::remainder(s.q[j] - q[j], kTwoPi)) <= tol;
+    n += ok ? 1 : 0;
+  }
+  (void)robot;
+  return n;
+}
+
+}  // namespace
+
+TEST(AnalyticSingular, WristWithAxes4And6InLine) {
+  const Robot robot = io::load_robot("puma560");
+  const Eigen::VectorXd q = test::deg({20, -30, 25, 40, 0, 70});
+  IkRequest req = request_for(fk(robot, q));
+  req.start = test::deg({0, 0, 0, -15, 0, 0});
+  const IkSolutions sols = solve_all(robot, req);
+  ASSERT_EQ(sols.method, SolveMethod::closed_form);
+  expect_all_verified(robot, req, sols);
+  int free_ones = 0;
+  for (const IkSolution& s : sols) {
+    if (s.free_joints == 0) continue;
+    ++free_ones;
+    EXPECT_EQ(s.free_joints, (1u << 3) | (1u << 5));
+    EXPECT_TRUE(s.singular);
+    EXPECT_NEAR(std::remainder(s.q[3] - req.start[3], kTwoPi), 0.0, 1e-9);  // q4 from the start
+  }
+  EXPECT_GE(free_ones, 1);
+  // The generating configuration's family: q1-q3 and q5 as generated, q4 + q6 as generated.
+  bool family = false;
+  for (const IkSolution& s : sols)
+    family = family || (wrapped_distance(robot, q.head(3), JointVector(s.q.head(3))) <= 1e-9 &&
+                        std::abs(std::remainder(s.q[3] + s.q[5] - q[3] - q[5], kTwoPi)) <= 1e-9 &&
+                        std::abs(std::remainder(s.q[4], kTwoPi)) <= 1e-7);
+  EXPECT_TRUE(family);
+}
+
+TEST(AnalyticSingular, WristCentreOnAxis1) {
+  const Robot robot = plain_puma();
+  ASSERT_EQ(robot.kinematic_class(), KinematicClass::spherical_wrist);
+  // With the elbow bent, find q2 that puts the wrist centre on axis 1 (x = 0 at q1 = 0): bisection.
+  const double q3 = 0.9;
+  auto x_of = [&](double q2) {
+    return wrist_centre(robot, test::deg({0, 0, 0, 0, 0, 0}) +
+                                   Eigen::VectorXd((Eigen::VectorXd(6) << 0, q2, q3, 0, 0, 0).finished()))
+        .x();
+  };
+  double lo = -M_PI, hi = 0;
+  ASSERT_LT(x_of(lo) * x_of(hi), 0);
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (x_of(lo) * x_of(mid) <= 0 ? hi : lo) = mid;
+  }
+  Eigen::VectorXd q(6);
+  q << 0.7, 0.5 * (lo + hi), q3, 0.3, 0.8, -0.4;
+  ASSERT_LT(wrist_centre(robot, q).head<2>().norm(), 1e-15);
+  IkRequest req = request_for(fk(robot, q));
+  req.start = Eigen::VectorXd::Constant(6, 0.25);
+  const IkSolutions sols = solve_all(robot, req);
+  ASSERT_EQ(sols.method, SolveMethod::closed_form);
+  ASSERT_FALSE(sols.empty());
+  expect_all_verified(robot, req, sols);
+  for (const IkSolution& s : sols) {
+    EXPECT_TRUE(s.free_joints & 1u) << s.q.transpose();
+    EXPECT_NEAR(std::remainder(s.q[0] - 0.25, kTwoPi), 0.0, 1e-9);  // q1 from the start
+  }
+  // The generating elbow is among them (q2, q3 as generated, up to the rotation about axis 1).
+  EXPECT_GE(matching_on(robot, sols, q, {1, 2}, 1e-9), 1);
+}
+
+TEST(AnalyticSingular, StretchedElbow) {
+  const Robot robot = plain_puma();
+  // The q3 that stretches the arm: |wrist centre| is largest (golden section).
+  auto reach = [&](double q3) {
+    return wrist_centre(robot, (Eigen::VectorXd(6) << 0, 0.3, q3, 0, 0, 0).finished()).norm();
+  };
+  double a = -M_PI, b = M_PI;
+  // Coarse scan first: the distance has one maximum per turn.
+  double best = a;
+  for (int i = 0; i <= 720; ++i) {
+    const double t = -M_PI + i * kTwoPi / 720;
+    if (reach(t) > reach(best)) best = t;
+  }
+  a = best - 0.02;
+  b = best + 0.02;
+  const double g = (std::sqrt(5.0) - 1) / 2;
+  for (int i = 0; i < 200; ++i) {
+    const double c = b - g * (b - a), d = a + g * (b - a);
+    (reach(c) > reach(d) ? b : a) = reach(c) > reach(d) ? d : c;
+  }
+  Eigen::VectorXd q(6);
+  q << 0.4, 0.3, 0.5 * (a + b), -0.6, 1.1, 0.2;
+  IkRequest req = request_for(fk(robot, q));
+  const IkSolutions sols = solve_all(robot, req);
+  ASSERT_EQ(sols.method, SolveMethod::closed_form);
+  expect_all_verified(robot, req, sols);
+  // Elbow up and down are one: two shoulders by two wrists, each singular.
+  EXPECT_EQ(sols.distinct, 4);
+  for (const IkSolution& s : sols) EXPECT_TRUE(s.singular) << s.q.transpose();
+  EXPECT_TRUE(contains(robot, sols, q, 1e-7));  // a fold: the angle is known to sqrt(eps)
+}
+
+TEST(AnalyticSingular, UrWristWithAxis6ParallelToTheArm) {
+  const Robot robot = io::load_robot("ur5");
+  const Eigen::VectorXd q = test::deg({30, -60, 80, -40, 0, 25});
+  IkRequest req = request_for(fk(robot, q));
+  req.start = test::deg({0, 0, 0, 0, 0, 10});
+  dhik::SolveAllOptions one_copy;
+  one_copy.periodic_copies = false;
+  const IkSolutions sols = solve_all(robot, req, one_copy);
+  ASSERT_EQ(sols.method, SolveMethod::closed_form);
+  expect_all_verified(robot, req, sols);
+  int free_ones = 0;
+  for (const IkSolution& s : sols)
+    if (s.free_joints & (1u << 5)) {
+      ++free_ones;
+      EXPECT_NEAR(std::remainder(s.q[5] - req.start[5], kTwoPi), 0.0, 1e-9);
+    }
+  EXPECT_GE(free_ones, 1);
+  for (const IkSolution& s : sols) EXPECT_TRUE(s.q.allFinite());
+}
+
+// ---------------------------------------------------------------------------------------------
+// Near a class is not in it; the tolerance is 1e-10.
+
+TEST(Analytic, RobotsNearAClassAreSolvedNumerically) {
+  auto puma_with = [](double d5, double alpha2) {
+    RobotBuilder b;
+    const Robot p = io::load_robot("puma560");
+    for (std::size_t i = 0; i < 6; ++i) {
+      Joint j = p.joints()[i];
+      if (i == 4) j.dh.d = d5;
+      if (i == 1) j.dh.alpha = alpha2;
+      b.add_joint(j);
+    }
+    return b.build();
+  };
+  EXPECT_EQ(puma_with(0, 0).kinematic_class(), KinematicClass::spherical_wrist);
+  EXPECT_EQ(puma_with(1e-11, 0).kinematic_class(), KinematicClass::spherical_wrist);  // within 1e-10 m
+  const Robot off = puma_with(1e-9, 0);                                               // the wrist axes 1e-9 m apart
+  EXPECT_EQ(off.kinematic_class(), KinematicClass::general);
+  auto ur_with = [](double alpha2) {
+    RobotBuilder b;
+    const Robot u = io::load_robot("ur5");
+    for (std::size_t i = 0; i < 6; ++i) {
+      Joint j = u.joints()[i];
+      if (i == 1) j.dh.alpha = alpha2;
+      b.add_joint(j);
+    }
+    return b.build();
+  };
+  EXPECT_EQ(ur_with(0).kinematic_class(), KinematicClass::three_parallel);
+  EXPECT_EQ(ur_with(1e-9).kinematic_class(), KinematicClass::general);  // axes 2 and 3 1e-9 rad apart
+  // Numerical: a set, not claimed complete, every member within the tolerance.
+  Rng rng(5);
+  Eigen::VectorXd q;
+  random_configuration(off, rng, q);
+  IkRequest req = request_for(fk(off, q));
+  SolveAllOptions o;
+  o.max_attempts = 12;
+  const IkSolutions sols = solve_all(off, req, o);
+  EXPECT_EQ(sols.method, SolveMethod::numerical);
+  EXPECT_FALSE(sols.complete);
+  EXPECT_TRUE(sols.ok());
+  EXPECT_GE(sols.attempts, 12);
+  expect_all_verified(off, req, sols, 1e-6);
+  for (std::size_t i = 0; i < sols.size(); ++i)
+    for (std::size_t j = i + 1; j < sols.size(); ++j)
+      EXPECT_GT(wrapped_distance(off, Eigen::VectorXd(sols[i].q), sols[j].q), 1e-6);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Completeness against an independent search: LM from many seeds finds nothing the set lacks.
+
+TEST(Analytic, LmFromManySeedsFindsNothingTheClosedFormLacks) {
+  for (const std::string name : {"puma560", "kuka", "stanford", "ur5", "ur10"}) {
+    const Robot robot = io::load_robot(name);
+    const LmSolver lm;
+    IkWorkspace ws(robot);
+    Rng rng(77);
+    for (int t = 0; t < test::cases(6); ++t) {
+      Eigen::VectorXd q;
+      random_configuration(robot, rng, q);
+      IkRequest req = request_for(fk(robot, q));
+      req.position_tolerance = 1e-9;
+      req.orientation_tolerance = 1e-9;
+      const IkSolutions sols = solve_all(robot, req);
+      for (int s = 0; s < 40; ++s) {
+        IkRequest r = req;
+        random_configuration(robot, rng, r.start);
+        r.random_seed = static_cast<std::uint64_t>(s);
+        const IkResult res = lm.solve(robot, r, ws);
+        if (!res.ok()) continue;
+        // LM stops within 1e-9: near a singularity that leaves its q further from the exact one.
+        const double tol = std::max(1e-6, recoverable(robot, Eigen::VectorXd(res.q), -1, 1e-9));
+        EXPECT_TRUE(contains(robot, sols, Eigen::VectorXd(res.q), tol))
+            << name << ": LM found " << res.q.transpose() << ", not among " << sols.size();
+      }
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Labels, copies, sorting.
+
+TEST(Analytic, BranchLabelsTellThe8SolutionsApart) {
+  for (const std::string name : {"puma560", "puma260", "ur5", "ur10"}) {
+    const Robot robot = io::load_robot(name);
+    Rng rng(3);
+    SolveAllOptions one_copy;
+    one_copy.periodic_copies = false;
+    for (int t = 0; t < test::cases(50); ++t) {
+      Eigen::VectorXd q;
+      random_configuration(robot, rng, q);
+      const IkSolutions sols = solve_all(robot, request_for(fk(robot, q)), one_copy);
+      if (sols.distinct != 8) continue;
+      std::set<std::tuple<int, int, int>> labels;
+      for (const IkSolution& s : sols) {
+        EXPECT_NE(s.branch.shoulder, 0);
+        EXPECT_NE(s.branch.elbow, 0);
+        EXPECT_NE(s.branch.wrist, 0);
+        labels.insert({s.branch.shoulder, s.branch.elbow, s.branch.wrist});
+      }
+      EXPECT_EQ(labels.size(), 8u) << name;
+    }
+  }
+  EXPECT_STREQ(shoulder_name(1), "right");
+  EXPECT_STREQ(elbow_name(-1), "down");
+  EXPECT_STREQ(wrist_name(-1), "flip");
+}
+
+TEST(Analytic, TwoPiCopiesWithinTheLimitsCountAsSolutions) {
+  const Robot robot = io::load_robot("ur5");  // +-360 deg: two copies of every angle but 0
+  Rng rng(9);
+  for (int t = 0; t < test::cases(20); ++t) {
+    Eigen::VectorXd q;
+    random_configuration(robot, rng, q);
+    const IkRequest req = request_for(fk(robot, q));
+    const IkSolutions sols = solve_all(robot, req);
+    ASSERT_TRUE(sols.complete);
+    EXPECT_EQ(sols.size(), 64u * static_cast<std::size_t>(sols.distinct));
+    std::map<int, int> per_family;
+    for (const IkSolution& s : sols) {
+      ++per_family[s.family];
+      EXPECT_TRUE(s.within_limits);
+    }
+    for (const auto& [family, count] : per_family) EXPECT_EQ(count, 64);
+    for (std::size_t i = 0; i < sols.size(); ++i)
+      for (std::size_t j = i + 1; j < sols.size(); ++j) EXPECT_GT((sols[i].q - sols[j].q).cwiseAbs().maxCoeff(), 1e-6);
+    EXPECT_TRUE(contains(robot, sols, q, 0.0) || contains(robot, sols, q, 1e-9));
+    SolveAllOptions one_copy;
+    one_copy.periodic_copies = false;
+    EXPECT_EQ(solve_all(robot, req, one_copy).size(), static_cast<std::size_t>(sols.distinct));
+  }
+}
+
+TEST(Analytic, ContinuousJointsComeAsTheCopyNearestTheStart) {
+  const Robot robot = io::load_robot("puma560");  // continuous joints
+  IkRequest req = request_for(fk(robot, test::deg({10, 20, 30, 40, 50, 60})));
+  req.start = Eigen::VectorXd::Constant(6, 10.0);
+  const IkSolutions sols = solve_all(robot, req);
+  ASSERT_EQ(sols.size(), 8u);
+  for (const IkSolution& s : sols)
+    for (int i = 0; i < 6; ++i) EXPECT_LE(std::abs(s.q[i] - 10.0), M_PI + 1e-12);
+  expect_all_verified(robot, req, sols);
+  ASSERT_NE(sols.nearest(), nullptr);
+  EXPECT_EQ(sols.nearest(), &sols[0]);
+}
+
+TEST(Analytic, SolutionsOutsideTheLimitsAreListedAfterTheOthers) {
+  const Robot robot = io::load_robot("stanford");  // +-170 deg
+  Rng rng(4);
+  int outside = 0;
+  for (int t = 0; t < test::cases(40); ++t) {
+    Eigen::VectorXd q;
+    random_configuration(robot, rng, q);
+    const IkRequest req = request_for(fk(robot, q));
+    const IkSolutions sols = solve_all(robot, req);
+    expect_all_verified(robot, req, sols);  // checks the marks and the order
+    for (const IkSolution& s : sols) outside += s.within_limits ? 0 : 1;
+  }
+  EXPECT_GT(outside, 0);  // the test saw some
+}
+
+TEST(Analytic, ScaraWithItsFourComponentMask) {
+  const Robot robot = io::load_robot("scara");
+  Rng rng(8);
+  for (int t = 0; t < test::cases(50); ++t) {
+    Eigen::VectorXd q;
+    random_configuration(robot, rng, q);
+    IkRequest req = request_for(fk(robot, q));
+    // Tilt the target: with x, y, z and the turn about z weighted, the tilt does not matter.
+    req.target.linear() = req.target.linear() * Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()).toRotationMatrix();
+    req.weights << 1, 1, 1, 0, 0, 1;
+    const IkSolutions sols = solve_all(robot, req);
+    EXPECT_EQ(sols.method, SolveMethod::closed_form);
+    ASSERT_TRUE(contains(robot, sols, q, 1e-9)) << q.transpose();
+    // Full weights: the tilted target cannot be reached, and the set is empty and complete.
+    req.weights.setOnes();
+    const IkSolutions none = solve_all(robot, req);
+    EXPECT_TRUE(none.empty());
+    EXPECT_TRUE(none.complete);
+    EXPECT_EQ(none.status, IkStatus::unreachable);
+  }
+}
+
+TEST(Analytic, Iiwa7WithAJointHeld) {
+  const Robot robot = io::load_robot("iiwa7");
+  Rng rng(6);
+  for (const int held : {0, 1, 2}) {
+    for (int t = 0; t < test::cases(30); ++t) {
+      Eigen::VectorXd q;
+      random_configuration(robot, rng, q);
+      const IkRequest req = request_for(fk(robot, q));
+      SolveAllOptions o;
+      o.locked_joint = held;
+      o.locked_value = q[held];
+      const IkSolutions sols = solve_all(robot, req, o);
+      ASSERT_EQ(sols.method, SolveMethod::closed_form) << held;
+      EXPECT_TRUE(contains(robot, sols, q, recoverable(robot, q, held))) << held << ": " << q.transpose();
+      expect_all_verified(robot, req, sols);
+      EXPECT_LE(sols.distinct, 8);
+      for (const IkSolution& s : sols) EXPECT_EQ(s.q[held], q[held]);
+    }
+  }
+  SolveAllOptions bad;
+  bad.locked_joint = 4;  // not one the closed form can hold: numerical
+  EXPECT_EQ(solve_all(robot, request_for(fk(robot, Eigen::VectorXd::Zero(7))), bad).method, SolveMethod::numerical);
+}
+
+TEST(Analytic, InvalidRequestsAreAnsweredNotThrown) {
+  const Robot robot = io::load_robot("puma560");
+  IkRequest req;
+  req.start = Eigen::VectorXd::Zero(3);
+  const IkSolutions sols = solve_all(robot, req);
+  EXPECT_EQ(sols.status, IkStatus::invalid_input);
+  EXPECT_EQ(sols.input_error, InputError::start_size);
+  EXPECT_FALSE(sols.message().empty());
+  EXPECT_TRUE(sols.empty());
+  IkRequest nan_target;
+  nan_target.target.translation().x() = NAN;
+  EXPECT_EQ(solve_all(robot, nan_target).input_error, InputError::target_not_finite);
+  IkWorkspace other(io::load_robot("ur5"));
+  IkSolutions out;
+  solve_all(robot, IkRequest{}, other, out);
+  EXPECT_EQ(out.input_error, InputError::workspace);
+}
+
+TEST(Analytic, CapacityIsKeptAndTheNearestCopiesFirst) {
+  const Robot robot = io::load_robot("ur5");
+  IkRequest req = request_for(fk(robot, test::deg({10, -50, 60, -30, 40, 20})));
+  IkWorkspace ws(robot);
+  IkSolutions small(10);
+  solve_all(robot, req, ws, small);
+  EXPECT_EQ(small.size(), 10u);
+  EXPECT_TRUE(small.truncated);
+  EXPECT_FALSE(small.complete);
+  IkSolutions all;
+  solve_all(robot, req, ws, all);
+  // The nearest solution is the same.
+  EXPECT_TRUE((small[0].q - all[0].q).isZero(0));
+}
+
+// ---------------------------------------------------------------------------------------------
+// AutoSolver: the closed form's nearest solution within the limits, else LM.
+
+TEST(AutoSolver, ClosedFormNearestTheStart) {
+  for (const std::string name : {"puma560", "stanford", "ur5", "ur10", "kuka", "scara"}) {
+    const Robot robot = io::load_robot(name);
+    const AutoSolver solver;
+    EXPECT_EQ(solver.name(), "auto");
+    IkWorkspace ws(robot);
+    Rng rng(12);
+    for (int t = 0; t < test::cases(50); ++t) {
+      Eigen::VectorXd q;
+      random_configuration(robot, rng, q);
+      IkRequest req = request_for(fk(robot, q));
+      if (name == "scara") req.weights << 1, 1, 1, 0, 0, 1;
+      random_configuration(robot, rng, req.start);
+      const IkResult r = solver.solve(robot, req, ws);
+      ASSERT_TRUE(r.ok()) << name;
+      EXPECT_EQ(r.iterations, 0) << name;  // no fallback
+      EXPECT_TRUE(robot.within_limits(r.q, 1e-9));
+      EXPECT_TRUE(r.within_limits);
+      const IkSolutions sols = solve_all(robot, req);
+      ASSERT_NE(sols.nearest(), nullptr);
+      EXPECT_LE((r.q - sols.nearest()->q).cwiseAbs().maxCoeff(), 1e-12) << name;
+      const PoseError e = reference_error(robot, req.target, r.q);
+      EXPECT_LE(e.position, 1e-10);
+      EXPECT_NEAR(r.position_error, e.position, 1e-12);
+    }
+  }
+}
+
+TEST(AutoSolver, FallsBackToLm) {
+  // A general robot: what LM gives, bit for bit.
+  const Robot panda = io::load_robot("panda");
+  IkRequest req = request_for(fk(panda, test::deg({10, 20, 30, -40, 50, 60, 70})));
+  const IkResult a = AutoSolver().solve(panda, req), l = LmSolver().solve(panda, req);
+  EXPECT_EQ(a.status, l.status);
+  EXPECT_TRUE((a.q - l.q).isZero(0));
+  // Beyond reach: the closed form has nothing, LM says unreachable.
+  const Robot puma = io::load_robot("puma560");
+  IkRequest far = request_for(transform_from_xyz_abc({5, 0, 0}, {0, 0, 0}));
+  EXPECT_EQ(AutoSolver().solve(puma, far).status, IkStatus::unreachable);
+  // Position only: no closed form for a 6-DoF arm, LM answers.
+  IkRequest position = request_for(fk(puma, test::deg({10, 20, 30, 40, 50, 60})));
+  position.weights << 1, 1, 1, 0, 0, 0;
+  const IkResult p = AutoSolver().solve(puma, position);
+  EXPECT_TRUE(p.ok());
+  EXPECT_GT(p.iterations, 0);
+  // Invalid input is answered as every solver does.
+  IkRequest bad;
+  bad.position_tolerance = -1;
+  EXPECT_EQ(AutoSolver().solve(puma, bad).input_error, InputError::tolerance);
 }

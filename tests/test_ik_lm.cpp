@@ -321,3 +321,48 @@ TEST(Lm, CentringHelpsRedundantArmsFromRandomSeeds) {
                 with.first_attempt, without.iterations, with.iterations);
   }
 }
+
+// Path following (issue 12): later attempts restart near the start instead of at the middle of the
+// limits and at uniform draws. Forced to restart (six iterations an attempt, starts a radian off), LM then ends at the
+// solution nearest the start (the closed form's, the independent reference) far more often.
+TEST(Lm, RestartNearStartKeepsLaterAttemptsNearTheStart) {
+  EXPECT_FALSE(LmOptions{}.restart_near_start);
+  const Robot robot = io::load_robot("puma560");
+  LmOptions near;
+  near.max_iterations_per_attempt = 6;
+  near.restart_near_start = true;
+  LmOptions spread = near;
+  spread.restart_near_start = false;
+  IkWorkspace ws(robot);
+  Rng rng(21);
+  int restarted = 0, nearest_near = 0, nearest_spread = 0, converged_near = 0;
+  const int n = test::cases(100);
+  for (int i = 0; i < n; ++i) {
+    Eigen::VectorXd q;
+    random_configuration(robot, rng, q);
+    IkRequest req = request_for(fk(robot, q), static_cast<std::uint64_t>(i));
+    req.start = q;
+    for (Eigen::Index k = 0; k < 6; ++k) req.start[k] += rng.uniform(-1.0, 1.0);
+    const IkResult a = LmSolver(near).solve(robot, req, ws), b = LmSolver(spread).solve(robot, req, ws);
+    converged_near += a.ok() ? 1 : 0;
+    if (a.attempts == 1) {
+      EXPECT_TRUE((a.q - b.q).isZero(0));  // attempt 0 (the start) is the same
+      continue;
+    }
+    ++restarted;
+    const IkSolutions all = solve_all(robot, req);
+    ASSERT_NE(all.nearest(), nullptr);
+    auto is_nearest = [&](const IkResult& r) {
+      double d = 0;
+      for (Eigen::Index k = 0; k < 6; ++k)
+        d = std::max(d, std::abs(std::remainder(r.q[k] - all.nearest()->q[k], 2 * M_PI)));
+      return r.ok() && d < 1e-5;
+    };
+    nearest_near += is_nearest(a) ? 1 : 0;
+    nearest_spread += is_nearest(b) ? 1 : 0;
+  }
+  EXPECT_GE(converged_near, n - n / 100);  // six iterations an attempt leave a rare one at 2e-6
+  ASSERT_GE(restarted, n / 10);  // the test exercises restarts
+  EXPECT_GE(nearest_near, restarted / 3) << restarted << " restarted, " << nearest_spread << " without the option";
+  EXPECT_GT(nearest_near, 2 * nearest_spread) << restarted << " restarted";
+}

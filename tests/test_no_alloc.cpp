@@ -83,3 +83,30 @@ TEST(NoAllocation, RacingSolvesAfterTheFirst) {
   EXPECT_EQ(g_allocations.load(), 0);
   EXPECT_EQ(converged, 50);
 }
+
+// solve_all (closed forms, 2-pi copies, the numerical method) and AutoSolver allocate nothing once
+// the workspace and the solution set exist and one solve has run.
+TEST(NoAllocation, SolveAllAndAuto) {
+  for (const std::string name : {"puma560", "ur5", "stanford", "scara", "iiwa7", "panda"}) {
+    const Robot robot = io::load_robot(name);
+    IkWorkspace ws(robot);
+    IkSolutions sols;
+    const AutoSolver automatic;
+    SolveAllOptions options;
+    options.max_attempts = 5;
+    const std::vector<IkRequest> reqs = random_requests(robot, 3);
+    solve_all(robot, reqs[0], ws, sols, options);
+    (void)automatic.solve(robot, reqs[0], ws);
+    g_allocations = 0;
+    g_counting = true;
+    std::size_t found = 0;
+    for (const auto& r : reqs) {
+      solve_all(robot, r, ws, sols, options);
+      found += sols.size();
+      found += automatic.solve(robot, r, ws).ok() ? 1 : 0;
+    }
+    g_counting = false;
+    EXPECT_EQ(g_allocations.load(), 0) << name;
+    EXPECT_GT(found, reqs.size()) << name;
+  }
+}

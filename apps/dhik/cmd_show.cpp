@@ -31,17 +31,19 @@ void add_show(CLI::App& app, Outcome& /*out*/) {
                                           {"dof", r.dof()},
                                           {"convention", to_string(r.convention())},
                                           {"units", units_json(r)},
+                                          {"kinematic_class", to_string(r.kinematic_class())},
                                           {"joints", joints},
                                           {"base", pose_json(r, r.base())},
                                           {"tool", pose_json(r, r.tool())}};
       fmt::print("{}\n", doc.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace));
       return;
     }
-    fmt::print("robot:      {}\nsource:     {}\nDoF:        {}\nconvention: {} ({})\nunits:      {}, {}\n\n", r.name(),
+    fmt::print("robot:      {}\nsource:     {}\nDoF:        {}\nconvention: {} ({})\nunits:      {}, {}\n", r.name(),
                r.source(), r.dof(), to_string(r.convention()),
                r.convention() == DhConvention::standard ? "RotZ(theta) TransZ(d) TransX(a) RotX(alpha)"
                                                         : "RotX(alpha) TransX(a) RotZ(theta) TransZ(d)",
                to_string(u.length), to_string(u.angle));
+    fmt::print("kinematics: {} ({})\n\n", to_string(r.kinematic_class()), describe(r.kinematic_class()));
     fmt::print("{:>3} {:<8} {:<9} {:>10} {:>10} {:>10} {:>10}   limits\n", "#", "name", "type", "theta", "d", "a",
                "alpha");
     for (std::size_t i = 0; i < r.dof(); ++i) {

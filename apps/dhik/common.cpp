@@ -63,10 +63,11 @@ std::string join(const Eigen::VectorXd& v, int precision) {
 namespace dhik::cli {
 
 void add_solver_options(CLI::App& cmd, SolverChoice& c) {
-  cmd.add_option("--solver", c.name,
-                 "lm (default: damped least squares with restarts), jacobian (paper, Algorithm 1), parallel (paper, "
-                 "Algorithm 2)")
-      ->check(CLI::IsMember({"lm", "jacobian", "parallel"}));
+  cmd.add_option(
+         "--solver", c.name,
+         "lm (default: damped least squares with restarts), auto (the closed form's solution nearest the start "
+         "where the robot's class has one, else lm), jacobian (paper, Algorithm 1), parallel (paper, Algorithm 2)")
+      ->check(CLI::IsMember({"lm", "auto", "jacobian", "parallel"}));
   cmd.add_option("--attenuation", c.attenuation, "Paper solvers: alpha_t schedule")
       ->check(CLI::IsMember({"constant", "exponential", "error_ratio"}));
   cmd.add_option("--candidates", c.candidates, "Parallel solver: noisy Jacobians per step (m)")
@@ -96,6 +97,11 @@ std::unique_ptr<Solver> make_solver(const SolverChoice& c) {
   }
   LmOptions lm;
   lm.threads = c.threads;
+  if (c.name == "auto") {
+    AutoOptions a;
+    a.lm = lm;
+    return std::make_unique<AutoSolver>(a);
+  }
   return std::make_unique<LmSolver>(lm);
 }
 

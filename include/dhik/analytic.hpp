@@ -81,7 +81,8 @@ struct IkSolution {
 /// solve_all allocates nothing.
 class IkSolutions {
  public:
-  static constexpr std::size_t kDefaultCapacity = 512;
+  /// UR arms' 8 solutions with +-360 deg limits make 512 copies, 768 where an angle is exactly 0.
+  static constexpr std::size_t kDefaultCapacity = 1024;
   explicit IkSolutions(std::size_t capacity = kDefaultCapacity);
 
   /// Sorted: the solutions within the limits first, then those outside; each group by distance from
@@ -117,7 +118,13 @@ class IkSolutions {
 
  private:
   friend struct SolutionsAccess;
+  struct Key {
+    double distance;
+    std::uint32_t index;
+    bool within;
+  };
   std::vector<IkSolution> solutions_;
+  std::vector<Key> order_;  ///< the sort's scratch
   std::size_t capacity_;
   std::array<char, 160> message_{};
 };

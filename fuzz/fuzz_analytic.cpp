@@ -1,0 +1,235 @@
+// libFuzzer target: a random D-H table of one closed-form class (the class's defining parameters
+// forced, everything else from the input, numbers as fuzz_common.hpp decodes them), a configuration,
+// its FK as the target; then solve_all and AutoSolver. Layout:
+//   u8 class % 5 (0 spherical wrist, 1 three parallel axes, 2 7-DoF spherical shoulder and wrist,
+//                 3 planar, 4 SCARA)
+//   u8 flags: bit0 modified convention, bit1 base follows, bit2 tool follows, bit3 revolute limits,
+//             bit4 move one defining parameter 1e-9 off the class, bit5 a start follows,
+//             bit6 also the numerical method, bit7 no 2-pi copies
+//   u8 shape: spherical: bits 0-2 joints 1-3 prismatic; three parallel: bits 0-1 twists of pi, bit2
+//             axes 5 and 6 meet; planar/SCARA: bit0 three revolute joints, bits 1-2 where the
+//             prismatic joint goes, bits 3-6 twists of pi; 7-DoF: bits 0-1 the held joint
+//   [base: 6 num] [tool: 6 num]
+//   per joint: num a, alpha, d, theta, [num lower, upper] (prismatic joints always, revolute with bit3)
+//   n num: the configuration (clamped into the limits); [n num: the start]
+//
+// What the library promises (include/dhik/analytic.hpp):
+//  - nothing throws or crashes; every solution is finite and reproduces the target (by the tests'
+//    independent reference FK) on the weighted components, and its within_limits mark is right;
+//  - the solutions within the limits come first, each group sorted by distance from the start;
+//  - an arm moved 1e-9 off its class is not recognised as in it;
+//  - where the closed form ran and says the set is complete, the arm is of a sane size and the
+//    configuration not near a singularity, the generating configuration is among the solutions;
+//  - AutoSolver answers with finite q, within the tolerances when it says converged.
+#include <Eigen/SVD>
+#include <cstdint>
+
+#include "fuzz_common.hpp"
+#include "test_support.hpp"
+
+using namespace dhik;
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+struct Row {
+  bool prismatic = false;
+  DhRow dh;
+};
+
+/// Reads the rows' numbers; the class's defining parameters are then forced.
+std::vector<Row> read_rows(fuzz::Reader& in, const std::vector<bool>& prismatic) {
+  std::vector<Row> rows(prismatic.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    rows[i].prismatic = prismatic[i];
+    rows[i].dh = {in.num(), in.num(), in.num(), in.num()};
+  }
+  return rows;
+}
+
+/// The smallest singular value of the Jacobian's columns other than `held`, relative to the largest.
+double conditioning(const Robot& robot, const Eigen::VectorXd& q, int held) {
+  Jacobian jac;
+  fk_jacobian(robot, q, jac);
+  Eigen::MatrixXd j(6, jac.cols() - (held >= 0 ? 1 : 0));
+  for (Eigen::Index c = 0, k = 0; c < jac.cols(); ++c)
+    if (c != held) j.col(k++) = jac.col(c);
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd{j};
+  const auto& sv = svd.singularValues();
+  return sv[0] > 0 ? sv[sv.size() - 1] / sv[0] : 0.0;
+}
+
+double wrapped_distance(const Robot& robot, const Eigen::VectorXd& a, const JointVector& b) {
+  double d = 0;
+  for (Eigen::Index i = 0; i < a.size(); ++i) {
+    double x = a[i] - b[i];
+    if (robot.joints()[static_cast<std::size_t>(i)].type == JointType::revolute) x = std::remainder(x, 2 * kPi);
+    d = std::max(d, std::abs(x));
+  }
+  return d;
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  fuzz::Reader in(data, size);
+  const int kind = in.u8() % 5;
+  const std::uint8_t flags = in.u8(), shape = in.u8();
+  const bool modified = flags & 1;
+  const KinematicClass expected[5] = {KinematicClass::spherical_wrist, KinematicClass::three_parallel,
+                                      KinematicClass::spherical_shoulder_wrist, KinematicClass::planar,
+                                      KinematicClass::scara};
+  RobotBuilder b;
+  b.convention(modified && kind != 2 ? DhConvention::modified : DhConvention::standard);
+  if (flags & 2) b.base(fuzz::decode_xyz_abc(in));
+  if (flags & 4) b.tool(fuzz::decode_xyz_abc(in));
+
+  // The table, with the class forced: zeros where axes must meet, 0 or pi where they must be parallel.
+  std::vector<Row> rows;
+  double* defining = nullptr;  // one forced parameter, for bit4's move off the class
+  bool generic = true;         // moving it 1e-9 takes the arm 1e-9 off the class
+  int held = -1;
+  if (kind == 0) {
+    rows = read_rows(in, {bool(shape & 1), bool(shape & 2), bool(shape & 4), false, false, false});
+    // Axes 4, 5, 6 meet: standard D-H rows 4 and 5 (0-based 3, 4) have a = 0 and row 5 d = 0;
+    // modified rows 5 and 6 have a = 0 and row 5 d = 0.
+    const std::size_t r = modified ? 4 : 3;
+    rows[r].dh.a = 0;
+    rows[r + 1].dh.a = 0;
+    rows[4].dh.d = 0;
+    defining = &rows[4].dh.d;
+    // Moving d5 off takes the wrist axes apart only where their twists are generic.
+    generic = std::abs(std::sin(rows[r].dh.alpha)) > 0.1 && std::abs(std::sin(rows[r + 1].dh.alpha)) > 0.1;
+  } else if (kind == 1) {
+    rows = read_rows(in, std::vector<bool>(6, false));
+    const std::size_t r = modified ? 2 : 1;  // the twists between axes 2, 3 and 4
+    rows[r].dh.alpha = (shape & 1) ? kPi : 0.0;
+    rows[r + 1].dh.alpha = (shape & 2) ? kPi : 0.0;
+    if (shape & 4) rows[modified ? 5 : 4].dh.a = 0;
+    defining = &rows[r].dh.alpha;
+  } else if (kind == 2) {
+    rows = read_rows(in, std::vector<bool>(7, false));  // standard D-H only
+    rows[0].dh.a = rows[1].dh.a = 0;
+    rows[1].dh.d = 0;
+    rows[4].dh.a = rows[5].dh.a = 0;
+    rows[5].dh.d = 0;
+    defining = &rows[5].dh.d;
+    generic = std::abs(std::sin(rows[4].dh.alpha)) > 0.1 && std::abs(std::sin(rows[5].dh.alpha)) > 0.1;
+    held = (shape & 3) % 3;
+  } else {
+    const int revolute = (shape & 1) ? 3 : 2;
+    std::vector<bool> types(static_cast<std::size_t>(revolute), false);
+    if (kind == 4) types.insert(types.begin() + ((shape >> 1) & 3) % (revolute + 1), true);
+    rows = read_rows(in, types);
+    for (std::size_t i = 0; i < rows.size(); ++i) rows[i].dh.alpha = ((shape >> (3 + i)) & 1) ? kPi : 0.0;
+    defining = &rows[modified ? 1 : 0].dh.alpha;  // the twist between axes 1 and 2
+  }
+  const bool off_class = flags & 16;
+  if (off_class) *defining += 1e-9;
+  for (const Row& r : rows) {
+    std::optional<JointLimits> limits;
+    if (r.prismatic || (flags & 8)) {
+      double lo = in.num(), hi = in.num();
+      if (lo > hi) std::swap(lo, hi);
+      limits = JointLimits{lo, hi};
+    }
+    Joint j;
+    j.type = r.prismatic ? JointType::prismatic : JointType::revolute;
+    j.dh = r.dh;
+    j.limits = limits;
+    b.add_joint(j);
+  }
+  std::optional<Robot> built;
+  try {
+    built = b.build();
+  } catch (const Error&) {
+    return 0;  // the builder refused a number: fuzz_robot_file's business
+  }
+  const Robot& robot = *built;
+  const auto n = static_cast<Eigen::Index>(robot.dof());
+  const KinematicClass kc = robot.kinematic_class();
+  if (off_class && generic) DHIK_FUZZ_CHECK(kc != expected[kind]);
+
+  // The configuration, within the limits; its FK, the target.
+  Eigen::VectorXd q = fuzz::decode_q(in, robot.dof());
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const auto& lim = robot.joints()[static_cast<std::size_t>(i)].limits;
+    if (!std::isfinite(q[i])) q[i] = 0;
+    if (lim)
+      q[i] = std::clamp(q[i], lim->lower, lim->upper);
+    else
+      q[i] = std::remainder(q[i], 2 * kPi);
+  }
+  IkRequest req;
+  req.target = fk(robot, q);
+  if (!fuzz::finite(req.target)) return 0;
+  req.time_budget_s = 0;
+  req.max_iterations = 2000;
+  if (flags & 32) {
+    req.start = fuzz::decode_q(in, robot.dof());
+    if (!req.start.allFinite()) req.start.resize(0);
+  }
+  SolveAllOptions options;
+  options.periodic_copies = !(flags & 128);
+  options.max_attempts = 4;
+  if (held >= 0) {
+    options.locked_joint = held;
+    options.locked_value = q[held];
+  }
+  IkWorkspace ws(robot);
+  IkSolutions sols(256);
+  solve_all(robot, req, ws, sols, options);
+
+  // Every solution reproduces the target, by the tests' reference FK.
+  const double scale = 1 + robot.reach_bound();
+  DHIK_FUZZ_CHECK(sols.status != IkStatus::invalid_input);
+  DHIK_FUZZ_CHECK(sols.size() <= sols.capacity());
+  const double tolerance = sols.method == SolveMethod::closed_form ? 1e-9 : 2e-6;
+  for (std::size_t i = 0; i < sols.size(); ++i) {
+    const IkSolution& s = sols[i];
+    DHIK_FUZZ_CHECK(s.q.size() == n && s.q.allFinite());
+    Transform reached;
+    reached.matrix() = test::reference_fk(robot, Eigen::VectorXd(s.q));
+    const PoseError e = pose_error(req.target, reached);
+    DHIK_FUZZ_CHECK(e.position <= tolerance * scale);
+    DHIK_FUZZ_CHECK(e.orientation <= tolerance);
+    DHIK_FUZZ_CHECK(s.within_limits == robot.within_limits(s.q, 1e-9));
+    if (i > 0 && sols[i - 1].within_limits == s.within_limits) DHIK_FUZZ_CHECK(sols[i - 1].distance <= s.distance);
+    if (i > 0) DHIK_FUZZ_CHECK(sols[i - 1].within_limits || !s.within_limits);
+  }
+  // The generating configuration is among them, where that can be asked of a closed form.
+  if (sols.method == SolveMethod::closed_form && sols.complete && robot.reach_bound() <= 100 &&
+      robot.reach_bound() >= 1e-2) {
+    const double cond = conditioning(robot, q, held);
+    if (cond > 1e-6) {
+      double best = INFINITY;
+      for (const IkSolution& s : sols) best = std::min(best, wrapped_distance(robot, q, s.q));
+      DHIK_FUZZ_CHECK(best <= std::max(1e-9, 1e-13 / cond));
+    }
+  }
+  if (sols.method == SolveMethod::closed_form) DHIK_FUZZ_CHECK(sols.distinct <= 8);
+
+  // AutoSolver: finite, and within the tolerances when converged.
+  AutoOptions ao;
+  ao.locked_joint = options.locked_joint;
+  ao.locked_value = options.locked_value;
+  const IkResult r = AutoSolver(ao).solve(robot, req, ws);
+  DHIK_FUZZ_CHECK(r.q.size() == n && r.q.allFinite());
+  if (r.ok()) {
+    DHIK_FUZZ_CHECK(r.position_error <= req.position_tolerance * (1 + 1e-6) + 1e-12);
+    DHIK_FUZZ_CHECK(r.orientation_error <= req.orientation_tolerance * (1 + 1e-6) + 1e-9);
+    DHIK_FUZZ_CHECK(r.within_limits);
+  }
+
+  // The numerical method on the same request: finite, within its tolerance.
+  if (flags & 64) {
+    SolveAllOptions numerical = options;
+    numerical.closed_form = false;
+    IkSolutions found(64);
+    solve_all(robot, req, ws, found, numerical);
+    DHIK_FUZZ_CHECK(found.method == SolveMethod::numerical && !found.complete);
+    for (const IkSolution& s : found) DHIK_FUZZ_CHECK(s.q.allFinite() && s.within_limits);
+  }
+  return 0;
+}
