@@ -70,6 +70,41 @@ double wrapped_distance(const Robot& robot, const Eigen::VectorXd& a, const Join
   return d;
 }
 
+/// DHIK_FUZZ_VERBOSE=1: the table, the configuration and every solution, to turn a finding into a report.
+void dump(const Robot& robot, const Eigen::VectorXd& q, const Eigen::VectorXd& start, const IkSolutions& sols) {
+  if (!std::getenv("DHIK_FUZZ_VERBOSE")) return;
+  std::fprintf(stderr, "robot: %s, %s, reach_bound %.17g\n", to_string(robot.convention()),
+               to_string(robot.kinematic_class()), robot.reach_bound());
+  for (const Joint& j : robot.joints()) {
+    std::fprintf(stderr, "  %s a=%.17g alpha=%.17g d=%.17g theta=%.17g", to_string(j.type), j.dh.a, j.dh.alpha, j.dh.d,
+                 j.dh.theta);
+    if (j.limits) std::fprintf(stderr, " limits=[%.17g, %.17g]", j.limits->lower, j.limits->upper);
+    std::fprintf(stderr, "\n");
+  }
+  const auto print = [](const char* what, const Transform& t) {
+    std::fprintf(stderr, "%s:\n", what);
+    for (int i = 0; i < 3; ++i) std::fprintf(stderr, "  %.17g %.17g %.17g %.17g\n", t(i, 0), t(i, 1), t(i, 2), t(i, 3));
+  };
+  print("base", robot.base());
+  print("tool", robot.tool());
+  std::fprintf(stderr, "q:");
+  for (Eigen::Index i = 0; i < q.size(); ++i) std::fprintf(stderr, " %.17g", q[i]);
+  std::fprintf(stderr, "\nstart:");
+  for (Eigen::Index i = 0; i < start.size(); ++i) std::fprintf(stderr, " %.17g", start[i]);
+  std::fprintf(stderr, "\n%s, %zu solutions (%d distinct), complete %d\n", to_string(sols.method), sols.size(),
+               sols.distinct, sols.complete);
+  const Transform target = fk(robot, q);
+  for (const IkSolution& s : sols) {
+    Transform reached;
+    reached.matrix() = test::reference_fk(robot, Eigen::VectorXd(s.q));
+    const PoseError e = pose_error(target, reached);
+    std::fprintf(stderr, "  %.3g m %.3g rad (reported %.3g %.3g), distance %.17g, within %d:", e.position,
+                 e.orientation, s.position_error, s.orientation_error, s.distance, s.within_limits);
+    for (Eigen::Index i = 0; i < s.q.size(); ++i) std::fprintf(stderr, " %.17g", s.q[i]);
+    std::fprintf(stderr, "\n");
+  }
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -180,6 +215,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   IkWorkspace ws(robot);
   IkSolutions sols(256);
   solve_all(robot, req, ws, sols, options);
+  dump(robot, q, req.start, sols);
 
   // Every solution reproduces the target, by the tests' reference FK.
   const double scale = 1 + robot.reach_bound();
@@ -194,7 +230,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const PoseError e = pose_error(req.target, reached);
     DHIK_FUZZ_CHECK(e.position <= tolerance * scale);
     DHIK_FUZZ_CHECK(e.orientation <= tolerance);
-    DHIK_FUZZ_CHECK(s.within_limits == robot.within_limits(s.q, 1e-9));
+    DHIK_FUZZ_CHECK(s.within_limits == robot.within_limits(s.q, 1e-10));  // the library's tolerance
     if (i > 0 && sols[i - 1].within_limits == s.within_limits) DHIK_FUZZ_CHECK(sols[i - 1].distance <= s.distance);
     if (i > 0) DHIK_FUZZ_CHECK(sols[i - 1].within_limits || !s.within_limits);
   }

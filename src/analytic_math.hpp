@@ -10,7 +10,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <complex>
+#include <limits>
 #include <numbers>
+
+#include <Eigen/Eigenvalues>
 
 #include "dhik/pose.hpp"
 #include "fast_atan2.hpp"
@@ -119,10 +123,41 @@ inline double polish_root(const std::array<double, 5>& c, int degree, double x) 
   return x;
 }
 
+/// Real (and near-real) roots of a quartic from the eigenvalues of its companion matrix (Eigen's
+/// real Schur form, fixed size: no allocation), each polished by Newton. Slower than Ferrari's, and
+/// robust where the roots differ by orders of magnitude.
+inline void quartic_roots_companion(const std::array<double, 5>& c, RealRoots& out) {
+  Eigen::Matrix4d m = Eigen::Matrix4d::Zero();
+  for (int i = 0; i < 4; ++i) m(0, i) = -c[static_cast<std::size_t>(3 - i)] / c[4];
+  m(1, 0) = m(2, 1) = m(3, 2) = 1;
+  const Eigen::EigenSolver<Eigen::Matrix4d> es(m, false);
+  if (es.info() != Eigen::Success) return;
+  for (int i = 0; i < 4; ++i) {
+    const std::complex<double> z = es.eigenvalues()[i];
+    if (std::abs(z.imag()) <= kNearRealTolerance * (1 + std::abs(z.real()))) {
+      // A near-real pair gives the same real part twice: keep one.
+      bool seen = false;
+      for (int k = 0; k < out.count; ++k)
+        seen = seen || (out.near_double[static_cast<std::size_t>(k)] && z.imag() != 0 &&
+                        std::abs(out.x[static_cast<std::size_t>(k)] - polish_root(c, 4, z.real())) <=
+                            1e-12 * (1 + std::abs(z.real())));
+      if (!seen) out.push(polish_root(c, 4, z.real()), z.imag() != 0);
+    }
+  }
+}
+
 /// Real (and near-real) roots of c[4] x^4 + c[3] x^3 + c[2] x^2 + c[1] x + c[0], c[4] != 0, by
 /// Ferrari's factorisation into two quadratics (the resolvent cubic's largest root), each root
-/// polished by Newton on the quartic.
+/// polished by Newton on the quartic. Where the coefficients span more than three orders of
+/// magnitude against the leading one (roots of very different sizes, which Ferrari's cancellations
+/// lose), by the companion matrix instead.
 inline void quartic_roots(const std::array<double, 5>& c, RealRoots& out) {
+  double spread = 0;
+  for (int k = 0; k < 4; ++k) spread = std::max(spread, std::abs(c[static_cast<std::size_t>(k)]));
+  if (spread > 1e3 * std::abs(c[4])) {
+    quartic_roots_companion(c, out);
+    return;
+  }
   const double inv = 1.0 / c[4];
   const double a = c[3] * inv, b = c[2] * inv, cc = c[1] * inv, d = c[0] * inv;
   // Depressed: x = y - a/4, y^4 + p y^2 + q y + r.
@@ -177,12 +212,13 @@ inline void quartic_roots(const std::array<double, 5>& c, RealRoots& out) {
 }
 
 /// Real roots of a polynomial of degree <= 4 (c[0] the constant term); degree is the highest
-/// power whose coefficient is not negligible against the others. No roots when all vanish.
-inline void poly_roots(const std::array<double, 5>& c, RealRoots& out) {
+/// power whose coefficient is not negligible against the others, nor below `noise` (the rounding
+/// of the values it was fitted to). No roots when all vanish.
+inline void poly_roots(const std::array<double, 5>& c, RealRoots& out, double noise = 0) {
   double big = 0;
   for (const double v : c) big = std::max(big, std::abs(v));
   int degree = 4;
-  while (degree > 0 && std::abs(c[static_cast<std::size_t>(degree)]) <= 1e-13 * big) --degree;
+  while (degree > 0 && std::abs(c[static_cast<std::size_t>(degree)]) <= std::max(1e-13 * big, noise)) --degree;
   if (degree == 0) return;
   if (degree == 1) {
     out.push(-c[0] / c[1], false);
@@ -203,6 +239,63 @@ inline void poly_roots(const std::array<double, 5>& c, RealRoots& out) {
     }
   } else {
     quartic_roots(c, out);
+  }
+}
+
+/// Real roots in [lo, hi] of a polynomial of degree <= 4 (c[0] the constant term), robust to roots
+/// of very different sizes: the roots of its derivative (found the same way, recursively) cut the
+/// interval into pieces where it is monotone; each piece whose ends differ in sign holds one root,
+/// found by Newton's method kept inside the bracket (bisection where it strays). A turning point
+/// where |p| <= noise counts as a (near-)double root. The roots come out sorted.
+inline void roots_in(const std::array<double, 5>& c, int degree, double lo, double hi, double noise, RealRoots& out) {
+  while (degree > 0 && c[static_cast<std::size_t>(degree)] == 0) --degree;
+  if (degree <= 0) return;
+  double dummy;
+  auto p = [&](double x) { return poly_value(c, degree, x, dummy); };
+  if (degree == 1) {
+    const double x = -c[0] / c[1];
+    if (x >= lo && x <= hi) out.push(x, false);
+    return;
+  }
+  std::array<double, 5> d{};
+  for (int k = 1; k <= degree; ++k) d[static_cast<std::size_t>(k - 1)] = k * c[static_cast<std::size_t>(k)];
+  RealRoots turns;
+  roots_in(d, degree - 1, lo, hi, -1.0, turns);
+  std::array<double, 6> at{};
+  int m = 0;
+  at[static_cast<std::size_t>(m++)] = lo;
+  for (int i = 0; i < turns.count; ++i) at[static_cast<std::size_t>(m++)] = turns.x[static_cast<std::size_t>(i)];
+  at[static_cast<std::size_t>(m++)] = hi;
+  double fa = p(at[0]);
+  if (fa == 0) out.push(at[0], false);
+  for (int i = 0; i + 1 < m; ++i) {
+    double a = at[static_cast<std::size_t>(i)], b = at[static_cast<std::size_t>(i + 1)];
+    const double fb = p(b);
+    if (fb == 0) {
+      out.push(b, i + 1 < m - 1);
+    } else if ((fa < 0) != (fb < 0) && fa != 0) {
+      // One root in (a, b): Newton from the middle, bisecting when a step leaves the bracket.
+      double fl = fa, x = 0.5 * (a + b);
+      for (int it = 0; it < 100; ++it) {
+        double dfx;
+        const double fx = poly_value(c, degree, x, dfx);
+        if (fx == 0) break;
+        if ((fx < 0) == (fl < 0)) {
+          a = x;
+          fl = fx;
+        } else {
+          b = x;
+        }
+        double nx = dfx != 0 ? x - fx / dfx : 0.5 * (a + b);
+        if (!(nx > a && nx < b)) nx = 0.5 * (a + b);
+        if (nx == x || b - a <= 4 * std::numeric_limits<double>::epsilon() * std::max(std::abs(a), std::abs(b))) break;
+        x = nx;
+      }
+      out.push(x, false);
+    } else if (noise >= 0 && i + 1 < m - 1 && std::abs(fb) <= noise) {
+      out.push(b, true);  // a turning point that touches zero: a double root
+    }
+    fa = fb;
   }
 }
 
@@ -398,8 +491,12 @@ LinearRoots poly4_roots(F&& e, double center, double half) {
     for (std::size_t k = 4; k > 0; --k) poly[k] = poly[k - 1] - u[i] * poly[k];
     poly[0] = -u[i] * poly[0] + dd[i];
   }
+  // The samples are exact to rounding of their terms' magnitude; the fitted coefficients no better.
+  // Roots further than `reach` half-ranges away are no joint value (lengths stop at 1e4 m).
   RealRoots us;
-  poly_roots(poly, us);
+  const double reach = std::max(1e3, 2e4 / half);
+  roots_in(poly, 4, -reach, reach, 1e-12 * mag, us);
+
   for (int i = 0; i < us.count; ++i) {
     const auto k = static_cast<std::size_t>(i);
     double x = center + half * us.x[k];

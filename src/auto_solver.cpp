@@ -34,7 +34,8 @@ IkResult AutoSolver::solve(const Robot& robot, const IkRequest& request, IkWorks
           ws.q_trial[i] = c.first + 2 * std::numbers::pi * c.nearest;
         }
         if (!within) continue;
-        const double d = (ws.q_trial - start).squaredNorm();
+        double d = 0;
+        for (Eigen::Index i = 0; i < n; ++i) d += detail::distance_term(ws.q_trial[i], start[i]);
         if (d < best) {
           best = d;
           best_b = b;

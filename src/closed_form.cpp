@@ -124,8 +124,18 @@ bool closed_form_solutions(const Robot& robot, const ClosedFormModel& model, con
   out.doubtful = false;
   const auto n = static_cast<int>(robot.dof());
   Candidates cands;
+  // Free joints take the start's values: prismatic ones within their limits, revolute ones wrapped
+  // when the start is absurdly far (their copies go near it later).
   std::array<double, kMaxClosedFormJoints> preferred{};
-  for (int i = 0; i < n; ++i) preferred[static_cast<std::size_t>(i)] = start[i];
+  for (int i = 0; i < n; ++i) {
+    const Joint& j = robot.joints()[static_cast<std::size_t>(i)];
+    double v = start[i];
+    if (j.type == JointType::prismatic)
+      v = std::clamp(v, j.limits->lower, j.limits->upper);
+    else if (std::abs(v) > kFarStart)
+      v = wrap_angle(v);
+    preferred[static_cast<std::size_t>(i)] = v;
+  }
   int lock = -1;
   double lock_value = 0;
   switch (model.kind) {
@@ -142,7 +152,8 @@ bool closed_form_solutions(const Robot& robot, const ClosedFormModel& model, con
     case KinematicClass::spherical_shoulder_wrist: {
       if (locked_joint < 0 || locked_joint > 2 || !(model.lockable & (1u << locked_joint))) return false;
       lock = locked_joint;
-      lock_value = std::isfinite(locked_value) ? locked_value : start[lock];
+      lock_value = std::isfinite(locked_value) ? locked_value : preferred[static_cast<std::size_t>(lock)];
+      if (std::abs(lock_value) > kFarStart) lock_value = wrap_angle(lock_value);
       const PoeChain chain = lock_joint(model.chain, lock, lock_value);
       SphericalSetup setup;
       if (!prepare_spherical(chain, setup)) return false;

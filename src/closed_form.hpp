@@ -64,6 +64,10 @@ bool closed_form_solutions(const Robot& robot, const ClosedFormModel& model, con
 /// Revolute joints differ by less than kSameSolution modulo 2 pi, prismatic ones by less outright.
 bool same_solution(const Robot& robot, const JointVector& a, const JointVector& b) noexcept;
 
+/// Beyond this a start is no guide for a continuous joint's copy (limits stop at 1e3 rad too):
+/// angles that large have lost their last digits.
+inline constexpr double kFarStart = 1e3;
+
 /// The copies of one joint's value within its limits: first + 2 pi k for k in [0, count).
 struct JointCopies {
   double first = 0;
@@ -79,8 +83,8 @@ inline JointCopies joint_copies(const Joint& joint, double value, double start) 
     c.within = value >= joint.limits->lower - kLimitTolerance && value <= joint.limits->upper + kLimitTolerance;
     return c;
   }
-  if (!joint.limits) {  // continuous: the copy nearest the start
-    c.first = value + kTwoPi * round_nearest((start - value) / kTwoPi);
+  if (!joint.limits) {  // continuous: the copy nearest the start (a start beyond any limit's 1e3 rad: wrapped)
+    if (std::abs(start) <= kFarStart) c.first = value + kTwoPi * round_nearest((start - value) / kTwoPi);
     return c;
   }
   const double lo = joint.limits->lower - kLimitTolerance, hi = joint.limits->upper + kLimitTolerance;
@@ -95,6 +99,13 @@ inline JointCopies joint_copies(const Joint& joint, double value, double start) 
   c.count = static_cast<int>(span) + 1;
   c.nearest = static_cast<int>(std::clamp(round_nearest((start - c.first) / kTwoPi), 0.0, span));
   return c;
+}
+
+/// A joint's squared distance from the start, capped so that an absurd start (1e200) gives no
+/// infinity and no NaN: sums of up to 32 of them stay finite, and every order stays defined.
+inline double distance_term(double value, double start) noexcept {
+  const double d = value - start;
+  return std::min(d * d, 1e300);
 }
 
 /// The start of a request: its start, or the middle of the limits.

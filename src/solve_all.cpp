@@ -58,7 +58,11 @@ void expand_copies(const Robot& robot, const JointVector& start, bool periodic, 
   const std::size_t bases = list.size();
   const auto n = static_cast<std::size_t>(robot.dof());
   std::array<detail::JointCopies, kMaxJoints> copies{};
-  auto distance = [&](const JointVector& q) { return (q - start).norm(); };
+  auto distance = [&](const JointVector& q) {
+    double sum = 0;
+    for (Eigen::Index i = 0; i < q.size(); ++i) sum += detail::distance_term(q[i], start[i]);
+    return std::sqrt(sum);
+  };
   for (std::size_t b = 0; b < bases; ++b) {
     IkSolution& s = list[b];
     bool within = true;
@@ -88,7 +92,7 @@ void expand_copies(const Robot& robot, const JointVector& start, bool periodic, 
     double sum = 0;
     for (std::size_t i = 0; i < n; ++i) {
       value[i] = copies[i].first;
-      term[i] = (value[i] - start[static_cast<Eigen::Index>(i)]) * (value[i] - start[static_cast<Eigen::Index>(i)]);
+      term[i] = detail::distance_term(value[i], start[static_cast<Eigen::Index>(i)]);
       sum += term[i];
     }
     while (true) {
@@ -111,7 +115,7 @@ void expand_copies(const Robot& robot, const JointVector& start, bool periodic, 
         if (carry) k[i] = 0;
         value[i] = copies[i].first + 2 * std::numbers::pi * k[i];
         sum -= term[i];
-        term[i] = (value[i] - start[ii]) * (value[i] - start[ii]);
+        term[i] = detail::distance_term(value[i], start[ii]);
         sum += term[i];
         if (!carry) break;
       }

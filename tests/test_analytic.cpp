@@ -86,7 +86,7 @@ void expect_all_verified(const Robot& robot, const IkRequest& req, const IkSolut
     const PoseError e = reference_error(robot, req.target, s.q);
     EXPECT_LE(e.position, tol) << robot.name() << " q " << s.q.transpose();
     EXPECT_LE(e.orientation, tol) << robot.name() << " q " << s.q.transpose();
-    EXPECT_EQ(s.within_limits, robot.within_limits(s.q, 1e-9)) << s.q.transpose();
+    EXPECT_EQ(s.within_limits, robot.within_limits(s.q, 1e-10)) << s.q.transpose();
   }
   // Sorted: within the limits first, each group by distance.
   for (std::size_t i = 1; i < sols.size(); ++i) {
@@ -744,4 +744,70 @@ TEST(AutoSolver, FallsBackToLm) {
   IkRequest bad;
   bad.position_tolerance = -1;
   EXPECT_EQ(AutoSolver().solve(puma, bad).input_error, InputError::tolerance);
+}
+
+// ---------------------------------------------------------------------------------------------
+// fuzz_analytic's findings (fuzz/reproducers/analytic_*.bin), fixed.
+
+TEST(AnalyticFuzzFindings, AnAbsurdStartLeavesContinuousJointsWrapped) {
+  // The copy of a continuous joint "nearest" a start at 1e246 had lost every digit.
+  const Robot robot = io::load_robot("puma560");
+  IkRequest req = request_for(fk(robot, test::deg({10, 20, 30, 40, 50, 60})));
+  req.start = Eigen::VectorXd::Constant(6, 1e246);
+  const IkSolutions sols = solve_all(robot, req);
+  ASSERT_EQ(sols.size(), 8u);
+  expect_all_verified(robot, req, sols);
+  for (const IkSolution& s : sols) EXPECT_LE(s.q.cwiseAbs().maxCoeff(), M_PI + 1e-12);
+  EXPECT_TRUE(std::isfinite(sols[0].distance));
+}
+
+TEST(AnalyticFuzzFindings, DistancesFromAnAbsurdStartStaySorted) {
+  // (q - start)^2 overflowed: inf - inf made NaN distances, and the sort had no order.
+  const Robot robot = io::load_robot("ur5");
+  IkRequest req = request_for(fk(robot, test::deg({10, -50, 60, -30, 40, 20})));
+  req.start = Eigen::VectorXd::Constant(6, 5e173);
+  const IkSolutions sols = solve_all(robot, req);
+  ASSERT_FALSE(sols.empty());
+  for (const IkSolution& s : sols) EXPECT_FALSE(std::isnan(s.distance));
+  expect_all_verified(robot, req, sols);  // checks the order
+}
+
+TEST(AnalyticFuzzFindings, PrismaticPositionerRootsOfVeryDifferentSizes) {
+  // Joint 3 prismatic, axes 1 and 2 1e-3 rad from parallel: E(t) is nearly quadratic with a double
+  // root at t = 0 and tiny cubic and quartic terms. Deflating from the largest root (1e7) lost the
+  // small ones; the fitted coefficients' rounding hid the double root.
+  {
+    RobotBuilder b;
+    b.add_revolute({1.024, -0.001, -1, 1}, JointLimits{-0.001196, 0});
+    b.add_revolute({-1.5707963267948966, 0.412, 0, -3}, JointLimits{-16.391, 0});
+    b.add_prismatic({3, 0, -0.000256, -1}, {0, 1.28});
+    b.add_revolute({0, 16.384, 0, -3}, JointLimits{0.008699, 17.453});
+    b.add_revolute({0, -18.432, 0, 0}, JointLimits{0.001, 0.191});
+    b.add_revolute({0, 6.149, 0, -2.56}, JointLimits{-27.208, 1.28});
+    const Robot robot = b.build();
+    ASSERT_EQ(robot.kinematic_class(), KinematicClass::spherical_wrist);
+    Eigen::VectorXd q(6);
+    q << -0.001196, 0, 0, 0.008699, 0.001, 0;
+    const IkRequest req = request_for(fk(robot, q));
+    const IkSolutions sols = solve_all(robot, req);
+    EXPECT_TRUE(contains(robot, sols, q, recoverable(robot, q)));
+    expect_all_verified(robot, req, sols);
+  }
+  {
+    RobotBuilder b;
+    b.add_revolute({11.544, -0.001196, -0.007, -1}, JointLimits{1e-6, M_PI});
+    b.add_revolute({-1, -1, -1, -1}, JointLimits{-1.5707963267366889, 0});
+    b.add_prismatic({-1, -1, -1, -1}, {0, 0});
+    b.add_revolute({0, -1, -1, -1}, JointLimits{-0.018432, 18.504});
+    b.add_revolute({0, -1, 0, -1}, JointLimits{0, 0.048});
+    b.add_revolute({-1, -1, -1, 191}, JointLimits{0, 1.28});
+    const Robot robot = b.build();
+    ASSERT_EQ(robot.kinematic_class(), KinematicClass::spherical_wrist);
+    Eigen::VectorXd q(6);
+    q << M_PI, 0, 0, 1e-6, 0.048, 0;
+    const IkRequest req = request_for(fk(robot, q));
+    const IkSolutions sols = solve_all(robot, req);
+    EXPECT_TRUE(contains(robot, sols, q, recoverable(robot, q)));
+    expect_all_verified(robot, req, sols);
+  }
 }
