@@ -30,8 +30,7 @@ double wrapped_distance(const dhik::Robot& robot, const Eigen::VectorXd& a, cons
   double d = 0;
   for (Eigen::Index i = 0; i < a.size(); ++i) {
     double x = a[i] - b[i];
-    if (robot.joints()[static_cast<std::size_t>(i)].type == dhik::JointType::revolute)
-      x = std::remainder(x, 2 * M_PI);
+    if (robot.joints()[static_cast<std::size_t>(i)].type == dhik::JointType::revolute) x = std::remainder(x, 2 * M_PI);
     d = std::max(d, std::abs(x));
   }
   return d;
@@ -45,10 +44,10 @@ double smallest_singular_value(const dhik::Robot& robot, const Eigen::VectorXd& 
 }
 
 struct Found {
-  int exact = 0;          ///< within 1e-9
-  int conditioned = 0;    ///< within 1e-13 / sigma_min (> 1e-9)
+  int exact = 0;        ///< within 1e-9
+  int conditioned = 0;  ///< within 1e-13 / sigma_min (> 1e-9)
   int missing = 0;
-  double worst_pos = 0;   ///< over every returned solution
+  double worst_pos = 0;  ///< over every returned solution
   double worst_rot = 0;
   long solutions = 0;
 };
@@ -76,6 +75,15 @@ std::string histogram(const std::map<int, int>& counts) {
   std::string out;
   for (const auto& [k, v] : counts) out += fmt::format("{}{}:{}", out.empty() ? "" : " ", k, v);
   return out;
+}
+
+/// bench_ik's request: the target, its budget, the seed of its restarts.
+dhik::IkRequest request_for(const dhik::Transform& target, double budget_ms, std::size_t k) {
+  dhik::IkRequest req;
+  req.target = target;
+  req.time_budget_s = budget_ms * 1e-3;
+  req.random_seed = k;
+  return req;
 }
 
 struct Timing {
@@ -131,10 +139,7 @@ int main(int argc, char** argv) try {
     dhik::SolveMethod method = dhik::SolveMethod::numerical;
     for (int i = 0; i < n; ++i) {
       const auto k = static_cast<std::size_t>(i);
-      dhik::IkRequest req;
-      req.target = targets[k];
-      req.time_budget_s = budget_ms * 1e-3;
-      req.random_seed = k;
+      const dhik::IkRequest req = request_for(targets[k], budget_ms, k);
       auto t0 = Clock::now();
       dhik::solve_all(robot, req, ws, sols);
       t_all.push_back(us_since(t0));
@@ -188,10 +193,7 @@ int main(int argc, char** argv) try {
       int ok = 0, fallbacks = 0;
       for (int i = 0; i < n; ++i) {
         const auto k = static_cast<std::size_t>(i);
-        dhik::IkRequest req;
-        req.target = targets[k];
-        req.time_budget_s = budget_ms * 1e-3;
-        req.random_seed = k;
+        dhik::IkRequest req = request_for(targets[k], budget_ms, k);
         if (random_seed) req.start = random_seeds[k];
         const auto t0 = Clock::now();
         const dhik::IkResult r = automatic.solve(robot, req, ws);
@@ -235,8 +237,10 @@ int main(int argc, char** argv) try {
     }
     const Timing a = timing(t_all), b = timing(t_nc);
     fmt::print(
-        "\niiwa7, joint 3 held at the generating value: solve_all {:.2f} / {:.2f} / {:.2f} us, no copies {:.2f} / {:.2f} "
-        "/ {:.2f} us\n  generating q found: {} within 1e-9, {} ill-conditioned, {} missing; worst error {:.1e} m {:.1e} "
+        "\niiwa7, joint 3 held at the generating value: solve_all {:.2f} / {:.2f} / {:.2f} us, no copies {:.2f} / "
+        "{:.2f} "
+        "/ {:.2f} us\n  generating q found: {} within 1e-9, {} ill-conditioned, {} missing; worst error {:.1e} m "
+        "{:.1e} "
         "rad\n  distinct solutions: {}\n  with copies: {}\n",
         a.median, a.mean, a.p99, b.median, b.mean, b.p99, found.exact, found.conditioned, found.missing,
         found.worst_pos, found.worst_rot, histogram(distinct), histogram(total));

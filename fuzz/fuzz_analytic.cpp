@@ -21,7 +21,6 @@
 //  - where the closed form ran and says the set is complete, the arm is of a sane size and the
 //    configuration not near a singularity, the generating configuration is among the solutions;
 //  - AutoSolver answers with finite q, within the tolerances when it says converged.
-#include <Eigen/SVD>
 #include <cstdint>
 
 #include "fuzz_common.hpp"
@@ -50,14 +49,8 @@ std::vector<Row> read_rows(fuzz::Reader& in, const std::vector<bool>& prismatic)
 
 /// The smallest singular value of the Jacobian's columns other than `held`, relative to the largest.
 double conditioning(const Robot& robot, const Eigen::VectorXd& q, int held) {
-  Jacobian jac;
-  fk_jacobian(robot, q, jac);
-  Eigen::MatrixXd j(6, jac.cols() - (held >= 0 ? 1 : 0));
-  for (Eigen::Index c = 0, k = 0; c < jac.cols(); ++c)
-    if (c != held) j.col(k++) = jac.col(c);
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd{j};
-  const auto& sv = svd.singularValues();
-  return sv[0] > 0 ? sv[sv.size() - 1] / sv[0] : 0.0;
+  const test::SingularValues sv = test::jacobian_singular_values(robot, q, held);
+  return sv.largest > 0 ? sv.smallest / sv.largest : 0.0;
 }
 
 double wrapped_distance(const Robot& robot, const Eigen::VectorXd& a, const JointVector& b) {
@@ -234,7 +227,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (i > 0 && sols[i - 1].within_limits == s.within_limits) DHIK_FUZZ_CHECK(sols[i - 1].distance <= s.distance);
     if (i > 0) DHIK_FUZZ_CHECK(sols[i - 1].within_limits || !s.within_limits);
   }
-  // The generating configuration is among them, where that can be asked of a closed form.
+  // The generating configuration is among them, and there are at most 8, where that can be asked
+  // of a closed form: an arm of a sane size and a configuration away from singularities (near one,
+  // a continuum of configurations lies within 1e-10 of the target, and more than one is verified).
   if (sols.method == SolveMethod::closed_form && sols.complete && robot.reach_bound() <= 100 &&
       robot.reach_bound() >= 1e-2) {
     const double cond = conditioning(robot, q, held);
@@ -242,9 +237,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       double best = INFINITY;
       for (const IkSolution& s : sols) best = std::min(best, wrapped_distance(robot, q, s.q));
       DHIK_FUZZ_CHECK(best <= std::max(1e-9, 1e-13 / cond));
+      bool all_regular = true;
+      for (const IkSolution& s : sols)
+        all_regular = all_regular && conditioning(robot, Eigen::VectorXd(s.q), held) > 1e-6;
+      if (all_regular) DHIK_FUZZ_CHECK(sols.distinct <= 8);
     }
   }
-  if (sols.method == SolveMethod::closed_form) DHIK_FUZZ_CHECK(sols.distinct <= 8);
 
   // AutoSolver: finite, and within the tolerances when converged.
   AutoOptions ao;

@@ -356,23 +356,41 @@ inline constexpr std::array<double, 3> kC3 = {1.0, -0.5, -0.5};
 inline constexpr std::array<double, 3> kS3 = {0.0, 0.86602540378443865, -0.86602540378443865};
 }  // namespace trig
 
+/// N samples of an equation: the values, the largest terms' magnitude and the sample of largest |value|.
+template <std::size_t N>
+struct Samples {
+  std::array<double, N> v{};
+  double mag = 0, big = 0;
+  std::size_t largest = 0;
+  /// The samples vanish against their terms: the equation holds for every value of the joint.
+  [[nodiscard]] bool vanish() const { return !(big > kIdenticallyZero * mag); }
+};
+template <std::size_t N, class F>
+Samples<N> take_samples(F&& sample_k) {
+  Samples<N> s;
+  for (std::size_t k = 0; k < N; ++k) {
+    const Sample smp = sample_k(k);
+    s.v[k] = smp.value;
+    s.mag = std::max(s.mag, smp.magnitude);
+    if (std::abs(smp.value) > s.big) {
+      s.big = std::abs(smp.value);
+      s.largest = k;
+    }
+  }
+  return s;
+}
+
 /// Roots of E(t) = e0 + e1 cos t + f1 sin t (a trigonometric polynomial of degree 1), from three
 /// samples of the callable E(cos t, sin t) -> Sample.
 template <class F>
 AngleRoots trig1_roots(F&& e) {
   AngleRoots out;
-  std::array<double, 3> v{};
-  double mag = 0, big = 0;
-  for (std::size_t k = 0; k < 3; ++k) {
-    const Sample smp = e(trig::kC3[k], trig::kS3[k]);
-    v[k] = smp.value;
-    mag = std::max(mag, smp.magnitude);
-    big = std::max(big, std::abs(smp.value));
-  }
-  if (!(big > kIdenticallyZero * mag)) {
-    out.identically_zero = std::isfinite(big);
+  const Samples<3> smp = take_samples<3>([&](std::size_t k) { return e(trig::kC3[k], trig::kS3[k]); });
+  if (smp.vanish()) {
+    out.identically_zero = std::isfinite(smp.big);
     return out;
   }
+  const std::array<double, 3>& v = smp.v;
   const double e0 = (v[0] + v[1] + v[2]) / 3;
   const double e1 = (2.0 / 3.0) * (v[0] * trig::kC3[0] + v[1] * trig::kC3[1] + v[2] * trig::kC3[2]);
   const double f1 = (2.0 / 3.0) * (v[0] * trig::kS3[0] + v[1] * trig::kS3[1] + v[2] * trig::kS3[2]);
@@ -390,22 +408,13 @@ AngleRoots trig2_roots(F&& e) {
   using trig::kC;
   using trig::kS;
   AngleRoots out;
-  std::array<double, 5> v{};
-  double mag = 0, big = 0;
-  std::size_t kmax = 0;
-  for (std::size_t k = 0; k < 5; ++k) {
-    const Sample smp = e(kC[k], kS[k]);
-    v[k] = smp.value;
-    mag = std::max(mag, smp.magnitude);
-    if (std::abs(smp.value) > big) {
-      big = std::abs(smp.value);
-      kmax = k;
-    }
-  }
-  if (!(big > kIdenticallyZero * mag)) {
-    out.identically_zero = std::isfinite(big);
+  const Samples<5> smp = take_samples<5>([&](std::size_t k) { return e(kC[k], kS[k]); });
+  if (smp.vanish()) {
+    out.identically_zero = std::isfinite(smp.big);
     return out;
   }
+  const std::array<double, 5>& v = smp.v;
+  const std::size_t kmax = smp.largest;
   double a0 = 0, a1 = 0, b1 = 0, a2 = 0, b2 = 0;
   for (std::size_t k = 0; k < 5; ++k) {
     const std::size_t k2 = (2 * k) % 5;  // the double angle of sample k is sample 2k mod 5
@@ -469,20 +478,14 @@ LinearRoots poly4_roots(F&& e, double center, double half) {
   static constexpr double r = 0.70710678118654752;
   static constexpr std::array<double, 5> u = {1.0, r, 0.0, -r, -1.0};
   LinearRoots out;
-  std::array<double, 5> v{};
-  double mag = 0, big = 0;
-  for (std::size_t k = 0; k < 5; ++k) {
-    const Sample smp = e(center + half * u[k]);
-    v[k] = smp.value;
-    mag = std::max(mag, smp.magnitude);
-    big = std::max(big, std::abs(smp.value));
-  }
-  if (!(big > kIdenticallyZero * mag)) {
-    out.identically_zero = std::isfinite(big);
+  const Samples<5> smp = take_samples<5>([&](std::size_t k) { return e(center + half * u[k]); });
+  if (smp.vanish()) {
+    out.identically_zero = std::isfinite(smp.big);
     return out;
   }
+  const double mag = smp.mag;
   // Interpolation at u = 1, r, 0, -r, -1 (Newton's divided differences, then the monomial form).
-  std::array<double, 5> dd = v;
+  std::array<double, 5> dd = smp.v;
   for (std::size_t j = 1; j < 5; ++j)
     for (std::size_t i = 4; i >= j; --i) dd[i] = (dd[i] - dd[i - 1]) / (u[i] - u[i - j]);
   std::array<double, 5> poly{};  // monomial coefficients in u, from the Newton form
@@ -536,12 +539,18 @@ inline constexpr double kFreeTolerance = 1e-9;
 /// (the components along h must agree; the caller's equations see to that). Returns false, and
 /// leaves (c, s) alone, when either normal component is zero: any t does.
 inline bool sp1(const Eigen::Vector3d& h, const Eigen::Vector3d& p, const Eigen::Vector3d& q, double& c, double& s) {
-  const Eigen::Vector3d pp = p - h.dot(p) * h, qp = q - h.dot(q) * h;
+  const double hp = h.dot(p), hq = h.dot(q);
+  const Eigen::Vector3d pp = p - hp * h, qp = q - hq * h;
   const double cc = pp.dot(qp), ss = h.dot(pp.cross(qp));
-  const double n = norm2(cc, ss);
-  if (!(n > 0) || !(pp.norm() > kFreeTolerance * p.norm()) || !(qp.norm() > kFreeTolerance * q.norm())) return false;
-  c = cc / n;
-  s = ss / n;
+  // |pp|^2 = |p|^2 - (h.p)^2: compared squared, without square roots.
+  constexpr double kTol2 = kFreeTolerance * kFreeTolerance;
+  const double p2 = p.squaredNorm(), q2 = q.squaredNorm();
+  if (!(pp.squaredNorm() > kTol2 * p2) || !(qp.squaredNorm() > kTol2 * q2)) return false;
+  const double n2 = cc * cc + ss * ss;
+  if (!(n2 > 0)) return false;
+  const double inv = 1.0 / std::sqrt(n2);
+  c = cc * inv;
+  s = ss * inv;
   return true;
 }
 

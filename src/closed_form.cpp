@@ -13,8 +13,11 @@ bool all_weighted(const Vector6& w) { return (w.array() > 0).all(); }
 PoseError quick_pose_error(const Transform& target, const Transform& reached) {
   const Eigen::Matrix3d r = target.linear().transpose() * reached.linear();
   const double sx = r(2, 1) - r(1, 2), sy = r(0, 2) - r(2, 0), sz = r(1, 0) - r(0, 1);
-  return {(reached.translation() - target.translation()).norm(),
-          detail::atan2(std::sqrt(sx * sx + sy * sy + sz * sz), r.trace() - 1.0)};
+  const double s = std::sqrt(sx * sx + sy * sy + sz * sz), c = r.trace() - 1.0;
+  // atan2(s, c) = t (1 - t^2 / 3 + ...) for t = s / c small: exact to rounding below 1e-6.
+  const double t = s / c;
+  const double angle = c > 0 && t < 1e-6 ? t * (1 - t * t / 3) : detail::atan2(s, c);
+  return {(reached.translation() - target.translation()).norm(), angle};
 }
 
 /// Position and rotation errors on the weighted components.

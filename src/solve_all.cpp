@@ -63,6 +63,7 @@ void expand_copies(const Robot& robot, const JointVector& start, bool periodic, 
     for (Eigen::Index i = 0; i < q.size(); ++i) sum += detail::distance_term(q[i], start[i]);
     return std::sqrt(sum);
   };
+  bool any_copies = false;  // some joint has more than one copy within its limits
   for (std::size_t b = 0; b < bases; ++b) {
     IkSolution& s = list[b];
     bool within = true;
@@ -70,12 +71,13 @@ void expand_copies(const Robot& robot, const JointVector& start, bool periodic, 
       const auto ii = static_cast<Eigen::Index>(i);
       copies[i] = detail::joint_copies(robot.joints()[i], s.q[ii], start[ii]);
       within = within && copies[i].within;
+      any_copies = any_copies || copies[i].count > 1;
       s.q[ii] = copies[i].first + 2 * std::numbers::pi * copies[i].nearest;
     }
     s.within_limits = within;
     s.distance = distance(s.q);
   }
-  if (!periodic) return;
+  if (!periodic || !any_copies) return;
   for (std::size_t b = 0; b < bases; ++b) {
     if (!list[b].within_limits) continue;
     double total = 1;

@@ -3,7 +3,6 @@
 // target by the tests' own reference FK; LM from many seeds must find nothing the set lacks.
 #include <gtest/gtest.h>
 
-#include <Eigen/SVD>
 #include <map>
 #include <set>
 #include <sstream>
@@ -39,14 +38,7 @@ bool contains(const Robot& robot, const IkSolutions& sols, const Eigen::VectorXd
 /// joints not held), with a margin; at least 1e-9. Near a singularity no method can recover the
 /// generating configuration better.
 double recoverable(const Robot& robot, const Eigen::VectorXd& q, int held = -1, double error = 1e-15) {
-  Jacobian jac;
-  fk_jacobian(robot, q, jac);
-  Eigen::MatrixXd j(6, jac.cols() - (held >= 0 ? 1 : 0));
-  for (Eigen::Index c = 0, k = 0; c < jac.cols(); ++c)
-    if (c != held) j.col(k++) = jac.col(c);
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd{j};
-  const double smallest = svd.singularValues()[svd.singularValues().size() - 1];
-  return std::max(1e-9, 100 * error / smallest);
+  return std::max(1e-9, 100 * error / test::jacobian_singular_values(robot, q, held).smallest);
 }
 
 /// The robot's table, for a failure's message.

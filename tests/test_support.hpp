@@ -1,6 +1,7 @@
 #pragma once
 // Helpers shared by the tests: an independent FK reference and the case count.
 
+#include <Eigen/SVD>
 #include <cstdlib>
 #include <string>
 
@@ -39,6 +40,22 @@ inline Eigen::Matrix4d reference_fk(const Robot& robot, const Eigen::VectorXd& q
                                                      : Eigen::Matrix4d(t * rx * tx * rz * tz);
   }
   return t * robot.tool().matrix();
+}
+
+/// The largest and smallest singular values of the Jacobian at q over the joints other than `held`
+/// (-1: all): how far the configuration is from a singularity.
+struct SingularValues {
+  double largest, smallest;
+};
+inline SingularValues jacobian_singular_values(const Robot& robot, const Eigen::VectorXd& q, int held = -1) {
+  Jacobian jac;
+  fk_jacobian(robot, q, jac);
+  Eigen::MatrixXd j(6, jac.cols() - (held >= 0 ? 1 : 0));
+  for (Eigen::Index c = 0, k = 0; c < jac.cols(); ++c)
+    if (c != held) j.col(k++) = jac.col(c);
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd{j};
+  const auto& sv = svd.singularValues();
+  return {sv[0], sv[sv.size() - 1]};
 }
 
 inline Eigen::VectorXd deg(std::initializer_list<double> v) {

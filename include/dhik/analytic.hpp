@@ -111,9 +111,12 @@ class IkSolutions {
   /// workspace), and nothing dropped for want of capacity. False for the numerical method.
   bool complete = false;
   bool truncated = false;  ///< the capacity was too small: the nearest copies were kept
-  int distinct = 0;        ///< geometrically distinct solutions, before 2-pi copies
-  int iterations = 0;      ///< numerical method: LM iterations over all attempts
-  int attempts = 0;        ///< numerical method: attempts (starts) run
+  /// Geometrically distinct solutions, before 2-pi copies: at most 8 for the 6-DoF classes, except
+  /// near a singularity, where a continuum of configurations can come within 1e-10 of the target
+  /// and more than one of them is verified and listed.
+  int distinct = 0;
+  int iterations = 0;  ///< numerical method: LM iterations over all attempts
+  int attempts = 0;    ///< numerical method: attempts (starts) run
   double time_us = 0.0;
 
  private:
