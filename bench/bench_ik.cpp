@@ -2,7 +2,7 @@
 // vectors within the limits, FK gives the targets; seeds at the middle of the limits and random;
 // success = 1e-6 m and 1e-6 rad with q inside the limits; 5 ms budget. Then batch throughput on
 // 1 and on all cores.
-//   build/bench/bench_ik [--n 10000] [--robots puma560,ur5,iiwa7,panda,stanford] [--budget-ms 5]
+//   build/bench/bench_ik [--n 10000] [--robots puma560,ur5,iiwa7,panda,stanford] [--budget-ms 5] [--solver lm|auto]
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -23,6 +23,7 @@ struct Args {
   double budget_ms = 5;
   std::uint64_t seed = 7;
   bool batch = true;
+  std::string solver = "lm";
   dhik::LmOptions lm;
 };
 
@@ -35,6 +36,8 @@ int main(int argc, char** argv) try {
   app.add_option("--budget-ms", args.budget_ms, "Time budget per solve")->check(CLI::PositiveNumber);
   app.add_option("--seed", args.seed, "Seed of the targets");
   app.add_flag("!--no-batch", args.batch, "Skip the batch throughput part");
+  app.add_option("--solver", args.solver, "lm, or auto (the closed form where the class has one, else lm)")
+      ->check(CLI::IsMember({"lm", "auto"}));
   dhik::bench::add_robots_option(app, args.robots);
   app.add_option("--c0", args.lm.damping_initial, "LM: initial damping multiplier");
   app.add_option("--down", args.lm.damping_decrease, "LM: damping factor after an accepted step");
@@ -47,12 +50,17 @@ int main(int argc, char** argv) try {
   app.add_flag("!--first-wins", args.lm.deterministic, "LM racing: the first converged attempt wins");
   app.add_option("--centring", args.lm.centring, "LM: null-space pull to the middle of the limits (redundant tasks)");
   CLI11_PARSE(app, argc, argv);
-  fmt::print("bench_ik: dhik LmSolver, N = {}, budget {} ms, success = 1e-6 m and 1e-6 rad within limits\n", args.n,
-             args.budget_ms);
+  fmt::print("bench_ik: dhik {}, N = {}, budget {} ms, success = 1e-6 m and 1e-6 rad within limits\n",
+             args.solver == "auto" ? "AutoSolver" : "LmSolver", args.n, args.budget_ms);
   fmt::print("machine: {}, {} hardware threads\n\n", dhik::bench::cpu_model(), std::thread::hardware_concurrency());
   fmt::print("{:<9} {:<6} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8} {:>8} {:>8}\n", "robot", "seed", "success%", "median",
              "mean", "p99", "max", "iters", "med.it", "attempts");
   const dhik::LmSolver solver(args.lm);
+  dhik::AutoOptions auto_options;
+  auto_options.lm = args.lm;
+  const dhik::AutoSolver auto_solver(auto_options);
+  const bool use_auto = args.solver == "auto";
+  const dhik::Solver& chosen = use_auto ? static_cast<const dhik::Solver&>(auto_solver) : solver;
   for (const auto& name : args.robots) {
     const dhik::Robot robot = dhik::io::load_robot(name);
     dhik::Rng rng(args.seed);
@@ -77,7 +85,7 @@ int main(int argc, char** argv) try {
         req.random_seed = static_cast<std::uint64_t>(i);
         if (random_seed) req.start = random_seeds[static_cast<std::size_t>(i)];
         const auto t0 = std::chrono::steady_clock::now();
-        const dhik::IkResult r = solver.solve(robot, req, ws);
+        const dhik::IkResult r = use_auto ? auto_solver.solve(robot, req, ws) : solver.solve(robot, req, ws);
         const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
         times.push_back(us);
         const dhik::PoseError e = dhik::pose_error(req.target, dhik::fk(robot, r.q));
@@ -116,7 +124,7 @@ int main(int argc, char** argv) try {
           dhik::BatchOptions opts;
           opts.threads = k == 0 ? 1 : cores;
           const auto t0 = std::chrono::steady_clock::now();
-          const auto res = dhik::solve_batch(solver, robot, reqs, opts);
+          const auto res = dhik::solve_batch(chosen, robot, reqs, opts);
           const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
           rates[k].push_back(static_cast<double>(res.size()) / s);
         }

@@ -136,6 +136,7 @@ struct Candidates {
   static constexpr int kCapacity = 32;
   std::array<Candidate, kCapacity> items;
   int count = 0;
+  bool labels = true;  ///< compute the branch labels (AutoSolver does without)
   Candidate* add() { return count < kCapacity ? &items[static_cast<std::size_t>(count++)] : nullptr; }
 };
 

@@ -339,8 +339,9 @@ void solve_spherical(const PoeChain& chain, const SphericalSetup& setup, const T
     const Vector3d rdt_h3 = tm.r.transpose() * r03h3;
     // Branch labels shared by the wrist's two solutions.
     Branch branch;
-    if (js[0].revolute) branch.shoulder = label((wt - ps.o[0]).dot(turn(js[0], v[0], js[1].h).cross(js[0].h)));
-    if (js[1].revolute && js[2].revolute) {
+    if (out.labels && js[0].revolute)
+      branch.shoulder = label((wt - ps.o[0]).dot(turn(js[0], v[0], js[1].h).cross(js[0].h)));
+    if (out.labels && js[1].revolute && js[2].revolute) {
       const Vector3d p1 = move(js[0], v[0], ps.elbow_base);
       const Vector3d p2 = move(js[0], v[0], move(js[1], v[1], ps.centre));
       const Vector3d h2q = turn(js[0], v[0], turn(js[1], v[1], js[2].h));

@@ -120,13 +120,20 @@ void request_start(const Robot& robot, const IkRequest& request, JointVector& st
     mid_configuration(robot, start);
 }
 
-bool closed_form_solutions(const Robot& robot, const ClosedFormModel& model, const IkRequest& request,
-                           const JointVector& start, int locked_joint, double locked_value,
-                           BaseSolutions& out) noexcept {
-  out.count = 0;
-  out.doubtful = false;
-  const auto n = static_cast<int>(robot.dof());
+namespace {
+
+/// A class's candidates for one request, in the robot's joint order once read through `joint`.
+struct Generated {
   Candidates cands;
+  int lock = -1;  ///< the held joint (7-DoF arms), else -1
+  double lock_value = 0, lock_c = 1, lock_s = 0;
+};
+
+/// Runs the class's solver. False when the closed form cannot run (the lock is not allowed).
+bool generate(const Robot& robot, const ClosedFormModel& model, const IkRequest& request, const JointVector& start,
+              int locked_joint, double locked_value, bool labels, Generated& g) noexcept {
+  const auto n = static_cast<int>(robot.dof());
+  g.cands.labels = labels;
   // Free joints take the start's values: prismatic ones within their limits, revolute ones wrapped
   // when the start is absurdly far (their copies go near it later).
   std::array<double, kMaxClosedFormJoints> preferred{};
@@ -139,104 +146,129 @@ bool closed_form_solutions(const Robot& robot, const ClosedFormModel& model, con
       v = wrap_angle(v);
     preferred[static_cast<std::size_t>(i)] = v;
   }
-  int lock = -1;
-  double lock_value = 0;
   switch (model.kind) {
     case KinematicClass::spherical_wrist:
-      solve_spherical(model.chain, model.spherical, request.target, preferred.data(), cands);
-      break;
+      solve_spherical(model.chain, model.spherical, request.target, preferred.data(), g.cands);
+      return true;
     case KinematicClass::three_parallel:
-      solve_parallel(model.chain, model.parallel, request.target, preferred.data(), cands);
-      break;
+      solve_parallel(model.chain, model.parallel, request.target, preferred.data(), g.cands);
+      return true;
     case KinematicClass::planar:
     case KinematicClass::scara:
-      solve_planar(model.chain, model.planar, request.target, preferred.data(), cands);
-      break;
+      solve_planar(model.chain, model.planar, request.target, preferred.data(), g.cands);
+      return true;
     case KinematicClass::spherical_shoulder_wrist: {
       if (locked_joint < 0 || locked_joint > 2 || !(model.lockable & (1u << locked_joint))) return false;
-      lock = locked_joint;
-      lock_value = std::isfinite(locked_value) ? locked_value : preferred[static_cast<std::size_t>(lock)];
-      if (std::abs(lock_value) > kFarStart) lock_value = wrap_angle(lock_value);
-      const PoeChain chain = lock_joint(model.chain, lock, lock_value);
+      g.lock = locked_joint;
+      g.lock_value = std::isfinite(locked_value) ? locked_value : preferred[static_cast<std::size_t>(g.lock)];
+      if (std::abs(g.lock_value) > kFarStart) g.lock_value = wrap_angle(g.lock_value);
+      sincos(g.lock_value, g.lock_s, g.lock_c);
+      const PoeChain chain = lock_joint(model.chain, g.lock, g.lock_value);
       SphericalSetup setup;
       if (!prepare_spherical(chain, setup)) return false;
       std::array<double, kMaxClosedFormJoints> pref6{};
       for (int i = 0, k = 0; i < n; ++i)
-        if (i != lock) pref6[static_cast<std::size_t>(k++)] = preferred[static_cast<std::size_t>(i)];
-      solve_spherical(chain, setup, request.target, pref6.data(), cands);
-      break;
+        if (i != g.lock) pref6[static_cast<std::size_t>(k++)] = preferred[static_cast<std::size_t>(i)];
+      solve_spherical(chain, setup, request.target, pref6.data(), g.cands);
+      return true;
     }
     case KinematicClass::general:
       return false;
   }
-  // The locked joint's cos and sin, once.
-  double lock_c = 1, lock_s = 0;
-  if (lock >= 0) sincos(lock_value, lock_s, lock_c);
-  const bool full = all_weighted(request.weights);
+  return false;
+}
+
+/// Candidate c in the robot's order, with the verifying FK's inputs (each row's cos and sin of theta
+/// and its d, offsets included) and its free and preset joints.
+struct Unpacked {
+  JointVector q;
+  std::array<double, kMaxClosedFormJoints> ct, st, dv;
+  std::uint32_t free, preset;
+};
+
+void unpack(const Robot& robot, const ClosedFormModel& model, const Generated& g, const Candidate& cand, Unpacked& u,
+            bool fk_inputs = true) noexcept {
+  const auto n = static_cast<int>(robot.dof());
+  u.q.resize(n);
+  // With a lock, the chain's bits move to the robot's order.
+  u.free = g.lock >= 0 ? 0u : cand.free;
+  u.preset = g.lock >= 0 ? 1u << g.lock : cand.preset;
+  for (int i = 0, k = 0; i < n; ++i) {
+    const auto ii = static_cast<std::size_t>(i);
+    double cq, sq;
+    if (i == g.lock) {
+      u.q[i] = g.lock_value;
+      cq = g.lock_c;
+      sq = g.lock_s;
+    } else {
+      const auto kk = static_cast<std::size_t>(k);
+      u.q[i] = cand.q[kk];
+      cq = cand.c[kk];
+      sq = cand.s[kk];
+      if (g.lock >= 0 && (cand.free & (1u << k))) u.free |= 1u << i;
+      if (g.lock >= 0 && (cand.preset & (1u << k))) u.preset |= 1u << i;
+      ++k;
+    }
+    if (!fk_inputs) continue;
+    if (robot.joints()[ii].type == JointType::revolute) {
+      u.ct[ii] = cq * model.cos_theta[ii] - sq * model.sin_theta[ii];
+      u.st[ii] = sq * model.cos_theta[ii] + cq * model.sin_theta[ii];
+      u.dv[ii] = model.d[ii];
+    } else {
+      u.ct[ii] = model.cos_theta[ii];
+      u.st[ii] = model.sin_theta[ii];
+      u.dv[ii] = model.d[ii] + u.q[i];
+    }
+  }
+}
+
+/// Verifies u by FK (polishing it first where it is near but not within kPolish*): true when it
+/// is a solution; u.q is then the (polished, wrapped) solution and `errors` its full-pose errors.
+bool verify(const Robot& robot, const IkRequest& request, int lock, FkCosSin& fk_cs, Unpacked& u, PoseError& errors,
+            bool& doubtful) noexcept {
+  if (!u.q.allFinite()) return false;
+  const MaskedError m = weighted_error(request, fk_cs(robot, u.ct.data(), u.st.data(), u.dv.data()),
+                                       all_weighted(request.weights), errors);
+  if (m.position <= kPolishPosition && m.orientation <= kPolishOrientation) return true;
+  // A polish, not a search: a candidate far off (another branch's position with the wrong
+  // orientation, say) is no solution.
+  if (!(m.position <= kPolishReach * (1 + robot.reach_bound()) && m.orientation <= kPolishReach)) return false;
+  bool near = false;
+  if (!polish_and_verify(robot, request, u.q, errors, near, u.preset)) {
+    doubtful = doubtful || near;
+    return false;
+  }
+  for (Eigen::Index i = 0; i < u.q.size(); ++i)
+    if (robot.joints()[static_cast<std::size_t>(i)].type == JointType::revolute && i != lock)
+      u.q[i] = wrap_angle(u.q[i]);
+  return true;
+}
+
+}  // namespace
+
+bool closed_form_solutions(const Robot& robot, const ClosedFormModel& model, const IkRequest& request,
+                           const JointVector& start, int locked_joint, double locked_value,
+                           BaseSolutions& out) noexcept {
+  out.count = 0;
+  out.doubtful = false;
+  Generated g;
+  if (!generate(robot, model, request, start, locked_joint, locked_value, true, g)) return false;
   FkCosSin fk_cs;
-  for (int c = 0; c < cands.count; ++c) {
-    const Candidate& cand = cands.items[static_cast<std::size_t>(c)];
-    JointVector q(n);
-    // With a lock, the chain's bits move to the robot's order.
-    std::uint32_t free = lock >= 0 ? 0u : cand.free, preset = lock >= 0 ? 1u << lock : cand.preset;
-    // The verifying FK's inputs: each row's cos and sin of theta and its d, offsets included.
-    std::array<double, kMaxClosedFormJoints> ct{}, st{}, dv{};
-    for (int i = 0, k = 0; i < n; ++i) {
-      const auto ii = static_cast<std::size_t>(i);
-      double cq, sq;
-      if (i == lock) {
-        q[i] = lock_value;
-        cq = lock_c;
-        sq = lock_s;
-      } else {
-        const auto kk = static_cast<std::size_t>(k);
-        q[i] = cand.q[kk];
-        cq = cand.c[kk];
-        sq = cand.s[kk];
-        if (lock >= 0 && (cand.free & (1u << k))) free |= 1u << i;
-        if (lock >= 0 && (cand.preset & (1u << k))) preset |= 1u << i;
-        ++k;
-      }
-      if (robot.joints()[ii].type == JointType::revolute) {
-        ct[ii] = cq * model.cos_theta[ii] - sq * model.sin_theta[ii];
-        st[ii] = sq * model.cos_theta[ii] + cq * model.sin_theta[ii];
-        dv[ii] = model.d[ii];
-      } else {
-        ct[ii] = model.cos_theta[ii];
-        st[ii] = model.sin_theta[ii];
-        dv[ii] = model.d[ii] + q[i];
-      }
-    }
-    if (!q.allFinite()) continue;
+  Unpacked u;
+  for (int c = 0; c < g.cands.count; ++c) {
+    const Candidate& cand = g.cands.items[static_cast<std::size_t>(c)];
+    unpack(robot, model, g, cand, u);
     PoseError errors;
-    MaskedError m{};
-    const Transform pose = fk_cs(robot, ct.data(), st.data(), dv.data());
-    m = weighted_error(request, pose, full, errors);
-    bool polished = false;
-    if (!(m.position <= kPolishPosition && m.orientation <= kPolishOrientation)) {
-      // A polish, not a search: a candidate far off (another branch's position with the wrong
-      // orientation, say) is no solution.
-      if (!(m.position <= kPolishReach * (1 + robot.reach_bound()) && m.orientation <= kPolishReach)) continue;
-      bool near = false;
-      if (!polish_and_verify(robot, request, q, errors, near, preset)) {
-        out.doubtful = out.doubtful || near;
-        continue;
-      }
-      polished = true;
-    }
-    if (polished)
-      for (int i = 0; i < n; ++i)
-        if (robot.joints()[static_cast<std::size_t>(i)].type == JointType::revolute && i != lock)
-          q[i] = wrap_angle(q[i]);
+    if (!verify(robot, request, g.lock, fk_cs, u, errors, out.doubtful)) continue;
     bool duplicate = false;
     for (int b = 0; b < out.count && !duplicate; ++b) {
       BaseSolution& other = out.items[static_cast<std::size_t>(b)];
-      if (same_solution(robot, other.q, q)) {
+      if (same_solution(robot, other.q, u.q)) {
         duplicate = true;
         other.singular = other.singular || cand.singular;
-        other.free |= free;
+        other.free |= u.free;
         if (errors.position + errors.orientation < other.position_error + other.orientation_error) {
-          other.q = q;  // keep the more accurate of the two
+          other.q = u.q;  // keep the more accurate of the two
           other.position_error = errors.position;
           other.orientation_error = errors.orientation;
         }
@@ -244,14 +276,61 @@ bool closed_form_solutions(const Robot& robot, const ClosedFormModel& model, con
     }
     if (duplicate || out.count == BaseSolutions::kCapacity) continue;
     BaseSolution& s = out.items[static_cast<std::size_t>(out.count++)];
-    s.q = q;
+    s.q = u.q;
     s.position_error = errors.position;
     s.orientation_error = errors.orientation;
-    s.singular = cand.singular || free != 0;
-    s.free = free;
+    s.singular = cand.singular || u.free != 0;
+    s.free = u.free;
     s.branch = cand.branch;
   }
   return true;
+}
+
+bool closed_form_nearest(const Robot& robot, const ClosedFormModel& model, const IkRequest& request,
+                         const JointVector& start, int locked_joint, double locked_value, JointVector& q,
+                         PoseError& errors) noexcept {
+  Generated g;
+  if (!generate(robot, model, request, start, locked_joint, locked_value, false, g)) return false;
+  const auto n = static_cast<Eigen::Index>(robot.dof());
+  // Each candidate's copy nearest the start within the limits, and its distance; then verify them
+  // nearest first until one is a solution (usually the first: one FK, not one per candidate).
+  std::array<double, Candidates::kCapacity> distance{};
+  std::array<int, Candidates::kCapacity> order{};
+  int m = 0;
+  Unpacked u;
+  for (int c = 0; c < g.cands.count; ++c) {
+    unpack(robot, model, g, g.cands.items[static_cast<std::size_t>(c)], u, false);
+    double d = 0;
+    bool within = u.q.allFinite();
+    for (Eigen::Index i = 0; i < n && within; ++i) {
+      const JointCopies jc = joint_copies(robot.joints()[static_cast<std::size_t>(i)], u.q[i], start[i]);
+      within = jc.within;
+      d += distance_term(jc.first + 2 * std::numbers::pi * jc.nearest, start[i]);
+    }
+    if (!within) continue;  // a polish moves a joint by far less than any limit margin that matters
+    distance[static_cast<std::size_t>(c)] = d;
+    order[static_cast<std::size_t>(m++)] = c;
+  }
+  std::sort(order.begin(), order.begin() + m, [&](int a, int b) {
+    return distance[static_cast<std::size_t>(a)] < distance[static_cast<std::size_t>(b)];
+  });
+  FkCosSin fk_cs;
+  bool doubtful = false;
+  for (int k = 0; k < m; ++k) {
+    unpack(robot, model, g, g.cands.items[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])], u);
+    if (!verify(robot, request, g.lock, fk_cs, u, errors, doubtful)) continue;
+    if (errors.position > request.position_tolerance || errors.orientation > request.orientation_tolerance) continue;
+    bool within = true;
+    for (Eigen::Index i = 0; i < n && within; ++i) {
+      const JointCopies jc = joint_copies(robot.joints()[static_cast<std::size_t>(i)], u.q[i], start[i]);
+      within = jc.within;
+      u.q[i] = jc.first + 2 * std::numbers::pi * jc.nearest;
+    }
+    if (!within) continue;
+    q = u.q;
+    return true;
+  }
+  return false;
 }
 
 }  // namespace dhik::detail

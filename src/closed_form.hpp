@@ -61,6 +61,14 @@ bool closed_form_solutions(const Robot& robot, const ClosedFormModel& model, con
                            const JointVector& start, int locked_joint, double locked_value,
                            BaseSolutions& out) noexcept;
 
+/// The closed form's solution nearest the start within the limits (its 2-pi copies placed nearest
+/// the start) and within the request's tolerances, into q with its full-pose errors: candidates
+/// are verified nearest first, so usually one FK runs. False when the closed form cannot run or
+/// has no such solution.
+bool closed_form_nearest(const Robot& robot, const ClosedFormModel& model, const IkRequest& request,
+                         const JointVector& start, int locked_joint, double locked_value, JointVector& q,
+                         PoseError& errors) noexcept;
+
 /// Revolute joints differ by less than kSameSolution modulo 2 pi, prismatic ones by less outright.
 bool same_solution(const Robot& robot, const JointVector& a, const JointVector& b) noexcept;
 
