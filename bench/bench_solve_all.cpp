@@ -6,7 +6,7 @@
 //    further, within 1e-13 / sigma_min(J)); every returned solution checked by FK; the counts;
 //  - lm (LmSolver, from the middle of the limits) on the same targets;
 //  - auto (AutoSolver) on bench_ik's protocol: seeds at the middle of the limits and random,
-//    success = 1e-6 m and 1e-6 rad within the limits;
+//    success = 1e-6 m and 1e-6 rad within the limits; lm on each request right after, for the ratio;
 //  - iiwa7 with joint 3 held at the generating value: solve_all's time, the generating
 //    configuration among the solutions, the counts.
 //   build/bench/bench_solve_all [--n 10000] [--robots puma560,puma260,kuka,stanford,ur5,ur10] [--seed 7]
@@ -174,8 +174,8 @@ int main(int argc, char** argv) try {
 
   // auto on bench_ik's protocol.
   fmt::print("\nauto on bench_ik's protocol (budget {} ms; success = 1e-6 m and 1e-6 rad within limits)\n", budget_ms);
-  fmt::print("{:<9} {:<6} {:>9} {:>8} {:>8} {:>8} {:>10}\n", "robot", "seed", "success%", "median", "mean", "p99",
-             "fallbacks");
+  fmt::print("{:<9} {:<6} {:>9} {:>8} {:>8} {:>8} {:>10}   {:>9} {:>8} {:>8}\n", "robot", "seed", "success%", "median",
+             "mean", "p99", "fallbacks", "lm succ%", "median", "ratio");
   for (const auto& name : robots) {
     const dhik::Robot robot = dhik::io::load_robot(name);
     dhik::Rng rng(seed);
@@ -189,8 +189,8 @@ int main(int argc, char** argv) try {
     for (auto& q : random_seeds) dhik::random_configuration(robot, seed_rng, q);
     dhik::IkWorkspace ws(robot);
     for (const bool random_seed : {false, true}) {
-      std::vector<double> times;
-      int ok = 0, fallbacks = 0;
+      std::vector<double> times, lm_times;
+      int ok = 0, fallbacks = 0, lm_ok = 0;
       for (int i = 0; i < n; ++i) {
         const auto k = static_cast<std::size_t>(i);
         dhik::IkRequest req = request_for(targets[k], budget_ms, k);
@@ -198,13 +198,22 @@ int main(int argc, char** argv) try {
         const auto t0 = Clock::now();
         const dhik::IkResult r = automatic.solve(robot, req, ws);
         times.push_back(us_since(t0));
-        const dhik::PoseError e = dhik::pose_error(req.target, dhik::fk(robot, r.q));
-        ok += (e.position <= 1e-6 && e.orientation <= 1e-6 && robot.within_limits(r.q, 1e-9)) ? 1 : 0;
+        auto success = [&](const dhik::IkResult& res) {
+          const dhik::PoseError e = dhik::pose_error(req.target, dhik::fk(robot, res.q));
+          return e.position <= 1e-6 && e.orientation <= 1e-6 && robot.within_limits(res.q, 1e-9);
+        };
+        ok += success(r) ? 1 : 0;
         fallbacks += r.iterations > 0 ? 1 : 0;
+        // lm on the same request, right after: the two share the machine's moment.
+        const auto t1 = Clock::now();
+        const dhik::IkResult l = lm.solve(robot, req, ws);
+        lm_times.push_back(us_since(t1));
+        lm_ok += success(l) ? 1 : 0;
       }
-      const Timing t = timing(times);
-      fmt::print("{:<9} {:<6} {:>9.3f} {:>8.2f} {:>8.2f} {:>8.2f} {:>10}\n", name, random_seed ? "random" : "mid",
-                 100.0 * ok / n, t.median, t.mean, t.p99, fallbacks);
+      const Timing t = timing(times), tl = timing(lm_times);
+      fmt::print("{:<9} {:<6} {:>9.3f} {:>8.2f} {:>8.2f} {:>8.2f} {:>10}   {:>9.3f} {:>8.2f} {:>8.2f}\n", name,
+                 random_seed ? "random" : "mid", 100.0 * ok / n, t.median, t.mean, t.p99, fallbacks, 100.0 * lm_ok / n,
+                 tl.median, tl.median / t.median);
     }
   }
 
