@@ -10,6 +10,7 @@
 //  - iiwa7 with joint 3 held at the generating value: solve_all's time, the generating
 //    configuration among the solutions, the counts.
 //   build/bench/bench_solve_all [--n 10000] [--robots puma560,puma260,kuka,stanford,ur5,ur10] [--seed 7]
+//   valgrind --tool=callgrind build/bench/bench_solve_all --only auto --robots puma560 --n 1000   (and --n 2000)
 #include <fmt/format.h>
 
 #include <Eigen/SVD>
@@ -109,7 +110,38 @@ int main(int argc, char** argv) try {
   app.add_option("--robots", robots, "Robots, comma-separated")->delimiter(',');
   app.add_option("--budget-ms", budget_ms, "lm and auto: time budget per solve")->check(CLI::PositiveNumber);
   app.add_flag("!--no-iiwa", iiwa, "Skip iiwa7 with joint 3 held");
+  std::string only;
+  app.add_option("--only", only,
+                 "Run just this over the targets of the first robot, untimed and unchecked (for "
+                 "valgrind --tool=callgrind: instructions per target are the difference of two N)")
+      ->check(CLI::IsMember({"solve_all", "solve_all_no_copies", "auto", "lm"}));
   CLI11_PARSE(app, argc, argv);
+  if (!only.empty()) {
+    const dhik::Robot robot = dhik::io::load_robot(robots.front());
+    dhik::Rng rng(seed);
+    dhik::IkWorkspace ws(robot);
+    dhik::IkSolutions sols;
+    dhik::SolveAllOptions options;
+    options.periodic_copies = only != "solve_all_no_copies";
+    const dhik::LmSolver lm;
+    const dhik::AutoSolver automatic;
+    double sink = 0;
+    for (int i = 0; i < n; ++i) {
+      Eigen::VectorXd q;
+      dhik::random_configuration(robot, rng, q);
+      const dhik::IkRequest req = request_for(dhik::fk(robot, q), budget_ms, static_cast<std::size_t>(i));
+      if (only == "lm") {
+        sink += lm.solve(robot, req, ws).q[0];
+      } else if (only == "auto") {
+        sink += automatic.solve(robot, req, ws).q[0];
+      } else {
+        dhik::solve_all(robot, req, ws, sols, options);
+        sink += static_cast<double>(sols.size());
+      }
+    }
+    fmt::print("{}: {} targets, checksum {}\n", only, n, sink);
+    return 0;
+  }
   fmt::print("bench_solve_all: N = {} targets per robot, single thread, times in us per target (median / mean / p99)\n",
              n);
   fmt::print("machine: {}, {} hardware threads\n\n", dhik::bench::cpu_model(), std::thread::hardware_concurrency());
