@@ -24,6 +24,28 @@ IkSolutions::IkSolutions(std::size_t capacity) : capacity_(std::max<std::size_t>
   order_.reserve(capacity_);
 }
 
+IkSolutions::IkSolutions(const IkSolutions& other) : IkSolutions(other.capacity_) { *this = other; }
+
+IkSolutions& IkSolutions::operator=(const IkSolutions& other) {
+  if (this == &other) return *this;
+  status = other.status;
+  input_error = other.input_error;
+  method = other.method;
+  kinematic_class = other.kinematic_class;
+  complete = other.complete;
+  truncated = other.truncated;
+  distinct = other.distinct;
+  iterations = other.iterations;
+  attempts = other.attempts;
+  time_us = other.time_us;
+  capacity_ = other.capacity_;
+  solutions_.reserve(capacity_);
+  order_.reserve(capacity_);
+  solutions_.assign(other.solutions_.begin(), other.solutions_.end());
+  message_ = other.message_;
+  return *this;
+}
+
 const IkSolution* IkSolutions::nearest() const noexcept {
   return !solutions_.empty() && solutions_.front().within_limits ? &solutions_.front() : nullptr;
 }

@@ -803,3 +803,19 @@ TEST(AnalyticFuzzFindings, PrismaticPositionerRootsOfVeryDifferentSizes) {
     expect_all_verified(robot, req, sols);
   }
 }
+
+TEST(Analytic, ACopiedSetKeepsItsCapacity) {
+  const Robot robot = io::load_robot("ur5");
+  const IkRequest req = request_for(fk(robot, test::deg({10, -50, 60, -30, 40, 20})));
+  IkSolutions a(700);
+  IkWorkspace ws(robot);
+  solve_all(robot, req, ws, a);
+  const IkSolutions b = a;  // NOLINT(performance-unnecessary-copy-initialization): the copy is the test
+  EXPECT_EQ(b.capacity(), 700u);
+  EXPECT_EQ(b.size(), a.size());
+  EXPECT_TRUE((b[3].q - a[3].q).isZero(0));
+  IkSolutions c(1);
+  c = a;
+  EXPECT_EQ(c.capacity(), 700u);
+  EXPECT_EQ(c.solutions().capacity() >= 700u, true);
+}

@@ -29,8 +29,8 @@ TEST_P(EveryRobot, FkMatchesIndependentProductOfElementaryTransforms) {
 INSTANTIATE_TEST_SUITE_P(BuiltIns, EveryRobot, ::testing::ValuesIn(io::builtin_robot_names()));
 
 TEST(Fk, BuiltInsAreTheOnesAskedFor) {
-  EXPECT_EQ(io::builtin_robot_names(),
-            (std::vector<std::string>{"iiwa7", "kuka", "panda", "puma260", "puma560", "scara", "stanford", "ur10", "ur5"}));
+  EXPECT_EQ(io::builtin_robot_names(), (std::vector<std::string>{"iiwa7", "kuka", "panda", "puma260", "puma560",
+                                                                 "scara", "stanford", "ur10", "ur5"}));
 }
 
 TEST(Fk, Ur5AtZeroIsThePublishedPose) {

@@ -362,7 +362,7 @@ TEST(Lm, RestartNearStartKeepsLaterAttemptsNearTheStart) {
     nearest_spread += is_nearest(b) ? 1 : 0;
   }
   EXPECT_GE(converged_near, n - n / 100);  // six iterations an attempt leave a rare one at 2e-6
-  ASSERT_GE(restarted, n / 10);  // the test exercises restarts
+  ASSERT_GE(restarted, n / 10);            // the test exercises restarts
   EXPECT_GE(nearest_near, restarted / 3) << restarted << " restarted, " << nearest_spread << " without the option";
   EXPECT_GT(nearest_near, 2 * nearest_spread) << restarted << " restarted";
 }

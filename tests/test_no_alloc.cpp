@@ -110,3 +110,19 @@ TEST(NoAllocation, SolveAllAndAuto) {
     EXPECT_GT(found, reqs.size()) << name;
   }
 }
+
+// A copied solution set has its capacity reserved: solving into it allocates nothing either.
+TEST(NoAllocation, SolveAllIntoACopiedSet) {
+  const Robot robot = io::load_robot("ur5");
+  IkWorkspace ws(robot);
+  const std::vector<IkRequest> reqs = random_requests(robot, 4);
+  IkSolutions original;
+  solve_all(robot, reqs[0], ws, original);
+  IkSolutions copy = original;
+  g_allocations = 0;
+  g_counting = true;
+  for (const auto& r : reqs) solve_all(robot, r, ws, copy);
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_FALSE(copy.empty());
+}

@@ -84,6 +84,13 @@ class IkSolutions {
   /// UR arms' 8 solutions with +-360 deg limits make 512 copies, 768 where an angle is exactly 0.
   static constexpr std::size_t kDefaultCapacity = 1024;
   explicit IkSolutions(std::size_t capacity = kDefaultCapacity);
+  /// A copy has the same capacity reserved (a plain vector copy would not), so that solving into it
+  /// allocates nothing either.
+  IkSolutions(const IkSolutions& other);
+  IkSolutions& operator=(const IkSolutions& other);
+  IkSolutions(IkSolutions&&) noexcept = default;
+  IkSolutions& operator=(IkSolutions&&) noexcept = default;
+  ~IkSolutions() = default;
 
   /// Sorted: the solutions within the limits first, then those outside; each group by distance from
   /// the start (IkRequest::start, or the middle of the limits when none is given).
