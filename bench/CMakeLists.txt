@@ -39,3 +39,8 @@ dhik_set_warnings(make_targets)
 add_executable(bench_path bench_path.cpp)
 target_link_libraries(bench_path PRIVATE dhik::dhik fmt::fmt CLI11::CLI11)
 dhik_set_warnings(bench_path)
+
+# Every solution (issue 11): solve_all's closed forms beside lm and auto on the same targets.
+add_executable(bench_solve_all bench_solve_all.cpp)
+target_link_libraries(bench_solve_all PRIVATE dhik::dhik fmt::fmt CLI11::CLI11)
+dhik_set_warnings(bench_solve_all)

@@ -25,7 +25,7 @@ seconds=${1:-60}
 case "$seconds" in '' | *[!0-9]*) echo "usage: $0 [seconds-per-target]" >&2; exit 2 ;; esac
 build=${DHIK_FUZZ_BUILD_DIR:-build-fuzz}
 case "$build" in /*) ;; *) build="$root/$build" ;; esac
-targets=${DHIK_FUZZ_TARGETS:-"fuzz_robot_file fuzz_kinematics fuzz_ik fuzz_targets_csv fuzz_urdf"}
+targets=${DHIK_FUZZ_TARGETS:-"fuzz_robot_file fuzz_kinematics fuzz_ik fuzz_targets_csv fuzz_urdf fuzz_analytic"}
 jobs=${DHIK_FUZZ_JOBS:-1}
 mask=${DHIK_FUZZ_MASK_KNOWN_BUGS:-OFF}
 

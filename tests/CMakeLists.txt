@@ -3,7 +3,8 @@ include(GoogleTest)
 
 add_executable(dhik_tests test_pose.cpp test_random.cpp test_fk.cpp test_geometry.cpp test_jacobian.cpp test_robot_file.cpp test_ik_lm.cpp
                           test_paper_solvers.cpp test_targets.cpp test_hostile.cpp test_math.cpp test_contracts.cpp test_path.cpp
-                          test_plot.cpp test_view.cpp test_urdf.cpp)
+                          test_plot.cpp test_view.cpp test_urdf.cpp
+                          test_analytic.cpp)
 target_link_libraries(dhik_tests PRIVATE dhik::dhik GTest::gtest_main nlohmann_json::nlohmann_json tinyxml2::tinyxml2 fmt::fmt)  # test_urdf: its own URDF reader
 target_include_directories(dhik_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)  # test_math.cpp tests an internal header
 target_compile_definitions(dhik_tests PRIVATE DHIK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
@@ -36,6 +37,9 @@ if(DHIK_BUILD_CLI)
   cli_test(robots_json "\"name\": \"iiwa7\"" robots --json)
   cli_test(show "prismatic.*.0, 300." show scara)
   cli_test(show_json "\"convention\": \"modified\"" show panda --json)
+  cli_test(show_class "kinematics: spherical_wrist" show puma560)
+  cli_test(show_class_json "\"kinematic_class\": \"three_parallel\"" show ur10 --json)
+  cli_test(ik_auto "status: +converged.*iterations: +0" ik ur5 --pose -500 -200 300 90 0 -90 --solver auto)
   cli_test(fk_ur5 "position:   -817.250000 -191.450000 -5.491000" fk ur5 0 0 0 0 0 0)
   cli_test(fk_json "\"position\": .\n +88.0,\n +[-0-9.e]+,\n +92[56]" fk panda 0 0 0 0 0 0 0 --json)
   cli_test(ik "status: +converged" ik puma560 --pose 450 200 200 0 60 -30 --budget-ms 0)

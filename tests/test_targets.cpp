@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <thread>
 #include <fstream>
 
 #include "test_support.hpp"
@@ -181,6 +182,9 @@ TEST(Batch, SolverThreadsDoNotMultiply) {
   opts.threads = 2;
   BatchSolver batch(r, opts);
   std::vector<IkResult> results(reqs.size());
+  // ThreadSanitizer starts a background thread of its own at the process's first thread creation:
+  // let that happen before counting.
+  std::thread([] {}).join();
   const int before = threads_of_this_process();
   batch.solve(LmSolver(racing), reqs, results);
   EXPECT_EQ(threads_of_this_process(), before + 1);  // the batch's one helper, kept for the next batch

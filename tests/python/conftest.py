@@ -8,7 +8,7 @@ import pytest
 
 import dhik
 
-BUILTINS = ["iiwa7", "kuka", "panda", "puma260", "puma560", "scara", "stanford", "ur5"]
+BUILTINS = ["iiwa7", "kuka", "panda", "puma260", "puma560", "scara", "stanford", "ur10", "ur5"]
 
 
 def cases(fallback):

@@ -1,0 +1,336 @@
+// Running a class's closed form: candidates, the Newton polish, verification by FK, de-duplication.
+#include "closed_form.hpp"
+
+#include <Eigen/Cholesky>
+
+namespace dhik::detail {
+
+namespace {
+
+bool all_weighted(const Vector6& w) { return (w.array() > 0).all(); }
+
+/// pose_error without its stable norm and libm's atan2 (the same formulas otherwise).
+PoseError quick_pose_error(const Transform& target, const Transform& reached) {
+  const Eigen::Matrix3d r = target.linear().transpose() * reached.linear();
+  const double sx = r(2, 1) - r(1, 2), sy = r(0, 2) - r(2, 0), sz = r(1, 0) - r(0, 1);
+  const double s = std::sqrt(sx * sx + sy * sy + sz * sz), c = r.trace() - 1.0;
+  // atan2(s, c) = t (1 - t^2 / 3 + ...) for t = s / c small: exact to rounding below 1e-6.
+  const double t = s / c;
+  const double angle = c > 0 && t < 1e-6 ? t * (1 - t * t / 3) : detail::atan2(s, c);
+  return {(reached.translation() - target.translation()).norm(), angle};
+}
+
+/// Position and rotation errors on the weighted components.
+MaskedError weighted_error(const IkRequest& request, const Transform& pose, bool full, PoseError& errors) {
+  errors = quick_pose_error(request.target, pose);
+  if (full) return {errors.position, errors.orientation};
+  return masked_error(twist_error(request.target, pose), request.weights);
+}
+
+}  // namespace
+
+bool closed_form_applies(const ClosedFormModel& model, const Vector6& weights) noexcept {
+  switch (model.kind) {
+    case KinematicClass::general:
+      return false;
+    case KinematicClass::spherical_wrist:
+    case KinematicClass::three_parallel:
+    case KinematicClass::spherical_shoulder_wrist:
+      return all_weighted(weights);
+    case KinematicClass::planar:
+    case KinematicClass::scara: {
+      if (all_weighted(weights)) return true;
+      // Masks make sense only along base axes: the common direction must be one.
+      const PlanarSetup& s = model.planar;
+      int axis = -1;
+      for (int k = 0; k < 3; ++k)
+        if (std::abs(s.h[k]) >= 1 - 1e-12) axis = k;
+      if (axis < 0) return false;
+      for (int k = 0; k < 3; ++k)
+        if (k != axis && !(weights[k] > 0)) return false;                             // the plane's position
+      if (model.kind == KinematicClass::scara && !(weights[axis] > 0)) return false;  // the height
+      if (s.revolute_count == 3 && !(weights[3 + axis] > 0)) return false;            // the turn
+      return true;
+    }
+  }
+  return false;
+}
+
+bool polish_and_verify(const Robot& robot, const IkRequest& request, JointVector& q, PoseError& errors, bool& near,
+                       std::uint32_t fixed) noexcept {
+  near = false;
+  const bool full = all_weighted(request.weights);
+  Jacobian jac;
+  MaskedError m{};
+  JointVector previous = q;
+  double previous_error = INFINITY;
+  for (int step = 0;; ++step) {
+    const Transform pose = fk_unchecked(robot, q);
+    m = weighted_error(request, pose, full, errors);
+    if (!std::isfinite(m.position) || !std::isfinite(m.orientation)) return false;
+    const double error = m.position + m.orientation;
+    if (error > 0.5 * previous_error) {  // no longer converging: keep the better one
+      if (error > previous_error) {
+        q = previous;
+        m = weighted_error(request, fk_unchecked(robot, q), full, errors);
+      }
+      break;
+    }
+    if ((m.position <= kPolishPosition && m.orientation <= kPolishOrientation) || step == 4) break;
+    previous = q;
+    previous_error = error;
+    // dq = J^T (J J^T + lambda I)^-1 e on the weighted rows: Newton's step where J is regular.
+    fk_jacobian_unchecked(robot, q, jac);
+    Vector6 e = twist_error(request.target, pose);
+    for (int r = 0; r < 6; ++r)
+      if (!(request.weights[r] > 0)) {
+        e[r] = 0;
+        jac.row(r).setZero();
+      }
+    for (Eigen::Index c = 0; c < jac.cols(); ++c)
+      if (fixed & (1u << c)) jac.col(c).setZero();
+    Eigen::Matrix<double, 6, 6> a = jac * jac.transpose();
+    const double lambda = 1e-14 * (a.trace() + 1e-300);
+    a.diagonal().array() += lambda;
+    const Vector6 y = a.ldlt().solve(e);
+    const JointVector dq = jac.transpose() * y;
+    if (!dq.allFinite()) return false;
+    q += dq;
+  }
+  const bool ok = m.position <= kVerifyPosition && m.orientation <= kVerifyOrientation;
+  near = !ok && m.position <= 1e-6 && m.orientation <= 1e-6;
+  return ok;
+}
+
+bool same_solution(const Robot& robot, const JointVector& a, const JointVector& b) noexcept {
+  constexpr double kTwoPi = 2 * std::numbers::pi;
+  for (Eigen::Index i = 0; i < a.size(); ++i) {
+    double d = a[i] - b[i];
+    if (robot.joints()[static_cast<std::size_t>(i)].type == JointType::revolute && std::abs(d) > std::numbers::pi)
+      d -= kTwoPi * round_nearest(d / kTwoPi);
+    if (!(std::abs(d) <= kSameSolution)) return false;
+  }
+  return true;
+}
+
+void request_start(const Robot& robot, const IkRequest& request, JointVector& start) noexcept {
+  if (request.start.size() == static_cast<Eigen::Index>(robot.dof()))
+    start = request.start;
+  else
+    mid_configuration(robot, start);
+}
+
+namespace {
+
+/// A class's candidates for one request, in the robot's joint order once read through `joint`.
+struct Generated {
+  Candidates cands;
+  int lock = -1;  ///< the held joint (7-DoF arms), else -1
+  double lock_value = 0, lock_c = 1, lock_s = 0;
+};
+
+/// Runs the class's solver. False when the closed form cannot run (the lock is not allowed).
+bool generate(const Robot& robot, const ClosedFormModel& model, const IkRequest& request, const JointVector& start,
+              int locked_joint, double locked_value, bool labels, Generated& g) noexcept {
+  const auto n = static_cast<int>(robot.dof());
+  g.cands.labels = labels;
+  // Free joints take the start's values: prismatic ones within their limits, revolute ones wrapped
+  // when the start is absurdly far (their copies go near it later).
+  std::array<double, kMaxClosedFormJoints> preferred{};
+  for (int i = 0; i < n; ++i) {
+    const Joint& j = robot.joints()[static_cast<std::size_t>(i)];
+    double v = start[i];
+    if (j.type == JointType::prismatic)
+      v = std::clamp(v, j.limits->lower, j.limits->upper);
+    else if (std::abs(v) > kFarStart)
+      v = wrap_angle(v);
+    preferred[static_cast<std::size_t>(i)] = v;
+  }
+  switch (model.kind) {
+    case KinematicClass::spherical_wrist:
+      solve_spherical(model.chain, model.spherical, request.target, preferred.data(), g.cands);
+      return true;
+    case KinematicClass::three_parallel:
+      solve_parallel(model.chain, model.parallel, request.target, preferred.data(), g.cands);
+      return true;
+    case KinematicClass::planar:
+    case KinematicClass::scara:
+      solve_planar(model.chain, model.planar, request.target, preferred.data(), g.cands);
+      return true;
+    case KinematicClass::spherical_shoulder_wrist: {
+      if (locked_joint < 0 || locked_joint > 2 || !(model.lockable & (1u << locked_joint))) return false;
+      g.lock = locked_joint;
+      g.lock_value = std::isfinite(locked_value) ? locked_value : preferred[static_cast<std::size_t>(g.lock)];
+      if (std::abs(g.lock_value) > kFarStart) g.lock_value = wrap_angle(g.lock_value);
+      sincos(g.lock_value, g.lock_s, g.lock_c);
+      const PoeChain chain = lock_joint(model.chain, g.lock, g.lock_value);
+      SphericalSetup setup;
+      if (!prepare_spherical(chain, setup)) return false;
+      std::array<double, kMaxClosedFormJoints> pref6{};
+      for (int i = 0, k = 0; i < n; ++i)
+        if (i != g.lock) pref6[static_cast<std::size_t>(k++)] = preferred[static_cast<std::size_t>(i)];
+      solve_spherical(chain, setup, request.target, pref6.data(), g.cands);
+      return true;
+    }
+    case KinematicClass::general:
+      return false;
+  }
+  return false;
+}
+
+/// Candidate c in the robot's order, with the verifying FK's inputs (each row's cos and sin of theta
+/// and its d, offsets included) and its free and preset joints.
+struct Unpacked {
+  JointVector q;
+  std::array<double, kMaxClosedFormJoints> ct, st, dv;
+  std::uint32_t free, preset;
+};
+
+void unpack(const Robot& robot, const ClosedFormModel& model, const Generated& g, const Candidate& cand, Unpacked& u,
+            bool fk_inputs = true) noexcept {
+  const auto n = static_cast<int>(robot.dof());
+  u.q.resize(n);
+  // With a lock, the chain's bits move to the robot's order.
+  u.free = g.lock >= 0 ? 0u : cand.free;
+  u.preset = g.lock >= 0 ? 1u << g.lock : cand.preset;
+  for (int i = 0, k = 0; i < n; ++i) {
+    const auto ii = static_cast<std::size_t>(i);
+    double cq, sq;
+    if (i == g.lock) {
+      u.q[i] = g.lock_value;
+      cq = g.lock_c;
+      sq = g.lock_s;
+    } else {
+      const auto kk = static_cast<std::size_t>(k);
+      u.q[i] = cand.q[kk];
+      cq = cand.c[kk];
+      sq = cand.s[kk];
+      if (g.lock >= 0 && (cand.free & (1u << k))) u.free |= 1u << i;
+      if (g.lock >= 0 && (cand.preset & (1u << k))) u.preset |= 1u << i;
+      ++k;
+    }
+    if (!fk_inputs) continue;
+    if (robot.joints()[ii].type == JointType::revolute) {
+      u.ct[ii] = cq * model.cos_theta[ii] - sq * model.sin_theta[ii];
+      u.st[ii] = sq * model.cos_theta[ii] + cq * model.sin_theta[ii];
+      u.dv[ii] = model.d[ii];
+    } else {
+      u.ct[ii] = model.cos_theta[ii];
+      u.st[ii] = model.sin_theta[ii];
+      u.dv[ii] = model.d[ii] + u.q[i];
+    }
+  }
+}
+
+/// Verifies u by FK (polishing it first where it is near but not within kPolish*): true when it
+/// is a solution; u.q is then the (polished, wrapped) solution and `errors` its full-pose errors.
+bool verify(const Robot& robot, const IkRequest& request, int lock, FkCosSin& fk_cs, Unpacked& u, PoseError& errors,
+            bool& doubtful) noexcept {
+  if (!u.q.allFinite()) return false;
+  const MaskedError m = weighted_error(request, fk_cs(robot, u.ct.data(), u.st.data(), u.dv.data()),
+                                       all_weighted(request.weights), errors);
+  if (m.position <= kPolishPosition && m.orientation <= kPolishOrientation) return true;
+  // A polish, not a search: a candidate far off (another branch's position with the wrong
+  // orientation, say) is no solution.
+  if (!(m.position <= kPolishReach * (1 + robot.reach_bound()) && m.orientation <= kPolishReach)) return false;
+  bool near = false;
+  if (!polish_and_verify(robot, request, u.q, errors, near, u.preset)) {
+    doubtful = doubtful || near;
+    return false;
+  }
+  for (Eigen::Index i = 0; i < u.q.size(); ++i)
+    if (robot.joints()[static_cast<std::size_t>(i)].type == JointType::revolute && i != lock)
+      u.q[i] = wrap_angle(u.q[i]);
+  return true;
+}
+
+}  // namespace
+
+bool closed_form_solutions(const Robot& robot, const ClosedFormModel& model, const IkRequest& request,
+                           const JointVector& start, int locked_joint, double locked_value,
+                           BaseSolutions& out) noexcept {
+  out.count = 0;
+  out.doubtful = false;
+  Generated g;
+  if (!generate(robot, model, request, start, locked_joint, locked_value, true, g)) return false;
+  FkCosSin fk_cs;
+  Unpacked u;
+  for (int c = 0; c < g.cands.count; ++c) {
+    const Candidate& cand = g.cands.items[static_cast<std::size_t>(c)];
+    unpack(robot, model, g, cand, u);
+    PoseError errors;
+    if (!verify(robot, request, g.lock, fk_cs, u, errors, out.doubtful)) continue;
+    bool duplicate = false;
+    for (int b = 0; b < out.count && !duplicate; ++b) {
+      BaseSolution& other = out.items[static_cast<std::size_t>(b)];
+      if (same_solution(robot, other.q, u.q)) {
+        duplicate = true;
+        other.singular = other.singular || cand.singular;
+        other.free |= u.free;
+        if (errors.position + errors.orientation < other.position_error + other.orientation_error) {
+          other.q = u.q;  // keep the more accurate of the two
+          other.position_error = errors.position;
+          other.orientation_error = errors.orientation;
+        }
+      }
+    }
+    if (duplicate || out.count == BaseSolutions::kCapacity) continue;
+    BaseSolution& s = out.items[static_cast<std::size_t>(out.count++)];
+    s.q = u.q;
+    s.position_error = errors.position;
+    s.orientation_error = errors.orientation;
+    s.singular = cand.singular || u.free != 0;
+    s.free = u.free;
+    s.branch = cand.branch;
+  }
+  return true;
+}
+
+bool closed_form_nearest(const Robot& robot, const ClosedFormModel& model, const IkRequest& request,
+                         const JointVector& start, int locked_joint, double locked_value, JointVector& q,
+                         PoseError& errors) noexcept {
+  Generated g;
+  if (!generate(robot, model, request, start, locked_joint, locked_value, false, g)) return false;
+  const auto n = static_cast<Eigen::Index>(robot.dof());
+  // Each candidate's copy nearest the start within the limits, and its distance; then verify them
+  // nearest first until one is a solution (usually the first: one FK, not one per candidate).
+  std::array<double, Candidates::kCapacity> distance{};
+  std::array<int, Candidates::kCapacity> order{};
+  int m = 0;
+  Unpacked u;
+  for (int c = 0; c < g.cands.count; ++c) {
+    unpack(robot, model, g, g.cands.items[static_cast<std::size_t>(c)], u, false);
+    double d = 0;
+    bool within = u.q.allFinite();
+    for (Eigen::Index i = 0; i < n && within; ++i) {
+      const JointCopies jc = joint_copies(robot.joints()[static_cast<std::size_t>(i)], u.q[i], start[i]);
+      within = jc.within;
+      d += distance_term(jc.first + 2 * std::numbers::pi * jc.nearest, start[i]);
+    }
+    if (!within) continue;  // a polish moves a joint by far less than any limit margin that matters
+    distance[static_cast<std::size_t>(c)] = d;
+    order[static_cast<std::size_t>(m++)] = c;
+  }
+  std::sort(order.begin(), order.begin() + m, [&](int a, int b) {
+    return distance[static_cast<std::size_t>(a)] < distance[static_cast<std::size_t>(b)];
+  });
+  FkCosSin fk_cs;
+  bool doubtful = false;
+  for (int k = 0; k < m; ++k) {
+    unpack(robot, model, g, g.cands.items[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])], u);
+    if (!verify(robot, request, g.lock, fk_cs, u, errors, doubtful)) continue;
+    if (errors.position > request.position_tolerance || errors.orientation > request.orientation_tolerance) continue;
+    bool within = true;
+    for (Eigen::Index i = 0; i < n && within; ++i) {
+      const JointCopies jc = joint_copies(robot.joints()[static_cast<std::size_t>(i)], u.q[i], start[i]);
+      within = jc.within;
+      u.q[i] = jc.first + 2 * std::numbers::pi * jc.nearest;
+    }
+    if (!within) continue;
+    q = u.q;
+    return true;
+  }
+  return false;
+}
+
+}  // namespace dhik::detail
