@@ -30,7 +30,7 @@ add_executable(bench_soak ${PROJECT_SOURCE_DIR}/fuzz/soak.cpp)
 target_link_libraries(bench_soak PRIVATE dhik::dhik)
 dhik_set_warnings(bench_soak)
 
-# Random reachable targets as a target CSV, for the batch benchmark (scripts/bench_batch.sh).
+# Random reachable targets as a target CSV, for the batch benchmark (bench/bench_batch.py).
 add_executable(make_targets make_targets.cpp)
 target_link_libraries(make_targets PRIVATE dhik::dhik fmt::fmt CLI11::CLI11)
 dhik_set_warnings(make_targets)

@@ -5,7 +5,7 @@
 #
 #   scripts/fuzz.sh [seconds-per-target]       (default 60)
 #
-# Environment: DHIK_FUZZ_BUILD_DIR (default build-fuzz), DHIK_FUZZ_TARGETS (default all five),
+# Environment: DHIK_FUZZ_BUILD_DIR (default build-fuzz), DHIK_FUZZ_TARGETS (default all six),
 # DHIK_FUZZ_JOBS (parallel build jobs, default 1), DHIK_FUZZ_MASK_KNOWN_BUGS=ON|OFF (default OFF, the bugs being fixed; ON:
 # steer around the library bugs already reported in FUZZING.md; OFF reproduces them).
 # Findings and logs: <build>/findings/<target>/, <build>/logs/<target>.log. The corpus run happens in

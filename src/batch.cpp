@@ -32,17 +32,53 @@ void BatchSolver::solve(const Solver& solver, std::span<const IkRequest> request
     throw Error(ErrorContext{{}, {}, {}, "results", fmt::format("{} entries", results.size())},
                 fmt::format("BatchSolver::solve: expected one result per request ({}), got {}", requests.size(),
                             results.size()));
-  const int helpers = static_cast<int>(batch_threads(options_, requests.size())) - 1;
+  struct Job {
+    const Solver& solver;
+    const Robot& robot;
+    std::span<const IkRequest> requests;
+    std::span<IkResult> results;
+  } job{solver, robot_, requests, results};
+  run(
+      requests.size(),
+      [](void* j, std::size_t i, IkWorkspace& ws) {
+        auto& b = *static_cast<Job*>(j);
+        b.results[i] = b.solver.solve(b.robot, b.requests[i], ws);
+      },
+      &job);
+}
+
+void BatchSolver::solve_all(std::span<const IkRequest> requests, std::span<IkSolutions> solutions,
+                            const SolveAllOptions& options) {
+  if (requests.size() != solutions.size())
+    throw Error(ErrorContext{{}, {}, {}, "solutions", fmt::format("{} entries", solutions.size())},
+                fmt::format("BatchSolver::solve_all: expected one solution set per request ({}), got {}",
+                            requests.size(), solutions.size()));
+  struct Job {
+    const Robot& robot;
+    std::span<const IkRequest> requests;
+    std::span<IkSolutions> solutions;
+    const SolveAllOptions& options;
+  } job{robot_, requests, solutions, options};
+  run(
+      requests.size(),
+      [](void* j, std::size_t i, IkWorkspace& ws) {
+        auto& b = *static_cast<Job*>(j);
+        dhik::solve_all(b.robot, b.requests[i], ws, b.solutions[i], b.options);
+      },
+      &job);
+}
+
+void BatchSolver::run(std::size_t n, void (*task)(void*, std::size_t, IkWorkspace&), void* user) {
+  const int helpers = static_cast<int>(batch_threads(options_, n)) - 1;
   if (helpers > 0 && (!pool_ || pool_->size() < helpers)) {
     pool_.reset();
     pool_ = std::make_unique<detail::HelperPool>(robot_, helpers);
   }
   std::atomic<std::size_t> next{0}, done{0};
   struct Context {
-    const Solver& solver;
-    const Robot& robot;
-    std::span<const IkRequest> requests;
-    std::span<IkResult> results;
+    std::size_t n;
+    void (*task)(void*, std::size_t, IkWorkspace&);
+    void* user;
     std::atomic<std::size_t>& next;
     std::atomic<std::size_t>& done;
     const std::function<void(std::size_t, std::size_t)>* progress;  ///< the caller's thread reports
@@ -51,23 +87,23 @@ void BatchSolver::solve(const Solver& solver, std::span<const IkRequest> request
       std::size_t reported = 0;
       while (true) {
         const std::size_t begin = next.fetch_add(kChunk, std::memory_order_relaxed);
-        if (begin >= requests.size()) return;
-        const std::size_t end = std::min(begin + kChunk, requests.size());
-        for (std::size_t i = begin; i < end; ++i) results[i] = solver.solve(robot, requests[i], ws);
+        if (begin >= n) return;
+        const std::size_t end = std::min(begin + kChunk, n);
+        for (std::size_t i = begin; i < end; ++i) task(user, i, ws);
         const std::size_t total = done.fetch_add(end - begin, std::memory_order_relaxed) + (end - begin);
-        if (caller && *progress && total - reported >= std::max<std::size_t>(kChunk, requests.size() / 100)) {
+        if (caller && *progress && total - reported >= std::max<std::size_t>(kChunk, n / 100)) {
           reported = total;
-          (*progress)(total, requests.size());
+          (*progress)(total, n);
         }
       }
     }
-  } context{solver, robot_, requests, results, next, done, &options_.progress};
+  } context{n, task, user, next, done, &options_.progress};
   // The helpers' workspaces have no helpers of their own (HelperPool makes them so).
   if (helpers > 0)
     pool_->offer([](void* c, IkWorkspace& ws) { static_cast<Context*>(c)->run(ws, false); }, &context, helpers);
   context.run(ws_, true);
   if (helpers > 0) pool_->finish();
-  if (options_.progress) options_.progress(requests.size(), requests.size());
+  if (options_.progress) options_.progress(n, n);
 }
 
 std::vector<IkResult> solve_batch(const Solver& solver, const Robot& robot, std::span<const IkRequest> requests,

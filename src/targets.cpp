@@ -201,11 +201,31 @@ void json_string(std::string& out, const std::string& s) {
   out += nlohmann::json(s).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
+void append_q_json(std::string& out, const Robot& robot, const JointVector& q) {
+  out += '[';
+  for (Eigen::Index i = 0; i < q.size(); ++i) {
+    if (i) out += ", ";
+    json_number(out, q[i] / robot.units().joint_to_si(robot.joints()[static_cast<std::size_t>(i)].type));
+  }
+  out += ']';
+}
+
+/// q in the robot's units as CSV cells, each after a comma.
+void append_q_csv(std::string& out, const Robot& robot, const JointVector& q) {
+  for (Eigen::Index i = 0; i < q.size(); ++i)
+    fmt::format_to(std::back_inserter(out), ",{:.12g}",
+                   q[i] / robot.units().joint_to_si(robot.joints()[static_cast<std::size_t>(i)].type));
+}
+
 }  // namespace
 
-ResultWriter::ResultWriter(const Robot& robot, ResultFormat format) : robot_(robot), format_(format) {
+ResultWriter::ResultWriter(const Robot& robot, ResultFormat format, ResultRows rows)
+    : robot_(robot), format_(format), rows_(rows) {
   if (format_ == ResultFormat::csv) {
-    out_ = "line,status,iterations,position_error,orientation_error,time_us";
+    out_ = rows_ == ResultRows::per_target
+               ? "line,status,iterations,position_error,orientation_error,time_us"
+               : "line,solution,count,time_us,status,complete,within_limits,position_error,orientation_error,distance,"
+                 "shoulder,elbow,wrist";
     for (std::size_t i = 0; i < robot.dof(); ++i) fmt::format_to(std::back_inserter(out_), ",q{}", i + 1);
     out_ += "\n";
   } else if (format_ == ResultFormat::json) {
@@ -218,6 +238,9 @@ ResultWriter::ResultWriter(const Robot& robot, ResultFormat format) : robot_(rob
 }
 
 void ResultWriter::append(const TargetRow& row, const IkResult& res) {
+  if (rows_ != ResultRows::per_target)
+    throw Error(ErrorContext{{}, {}, {}, "ResultWriter", "per_solution"},
+                "append(row, IkResult) needs per_target rows");
   const Units& u = robot_.units();
   auto it = std::back_inserter(out_);
   if (format_ == ResultFormat::csv) {
@@ -229,35 +252,126 @@ void ResultWriter::append(const TargetRow& row, const IkResult& res) {
     }
     fmt::format_to(it, "{},{},{},{:.9g},{:.9g},{:.3f}", row.line, to_string(res.status), res.iterations,
                    res.position_error / u.length_to_si(), res.orientation_error / u.angle_to_si(), res.time_us);
-    for (Eigen::Index i = 0; i < res.q.size(); ++i)
-      fmt::format_to(it, ",{:.12g}", res.q[i] / u.joint_to_si(robot_.joints()[static_cast<std::size_t>(i)].type));
+    append_q_csv(out_, robot_, res.q);
     out_ += '\n';
     return;
   }
-  if (format_ == ResultFormat::json) out_ += first_ ? "\n    " : ",\n    ";
-  first_ = false;
-  fmt::format_to(it, "{{\"line\": {}, \"status\": ", row.line);
-  if (!row.error.empty()) {
-    out_ += "\"invalid_input\", \"error\": ";
-    json_string(out_, row.error);
-  } else {
-    fmt::format_to(it, "\"{}\", \"iterations\": {}, \"position_error\": ", to_string(res.status), res.iterations);
+  if (json_row_begin(row)) {
+    fmt::format_to(it, "\"status\": \"{}\", \"iterations\": {}, \"position_error\": ", to_string(res.status),
+                   res.iterations);
     json_number(out_, res.position_error / u.length_to_si());
     out_ += ", \"orientation_error\": ";
     json_number(out_, res.orientation_error / u.angle_to_si());
     out_ += ", \"time_us\": ";
     json_number(out_, res.time_us);
-    fmt::format_to(it, ", \"within_limits\": {}, \"q\": [", res.within_limits);
-    for (Eigen::Index i = 0; i < res.q.size(); ++i) {
-      if (i) out_ += ", ";
-      json_number(out_, res.q[i] / u.joint_to_si(robot_.joints()[static_cast<std::size_t>(i)].type));
-    }
-    out_ += ']';
+    fmt::format_to(it, ", \"within_limits\": {}, \"q\": ", res.within_limits);
+    append_q_json(out_, robot_, res.q);
     if (res.status == IkStatus::invalid_input) {
       fmt::format_to(it, ", \"input_error\": \"{}\", \"error\": ", to_string(res.input_error));
       json_string(out_, std::string(res.message()));
     }
   }
+  json_row_end();
+}
+
+namespace {
+
+void append_branch_json(std::string& out, const char* key, int sign, const char* (*name)(int) noexcept) {
+  fmt::format_to(std::back_inserter(out), "\"{}\": ", key);
+  if (sign == 0)
+    out += "null";
+  else
+    fmt::format_to(std::back_inserter(out), "\"{}\"", name(sign));
+}
+
+}  // namespace
+
+void append_solutions_json(std::string& out, const Robot& robot, const IkSolutions& sols) {
+  const Units& u = robot.units();
+  auto it = std::back_inserter(out);
+  fmt::format_to(it,
+                 "\"status\": \"{}\", \"method\": \"{}\", \"kinematic_class\": \"{}\", \"complete\": {}, "
+                 "\"truncated\": {}, \"count\": {}, \"distinct\": {}, \"time_us\": ",
+                 to_string(sols.status), to_string(sols.method), to_string(sols.kinematic_class), sols.complete,
+                 sols.truncated, sols.size(), sols.distinct);
+  json_number(out, sols.time_us);
+  if (sols.status == IkStatus::invalid_input) {
+    fmt::format_to(it, ", \"input_error\": \"{}\", \"error\": ", to_string(sols.input_error));
+    json_string(out, std::string(sols.message()));
+  }
+  out += ", \"solutions\": [";
+  bool first = true;
+  for (const IkSolution& s : sols) {
+    out += first ? "{\"q\": " : ", {\"q\": ";
+    first = false;
+    append_q_json(out, robot, s.q);
+    fmt::format_to(it, ", \"within_limits\": {}, \"position_error\": ", s.within_limits);
+    json_number(out, s.position_error / u.length_to_si());
+    out += ", \"orientation_error\": ";
+    json_number(out, s.orientation_error / u.angle_to_si());
+    out += ", \"distance\": ";
+    json_number(out, s.distance);
+    fmt::format_to(it, ", \"singular\": {}, \"free_joints\": [", s.singular);
+    bool first_free = true;
+    for (std::size_t j = 0; j < robot.dof() && j < 32; ++j)
+      if (s.free_joints & (1u << j)) {
+        fmt::format_to(it, "{}{}", first_free ? "" : ", ", j + 1);
+        first_free = false;
+      }
+    out += "], \"branch\": {";
+    append_branch_json(out, "shoulder", s.branch.shoulder, shoulder_name);
+    out += ", ";
+    append_branch_json(out, "elbow", s.branch.elbow, elbow_name);
+    out += ", ";
+    append_branch_json(out, "wrist", s.branch.wrist, wrist_name);
+    fmt::format_to(it, "}}, \"family\": {}}}", s.family);
+  }
+  out += ']';
+}
+
+void ResultWriter::append(const TargetRow& row, const IkSolutions& sols) {
+  if (rows_ != ResultRows::per_solution)
+    throw Error(ErrorContext{{}, {}, {}, "ResultWriter", "per_target"},
+                "append(row, IkSolutions) needs per_solution rows");
+  const Units& u = robot_.units();
+  auto it = std::back_inserter(out_);
+  if (format_ == ResultFormat::csv) {
+    // 13 + n columns: line, solution, count, time_us, status, complete, then 7 + n left empty
+    if (!row.error.empty() || sols.empty()) {
+      fmt::format_to(it, "{},0,0,", row.line);
+      if (row.error.empty()) fmt::format_to(it, "{:.3f}", sols.time_us);
+      fmt::format_to(it, ",{},", row.error.empty() ? to_string(sols.status) : "invalid_input");
+      if (row.error.empty()) out_ += sols.complete ? "true" : "false";
+      for (std::size_t i = 0; i < 7 + robot_.dof(); ++i) out_ += ',';
+      out_ += '\n';
+      return;
+    }
+    for (std::size_t k = 0; k < sols.size(); ++k) {
+      const IkSolution& s = sols[k];
+      fmt::format_to(it, "{},{},{},{:.3f},{},{},{},{:.9g},{:.9g},{:.9g},{},{},{}", row.line, k + 1, sols.size(),
+                     sols.time_us, to_string(sols.status), sols.complete, s.within_limits,
+                     s.position_error / u.length_to_si(), s.orientation_error / u.angle_to_si(), s.distance,
+                     shoulder_name(s.branch.shoulder), elbow_name(s.branch.elbow), wrist_name(s.branch.wrist));
+      append_q_csv(out_, robot_, s.q);
+      out_ += '\n';
+    }
+    return;
+  }
+  if (json_row_begin(row)) append_solutions_json(out_, robot_, sols);
+  json_row_end();
+}
+
+bool ResultWriter::json_row_begin(const TargetRow& row) {
+  if (format_ == ResultFormat::json) out_ += first_ ? "\n    " : ",\n    ";
+  first_ = false;
+  fmt::format_to(std::back_inserter(out_), "{{\"line\": {}, ", row.line);
+  if (row.error.empty()) return true;
+  out_ += "\"status\": \"invalid_input\", \"error\": ";
+  json_string(out_, row.error);
+  return false;
+}
+
+void ResultWriter::json_row_end() {
   out_ += '}';
   if (format_ == ResultFormat::jsonl) out_ += '\n';
 }

@@ -62,6 +62,10 @@ if(DHIK_BUILD_CLI)
                                               $<TARGET_FILE:make_targets> ${CMAKE_CURRENT_BINARY_DIR}/batch_streaming)
     set_tests_properties(cli.batch_streaming PROPERTIES PASS_REGULAR_EXPRESSION "batch streaming: ok")
   endif()
+  add_test(NAME cli.ik_all COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/ik_all.sh ${DHIK} ${CMAKE_CURRENT_BINARY_DIR}/ik_all)
+  set_tests_properties(cli.ik_all PROPERTIES PASS_REGULAR_EXPRESSION "ik --all: ok")
+  cli_test(ik_all_table "method: +closed_form .spherical_wrist., complete\nstatus: +converged\nsolutions: +8 " ik puma560 --pose 500 100 300 0 90 0 --all)
+  cli_test(ik_default_auto "solver: +auto" ik ur5 --pose -500 -200 300 90 0 -90)
   cli_test(path_json "\"status\": \"complete\",\n +\"waypoints\": 20,\n +\"followed\": 20" path puma560 --start 10 -40 30 0 45 0 --line 500 100 300 0 90 0 --steps 20 --json)
   cli_test(path_refused "path discontinuous at waypoint 0 of 1" path puma560 --start 10 -40 30 0 45 0 --line 500 100 300 0 90 0 --steps 1 --max-depth 0)
   cli_test(path_bad_start "--start needs exactly 6 joint values" path puma560 --start 1 2 --line 1 2 3 4 5 6)
@@ -109,7 +113,7 @@ if(DHIK_BUILD_CLI)
   if(DHIK_VIEWER_BUILT)
     cli_test(view_writes "wrote .*view.html .puma560: 2 configurations, a target, [0-9]+ KB." view puma560 --q 0 0 0 0 0 0
              --pose 450 200 200 0 60 -30 -o ${CMAKE_CURRENT_BINARY_DIR}/view.html)
-    cli_test(view_all "--all': not available yet: it needs solve_all" view puma560 --pose 450 200 200 0 60 -30 --all -o
+    cli_test(view_all "wrote .*view_all.html .puma560: 9 configurations" view puma560 --pose 450 200 200 0 60 -30 --all -o
              ${CMAKE_CURRENT_BINARY_DIR}/view_all.html)
     cli_test(view_unreachable "IK did not converge .unreachable.; the view shows the closest configuration found" view
              scara --pose 500 300 -150 -85 0 0 -o ${CMAKE_CURRENT_BINARY_DIR}/view_unreachable.html)

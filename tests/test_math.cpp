@@ -1,4 +1,4 @@
-// The inline sincos of the kinematics against libm.
+// The inline sincos and atan2 of the kinematics and the closed forms against libm.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -6,6 +6,7 @@
 #include <numbers>
 #include <random>
 
+#include "fast_atan2.hpp"
 #include "fast_sincos.hpp"
 
 namespace {
@@ -55,4 +56,37 @@ TEST(FastSincos, QuadrantEdgesAndSpecialValues) {
   EXPECT_TRUE(std::isnan(s) && std::isnan(c));
   dhik::detail::sincos(std::numeric_limits<double>::quiet_NaN(), s, c);
   EXPECT_TRUE(std::isnan(s) && std::isnan(c));
+}
+
+// The closed forms' inline atan2: within 2 ulp of libm's (relative to the result) over every
+// quadrant, the split points of its argument reduction, tiny and huge ratios, signed zeros and
+// non-finite arguments.
+TEST(FastAtan2, WithinTwoUlpOfLibm) {
+  auto ulps = [](double a, double b) {
+    if (a == b) return 0.0;
+    return std::abs(a - b) / (std::numeric_limits<double>::epsilon() * std::max(std::abs(b), 1e-300));
+  };
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), e(-30.0, 30.0);
+  double worst = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const double y = u(rng) * std::pow(10.0, e(rng)), x = u(rng) * std::pow(10.0, e(rng));
+    const double d = ulps(dhik::detail::atan2(y, x), std::atan2(y, x));
+    worst = std::max(worst, d);
+    ASSERT_LE(d, 2.0) << "atan2(" << y << ", " << x << ")";
+  }
+  for (const double r : {0.4375, 0.6875, 1.1875, 2.4375, 1.0, 0.5, 1.5})
+    for (const double s : {-1.0, 1.0})
+      for (const double t : {1.0, -1.0, std::nextafter(1.0, 2.0), std::nextafter(1.0, 0.0)}) {
+        const double y = s * r * t, x = s > 0 ? 1.0 : -1.0;
+        EXPECT_LE(ulps(dhik::detail::atan2(y, x), std::atan2(y, x)), 2.0) << y << " " << x;
+      }
+  const double inf = std::numeric_limits<double>::infinity();
+  for (const double y : {0.0, -0.0, 1.0, -1.0, inf, -inf})
+    for (const double x : {0.0, -0.0, 1.0, -1.0, inf, -inf}) {
+      const double a = dhik::detail::atan2(y, x), b = std::atan2(y, x);
+      EXPECT_TRUE(a == b && std::signbit(a) == std::signbit(b)) << y << " " << x << ": " << a << " vs " << b;
+    }
+  EXPECT_TRUE(std::isnan(dhik::detail::atan2(std::nan(""), 1.0)));
+  EXPECT_GT(worst, 0.0);  // the polynomial is not libm itself
 }

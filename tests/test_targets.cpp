@@ -1,8 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <thread>
 #include <fstream>
+#include <thread>
 
 #include "test_support.hpp"
 
@@ -209,4 +209,40 @@ TEST(Batch, SizesMustMatch) {
   const std::vector<IkRequest> reqs(3);
   std::vector<IkResult> results(2);
   EXPECT_THROW(batch.solve(LmSolver(), reqs, results), Error);
+}
+
+// BatchSolver::solve_all gives each target the set that solve_all gives it alone, on any number of
+// threads; the per-solution writer writes one row per solution (one for a target with none).
+TEST(Batch, SolveAllMatchesTheSerialSets) {
+  const Robot r = io::load_robot("puma560");
+  std::vector<IkRequest> reqs = batch_requests(r, 40, 7);
+  reqs[5].target.translation() << 5.0, 0.0, 0.0;  // beyond reach
+  std::vector<IkSolutions> sets(reqs.size());
+  BatchOptions two;
+  two.threads = 2;
+  BatchSolver batch(r, two);
+  batch.solve_all(reqs, sets);
+  io::ResultWriter csv(r, io::ResultFormat::csv, io::ResultRows::per_solution);
+  std::size_t expected_rows = 1;  // the header
+  for (std::size_t i = 0; i < reqs.size(); ++i) {
+    const IkSolutions alone = solve_all(r, reqs[i]);
+    ASSERT_EQ(sets[i].size(), alone.size()) << i;
+    for (std::size_t k = 0; k < alone.size(); ++k) EXPECT_EQ(sets[i][k].q, alone[k].q) << i << " " << k;
+    if (i != 5) {
+      EXPECT_EQ(sets[i].distinct, 8) << i;  // generic targets of a spherical-wrist arm
+    }
+    io::TargetRow row;
+    row.line = static_cast<int>(i) + 2;
+    csv.append(row, sets[i]);
+    expected_rows += std::max<std::size_t>(1, sets[i].size());
+  }
+  EXPECT_EQ(sets[5].status, IkStatus::unreachable);
+  EXPECT_TRUE(sets[5].complete);
+  const std::string text = csv.take();
+  EXPECT_EQ(static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')), expected_rows);
+  EXPECT_NE(text.find("\n7,0,0,"), std::string::npos) << "the unreachable target's row";
+  std::vector<IkSolutions> wrong(3);
+  EXPECT_THROW(batch.solve_all(reqs, wrong), Error);
+  io::ResultWriter per_target(r, io::ResultFormat::csv);
+  EXPECT_THROW(per_target.append(io::TargetRow{}, sets[0]), Error);
 }

@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <limits>
+#include <span>
 
 #include "common.hpp"
 
@@ -22,6 +24,9 @@ struct IkArgs {
   std::uint64_t seed = 0;
   std::string trace, targets, out, format;
   bool json = false, position_only = false, keep_going = false, deterministic = false;
+  bool all = false, nearest = false, no_copies = false;          // every solution; the nearest of them; one copy each
+  int hold_joint = 0;                                            // 7-DoF closed form: the held joint, 1-based (0: 3)
+  double hold_value = std::numeric_limits<double>::quiet_NaN();  // robot units (NaN: the start's or mid-limits)
   int batch_threads = 0;          // targets file: --threads, or its older spelling --batch-threads (0: all cores)
   std::uint64_t first_index = 0;  // targets file: the global index of its first row
 };
@@ -30,7 +35,7 @@ IkRequest base_request(const Robot& r, const IkArgs& a) {
   IkRequest req;
   req.position_tolerance = a.tol > 0 ? a.tol * r.units().length_to_si() : 1e-6;
   req.orientation_tolerance = a.angle_tol > 0 ? a.angle_tol * r.units().angle_to_si() : 1e-6;
-  const bool paper = a.solver.name != "lm";
+  const bool paper = a.solver.name == "jacobian" || a.solver.name == "parallel";
   req.time_budget_s = a.budget_ms >= 0 ? a.budget_ms * 1e-3 : (paper ? 2.0 : 5e-3);
   req.max_iterations = a.max_iterations >= 0 ? a.max_iterations : (paper ? 20000 : 100000);
   req.random_seed = a.seed;
@@ -71,6 +76,87 @@ Transform target_from_args(const Robot& r, const IkArgs& a) {
   return t;
 }
 
+SolveAllOptions solve_all_options(const Robot& r, const IkArgs& a) {
+  SolveAllOptions o;
+  o.periodic_copies = !a.no_copies;
+  if (a.hold_joint > 0) o.locked_joint = a.hold_joint - 1;
+  if (std::isfinite(a.hold_value)) {
+    const auto j = static_cast<std::size_t>(o.locked_joint);
+    o.locked_value = j < r.dof() ? a.hold_value * r.units().joint_to_si(r.joints()[j].type) : a.hold_value;
+  }
+  return o;
+}
+
+/// --nearest: the solution of the set nearest the start within the limits, as one result; without
+/// one, the set's status with its nearest solution outside the limits (or the start).
+IkResult nearest_result(const Robot& r, const IkRequest& req, const IkSolutions& sols) {
+  IkResult res;
+  res.status = sols.status;
+  res.iterations = sols.iterations;
+  res.attempts = std::max(sols.attempts, 1);
+  res.time_us = sols.time_us;
+  res.input_error = sols.input_error;
+  const IkSolution* best = sols.nearest();
+  if (!best && !sols.empty()) best = &sols[0];
+  if (best) {
+    res.q = best->q;
+    res.position_error = best->position_error;
+    res.orientation_error = best->orientation_error;
+    res.within_limits = best->within_limits;
+  } else {
+    res.q = req.start.size() == static_cast<Eigen::Index>(r.dof())
+                ? JointVector(req.start)
+                : JointVector(JointVector::Zero(static_cast<Eigen::Index>(r.dof())));
+    res.within_limits = r.within_limits(res.q);
+    res.position_error = res.orientation_error = std::numeric_limits<double>::quiet_NaN();  // no pose to measure
+    if (sols.status == IkStatus::invalid_input) res.set_invalid(sols.input_error, sols.message());
+  }
+  return res;
+}
+
+/// --all: every solution, as a table or JSON.
+int run_all(const IkArgs& a) {
+  const Robot r = load_robot(a.robot);
+  IkRequest req = base_request(r, a);
+  req.target = target_from_args(r, a);
+  if (!a.start.empty()) req.start = joints_from_cli(r, a.start, "--start");
+  IkWorkspace ws(r);
+  IkSolutions sols;
+  solve_all(r, req, ws, sols, solve_all_options(r, a));
+  const Units& u = r.units();
+  if (a.json) {
+    std::string body = "{\"robot\": " + nlohmann::json(r.name()).dump() + ", \"units\": " + units_json(r).dump() + ", ";
+    io::append_solutions_json(body, r, sols);
+    body += "}";
+    fmt::print("{}\n", nlohmann::ordered_json::parse(body).dump(2, ' ', false,
+                                                                nlohmann::ordered_json::error_handler_t::replace));
+  } else {
+    std::size_t within = 0;
+    for (const IkSolution& s : sols) within += s.within_limits ? 1 : 0;
+    fmt::print("robot:       {} ({}, {})\nmethod:      {} ({}){}\nstatus:      {}\n", r.name(), to_string(u.length),
+               to_string(u.angle), to_string(sols.method), to_string(sols.kinematic_class),
+               sols.complete ? ", complete" : ", what was found", to_string(sols.status));
+    fmt::print("solutions:   {} ({} within limits; {} distinct before 2-pi copies){}\ntime:        {:.1f} us\n",
+               sols.size(), within, sols.distinct, sols.truncated ? ", truncated at the capacity" : "", sols.time_us);
+    if (sols.status == IkStatus::invalid_input) fmt::print("error:       {}\n", sols.message());
+    if (!sols.empty()) {
+      fmt::print("\n{:>4}  {:<7} {:<8} {:<5} {:<6}  {:<{}}  {:>9}  {:>9}  {:>9}\n", "#", "limits", "shoulder", "elbow",
+                 "wrist", "q", 11 * r.dof() - 1, "pos err", "ori err", "|dq| (SI)");
+      for (std::size_t k = 0; k < sols.size(); ++k) {
+        const IkSolution& s = sols[k];
+        std::string q;
+        const Eigen::VectorXd qr = io::to_robot_units(r, s.q);
+        for (Eigen::Index i = 0; i < qr.size(); ++i) q += fmt::format("{}{:>10.4f}", i ? " " : "", qr[i]);
+        fmt::print("{:>4}  {:<7} {:<8} {:<5} {:<6}  {}  {:>9.2e}  {:>9.2e}  {:>9.4f}{}\n", k + 1,
+                   s.within_limits ? "within" : "outside", shoulder_name(s.branch.shoulder), elbow_name(s.branch.elbow),
+                   wrist_name(s.branch.wrist), q, s.position_error / u.length_to_si(),
+                   s.orientation_error / u.angle_to_si(), s.distance, s.singular ? "  singular" : "");
+      }
+    }
+  }
+  return sols.ok() ? kExitOk : kExitNotConverged;
+}
+
 int run_single(const IkArgs& a) {
   const Robot r = load_robot(a.robot);
   IkRequest req = base_request(r, a);
@@ -78,14 +164,23 @@ int run_single(const IkArgs& a) {
   if (!a.start.empty()) req.start = joints_from_cli(r, a.start, "--start");
   req.record_trace = !a.trace.empty();
   const auto solver = make_solver(a.solver);
-  const IkResult res = solver->solve(r, req);
+  IkResult res;
+  if (a.nearest) {
+    IkWorkspace ws(r);
+    IkSolutions sols;
+    solve_all(r, req, ws, sols, solve_all_options(r, a));
+    res = nearest_result(r, req, sols);
+  } else {
+    res = solver->solve(r, req);
+  }
+  const std::string solver_name = a.nearest ? "nearest of all" : std::string(solver->name());
   if (!a.trace.empty()) write_file_uninterrupted(a.trace, plot::trace_csv(res.trace, r.units()));
   const Units& u = r.units();
   const Eigen::VectorXd q = io::to_robot_units(r, res.q);
   if (a.json) {
     const nlohmann::ordered_json doc = {{"robot", r.name()},
                                         {"units", units_json(r)},
-                                        {"solver", std::string(solver->name())},
+                                        {"solver", solver_name},
                                         {"status", to_string(res.status)},
                                         {"q", to_json(q)},
                                         {"iterations", res.iterations},
@@ -98,14 +193,14 @@ int run_single(const IkArgs& a) {
     fmt::print("{}\n", doc.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace));
   } else {
     fmt::print("robot:             {} ({}, {})\nsolver:            {}\nstatus:            {}\n", r.name(),
-               to_string(u.length), to_string(u.angle), solver->name(), to_string(res.status));
+               to_string(u.length), to_string(u.angle), solver_name, to_string(res.status));
     fmt::print("q:                 {}\n", join(q, 6));
     fmt::print("iterations:        {} ({} attempt{})\n", res.iterations, res.attempts, res.attempts == 1 ? "" : "s");
     fmt::print("position error:    {:.3g} {}\norientation error: {:.3g} {}\ntime:              {:.1f} us\n",
                res.position_error / u.length_to_si(), to_string(u.length), res.orientation_error / u.angle_to_si(),
                to_string(u.angle), res.time_us);
     if (!res.within_limits) fmt::print("within limits:     no (the paper's methods ignore joint limits)\n");
-    if (req.start.size() == 0 && a.solver.name != "lm")
+    if (req.start.size() == 0 && (a.solver.name == "jacobian" || a.solver.name == "parallel"))
       fmt::print("start:             home, taken as q = 0 (the paper never prints it)\n");
   }
   return res.ok() ? kExitOk : kExitNotConverged;
@@ -157,13 +252,16 @@ int run_batch(const IkArgs& a) {
   opts.threads = a.batch_threads;
   BatchSolver batch(r, opts);
   io::OutputFile out(a.out);
-  io::ResultWriter writer(r, result_format(a));
+  io::ResultWriter writer(r, result_format(a), a.all ? io::ResultRows::per_solution : io::ResultRows::per_target);
   InterruptGuard guard;
 
-  constexpr std::size_t kChunk = 8192;
+  // Every solution of a target takes a set of fixed capacity (about 200 KB): fewer at a time.
+  const std::size_t kChunk = a.all || a.nearest ? 64 : 8192;
+  const SolveAllOptions all_options = solve_all_options(r, a);
   std::vector<io::TargetRow> rows;
   std::vector<IkRequest> requests;
   std::vector<IkResult> results;
+  std::vector<IkSolutions> solution_sets(a.all || a.nearest ? kChunk : 0);
   std::size_t total = 0, bad = 0, ok = 0, threads = 1;
   const bool show_progress = isatty(STDERR_FILENO) && !out.is_stdout();
   while (true) {
@@ -178,16 +276,25 @@ int run_batch(const IkArgs& a) {
       q.start = std::move(rows[i].request.start);
       q.random_seed = batch_random_seed(a.seed, a.first_index + first + i);
     }
-    batch.solve(*solver, requests, results);
+    const std::span<IkSolutions> sets(solution_sets.data(), solution_sets.empty() ? 0 : rows.size());
+    if (a.all || a.nearest)
+      batch.solve_all(requests, sets, all_options);
+    else
+      batch.solve(*solver, requests, results);
     threads = std::max(threads, batch.threads(rows.size()));
     for (std::size_t i = 0; i < rows.size(); ++i) {
+      if (a.nearest) results[i] = nearest_result(r, requests[i], sets[i]);
+      const bool solved = a.all ? sets[i].ok() : results[i].ok();
       if (!rows[i].error.empty()) {
         ++bad;
         fmt::print(stderr, "dhik: skipped: {}\n", rows[i].error);
-      } else if (results[i].ok()) {
+      } else if (solved) {
         ++ok;
       }
-      writer.append(rows[i], results[i]);
+      if (a.all)
+        writer.append(rows[i], sets[i]);
+      else
+        writer.append(rows[i], results[i]);
     }
     out.write(writer.take());
     total += rows.size();
@@ -232,6 +339,23 @@ void add_ik(CLI::App& app, Outcome& out) {
   quat->excludes(targets);
   cmd->add_option("--start", a->start, "Start configuration q1 ... qn (robot units)");
   add_solver_options(*cmd, a->solver);
+  auto* all = cmd->add_flag("--all", a->all,
+                            "Every solution: the closed form's complete set where the robot's class has one, else "
+                            "the distinct solutions that seeded restarts find (a table, JSON, or one row per solution "
+                            "with --targets)");
+  auto* nearest = cmd->add_flag("--nearest", a->nearest,
+                                "Only the solution nearest the start (--start, else the middle of the limits) within "
+                                "the limits, out of every solution");
+  all->excludes(nearest);
+  cmd->add_flag("--no-copies", a->no_copies,
+                "--all / --nearest: one copy of each solution (revolute joints whose limits span more than 2 pi "
+                "otherwise give every 2-pi-shifted copy that fits)");
+  cmd->add_option("--hold-joint", a->hold_joint,
+                  "--all / --nearest on a 7-DoF arm with a spherical shoulder and wrist: the joint held fixed "
+                  "(1, 2 or 3; default 3)")
+      ->check(CLI::Range(1, 3));
+  cmd->add_option("--hold-value", a->hold_value,
+                  "The held joint's value (robot units; default: the start's value, else the middle of its limits)");
   cmd->add_option("--tol", a->tol, "Position tolerance in the robot's length unit (default 1e-6 m)");
   cmd->add_option("--angle-tol", a->angle_tol, "Orientation tolerance in the robot's angle unit (default 1e-6 rad)");
   cmd->add_option("--budget-ms", a->budget_ms,
@@ -268,7 +392,7 @@ void add_ik(CLI::App& app, Outcome& out) {
     }
     if (a->pose.empty() && a->quat.empty())
       throw Error(ErrorContext{{}, {}, {}, "--pose", "(none)"}, "give a target with --pose, --quat or --targets");
-    out.exit_code = run_single(*a);
+    out.exit_code = a->all ? run_all(*a) : run_single(*a);
   });
 }
 

@@ -17,12 +17,26 @@ struct ViewArgs {
   bool all = false;
 };
 
-/// Every IK solution of the target, for --all. It waits for solve_all (issue "Every solution");
-/// once that lands, this becomes one call that turns its solutions into labelled configurations.
-std::vector<view::Configuration> all_solutions(const Robot& /*robot*/, const Transform& /*target*/) {
-  throw Error(ErrorContext{{}, {}, {}, "--all", "(flag)"},
-              "not available yet: it needs solve_all; meanwhile give the solutions as --configurations FILE "
-              "(a CSV with columns q1..qn in the robot's units)");
+/// Every IK solution of the target, for --all, labelled with its number, its branch and whether it
+/// lies within the limits: the set `dhik ik --all` prints for the same target.
+std::vector<view::Configuration> all_solutions(const Robot& robot, const IkRequest& request) {
+  const IkSolutions sols = solve_all(robot, request);
+  if (sols.status == IkStatus::invalid_input)
+    throw Error(ErrorContext{{}, {}, {}, "--all", "(flag)"}, std::string(sols.message()));
+  std::vector<view::Configuration> out;
+  out.reserve(sols.size());
+  for (std::size_t k = 0; k < sols.size(); ++k) {
+    const IkSolution& s = sols[k];
+    std::string label = fmt::format("solution {} of {}", k + 1, sols.size());
+    if (s.branch.shoulder != 0) label += fmt::format(", shoulder {}", shoulder_name(s.branch.shoulder));
+    if (s.branch.elbow != 0) label += fmt::format(", elbow {}", elbow_name(s.branch.elbow));
+    if (s.branch.wrist != 0) label += fmt::format(", wrist {}", wrist_name(s.branch.wrist));
+    if (!s.within_limits) label += " (outside the limits)";
+    out.push_back({std::move(label), s.q, 0, 0});
+  }
+  if (out.empty())
+    fmt::print(stderr, "dhik: --all: no solution ({}, {})\n", to_string(sols.method), to_string(sols.status));
+  return out;
 }
 
 /// The page: the template with the data and the bundle put in. One pass, so that neither text can
@@ -68,17 +82,17 @@ int run_view(const ViewArgs& a) {
     req.time_budget_s = 0;  // iterations only, so that the page is the same every time
     scene.target = req.target;
     scene.target_label = fmt::format("--pose {}", fmt::join(a.pose, " "));
-    const IkResult res = LmSolver{}.solve(r, req);
+    const IkResult res = AutoSolver{}.solve(r, req);
     if (res.status == IkStatus::invalid_input)
       throw Error(ErrorContext{{}, {}, {}, "--pose", scene.target_label}, std::string(res.message()));
-    scene.configurations.push_back({fmt::format("IK (lm): {}", to_string(res.status)), res.q, 0, 0});
+    scene.configurations.push_back({fmt::format("IK (auto): {}", to_string(res.status)), res.q, 0, 0});
     if (!res.ok()) {
       fmt::print(stderr, "dhik: IK did not converge ({}); the view shows the closest configuration found\n",
                  to_string(res.status));
       exit_code = kExitNotConverged;
     }
     if (a.all)
-      for (view::Configuration& c : all_solutions(r, req.target)) scene.configurations.push_back(std::move(c));
+      for (view::Configuration& c : all_solutions(r, req)) scene.configurations.push_back(std::move(c));
   } else if (a.all) {
     throw Error(ErrorContext{{}, {}, {}, "--all", "(flag)"}, "needs a target: give --pose x y z A B C");
   }
@@ -118,7 +132,7 @@ void add_view(CLI::App& app, Outcome& out) {
   cmd->add_option("--q", a->q, "Joint values q1 ... qn to show (robot units)");
   cmd->add_option("--pose", a->pose, "A target x y z A B C (robot units): drawn, and solved with the default solver")
       ->expected(6);
-  cmd->add_flag("--all", a->all, "With --pose: every IK solution, to switch between (not available yet)");
+  cmd->add_flag("--all", a->all, "With --pose: every IK solution (as dhik ik --all), to switch between");
   cmd->add_option("--configurations", a->configurations,
                   "CSV of configurations to switch between: columns q1..qn (robot units), optional label");
   cmd->add_option("--path", a->path,

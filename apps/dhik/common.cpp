@@ -73,10 +73,10 @@ std::string join(const Eigen::VectorXd& v, int precision) {
 namespace dhik::cli {
 
 void add_solver_options(CLI::App& cmd, SolverChoice& c) {
-  cmd.add_option(
-         "--solver", c.name,
-         "lm (default: damped least squares with restarts), auto (the closed form's solution nearest the start "
-         "where the robot's class has one, else lm), jacobian (paper, Algorithm 1), parallel (paper, Algorithm 2)")
+  cmd.add_option("--solver", c.name,
+                 "auto (the default: the closed form's solution nearest the start within the limits where the robot's "
+                 "class has one, else lm), lm (damped least squares with restarts), jacobian (paper, Algorithm 1), "
+                 "parallel (paper, Algorithm 2)")
       ->check(CLI::IsMember({"lm", "auto", "jacobian", "parallel"}));
   cmd.add_option("--attenuation", c.attenuation, "Paper solvers: alpha_t schedule")
       ->check(CLI::IsMember({"constant", "exponential", "error_ratio"}));

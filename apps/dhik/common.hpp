@@ -55,7 +55,7 @@ namespace dhik::cli {
 
 /// Solver settings the commands share.
 struct SolverChoice {
-  std::string name = "lm";
+  std::string name = "auto";
   int threads = 1;
   std::string attenuation = "exponential";
   int candidates = 16;

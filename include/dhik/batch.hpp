@@ -8,6 +8,7 @@
 #include <span>
 #include <vector>
 
+#include "dhik/analytic.hpp"
 #include "dhik/ik.hpp"
 
 namespace dhik {
@@ -47,11 +48,18 @@ class BatchSolver {
   /// Solves requests[i] into results[i]. Throws dhik::Error when the sizes differ. The solver must
   /// be thread-safe (every dhik solver is).
   void solve(const Solver& solver, std::span<const IkRequest> requests, std::span<IkResult> results);
+  /// solve_all of requests[i] into solutions[i], on the same threads. Throws dhik::Error when the
+  /// sizes differ. Allocates nothing after the first batch when the sets have room (IkSolutions'
+  /// capacity).
+  void solve_all(std::span<const IkRequest> requests, std::span<IkSolutions> solutions,
+                 const SolveAllOptions& options = {});
   [[nodiscard]] const Robot& robot() const noexcept { return robot_; }
   /// Threads, the caller's included, that a batch of this size would run on.
   [[nodiscard]] std::size_t threads(std::size_t requests) const { return batch_threads(options_, requests); }
 
  private:
+  /// Runs task(user, i, workspace) for i in [0, n) on the batch's threads, each with its own workspace.
+  void run(std::size_t n, void (*task)(void*, std::size_t, IkWorkspace&), void* user);
   Robot robot_;
   BatchOptions options_;
   IkWorkspace ws_;

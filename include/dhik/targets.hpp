@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "dhik/analytic.hpp"
 #include "dhik/ik.hpp"
 
 namespace dhik::io {
@@ -62,13 +63,32 @@ enum class ResultFormat {
 };
 const char* to_string(ResultFormat format) noexcept;
 
+/// What a row of a ResultWriter holds.
+enum class ResultRows {
+  per_target,  ///< one IkResult per target (append(row, IkResult))
+  /// Every solution (append(row, IkSolutions)). CSV: one row per solution, `line, solution, count,
+  /// time_us` (the whole target's solve), then `status, complete, within_limits, position_error,
+  /// orientation_error, distance, shoulder, elbow, wrist, q1..qn`; a target with no solution gets one
+  /// row with solution 0 and empty numbers. JSON: one object per target with `solutions: [...]`.
+  per_solution,
+};
+
+/// The fields of a solution set as JSON object members (no braces): `"status", "method",
+/// "kinematic_class", "complete", "truncated", "count", "distinct", "time_us", "solutions": [{"q",
+/// "within_limits", "position_error", "orientation_error", "distance", "singular", "free_joints"
+/// (1-based), "branch": {"shoulder", "elbow", "wrist"} (names, null where the class has none),
+/// "family"}]`, in the robot's units (distance: |q - start| in SI units, as IkSolution).
+void append_solutions_json(std::string& out, const Robot& robot, const IkSolutions& solutions);
+
 /// Writes results a row at a time, in the robot's units, to a string the caller drains (append(),
 /// then take()), so that output streams in constant memory. A row that could not be read has
 /// status `invalid_input` and empty numbers (CSV) or its error (JSON).
 class ResultWriter {
  public:
-  ResultWriter(const Robot& robot, ResultFormat format);
+  ResultWriter(const Robot& robot, ResultFormat format, ResultRows rows = ResultRows::per_target);
   void append(const TargetRow& row, const IkResult& result);
+  /// A per_solution writer's row(s) for one target.
+  void append(const TargetRow& row, const IkSolutions& solutions);
   /// Closes the document (JSON's array); call once, after the last row.
   void finish();
   /// What has been written since the last take().
@@ -76,8 +96,13 @@ class ResultWriter {
   [[nodiscard]] std::string& buffer() noexcept { return out_; }
 
  private:
+  /// A JSON row's start, `{"line": N, `; for a row that could not be read also its status and
+  /// error, returning false.
+  bool json_row_begin(const TargetRow& row);
+  void json_row_end();
   const Robot& robot_;
   ResultFormat format_;
+  ResultRows rows_;
   std::string out_;
   bool first_ = true;
 };

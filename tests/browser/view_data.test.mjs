@@ -74,7 +74,7 @@ test('--pose: the target is drawn and the IK solution reaches it', { timeout: 60
   assert.deepEqual(errors, []);
   assert.equal((await page.evaluate(() => window.dhikView.counts())).target, 1);
   const [solution] = await page.evaluate(() => window.dhikView.configurations());
-  assert.equal(solution.label, 'IK (lm): converged');
+  assert.equal(solution.label, 'IK (auto): converged');
   const tool = await page.evaluate(() => window.dhikView.toolPose());
   assert.ok(maxDifference(tool.slice(0, 3), pose.slice(0, 3)) <= 1e-3, `tool at ${tool}`); // 1e-6 m, in mm
   const reference = JSON.parse(run('fk', 'iiwa7', ...solution.q.map(String), '--json'));

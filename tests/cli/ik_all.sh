@@ -1,0 +1,68 @@
+#!/usr/bin/env bash
+# End-to-end checks of `dhik ik --all` and `--nearest`: every solution printed reaches the target by
+# `dhik fk` (an independent path through the CLI), the counts agree between the single pose, the
+# targets file and the view, and --nearest is the first solution within the limits of --all.
+#   tests/cli/ik_all.sh DHIK WORKDIR
+set -euo pipefail
+trap 'echo "FAIL: line $LINENO exited $?" >&2' ERR
+dhik=$1 work=$2
+py=/usr/bin/python3
+rm -rf "$work" && mkdir -p "$work" && cd "$work"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+# 1. puma560 (spherical wrist): a generic target, from a configuration within the limits.
+q0="10 -30 20 40 50 60"
+"$dhik" fk puma560 $q0 --json > fk0.json
+read -r -a pose < <($py -c 'import json;d=json.load(open("fk0.json"));print(*d["position"],*d["abc"])')
+"$dhik" ik puma560 --pose "${pose[@]}" --all --json > all.json
+$py - "$dhik" <<'PY'
+import json, subprocess, sys
+d = json.load(open("all.json")); t = json.load(open("fk0.json"))
+assert d["method"] == "closed_form" and d["complete"] is True, d
+assert d["count"] == len(d["solutions"]) == 8, d["count"]
+found = False
+for s in d["solutions"]:
+    f = json.loads(subprocess.check_output([sys.argv[1], "fk", "puma560", *map(str, s["q"]), "--json"]))
+    err = max(abs(a - b) for a, b in zip(sum(f["matrix"], []), sum(t["matrix"], [])))
+    assert err < 1e-8, (s["q"], err)   # mm and rotation entries
+    assert s["branch"]["shoulder"] in ("left", "right") and s["branch"]["elbow"] in ("up", "down"), s["branch"]
+    found |= max(abs(a - b) for a, b in zip(s["q"], [10, -30, 20, 40, 50, 60])) < 1e-7
+assert found, "the generating configuration is not among the solutions"
+labels = {(s["branch"]["shoulder"], s["branch"]["elbow"], s["branch"]["wrist"]) for s in d["solutions"]}
+assert len(labels) == 8, labels
+PY
+
+# 2. A targets file: one row per solution, as many as the single pose gives, the time shared.
+printf 'x,y,z,A,B,C\n%s,%s,%s,%s,%s,%s\n5000,0,0,0,0,0\n' "${pose[@]}" > t.csv
+"$dhik" ik puma560 --targets t.csv --all > rows.csv 2> /dev/null || true
+[ "$(grep -c '^2,' rows.csv)" -eq 8 ] || fail "line 2 has $(grep -c '^2,' rows.csv) rows, expected 8"
+[ "$(grep '^3,' rows.csv | cut -d, -f2,3,5)" = "0,0,unreachable" ] || fail "an unreachable target: $(grep '^3,' rows.csv)"
+[ "$(grep '^2,' rows.csv | cut -d, -f4 | sort -u | wc -l)" -eq 1 ] || fail "time_us differs within a target"
+[ "$(awk -F, '{print NF}' rows.csv | sort -u)" = "19" ] || fail "ragged CSV"
+
+# 3. --nearest with a start: the first solution within the limits of --all with the same start.
+start="0 -20 10 30 40 50"
+"$dhik" ik puma560 --pose "${pose[@]}" --start $start --all --json > all_start.json
+"$dhik" ik puma560 --pose "${pose[@]}" --start $start --nearest --json > nearest.json
+$py - <<'PY'
+import json
+a = json.load(open("all_start.json")); n = json.load(open("nearest.json"))
+first = next(s for s in a["solutions"] if s["within_limits"])
+assert n["status"] == "converged" and max(abs(x - y) for x, y in zip(first["q"], n["q"])) < 1e-9, (first, n)
+d = [s["distance"] for s in a["solutions"]]
+assert d == sorted(d), d
+PY
+
+# 4. A robot with no closed form (panda: offsets at the wrist): what seeded restarts find, not complete.
+"$dhik" ik panda --pose 400 100 500 0 180 0 --all --json --budget-ms 0 --max-iterations 4000 > panda.json
+$py -c 'import json;d=json.load(open("panda.json"));assert d["method"]=="numerical" and d["complete"] is False and d["count"]>=1,d' ||
+  fail "panda --all: $(head -c 300 panda.json)"
+
+# 5. ur5, limits of +-360 deg: the 2-pi copies count, --no-copies gives one of each.
+"$dhik" ik ur5 --pose 400 200 300 0 180 0 --all --json > ur5.json
+"$dhik" ik ur5 --pose 400 200 300 0 180 0 --all --no-copies --json > ur5_one.json
+$py -c '
+import json
+a=json.load(open("ur5.json"));b=json.load(open("ur5_one.json"))
+assert b["count"]==8 and a["count"]==512, (a["count"], b["count"])' || fail "ur5 copies"
+echo "ik --all: ok"
