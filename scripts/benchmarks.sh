@@ -12,6 +12,9 @@ mkdir -p "$out"
 "$b/bench/bench_kinematics" --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
   --benchmark_filter='fk' > "$out/kinematics.txt" 2>&1
 "$b/bench/bench_ik" --n "$n" > "$out/ik.txt"
+"$b/bench/bench_ik" --n "$n" --solver auto > "$out/ik_auto.txt"
+"$b/bench/bench_solve_all" --n "$n" > "$out/solve_all.txt"
+"$b/bench/bench_path" --paths 100 --lines 100 > "$out/path.txt"
 "$b/bench/bench_kdl_compare" --n "$n" > "$out/kdl.md"
 "$b/bench/bench_paper" --trials 30 > "$out/paper_methods.txt"
 "$b/dhik" paper --threads 2 > "$out/paper.txt"

@@ -10,6 +10,8 @@ packages=(
   libtinyxml2-dev
   clang-14 libclang-rt-14-dev clang-format
   librsvg2-bin chromium  # the README's pictures (rsvg-convert); the browser tests of dhik view
+  time  # bench/bench_batch.py measures peak RSS with /usr/bin/time
+  time  # bench/bench_batch.py: peak RSS by /usr/bin/time
   python3-dev python3-numpy python3-pytest pybind11-dev python3-dask python3-distributed python3-pykdl
 )
 # Node.js and npm bundle dhik view's page (esbuild, three.js) and drive the browser tests; Debian's
