@@ -61,15 +61,17 @@ int main(int argc, char** argv) try {
   fmt::print("bench_path: {} generated paths of 200 points ({:g} m and rad) and {} lines of 200 mm (1e-6) per robot\n",
              paths, tol, lines);
   fmt::print("machine: {}, {} hardware threads\n\n", bench::cpu_model(), std::thread::hardware_concurrency());
-  fmt::print("{:<9} {:>9} {:>10} {:>10} {:>11} {:>11} {:>10} {:>11} {:>9} {:>9}\n", "robot", "followed", "steps<=3x",
-             "max ratio", "q to 1e-6", "us/point", "indep us", "indep >5deg", ">10deg", "lines");
+  fmt::print("{:<9} {:>9} {:>10} {:>10} {:>11} {:>7} {:>11} {:>10} {:>11} {:>9} {:>9}\n", "robot", "followed",
+             "steps<=3x", "max ratio", "q to 1e-6", "flips", "us/point", "indep us", "indep >5deg", ">10deg", "lines");
   std::map<std::string, std::map<std::string, int>> reasons, generated_reasons;
   for (const auto& name : robots) {
     const Robot r = io::load_robot(name);
     IkWorkspace ws(r);
     Rng rng(seed_from_text(name) ^ 12);
     const bool redundant = r.dof() > 6;
-    int followed = 0, within3 = 0, reproduced = 0, jumps5 = 0, jumps10 = 0, independent = 0;
+    int followed = 0, within3 = 0, reproduced = 0, jumps5 = 0, jumps10 = 0, independent = 0, flips = 0;
+    const bool labelled = !redundant && classify(r) != KinematicClass::general;
+    IkSolutions scratch(64);
     double worst = 0;
     std::vector<double> per_point, per_independent;
     const LmSolver lm;
@@ -99,6 +101,17 @@ int main(int argc, char** argv) try {
         worst = std::max(worst, ratio);
         within3 += ratio <= 3.0;
         reproduced += q_err <= 1e-6;
+        if (labelled) {  // untimed: the same path with branch labels, against the generating q's labels
+          PathOptions with_labels = tight;
+          with_labels.branch_labels = true;
+          const PathResult pl = solve_path(r, poses, a, with_labels, ws);
+          for (std::size_t k = 0; k < pl.points.size(); ++k) {
+            const Branch got = pl.points[k].branch, want = branch_of(r, qs[k + 1], ws, scratch);
+            auto differ = [](int x, int y) { return x != 0 && y != 0 && x != y; };
+            flips +=
+                differ(got.shoulder, want.shoulder) || differ(got.elbow, want.elbow) || differ(got.wrist, want.wrist);
+          }
+        }
       }
       // The same waypoints solved one by one, each seeded with the previous answer.
       Eigen::VectorXd prev = a;
@@ -134,13 +147,15 @@ int main(int argc, char** argv) try {
       else
         ++reasons[name][to_string(p.issue)];
     }
-    fmt::print("{:<9} {:>8.1f}% {:>9.1f}% {:>10.2f} {:>11} {:>11.2f} {:>10.2f} {:>11} {:>9} {:>8.1f}%\n", name,
+    fmt::print("{:<9} {:>8.1f}% {:>9.1f}% {:>10.2f} {:>11} {:>7} {:>11.2f} {:>10.2f} {:>11} {:>9} {:>8.1f}%\n", name,
                100.0 * followed / paths, 100.0 * within3 / std::max(1, followed), worst,
                redundant ? std::string("-") : fmt::format("{:.1f}%", 100.0 * reproduced / std::max(1, followed)),
-               median(per_point), median(per_independent), jumps5, jumps10, 100.0 * lines_followed / lines);
+               labelled ? std::to_string(flips) : std::string("-"), median(per_point), median(per_independent), jumps5,
+               jumps10, 100.0 * lines_followed / lines);
     (void)independent;
   }
   fmt::print("\nindep: each waypoint solved on its own by the default solver seeded with the previous answer;\n");
+  fmt::print("flips: followed points whose branch labels differ from the generating configuration's (branch_of).\n");
   fmt::print("a jump is a step above 5 (or 10) deg between consecutive waypoints, out of {} waypoints per robot.\n",
              paths * 199);
   fmt::print("Generated paths not followed:\n");

@@ -362,6 +362,28 @@ PathResult solve_path(const Robot& robot, std::span<const Transform> poses, cons
 
   Tracker tracker(robot, options, ws);
   result.points.reserve(poses.size());
+  // Branch labels: the last known sign of each label (0 until one is known).
+  const bool labels = (options.branch_labels || options.keep_branch) && !tracker.redundant() &&
+                      classify(robot) != KinematicClass::general;
+  std::optional<IkWorkspace> label_ws;
+  std::optional<IkSolutions> label_scratch;
+  Branch known;
+  auto merge = [&](const Branch& b, Branch& into) {
+    bool changed = false;
+    const std::int8_t from[3] = {b.shoulder, b.elbow, b.wrist};
+    std::int8_t* const to[3] = {&into.shoulder, &into.elbow, &into.wrist};
+    for (int i = 0; i < 3; ++i) {
+      if (from[i] == 0) continue;
+      changed |= *to[i] != 0 && *to[i] != from[i];
+      *to[i] = from[i];
+    }
+    return changed;
+  };
+  if (labels) {
+    label_ws.emplace(robot);
+    label_scratch.emplace(64);
+    merge(branch_of(robot, start, *label_ws, *label_scratch), known);
+  }
   JointVector q = start, before = start, predicted;
   Transform from = detail::fk_unchecked(robot, q), before_pose = from;
   result.status = PathStatus::complete;
@@ -395,6 +417,24 @@ PathResult solve_path(const Robot& robot, std::span<const Transform> poses, cons
     const int subdivisions = point.subdivisions;
     point = point_from(robot, poses[k], q, previous);
     point.subdivisions = subdivisions;
+    if (labels) {
+      point.branch = branch_of(robot, q, *label_ws, *label_scratch);
+      const Branch was = known;
+      if (merge(point.branch, known)) {
+        ++result.branch_changes;
+        if (options.keep_branch) {
+          result.status = PathStatus::discontinuous;
+          result.failed_index = static_cast<int>(k);
+          result.issue = PathIssue::singularity;
+          result.message = fmt::format(
+              "waypoint {}: the branch changes ({} -> {}): the path passes through a singularity, where the "
+              "branches meet",
+              k, to_string(was), to_string(point.branch));
+          q = previous;
+          break;
+        }
+      }
+    }
     result.points.push_back(point);
     before = previous;
     before_pose = from;

@@ -1,5 +1,7 @@
 // solve_all: every solution, from the closed form where the class allows, else from seeded LM
 // restarts; 2-pi copies within the limits; sorted by distance from the start.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cstring>
 
@@ -214,6 +216,7 @@ void solve_all(const Robot& robot, const IkRequest& request, IkWorkspace& ws, Ik
                const SolveAllOptions& options) {
   const auto start_time = Clock::now();
   reset(out);
+  out.kinematic_class = classify(robot);  // also when the request is refused
   {
     char message[160];
     const InputError e = detail::validate_request(robot, request, ws, message, sizeof message);
@@ -263,6 +266,36 @@ void solve_all(const Robot& robot, const IkRequest& request, IkWorkspace& ws, Ik
   sort_solutions(out);
   if (!list.empty() && list.front().within_limits) out.status = IkStatus::converged;
   out.time_us = detail::elapsed_us(start_time);
+}
+
+Branch branch_of(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, IkWorkspace& ws,
+                 IkSolutions& scratch) {
+  const Transform pose = fk(robot, q);  // checks q's length
+  if (classify(robot) == KinematicClass::general || !q.allFinite()) return {};
+  IkRequest request;
+  request.target = pose;
+  request.start = q;
+  request.time_budget_s = 0;
+  SolveAllOptions options;
+  options.periodic_copies = false;
+  options.closed_form = true;
+  solve_all(robot, request, ws, scratch, options);
+  if (scratch.method != SolveMethod::closed_form) return {};
+  const IkSolution* best = nullptr;
+  for (const IkSolution& s : scratch)
+    if (!best || s.distance < best->distance) best = &s;
+  if (!best || !(best->distance <= 1e-6) || best->singular) return {};
+  return best->branch;
+}
+
+Branch branch_of(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q) {
+  IkWorkspace ws(robot);
+  IkSolutions scratch(64);
+  return branch_of(robot, q, ws, scratch);
+}
+
+std::string to_string(const Branch& b) {
+  return fmt::format("{}/{}/{}", shoulder_name(b.shoulder), elbow_name(b.elbow), wrist_name(b.wrist));
 }
 
 IkSolutions solve_all(const Robot& robot, const IkRequest& request, const SolveAllOptions& options) {

@@ -223,3 +223,64 @@ TEST(Path, LinesAndBadInput) {
   IkWorkspace other(io::load_robot("puma560"));
   EXPECT_EQ(solve_path(r, line, Eigen::VectorXd::Zero(6), {}, other).status, PathStatus::invalid_input);
 }
+
+// branch_of(q) reads the labels solve_all gives the solution q, from q alone: every regular solution
+// of random targets, on each 6-DoF class, gets back its own labels.
+TEST(PathBranches, BranchOfAgreesWithSolveAll) {
+  for (const std::string name : {"puma560", "ur5", "stanford", "kuka"}) {
+    const Robot r = io::load_robot(name);
+    Rng rng(21);
+    IkWorkspace ws(r);
+    IkSolutions scratch(64);
+    int checked = 0;
+    for (int t = 0; t < 40; ++t) {
+      Eigen::VectorXd q;
+      random_configuration(r, rng, q);
+      IkRequest req;
+      req.target = fk(r, q);
+      SolveAllOptions no_copies;
+      no_copies.periodic_copies = false;
+      for (const IkSolution& s : solve_all(r, req, no_copies)) {
+        if (s.singular) continue;
+        EXPECT_EQ(branch_of(r, s.q, ws, scratch), s.branch) << name << " " << s.q.transpose();
+        ++checked;
+      }
+    }
+    EXPECT_GT(checked, 100) << name;
+  }
+  EXPECT_EQ(branch_of(io::load_robot("panda"), Eigen::VectorXd::Zero(7)), Branch{});  // no class
+  EXPECT_THROW((void)branch_of(io::load_robot("puma560"), Eigen::VectorXd::Zero(3)), Error);
+}
+
+// A joint-space path that takes puma560's q5 from +20 to -20 degrees is continuous, and passes the
+// wrist singularity (q5 = 0), where the wrist's two branches meet: labelled, it is followed with one
+// branch change; with keep_branch it stops there as a singularity.
+TEST(PathBranches, KeepBranchStopsAtTheWristSingularity) {
+  const Robot r = io::load_robot("puma560");
+  const Eigen::VectorXd a = test::deg({10, -40, 30, 15, 20, 5}), b = test::deg({10, -40, 30, 15, -20, 5});
+  std::vector<Transform> poses;
+  for (int k = 1; k <= 40; ++k) poses.push_back(fk(r, a + (b - a) * (k / 40.0)));
+  PathOptions o;
+  o.branch_labels = true;
+  o.position_tolerance = o.orientation_tolerance = 1e-9;
+  IkWorkspace ws(r);
+  const PathResult labelled = solve_path(r, poses, a, o, ws);
+  ASSERT_TRUE(labelled.ok()) << labelled.message;
+  EXPECT_EQ(labelled.branch_changes, 1);
+  EXPECT_EQ(labelled.points.front().branch.wrist, -labelled.points.back().branch.wrist);
+  EXPECT_EQ(labelled.points.front().branch.elbow, labelled.points.back().branch.elbow);
+  EXPECT_LT((labelled.points.back().q - b).cwiseAbs().maxCoeff(), 1e-6);
+  o.keep_branch = true;
+  const PathResult kept = solve_path(r, poses, a, o, ws);
+  EXPECT_EQ(kept.status, PathStatus::discontinuous);
+  EXPECT_EQ(kept.issue, PathIssue::singularity);
+  EXPECT_GE(kept.failed_index, 18);
+  EXPECT_LE(kept.failed_index, 21);
+  EXPECT_EQ(static_cast<int>(kept.points.size()), kept.failed_index);
+  EXPECT_NE(kept.message.find("branch changes"), std::string::npos) << kept.message;
+  // Without labels (the default), nothing is counted.
+  const PathResult plain = solve_path(r, poses, a, PathOptions{}, ws);
+  EXPECT_TRUE(plain.ok());
+  EXPECT_EQ(plain.branch_changes, 0);
+  EXPECT_EQ(plain.points.front().branch, Branch{});
+}

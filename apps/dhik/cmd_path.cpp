@@ -16,8 +16,11 @@ struct PathArgs {
   double max_joint_step = 5.0;      // robot units (deg, or the length unit for prismatic joints)
   double tol = -1, angle_tol = -1;  // robot units; < 0: 1e-6 m and 1e-6 rad
   int max_depth = PathOptions{}.max_subdivision_depth;
-  bool json = false;
+  bool json = false, keep_branch = false;
 };
+
+/// Branch labels are printed for non-redundant arms with a closed form.
+bool labelled(const Robot& r) { return r.dof() <= 6 && classify(r) != KinematicClass::general; }
 
 std::vector<Transform> read_waypoints(const std::string& path, const Robot& r) {
   std::vector<Transform> poses;
@@ -28,6 +31,7 @@ std::vector<Transform> read_waypoints(const std::string& path, const Robot& r) {
 std::string csv(const Robot& r, const PathResult& p) {
   const Units& u = r.units();
   std::string s = "index,status,position_error,orientation_error,max_step,max_step_joint,subdivisions";
+  if (labelled(r)) s += ",shoulder,elbow,wrist";
   for (std::size_t i = 0; i < r.dof(); ++i) s += fmt::format(",q{}", i + 1);
   s += "\n";
   for (std::size_t k = 0; k < p.points.size(); ++k) {
@@ -37,6 +41,9 @@ std::string csv(const Robot& r, const PathResult& p) {
     s += fmt::format("{},{},{:.9g},{:.9g},{:.9g},{},{}", k, to_string(pt.status), pt.position_error / u.length_to_si(),
                      pt.orientation_error / u.angle_to_si(), pt.max_step / step_unit, pt.max_step_joint + 1,
                      pt.subdivisions);
+    if (labelled(r))
+      s += fmt::format(",{},{},{}", shoulder_name(pt.branch.shoulder), elbow_name(pt.branch.elbow),
+                       wrist_name(pt.branch.wrist));
     const Eigen::VectorXd q = io::to_robot_units(r, pt.q);
     for (Eigen::Index i = 0; i < q.size(); ++i) s += fmt::format(",{:.12g}", q[i]);
     s += "\n";
@@ -59,6 +66,14 @@ nlohmann::ordered_json json(const Robot& r, const PathResult& p, std::size_t way
                       {"max_step_joint", pt.max_step_joint + 1},
                       {"subdivisions", pt.subdivisions},
                       {"q", to_json(io::to_robot_units(r, pt.q))}});
+    if (labelled(r)) {
+      auto name = [](int sign, const char* label) {
+        return sign == 0 ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(label);
+      };
+      points.back()["branch"] = {{"shoulder", name(pt.branch.shoulder, shoulder_name(pt.branch.shoulder))},
+                                 {"elbow", name(pt.branch.elbow, elbow_name(pt.branch.elbow))},
+                                 {"wrist", name(pt.branch.wrist, wrist_name(pt.branch.wrist))}};
+    }
   }
   nlohmann::ordered_json doc = {{"robot", r.name()},
                                 {"units", units_json(r)},
@@ -71,6 +86,7 @@ nlohmann::ordered_json json(const Robot& r, const PathResult& p, std::size_t way
     doc["joint"] = p.joint >= 0 ? nlohmann::ordered_json(p.joint + 1) : nlohmann::ordered_json(nullptr);
     doc["message"] = p.message;
   }
+  if (labelled(r)) doc["branch_changes"] = p.branch_changes;
   doc["iterations"] = p.iterations;
   doc["time_us"] = p.time_us;
   doc["points"] = points;
@@ -98,6 +114,8 @@ int run(const PathArgs& a) {
   if (a.tol > 0) o.position_tolerance = a.tol * u.length_to_si();
   if (a.angle_tol > 0) o.orientation_tolerance = a.angle_tol * u.angle_to_si();
   o.max_subdivision_depth = a.max_depth;
+  o.branch_labels = labelled(r);
+  o.keep_branch = a.keep_branch;
   o.secondary = a.secondary == "mid-limits"       ? SecondaryGoal::mid_limits
                 : a.secondary == "manipulability" ? SecondaryGoal::manipulability
                                                   : SecondaryGoal::near_start;
@@ -144,6 +162,9 @@ void add_path(CLI::App& app, Outcome& out) {
   cmd->add_option("--tol", a->tol, "Position tolerance in the robot's length unit (default 1e-6 m)");
   cmd->add_option("--angle-tol", a->angle_tol, "Orientation tolerance in the robot's angle unit (default 1e-6 rad)");
   cmd->add_option("--out", a->out, "Write the rows here (atomically) instead of stdout");
+  cmd->add_flag("--keep-branch", a->keep_branch,
+                "Non-redundant arms with a closed form: stop where the branch (shoulder, elbow, wrist) changes, "
+                "which a continuous path does only through a singularity");
   cmd->add_flag("--json", a->json, "Print JSON");
   cmd->callback([a, &out] {
     if (a->line.empty() && a->waypoints.empty())

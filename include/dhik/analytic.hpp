@@ -165,6 +165,17 @@ void solve_all(const Robot& robot, const IkRequest& request, IkWorkspace& ws, Ik
 /// Convenience: makes the workspace and the set (allocates).
 IkSolutions solve_all(const Robot& robot, const IkRequest& request, const SolveAllOptions& options = {});
 
+/// The branch labels of the configuration q: those of the closed-form solution of q's own pose that
+/// is q itself (one solve_all, without the 2-pi copies, into `scratch`). Branch{} (all 0) where the
+/// robot has no closed form, where q is singular (the branches meet there) or where no solution
+/// matches q within 1e-6. Throws dhik::Error when q has the wrong length; allocates nothing once
+/// `ws` and `scratch` have been used.
+Branch branch_of(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, IkWorkspace& ws, IkSolutions& scratch);
+/// Convenience: makes the workspace and the set (allocates).
+Branch branch_of(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q);
+/// "right/up/noflip": the three labels, "-" for a 0.
+std::string to_string(const Branch& branch);
+
 struct AutoOptions {
   LmOptions lm;  ///< the fallback's options
   /// spherical_shoulder_wrist arms: as SolveAllOptions.

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "dhik/analytic.hpp"
 #include "dhik/ik.hpp"
 
 namespace dhik {
@@ -35,6 +36,12 @@ struct PathOptions {
   /// The null-space shift is this fraction of the goal's gradient (mid_limits: of the distance to the
   /// middle of the limits), capped at half the previous step.
   double secondary_gain = 0.5;
+  /// Non-redundant arms with a closed form (analytic.hpp): label every point with its branch
+  /// (PathPoint::branch, by branch_of: about one solve_all per waypoint) and count the changes.
+  bool branch_labels = false;
+  /// Implies branch_labels: a change of branch between two waypoints (which a continuous path makes
+  /// only through a singularity, where the branches meet) stops the path there, as a singularity.
+  bool keep_branch = false;
 };
 
 enum class PathStatus {
@@ -63,6 +70,7 @@ struct PathPoint {
   double max_step = 0.0;
   int max_step_joint = -1;
   int subdivisions = 0;  ///< intermediate poses solved between the previous point and this one
+  Branch branch;         ///< with PathOptions::branch_labels: q's branch (0s: none, or q singular)
 };
 
 struct PathResult {
@@ -73,6 +81,9 @@ struct PathResult {
   PathIssue issue = PathIssue::none;
   int joint = -1;  ///< the joint (0-based) the issue is about, where there is one
   std::string message;
+  /// With branch labels: how many times a label changed between labelled points (a singular point
+  /// in between, labelled 0, does not hide a change across it).
+  int branch_changes = 0;
   int iterations = 0;  ///< LM iterations over the whole path
   double time_us = 0.0;
 

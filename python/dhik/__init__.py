@@ -8,8 +8,9 @@ leading dimension.
     pose = robot.fk([0, -1.57, 0, -1.57, 0, 0])
     result = robot.ik(pose)                   # result.q, result.status, result.ok, ...
     batch = robot.ik_batch(poses)             # (N, 4, 4) or (N, 7): numpy arrays, the GIL released
+    every = robot.ik_all(pose)                # every solution: every.q (k, n), every.branch, ...
 
-See help(dhik.Robot.ik) and help(dhik.Robot.ik_batch).
+See help(dhik.Robot.ik), help(dhik.Robot.ik_batch) and help(dhik.Robot.ik_all).
 """
 
 from ._dhik import (
@@ -18,6 +19,7 @@ from ._dhik import (
     BatchResult,
     Error,
     IkResult,
+    IkSolutions,
     Robot,
     __version__,
     batch_random_seed,
@@ -30,6 +32,7 @@ __all__ = [
     "BatchResult",
     "Error",
     "IkResult",
+    "IkSolutions",
     "Robot",
     "__version__",
     "batch_random_seed",

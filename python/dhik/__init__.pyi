@@ -15,7 +15,9 @@ INPUT_ERROR_NAMES: Tuple[str, ...]
 
 ArrayLike = npt.ArrayLike
 FloatArray = npt.NDArray[np.float64]
-SolverName = Literal["lm", "jacobian", "parallel"]
+SolverName = Literal["lm", "auto", "jacobian", "parallel"]
+KinematicClass = Literal["general", "spherical_wrist", "three_parallel", "planar", "scara", "spherical_shoulder_wrist"]
+Status = Literal["converged", "iteration_limit", "time_limit", "unreachable", "non_finite", "invalid_input"]
 #: A (4, 4) pose, or (position (3,), quaternion (w, x, y, z) (4,)).
 Target = Union[ArrayLike, Tuple[ArrayLike, ArrayLike]]
 
@@ -47,9 +49,7 @@ class IkResult:
     @property
     def q(self) -> FloatArray: ...
     @property
-    def status(
-        self,
-    ) -> Literal["converged", "iteration_limit", "time_limit", "unreachable", "non_finite", "invalid_input"]: ...
+    def status(self) -> Status: ...
     @property
     def status_code(self) -> int: ...
     @property
@@ -89,6 +89,49 @@ class BatchResult:
     input_error: npt.NDArray[np.uint8]
     def __len__(self) -> int: ...
 
+class IkSolutions:
+    """The result of Robot.ik_all: every solution of one target, one entry (row) per solution, those
+    within the limits first, each group sorted by distance from the start."""
+
+    q: FloatArray
+    within_limits: npt.NDArray[np.bool_]
+    position_error: FloatArray
+    orientation_error: FloatArray
+    distance: FloatArray
+    singular: npt.NDArray[np.bool_]
+    branch: npt.NDArray[np.int8]
+    """(k, 3): shoulder, elbow, wrist signs (+1, -1; 0 = no such branch)."""
+    family: npt.NDArray[np.int32]
+    free_joints: npt.NDArray[np.uint32]
+    @property
+    def status(self) -> Status: ...
+    @property
+    def ok(self) -> bool: ...
+    @property
+    def input_error(self) -> str: ...
+    @property
+    def message(self) -> str: ...
+    @property
+    def method(self) -> Literal["closed_form", "numerical"]: ...
+    @property
+    def kinematic_class(self) -> KinematicClass: ...
+    @property
+    def complete(self) -> bool: ...
+    @property
+    def truncated(self) -> bool: ...
+    @property
+    def distinct(self) -> int: ...
+    @property
+    def iterations(self) -> int: ...
+    @property
+    def attempts(self) -> int: ...
+    @property
+    def time_us(self) -> float: ...
+    def nearest(self) -> int | None:
+        """The index of the solution nearest the start within the limits, or None."""
+    def __len__(self) -> int: ...
+    def __bool__(self) -> bool: ...
+
 class Robot:
     """A serial robot from its Denavit-Hartenberg table: immutable, SI units inside."""
 
@@ -124,6 +167,8 @@ class Robot:
     def units(self) -> dict[str, str]: ...
     @property
     def reach_bound(self) -> float: ...
+    @property
+    def kinematic_class(self) -> KinematicClass: ...
     @property
     def fingerprint(self) -> int: ...
     def dh_table(self) -> FloatArray:
@@ -170,3 +215,19 @@ class Robot:
         **solver_options: object,
     ) -> BatchResult:
         """Many targets, (N, 4, 4) or (N, 7) (x y z qw qx qy qz), on several threads, the GIL released."""
+    def ik_all(
+        self,
+        target: Target,
+        q0: ArrayLike | None = None,
+        *,
+        tol: float = 1e-6,
+        angle_tol: float = 1e-6,
+        copies: bool = True,
+        hold_joint: Literal[1, 2, 3] | None = None,
+        hold_value: float | None = None,
+        max_attempts: int = 50,
+        budget_ms: float | None = None,
+        max_iterations: int | None = None,
+        seed: int = 0,
+    ) -> IkSolutions:
+        """Every solution of one pose (closed form where the kinematic class has one); help(dhik.Robot.ik_all)."""

@@ -43,9 +43,16 @@ struct Cached {
   }
 };
 
-/// dhik.Robot: an immutable model, plus a workspace for single solves and a batch runner, each
-/// used by one call at a time (a second concurrent call, from another Python thread while the GIL
-/// is released, makes its own). The robot itself is shared read-only.
+/// What Robot.ik_all solves into: a workspace and a solution set of fixed capacity, reused.
+struct AllSolve {
+  explicit AllSolve(const Robot& robot) : ws(robot) {}
+  IkWorkspace ws;
+  IkSolutions solutions;
+};
+
+/// dhik.Robot: an immutable model, plus a workspace for single solves, one for every-solution solves
+/// and a batch runner, each used by one call at a time (a second concurrent call, from another
+/// Python thread while the GIL is released, makes its own). The robot itself is shared read-only.
 struct PyRobot {
   explicit PyRobot(Robot r) : robot(std::move(r)) {}
   PyRobot(const PyRobot&) = delete;
@@ -54,6 +61,8 @@ struct PyRobot {
   const Robot robot;
   std::mutex single_mutex;
   Cached<IkWorkspace> single;
+  std::mutex all_mutex;
+  Cached<AllSolve> all;
   std::mutex batch_mutex;
   Cached<BatchSolver> batch;
 };
@@ -95,7 +104,8 @@ using RobotClass = py::class_<PyRobot>;
 
 /// robot.cpp: Robot (loading, the model, FK, Jacobians, pickling) and robots().
 RobotClass bind_robot(py::module_& m);
-/// solve.cpp: Robot.ik, Robot.ik_batch, IkResult, BatchResult, STATUS_NAMES, batch_random_seed().
+/// solve.cpp: Robot.ik, Robot.ik_batch, Robot.ik_all, IkResult, BatchResult, IkSolutions, STATUS_NAMES,
+/// batch_random_seed().
 void bind_solve(py::module_& m, RobotClass& robot);
 /// bench_helpers.cpp: C++ timings on the same inputs, for bench/python/bench_python.py.
 void bind_bench(py::module_& bench);

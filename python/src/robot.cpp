@@ -259,6 +259,13 @@ Raises dhik.Error (a ValueError) naming the line, field and value of the first p
           "reach_bound", [](const PyRobot& self) { return self.robot.reach_bound(); },
           "An upper bound on the reach, m: the sum of |a| + |d| over the chain plus the base and tool offsets.")
       .def_property_readonly(
+          "kinematic_class", [](const PyRobot& self) { return std::string(to_string(self.robot.kinematic_class())); },
+          "The closed-form class recognised from the D-H table when the robot was built: 'spherical_wrist' (6 "
+          "joints, axes 4-6 meeting in a point), 'three_parallel' (6 revolute joints, axes 2-4 parallel: the UR "
+          "family), 'planar', 'scara', 'spherical_shoulder_wrist' (7 joints, axes 1-3 and 5-7 meeting in points: "
+          "closed form with joint 1, 2 or 3 held), or 'general' (none: solved numerically). ik_all and "
+          "solver='auto' use the closed form where there is one.")
+      .def_property_readonly(
           "fingerprint", [](const PyRobot& self) { return self.robot.fingerprint(); },
           "A hash of everything the kinematics depend on: equal for two loads of the same robot.")
       .def(

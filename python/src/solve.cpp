@@ -20,22 +20,42 @@ namespace {
 // ---------------------------------------------------------------------------------------------
 // Solver choice and options: the CLI's --solver and its options, checked here (the solvers trust them).
 
-enum class Kind { lm, jacobian, parallel };
+enum class Kind { lm, automatic, jacobian, parallel };
 
 struct SolverSpec {
   Kind kind = Kind::lm;
-  LmOptions lm;
+  LmOptions lm;              ///< lm's, and auto's fallback
   ParallelOptions parallel;  ///< .paper is Algorithm 1's options too
+  int locked_joint = 2;      ///< auto on a spherical_shoulder_wrist arm: AutoOptions' (0-based)
+  double locked_value = std::numeric_limits<double>::quiet_NaN();
 };
 
-const char* kind_name(Kind k) { return k == Kind::lm ? "lm" : k == Kind::jacobian ? "jacobian" : "parallel"; }
+const char* kind_name(Kind k) {
+  switch (k) {
+    case Kind::automatic:
+      return "auto";
+    case Kind::jacobian:
+      return "jacobian";
+    case Kind::parallel:
+      return "parallel";
+    case Kind::lm:
+      break;
+  }
+  return "lm";
+}
+
+constexpr const char* kSolverNames = "'lm', 'auto', 'jacobian' or 'parallel'";
 
 Kind parse_kind(std::string_view name) {
   if (name == "lm") return Kind::lm;
+  if (name == "auto") return Kind::automatic;
   if (name == "jacobian") return Kind::jacobian;
   if (name == "parallel") return Kind::parallel;
-  throw py::value_error(fmt::format("solver must be 'lm', 'jacobian' or 'parallel', got '{}'", name));
+  throw py::value_error(fmt::format("solver must be {}, got '{}'", kSolverNames, name));
 }
+
+/// The paper's methods (their own budgets and start); lm and auto are the library's.
+bool is_paper(Kind k) { return k == Kind::jacobian || k == Kind::parallel; }
 
 /// A Python number as a double; TypeError naming the argument otherwise (str is no number here).
 double number_arg(const py::handle& v, const char* name) {
@@ -86,6 +106,7 @@ constexpr const char* kLmOptions =
 constexpr const char* kPaperOptions =
     "attenuation, paper_tol, fd_step, alpha_min, decay, stall_iterations, respect_limits";
 constexpr const char* kParallelOptions = "candidates, sigma, threads, keep_unperturbed";
+constexpr const char* kAutoOptions = "hold_joint, hold_value";
 
 bool set_lm_option(LmOptions& o, std::string_view k, const py::handle& v) {
   if (k == "threads")
@@ -114,6 +135,27 @@ bool set_lm_option(LmOptions& o, std::string_view k, const py::handle& v) {
     o.damping_bias = real_option(v, "damping_bias", 0, 1e12);
   else
     return false;
+  return true;
+}
+
+/// The held joint of a 7-DoF arm with a spherical shoulder and wrist: 1-based (1, 2 or 3) in Python,
+/// 0-based in the library.
+int hold_joint_arg(const py::handle& v) { return int_option(v, "hold_joint", 1, 3) - 1; }
+
+/// The held joint's value (rad): a finite number.
+double hold_value_arg(const py::handle& v) {
+  const double x = number_arg(v, "hold_value");
+  if (!std::isfinite(x)) throw py::value_error(fmt::format("hold_value must be finite, got {:g}", x));
+  return x;
+}
+
+bool set_auto_option(SolverSpec& spec, std::string_view k, const py::handle& v) {
+  if (k == "hold_joint")
+    spec.locked_joint = hold_joint_arg(v);
+  else if (k == "hold_value")
+    spec.locked_value = hold_value_arg(v);
+  else
+    return set_lm_option(spec.lm, k, v);
   return true;
 }
 
@@ -168,14 +210,29 @@ SolverSpec parse_solver(std::string_view name, const py::handle& options, const 
   if (!options) return spec;
   for (const auto& [key, value] : py::reinterpret_borrow<py::dict>(options)) {
     const auto k = key.cast<std::string>();
-    const bool known = spec.kind == Kind::lm         ? set_lm_option(spec.lm, k, value)
-                       : spec.kind == Kind::jacobian ? set_paper_option(spec.parallel.paper, k, value)
-                                                     : set_parallel_option(spec.parallel, k, value);
-    if (!known)
-      throw py::type_error(
-          fmt::format("{}() got an unexpected keyword argument '{}' (solver '{}' takes: {}{}{})", function, k,
-                      kind_name(spec.kind), spec.kind == Kind::lm ? kLmOptions : kPaperOptions,
-                      spec.kind == Kind::parallel ? ", " : "", spec.kind == Kind::parallel ? kParallelOptions : ""));
+    bool known = false;
+    switch (spec.kind) {
+      case Kind::lm:
+        known = set_lm_option(spec.lm, k, value);
+        break;
+      case Kind::automatic:
+        known = set_auto_option(spec, k, value);
+        break;
+      case Kind::jacobian:
+        known = set_paper_option(spec.parallel.paper, k, value);
+        break;
+      case Kind::parallel:
+        known = set_parallel_option(spec.parallel, k, value);
+        break;
+    }
+    if (!known) {
+      const char* extra = spec.kind == Kind::parallel    ? kParallelOptions
+                          : spec.kind == Kind::automatic ? kAutoOptions
+                                                         : "";
+      throw py::type_error(fmt::format("{}() got an unexpected keyword argument '{}' (solver '{}' takes: {}{}{})",
+                                       function, k, kind_name(spec.kind),
+                                       is_paper(spec.kind) ? kPaperOptions : kLmOptions, *extra ? ", " : "", extra));
+    }
   }
   return spec;
 }
@@ -188,6 +245,8 @@ decltype(auto) with_solver(const SolverSpec& spec, F&& f) {
       return f(JacobianSolver(spec.parallel.paper));
     case Kind::parallel:
       return f(ParallelSolver(spec.parallel));
+    case Kind::automatic:
+      return f(AutoSolver(AutoOptions{spec.lm, spec.locked_joint, spec.locked_value}));
     case Kind::lm:
       break;
   }
@@ -209,8 +268,8 @@ IkRequest base_request(const Common& c, Kind kind) {
   IkRequest req;
   req.position_tolerance = c.tol;
   req.orientation_tolerance = c.angle_tol;
-  const bool paper = kind != Kind::lm;
-  // As the CLI: 5 ms for lm, 2 s for the paper's methods; 0: no time limit.
+  const bool paper = is_paper(kind);
+  // As the CLI: 5 ms for lm and auto, 2 s for the paper's methods; 0: no time limit.
   req.time_budget_s = !given(c.budget_ms) ? (paper ? 2.0 : 5e-3) : number_arg(c.budget_ms, "budget_ms") * 1e-3;
   if (!given(c.max_iterations)) {
     req.max_iterations = paper ? 20000 : 100000;
@@ -270,15 +329,19 @@ void pose_from_matrix(Get get, Transform& t, TargetProblem& problem) {
   }
 }
 
+/// Why a target was no rigid transform.
+std::string problem_message(const TargetProblem& p) {
+  return p.quaternion ? fmt::format(
+                            "the target's quaternion (w, x, y, z) has norm {:.6g}; it must be within {:g} "
+                            "of 1",
+                            p.value, kQuaternionNormTolerance)
+                      : fmt::format("the target's bottom row is not 0 0 0 1 (off by {:.3g})", p.value);
+}
+
 /// After the solve: the reason for a target that was no rigid transform.
 void report_problem(const TargetProblem& p, IkResult& r) {
   if (!p.bad) return;
-  r.set_invalid(InputError::target_not_rotation,
-                p.quaternion
-                    ? fmt::format("the target's quaternion (w, x, y, z) has norm {:.6g}; it must be within {:g} "
-                                  "of 1",
-                                  p.value, kQuaternionNormTolerance)
-                    : fmt::format("the target's bottom row is not 0 0 0 1 (off by {:.3g})", p.value));
+  r.set_invalid(InputError::target_not_rotation, problem_message(p));
   r.position_error = r.orientation_error = NAN;
 }
 
@@ -534,7 +597,7 @@ PyObject* ik_fastcall(PyObject* self, PyObject* const* args, Py_ssize_t nargs, P
     a.common.weights = value[6];
     if (value[7]) a.common.seed = seed_arg(value[7], "seed");
     if (value[8]) {
-      if (!PyUnicode_Check(value[8])) throw py::type_error("solver must be a str: 'lm', 'jacobian' or 'parallel'");
+      if (!PyUnicode_Check(value[8])) throw py::type_error(fmt::format("solver must be a str: {}", kSolverNames));
       Py_ssize_t size = 0;
       const char* text = PyUnicode_AsUTF8AndSize(value[8], &size);
       if (!text) throw py::error_already_set();
@@ -627,6 +690,177 @@ BatchResult ik_batch(PyRobot& self, const py::object& targets_obj, const py::obj
 }
 
 // ---------------------------------------------------------------------------------------------
+// Every solution: Robot.ik_all and IkSolutions
+
+/// What ik_all returns: the set's scalars, and numpy arrays with one entry (row) per solution.
+struct PySolutions {
+  Array<double> q;  ///< (k, n)
+  Array<bool> within_limits;
+  Array<double> position_error, orientation_error, distance;
+  Array<bool> singular;
+  Array<std::int8_t> branch;  ///< (k, 3): shoulder, elbow, wrist
+  Array<std::int32_t> family;
+  Array<std::uint32_t> free_joints;
+  IkStatus status = IkStatus::invalid_input;
+  InputError input_error = InputError::none;
+  std::string message;
+  SolveMethod method = SolveMethod::numerical;
+  KinematicClass kinematic_class = KinematicClass::general;
+  bool complete = false, truncated = false;
+  int distinct = 0, iterations = 0, attempts = 0;
+  double time_us = 0;
+
+  PySolutions(py::ssize_t count, py::ssize_t dof)
+      : q({count, dof}),
+        within_limits(count),
+        position_error(count),
+        orientation_error(count),
+        distance(count),
+        singular(count),
+        branch({count, py::ssize_t{3}}),
+        family(count),
+        free_joints(count) {}
+
+  /// A copy of the library's set (with the GIL held).
+  PySolutions(const IkSolutions& s, py::ssize_t dof) : PySolutions(static_cast<py::ssize_t>(s.size()), dof) {
+    double* qo = q.mutable_data();
+    std::int8_t* bo = branch.mutable_data();
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      const IkSolution& x = s[i];
+      const auto row = static_cast<py::ssize_t>(i);
+      for (py::ssize_t j = 0; j < dof; ++j) qo[row * dof + j] = x.q[j];
+      within_limits.mutable_data()[i] = x.within_limits;
+      position_error.mutable_data()[i] = x.position_error;
+      orientation_error.mutable_data()[i] = x.orientation_error;
+      distance.mutable_data()[i] = x.distance;
+      singular.mutable_data()[i] = x.singular;
+      bo[3 * i] = x.branch.shoulder;
+      bo[3 * i + 1] = x.branch.elbow;
+      bo[3 * i + 2] = x.branch.wrist;
+      family.mutable_data()[i] = x.family;
+      free_joints.mutable_data()[i] = x.free_joints;
+    }
+    status = s.status;
+    input_error = s.input_error;
+    message = std::string(s.message());
+    method = s.method;
+    kinematic_class = s.kinematic_class;
+    complete = s.complete;
+    truncated = s.truncated;
+    distinct = s.distinct;
+    iterations = s.iterations;
+    attempts = s.attempts;
+    time_us = s.time_us;
+  }
+
+  [[nodiscard]] py::ssize_t size() const { return within_limits.size(); }
+  [[nodiscard]] bool ok() const { return status == IkStatus::converged; }
+  /// The index of the solution nearest the start within the limits (the first: they come first), or None.
+  [[nodiscard]] py::object nearest() const {
+    return size() > 0 && within_limits.data()[0] ? py::object(py::int_(0)) : py::none();
+  }
+
+  [[nodiscard]] std::string repr() const {
+    py::ssize_t within = 0;
+    for (py::ssize_t i = 0; i < size(); ++i) within += within_limits.data()[i] ? 1 : 0;
+    std::string s = fmt::format(
+        "IkSolutions(status='{}', {} solutions ({} distinct, {} within the limits), method='{}', "
+        "kinematic_class='{}', complete={}, truncated={}, time_us={:.1f}",
+        to_string(status), size(), distinct, within, to_string(method), to_string(kinematic_class),
+        complete ? "True" : "False", truncated ? "True" : "False", time_us);
+    if (size() > 0) {
+      const py::ssize_t n = q.shape(1);
+      std::string first;
+      for (py::ssize_t j = 0; j < n; ++j) first += fmt::format("{}{:.6g}", j ? ", " : "", q.data()[j]);
+      s += fmt::format(", q[0]=[{}]", first);
+    }
+    if (status == IkStatus::invalid_input)
+      s += fmt::format(", input_error='{}', message={}", to_string(input_error),
+                       py::repr(py::str(message)).cast<std::string>());
+    return s + ")";
+  }
+
+  // Pickling, version 1 of the state.
+  [[nodiscard]] py::tuple state() const {
+    return py::make_tuple(1, q, within_limits, position_error, orientation_error, distance, singular, branch, family,
+                          free_joints,
+                          py::make_tuple(static_cast<int>(status), static_cast<int>(input_error), message,
+                                         static_cast<int>(method), static_cast<int>(kinematic_class), complete,
+                                         truncated, distinct, iterations, attempts, time_us));
+  }
+  static PySolutions from_state(const py::tuple& t) {
+    if (t.size() != 11 || t[0].cast<int>() != 1 || py::len(t[10]) != 11)
+      throw py::value_error("not the state of a pickled dhik.IkSolutions");
+    PySolutions s(0, 0);
+    s.q = t[1].cast<Array<double>>();
+    s.within_limits = t[2].cast<Array<bool>>();
+    s.position_error = t[3].cast<Array<double>>();
+    s.orientation_error = t[4].cast<Array<double>>();
+    s.distance = t[5].cast<Array<double>>();
+    s.singular = t[6].cast<Array<bool>>();
+    s.branch = t[7].cast<Array<std::int8_t>>();
+    s.family = t[8].cast<Array<std::int32_t>>();
+    s.free_joints = t[9].cast<Array<std::uint32_t>>();
+    const py::ssize_t k = s.within_limits.size();
+    if (s.q.ndim() != 2 || s.q.shape(0) != k || s.branch.ndim() != 2 || s.branch.shape(0) != k ||
+        s.branch.shape(1) != 3)
+      throw py::value_error("not the state of a pickled dhik.IkSolutions");
+    const auto v = t[10].cast<py::tuple>();
+    s.status = static_cast<IkStatus>(std::clamp(v[0].cast<int>(), 0, 5));
+    s.input_error = static_cast<InputError>(std::clamp(v[1].cast<int>(), 0, 9));
+    s.message = v[2].cast<std::string>();
+    s.method = v[3].cast<int>() == 0 ? SolveMethod::closed_form : SolveMethod::numerical;
+    s.kinematic_class = static_cast<KinematicClass>(std::clamp(v[4].cast<int>(), 0, 5));
+    s.complete = v[5].cast<bool>();
+    s.truncated = v[6].cast<bool>();
+    s.distinct = v[7].cast<int>();
+    s.iterations = v[8].cast<int>();
+    s.attempts = v[9].cast<int>();
+    s.time_us = v[10].cast<double>();
+    return s;
+  }
+};
+
+PySolutions ik_all(PyRobot& self, const py::object& target, const py::object& q0, double tol, double angle_tol,
+                   bool copies, const py::object& hold_joint, const py::object& hold_value,
+                   const py::object& max_attempts, const py::object& budget_ms, const py::object& max_iterations,
+                   const py::object& seed) {
+  const Robot& robot = self.robot;
+  const auto n = static_cast<py::ssize_t>(robot.dof());
+  SolveAllOptions options;
+  options.periodic_copies = copies;
+  options.max_attempts = int_option(max_attempts, "max_attempts", 1, 1000000);
+  if (given(hold_joint)) options.locked_joint = hold_joint_arg(hold_joint);
+  if (given(hold_value)) options.locked_value = hold_value_arg(hold_value);
+  IkRequest req = base_request({tol, angle_tol, budget_ms, max_iterations, {}, seed_arg(seed, "seed")}, Kind::lm);
+  TargetProblem problem;
+  req.target = single_target(target, problem);
+  if (given(q0)) {
+    const Doubles q(q0, "q0");
+    if (q.ndim() != 1 || q.shape(0) != n) q.shape_error(fmt::format("({},) for {}", n, robot.name()));
+    req.start.resize(n);
+    for (py::ssize_t j = 0; j < n; ++j) req.start[j] = q(j);
+  }
+  std::optional<PySolutions> out;
+  {
+    py::gil_scoped_release release;
+    std::unique_lock lock(self.all_mutex, std::try_to_lock);
+    std::optional<AllSolve> own;  // another thread is using the robot's
+    AllSolve& all =
+        lock.owns_lock() ? self.all.get(0, [&] { return std::make_unique<AllSolve>(robot); }) : own.emplace(robot);
+    solve_all(robot, req, all.ws, all.solutions, options);
+    py::gil_scoped_acquire gil;  // the copy into numpy arrays, while the set is still ours
+    out.emplace(all.solutions, n);
+  }
+  if (problem.bad) {
+    out->status = IkStatus::invalid_input;
+    out->input_error = InputError::target_not_rotation;
+    out->message = problem_message(problem);
+  }
+  return std::move(*out);
+}
+
+// ---------------------------------------------------------------------------------------------
 // Docstrings
 
 constexpr const char* kIkDoc =
@@ -638,22 +872,29 @@ Inverse kinematics: joint values that put the tool at `target`.
 target: a pose, (4, 4) base_T_tool (metres), or a pair (position (3,), quaternion (4,) as
     w, x, y, z). A quaternion within 1e-3 of unit norm is normalised; another one, a rotation
     that is not orthonormal or a bottom row other than 0 0 0 1 gives status 'invalid_input'.
-q0: the start, (n,) (rad, m). None: the middle of the limits (lm), q = 0 (the paper's methods).
+q0: the start, (n,) (rad, m). None: the middle of the limits (lm, auto), q = 0 (the paper's
+    methods).
 tol, angle_tol: the position (m) and orientation (rad) tolerances; both must be met.
-budget_ms: wall-clock budget; None: 5 ms for lm, 2000 ms for the paper's methods; 0: no time
-    limit (iterations only: the same result on every machine).
-max_iterations: over all attempts; None: 100000 (lm), 20000 (the paper's methods).
+budget_ms: wall-clock budget; None: 5 ms for lm and auto, 2000 ms for the paper's methods; 0: no
+    time limit (iterations only: the same result on every machine).
+max_iterations: over all attempts; None: 100000 (lm, auto), 20000 (the paper's methods).
 weights: (6,) weights of the error's vx vy vz wx wy wz; 0 masks a component
     (position only: [1, 1, 1, 0, 0, 0]).
 seed: the random seed of the restarts (and of the parallel method's noise): the same seed, the
     same result.
-solver: 'lm' (default: damped least squares with restarts), 'jacobian' (the paper's Algorithm 1)
-    or 'parallel' (Algorithm 2).
+solver: 'lm' (default: damped least squares with restarts), 'auto' (the closed form's solution
+    nearest q0 within the limits where the robot's kinematic_class has one and all six weights
+    are set, else lm: see Robot.ik_all), 'jacobian' (the paper's Algorithm 1) or 'parallel'
+    (Algorithm 2).
 record_trace: keep the error after every iteration in result.trace.
 **solver_options:
     lm: threads (racing restarts, default 1), race_after_us, deterministic, centring,
         max_iterations_per_attempt, stall_iterations, progress_ratio, damping_initial,
         damping_min, damping_decrease, damping_increase, damping_bias.
+    auto: lm's (for its fallback), and on a 7-DoF arm with a spherical shoulder and wrist
+        (kinematic_class 'spherical_shoulder_wrist') hold_joint (1, 2 or 3; default 3), the joint
+        the closed form holds fixed, and hold_value (rad; default: its value in q0, else the
+        middle of its limits).
     jacobian and parallel: attenuation ('constant', 'exponential', 'error_ratio'), paper_tol (the
         paper's eps_r on the pose vector in the robot's units; 0 = tol/angle_tol), fd_step,
         alpha_min, decay, stall_iterations, respect_limits.
@@ -687,6 +928,51 @@ orientation_error (rad), time_us (N,) float64, within_limits (N,) bool, input_er
 
 The requests are built in chunks, so a batch of millions holds no more than these arrays.
 Ctrl-C stops it between chunks (KeyboardInterrupt).)doc";
+
+constexpr const char* kIkAllDoc =
+    R"doc(Every solution for `target`: in closed form where the robot's kinematic_class has one, else
+the distinct solutions that seeded restarts of the lm solver find.
+
+target: as Robot.ik: a (4, 4) pose, or a pair (position (3,), quaternion (4,) as w, x, y, z).
+q0: the start, (n,): the solutions are sorted by their distance from it (and the numerical
+    method starts there). None: the middle of the limits.
+tol, angle_tol: the numerical method's tolerances (m, rad); the closed form verifies every
+    solution to 1e-10 m and 1e-10 rad regardless.
+copies: a revolute joint's 2-pi-shifted copies that fit inside its limits count as solutions
+    (UR arms with +-360 deg limits: 2^6 copies of each of 8). False: one copy of each, the one
+    nearest q0.
+hold_joint, hold_value: kinematic_class 'spherical_shoulder_wrist' (7 joints): the joint held
+    fixed (1, 2 or 3; None: 3) and its value (rad; None: its value in q0, else the middle of its
+    limits). The set is complete for that value.
+max_attempts: the numerical method's most lm attempts (within max_iterations and budget_ms).
+budget_ms, max_iterations, seed: the numerical method's, as Robot.ik (None: 5 ms, 100000).
+
+Returns an IkSolutions: numpy arrays with one entry per solution, the solutions within the limits
+first, each group sorted by distance from q0: q (k, n), within_limits, position_error (m),
+orientation_error (rad), distance, singular, branch (k, 3) int8 (shoulder, elbow, wrist signs,
+0 = none), family (k,) (which geometrically distinct solution; its 2-pi copies share it),
+free_joints; and status ('converged': some solution within the limits; 'unreachable': none, the
+closed form's set being complete; 'invalid_input' with input_error and message), ok, method
+('closed_form' or 'numerical'), kinematic_class, complete (the set is known to be every
+solution), truncated, distinct, iterations, attempts, time_us. nearest() is the index of the
+solution nearest q0 within the limits, or None.
+
+Never raises for the numbers in the request (NaN, inf, a non-rotation): status 'invalid_input'
+says why. Raises ValueError for a wrong shape or an out-of-range hold_joint or max_attempts. The
+GIL is released while it solves.)doc";
+
+constexpr const char* kIkSolutionsDoc = R"doc(The result of Robot.ik_all: every solution of one target. SI units.
+
+One entry (row) per solution, the solutions within the limits first, each group by distance from
+the start: q (k, n) float64; within_limits (k,) bool; position_error (m), orientation_error
+(rad), distance (|q - q0|) (k,) float64; singular (k,) bool; branch (k, 3) int8: the shoulder
+(+1 right, -1 left), elbow (+1 up, -1 down) and wrist (+1 no flip, -1 flip) signs, 0 where the
+class has no such branch (and for the numerical method); family (k,) int32: which geometrically
+distinct solution (0-based), shared by its 2-pi copies; free_joints (k,) uint32: bit i set where
+joint i (0-based) lies on a continuum of solutions (a singularity).
+
+len(s) is k; bool(s) is s.ok (some solution within the limits); s.nearest() the index of the solution nearest the start within the limits, or None;
+s.q[s.nearest()] is what Robot.ik(solver='auto') answers where the closed form applies.)doc";
 
 }  // namespace
 
@@ -802,6 +1088,73 @@ float64; within_limits (N,) bool; input_error (N,) uint8, names in dhik.INPUT_ER
            })
       .def(py::pickle([](const BatchResult& self) { return self.state(); }, &BatchResult::from_state));
 
+  py::class_<PySolutions>(m, "IkSolutions", kIkSolutionsDoc)
+      .def_readonly("q", &PySolutions::q, "(k, n) float64: the solutions (rad, m).")
+      .def_readonly("within_limits", &PySolutions::within_limits, "(k,) bool: every joint within its limits.")
+      .def_readonly("position_error", &PySolutions::position_error, "(k,) float64, m, of the full pose.")
+      .def_readonly("orientation_error", &PySolutions::orientation_error, "(k,) float64, rad, of the full pose.")
+      .def_readonly("distance", &PySolutions::distance,
+                    "(k,) float64: |q - q0| (Euclidean, SI), ascending within each group (within the limits, then "
+                    "outside).")
+      .def_readonly("singular", &PySolutions::singular,
+                    "(k,) bool: a singular configuration (stretched or folded elbow, wrist axes 4 and 6 in line, the "
+                    "wrist point on axis 1).")
+      .def_readonly("branch", &PySolutions::branch,
+                    "(k, 3) int8: shoulder (+1 right, -1 left), elbow (+1 up, -1 down), wrist (+1 no flip, -1 flip); "
+                    "0: the class has no such branch.")
+      .def_readonly("family", &PySolutions::family,
+                    "(k,) int32: which geometrically distinct solution this is (0-based); its 2-pi copies share it.")
+      .def_readonly("free_joints", &PySolutions::free_joints,
+                    "(k,) uint32: bit i set where joint i (0-based) lies on a continuum of solutions; q holds those "
+                    "joints at their start values.")
+      .def_property_readonly(
+          "status", [](const PySolutions& self) { return to_string(self.status); },
+          "'converged' (a solution within the limits), 'unreachable' (none), or, from the numerical method "
+          "when it found none, lm's status ('iteration_limit', 'time_limit', 'non_finite'); 'invalid_input' with "
+          "input_error and message.")
+      .def_property_readonly(
+          "ok", [](const PySolutions& self) { return self.ok(); }, "status == 'converged'.")
+      .def_property_readonly(
+          "input_error", [](const PySolutions& self) { return to_string(self.input_error); },
+          "With status 'invalid_input': which part of the request was wrong (dhik.INPUT_ERROR_NAMES); else 'none'.")
+      .def_property_readonly(
+          "message", [](const PySolutions& self) { return self.message; },
+          "With status 'invalid_input': what was wrong; else ''.")
+      .def_property_readonly(
+          "method", [](const PySolutions& self) { return to_string(self.method); },
+          "'closed_form' (the class's closed form: the set is complete) or 'numerical' (seeded lm restarts: the "
+          "set is what was found).")
+      .def_property_readonly(
+          "kinematic_class", [](const PySolutions& self) { return to_string(self.kinematic_class); },
+          "The robot's class, as Robot.kinematic_class.")
+      .def_property_readonly(
+          "complete", [](const PySolutions& self) { return self.complete; },
+          "The set is known to be every solution (the closed form, no candidate at the edge of the workspace left "
+          "unverified, nothing truncated). False for the numerical method.")
+      .def_property_readonly(
+          "truncated", [](const PySolutions& self) { return self.truncated; },
+          "The capacity (1024) was too small: the copies nearest the start were kept.")
+      .def_property_readonly(
+          "distinct", [](const PySolutions& self) { return self.distinct; },
+          "Geometrically distinct solutions, before 2-pi copies (at most 8 for the 6-DoF classes, except near a "
+          "singularity).")
+      .def_property_readonly(
+          "iterations", [](const PySolutions& self) { return self.iterations; },
+          "The numerical method: lm iterations over all attempts (0 for the closed form).")
+      .def_property_readonly(
+          "attempts", [](const PySolutions& self) { return self.attempts; },
+          "The numerical method: attempts (starts) run (0 for the closed form).")
+      .def_property_readonly(
+          "time_us", [](const PySolutions& self) { return self.time_us; },
+          "Wall time of the solve inside dhik, microseconds.")
+      .def("nearest", &PySolutions::nearest,
+           "The index of the solution nearest the start within the limits (0: they come first), or None when no "
+           "solution is within the limits.")
+      .def("__len__", &PySolutions::size)
+      .def("__bool__", &PySolutions::ok)
+      .def("__repr__", &PySolutions::repr)
+      .def(py::pickle([](const PySolutions& self) { return self.state(); }, &PySolutions::from_state));
+
   for (std::size_t i = 0; i < kIkNames.size(); ++i) ik_names[i] = PyUnicode_InternFromString(kIkNames[i]);
   static PyMethodDef ik_method = {"ik", reinterpret_cast<PyCFunction>(reinterpret_cast<void (*)()>(&ik_fastcall)),
                                   METH_FASTCALL | METH_KEYWORDS, kIkDoc};
@@ -811,6 +1164,10 @@ float64; within_limits (N,) bool; input_error (N,) uint8, names in dhik.INPUT_ER
             py::arg("threads") = 0, py::arg("seed") = 0, py::arg("first_index") = 0, py::arg("tol") = 1e-6,
             py::arg("angle_tol") = 1e-6, py::arg("budget_ms") = py::none(), py::arg("max_iterations") = py::none(),
             py::arg("weights") = py::none(), py::arg("solver") = "lm", kIkBatchDoc);
+  robot.def("ik_all", &ik_all, py::arg("target"), py::arg("q0") = py::none(), py::kw_only(), py::arg("tol") = 1e-6,
+            py::arg("angle_tol") = 1e-6, py::arg("copies") = true, py::arg("hold_joint") = py::none(),
+            py::arg("hold_value") = py::none(), py::arg("max_attempts") = 50, py::arg("budget_ms") = py::none(),
+            py::arg("max_iterations") = py::none(), py::arg("seed") = 0, kIkAllDoc);
 }
 
 }  // namespace dhik::python

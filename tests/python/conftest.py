@@ -3,6 +3,10 @@ transforms, not the binding's chain code), random configurations drawn with nump
 
 import os
 
+import signal
+import threading
+import time
+
 import numpy as np
 import pytest
 
@@ -75,3 +79,34 @@ def pose_error(target, reached):
 @pytest.fixture(params=BUILTINS)
 def robot(request):
     return dhik.Robot.load(request.param)
+
+
+def run_in_threads(functions):
+    """Runs each function on a thread of its own, all at once, and waits for them."""
+    threads = [threading.Thread(target=f) for f in functions]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+
+
+def expect_forked_child_passes(child, what, timeout_s=60):
+    """Forks; the child runs child() (True: it passed) and exits; the parent waits, and fails the test
+    when the child fails or hangs (a lock or a thread the fork did not bring along)."""
+    pid = os.fork()
+    if pid == 0:
+        code = 1
+        try:
+            code = 0 if child() else 1
+        finally:
+            os._exit(code)
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        done, status = os.waitpid(pid, os.WNOHANG)
+        if done:
+            assert os.waitstatus_to_exitcode(status) == 0, f"the forked child failed in {what}"
+            return
+        time.sleep(0.01)
+    os.kill(pid, signal.SIGKILL)
+    os.waitpid(pid, 0)
+    raise AssertionError(f"the forked child hung in {what}")

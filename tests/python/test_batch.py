@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import dhik
-from conftest import cases, random_q
+from conftest import cases, expect_forked_child_passes, random_q, run_in_threads
 from test_ik import EXACT, quaternion_wxyz
 
 FIELDS = ["q", "status", "ok", "iterations", "attempts", "position_error", "orientation_error", "within_limits",
@@ -187,11 +187,7 @@ def test_concurrent_callers_on_one_robot_get_their_own_buffers():
                 if not np.array_equal(robot.ik(t, **EXACT).q, q):
                     failures.append("single")
 
-    threads = [threading.Thread(target=f) for f in (batches, batches, singles, singles)]
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join()
+    run_in_threads([batches, batches, singles, singles])
     assert failures == []
 
 
@@ -201,25 +197,13 @@ def test_a_forked_child_makes_its_own_threads():
     targets = targets_for(robot, 64)
     expected = robot.ik_batch(targets, threads=2, **EXACT)  # the parent's batch threads exist now
     robot.ik(targets[0], threads=2, race_after_us=0, **EXACT)  # and its racing helpers
-    pid = os.fork()
-    if pid == 0:  # the child: the parent's threads are not here
-        code = 1
-        try:
-            r = robot.ik_batch(targets, threads=2, **EXACT)
-            single = robot.ik(targets[0], threads=2, race_after_us=0, **EXACT)
-            code = 0 if np.array_equal(r.q, expected.q) and single.ok else 1
-        finally:
-            os._exit(code)
-    deadline = time.monotonic() + 60
-    while time.monotonic() < deadline:
-        done, status = os.waitpid(pid, os.WNOHANG)
-        if done:
-            assert os.waitstatus_to_exitcode(status) == 0
-            return
-        time.sleep(0.01)
-    os.kill(pid, signal.SIGKILL)
-    os.waitpid(pid, 0)
-    pytest.fail("the forked child hung in ik_batch")
+
+    def child():  # the parent's threads are not here
+        r = robot.ik_batch(targets, threads=2, **EXACT)
+        single = robot.ik(targets[0], threads=2, race_after_us=0, **EXACT)
+        return np.array_equal(r.q, expected.q) and single.ok
+
+    expect_forked_child_passes(child, "ik_batch")
 
 
 def test_a_signal_stops_a_batch_between_chunks():

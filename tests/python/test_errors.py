@@ -110,7 +110,7 @@ def test_wrong_ik_arguments():
         ROBOT.ik(T, tolerance=1e-3)
     with pytest.raises(TypeError, match="unexpected keyword argument 'candidates'.*solver 'lm' takes"):
         ROBOT.ik(T, candidates=4)
-    with pytest.raises(ValueError, match="solver must be 'lm', 'jacobian' or 'parallel', got 'ikfast'"):
+    with pytest.raises(ValueError, match="solver must be 'lm', 'auto', 'jacobian' or 'parallel', got 'ikfast'"):
         ROBOT.ik(T, solver="ikfast")
     with pytest.raises(TypeError, match="solver must be a str"):
         ROBOT.ik(T, solver=1)
@@ -228,6 +228,10 @@ def test_garbage_anywhere_raises_a_python_error_or_answers():
         lambda g: ROBOT.ik(T, g),
         lambda g: ROBOT.ik_batch(g),
         lambda g: ROBOT.ik_batch(np.tile(T, (2, 1, 1)), g),
+        lambda g: ROBOT.ik_all(g),
+        lambda g: ROBOT.ik_all(T, g),
+        lambda g: ROBOT.ik(T, solver="auto", hold_joint=g),
+        lambda g: ROBOT.ik(T, solver="auto", hold_value=g),
         lambda g: ROBOT.random_configurations(g),
         lambda g: ROBOT.fk(np.zeros(6), out=g),
         lambda g: dhik.Robot.load(g),
@@ -250,3 +254,10 @@ def test_garbage_anywhere_raises_a_python_error_or_answers():
                 except ALLOWED:
                     continue
                 assert r is not None
+        for k in ["tol", "angle_tol", "copies", "hold_joint", "hold_value", "max_attempts", "budget_ms",
+                  "max_iterations", "seed"]:
+            try:
+                r = ROBOT.ik_all(T, **{k: g})
+            except ALLOWED:
+                continue
+            assert r is not None

@@ -33,7 +33,7 @@ def test_every_public_name_is_in_the_stubs_and_back():
         assert hasattr(dhik, name), name
 
 
-@pytest.mark.parametrize("cls", ["Robot", "IkResult", "BatchResult"])
+@pytest.mark.parametrize("cls", ["Robot", "IkResult", "BatchResult", "IkSolutions"])
 def test_the_stubbed_members_exist(cls):
     node = next(n for n in stub().body if isinstance(n, ast.ClassDef) and n.name == cls)
     members = {n.name for n in node.body if isinstance(n, ast.FunctionDef)}
@@ -51,6 +51,19 @@ def test_ik_signature_matches_its_stub():
         assert stubbed + [node.args.kwarg.arg] == actual
 
 
+def test_ik_all_signature_matches_its_stub():
+    robot = next(n for n in stub().body if isinstance(n, ast.ClassDef) and n.name == "Robot")
+    node = next(n for n in robot.body if isinstance(n, ast.FunctionDef) and n.name == "ik_all")
+    stubbed = [a.arg for a in node.args.args[1:]] + ["*"] + [a.arg for a in node.args.kwonlyargs]
+    stubbed_defaults = [ast.literal_eval(d) for d in node.args.defaults + node.args.kw_defaults]
+    # pybind11 writes the signature as the docstring's first line
+    first = dhik.Robot.ik_all.__doc__.splitlines()[0]
+    params = [p.strip() for p in first[first.index("(") + 1:first.rindex(") ->")].split(",")][1:]  # less self
+    assert [p.split(":")[0] for p in params] == stubbed, params
+    defaults = [p.split(" = ")[1] for p in params if " = " in p]
+    assert [repr(d) for d in stubbed_defaults] == defaults
+
+
 def test_help_says_what_the_options_are():
     doc = dhik.Robot.ik.__doc__
     for word in ("target", "q0", "tol", "budget_ms", "weights", "seed", "solver", "'jacobian'", "candidates",
@@ -58,4 +71,12 @@ def test_help_says_what_the_options_are():
         assert word in doc, word
     for word in ("first_index", "batch_random_seed", "STATUS_NAMES", "(N, 7)"):
         assert word in dhik.Robot.ik_batch.__doc__, word
+    for word in ("'auto'", "hold_joint", "hold_value", "kinematic_class"):
+        assert word in doc, word
+    for word in ("q0", "copies", "hold_joint", "hold_value", "max_attempts", "closed_form", "numerical", "complete",
+                 "branch", "nearest()", "invalid_input", "ValueError", "GIL"):
+        assert word in dhik.Robot.ik_all.__doc__, word
+    for word in ("shoulder", "elbow", "wrist", "family", "nearest()"):
+        assert word in dhik.IkSolutions.__doc__, word
+    assert "three_parallel" in dhik.Robot.kinematic_class.__doc__
     assert "continuous" in dhik.Robot.lower.__doc__
