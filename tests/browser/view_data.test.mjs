@@ -1,5 +1,5 @@
 // `dhik view`'s data in headless Chromium: configurations to switch between (--configurations, the
-// --pose solution; --all will fill the same list), a path animated with a time slider (--path), a
+// --pose solution, then --all's every solution), a path animated with a time slider (--path), a
 // target, and names that would break the page if they were not escaped.
 import assert from 'node:assert/strict';
 import { readFileSync, writeFileSync } from 'node:fs';
@@ -93,20 +93,19 @@ test('a robot named "</script>..." is shown by name and runs no script of its ow
   await page.close();
 });
 
-test('--all: as many configurations as dhik ik --all returns solutions', { timeout: 60000 }, async (t) => {
-  // Waits for solve_all: until `dhik view --all` is available this test is skipped, then it runs.
+test('--all: as many configurations as dhik ik --all returns solutions, at the same q', { timeout: 60000 }, async () => {
   const pose = ['450', '200', '200', '0', '60', '-30'];
-  let file;
-  try {
-    file = writeView('all', 'puma560', '--pose', ...pose, '--all');
-  } catch (e) {
-    if (String(e.stderr).includes('not available yet')) return t.skip('--all waits for solve_all');
-    throw e;
-  }
-  const solutions = JSON.parse(run('ik', 'puma560', '--pose', ...pose, '--all', '--json')).solutions;
+  const file = writeView('all', 'puma560', '--pose', ...pose, '--all');
+  const all = JSON.parse(run('ik', 'puma560', '--pose', ...pose, '--all', '--json'));
+  assert.equal(all.count, 8, 'a generic target of a spherical-wrist arm');
   const { page, errors } = await open(browser.context, file);
   assert.deepEqual(errors, []);
   const shown = await page.evaluate(() => window.dhikView.configurations());
-  assert.equal(shown.length, 1 + solutions.length, "the default solver's solution, then every one of --all");
+  assert.equal(shown.length, 1 + all.solutions.length, "the default solver's solution, then every one of --all");
+  all.solutions.forEach((s, k) => {
+    const c = shown[k + 1];
+    assert.match(c.label, new RegExp(`^solution ${k + 1} of 8, shoulder (left|right), elbow (up|down), wrist (flip|noflip)`));
+    s.q.forEach((v, i) => assert.ok(Math.abs(c.q[i] - v) < 1e-9, `solution ${k + 1}, q${i + 1}: ${c.q[i]} vs ${v}`));
+  });
   await page.close();
 });
