@@ -9,8 +9,9 @@ leading dimension.
     result = robot.ik(pose)                   # result.q, result.status, result.ok, ...
     batch = robot.ik_batch(poses)             # (N, 4, 4) or (N, 7): numpy arrays, the GIL released
     every = robot.ik_all(pose)                # every solution: every.q (k, n), every.branch, ...
+    path = robot.path(robot.line(pose, other_pose, 100)[1:], result.q)  # path.ok, path.q (k, n), ...
 
-See help(dhik.Robot.ik), help(dhik.Robot.ik_batch) and help(dhik.Robot.ik_all).
+See help(dhik.Robot.ik), help(dhik.Robot.ik_batch), help(dhik.Robot.ik_all) and help(dhik.Robot.path).
 """
 
 from ._dhik import (
@@ -20,6 +21,7 @@ from ._dhik import (
     Error,
     IkResult,
     IkSolutions,
+    PathResult,
     Robot,
     __version__,
     batch_random_seed,
@@ -33,6 +35,7 @@ __all__ = [
     "Error",
     "IkResult",
     "IkSolutions",
+    "PathResult",
     "Robot",
     "__version__",
     "batch_random_seed",

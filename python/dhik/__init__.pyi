@@ -132,6 +132,47 @@ class IkSolutions:
     def __len__(self) -> int: ...
     def __bool__(self) -> bool: ...
 
+PathStatus = Literal["complete", "discontinuous", "invalid_input"]
+PathIssue = Literal["none", "unreachable", "joint_limit", "singularity", "other_branch"]
+SecondaryGoal = Literal["near_start", "mid_limits", "manipulability"]
+
+class PathResult:
+    """The result of Robot.path: one entry (row) per waypoint reached, in order; where it stopped and why."""
+
+    q: FloatArray
+    position_error: FloatArray
+    orientation_error: FloatArray
+    max_step: FloatArray
+    """(k,): the largest joint step from the previous point (rad or m)."""
+    max_step_joint: npt.NDArray[np.int32]
+    """(k,): max_step's joint (0-based), -1 none."""
+    subdivisions: npt.NDArray[np.int32]
+    branch: npt.NDArray[np.int8]
+    """(k, 3): with branch_labels, shoulder, elbow, wrist signs (+1, -1; 0 = none or singular)."""
+    point_status: npt.NDArray[np.uint8]
+    """(k,): indices into STATUS_NAMES."""
+    @property
+    def status(self) -> PathStatus: ...
+    @property
+    def ok(self) -> bool: ...
+    @property
+    def failed_index(self) -> int | None: ...
+    @property
+    def issue(self) -> PathIssue: ...
+    @property
+    def joint(self) -> int | None:
+        """The joint (0-based) the issue is about, or None."""
+    @property
+    def message(self) -> str: ...
+    @property
+    def branch_changes(self) -> int: ...
+    @property
+    def iterations(self) -> int: ...
+    @property
+    def time_us(self) -> float: ...
+    def __len__(self) -> int: ...
+    def __bool__(self) -> bool: ...
+
 class Robot:
     """A serial robot from its Denavit-Hartenberg table: immutable, SI units inside."""
 
@@ -231,3 +272,23 @@ class Robot:
         seed: int = 0,
     ) -> IkSolutions:
         """Every solution of one pose (closed form where the kinematic class has one); help(dhik.Robot.ik_all)."""
+    def path(
+        self,
+        poses: ArrayLike,
+        start: ArrayLike,
+        *,
+        max_joint_step: float | None = None,
+        max_prismatic_step: float | None = None,
+        max_depth: int = 8,
+        tol: float = 1e-6,
+        angle_tol: float = 1e-6,
+        weights: ArrayLike | None = None,
+        secondary: SecondaryGoal = "near_start",
+        branch_labels: bool = False,
+        keep_branch: bool = False,
+    ) -> PathResult:
+        """Follows (N, 4, 4) or (N, 7) poses continuously from start (n,), or says where and why it cannot."""
+    def line(self, start_pose: Target, end_pose: Target, steps: int) -> FloatArray:
+        """(steps + 1, 4, 4): the straight line between two poses, positions linear, orientations slerped."""
+    def branch_of(self, q: ArrayLike) -> Tuple[int, int, int]:
+        """(shoulder, elbow, wrist) of q: +1 / -1, 0 where there is none."""

@@ -104,8 +104,8 @@ using RobotClass = py::class_<PyRobot>;
 
 /// robot.cpp: Robot (loading, the model, FK, Jacobians, pickling) and robots().
 RobotClass bind_robot(py::module_& m);
-/// solve.cpp: Robot.ik, Robot.ik_batch, Robot.ik_all, IkResult, BatchResult, IkSolutions, STATUS_NAMES,
-/// batch_random_seed().
+/// solve.cpp: Robot.ik, Robot.ik_batch, Robot.ik_all, Robot.path, Robot.line, Robot.branch_of, IkResult,
+/// BatchResult, IkSolutions, PathResult, STATUS_NAMES, batch_random_seed().
 void bind_solve(py::module_& m, RobotClass& robot);
 /// bench_helpers.cpp: C++ timings on the same inputs, for bench/python/bench_python.py.
 void bind_bench(py::module_& bench);

@@ -1,5 +1,6 @@
-// Robot.ik and Robot.ik_batch: arguments checked and converted while holding the GIL, then the
-// solve runs without it; results as IkResult / BatchResult with numpy arrays.
+// Robot.ik, Robot.ik_batch, Robot.ik_all and Robot.path: arguments checked and converted while
+// holding the GIL, then the solve runs without it; results as IkResult / BatchResult / IkSolutions /
+// PathResult with numpy arrays. Also Robot.line and Robot.branch_of.
 #include <fmt/format.h>
 #include <pybind11/stl.h>
 
@@ -861,6 +862,238 @@ PySolutions ik_all(PyRobot& self, const py::object& target, const py::object& q0
 }
 
 // ---------------------------------------------------------------------------------------------
+// Paths: Robot.path and PathResult, Robot.line, Robot.branch_of
+
+constexpr const char* kSecondaryNames = "'near_start', 'mid_limits' or 'manipulability'";
+
+SecondaryGoal parse_secondary(const py::handle& v) {
+  const std::string s = py::isinstance<py::str>(v) ? v.cast<std::string>() : std::string();
+  if (s == "near_start") return SecondaryGoal::near_start;
+  if (s == "mid_limits") return SecondaryGoal::mid_limits;
+  if (s == "manipulability") return SecondaryGoal::manipulability;
+  throw py::value_error(fmt::format("secondary must be {}, got {}", kSecondaryNames, py::repr(v).cast<std::string>()));
+}
+
+/// A pose that must be a rigid transform (Robot.line's ends): ValueError naming `what` otherwise.
+Transform rigid_pose(const py::handle& pose, const char* what) {
+  TargetProblem problem;
+  const Transform t = single_target(pose, problem);
+  if (problem.bad) {
+    std::string why = problem_message(problem);
+    const std::string_view prefix = "the target's ";
+    if (why.starts_with(prefix)) why.erase(0, prefix.size());
+    throw py::value_error(fmt::format("{}: its {}", what, why));
+  }
+  const double orth = (t.linear().transpose() * t.linear() - Eigen::Matrix3d::Identity()).norm();
+  if (!t.matrix().allFinite()) throw py::value_error(fmt::format("{} holds a NaN or an infinity", what));
+  if (!(orth < 1e-6) || !(t.linear().determinant() > 0))
+    throw py::value_error(fmt::format("{}: its rotation is not orthonormal with det +1", what));
+  return t;
+}
+
+/// What Robot.path returns: the path's scalars, and numpy arrays with one entry (row) per point reached.
+struct PyPath {
+  Array<double> q;  ///< (k, n)
+  Array<double> position_error, orientation_error, max_step;
+  Array<std::int32_t> max_step_joint, subdivisions;
+  Array<std::int8_t> branch;         ///< (k, 3): shoulder, elbow, wrist
+  Array<std::uint8_t> point_status;  ///< indices into STATUS_NAMES
+  PathStatus status = PathStatus::invalid_input;
+  int failed_index = -1;
+  PathIssue issue = PathIssue::none;
+  int joint = -1;
+  std::string message;
+  int branch_changes = 0, iterations = 0;
+  double time_us = 0;
+
+  PyPath(py::ssize_t count, py::ssize_t dof)
+      : q({count, dof}),
+        position_error(count),
+        orientation_error(count),
+        max_step(count),
+        max_step_joint(count),
+        subdivisions(count),
+        branch({count, py::ssize_t{3}}),
+        point_status(count) {}
+
+  /// A copy of the library's result (with the GIL held).
+  PyPath(const PathResult& p, py::ssize_t dof) : PyPath(static_cast<py::ssize_t>(p.points.size()), dof) {
+    double* qo = q.mutable_data();
+    std::int8_t* bo = branch.mutable_data();
+    for (std::size_t i = 0; i < p.points.size(); ++i) {
+      const PathPoint& x = p.points[i];
+      const auto row = static_cast<py::ssize_t>(i);
+      for (py::ssize_t j = 0; j < dof; ++j) qo[row * dof + j] = x.q.size() == dof ? x.q[j] : NAN;
+      position_error.mutable_data()[i] = x.position_error;
+      orientation_error.mutable_data()[i] = x.orientation_error;
+      max_step.mutable_data()[i] = x.max_step;
+      max_step_joint.mutable_data()[i] = x.max_step_joint;
+      subdivisions.mutable_data()[i] = x.subdivisions;
+      bo[3 * i] = x.branch.shoulder;
+      bo[3 * i + 1] = x.branch.elbow;
+      bo[3 * i + 2] = x.branch.wrist;
+      point_status.mutable_data()[i] = static_cast<std::uint8_t>(x.status);
+    }
+    status = p.status;
+    failed_index = p.failed_index;
+    issue = p.issue;
+    joint = p.joint;
+    message = p.message;
+    branch_changes = p.branch_changes;
+    iterations = p.iterations;
+    time_us = p.time_us;
+  }
+
+  [[nodiscard]] py::ssize_t size() const { return position_error.size(); }
+  [[nodiscard]] bool ok() const { return status == PathStatus::complete; }
+  [[nodiscard]] static py::object index_or_none(int i) { return i >= 0 ? py::object(py::int_(i)) : py::none(); }
+
+  [[nodiscard]] std::string repr() const {
+    std::string s = fmt::format("PathResult(status='{}', {} points", to_string(status), size());
+    if (status == PathStatus::discontinuous) {
+      s += fmt::format(", failed_index={}, issue='{}'", failed_index, to_string(issue));
+      if (joint >= 0) s += fmt::format(", joint={}", joint);
+    }
+    s += fmt::format(", branch_changes={}, iterations={}, time_us={:.1f}", branch_changes, iterations, time_us);
+    if (!message.empty()) s += fmt::format(", message={}", py::repr(py::str(message)).cast<std::string>());
+    return s + ")";
+  }
+
+  // Pickling, version 1 of the state.
+  [[nodiscard]] py::tuple state() const {
+    return py::make_tuple(1, q, position_error, orientation_error, max_step, max_step_joint, subdivisions, branch,
+                          point_status,
+                          py::make_tuple(static_cast<int>(status), failed_index, static_cast<int>(issue), joint,
+                                         message, branch_changes, iterations, time_us));
+  }
+  static PyPath from_state(const py::tuple& t) {
+    if (t.size() != 10 || t[0].cast<int>() != 1 || py::len(t[9]) != 8)
+      throw py::value_error("not the state of a pickled dhik.PathResult");
+    PyPath p(0, 0);
+    p.q = t[1].cast<Array<double>>();
+    p.position_error = t[2].cast<Array<double>>();
+    p.orientation_error = t[3].cast<Array<double>>();
+    p.max_step = t[4].cast<Array<double>>();
+    p.max_step_joint = t[5].cast<Array<std::int32_t>>();
+    p.subdivisions = t[6].cast<Array<std::int32_t>>();
+    p.branch = t[7].cast<Array<std::int8_t>>();
+    p.point_status = t[8].cast<Array<std::uint8_t>>();
+    const py::ssize_t k = p.position_error.size();
+    const bool shapes = p.q.ndim() == 2 && p.q.shape(0) == k && p.branch.ndim() == 2 && p.branch.shape(0) == k &&
+                        p.branch.shape(1) == 3 && p.orientation_error.size() == k && p.max_step.size() == k &&
+                        p.max_step_joint.size() == k && p.subdivisions.size() == k && p.point_status.size() == k;
+    if (!shapes) throw py::value_error("not the state of a pickled dhik.PathResult");
+    const auto v = t[9].cast<py::tuple>();
+    p.status = static_cast<PathStatus>(std::clamp(v[0].cast<int>(), 0, 2));
+    p.failed_index = v[1].cast<int>();
+    p.issue = static_cast<PathIssue>(std::clamp(v[2].cast<int>(), 0, 4));
+    p.joint = v[3].cast<int>();
+    p.message = v[4].cast<std::string>();
+    p.branch_changes = v[5].cast<int>();
+    p.iterations = v[6].cast<int>();
+    p.time_us = v[7].cast<double>();
+    return p;
+  }
+};
+
+PyPath path(PyRobot& self, const py::object& poses_obj, const py::object& start_obj, const py::object& max_joint_step,
+            const py::object& max_prismatic_step, const py::object& max_depth, const py::object& tol,
+            const py::object& angle_tol, const py::object& weights, const py::object& secondary,
+            const py::object& branch_labels, const py::object& keep_branch) {
+  const Robot& robot = self.robot;
+  const auto n = static_cast<py::ssize_t>(robot.dof());
+  PathOptions o;
+  if (given(max_joint_step)) o.max_revolute_step = real_option(max_joint_step, "max_joint_step", 0, 1e6, true);
+  if (given(max_prismatic_step))
+    o.max_prismatic_step = real_option(max_prismatic_step, "max_prismatic_step", 0, 1e6, true);
+  o.max_subdivision_depth = int_option(max_depth, "max_depth", 0, 30);
+  o.position_tolerance = real_option(tol, "tol", 0, 1e6, true);
+  o.orientation_tolerance = real_option(angle_tol, "angle_tol", 0, 1e6, true);
+  if (given(weights)) {
+    const Doubles w(weights, "weights");
+    if (w.ndim() != 1 || w.shape(0) != 6) w.shape_error("(6,) (vx vy vz wx wy wz)");
+    for (int i = 0; i < 6; ++i) {
+      o.weights[i] = w(i);
+      if (!(o.weights[i] >= 0) || !std::isfinite(o.weights[i]))
+        throw py::value_error(fmt::format("weights must be finite and >= 0, got {:g} at {}", o.weights[i], i));
+    }
+    if (!(o.weights.array() > 0).any()) throw py::value_error("weights must select some component (all are 0)");
+  }
+  o.secondary = parse_secondary(secondary);
+  o.branch_labels = bool_option(branch_labels, "branch_labels");
+  o.keep_branch = bool_option(keep_branch, "keep_branch");
+
+  const Doubles poses(poses_obj, "poses");
+  const bool matrices = poses.ndim() == 3 && poses.shape(1) == 4 && poses.shape(2) == 4;
+  if (!matrices && !(poses.ndim() == 2 && poses.shape(1) == 7))
+    poses.shape_error("(N, 4, 4) or (N, 7) (x y z qw qx qy qz)");
+  const Doubles start(start_obj, "start");
+  // A 1-D start of the wrong length is solve_path's to refuse (invalid_input), as are its values.
+  if (start.ndim() != 1) start.shape_error(fmt::format("({},) for {}", n, robot.name()));
+
+  std::optional<PyPath> out;
+  {
+    py::gil_scoped_release release;
+    const py::ssize_t count = poses.shape(0);
+    std::vector<Transform> targets(static_cast<std::size_t>(count));
+    for (py::ssize_t i = 0; i < count; ++i) {
+      TargetProblem problem;  // a non-rigid pose comes out non-finite: solve_path names it
+      Transform& t = targets[static_cast<std::size_t>(i)];
+      if (matrices) {
+        pose_from_matrix([&](int r, int c) { return poses(i, r, c); }, t, problem);
+      } else {
+        double v[7];
+        for (int c = 0; c < 7; ++c) v[c] = poses(i, c);
+        pose_from_xyz_quaternion(v, t, problem);
+      }
+    }
+    Eigen::VectorXd q0(start.shape(0));
+    for (py::ssize_t j = 0; j < start.shape(0); ++j) q0[j] = start(j);
+    std::unique_lock lock(self.single_mutex, std::try_to_lock);
+    std::optional<IkWorkspace> own;  // another thread is using the robot's
+    IkWorkspace& ws = lock.owns_lock() ? self.single.get(0, [&] { return std::make_unique<IkWorkspace>(robot); })
+                                       : own.emplace(robot);
+    const PathResult result = solve_path(robot, targets, q0, o, ws);
+    py::gil_scoped_acquire gil;
+    out.emplace(result, n);
+  }
+  return std::move(*out);
+}
+
+py::array_t<double> line(const PyRobot& /*self*/, const py::object& start_pose, const py::object& end_pose,
+                         const py::object& steps_obj) {
+  const int steps = int_option(steps_obj, "steps", 1, 10000000);
+  const Transform from = rigid_pose(start_pose, "start_pose"), to = rigid_pose(end_pose, "end_pose");
+  py::array_t<double> out({static_cast<py::ssize_t>(steps) + 1, py::ssize_t{4}, py::ssize_t{4}});
+  double* o = out.mutable_data();
+  {
+    py::gil_scoped_release release;
+    const std::vector<Transform> poses = line_poses(from, to, steps);
+    for (std::size_t k = 0; k < poses.size(); ++k) write_pose(poses[k], o + 16 * k);
+  }
+  return out;
+}
+
+py::tuple branch_of_q(PyRobot& self, const py::object& q_obj) {
+  const Robot& robot = self.robot;
+  const auto n = static_cast<py::ssize_t>(robot.dof());
+  const Doubles q(q_obj, "q");
+  if (q.ndim() != 1 || q.shape(0) != n) q.shape_error(fmt::format("({},) for {}", n, robot.name()));
+  Eigen::VectorXd v(n);
+  for (py::ssize_t j = 0; j < n; ++j) v[j] = q(j);
+  Branch b;
+  {
+    py::gil_scoped_release release;
+    std::unique_lock lock(self.all_mutex, std::try_to_lock);
+    std::optional<AllSolve> own;  // another thread is using the robot's
+    AllSolve& all =
+        lock.owns_lock() ? self.all.get(0, [&] { return std::make_unique<AllSolve>(robot); }) : own.emplace(robot);
+    b = branch_of(robot, v, all.ws, all.solutions);
+  }
+  return py::make_tuple(static_cast<int>(b.shoulder), static_cast<int>(b.elbow), static_cast<int>(b.wrist));
+}
+
+// ---------------------------------------------------------------------------------------------
 // Docstrings
 
 constexpr const char* kIkDoc =
@@ -973,6 +1206,72 @@ joint i (0-based) lies on a continuum of solutions (a singularity).
 
 len(s) is k; bool(s) is s.ok (some solution within the limits); s.nearest() the index of the solution nearest the start within the limits, or None;
 s.q[s.nearest()] is what Robot.ik(solver='auto') answers where the closed form applies.)doc";
+
+constexpr const char* kPathDoc =
+    R"doc(Follows `poses` continuously from `start`: each pose is solved from the previous solution (lm,
+iterations only: the same path on every machine), a step larger than the maximum is split at the
+middle pose (position linear, orientation slerped), recursively; where the path cannot be followed
+without a jump, it stops there and says why. Never a silent jump.
+
+poses: the waypoints, (N, 4, 4) base_T_tool (metres) or (N, 7) rows of x y z qw qx qy qz, as
+    ik_batch's targets. The start's own pose is not one of them: point i is waypoint i.
+start: the configuration the path starts from, (n,) (rad, m), within the limits.
+max_joint_step: the largest step of a revolute joint between points, rad; None: 5 deg.
+max_prismatic_step: the same for a prismatic joint, m; None: 5e-3.
+max_depth: a step is split at most this deep (2**max_depth pieces), in [0, 30].
+tol, angle_tol: the position (m) and orientation (rad) tolerances of every point.
+weights: (6,) weights of the error's vx vy vz wx wy wz, as Robot.ik's; 0 masks a component.
+secondary: what the redundant joints do (7-DoF arms, or a masked task): 'near_start' (the solution
+    nearest the previous one, kept off the limits), 'mid_limits' (drift towards the middle of the
+    limits) or 'manipulability' (drift away from singularities).
+branch_labels: non-redundant arms with a closed form: label every point with its branch (shoulder,
+    elbow, wrist, as Robot.branch_of) and count the changes (about one ik_all per waypoint).
+keep_branch: implies branch_labels; a change of branch (which a continuous path makes only
+    through a singularity) stops the path there, as issue 'singularity'.
+
+Returns a PathResult: status ('complete', 'discontinuous' or 'invalid_input'), ok, one row per
+waypoint reached: q (k, n), position_error, orientation_error, max_step (the largest joint step
+from the previous point) and max_step_joint (0-based), subdivisions, branch (k, 3) int8,
+point_status (dhik.STATUS_NAMES codes); where it stopped: failed_index, issue ('unreachable',
+'joint_limit', 'singularity', 'other_branch'), joint (0-based, or None) and message; branch_changes,
+iterations, time_us.
+
+A start of the wrong length or outside the limits, NaN, a pose that is no rigid transform: status
+'invalid_input' and message. Raises ValueError for a wrong shape or an out-of-range option. The
+GIL is released while it solves.)doc";
+
+constexpr const char* kPathResultDoc = R"doc(The result of Robot.path. SI units.
+
+status: 'complete' (every waypoint reached, every joint step within the maximum), 'discontinuous'
+(followed up to failed_index, where it cannot go on without a jump) or 'invalid_input' (message
+says what was wrong); ok is status == 'complete', and bool(p) too.
+
+One entry (row) per waypoint reached, in order (all of them when complete; len(p) is k): q (k, n)
+float64; position_error (m), orientation_error (rad) (k,) float64; max_step (k,) float64: the
+largest joint step from the previous point (rad or m), max_step_joint (k,) int32 its joint
+(0-based, -1 none); subdivisions (k,) int32: intermediate poses solved before the point; branch
+(k, 3) int8: with branch_labels, the shoulder (+1 right, -1 left), elbow (+1 up, -1 down) and wrist
+(+1 no flip, -1 flip) signs (0: none, or a singular point); point_status (k,) uint8: indices into
+dhik.STATUS_NAMES.
+
+failed_index: the first waypoint that could not be reached continuously, or None; issue: why
+('none', 'unreachable', 'joint_limit', 'singularity', 'other_branch'); joint: the joint (0-based)
+it is about, or None; message; branch_changes; iterations (lm, over the whole path); time_us.)doc";
+
+constexpr const char* kLineDoc =
+    R"doc(steps + 1 poses on the straight line from start_pose to end_pose (both included): positions
+evenly spaced, orientations slerped; (steps + 1, 4, 4) float64, for Robot.path.
+
+start_pose, end_pose: as Robot.ik's target: (4, 4), or a pair (position (3,), quaternion (4,) as
+    w, x, y, z). steps: >= 1. Raises ValueError for a wrong shape, steps < 1, or a pose that is no
+finite rigid transform.)doc";
+
+constexpr const char* kBranchOfDoc =
+    R"doc(The branch labels of configuration q, (n,): a tuple (shoulder, elbow, wrist) of +1 / -1, as
+Robot.ik_all's branch gives the solution q (shoulder +1 right, -1 left; elbow +1 up, -1 down;
+wrist +1 no flip, -1 flip). 0 where the kinematic class has no such branch, where the robot has no
+closed form, where q is singular (the branches meet there) or where no closed-form solution of q's
+own pose matches q. Raises ValueError when q is not (n,).)doc";
 
 }  // namespace
 
@@ -1155,6 +1454,51 @@ float64; within_limits (N,) bool; input_error (N,) uint8, names in dhik.INPUT_ER
       .def("__repr__", &PySolutions::repr)
       .def(py::pickle([](const PySolutions& self) { return self.state(); }, &PySolutions::from_state));
 
+  py::class_<PyPath>(m, "PathResult", kPathResultDoc)
+      .def_readonly("q", &PyPath::q, "(k, n) float64: the points reached, one per waypoint (rad, m).")
+      .def_readonly("position_error", &PyPath::position_error, "(k,) float64, m.")
+      .def_readonly("orientation_error", &PyPath::orientation_error, "(k,) float64, rad.")
+      .def_readonly("max_step", &PyPath::max_step,
+                    "(k,) float64: the largest joint step from the previous point (the start for the first), rad or "
+                    "m.")
+      .def_readonly("max_step_joint", &PyPath::max_step_joint, "(k,) int32: max_step's joint (0-based), -1 none.")
+      .def_readonly("subdivisions", &PyPath::subdivisions,
+                    "(k,) int32: intermediate poses solved between the previous point and this one.")
+      .def_readonly("branch", &PyPath::branch,
+                    "(k, 3) int8: with branch_labels, shoulder (+1 right, -1 left), elbow (+1 up, -1 down), wrist "
+                    "(+1 no flip, -1 flip); 0: none, or a singular point.")
+      .def_readonly("point_status", &PyPath::point_status,
+                    "(k,) uint8: each point's solve, indices into dhik.STATUS_NAMES.")
+      .def_property_readonly(
+          "status", [](const PyPath& self) { return to_string(self.status); },
+          "'complete', 'discontinuous' (followed up to failed_index) or 'invalid_input' (message says why).")
+      .def_property_readonly(
+          "ok", [](const PyPath& self) { return self.ok(); }, "status == 'complete'.")
+      .def_property_readonly(
+          "failed_index", [](const PyPath& self) { return PyPath::index_or_none(self.failed_index); },
+          "The first waypoint (0-based) that could not be reached continuously, or None.")
+      .def_property_readonly(
+          "issue", [](const PyPath& self) { return to_string(self.issue); },
+          "Why the path stopped: 'none', 'unreachable', 'joint_limit', 'singularity' or 'other_branch'.")
+      .def_property_readonly(
+          "joint", [](const PyPath& self) { return PyPath::index_or_none(self.joint); },
+          "The joint (0-based) the issue is about, or None.")
+      .def_property_readonly(
+          "message", [](const PyPath& self) { return self.message; },
+          "Why the path stopped or the input was invalid; else ''.")
+      .def_property_readonly(
+          "branch_changes", [](const PyPath& self) { return self.branch_changes; },
+          "With branch_labels: how many times a label changed between labelled points (0 without).")
+      .def_property_readonly(
+          "iterations", [](const PyPath& self) { return self.iterations; }, "lm iterations over the whole path.")
+      .def_property_readonly(
+          "time_us", [](const PyPath& self) { return self.time_us; },
+          "Wall time of the solve inside dhik, microseconds.")
+      .def("__len__", &PyPath::size)
+      .def("__bool__", &PyPath::ok)
+      .def("__repr__", &PyPath::repr)
+      .def(py::pickle([](const PyPath& self) { return self.state(); }, &PyPath::from_state));
+
   for (std::size_t i = 0; i < kIkNames.size(); ++i) ik_names[i] = PyUnicode_InternFromString(kIkNames[i]);
   static PyMethodDef ik_method = {"ik", reinterpret_cast<PyCFunction>(reinterpret_cast<void (*)()>(&ik_fastcall)),
                                   METH_FASTCALL | METH_KEYWORDS, kIkDoc};
@@ -1168,6 +1512,12 @@ float64; within_limits (N,) bool; input_error (N,) uint8, names in dhik.INPUT_ER
             py::arg("angle_tol") = 1e-6, py::arg("copies") = true, py::arg("hold_joint") = py::none(),
             py::arg("hold_value") = py::none(), py::arg("max_attempts") = 50, py::arg("budget_ms") = py::none(),
             py::arg("max_iterations") = py::none(), py::arg("seed") = 0, kIkAllDoc);
+  robot.def("path", &path, py::arg("poses"), py::arg("start"), py::kw_only(), py::arg("max_joint_step") = py::none(),
+            py::arg("max_prismatic_step") = py::none(), py::arg("max_depth") = 8, py::arg("tol") = 1e-6,
+            py::arg("angle_tol") = 1e-6, py::arg("weights") = py::none(), py::arg("secondary") = "near_start",
+            py::arg("branch_labels") = false, py::arg("keep_branch") = false, kPathDoc);
+  robot.def("line", &line, py::arg("start_pose"), py::arg("end_pose"), py::arg("steps"), kLineDoc);
+  robot.def("branch_of", &branch_of_q, py::arg("q"), kBranchOfDoc);
 }
 
 }  // namespace dhik::python

@@ -110,3 +110,29 @@ def expect_forked_child_passes(child, what, timeout_s=60):
     os.kill(pid, signal.SIGKILL)
     os.waitpid(pid, 0)
     raise AssertionError(f"the forked child hung in {what}")
+
+
+def expect_gil_released(work):
+    """Runs work() on another thread while this one keeps stepping: the GIL is released when this
+    thread made progress all along (no gap between its steps as long as the work) and often. Returns
+    what work() returned."""
+    span = {}
+
+    def run():
+        span["start"] = time.perf_counter()
+        span["result"] = work()
+        span["end"] = time.perf_counter()
+
+    worker = threading.Thread(target=run)
+    stamps = []
+    worker.start()
+    while worker.is_alive():
+        stamps.append(time.perf_counter())
+    worker.join()
+    inside = np.array([s for s in stamps if span["start"] <= s <= span["end"]])
+    duration = span["end"] - span["start"]
+    assert duration > 0.05, duration
+    gaps = np.diff(np.concatenate([[span["start"]], inside, [span["end"]]]))
+    assert gaps.max() < 0.5 * duration, (gaps.max(), duration)
+    assert len(inside) > 1000
+    return span["result"]

@@ -4,14 +4,13 @@ target layouts, starts, invalid rows, the GIL released, concurrent callers, fork
 import os
 import pickle
 import signal
-import threading
 import time
 
 import numpy as np
 import pytest
 
 import dhik
-from conftest import cases, expect_forked_child_passes, random_q, run_in_threads
+from conftest import cases, expect_forked_child_passes, expect_gil_released, random_q, run_in_threads
 from test_ik import EXACT, quaternion_wxyz
 
 FIELDS = ["q", "status", "ok", "iterations", "attempts", "position_error", "orientation_error", "within_limits",
@@ -146,26 +145,7 @@ def test_the_paper_methods_in_a_batch():
 def test_the_gil_is_released_during_a_batch():
     robot = dhik.Robot.load("ur5")
     targets = np.repeat(targets_for(robot, 100), 400, axis=0)  # 40,000 solves: a few tenths of a second
-    span = {}
-
-    def solve():
-        span["start"] = time.perf_counter()
-        robot.ik_batch(targets, threads=1)
-        span["end"] = time.perf_counter()
-
-    worker = threading.Thread(target=solve)
-    stamps = []
-    worker.start()
-    while worker.is_alive():
-        stamps.append(time.perf_counter())
-    worker.join()
-    inside = np.array([s for s in stamps if span["start"] <= s <= span["end"]])
-    duration = span["end"] - span["start"]
-    assert duration > 0.05
-    # This thread ran all along: no gap between its steps as long as the batch.
-    gaps = np.diff(np.concatenate([[span["start"]], inside, [span["end"]]]))
-    assert gaps.max() < 0.5 * duration, (gaps.max(), duration)
-    assert len(inside) > 1000
+    expect_gil_released(lambda: robot.ik_batch(targets, threads=1))
 
 
 def test_concurrent_callers_on_one_robot_get_their_own_buffers():

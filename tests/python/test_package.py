@@ -33,7 +33,7 @@ def test_every_public_name_is_in_the_stubs_and_back():
         assert hasattr(dhik, name), name
 
 
-@pytest.mark.parametrize("cls", ["Robot", "IkResult", "BatchResult", "IkSolutions"])
+@pytest.mark.parametrize("cls", ["Robot", "IkResult", "BatchResult", "IkSolutions", "PathResult"])
 def test_the_stubbed_members_exist(cls):
     node = next(n for n in stub().body if isinstance(n, ast.ClassDef) and n.name == cls)
     members = {n.name for n in node.body if isinstance(n, ast.FunctionDef)}
@@ -51,13 +51,15 @@ def test_ik_signature_matches_its_stub():
         assert stubbed + [node.args.kwarg.arg] == actual
 
 
-def test_ik_all_signature_matches_its_stub():
+@pytest.mark.parametrize("method", ["ik_all", "path", "line", "branch_of"])
+def test_signature_matches_its_stub(method):
     robot = next(n for n in stub().body if isinstance(n, ast.ClassDef) and n.name == "Robot")
-    node = next(n for n in robot.body if isinstance(n, ast.FunctionDef) and n.name == "ik_all")
-    stubbed = [a.arg for a in node.args.args[1:]] + ["*"] + [a.arg for a in node.args.kwonlyargs]
+    node = next(n for n in robot.body if isinstance(n, ast.FunctionDef) and n.name == method)
+    stubbed = [a.arg for a in node.args.args[1:]] + (["*"] if node.args.kwonlyargs else [])
+    stubbed += [a.arg for a in node.args.kwonlyargs]
     stubbed_defaults = [ast.literal_eval(d) for d in node.args.defaults + node.args.kw_defaults]
     # pybind11 writes the signature as the docstring's first line
-    first = dhik.Robot.ik_all.__doc__.splitlines()[0]
+    first = getattr(dhik.Robot, method).__doc__.splitlines()[0]
     params = [p.strip() for p in first[first.index("(") + 1:first.rindex(") ->")].split(",")][1:]  # less self
     assert [p.split(":")[0] for p in params] == stubbed, params
     defaults = [p.split(" = ")[1] for p in params if " = " in p]
@@ -78,5 +80,16 @@ def test_help_says_what_the_options_are():
         assert word in dhik.Robot.ik_all.__doc__, word
     for word in ("shoulder", "elbow", "wrist", "family", "nearest()"):
         assert word in dhik.IkSolutions.__doc__, word
+    for word in ("poses", "(N, 7)", "start", "max_joint_step", "max_prismatic_step", "max_depth", "weights",
+                 "'mid_limits'", "'manipulability'", "branch_labels", "keep_branch", "failed_index", "'joint_limit'",
+                 "'singularity'", "invalid_input", "ValueError", "GIL"):
+        assert word in dhik.Robot.path.__doc__, word
+    for word in ("complete", "discontinuous", "max_step_joint", "subdivisions", "point_status", "STATUS_NAMES",
+                 "failed_index", "issue", "joint", "branch_changes", "shoulder"):
+        assert word in dhik.PathResult.__doc__, word
+    for word in ("steps + 1", "slerped", "quaternion", "ValueError"):
+        assert word in dhik.Robot.line.__doc__, word
+    for word in ("shoulder", "elbow", "wrist", "ik_all", "singular", "ValueError"):
+        assert word in dhik.Robot.branch_of.__doc__, word
     assert "three_parallel" in dhik.Robot.kinematic_class.__doc__
     assert "continuous" in dhik.Robot.lower.__doc__
