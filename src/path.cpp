@@ -8,6 +8,8 @@
 #include <limits>
 #include <optional>
 
+#include <Eigen/SVD>
+
 #include "ik_common.hpp"
 #include "kinematics_detail.hpp"
 
@@ -182,22 +184,53 @@ class Tracker {
                           std::abs(r.q[k] - lower_[k]) < std::abs(r.q[k] - upper_[k]) ? lower_[k] : upper_[k]);
       return f;
     }
-    // Reachable at all? A global search (restarts anywhere) tells a pose outside the workspace from
-    // one that only another branch or posture reaches.
-    IkRequest global = request_;
-    global.start = Eigen::VectorXd();
-    global.max_iterations = 3000;
-    if (LmSolver().solve(robot_, global).ok()) {
-      f.issue = PathIssue::other_branch;
-      f.why = fmt::format(
-          "the next pose has solutions, but none continuously from here (the closest is {:.3g} m and {:.3g} rad "
-          "away): the path leaves this branch's workspace",
-          r.position_error, r.orientation_error);
-    } else {
-      f.issue = PathIssue::unreachable;
-      f.why = fmt::format("the next pose is outside the workspace (the closest is {:.3g} m and {:.3g} rad away)",
-                          r.position_error, r.orientation_error);
+    // Reachable at all? The closed form answers exactly where the arm has one (every solution
+    // within the limits); else a global search (restarts anywhere) tells a pose outside the
+    // workspace from one that only another branch or posture reaches.
+    bool reachable = false, proven = false;  // proven: unreachable, by a complete closed form
+    if (!redundant_ && dhik::classify(robot_) != KinematicClass::general) {
+      SolveAllOptions exact;
+      exact.periodic_copies = false;
+      const IkSolutions all = solve_all(robot_, request_, exact);
+      reachable = all.nearest() != nullptr;
+      proven = !reachable && all.method == SolveMethod::closed_form && all.complete;
     }
+    if (!reachable) {
+      IkRequest global = request_;
+      global.start = Eigen::VectorXd();
+      global.max_iterations = 3000;
+      reachable = LmSolver().solve(robot_, global).ok();
+    }
+    // Missed narrowly (within 100 times the tolerance) where the Jacobian is near-singular: a pose
+    // known to be reachable cannot be tracked there to the tolerance in the iterations a pose has
+    // (the small singular directions converge slowly); one not proven unreachable may also lie on
+    // the workspace's edge, itself singular.
+    const bool near_miss = r.position_error < 100 * options_.position_tolerance &&
+                           r.orientation_error < 100 * options_.orientation_tolerance;
+    const double ratio_sv = near_miss && !proven ? singular_value_ratio(r.q) : 1.0;
+    if (near_miss && !proven && ratio_sv < kNearSingular) {
+      f.issue = PathIssue::singularity;
+      f.why = fmt::format(
+          "the next pose is missed by {:.3g} m and {:.3g} rad near a singularity (the Jacobian's smallest "
+          "singular value is {:.2g} of its largest): {}",
+          r.position_error, r.orientation_error, ratio_sv,
+          reachable ? "it is reachable, but cannot be tracked through the singularity to the tolerance"
+                    : "the pose lies on the workspace's edge, or cannot be tracked through the singularity to "
+                      "the tolerance");
+      return f;
+    }
+    if (!reachable) {
+      f.issue = PathIssue::unreachable;
+      f.why = fmt::format("the next pose is outside the workspace{} (the closest is {:.3g} m and {:.3g} rad away)",
+                          proven ? " (the closed form has no solution within the limits)" : "", r.position_error,
+                          r.orientation_error);
+      return f;
+    }
+    f.issue = PathIssue::other_branch;
+    f.why = fmt::format(
+        "the next pose has solutions, but none continuously from here (the closest is {:.3g} m and {:.3g} rad "
+        "away): the path leaves this branch's workspace",
+        r.position_error, r.orientation_error);
     return f;
   }
 
@@ -282,6 +315,23 @@ class Tracker {
     lm.stall_iterations = std::numeric_limits<int>::max();
     lm.damping_bias = 1e-12;  // near a singularity the last digits need the small singular directions
     return lm;
+  }
+
+  /// Below this ratio of the Jacobian's smallest to largest singular value a near miss is put down
+  /// to the singularity.
+  static constexpr double kNearSingular = 1e-2;
+
+  /// The weighted task Jacobian's smallest singular value over its largest, at q.
+  double singular_value_ratio(const JointVector& q) {
+    Jacobian& jac = ws_.jacobian;
+    detail::fk_jacobian_unchecked(robot_, q, jac);
+    Eigen::MatrixXd rows(6, jac.cols());
+    Eigen::Index k = 0;
+    for (int i = 0; i < 6; ++i)
+      if (options_.weights[i] > 0) rows.row(k++) = std::sqrt(options_.weights[i]) * jac.row(i);
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(rows.topRows(k));
+    const auto& sv = svd.singularValues();
+    return sv.size() > 0 && sv[0] > 0 ? sv[sv.size() - 1] / sv[0] : 0.0;
   }
 
   double log_manipulability(const JointVector& q) {

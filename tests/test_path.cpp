@@ -284,3 +284,29 @@ TEST(PathBranches, KeepBranchStopsAtTheWristSingularity) {
   EXPECT_EQ(plain.branch_changes, 0);
   EXPECT_EQ(plain.points.front().branch, Branch{});
 }
+
+// A generated stanford path that passes q2 = 0 (its shoulder singularity, on the edge of the wrist
+// centre's workspace) at 1e-9: the solve lands on the singular configuration and misses a pose by
+// 8e-8 m. The waypoints are all reachable (FK of the generating path), so the path does not call the
+// pose outside the workspace, as it did: it names the singularity, and the edge as the alternative.
+TEST(Path, ANearMissAtASingularityIsNotUnreachable) {
+  const Robot r = io::load_robot("stanford");
+  Eigen::VectorXd a(6), b(6);
+  a << 1.7542216349814401, -0.16331539789725946, 0.7233640373211737, -2.3044660669599724, -1.0436447187631925,
+      -1.4499181135311092;
+  b << 1.6387392383576642, 0.04880882541458531, 1.0117935612145408, -2.3423448662466333, -1.3792447625949267,
+      -1.836966784698401;
+  std::vector<Transform> poses;
+  for (int k = 1; k < 50; ++k) poses.push_back(fk(r, Eigen::VectorXd(a + (b - a) * (k / 49.0))));
+  PathOptions o;
+  o.position_tolerance = o.orientation_tolerance = 1e-9;
+  IkWorkspace ws(r);
+  const PathResult p = solve_path(r, poses, a, o, ws);
+  ASSERT_FALSE(p.ok());  // deterministic: waypoint 37 is missed (if a better solver passes, say so here)
+  EXPECT_EQ(p.failed_index, 37);
+  EXPECT_EQ(p.issue, PathIssue::singularity) << p.message;
+  EXPECT_NE(p.message.find("near a singularity"), std::string::npos) << p.message;
+  // At the default tolerance (1e-6) the same path is followed.
+  const PathResult loose = solve_path(r, poses, a, PathOptions{}, ws);
+  EXPECT_TRUE(loose.ok()) << loose.message;
+}
