@@ -195,7 +195,7 @@ class Tracker {
       reachable = all.nearest() != nullptr;
       proven = !reachable && all.method == SolveMethod::closed_form && all.complete;
     }
-    if (!reachable) {
+    if (!reachable && !proven) {
       IkRequest global = request_;
       global.start = Eigen::VectorXd();
       global.max_iterations = 3000;
@@ -280,10 +280,7 @@ class Tracker {
         }
       }
     }
-    Jacobian& jac = ws_.jacobian;
-    detail::fk_jacobian_unchecked(robot_, q, jac);
-    const Vector6 w = options_.weights.cwiseSqrt();
-    const Jacobian jw = w.asDiagonal() * jac;
+    const Jacobian& jw = weighted_jacobian(q);
     const Eigen::Matrix<double, 6, 6> a = jw * jw.transpose() + 1e-9 * Eigen::Matrix<double, 6, 6>::Identity();
     const Vector6 y = a.ldlt().solve(Vector6(jw * z));
     JointVector shifted(n);
@@ -321,28 +318,34 @@ class Tracker {
   /// to the singularity.
   static constexpr double kNearSingular = 1e-2;
 
-  /// The weighted task Jacobian's smallest singular value over its largest, at q.
-  double singular_value_ratio(const JointVector& q) {
+  /// The task Jacobian at q, each row scaled by the square root of its weight (a masked row is 0),
+  /// in the workspace's Jacobian.
+  const Jacobian& weighted_jacobian(const JointVector& q) {
     Jacobian& jac = ws_.jacobian;
     detail::fk_jacobian_unchecked(robot_, q, jac);
-    Eigen::MatrixXd rows(6, jac.cols());
+    jac = options_.weights.cwiseSqrt().asDiagonal() * jac;
+    return jac;
+  }
+
+  /// The weighted task Jacobian's smallest singular value over its largest, at q (the task's rows
+  /// only).
+  double singular_value_ratio(const JointVector& q) {
+    const Jacobian& jw = weighted_jacobian(q);
+    Eigen::MatrixXd rows(6, jw.cols());
     Eigen::Index k = 0;
     for (int i = 0; i < 6; ++i)
-      if (options_.weights[i] > 0) rows.row(k++) = std::sqrt(options_.weights[i]) * jac.row(i);
+      if (options_.weights[i] > 0) rows.row(k++) = jw.row(i);
     const Eigen::JacobiSVD<Eigen::MatrixXd> svd(rows.topRows(k));
     const auto& sv = svd.singularValues();
     return sv.size() > 0 && sv[0] > 0 ? sv[sv.size() - 1] / sv[0] : 0.0;
   }
 
   double log_manipulability(const JointVector& q) {
-    Jacobian j;
-    detail::fk_jacobian_unchecked(robot_, q, j);
-    const Vector6 w = options_.weights.cwiseSqrt();
-    const Jacobian jw = w.asDiagonal() * j;
+    const Jacobian& jw = weighted_jacobian(q);
     // Only the weighted task rows count: a masked row is all zeros, and gets a 1 on the diagonal.
     Eigen::Matrix<double, 6, 6> a = jw * jw.transpose();
     for (int k = 0; k < 6; ++k)
-      if (w[k] == 0.0) a(k, k) = 1.0;
+      if (options_.weights[k] == 0.0) a(k, k) = 1.0;
     double logdet = 0.0;
     const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(a);
     for (int k = 0; k < 6; ++k) logdet += std::log(std::abs(ldlt.vectorD()[k]));

@@ -31,11 +31,14 @@ struct IkArgs {
   std::uint64_t first_index = 0;  // targets file: the global index of its first row
 };
 
+/// The seed paper's methods: their own default budgets, and a start at q = 0.
+bool paper_solver(const IkArgs& a) { return a.solver.name == "jacobian" || a.solver.name == "parallel"; }
+
 IkRequest base_request(const Robot& r, const IkArgs& a) {
   IkRequest req;
   req.position_tolerance = a.tol > 0 ? a.tol * r.units().length_to_si() : 1e-6;
   req.orientation_tolerance = a.angle_tol > 0 ? a.angle_tol * r.units().angle_to_si() : 1e-6;
-  const bool paper = a.solver.name == "jacobian" || a.solver.name == "parallel";
+  const bool paper = paper_solver(a);
   req.time_budget_s = a.budget_ms >= 0 ? a.budget_ms * 1e-3 : (paper ? 2.0 : 5e-3);
   req.max_iterations = a.max_iterations >= 0 ? a.max_iterations : (paper ? 20000 : 100000);
   req.random_seed = a.seed;
@@ -200,7 +203,7 @@ int run_single(const IkArgs& a) {
                res.position_error / u.length_to_si(), to_string(u.length), res.orientation_error / u.angle_to_si(),
                to_string(u.angle), res.time_us);
     if (!res.within_limits) fmt::print("within limits:     no (the paper's methods ignore joint limits)\n");
-    if (req.start.size() == 0 && (a.solver.name == "jacobian" || a.solver.name == "parallel"))
+    if (req.start.size() == 0 && paper_solver(a))
       fmt::print("start:             home, taken as q = 0 (the paper never prints it)\n");
   }
   return res.ok() ? kExitOk : kExitNotConverged;
