@@ -4,10 +4,13 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <vector>
 
+#include <Eigen/LU>
 #include <Eigen/SVD>
 
 #include "ik_common.hpp"
@@ -297,6 +300,14 @@ class Tracker {
   }
 
  public:
+  /// The unit direction of the task's null space at q, where it has exactly one (a 7-joint arm on
+  /// a full pose, away from singularities): false otherwise.
+  bool null_direction(const JointVector& q, JointVector& direction) {
+    const Eigen::FullPivLU<Eigen::MatrixXd> lu(task_rows(q));
+    if (lu.dimensionOfKernel() != 1) return false;
+    direction = lu.kernel().col(0).normalized();
+    return direction.allFinite();
+  }
   [[nodiscard]] int iterations() const noexcept { return iterations_; }
   [[nodiscard]] bool redundant() const noexcept { return redundant_; }
   [[nodiscard]] const JointVector& lower() const noexcept { return lower_; }
@@ -327,15 +338,20 @@ class Tracker {
     return jac;
   }
 
-  /// The weighted task Jacobian's smallest singular value over its largest, at q (the task's rows
-  /// only).
-  double singular_value_ratio(const JointVector& q) {
+  /// The weighted task Jacobian's rows that the task weights (a masked row is left out).
+  Eigen::MatrixXd task_rows(const JointVector& q) {
     const Jacobian& jw = weighted_jacobian(q);
     Eigen::MatrixXd rows(6, jw.cols());
     Eigen::Index k = 0;
     for (int i = 0; i < 6; ++i)
       if (options_.weights[i] > 0) rows.row(k++) = jw.row(i);
-    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(rows.topRows(k));
+    return rows.topRows(k);
+  }
+
+  /// The weighted task Jacobian's smallest singular value over its largest, at q (the task's rows
+  /// only).
+  double singular_value_ratio(const JointVector& q) {
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(task_rows(q));
     const auto& sv = svd.singularValues();
     return sv.size() > 0 && sv[0] > 0 ? sv[sv.size() - 1] / sv[0] : 0.0;
   }
@@ -384,6 +400,111 @@ PathPoint point_from(const Robot& robot, const Transform& target, const JointVec
     }
   }
   return p;
+}
+
+/// Redundant tasks: the nearest-solution rule lets the null-space motion drift, and where the drift
+/// takes the arm near a singularity that the path itself does not need, a run of steps grows well
+/// above the path's own size (a lurch, though within the step limit). Each run of steps above twice
+/// the median step is smoothed over a window around it (the run's width on either side, then twice
+/// and four times that): Newton's method on the window's sum of squared steps, each point moving
+/// along its one null-space direction (so the Hessian is tridiagonal) and put back on its pose, the
+/// ends fixed (first guess: the joint-space chord between them), or where the window reaches the
+/// path's end, the last point free. Kept where the window's largest step is smaller. Cheap: most
+/// paths have no such run, and a window costs a few solves per point.
+void smooth_runs(const Robot& robot, Tracker& tracker, std::span<const Transform> poses, const JointVector& start,
+                 PathResult& result) {
+  constexpr int kNewtonIterations = 4;
+  auto& points = result.points;
+  const auto n = static_cast<int>(points.size());
+  if (n < 3) return;
+  auto q_at = [&](int k) -> const JointVector& { return k < 0 ? start : points[static_cast<std::size_t>(k)].q; };
+  std::vector<double> steps(static_cast<std::size_t>(n));
+  auto measure = [&] {
+    for (int k = 0; k < n; ++k) steps[static_cast<std::size_t>(k)] = tracker.step(q_at(k - 1), q_at(k)).first;
+  };
+  measure();
+  std::vector<double> sorted = steps;
+  std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
+  const double threshold = 2.0 * sorted[static_cast<std::size_t>(n / 2)];
+  if (!(threshold > 0)) return;
+  std::vector<JointVector> w;  // the window: w[0] = q_a ... w[b - a] = q_b
+  for (int i = 0; i < n;) {
+    if (steps[static_cast<std::size_t>(i)] <= threshold) {
+      ++i;
+      continue;
+    }
+    int j = i;
+    while (j + 1 < n && steps[static_cast<std::size_t>(j + 1)] > threshold) ++j;
+    const int width = j - i + 1;
+    for (int widen = 1; widen <= 4; widen *= 2) {
+      const int a = std::max(-1, i - 1 - widen * width), b = std::min(n - 1, j + widen * width);
+      const bool free_end = b == n - 1;
+      const int m = b - a;  // steps in the window
+      if (m < 2) break;
+      double before = 0.0;
+      for (int k = a + 1; k <= b; ++k) before = std::max(before, steps[static_cast<std::size_t>(k)]);
+      w.assign(static_cast<std::size_t>(m + 1), JointVector());
+      for (int k = 0; k <= m; ++k) w[static_cast<std::size_t>(k)] = q_at(a + k);
+      auto resolve = [&](int k, const JointVector& seed) {
+        const IkResult r = tracker.solve(poses[static_cast<std::size_t>(a + k)], seed);
+        if (r.ok()) w[static_cast<std::size_t>(k)] = r.q;
+      };
+      if (!free_end) {  // a first guess on the chord from q_a to q_b
+        const JointVector qa = w.front(), qb = w.back();
+        for (int k = 1; k < m; ++k) resolve(k, JointVector(qa + (static_cast<double>(k) / m) * (qb - qa)));
+      }
+      // Newton's method on the steps' sum of squares, each point moved along its null-space direction
+      // (one coordinate per point: the Hessian is tridiagonal), then put back on its pose.
+      const int first = 1, last = free_end ? m : m - 1;  // the points that move
+      std::vector<JointVector> dir(static_cast<std::size_t>(m + 1));
+      std::vector<double> g(static_cast<std::size_t>(m + 1)), diag(g.size()), off(g.size()), eps(g.size());
+      bool usable = true;
+      for (int iteration = 0; iteration < kNewtonIterations && usable; ++iteration) {
+        for (int k = first; k <= last && usable; ++k) {
+          const auto kk = static_cast<std::size_t>(k);
+          usable = tracker.null_direction(w[kk], dir[kk]);
+          if (usable && k > first && dir[kk].dot(dir[kk - 1]) < 0) dir[kk] = -dir[kk];
+        }
+        if (!usable) break;
+        for (int k = first; k <= last; ++k) {
+          const auto kk = static_cast<std::size_t>(k);
+          const bool end = k == m;
+          g[kk] = dir[kk].dot(end ? JointVector(w[kk] - w[kk - 1]) : JointVector(2.0 * w[kk] - w[kk - 1] - w[kk + 1]));
+          diag[kk] = end ? 1.0 : 2.0;
+          off[kk] = k < last ? -dir[kk].dot(dir[kk + 1]) : 0.0;  // between k and k + 1
+        }
+        // Thomas algorithm on H eps = -g.
+        for (int k = first + 1; k <= last; ++k) {
+          const auto kk = static_cast<std::size_t>(k);
+          const double f = off[kk - 1] / diag[kk - 1];
+          diag[kk] -= f * off[kk - 1];
+          g[kk] -= f * g[kk - 1];
+        }
+        for (int k = last; k >= first; --k) {
+          const auto kk = static_cast<std::size_t>(k);
+          eps[kk] = (-g[kk] - (k < last ? off[kk] * eps[kk + 1] : 0.0)) / diag[kk];
+        }
+        for (int k = first; k <= last; ++k) {
+          const auto kk = static_cast<std::size_t>(k);
+          resolve(k, JointVector(w[kk] + eps[kk] * dir[kk]));
+        }
+      }
+      double after = 0.0;
+      for (int k = 1; k <= m; ++k)
+        after = std::max(after, tracker.step(w[static_cast<std::size_t>(k - 1)], w[static_cast<std::size_t>(k)]).first);
+      if (!(after < before) || after > 1.0) continue;
+      for (int k = 1; k <= m; ++k) {
+        PathPoint& p = points[static_cast<std::size_t>(a + k)];
+        const int subdivisions = p.subdivisions;
+        p = point_from(robot, poses[static_cast<std::size_t>(a + k)], w[static_cast<std::size_t>(k)],
+                       w[static_cast<std::size_t>(k - 1)]);
+        p.subdivisions = subdivisions;
+      }
+      measure();
+      if (after <= threshold) break;
+    }
+    i = j + 1;
+  }
 }
 
 }  // namespace
@@ -493,6 +614,8 @@ PathResult solve_path(const Robot& robot, std::span<const Transform> poses, cons
     before_pose = from;
     from = poses[k];
   }
+  if (options.smooth && tracker.redundant() && options.secondary == SecondaryGoal::near_start && result.ok())
+    smooth_runs(robot, tracker, poses, start, result);
   result.iterations = tracker.iterations();
   result.time_us = detail::elapsed_us(t0);
   return result;

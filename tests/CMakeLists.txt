@@ -69,6 +69,7 @@ if(DHIK_BUILD_CLI)
   cli_test(path_json "\"status\": \"complete\",\n +\"waypoints\": 20,\n +\"followed\": 20" path puma560 --start 10 -40 30 0 45 0 --line 500 100 300 0 90 0 --steps 20 --json)
   cli_test(path_labels "max_step_joint,subdivisions,shoulder,elbow,wrist,q1.*\n0,converged,[^\n]*,right,down,flip," path puma560 --start 10 -40 30 0 45 0 --line 500 100 300 0 90 0 --steps 5)
   cli_test(path_refused "path discontinuous at waypoint 0 of 1" path puma560 --start 10 -40 30 0 45 0 --line 500 100 300 0 90 0 --steps 1 --max-depth 0)
+  cli_test(path_no_smooth "\"status\": \"complete\",\n +\"waypoints\": 10," path iiwa7 --start 0 30 0 -60 0 45 0 --line 150 0 1100 0 15 0 --steps 10 --no-smooth --json)
   cli_test(path_bad_start "--start needs exactly 6 joint values" path puma560 --start 1 2 --line 1 2 3 4 5 6)
   cli_test(paper_plots "wrote 30 figures into" paper --threads 2 --plots ${CMAKE_CURRENT_BINARY_DIR}/paper_plots)
   # URDF in: import-urdf, and ROBOT as a .urdf path with --base/--tip/--units.

@@ -310,3 +310,43 @@ TEST(Path, ANearMissAtASingularityIsNotUnreachable) {
   const PathResult loose = solve_path(r, poses, a, PathOptions{}, ws);
   EXPECT_TRUE(loose.ok()) << loose.message;
 }
+
+TEST(Path, RedundantRunsOfLargeStepsAreSmoothed) {
+  // iiwa7 along a joint-space line whose end crosses q2 = 0 (axes 1 and 3 in line): followed by the
+  // nearest-solution rule alone, the null-space drift makes steps of about 10 times the generating
+  // one near the crossing; smoothed, every step stays within 3 times it.
+  const Robot r = io::load_robot("iiwa7");
+  IkWorkspace ws(r);
+  Eigen::VectorXd a(7), b(7);
+  a << 0.0629, -0.4474, 1.5016, -0.5806, -1.8939, -0.7587, 2.1678;
+  b << -0.4278, 0.0161, 1.8123, -0.5519, -1.7919, -0.4041, 2.2509;
+  std::vector<Eigen::VectorXd> qs;
+  for (int k = 0; k < 200; ++k) qs.push_back(a + (b - a) * (k / 199.0));
+  const double generating = largest_step(qs);
+  PathOptions tight;
+  tight.position_tolerance = tight.orientation_tolerance = 1e-9;
+  tight.max_iterations_per_pose = 200;
+  auto worst_ratio = [&](const PathResult& p) {
+    double worst = 0;
+    for (const auto& pt : p.points) worst = std::max(worst, pt.max_step / generating);
+    return worst;
+  };
+  PathOptions raw = tight;
+  raw.smooth = false;
+  const PathResult unsmoothed = solve_path(r, poses_of(r, qs), a, raw, ws);
+  ASSERT_TRUE(unsmoothed.ok()) << unsmoothed.message;
+  EXPECT_GT(worst_ratio(unsmoothed), 5.0);
+  const PathResult smoothed = solve_path(r, poses_of(r, qs), a, tight, ws);
+  ASSERT_TRUE(smoothed.ok()) << smoothed.message;
+  EXPECT_LE(worst_ratio(smoothed), 3.0);
+  // Every smoothed point is still on its pose, and each step is reported as it is.
+  const auto poses = poses_of(r, qs);
+  for (std::size_t k = 0; k < smoothed.points.size(); ++k) {
+    const auto& pt = smoothed.points[k];
+    const PoseError e = pose_error(poses[k], fk(r, pt.q));
+    EXPECT_LE(e.position, 1e-9);
+    EXPECT_LE(e.orientation, 1e-9);
+    const Eigen::VectorXd previous = k == 0 ? a : Eigen::VectorXd(smoothed.points[k - 1].q);
+    EXPECT_NEAR(pt.max_step, (Eigen::VectorXd(pt.q) - previous).cwiseAbs().maxCoeff(), 1e-15);
+  }
+}

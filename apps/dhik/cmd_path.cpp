@@ -16,7 +16,7 @@ struct PathArgs {
   double max_joint_step = 5.0;      // robot units (deg, or the length unit for prismatic joints)
   double tol = -1, angle_tol = -1;  // robot units; < 0: 1e-6 m and 1e-6 rad
   int max_depth = PathOptions{}.max_subdivision_depth;
-  bool json = false, keep_branch = false;
+  bool json = false, keep_branch = false, smooth = true;
 };
 
 /// Branch labels are printed for non-redundant arms with a closed form.
@@ -116,6 +116,7 @@ int run(const PathArgs& a) {
   o.max_subdivision_depth = a.max_depth;
   o.branch_labels = labelled(r);
   o.keep_branch = a.keep_branch;
+  o.smooth = a.smooth;
   o.secondary = a.secondary == "mid-limits"       ? SecondaryGoal::mid_limits
                 : a.secondary == "manipulability" ? SecondaryGoal::manipulability
                                                   : SecondaryGoal::near_start;
@@ -165,6 +166,9 @@ void add_path(CLI::App& app, Outcome& out) {
   cmd->add_flag("--keep-branch", a->keep_branch,
                 "Non-redundant arms with a closed form: stop where the branch (shoulder, elbow, wrist) changes, "
                 "which a continuous path does only through a singularity");
+  cmd->add_flag("!--no-smooth", a->smooth,
+                "Redundant robots: every point the solution nearest the previous one, without evening out runs of "
+                "large steps");
   cmd->add_flag("--json", a->json, "Print JSON");
   cmd->callback([a, &out] {
     if (a->line.empty() && a->waypoints.empty())

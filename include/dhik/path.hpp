@@ -36,6 +36,12 @@ struct PathOptions {
   /// The null-space shift is this fraction of the goal's gradient (mid_limits: of the distance to the
   /// middle of the limits), capped at half the previous step.
   double secondary_gain = 0.5;
+  /// Redundant arms with SecondaryGoal::near_start: where the nearest-solution rule has let a run of
+  /// steps grow above twice the path's median step (the null-space motion drifting towards a
+  /// singularity), the points around it are solved again so as to even the steps out (the least sum
+  /// of squared steps, each point moving in its null space), and kept where the largest step is
+  /// smaller. Off: every point is the solution nearest the previous one.
+  bool smooth = true;
   /// Non-redundant arms with a closed form (analytic.hpp): label every point with its branch
   /// (PathPoint::branch, by branch_of: about one solve_all per waypoint) and count the changes.
   bool branch_labels = false;

@@ -286,6 +286,7 @@ class Robot:
         secondary: SecondaryGoal = "near_start",
         branch_labels: bool = False,
         keep_branch: bool = False,
+        smooth: bool = True,
     ) -> PathResult:
         """Follows (N, 4, 4) or (N, 7) poses continuously from start (n,), or says where and why it cannot."""
     def line(self, start_pose: Target, end_pose: Target, steps: int) -> FloatArray:

@@ -999,7 +999,7 @@ struct PyPath {
 PyPath path(PyRobot& self, const py::object& poses_obj, const py::object& start_obj, const py::object& max_joint_step,
             const py::object& max_prismatic_step, const py::object& max_depth, const py::object& tol,
             const py::object& angle_tol, const py::object& weights, const py::object& secondary,
-            const py::object& branch_labels, const py::object& keep_branch) {
+            const py::object& branch_labels, const py::object& keep_branch, const py::object& smooth) {
   const Robot& robot = self.robot;
   const auto n = static_cast<py::ssize_t>(robot.dof());
   PathOptions o;
@@ -1022,6 +1022,7 @@ PyPath path(PyRobot& self, const py::object& poses_obj, const py::object& start_
   o.secondary = parse_secondary(secondary);
   o.branch_labels = bool_option(branch_labels, "branch_labels");
   o.keep_branch = bool_option(keep_branch, "keep_branch");
+  o.smooth = bool_option(smooth, "smooth");
 
   const Doubles poses(poses_obj, "poses");
   const bool matrices = poses.ndim() == 3 && poses.shape(1) == 4 && poses.shape(2) == 4;
@@ -1228,6 +1229,10 @@ branch_labels: non-redundant arms with a closed form: label every point with its
     elbow, wrist, as Robot.branch_of) and count the changes (about one ik_all per waypoint).
 keep_branch: implies branch_labels; a change of branch (which a continuous path makes only
     through a singularity) stops the path there, as issue 'singularity'.
+smooth: redundant arms with 'near_start': where a run of steps has grown above twice the path's
+    median step (the null-space motion drifting towards a singularity), the points around it are
+    solved again with the steps evened out, and kept where the largest step is smaller. False:
+    every point is the solution nearest the previous one.
 
 Returns a PathResult: status ('complete', 'discontinuous' or 'invalid_input'), ok, one row per
 waypoint reached: q (k, n), position_error, orientation_error, max_step (the largest joint step
@@ -1515,7 +1520,7 @@ float64; within_limits (N,) bool; input_error (N,) uint8, names in dhik.INPUT_ER
   robot.def("path", &path, py::arg("poses"), py::arg("start"), py::kw_only(), py::arg("max_joint_step") = py::none(),
             py::arg("max_prismatic_step") = py::none(), py::arg("max_depth") = 8, py::arg("tol") = 1e-6,
             py::arg("angle_tol") = 1e-6, py::arg("weights") = py::none(), py::arg("secondary") = "near_start",
-            py::arg("branch_labels") = false, py::arg("keep_branch") = false, kPathDoc);
+            py::arg("branch_labels") = false, py::arg("keep_branch") = false, py::arg("smooth") = true, kPathDoc);
   robot.def("line", &line, py::arg("start_pose"), py::arg("end_pose"), py::arg("steps"), kLineDoc);
   robot.def("branch_of", &branch_of_q, py::arg("q"), kBranchOfDoc);
 }

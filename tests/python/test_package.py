@@ -81,7 +81,7 @@ def test_help_says_what_the_options_are():
     for word in ("shoulder", "elbow", "wrist", "family", "nearest()"):
         assert word in dhik.IkSolutions.__doc__, word
     for word in ("poses", "(N, 7)", "start", "max_joint_step", "max_prismatic_step", "max_depth", "weights",
-                 "'mid_limits'", "'manipulability'", "branch_labels", "keep_branch", "failed_index", "'joint_limit'",
+                 "'mid_limits'", "'manipulability'", "branch_labels", "keep_branch", "smooth", "failed_index", "'joint_limit'",
                  "'singularity'", "invalid_input", "ValueError", "GIL"):
         assert word in dhik.Robot.path.__doc__, word
     for word in ("complete", "discontinuous", "max_step_joint", "subdivisions", "point_status", "STATUS_NAMES",

@@ -257,6 +257,28 @@ def test_wrong_shapes_and_options_raise():
         robot.path(np.array([["a"] * 7]), start)
 
 
+def test_smoothing_evens_out_a_run_of_large_steps():
+    """iiwa7 along a joint-space line that crosses q2 = 0 near its end: the nearest-solution rule
+    alone steps several times the generating step there; smoothed (the default), at most 3 times,
+    every point still on its pose by the numpy FK."""
+    robot = dhik.Robot.load("iiwa7")
+    a = np.array([0.0629, -0.4474, 1.5016, -0.5806, -1.8939, -0.7587, 2.1678])
+    b = np.array([-0.4278, 0.0161, 1.8123, -0.5519, -1.7919, -0.4041, 2.2509])
+    qs = a + (b - a) * np.linspace(0, 1, 200)[:, None]
+    poses = reference_poses(robot, qs[1:])
+    generating = largest_step(qs)
+    raw = robot.path(poses, a, smooth=False, **TIGHT)
+    smoothed = robot.path(poses, a, **TIGHT)
+    assert raw.ok and smoothed.ok
+    assert raw.max_step.max() > 5 * generating
+    assert smoothed.max_step.max() <= 3 * generating
+    assert_reaches(robot, smoothed, poses, tol=1e-9)
+    steps = np.abs(np.diff(np.vstack([a, smoothed.q]), axis=0)).max(axis=1)
+    np.testing.assert_allclose(smoothed.max_step, steps, rtol=0, atol=1e-15)
+    with pytest.raises(TypeError):
+        robot.path(poses, a, smooth="yes")
+
+
 def test_the_options_are_used():
     robot = dhik.Robot.load("ur5")
     qs = joint_segment(robot, np.random.default_rng(5), 30)
