@@ -61,8 +61,9 @@ int main(int argc, char** argv) try {
   fmt::print("bench_path: {} generated paths of 200 points ({:g} m and rad) and {} lines of 200 mm (1e-6) per robot\n",
              paths, tol, lines);
   fmt::print("machine: {}, {} hardware threads\n\n", bench::cpu_model(), std::thread::hardware_concurrency());
-  fmt::print("{:<9} {:>9} {:>10} {:>10} {:>11} {:>7} {:>11} {:>10} {:>11} {:>9} {:>9}\n", "robot", "followed",
-             "steps<=3x", "max ratio", "q to 1e-6", "flips", "us/point", "indep us", "indep >5deg", ">10deg", "lines");
+  fmt::print("{:<9} {:>9} {:>10} {:>10} {:>11} {:>7} {:>11} {:>9} {:>10} {:>11} {:>9} {:>9}\n", "robot", "followed",
+             "steps<=3x", "max ratio", "q to 1e-6", "flips", "us/point", "iter/pt", "indep us", "indep >5deg", ">10deg",
+             "lines");
   std::map<std::string, std::map<std::string, int>> reasons, generated_reasons;
   for (const auto& name : robots) {
     const Robot r = io::load_robot(name);
@@ -74,6 +75,7 @@ int main(int argc, char** argv) try {
     IkSolutions scratch(64);
     double worst = 0;
     std::vector<double> per_point, per_independent;
+    long iterations = 0, points = 0;
     const LmSolver lm;
     for (int t = 0; t < paths; ++t) {
       const Eigen::VectorXd a = inside(r, rng, 10 * deg);
@@ -93,6 +95,8 @@ int main(int argc, char** argv) try {
       if (p.ok()) {
         ++followed;
         per_point.push_back(p.time_us / static_cast<double>(poses.size()));
+        iterations += p.iterations;
+        points += static_cast<long>(poses.size());
         double ratio = 0, q_err = 0;
         for (std::size_t k = 0; k < p.points.size(); ++k) {
           ratio = std::max(ratio, p.points[k].max_step / generating);
@@ -147,11 +151,12 @@ int main(int argc, char** argv) try {
       else
         ++reasons[name][to_string(p.issue)];
     }
-    fmt::print("{:<9} {:>8.1f}% {:>9.1f}% {:>10.2f} {:>11} {:>7} {:>11.2f} {:>10.2f} {:>11} {:>9} {:>8.1f}%\n", name,
-               100.0 * followed / paths, 100.0 * within3 / std::max(1, followed), worst,
+    fmt::print("{:<9} {:>8.1f}% {:>9.1f}% {:>10.2f} {:>11} {:>7} {:>11.2f} {:>9.2f} {:>10.2f} {:>11} {:>9} {:>8.1f}%\n",
+               name, 100.0 * followed / paths, 100.0 * within3 / std::max(1, followed), worst,
                redundant ? std::string("-") : fmt::format("{:.1f}%", 100.0 * reproduced / std::max(1, followed)),
-               labelled ? std::to_string(flips) : std::string("-"), median(per_point), median(per_independent), jumps5,
-               jumps10, 100.0 * lines_followed / lines);
+               labelled ? std::to_string(flips) : std::string("-"), median(per_point),
+               static_cast<double>(iterations) / static_cast<double>(std::max(1L, points)), median(per_independent),
+               jumps5, jumps10, 100.0 * lines_followed / lines);
     (void)independent;
   }
   fmt::print("\nindep: each waypoint solved on its own by the default solver seeded with the previous answer;\n");

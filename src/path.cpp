@@ -107,6 +107,27 @@ class Tracker {
     request_.target = target;
     request_.start = from;
     IkResult r = solver_.solve(robot_, request_, ws_);
+    // Non-redundant tasks: q is polished towards a hundredth of the tolerances (at most ten more
+    // iterations). Near a singular pose, where the pose tolerance pins q only loosely (q's error is
+    // the pose error over the smallest singular value), this keeps q the configuration the pose defines.
+    if (r.ok() && !redundant_ &&
+        (r.position_error > kPolish * options_.position_tolerance ||
+         r.orientation_error > kPolish * options_.orientation_tolerance)) {
+      request_.position_tolerance = kPolish * options_.position_tolerance;
+      request_.orientation_tolerance = kPolish * options_.orientation_tolerance;
+      request_.start = r.q;
+      request_.max_iterations = 10;
+      const IkResult p = solver_.solve(robot_, request_, ws_);
+      iterations_ += p.iterations;
+      if (p.position_error + p.orientation_error < r.position_error + r.orientation_error) {
+        r.q = p.q;
+        r.position_error = p.position_error;
+        r.orientation_error = p.orientation_error;
+      }
+      request_.position_tolerance = options_.position_tolerance;
+      request_.orientation_tolerance = options_.orientation_tolerance;
+      request_.max_iterations = options_.max_iterations_per_pose;
+    }
     for (Eigen::Index i = 0; i < r.q.size(); ++i)
       if (std::isinf(lower_[i])) r.q[i] = from[i] + wrap_angle(r.q[i] - from[i]);
     iterations_ += r.iterations;
@@ -328,6 +349,8 @@ class Tracker {
   /// Below this ratio of the Jacobian's smallest to largest singular value a near miss is put down
   /// to the singularity.
   static constexpr double kNearSingular = 1e-2;
+  /// Non-redundant tasks: points are polished towards this fraction of the tolerances.
+  static constexpr double kPolish = 1e-2;
 
   /// The task Jacobian at q, each row scaled by the square root of its weight (a masked row is 0),
   /// in the workspace's Jacobian.

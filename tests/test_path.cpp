@@ -350,3 +350,27 @@ TEST(Path, RedundantRunsOfLargeStepsAreSmoothed) {
     EXPECT_NEAR(pt.max_step, (Eigen::VectorXd(pt.q) - previous).cwiseAbs().maxCoeff(), 1e-15);
   }
 }
+
+TEST(Path, NearAWristSingularityQIsTheConfigurationThePoseDefines) {
+  // puma560 along a joint-space line whose q5 passes 2e-5 rad from pi (axes 4 and 6 nearly in line):
+  // at 1e-9 m and rad a point stopped at the tolerance has q4 and q6 off by about 1e-9 / 2e-5; each
+  // point is polished further, so q is the generating configuration to 1e-6 throughout.
+  const Robot r = io::load_robot("puma560");
+  IkWorkspace ws(r);
+  Eigen::VectorXd a(6), b(6);
+  a << 0.3, -0.5, 0.4, 0.9, M_PI - 0.1, 0.7;
+  b << 0.5, -0.3, 0.6, 1.1, M_PI + 0.1, 0.9;
+  std::vector<Eigen::VectorXd> qs;
+  for (int k = 0; k < 200; ++k) qs.push_back(a + (b - a) * (k / 199.0));
+  const double closest = (0.5 - 100 / 199.0) * 0.2;  // q5 - pi at the nearest point
+  for (auto& q : qs) q[4] += 2e-5 - closest;
+  PathOptions tight;
+  tight.position_tolerance = tight.orientation_tolerance = 1e-9;
+  tight.max_iterations_per_pose = 200;
+  const PathResult p = solve_path(r, poses_of(r, qs), qs[0], tight, ws);
+  ASSERT_TRUE(p.ok()) << p.message;
+  double worst = 0;
+  for (std::size_t k = 0; k < p.points.size(); ++k)
+    worst = std::max(worst, (Eigen::VectorXd(p.points[k].q) - qs[k + 1]).cwiseAbs().maxCoeff());
+  EXPECT_LE(worst, 1e-6);
+}
