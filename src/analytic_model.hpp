@@ -140,6 +140,39 @@ struct Candidates {
   Candidate* add() { return count < kCapacity ? &items[static_cast<std::size_t>(count++)] : nullptr; }
 };
 
+/// A joint's value, with the (cos, sin) pair of a revolute one.
+struct JointValue {
+  double c = 1, s = 0, t = 0;
+};
+
+/// The first three joints of a spherical-wrist arm (revolute ones with their angles set).
+struct PositionSolution {
+  std::array<JointValue, 3> j;
+  std::uint32_t free = 0;
+  bool singular = false;
+};
+
+struct PositionSolutions {
+  /// A quartic's four roots, each with at most three back-substitutions (an ill-conditioned rank).
+  static constexpr int kCapacity = 16;
+  std::array<PositionSolution, kCapacity> items;
+  int count = 0;
+};
+
+/// A spherical-wrist solve of one target in stages, so that a search for the nearest solution can
+/// solve the wrist for the nearest positions only: the target's constants, the positions (every
+/// wrist-centre solution), then the wrist's candidates for one position.
+struct SphericalStage {
+  Rigid tm;  ///< T_target M^-1
+  Eigen::Vector3d wt, th5, tx5;
+};
+void spherical_stage(const PoeChain& chain, const SphericalSetup& setup, const Transform& target,
+                     SphericalStage& stage);
+void spherical_positions(const PoeChain& chain, const SphericalSetup& setup, const SphericalStage& stage,
+                         const double* preferred, PositionSolutions& out);
+void spherical_wrists(const PoeChain& chain, const SphericalSetup& setup, const SphericalStage& stage,
+                      const PositionSolution& pos, const double* preferred, Candidates& out);
+
 /// Each solver: every candidate solution of target (base_T_tool) into out, free joints set from
 /// `preferred` (chain order).
 void solve_spherical(const PoeChain& chain, const SphericalSetup& setup, const Transform& target,

@@ -24,11 +24,6 @@ namespace {
 
 using Eigen::Vector3d;
 
-/// A joint's value, with the (cos, sin) pair of a revolute one.
-struct JointValue {
-  double c = 1, s = 0, t = 0;
-};
-
 JointValue from_angle(double angle) {
   JointValue v;
   sincos(angle, v.s, v.c);
@@ -40,12 +35,6 @@ JointValue from_angle(double angle) {
 /// may be a near-double one, so the answer is taken as the double root a little beyond; the polish
 /// and the verification judge it.
 constexpr double kBackTolerance = 1e-6;
-
-struct PositionSolution {
-  std::array<JointValue, 3> j;
-  std::uint32_t free = 0;
-  bool singular = false;
-};
 
 double sign_of(double v) { return v > 0 ? 1.0 : v < 0 ? -1.0 : 0.0; }
 std::int8_t label(double v) { return static_cast<std::int8_t>(sign_of(v)); }
@@ -314,78 +303,103 @@ void planar_2r(const std::array<double, 2>& a, const std::array<double, 2>& b, c
 
 }  // namespace
 
-void solve_spherical(const PoeChain& chain, const SphericalSetup& setup, const Transform& target,
-                     const double* preferred, Candidates& out) {
+void spherical_stage(const PoeChain& chain, const SphericalSetup& setup, const Transform& target,
+                     SphericalStage& stage) {
+  stage.tm = chain_motion(chain, target);
+  stage.wt = stage.tm(setup.pos.w0);
+  stage.th5 = stage.tm.r * setup.h5;
+  stage.tx5 = stage.tm.r * setup.x5;
+}
+
+void spherical_positions(const PoeChain& chain, const SphericalSetup& setup, const SphericalStage& stage,
+                         const double* preferred, PositionSolutions& out) {
+  out.count = 0;
+  solve_positioner(setup.pos, stage.wt, preferred, [&](const PositionSolution& pos) {
+    if (out.count == PositionSolutions::kCapacity) return;
+    PositionSolution& p = out.items[static_cast<std::size_t>(out.count++)];
+    p = pos;
+    for (std::size_t k = 0; k < 3; ++k)
+      if (chain.joints[k].revolute) set_angle(p.j[k]);
+  });
+}
+
+void spherical_wrists(const PoeChain& chain, const SphericalSetup& setup, const SphericalStage& stage,
+                      const PositionSolution& pos, const double* preferred, Candidates& out) {
   const PositionerSetup& ps = setup.pos;
-  const Rigid tm = chain_motion(chain, target);
-  const Vector3d wt = tm(ps.w0);
+  const Rigid& tm = stage.tm;
+  const Vector3d& wt = stage.wt;
   const auto& js = chain.joints;
   const Vector3d &h3 = setup.h3, &h4 = setup.h4, &h5 = setup.h5;
-  const Vector3d th5 = tm.r * h5, tx5 = tm.r * setup.x5;
-  solve_positioner(ps, wt, preferred, [&](const PositionSolution& pos) {
-    std::array<JointValue, kMaxClosedFormJoints> v{};
-    for (std::size_t k = 0; k < 3; ++k) {
-      v[k] = pos.j[k];
-      if (js[k].revolute) set_angle(v[k]);
-    }
-    // Rd = R03^T Tr = R(h3, q3) R(h4, q4) R(h5, q5), used on vectors only: Rd h5 and Rd^T h3.
-    auto to_wrist = [&](Vector3d x) {  // R03^T x
-      for (std::size_t k = 0; k < 3; ++k) x = unturn(js[k], v[k], x);
-      return x;
-    };
-    Vector3d r03h3 = h3;  // R03 h3
-    for (std::size_t k = 3; k-- > 0;) r03h3 = turn(js[k], v[k], r03h3);
-    const Vector3d rd_h5 = to_wrist(th5);
-    const Vector3d rdt_h3 = tm.r.transpose() * r03h3;
-    // Branch labels shared by the wrist's two solutions.
-    Branch branch;
-    if (out.labels && js[0].revolute)
-      branch.shoulder = label((wt - ps.o[0]).dot(turn(js[0], v[0], js[1].h).cross(js[0].h)));
-    if (out.labels && js[1].revolute && js[2].revolute) {
-      const Vector3d p1 = move(js[0], v[0], ps.elbow_base);
-      const Vector3d p2 = move(js[0], v[0], move(js[1], v[1], ps.centre));
-      const Vector3d h2q = turn(js[0], v[0], turn(js[1], v[1], js[2].h));
-      branch.elbow = label(h2q.dot((p2 - p1).cross(wt - p2)));
-    }
-    // q4 from h3 . R(h4, q4) h5 = h3 . Rd h5 (subproblem 4).
-    AngleRoots r4;
-    sp4(h3, h4, h5, h3.dot(rd_h5), kBackTolerance, r4);
-    for (int i = 0; i < r4.count; ++i) {
-      const auto k = static_cast<std::size_t>(i);
-      std::array<JointValue, kMaxClosedFormJoints> w = v;
-      std::uint32_t free = pos.free, preset = pos.free;
-      bool singular = pos.singular || r4.near_double[k];
-      w[4].c = r4.c[k];
-      w[4].s = r4.s[k];
-      const Vector3d r4h5 = rotate(h4, w[4].c, w[4].s, h5);
-      if (sp1(h3, r4h5, rd_h5, w[3].c, w[3].s)) {
-        // R(h5, -q5) R(h4, q4)^T h3 = Rd^T h3
-        double c, s;
-        if (sp1(h5, rotate(h4, w[4].c, -w[4].s, h3), rdt_h3, c, s)) {
-          w[5].c = c;
-          w[5].s = -s;
-        } else {
-          w[5] = from_angle(preferred[5]);
-          free |= 32u;
-          preset |= 32u;
-          singular = true;
-        }
+  const Vector3d &th5 = stage.th5, &tx5 = stage.tx5;
+  std::array<JointValue, kMaxClosedFormJoints> v{};
+  for (std::size_t k = 0; k < 3; ++k) v[k] = pos.j[k];
+  // Rd = R03^T Tr = R(h3, q3) R(h4, q4) R(h5, q5), used on vectors only: Rd h5 and Rd^T h3.
+  auto to_wrist = [&](Vector3d x) {  // R03^T x
+    for (std::size_t k = 0; k < 3; ++k) x = unturn(js[k], v[k], x);
+    return x;
+  };
+  Vector3d r03h3 = h3;  // R03 h3
+  for (std::size_t k = 3; k-- > 0;) r03h3 = turn(js[k], v[k], r03h3);
+  const Vector3d rd_h5 = to_wrist(th5);
+  const Vector3d rdt_h3 = tm.r.transpose() * r03h3;
+  // Branch labels shared by the wrist's two solutions.
+  Branch branch;
+  if (out.labels && js[0].revolute)
+    branch.shoulder = label((wt - ps.o[0]).dot(turn(js[0], v[0], js[1].h).cross(js[0].h)));
+  if (out.labels && js[1].revolute && js[2].revolute) {
+    const Vector3d p1 = move(js[0], v[0], ps.elbow_base);
+    const Vector3d p2 = move(js[0], v[0], move(js[1], v[1], ps.centre));
+    const Vector3d h2q = turn(js[0], v[0], turn(js[1], v[1], js[2].h));
+    branch.elbow = label(h2q.dot((p2 - p1).cross(wt - p2)));
+  }
+  // q4 from h3 . R(h4, q4) h5 = h3 . Rd h5 (subproblem 4).
+  AngleRoots r4;
+  sp4(h3, h4, h5, h3.dot(rd_h5), kBackTolerance, r4);
+  for (int i = 0; i < r4.count; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    std::array<JointValue, kMaxClosedFormJoints> w = v;
+    std::uint32_t free = pos.free, preset = pos.free;
+    bool singular = pos.singular || r4.near_double[k];
+    w[4].c = r4.c[k];
+    w[4].s = r4.s[k];
+    const Vector3d r4h5 = rotate(h4, w[4].c, w[4].s, h5);
+    if (sp1(h3, r4h5, rd_h5, w[3].c, w[3].s)) {
+      // R(h5, -q5) R(h4, q4)^T h3 = Rd^T h3
+      double c, s;
+      if (sp1(h5, rotate(h4, w[4].c, -w[4].s, h3), rdt_h3, c, s)) {
+        w[5].c = c;
+        w[5].s = -s;
       } else {
-        // Axes 4 and 6 in line: q4 + q6 (or their difference) is fixed, q4 is taken from the start;
-        // q6 from R(h5, q6) x5 = R(h4, q4)^T R(h3, q3)^T Rd x5.
-        w[3] = from_angle(preferred[3]);
-        const Vector3d target_x5 = rotate(h4, w[4].c, -w[4].s, rotate(h3, w[3].c, -w[3].s, to_wrist(tx5)));
-        if (!sp1(h5, setup.x5, target_x5, w[5].c, w[5].s)) w[5] = from_angle(preferred[5]);
-        free |= 8u | 32u;
-        preset |= 8u;
+        w[5] = from_angle(preferred[5]);
+        free |= 32u;
+        preset |= 32u;
         singular = true;
       }
-      for (std::size_t j = 3; j < 6; ++j) set_angle(w[j]);
-      Branch b = branch;
-      b.wrist = label(h3.dot(h4.cross(r4h5)));
-      store(chain, w, free, preset, singular, b, out);
+    } else {
+      // Axes 4 and 6 in line: q4 + q6 (or their difference) is fixed, q4 is taken from the start;
+      // q6 from R(h5, q6) x5 = R(h4, q4)^T R(h3, q3)^T Rd x5.
+      w[3] = from_angle(preferred[3]);
+      const Vector3d target_x5 = rotate(h4, w[4].c, -w[4].s, rotate(h3, w[3].c, -w[3].s, to_wrist(tx5)));
+      if (!sp1(h5, setup.x5, target_x5, w[5].c, w[5].s)) w[5] = from_angle(preferred[5]);
+      free |= 8u | 32u;
+      preset |= 8u;
+      singular = true;
     }
-  });
+    for (std::size_t j = 3; j < 6; ++j) set_angle(w[j]);
+    Branch b = branch;
+    b.wrist = label(h3.dot(h4.cross(r4h5)));
+    store(chain, w, free, preset, singular, b, out);
+  }
+}
+
+void solve_spherical(const PoeChain& chain, const SphericalSetup& setup, const Transform& target,
+                     const double* preferred, Candidates& out) {
+  SphericalStage stage;
+  spherical_stage(chain, setup, target, stage);
+  PositionSolutions positions;
+  spherical_positions(chain, setup, stage, preferred, positions);
+  for (int i = 0; i < positions.count; ++i)
+    spherical_wrists(chain, setup, stage, positions.items[static_cast<std::size_t>(i)], preferred, out);
 }
 
 void solve_parallel(const PoeChain& chain, const ParallelSetup& s, const Transform& target, const double* preferred,

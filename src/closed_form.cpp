@@ -129,15 +129,11 @@ struct Generated {
   double lock_value = 0, lock_c = 1, lock_s = 0;
 };
 
-/// Runs the class's solver. False when the closed form cannot run (the lock is not allowed).
-bool generate(const Robot& robot, const ClosedFormModel& model, const IkRequest& request, const JointVector& start,
-              int locked_joint, double locked_value, bool labels, Generated& g) noexcept {
-  const auto n = static_cast<int>(robot.dof());
-  g.cands.labels = labels;
-  // Free joints take the start's values: prismatic ones within their limits, revolute ones wrapped
-  // when the start is absurdly far (their copies go near it later).
-  std::array<double, kMaxClosedFormJoints> preferred{};
-  for (int i = 0; i < n; ++i) {
+/// The values free joints take: the start's, prismatic ones within their limits, revolute ones
+/// wrapped when the start is absurdly far (their copies go near it later).
+void preferred_values(const Robot& robot, const JointVector& start,
+                      std::array<double, kMaxClosedFormJoints>& preferred) noexcept {
+  for (Eigen::Index i = 0; i < start.size(); ++i) {
     const Joint& j = robot.joints()[static_cast<std::size_t>(i)];
     double v = start[i];
     if (j.type == JointType::prismatic)
@@ -146,6 +142,15 @@ bool generate(const Robot& robot, const ClosedFormModel& model, const IkRequest&
       v = wrap_angle(v);
     preferred[static_cast<std::size_t>(i)] = v;
   }
+}
+
+/// Runs the class's solver. False when the closed form cannot run (the lock is not allowed).
+bool generate(const Robot& robot, const ClosedFormModel& model, const IkRequest& request, const JointVector& start,
+              int locked_joint, double locked_value, bool labels, Generated& g) noexcept {
+  const auto n = static_cast<int>(robot.dof());
+  g.cands.labels = labels;
+  std::array<double, kMaxClosedFormJoints> preferred{};
+  preferred_values(robot, start, preferred);
   switch (model.kind) {
     case KinematicClass::spherical_wrist:
       solve_spherical(model.chain, model.spherical, request.target, preferred.data(), g.cands);
@@ -286,12 +291,109 @@ bool closed_form_solutions(const Robot& robot, const ClosedFormModel& model, con
   return true;
 }
 
+namespace {
+
+/// A candidate's copy nearest the start within the limits: its squared distance from the start,
+/// or false when some joint has no copy within its limits.
+bool nearest_copy_distance(const Robot& robot, const JointVector& q, const JointVector& start, double& d) noexcept {
+  d = 0;
+  if (!q.allFinite()) return false;
+  for (Eigen::Index i = 0; i < q.size(); ++i) {
+    const JointCopies jc = joint_copies(robot.joints()[static_cast<std::size_t>(i)], q[i], start[i]);
+    if (!jc.within) return false;
+    d += distance_term(jc.first + 2 * std::numbers::pi * jc.nearest, start[i]);
+  }
+  return true;
+}
+
+/// Verifies candidate c of g as the nearest solution: within the request's tolerances, and with
+/// its copies nearest the start within the limits, into q.
+bool accept_nearest(const Robot& robot, const ClosedFormModel& model, const IkRequest& request, const Generated& g,
+                    int c, const JointVector& start, FkCosSin& fk_cs, Unpacked& u, JointVector& q,
+                    PoseError& errors) noexcept {
+  bool doubtful = false;
+  unpack(robot, model, g, g.cands.items[static_cast<std::size_t>(c)], u);
+  if (!verify(robot, request, g.lock, fk_cs, u, errors, doubtful)) return false;
+  if (errors.position > request.position_tolerance || errors.orientation > request.orientation_tolerance) return false;
+  for (Eigen::Index i = 0; i < u.q.size(); ++i) {
+    const JointCopies jc = joint_copies(robot.joints()[static_cast<std::size_t>(i)], u.q[i], start[i]);
+    if (!jc.within) return false;
+    u.q[i] = jc.first + 2 * std::numbers::pi * jc.nearest;
+  }
+  q = u.q;
+  return true;
+}
+
+/// The spherical wrist's nearest solution, best first: a position's distance over the first three
+/// joints bounds its candidates' from below, so the wrist is solved for the nearest positions only
+/// (usually one of four), and the candidates are verified nearest first, as closed_form_nearest.
+bool spherical_nearest(const Robot& robot, const ClosedFormModel& model, const IkRequest& request,
+                       const JointVector& start, JointVector& q, PoseError& errors) noexcept {
+  std::array<double, kMaxClosedFormJoints> preferred{};
+  preferred_values(robot, start, preferred);
+  SphericalStage stage;
+  spherical_stage(model.chain, model.spherical, request.target, stage);
+  PositionSolutions positions;
+  spherical_positions(model.chain, model.spherical, stage, preferred.data(), positions);
+  std::array<double, PositionSolutions::kCapacity> bound{};
+  std::array<int, PositionSolutions::kCapacity> order{};
+  int m = 0;
+  for (int p = 0; p < positions.count; ++p) {
+    const PositionSolution& pos = positions.items[static_cast<std::size_t>(p)];
+    double d = 0;
+    bool within = true;
+    for (std::size_t i = 0; i < 3 && within; ++i) {
+      const JointCopies jc = joint_copies(robot.joints()[i], pos.j[i].t, start[static_cast<Eigen::Index>(i)]);
+      within = jc.within && std::isfinite(pos.j[i].t);
+      d += distance_term(jc.first + 2 * std::numbers::pi * jc.nearest, start[static_cast<Eigen::Index>(i)]);
+    }
+    if (!within) continue;  // no candidate of it is within the limits
+    bound[static_cast<std::size_t>(p)] = d;
+    order[static_cast<std::size_t>(m++)] = p;
+  }
+  std::sort(order.begin(), order.begin() + m,
+            [&](int a, int b) { return bound[static_cast<std::size_t>(a)] < bound[static_cast<std::size_t>(b)]; });
+  Generated g;
+  g.cands.labels = false;
+  std::array<double, Candidates::kCapacity> distance{};
+  std::array<bool, Candidates::kCapacity> pending{};
+  FkCosSin fk_cs;
+  Unpacked u;
+  int next = 0;
+  while (true) {
+    int best = -1;
+    for (int c = 0; c < g.cands.count; ++c)
+      if (pending[static_cast<std::size_t>(c)] &&
+          (best < 0 || distance[static_cast<std::size_t>(c)] < distance[static_cast<std::size_t>(best)]))
+        best = c;
+    const double next_bound =
+        next < m ? bound[static_cast<std::size_t>(order[static_cast<std::size_t>(next)])] : INFINITY;
+    if (best >= 0 && distance[static_cast<std::size_t>(best)] <= next_bound) {
+      pending[static_cast<std::size_t>(best)] = false;
+      if (accept_nearest(robot, model, request, g, best, start, fk_cs, u, q, errors)) return true;
+      continue;
+    }
+    if (next == m) return false;
+    const int first = g.cands.count;
+    spherical_wrists(model.chain, model.spherical, stage,
+                     positions.items[static_cast<std::size_t>(order[static_cast<std::size_t>(next++)])],
+                     preferred.data(), g.cands);
+    for (int c = first; c < g.cands.count; ++c) {
+      unpack(robot, model, g, g.cands.items[static_cast<std::size_t>(c)], u, false);
+      pending[static_cast<std::size_t>(c)] =
+          nearest_copy_distance(robot, u.q, start, distance[static_cast<std::size_t>(c)]);
+    }
+  }
+}
+
+}  // namespace
+
 bool closed_form_nearest(const Robot& robot, const ClosedFormModel& model, const IkRequest& request,
                          const JointVector& start, int locked_joint, double locked_value, JointVector& q,
                          PoseError& errors) noexcept {
+  if (model.kind == KinematicClass::spherical_wrist) return spherical_nearest(robot, model, request, start, q, errors);
   Generated g;
   if (!generate(robot, model, request, start, locked_joint, locked_value, false, g)) return false;
-  const auto n = static_cast<Eigen::Index>(robot.dof());
   // Each candidate's copy nearest the start within the limits, and its distance; then verify them
   // nearest first until one is a solution (usually the first: one FK, not one per candidate).
   std::array<double, Candidates::kCapacity> distance{};
@@ -301,13 +403,8 @@ bool closed_form_nearest(const Robot& robot, const ClosedFormModel& model, const
   for (int c = 0; c < g.cands.count; ++c) {
     unpack(robot, model, g, g.cands.items[static_cast<std::size_t>(c)], u, false);
     double d = 0;
-    bool within = u.q.allFinite();
-    for (Eigen::Index i = 0; i < n && within; ++i) {
-      const JointCopies jc = joint_copies(robot.joints()[static_cast<std::size_t>(i)], u.q[i], start[i]);
-      within = jc.within;
-      d += distance_term(jc.first + 2 * std::numbers::pi * jc.nearest, start[i]);
-    }
-    if (!within) continue;  // a polish moves a joint by far less than any limit margin that matters
+    if (!nearest_copy_distance(robot, u.q, start, d))
+      continue;  // a polish moves a joint by far less than any limit margin that matters
     distance[static_cast<std::size_t>(c)] = d;
     order[static_cast<std::size_t>(m++)] = c;
   }
@@ -315,21 +412,9 @@ bool closed_form_nearest(const Robot& robot, const ClosedFormModel& model, const
     return distance[static_cast<std::size_t>(a)] < distance[static_cast<std::size_t>(b)];
   });
   FkCosSin fk_cs;
-  bool doubtful = false;
-  for (int k = 0; k < m; ++k) {
-    unpack(robot, model, g, g.cands.items[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])], u);
-    if (!verify(robot, request, g.lock, fk_cs, u, errors, doubtful)) continue;
-    if (errors.position > request.position_tolerance || errors.orientation > request.orientation_tolerance) continue;
-    bool within = true;
-    for (Eigen::Index i = 0; i < n && within; ++i) {
-      const JointCopies jc = joint_copies(robot.joints()[static_cast<std::size_t>(i)], u.q[i], start[i]);
-      within = jc.within;
-      u.q[i] = jc.first + 2 * std::numbers::pi * jc.nearest;
-    }
-    if (!within) continue;
-    q = u.q;
-    return true;
-  }
+  for (int k = 0; k < m; ++k)
+    if (accept_nearest(robot, model, request, g, order[static_cast<std::size_t>(k)], start, fk_cs, u, q, errors))
+      return true;
   return false;
 }
 
