@@ -173,6 +173,36 @@ void spherical_positions(const PoeChain& chain, const SphericalSetup& setup, con
 void spherical_wrists(const PoeChain& chain, const SphericalSetup& setup, const SphericalStage& stage,
                       const PositionSolution& pos, const double* preferred, Candidates& out);
 
+/// The three-parallel solve in stages, likewise: joint 0's roots, the families (joints 0, 4, 5),
+/// then each family's candidates.
+struct ParallelStage {
+  Rigid tm;
+  Eigen::Vector3d p6;
+  std::array<std::array<double, 3>, 2> al;
+  AngleRoots r0;
+  std::array<double, 4> q0;  ///< joint 0's angle at each root (AngleRoots holds four)
+  std::uint32_t free0 = 0;
+};
+void parallel_stage(const PoeChain& chain, const ParallelSetup& s, const Transform& target, const double* preferred,
+                    ParallelStage& stage);
+/// Joints 0, 4 and 5 of one candidate family (j: their values in that order).
+struct ParallelWrist {
+  std::array<JointValue, 3> j;
+  std::uint32_t free;
+  bool singular;
+  std::int8_t shoulder, wrist;
+};
+struct ParallelWrists {
+  static constexpr int kCapacity = 8;  ///< four roots of joint 0, two of joint 4 each
+  std::array<ParallelWrist, kCapacity> items;
+  int count = 0;
+};
+void parallel_wrists(const PoeChain& chain, const ParallelSetup& s, const ParallelStage& stage, const double* preferred,
+                     ParallelWrists& out);
+/// Joints 1-3 (a planar 2R arm) for one family: its candidates.
+void parallel_finish(const PoeChain& chain, const ParallelSetup& s, const ParallelStage& stage,
+                     const ParallelWrist& wrist, const double* preferred, Candidates& out);
+
 /// Each solver: every candidate solution of target (base_T_tool) into out, free joints set from
 /// `preferred` (chain order).
 void solve_spherical(const PoeChain& chain, const SphericalSetup& setup, const Transform& target,

@@ -402,31 +402,36 @@ void solve_spherical(const PoeChain& chain, const SphericalSetup& setup, const T
     spherical_wrists(chain, setup, stage, positions.items[static_cast<std::size_t>(i)], preferred, out);
 }
 
-void solve_parallel(const PoeChain& chain, const ParallelSetup& s, const Transform& target, const double* preferred,
-                    Candidates& out) {
+namespace {
+
+/// sigma_i(q0) = alpha_i(q0) - b0_i - delta_i: the two invariant equations' values at joint 0's angle.
+double parallel_sigma(const ParallelStage& st, const ParallelSetup& s, double c0, double s0, std::size_t i) {
+  const double delta = i == 0 ? s.delta1 : 0.0;
+  return st.al[i][0] + st.al[i][1] * c0 + st.al[i][2] * s0 - s.b0[i] - delta;
+}
+
+}  // namespace
+
+void parallel_stage(const PoeChain& chain, const ParallelSetup& s, const Transform& target, const double* preferred,
+                    ParallelStage& st) {
   const auto& js = chain.joints;
-  const Rigid tm = chain_motion(chain, target);
-  const Vector3d &h = s.h, &h0 = js[0].h, &h4 = js[4].h, &h5 = js[5].h, &o0 = js[0].o;
-  const Vector3d p6 = tm(s.o5);
+  st.tm = chain_motion(chain, target);
+  const Vector3d &h = s.h, &h0 = js[0].h, &h5 = js[5].h, &o0 = js[0].o;
+  st.p6 = st.tm(s.o5);
   // alpha_i(q0) = h . R(h0, -q0) a_i = A0 + Ac cos q0 + As sin q0
-  const std::array<Vector3d, 2> a = {p6 - o0, tm.r * h5};
-  std::array<std::array<double, 3>, 2> al{};
+  const std::array<Vector3d, 2> a = {st.p6 - o0, st.tm.r * h5};
   const double hh0 = h.dot(h0);
   for (std::size_t i = 0; i < 2; ++i) {
     const double h0a = h0.dot(a[i]);
-    al[i] = {h0a * hh0, h.dot(a[i]) - h0a * hh0, -h.dot(h0.cross(a[i]))};
+    st.al[i] = {h0a * hh0, h.dot(a[i]) - h0a * hh0, -h.dot(h0.cross(a[i]))};
   }
-  const std::array<double, 2> delta = {s.delta1, 0.0};
-  auto sigma = [&](double c0, double s0, std::size_t i) {
-    return al[i][0] + al[i][1] * c0 + al[i][2] * s0 - s.b0[i] - delta[i];
-  };
   using Rank = PositionerSetup::Rank;
-  const double mag = std::abs(al[0][0]) + std::abs(al[0][1]) + std::abs(al[0][2]) + std::abs(s.b0[0]) +
-                     std::abs(s.delta1) + std::abs(al[1][0]) + std::abs(al[1][1]) + std::abs(al[1][2]) +
+  const double mag = std::abs(st.al[0][0]) + std::abs(st.al[0][1]) + std::abs(st.al[0][2]) + std::abs(s.b0[0]) +
+                     std::abs(s.delta1) + std::abs(st.al[1][0]) + std::abs(st.al[1][1]) + std::abs(st.al[1][2]) +
                      std::abs(s.b0[1]);
   const double mu_size = norm2(norm2(s.mu[0][0], s.mu[0][1]), norm2(s.mu[1][0], s.mu[1][1]));
   auto equation = [&](double c0, double s0) -> Sample {
-    const double s0v = sigma(c0, s0, 0), s1v = sigma(c0, s0, 1);
+    const double s0v = parallel_sigma(st, s, c0, s0, 0), s1v = parallel_sigma(st, s, c0, s0, 1);
     if (s.rank == Rank::one) {
       const double sd = s.dominant == 0 ? s0v : s1v, so = s.dominant == 0 ? s1v : s0v;
       return {so - s.kappa * sd, mag * (1 + std::abs(s.kappa))};
@@ -435,19 +440,34 @@ void solve_parallel(const PoeChain& chain, const ParallelSetup& s, const Transfo
     const double lhs = ad0 * ad0 + ad1 * ad1, rhs = s.det * s.det;
     return {lhs - rhs, lhs + rhs + (mu_size * mag) * (mu_size * mag)};
   };
-  AngleRoots r0 = s.rank == Rank::one ? trig1_roots(equation) : trig2_roots(equation);
-  std::uint32_t free0 = 0;
-  if (r0.identically_zero) {  // the wrist point on axis 1
+  st.r0 = s.rank == Rank::one ? trig1_roots(equation) : trig2_roots(equation);
+  st.free0 = 0;
+  if (st.r0.identically_zero) {  // the wrist point on axis 1
     const JointValue f = from_angle(preferred[0]);
-    r0.push(f.c, f.s, true);
-    free0 = 1u;
+    st.r0.push(f.c, f.s, true);
+    st.free0 = 1u;
   }
+  for (int i0 = 0; i0 < st.r0.count; ++i0) {
+    const auto k0 = static_cast<std::size_t>(i0);
+    st.q0[k0] = angle_of(st.r0.c[k0], st.r0.s[k0]);
+  }
+}
+
+void parallel_wrists(const PoeChain& chain, const ParallelSetup& s, const ParallelStage& stage, const double* preferred,
+                     ParallelWrists& out) {
+  const auto& js = chain.joints;
+  const Rigid& tm = stage.tm;
+  const Vector3d &h = s.h, &h0 = js[0].h, &h4 = js[4].h, &h5 = js[5].h, &o0 = js[0].o;
+  const AngleRoots& r0 = stage.r0;
+  using Rank = PositionerSetup::Rank;
+  out.count = 0;
   for (int i0 = 0; i0 < r0.count; ++i0) {
     const auto k0 = static_cast<std::size_t>(i0);
-    std::array<JointValue, kMaxClosedFormJoints> v{};
-    v[0].c = r0.c[k0];
-    v[0].s = r0.s[k0];
-    const double s0v = sigma(v[0].c, v[0].s, 0), s1v = sigma(v[0].c, v[0].s, 1);
+    JointValue v0;
+    v0.c = r0.c[k0];
+    v0.s = r0.s[k0];
+    v0.t = stage.q0[k0];
+    const double s0v = parallel_sigma(stage, s, v0.c, v0.s, 0), s1v = parallel_sigma(stage, s, v0.c, v0.s, 1);
     // q4: (cos, sin) = adj(mu) sigma / det, and/or subproblem 4 on the dominant equation.
     AngleRoots r4;
     if (s.rank != Rank::one) {
@@ -460,54 +480,79 @@ void solve_parallel(const PoeChain& chain, const ParallelSetup& s, const Transfo
       const auto& m = s.mu[static_cast<std::size_t>(s.dominant)];
       solve_cos_sin(m[0], m[1], s.dominant == 0 ? s0v : s1v, kBackTolerance, r4);
     }
-    const Eigen::Matrix3d rot0 = rotation(h0, v[0].c, v[0].s);
-    const std::int8_t shoulder = label((p6 - o0).dot((rot0 * h).cross(h0)));
-    for (int i4 = 0; i4 < r4.count; ++i4) {
+    const Vector3d r0h = rotate(h0, v0.c, v0.s, h);
+    const std::int8_t shoulder = label((stage.p6 - o0).dot(r0h.cross(h0)));
+    const Vector3d target_h = tm.r.transpose() * r0h;
+    for (int i4 = 0; i4 < r4.count && out.count < ParallelWrists::kCapacity; ++i4) {
       const auto k4 = static_cast<std::size_t>(i4);
-      std::array<JointValue, kMaxClosedFormJoints> w = v;
-      std::uint32_t free = free0;
-      bool singular = r0.near_double[k0] || r4.near_double[k4];
-      w[4].c = r4.c[k4];
-      w[4].s = r4.s[k4];
+      ParallelWrist& pw = out.items[static_cast<std::size_t>(out.count++)];
+      pw.j[0] = v0;
+      pw.free = stage.free0;
+      pw.singular = r0.near_double[k0] || r4.near_double[k4];
+      pw.shoulder = shoulder;
+      JointValue& v4 = pw.j[1];
+      JointValue& v5 = pw.j[2];
+      v4.c = r4.c[k4];
+      v4.s = r4.s[k4];
+      set_angle(v4);
       // q5: R(h5, -q5) R(h4, q4)^T h = Rd^T R0 h
       double c, sn;
-      if (sp1(h5, rotate(h4, w[4].c, -w[4].s, h), tm.r.transpose() * (rot0 * h), c, sn)) {
-        w[5].c = c;
-        w[5].s = -sn;
+      if (sp1(h5, rotate(h4, v4.c, -v4.s, h), target_h, c, sn)) {
+        v5.c = c;
+        v5.s = -sn;
+        set_angle(v5);
       } else {
-        w[5] = from_angle(preferred[5]);
-        free |= 32u;
-        singular = true;
+        v5 = from_angle(preferred[5]);
+        pw.free |= 32u;
+        pw.singular = true;
       }
-      // G = e1 e2 e3 = e0^-1 (T M^-1) e5^-1 e4^-1: a rotation about h by theta = sum sign_k q_k.
-      const Rigid g =
-          motion(js[0], w[0]).inverse() * tm * motion(js[5], w[5]).inverse() * motion(js[4], w[4]).inverse();
-      const Vector3d p3 = g(js[3].o);
-      double ct, st;
-      twist_about(g.r, s.ea, s.eb, ct, st);
-      const double nt = 1.0;
-      const std::int8_t wrist = label(h.dot(h4.cross(rotate(h4, w[4].c, w[4].s, h5))));
-      planar_2r(s.a2, s.b2, s.c2, {s.ea.dot(p3), s.eb.dot(p3)},
-                [&](double ca, double sa, double cb, double sb, bool free_a, bool sing, double elbow) {
-                  std::array<JointValue, kMaxClosedFormJoints> x = w;
-                  std::uint32_t fr = free;
-                  if (free_a) {
-                    const double pa = s.sign[0] * preferred[1];
-                    ca = std::cos(pa);
-                    sa = std::sin(pa);
-                    fr |= 2u;
-                  }
-                  // phi3 = theta - phi1 - phi2
-                  const double c12 = ca * cb - sa * sb, s12 = sa * cb + ca * sb;
-                  const double c3 = (ct * c12 + st * s12) / nt, s3 = (st * c12 - ct * s12) / nt;
-                  x[1] = {ca, s.sign[0] * sa, 0};
-                  x[2] = {cb, s.sign[1] * sb, 0};
-                  x[3] = {c3, s.sign[2] * s3, 0};
-                  for (std::size_t j = 0; j < 6; ++j) set_angle(x[j]);
-                  store(chain, x, fr, fr, singular || sing || free_a, {shoulder, label(elbow), wrist}, out);
-                });
+      pw.wrist = label(h.dot(h4.cross(rotate(h4, v4.c, v4.s, h5))));
     }
   }
+}
+
+void parallel_finish(const PoeChain& chain, const ParallelSetup& s, const ParallelStage& stage, const ParallelWrist& pw,
+                     const double* preferred, Candidates& out) {
+  const auto& js = chain.joints;
+  std::array<JointValue, kMaxClosedFormJoints> w{};
+  w[0] = pw.j[0];
+  w[4] = pw.j[1];
+  w[5] = pw.j[2];
+  // G = e1 e2 e3 = e0^-1 (T M^-1) e5^-1 e4^-1: a rotation about h by theta = sum sign_k q_k.
+  const Rigid g =
+      motion(js[0], w[0]).inverse() * stage.tm * motion(js[5], w[5]).inverse() * motion(js[4], w[4]).inverse();
+  const Vector3d p3 = g(js[3].o);
+  double ct, st;
+  twist_about(g.r, s.ea, s.eb, ct, st);
+  planar_2r(s.a2, s.b2, s.c2, {s.ea.dot(p3), s.eb.dot(p3)},
+            [&](double ca, double sa, double cb, double sb, bool free_a, bool sing, double elbow) {
+              std::array<JointValue, kMaxClosedFormJoints> x = w;
+              std::uint32_t fr = pw.free;
+              if (free_a) {
+                const double pa = s.sign[0] * preferred[1];
+                ca = std::cos(pa);
+                sa = std::sin(pa);
+                fr |= 2u;
+              }
+              // phi3 = theta - phi1 - phi2
+              const double c12 = ca * cb - sa * sb, s12 = sa * cb + ca * sb;
+              const double c3 = ct * c12 + st * s12, s3 = st * c12 - ct * s12;
+              x[1] = {ca, s.sign[0] * sa, 0};
+              x[2] = {cb, s.sign[1] * sb, 0};
+              x[3] = {c3, s.sign[2] * s3, 0};
+              for (std::size_t j = 1; j < 4; ++j) set_angle(x[j]);
+              store(chain, x, fr, fr, pw.singular || sing || free_a, {pw.shoulder, label(elbow), pw.wrist}, out);
+            });
+}
+
+void solve_parallel(const PoeChain& chain, const ParallelSetup& s, const Transform& target, const double* preferred,
+                    Candidates& out) {
+  ParallelStage stage;
+  parallel_stage(chain, s, target, preferred, stage);
+  ParallelWrists wrists;
+  parallel_wrists(chain, s, stage, preferred, wrists);
+  for (int k = 0; k < wrists.count; ++k)
+    parallel_finish(chain, s, stage, wrists.items[static_cast<std::size_t>(k)], preferred, out);
 }
 
 void solve_planar(const PoeChain& chain, const PlanarSetup& s, const Transform& target, const double* preferred,

@@ -293,18 +293,21 @@ bool closed_form_solutions(const Robot& robot, const ClosedFormModel& model, con
 
 namespace {
 
-/// A candidate's copy nearest the start within the limits: its squared distance from the start,
-/// or false when some joint has no copy within its limits.
-bool nearest_copy_distance(const Robot& robot, const JointVector& q, const JointVector& start, double& d) noexcept {
-  d = 0;
-  if (!q.allFinite()) return false;
-  for (Eigen::Index i = 0; i < q.size(); ++i) {
-    const JointCopies jc = joint_copies(robot.joints()[static_cast<std::size_t>(i)], q[i], start[i]);
-    if (!jc.within) return false;
+/// The squared distance from the start over the joints in `mask` of values v (robot order), each
+/// at its copy nearest the start within its limits; +inf when one has none or is not finite.
+double copies_distance(const Robot& robot, const double* v, const JointVector& start, std::uint32_t mask) noexcept {
+  double d = 0;
+  for (Eigen::Index i = 0; i < start.size(); ++i) {
+    if (!(mask & (1u << i))) continue;
+    if (!std::isfinite(v[i])) return INFINITY;
+    const JointCopies jc = joint_copies(robot.joints()[static_cast<std::size_t>(i)], v[i], start[i]);
+    if (!jc.within) return INFINITY;
     d += distance_term(jc.first + 2 * std::numbers::pi * jc.nearest, start[i]);
   }
-  return true;
+  return d;
 }
+
+constexpr std::uint32_t kAllJoints = ~0u;
 
 /// Verifies candidate c of g as the nearest solution: within the request's tolerances, and with
 /// its copies nearest the start within the limits, into q.
@@ -324,35 +327,26 @@ bool accept_nearest(const Robot& robot, const ClosedFormModel& model, const IkRe
   return true;
 }
 
-/// The spherical wrist's nearest solution, best first: a position's distance over the first three
-/// joints bounds its candidates' from below, so the wrist is solved for the nearest positions only
-/// (usually one of four), and the candidates are verified nearest first, as closed_form_nearest.
-bool spherical_nearest(const Robot& robot, const ClosedFormModel& model, const IkRequest& request,
-                       const JointVector& start, JointVector& q, PoseError& errors) noexcept {
-  std::array<double, kMaxClosedFormJoints> preferred{};
-  preferred_values(robot, start, preferred);
-  SphericalStage stage;
-  spherical_stage(model.chain, model.spherical, request.target, stage);
-  PositionSolutions positions;
-  spherical_positions(model.chain, model.spherical, stage, preferred.data(), positions);
-  std::array<double, PositionSolutions::kCapacity> bound{};
-  std::array<int, PositionSolutions::kCapacity> order{};
+/// The nearest solution, best first, over groups of candidates (the positions of a spherical
+/// wrist, joint 0's roots of three parallel axes): bound[k] is a lower bound on the distance of
+/// group k's candidates (the distance over the joints the group fixes; +inf: none within the
+/// limits: the distance over the joints in `counted`, which the group's candidates share), and
+/// expand(k, cands) appends them. Groups are expanded nearest bound first and the
+/// candidates verified nearest first, while no unexpanded group could hold a nearer one: the same
+/// answer as verifying every candidate in order, with usually one group expanded.
+template <std::size_t kGroups, class Expand>
+bool best_first(const Robot& robot, const ClosedFormModel& model, const IkRequest& request, const JointVector& start,
+                int groups, const std::array<double, kGroups>& bound, std::uint32_t counted, Expand&& expand,
+                JointVector& q, PoseError& errors) noexcept {
+  std::array<int, kGroups> order{};
   int m = 0;
-  for (int p = 0; p < positions.count; ++p) {
-    const PositionSolution& pos = positions.items[static_cast<std::size_t>(p)];
-    double d = 0;
-    bool within = true;
-    for (std::size_t i = 0; i < 3 && within; ++i) {
-      const JointCopies jc = joint_copies(robot.joints()[i], pos.j[i].t, start[static_cast<Eigen::Index>(i)]);
-      within = jc.within && std::isfinite(pos.j[i].t);
-      d += distance_term(jc.first + 2 * std::numbers::pi * jc.nearest, start[static_cast<Eigen::Index>(i)]);
-    }
-    if (!within) continue;  // no candidate of it is within the limits
-    bound[static_cast<std::size_t>(p)] = d;
-    order[static_cast<std::size_t>(m++)] = p;
-  }
-  std::sort(order.begin(), order.begin() + m,
-            [&](int a, int b) { return bound[static_cast<std::size_t>(a)] < bound[static_cast<std::size_t>(b)]; });
+  for (int k = 0; k < groups; ++k)
+    if (bound[static_cast<std::size_t>(k)] < INFINITY) order[static_cast<std::size_t>(m++)] = k;
+  for (int k = 1; k < m; ++k)  // insertion sort: a handful of groups
+    for (int j = k; j > 0 && bound[static_cast<std::size_t>(order[static_cast<std::size_t>(j)])] <
+                                 bound[static_cast<std::size_t>(order[static_cast<std::size_t>(j - 1)])];
+         --j)
+      std::swap(order[static_cast<std::size_t>(j)], order[static_cast<std::size_t>(j - 1)]);
   Generated g;
   g.cands.labels = false;
   std::array<double, Candidates::kCapacity> distance{};
@@ -375,15 +369,64 @@ bool spherical_nearest(const Robot& robot, const ClosedFormModel& model, const I
     }
     if (next == m) return false;
     const int first = g.cands.count;
-    spherical_wrists(model.chain, model.spherical, stage,
-                     positions.items[static_cast<std::size_t>(order[static_cast<std::size_t>(next++)])],
-                     preferred.data(), g.cands);
+    const int group = order[static_cast<std::size_t>(next++)];
+    expand(group, g.cands);
     for (int c = first; c < g.cands.count; ++c) {
       unpack(robot, model, g, g.cands.items[static_cast<std::size_t>(c)], u, false);
-      pending[static_cast<std::size_t>(c)] =
-          nearest_copy_distance(robot, u.q, start, distance[static_cast<std::size_t>(c)]);
+      const double d = copies_distance(robot, u.q.data(), start, kAllJoints & ~counted);
+      pending[static_cast<std::size_t>(c)] = d < INFINITY;
+      distance[static_cast<std::size_t>(c)] = d + bound[static_cast<std::size_t>(group)];
     }
   }
+}
+
+/// The classes with a staged solver (spherical wrist, three parallel axes): the nearest solution
+/// best first. False when the class has none (the caller generates every candidate).
+bool staged_nearest(const Robot& robot, const ClosedFormModel& model, const IkRequest& request,
+                    const JointVector& start, bool& found, JointVector& q, PoseError& errors) noexcept {
+  std::array<double, kMaxClosedFormJoints> preferred{};
+  preferred_values(robot, start, preferred);
+  // Each group's bound: the distance over the joints it fixes (values in robot order).
+  auto search = [&]<std::size_t kGroups>(int groups, const std::array<std::array<double, 6>, kGroups>& values,
+                                         std::uint32_t counted, auto&& expand) {
+    std::array<double, kGroups> bound{};
+    for (int k = 0; k < groups; ++k)
+      bound[static_cast<std::size_t>(k)] =
+          copies_distance(robot, values[static_cast<std::size_t>(k)].data(), start, counted);
+    found = best_first(robot, model, request, start, groups, bound, counted, expand, q, errors);
+    return true;
+  };
+  if (model.kind == KinematicClass::spherical_wrist) {
+    SphericalStage stage;
+    spherical_stage(model.chain, model.spherical, request.target, stage);
+    PositionSolutions positions;
+    spherical_positions(model.chain, model.spherical, stage, preferred.data(), positions);
+    std::array<std::array<double, 6>, PositionSolutions::kCapacity> values{};
+    for (int p = 0; p < positions.count; ++p) {
+      const auto& j = positions.items[static_cast<std::size_t>(p)].j;
+      values[static_cast<std::size_t>(p)] = {j[0].t, j[1].t, j[2].t, 0, 0, 0};
+    }
+    return search(positions.count, values, 0b000111u, [&](int p, Candidates& out) {
+      spherical_wrists(model.chain, model.spherical, stage, positions.items[static_cast<std::size_t>(p)],
+                       preferred.data(), out);
+    });
+  }
+  if (model.kind == KinematicClass::three_parallel) {
+    ParallelStage stage;
+    parallel_stage(model.chain, model.parallel, request.target, preferred.data(), stage);
+    ParallelWrists wrists;
+    parallel_wrists(model.chain, model.parallel, stage, preferred.data(), wrists);
+    std::array<std::array<double, 6>, ParallelWrists::kCapacity> values{};
+    for (int f = 0; f < wrists.count; ++f) {
+      const auto& j = wrists.items[static_cast<std::size_t>(f)].j;  // joints 0, 4 and 5
+      values[static_cast<std::size_t>(f)] = {j[0].t, 0, 0, 0, j[1].t, j[2].t};
+    }
+    return search(wrists.count, values, 0b110001u, [&](int f, Candidates& out) {
+      parallel_finish(model.chain, model.parallel, stage, wrists.items[static_cast<std::size_t>(f)], preferred.data(),
+                      out);
+    });
+  }
+  return false;
 }
 
 }  // namespace
@@ -391,7 +434,7 @@ bool spherical_nearest(const Robot& robot, const ClosedFormModel& model, const I
 bool closed_form_nearest(const Robot& robot, const ClosedFormModel& model, const IkRequest& request,
                          const JointVector& start, int locked_joint, double locked_value, JointVector& q,
                          PoseError& errors) noexcept {
-  if (model.kind == KinematicClass::spherical_wrist) return spherical_nearest(robot, model, request, start, q, errors);
+  if (bool found = false; staged_nearest(robot, model, request, start, found, q, errors)) return found;
   Generated g;
   if (!generate(robot, model, request, start, locked_joint, locked_value, false, g)) return false;
   // Each candidate's copy nearest the start within the limits, and its distance; then verify them
@@ -402,9 +445,8 @@ bool closed_form_nearest(const Robot& robot, const ClosedFormModel& model, const
   Unpacked u;
   for (int c = 0; c < g.cands.count; ++c) {
     unpack(robot, model, g, g.cands.items[static_cast<std::size_t>(c)], u, false);
-    double d = 0;
-    if (!nearest_copy_distance(robot, u.q, start, d))
-      continue;  // a polish moves a joint by far less than any limit margin that matters
+    const double d = copies_distance(robot, u.q.data(), start, kAllJoints);
+    if (!(d < INFINITY)) continue;  // a polish moves a joint by far less than any limit margin that matters
     distance[static_cast<std::size_t>(c)] = d;
     order[static_cast<std::size_t>(m++)] = c;
   }
