@@ -169,19 +169,32 @@ int main(int argc, char** argv) try {
     Found found, found_nc;
     int lm_ok = 0;
     dhik::SolveMethod method = dhik::SolveMethod::numerical;
-    for (int i = 0; i < n; ++i) {
-      const auto k = static_cast<std::size_t>(i);
-      const dhik::IkRequest req = request_for(targets[k], budget_ms, k);
-      auto t0 = Clock::now();
+    // Each method in its own pass over the targets (a second solve of the same target right after
+    // the first would find the caches warm), then the checks, untimed.
+    std::vector<dhik::IkRequest> requests;
+    for (int i = 0; i < n; ++i)
+      requests.push_back(request_for(targets[static_cast<std::size_t>(i)], budget_ms, static_cast<std::size_t>(i)));
+    for (const auto& req : requests) {
+      const auto t0 = Clock::now();
       dhik::solve_all(robot, req, ws, sols);
       t_all.push_back(us_since(t0));
-      t0 = Clock::now();
+    }
+    for (const auto& req : requests) {
+      const auto t0 = Clock::now();
       dhik::solve_all(robot, req, ws, sols_nc, no_copies);
       t_nc.push_back(us_since(t0));
-      t0 = Clock::now();
+    }
+    for (const auto& req : requests) {
+      const auto t0 = Clock::now();
       const dhik::IkResult r = lm.solve(robot, req, ws);
       t_lm.push_back(us_since(t0));
       lm_ok += r.ok() ? 1 : 0;
+    }
+    for (int i = 0; i < n; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      const dhik::IkRequest& req = requests[k];
+      dhik::solve_all(robot, req, ws, sols);
+      dhik::solve_all(robot, req, ws, sols_nc, no_copies);
       method = sols.method;
       check(robot, truth[k], req.target, sols, found);
       check(robot, truth[k], req.target, sols_nc, found_nc);
