@@ -13,6 +13,7 @@
 #include <Eigen/LU>
 #include <Eigen/SVD>
 
+#include "closed_form.hpp"
 #include "ik_common.hpp"
 #include "kinematics_detail.hpp"
 
@@ -82,6 +83,8 @@ class Tracker {
     request_.max_iterations = options.max_iterations_per_pose;
     detail::joint_bounds(robot, lower_, upper_);
     redundant_ = robot.dof() > static_cast<std::size_t>((options.weights.array() > 0.0).count());
+    const detail::ClosedFormModel& model = detail::closed_form_model(robot);
+    if (!redundant_ && detail::closed_form_applies(model, options.weights)) closed_form_ = &model;
   }
 
   /// The largest joint step from a to b relative to its joint's maximum, and that joint.
@@ -109,7 +112,8 @@ class Tracker {
     IkResult r = solver_.solve(robot_, request_, ws_);
     // Non-redundant tasks: q is polished towards a hundredth of the tolerances (at most ten more
     // iterations). Near a singular pose, where the pose tolerance pins q only loosely (q's error is
-    // the pose error over the smallest singular value), this keeps q the configuration the pose defines.
+    // the pose error over the smallest singular value), this keeps q the configuration the pose
+    // defines; nearer still, the closed form's solution does (below).
     if (r.ok() && !redundant_ &&
         (r.position_error > kPolish * options_.position_tolerance ||
          r.orientation_error > kPolish * options_.orientation_tolerance)) {
@@ -119,10 +123,28 @@ class Tracker {
       request_.max_iterations = 10;
       const IkResult p = solver_.solve(robot_, request_, ws_);
       iterations_ += p.iterations;
-      if (p.position_error + p.orientation_error < r.position_error + r.orientation_error) {
+      // How far q may still be from the pose's own configuration: the error left, times what the
+      // polish moved q per unit of error it removed (one over the weak singular value).
+      const double before = r.position_error + r.orientation_error, after = p.position_error + p.orientation_error;
+      const double moved = (p.q - r.q).cwiseAbs().maxCoeff();
+      const double loose = before > after ? after * moved / (before - after) : INFINITY;
+      if (after < before) {
         r.q = p.q;
         r.position_error = p.position_error;
         r.orientation_error = p.orientation_error;
+      }
+      // Short of the polish's tolerance, or q still loose: the Jacobian is so near singular that
+      // the damped steps barely move q along the weak direction. Where the arm has a closed form,
+      // its solution nearest q (exact, whatever the conditioning) replaces q.
+      if ((!p.ok() || !(loose <= kPinned)) && closed_form_) {
+        JointVector exact;
+        PoseError e;
+        if (detail::closed_form_nearest(robot_, *closed_form_, request_, r.q, -1, NAN, exact, e) &&
+            e.position + e.orientation < r.position_error + r.orientation_error) {
+          r.q = exact;
+          r.position_error = e.position;
+          r.orientation_error = e.orientation;
+        }
       }
       request_.position_tolerance = options_.position_tolerance;
       request_.orientation_tolerance = options_.orientation_tolerance;
@@ -351,6 +373,9 @@ class Tracker {
   static constexpr double kNearSingular = 1e-2;
   /// Non-redundant tasks: points are polished towards this fraction of the tolerances.
   static constexpr double kPolish = 1e-2;
+  /// ... and where q is looser than this after the polish, arms with a closed form take its exact
+  /// solution nearest q.
+  static constexpr double kPinned = 1e-9;
 
   /// The task Jacobian at q, each row scaled by the square root of its weight (a masked row is 0),
   /// in the workspace's Jacobian.
@@ -398,6 +423,7 @@ class Tracker {
   IkRequest request_;
   JointVector lower_, upper_;
   bool redundant_ = false;
+  const detail::ClosedFormModel* closed_form_ = nullptr;  ///< non-redundant arms with a class
   int iterations_ = 0;
 };
 

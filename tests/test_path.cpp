@@ -352,9 +352,10 @@ TEST(Path, RedundantRunsOfLargeStepsAreSmoothed) {
 }
 
 TEST(Path, NearAWristSingularityQIsTheConfigurationThePoseDefines) {
-  // puma560 along a joint-space line whose q5 passes 2e-5 rad from pi (axes 4 and 6 nearly in line):
-  // at 1e-9 m and rad a point stopped at the tolerance has q4 and q6 off by about 1e-9 / 2e-5; each
-  // point is polished further, so q is the generating configuration to 1e-6 throughout.
+  // puma560 along a joint-space line whose q5 passes 2e-7 rad from pi (axes 4 and 6 nearly in line):
+  // at 1e-9 m and rad a point stopped at the tolerance has q4 and q6 off by up to about 1e-9 / 2e-7
+  // (1e-3 without what follows). Each point is polished, and where q stays loose, the closed form's
+  // exact solution nearest it is taken, so q is the generating configuration to 1e-6 throughout.
   const Robot r = io::load_robot("puma560");
   IkWorkspace ws(r);
   Eigen::VectorXd a(6), b(6);
@@ -363,7 +364,7 @@ TEST(Path, NearAWristSingularityQIsTheConfigurationThePoseDefines) {
   std::vector<Eigen::VectorXd> qs;
   for (int k = 0; k < 200; ++k) qs.push_back(a + (b - a) * (k / 199.0));
   const double closest = (0.5 - 100 / 199.0) * 0.2;  // q5 - pi at the nearest point
-  for (auto& q : qs) q[4] += 2e-5 - closest;
+  for (auto& q : qs) q[4] += 2e-7 - closest;
   PathOptions tight;
   tight.position_tolerance = tight.orientation_tolerance = 1e-9;
   tight.max_iterations_per_pose = 200;
