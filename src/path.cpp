@@ -454,12 +454,12 @@ PathPoint point_from(const Robot& robot, const Transform& target, const JointVec
 /// Redundant tasks: the nearest-solution rule lets the null-space motion drift, and where the drift
 /// takes the arm near a singularity that the path itself does not need, a run of steps grows well
 /// above the path's own size (a lurch, though within the step limit). Each run of steps above twice
-/// the median step is smoothed over a window around it (the run's width on either side, then twice
-/// and four times that): Newton's method on the window's sum of squared steps, each point moving
-/// along its one null-space direction (so the Hessian is tridiagonal) and put back on its pose, the
-/// ends fixed (first guess: the joint-space chord between them), or where the window reaches the
-/// path's end, the last point free. Kept where the window's largest step is smaller. Cheap: most
-/// paths have no such run, and a window costs a few solves per point.
+/// the median step is smoothed over a window around it (the run's width on either side, then 2, 4,
+/// 8 and 16 times that, up to the whole path): Newton's method on the window's sum of squared
+/// steps, each point moving along its one null-space direction (so the Hessian is tridiagonal) and
+/// put back on its pose, the ends fixed (first guess: the joint-space chord between them), or where
+/// the window reaches the path's end, the last point free. Kept where the window's largest step is
+/// smaller. Cheap: most paths have no such run, and a window costs a few solves per point.
 void smooth_runs(const Robot& robot, Tracker& tracker, std::span<const Transform> poses, const JointVector& start,
                  PathResult& result) {
   constexpr int kNewtonIterations = 4;
@@ -485,8 +485,12 @@ void smooth_runs(const Robot& robot, Tracker& tracker, std::span<const Transform
     int j = i;
     while (j + 1 < n && steps[static_cast<std::size_t>(j + 1)] > threshold) ++j;
     const int width = j - i + 1;
-    for (int widen = 1; widen <= 4; widen *= 2) {
+    int last_a = n, last_b = n;
+    for (int widen = 1; widen <= 16; widen *= 2) {
       const int a = std::max(-1, i - 1 - widen * width), b = std::min(n - 1, j + widen * width);
+      if (a == last_a && b == last_b) break;  // the whole path already
+      last_a = a;
+      last_b = b;
       const bool free_end = b == n - 1;
       const int m = b - a;  // steps in the window
       if (m < 2) break;
