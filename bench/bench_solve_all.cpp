@@ -114,7 +114,7 @@ int main(int argc, char** argv) try {
   app.add_option("--only", only,
                  "Run just this over the targets of the first robot, untimed and unchecked (for "
                  "valgrind --tool=callgrind: instructions per target are the difference of two N)")
-      ->check(CLI::IsMember({"solve_all", "solve_all_no_copies", "auto", "lm"}));
+      ->check(CLI::IsMember({"solve_all", "solve_all_no_copies", "auto", "lm", "iiwa_held"}));
   CLI11_PARSE(app, argc, argv);
   if (!only.empty()) {
     const dhik::Robot robot = dhik::io::load_robot(robots.front());
@@ -132,6 +132,12 @@ int main(int argc, char** argv) try {
       const dhik::IkRequest req = request_for(dhik::fk(robot, q), budget_ms, static_cast<std::size_t>(i));
       if (only == "lm") {
         sink += lm.solve(robot, req, ws).q[0];
+      } else if (only == "iiwa_held") {  // --robots iiwa7: joint 3 held at the generating value
+        dhik::SolveAllOptions held;
+        held.locked_joint = 2;
+        held.locked_value = q[2];
+        dhik::solve_all(robot, req, ws, sols, held);
+        sink += static_cast<double>(sols.size());
       } else if (only == "auto") {
         sink += automatic.solve(robot, req, ws).q[0];
       } else {
