@@ -139,8 +139,10 @@ class Tracker {
       if ((!p.ok() || !(loose <= kPinned)) && closed_form_) {
         JointVector exact;
         PoseError e;
+        // Only its own neighbour: near a limit the exact neighbour may lie just beyond it, and the
+        // nearest within the limits is then another branch (a wrist flip away).
         if (detail::closed_form_nearest(robot_, *closed_form_, request_, r.q, -1, NAN, exact, e) &&
-            e.position + e.orientation < r.position_error + r.orientation_error) {
+            e.position + e.orientation < r.position_error + r.orientation_error && step(r.q, exact).first <= 0.1) {
           r.q = exact;
           r.position_error = e.position;
           r.orientation_error = e.orientation;

@@ -375,3 +375,26 @@ TEST(Path, NearAWristSingularityQIsTheConfigurationThePoseDefines) {
     worst = std::max(worst, (Eigen::VectorXd(p.points[k].q) - qs[k + 1]).cwiseAbs().maxCoeff());
   EXPECT_LE(worst, 1e-6);
 }
+
+TEST(Path, AJointLimitNearASingularityIsStillAJointLimit) {
+  // stanford's joint 4 driven into its +-170 deg limit with q5 2e-6 rad from 0 (axes 4 and 6 nearly
+  // in line, so q4 and q6 are loose at 1e-9): the closed form's exact neighbour of a point just at
+  // the limit may lie beyond it, and the nearest solution within the limits is a wrist flip away;
+  // the path must not take it (a jump, reported as a singularity) but stop at the limit.
+  const Robot r = io::load_robot("stanford");
+  IkWorkspace ws(r);
+  std::vector<Eigen::VectorXd> qs;
+  for (int k = 0; k <= 30; ++k) qs.push_back(test::deg({30, 40, 0, 150.0 + k, 0, 10}));
+  for (auto& q : qs) {
+    q[2] = 0.6;  // the prismatic joint, m
+    q[4] = 2e-6;
+  }
+  PathOptions tight;
+  tight.position_tolerance = tight.orientation_tolerance = 1e-9;
+  tight.max_iterations_per_pose = 200;
+  const PathResult p = solve_path(r, poses_of(r, qs), qs[0], tight, ws);
+  EXPECT_EQ(p.status, PathStatus::discontinuous);
+  EXPECT_EQ(p.issue, PathIssue::joint_limit) << p.message;
+  EXPECT_EQ(p.joint, 3) << p.message;
+  for (const auto& pt : p.points) EXPECT_LE(pt.max_step, 5 * M_PI / 180 + 1e-12);
+}
