@@ -110,11 +110,13 @@ class Tracker {
     request_.target = target;
     request_.start = from;
     IkResult r = solver_.solve(robot_, request_, ws_);
-    // Non-redundant tasks: q is polished towards a hundredth of the tolerances (at most ten more
-    // iterations). Near a singular pose, where the pose tolerance pins q only loosely (q's error is
-    // the pose error over the smallest singular value), this keeps q the configuration the pose
-    // defines; nearer still, the closed form's solution does (below).
-    if (r.ok() && !redundant_ &&
+    // Non-redundant tasks: where the solve took more than one iteration (slow convergence: near a
+    // singular pose, where the tolerance pins q only loosely, q's error being the pose error over
+    // the smallest singular value) and stopped above a hundredth of the tolerances, q is polished
+    // towards that (at most ten more iterations), so that q is the configuration the pose defines;
+    // nearer still, the closed form's solution is (below). Points solved in one iteration converged
+    // fast, away from any singularity, and are left alone.
+    if (r.ok() && !redundant_ && r.iterations > 1 &&
         (r.position_error > kPolish * options_.position_tolerance ||
          r.orientation_error > kPolish * options_.orientation_tolerance)) {
       request_.position_tolerance = kPolish * options_.position_tolerance;
