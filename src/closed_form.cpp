@@ -328,16 +328,16 @@ bool accept_nearest(const Robot& robot, const ClosedFormModel& model, const IkRe
 }
 
 /// The nearest solution, best first, over groups of candidates (the positions of a spherical
-/// wrist, joint 0's roots of three parallel axes): bound[k] is a lower bound on the distance of
-/// group k's candidates (the distance over the joints the group fixes; +inf: none within the
-/// limits: the distance over the joints in `counted`, which the group's candidates share), and
-/// expand(k, cands) appends them. Groups are expanded nearest bound first and the
-/// candidates verified nearest first, while no unexpanded group could hold a nearer one: the same
-/// answer as verifying every candidate in order, with usually one group expanded.
+/// wrist, the families of three parallel axes; or one group of every candidate): bound[k] is the
+/// distance of group k's candidates over the joints in `counted`, whose values they share (+inf:
+/// none within the limits), so a lower bound on their distance; expand(k, cands) appends them to
+/// g's candidates. Groups are expanded nearest bound first and the candidates verified nearest
+/// first, while no unexpanded group could hold a nearer one: the same answer as verifying every
+/// candidate in order, with usually one group expanded.
 template <std::size_t kGroups, class Expand>
 bool best_first(const Robot& robot, const ClosedFormModel& model, const IkRequest& request, const JointVector& start,
-                int groups, const std::array<double, kGroups>& bound, std::uint32_t counted, Expand&& expand,
-                JointVector& q, PoseError& errors) noexcept {
+                int groups, const std::array<double, kGroups>& bound, std::uint32_t counted, Generated& g,
+                Expand&& expand, JointVector& q, PoseError& errors) noexcept {
   std::array<int, kGroups> order{};
   int m = 0;
   for (int k = 0; k < groups; ++k)
@@ -347,7 +347,6 @@ bool best_first(const Robot& robot, const ClosedFormModel& model, const IkReques
                                  bound[static_cast<std::size_t>(order[static_cast<std::size_t>(j - 1)])];
          --j)
       std::swap(order[static_cast<std::size_t>(j)], order[static_cast<std::size_t>(j - 1)]);
-  Generated g;
   g.cands.labels = false;
   std::array<double, Candidates::kCapacity> distance{};
   std::array<bool, Candidates::kCapacity> pending{};
@@ -393,7 +392,8 @@ bool staged_nearest(const Robot& robot, const ClosedFormModel& model, const IkRe
     for (int k = 0; k < groups; ++k)
       bound[static_cast<std::size_t>(k)] =
           copies_distance(robot, values[static_cast<std::size_t>(k)].data(), start, counted);
-    found = best_first(robot, model, request, start, groups, bound, counted, expand, q, errors);
+    Generated g;
+    found = best_first(robot, model, request, start, groups, bound, counted, g, expand, q, errors);
     return true;
   };
   if (model.kind == KinematicClass::spherical_wrist) {
@@ -435,29 +435,15 @@ bool closed_form_nearest(const Robot& robot, const ClosedFormModel& model, const
                          const JointVector& start, int locked_joint, double locked_value, JointVector& q,
                          PoseError& errors) noexcept {
   if (bool found = false; staged_nearest(robot, model, request, start, found, q, errors)) return found;
+  // The other classes: one group, every candidate.
   Generated g;
-  if (!generate(robot, model, request, start, locked_joint, locked_value, false, g)) return false;
-  // Each candidate's copy nearest the start within the limits, and its distance; then verify them
-  // nearest first until one is a solution (usually the first: one FK, not one per candidate).
-  std::array<double, Candidates::kCapacity> distance{};
-  std::array<int, Candidates::kCapacity> order{};
-  int m = 0;
-  Unpacked u;
-  for (int c = 0; c < g.cands.count; ++c) {
-    unpack(robot, model, g, g.cands.items[static_cast<std::size_t>(c)], u, false);
-    const double d = copies_distance(robot, u.q.data(), start, kAllJoints);
-    if (!(d < INFINITY)) continue;  // a polish moves a joint by far less than any limit margin that matters
-    distance[static_cast<std::size_t>(c)] = d;
-    order[static_cast<std::size_t>(m++)] = c;
-  }
-  std::sort(order.begin(), order.begin() + m, [&](int a, int b) {
-    return distance[static_cast<std::size_t>(a)] < distance[static_cast<std::size_t>(b)];
-  });
-  FkCosSin fk_cs;
-  for (int k = 0; k < m; ++k)
-    if (accept_nearest(robot, model, request, g, order[static_cast<std::size_t>(k)], start, fk_cs, u, q, errors))
-      return true;
-  return false;
+  bool ran = false;
+  const std::array<double, 1> whole{0.0};
+  const bool found = best_first(
+      robot, model, request, start, 1, whole, 0u, g,
+      [&](int, Candidates&) { ran = generate(robot, model, request, start, locked_joint, locked_value, false, g); }, q,
+      errors);
+  return ran && found;
 }
 
 }  // namespace dhik::detail

@@ -437,9 +437,11 @@ double pose_distance(const Transform& a, const Transform& b) {
   return e.position + 0.1 * e.orientation;
 }
 
-PathPoint point_from(const Robot& robot, const Transform& target, const JointVector& q, const JointVector& previous) {
+PathPoint point_from(const Robot& robot, const Transform& target, const JointVector& q, const JointVector& previous,
+                     int subdivisions) {
   PathPoint p;
   p.q = q;
+  p.subdivisions = subdivisions;
   const PoseError e = pose_error(target, detail::fk_unchecked(robot, q));
   p.position_error = e.position;
   p.orientation_error = e.orientation;
@@ -552,10 +554,8 @@ void smooth_runs(const Robot& robot, Tracker& tracker, std::span<const Transform
       if (!(after < before) || after > 1.0) continue;
       for (int k = 1; k <= m; ++k) {
         PathPoint& p = points[static_cast<std::size_t>(a + k)];
-        const int subdivisions = p.subdivisions;
         p = point_from(robot, poses[static_cast<std::size_t>(a + k)], w[static_cast<std::size_t>(k)],
-                       w[static_cast<std::size_t>(k - 1)]);
-        p.subdivisions = subdivisions;
+                       w[static_cast<std::size_t>(k - 1)], p.subdivisions);
       }
       measure();
       if (after <= threshold) break;
@@ -645,9 +645,7 @@ PathResult solve_path(const Robot& robot, std::span<const Transform> poses, cons
       result.message = fmt::format("waypoint {}: {}", k, failure.why);
       break;
     }
-    const int subdivisions = point.subdivisions;
-    point = point_from(robot, poses[k], q, previous);
-    point.subdivisions = subdivisions;
+    point = point_from(robot, poses[k], q, previous, point.subdivisions);
     if (labels) {
       point.branch = branch_of(robot, q, *label_ws, *label_scratch);
       const Branch was = known;
