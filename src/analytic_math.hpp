@@ -535,6 +535,16 @@ inline Eigen::Matrix3d rotation(const Eigen::Vector3d& h, double c, double s) {
 /// angle is free (a singular configuration).
 inline constexpr double kFreeTolerance = 1e-9;
 
+/// (c, s) = (cc, ss) / |(cc, ss)|; false when both are zero.
+inline bool unit_pair(double cc, double ss, double& c, double& s) {
+  const double n2 = cc * cc + ss * ss;
+  if (!(n2 > 0)) return false;
+  const double inv = 1.0 / std::sqrt(n2);
+  c = cc * inv;
+  s = ss * inv;
+  return true;
+}
+
 /// SP1: the angle t about the unit axis h with R(h, t) p = q, from the components normal to h
 /// (the components along h must agree; the caller's equations see to that). Returns false, and
 /// leaves (c, s) alone, when either normal component is zero: any t does.
@@ -546,12 +556,15 @@ inline bool sp1(const Eigen::Vector3d& h, const Eigen::Vector3d& p, const Eigen:
   constexpr double kTol2 = kFreeTolerance * kFreeTolerance;
   const double p2 = p.squaredNorm(), q2 = q.squaredNorm();
   if (!(pp.squaredNorm() > kTol2 * p2) || !(qp.squaredNorm() > kTol2 * q2)) return false;
-  const double n2 = cc * cc + ss * ss;
-  if (!(n2 > 0)) return false;
-  const double inv = 1.0 / std::sqrt(n2);
-  c = cc * inv;
-  s = ss * inv;
-  return true;
+  return unit_pair(cc, ss, c, s);
+}
+
+/// SP1 in 2-D coordinates of the plane normal to h (basis a, b = h x a) of unit vectors p and q:
+/// the same answer as sp1 from their components there, without the 3-D products.
+inline bool sp1_plane(double pa, double pb, double qa, double qb, double& c, double& s) {
+  constexpr double kTol2 = kFreeTolerance * kFreeTolerance;
+  if (!(pa * pa + pb * pb > kTol2) || !(qa * qa + qb * qb > kTol2)) return false;
+  return unit_pair(pa * qa + pb * qb, pa * qb - pb * qa, c, s);
 }
 
 /// SP4: the angles t with h^T R(k, t) p = d; up to two, appended to out (tolerance as for

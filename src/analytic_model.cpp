@@ -117,8 +117,9 @@ Eigen::Matrix3d positioner_jacobian(const std::array<PoeJoint, 3>& j, const Eige
   for (std::size_t k = 0; k < 3; ++k) {
     h[k] = g.r * j[k].h;
     o[k] = g(j[k].o);
-    const Rigid m = j[k].revolute ? revolute_motion(j[k].h, j[k].o, std::cos(t[k]), std::sin(t[k]))
-                                  : prismatic_motion(j[k].h, t[k]);
+    double c = 1, sn = 0;
+    if (j[k].revolute) sincos(t[k], sn, c);
+    const Rigid m = j[k].revolute ? revolute_motion(j[k].h, j[k].o, c, sn) : prismatic_motion(j[k].h, t[k]);
     g = g * m;
   }
   const Eigen::Vector3d w = g(w0);
@@ -144,6 +145,10 @@ bool positioner_has_full_rank(const std::array<PoeJoint, 3>& j, const Eigen::Vec
       const double n = jac.col(c).norm();
       if (n > 0) jac.col(c) /= n;
     }
+    // Unit columns: sigma_max <= sqrt(3), so |det| = sigma_1 sigma_2 sigma_3 > 1e-7 makes sigma_3 >
+    // 1e-7 / 3, above 1e-8 sigma_max. A solve with a held joint runs this every time: the SVD only
+    // where the determinant is small.
+    if (std::abs(jac.determinant()) > 1e-7) return true;
     const Eigen::JacobiSVD<Eigen::Matrix3d> svd(jac);
     const auto& sv = svd.singularValues();
     if (sv[2] > 1e-8 * sv[0]) return true;
@@ -220,6 +225,35 @@ bool prepare_positioner(const std::array<PoeJoint, 3>& j, const Eigen::Vector3d&
 
 }  // namespace
 
+namespace {
+
+/// The wrist's constants (SphericalSetup's comment): R(h, t) v = (h.v) h + cos t v_perp + sin t (h x v_perp).
+void prepare_wrist(SphericalSetup& w) {
+  const Eigen::Vector3d &h3 = w.h3, &h4 = w.h4, &h5 = w.h5;
+  const double k45 = h4.dot(h5), k43 = h4.dot(h3);
+  const Eigen::Vector3d p45 = h5 - k45 * h4, q45 = h4.cross(p45);
+  const Eigen::Vector3d p43 = h3 - k43 * h4, q43 = h4.cross(p43);
+  w.sp4_a = h3.dot(p45);
+  w.sp4_b = h3.dot(q45);
+  w.sp4_c = k45 * k43;
+  w.e3a = normal_to(h3);
+  w.e3b = h3.cross(w.e3a);
+  w.e5b = h5.cross(w.x5);
+  auto plane = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& v) {
+    return std::array<double, 2>{a.dot(v), b.dot(v)};
+  };
+  w.r45_k = plane(w.e3a, w.e3b, k45 * h4);
+  w.r45_c = plane(w.e3a, w.e3b, p45);
+  w.r45_s = plane(w.e3a, w.e3b, q45);
+  w.r43_k = plane(w.x5, w.e5b, k43 * h4);
+  w.r43_c = plane(w.x5, w.e5b, p43);
+  w.r43_s = plane(w.x5, w.e5b, q43);
+  w.flip_c = h3.dot(h4.cross(p45));
+  w.flip_s = h3.dot(h4.cross(q45));
+}
+
+}  // namespace
+
 bool prepare_spherical(const PoeChain& chain, SphericalSetup& setup) {
   if (chain.n != 6) return false;
   const auto& js = chain.joints;
@@ -236,15 +270,21 @@ bool prepare_spherical(const PoeChain& chain, SphericalSetup& setup) {
   setup.h4 = js[4].h;
   setup.h5 = js[5].h;
   setup.x5 = normal_to(js[5].h);
+  prepare_wrist(setup);
   return true;
 }
 
 PoeChain lock_joint(const PoeChain& chain, int locked, double value) {
+  double c, s;
+  sincos(value, s, c);
+  return lock_joint(chain, locked, value, c, s);
+}
+
+PoeChain lock_joint(const PoeChain& chain, int locked, double value, double c, double s) {
   PoeChain out;
   out.n = chain.n - 1;
   const PoeJoint& l = chain.joints[static_cast<std::size_t>(locked)];
-  const Rigid g =
-      l.revolute ? revolute_motion(l.h, l.o, std::cos(value), std::sin(value)) : prismatic_motion(l.h, value);
+  const Rigid g = l.revolute ? revolute_motion(l.h, l.o, c, s) : prismatic_motion(l.h, value);
   int k = 0;
   for (int i = 0; i < chain.n; ++i) {
     if (i == locked) continue;

@@ -66,6 +66,17 @@ struct SphericalSetup {
   PositionerSetup pos;
   Eigen::Vector3d h3, h4, h5;
   Eigen::Vector3d x5;  ///< a unit vector normal to h5
+  // The wrist's subproblems with their constant parts worked out (prepare_wrist):
+  //  - q4 (SP4): h3 . R(h4, q4) h5 = d reads sp4_a cos + sp4_b sin = d - sp4_c;
+  //  - R(h4, q4) h5 = r45_k + cos r45_c + sin r45_s, and R(h4, -q4) h3 = r43_k + cos r43_c - sin r43_s,
+  //    each in 2-D coordinates of the plane normal to the axis the next subproblem turns about
+  //    (h3's plane: basis e3a, h3 x e3a; h5's plane: x5, h5 x x5);
+  //  - the wrist label h3 . (h4 x R(h4, q4) h5) = cos flip_c + sin flip_s.
+  double sp4_a = 0, sp4_b = 0, sp4_c = 0;
+  Eigen::Vector3d e3a = Eigen::Vector3d::UnitX(), e3b = Eigen::Vector3d::UnitY();
+  Eigen::Vector3d e5b = Eigen::Vector3d::UnitY();  ///< h5 x x5
+  std::array<double, 2> r45_k{}, r45_c{}, r45_s{}, r43_k{}, r43_c{}, r43_s{};
+  double flip_c = 0, flip_s = 0;
 };
 
 /// The UR family: joints 1, 2, 3 parallel.
@@ -117,6 +128,8 @@ bool prepare_spherical(const PoeChain& chain, SphericalSetup& setup);
 
 /// `chain` (7 joints) with joint `locked` held at (cos, sin) or t: a 6-joint chain.
 PoeChain lock_joint(const PoeChain& chain, int locked, double value);
+/// The same with a revolute joint's (cos, sin) already known.
+PoeChain lock_joint(const PoeChain& chain, int locked, double value, double c, double s);
 
 // ---------------------------------------------------------------------------------------------
 // The solvers' output: candidates, polished and verified by the caller.
@@ -165,6 +178,7 @@ struct PositionSolutions {
 struct SphericalStage {
   Rigid tm;  ///< T_target M^-1
   Eigen::Vector3d wt, th5, tx5;
+  Eigen::Vector3d tx5b;  ///< tm.r (h5 x x5): with tx5, h5's plane turned by the target
 };
 void spherical_stage(const PoeChain& chain, const SphericalSetup& setup, const Transform& target,
                      SphericalStage& stage);

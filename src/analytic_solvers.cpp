@@ -309,6 +309,7 @@ void spherical_stage(const PoeChain& chain, const SphericalSetup& setup, const T
   stage.wt = stage.tm(setup.pos.w0);
   stage.th5 = stage.tm.r * setup.h5;
   stage.tx5 = stage.tm.r * setup.x5;
+  stage.tx5b = stage.tm.r * setup.e5b;
 }
 
 void spherical_positions(const PoeChain& chain, const SphericalSetup& setup, const SphericalStage& stage,
@@ -326,51 +327,49 @@ void spherical_positions(const PoeChain& chain, const SphericalSetup& setup, con
 void spherical_wrists(const PoeChain& chain, const SphericalSetup& setup, const SphericalStage& stage,
                       const PositionSolution& pos, const double* preferred, Candidates& out) {
   const PositionerSetup& ps = setup.pos;
-  const Rigid& tm = stage.tm;
   const Vector3d& wt = stage.wt;
   const auto& js = chain.joints;
   const Vector3d &h3 = setup.h3, &h4 = setup.h4, &h5 = setup.h5;
-  const Vector3d &th5 = stage.th5, &tx5 = stage.tx5;
-  std::array<JointValue, kMaxClosedFormJoints> v{};
-  for (std::size_t k = 0; k < 3; ++k) v[k] = pos.j[k];
-  // Rd = R03^T Tr = R(h3, q3) R(h4, q4) R(h5, q5), used on vectors only: Rd h5 and Rd^T h3.
-  auto to_wrist = [&](Vector3d x) {  // R03^T x
-    for (std::size_t k = 0; k < 3; ++k) x = unturn(js[k], v[k], x);
-    return x;
-  };
+  // Rd = R03^T Tr = R(h3, q3) R(h4, q4) R(h5, q5), used on vectors only: Rd h5 = R03^T Tr h5 and
+  // Rd^T h3 = Tr^T R03 h3, the latter only through its coordinates in h5's plane.
+  Vector3d rd_h5 = stage.th5;  // R03^T th5
+  for (std::size_t k = 0; k < 3; ++k) rd_h5 = unturn(js[k], pos.j[k], rd_h5);
   Vector3d r03h3 = h3;  // R03 h3
-  for (std::size_t k = 3; k-- > 0;) r03h3 = turn(js[k], v[k], r03h3);
-  const Vector3d rd_h5 = to_wrist(th5);
-  const Vector3d rdt_h3 = tm.r.transpose() * r03h3;
+  for (std::size_t k = 3; k-- > 0;) r03h3 = turn(js[k], pos.j[k], r03h3);
+  const double qa3 = setup.e3a.dot(rd_h5), qb3 = setup.e3b.dot(rd_h5);
+  const double qa5 = stage.tx5.dot(r03h3), qb5 = stage.tx5b.dot(r03h3);
   // Branch labels shared by the wrist's two solutions.
   Branch branch;
   if (out.labels && js[0].revolute)
-    branch.shoulder = label((wt - ps.o[0]).dot(turn(js[0], v[0], js[1].h).cross(js[0].h)));
+    branch.shoulder = label((wt - ps.o[0]).dot(turn(js[0], pos.j[0], js[1].h).cross(js[0].h)));
   if (out.labels && js[1].revolute && js[2].revolute) {
-    const Vector3d p1 = move(js[0], v[0], ps.elbow_base);
-    const Vector3d p2 = move(js[0], v[0], move(js[1], v[1], ps.centre));
-    const Vector3d h2q = turn(js[0], v[0], turn(js[1], v[1], js[2].h));
+    const Vector3d p1 = move(js[0], pos.j[0], ps.elbow_base);
+    const Vector3d p2 = move(js[0], pos.j[0], move(js[1], pos.j[1], ps.centre));
+    const Vector3d h2q = turn(js[0], pos.j[0], turn(js[1], pos.j[1], js[2].h));
     branch.elbow = label(h2q.dot((p2 - p1).cross(wt - p2)));
   }
   // q4 from h3 . R(h4, q4) h5 = h3 . Rd h5 (subproblem 4).
   AngleRoots r4;
-  sp4(h3, h4, h5, h3.dot(rd_h5), kBackTolerance, r4);
+  solve_cos_sin(setup.sp4_a, setup.sp4_b, h3.dot(rd_h5) - setup.sp4_c, kBackTolerance, r4);
   for (int i = 0; i < r4.count; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    std::array<JointValue, kMaxClosedFormJoints> w = v;
+    std::array<JointValue, 3> w;  // joints 3, 4, 5
     std::uint32_t free = pos.free, preset = pos.free;
     bool singular = pos.singular || r4.near_double[k];
-    w[4].c = r4.c[k];
-    w[4].s = r4.s[k];
-    const Vector3d r4h5 = rotate(h4, w[4].c, w[4].s, h5);
-    if (sp1(h3, r4h5, rd_h5, w[3].c, w[3].s)) {
-      // R(h5, -q5) R(h4, q4)^T h3 = Rd^T h3
+    const double c4 = r4.c[k], s4 = r4.s[k];
+    w[1].c = c4;
+    w[1].s = s4;
+    // q3: R(h3, q3) R(h4, q4) h5 = Rd h5, in h3's plane.
+    if (sp1_plane(setup.r45_k[0] + c4 * setup.r45_c[0] + s4 * setup.r45_s[0],
+                  setup.r45_k[1] + c4 * setup.r45_c[1] + s4 * setup.r45_s[1], qa3, qb3, w[0].c, w[0].s)) {
+      // q5: R(h5, -q5) R(h4, -q4) h3 = Rd^T h3, in h5's plane.
       double c, s;
-      if (sp1(h5, rotate(h4, w[4].c, -w[4].s, h3), rdt_h3, c, s)) {
-        w[5].c = c;
-        w[5].s = -s;
+      if (sp1_plane(setup.r43_k[0] + c4 * setup.r43_c[0] - s4 * setup.r43_s[0],
+                    setup.r43_k[1] + c4 * setup.r43_c[1] - s4 * setup.r43_s[1], qa5, qb5, c, s)) {
+        w[2].c = c;
+        w[2].s = -s;
       } else {
-        w[5] = from_angle(preferred[5]);
+        w[2] = from_angle(preferred[5]);
         free |= 32u;
         preset |= 32u;
         singular = true;
@@ -378,17 +377,31 @@ void spherical_wrists(const PoeChain& chain, const SphericalSetup& setup, const 
     } else {
       // Axes 4 and 6 in line: q4 + q6 (or their difference) is fixed, q4 is taken from the start;
       // q6 from R(h5, q6) x5 = R(h4, q4)^T R(h3, q3)^T Rd x5.
-      w[3] = from_angle(preferred[3]);
-      const Vector3d target_x5 = rotate(h4, w[4].c, -w[4].s, rotate(h3, w[3].c, -w[3].s, to_wrist(tx5)));
-      if (!sp1(h5, setup.x5, target_x5, w[5].c, w[5].s)) w[5] = from_angle(preferred[5]);
+      w[0] = from_angle(preferred[3]);
+      Vector3d rd_x5 = stage.tx5;
+      for (std::size_t j = 0; j < 3; ++j) rd_x5 = unturn(js[j], pos.j[j], rd_x5);
+      const Vector3d target_x5 = rotate(h4, c4, -s4, rotate(h3, w[0].c, -w[0].s, rd_x5));
+      if (!sp1(h5, setup.x5, target_x5, w[2].c, w[2].s)) w[2] = from_angle(preferred[5]);
       free |= 8u | 32u;
       preset |= 8u;
       singular = true;
     }
-    for (std::size_t j = 3; j < 6; ++j) set_angle(w[j]);
-    Branch b = branch;
-    b.wrist = label(h3.dot(h4.cross(r4h5)));
-    store(chain, w, free, preset, singular, b, out);
+    Candidate* cand = out.add();
+    if (!cand) return;
+    for (std::size_t j = 0; j < 3; ++j) {
+      const JointValue& v = pos.j[j];
+      cand->q[j] = v.t;
+      cand->c[j] = js[j].revolute ? v.c : 1.0;  // unit pairs already (subproblems and roots normalise)
+      cand->s[j] = js[j].revolute ? v.s : 0.0;
+      cand->q[j + 3] = angle_of(w[j].c, w[j].s);
+      cand->c[j + 3] = w[j].c;
+      cand->s[j + 3] = w[j].s;
+    }
+    cand->free = free;
+    cand->preset = preset;
+    cand->singular = singular;
+    cand->branch = branch;
+    cand->branch.wrist = label(c4 * setup.flip_c + s4 * setup.flip_s);
   }
 }
 

@@ -168,7 +168,7 @@ bool generate(const Robot& robot, const ClosedFormModel& model, const IkRequest&
       g.lock_value = std::isfinite(locked_value) ? locked_value : preferred[static_cast<std::size_t>(g.lock)];
       if (std::abs(g.lock_value) > kFarStart) g.lock_value = wrap_angle(g.lock_value);
       sincos(g.lock_value, g.lock_s, g.lock_c);
-      const PoeChain chain = lock_joint(model.chain, g.lock, g.lock_value);
+      const PoeChain chain = lock_joint(model.chain, g.lock, g.lock_value, g.lock_c, g.lock_s);
       SphericalSetup setup;
       if (!prepare_spherical(chain, setup)) return false;
       std::array<double, kMaxClosedFormJoints> pref6{};
@@ -371,8 +371,13 @@ bool best_first(const Robot& robot, const ClosedFormModel& model, const IkReques
     const int group = order[static_cast<std::size_t>(next++)];
     expand(group, g.cands);
     for (int c = first; c < g.cands.count; ++c) {
-      unpack(robot, model, g, g.cands.items[static_cast<std::size_t>(c)], u, false);
-      const double d = copies_distance(robot, u.q.data(), start, kAllJoints & ~counted);
+      const Candidate& cand = g.cands.items[static_cast<std::size_t>(c)];
+      const double* values = cand.q.data();  // in the robot's order without a lock
+      if (g.lock >= 0) {
+        unpack(robot, model, g, cand, u, false);
+        values = u.q.data();
+      }
+      const double d = copies_distance(robot, values, start, kAllJoints & ~counted);
       pending[static_cast<std::size_t>(c)] = d < INFINITY;
       distance[static_cast<std::size_t>(c)] = d + bound[static_cast<std::size_t>(group)];
     }
@@ -401,7 +406,7 @@ bool staged_nearest(const Robot& robot, const ClosedFormModel& model, const IkRe
     spherical_stage(model.chain, model.spherical, request.target, stage);
     PositionSolutions positions;
     spherical_positions(model.chain, model.spherical, stage, preferred.data(), positions);
-    std::array<std::array<double, 6>, PositionSolutions::kCapacity> values{};
+    std::array<std::array<double, 6>, PositionSolutions::kCapacity> values;  // [0, count) set
     for (int p = 0; p < positions.count; ++p) {
       const auto& j = positions.items[static_cast<std::size_t>(p)].j;
       values[static_cast<std::size_t>(p)] = {j[0].t, j[1].t, j[2].t, 0, 0, 0};
@@ -416,7 +421,7 @@ bool staged_nearest(const Robot& robot, const ClosedFormModel& model, const IkRe
     parallel_stage(model.chain, model.parallel, request.target, preferred.data(), stage);
     ParallelWrists wrists;
     parallel_wrists(model.chain, model.parallel, stage, preferred.data(), wrists);
-    std::array<std::array<double, 6>, ParallelWrists::kCapacity> values{};
+    std::array<std::array<double, 6>, ParallelWrists::kCapacity> values;  // [0, count) set
     for (int f = 0; f < wrists.count; ++f) {
       const auto& j = wrists.items[static_cast<std::size_t>(f)].j;  // joints 0, 4 and 5
       values[static_cast<std::size_t>(f)] = {j[0].t, 0, 0, 0, j[1].t, j[2].t};

@@ -96,6 +96,9 @@ inline JointCopies joint_copies(const Joint& joint, double value, double start) 
     return c;
   }
   const double lo = joint.limits->lower - kLimitTolerance, hi = joint.limits->upper + kLimitTolerance;
+  // Within the limits and less than a turn from both: the one copy (kmin = kmax = 0 below), without
+  // the divisions. The common case: limits within +-pi and a wrapped value.
+  if (value >= lo && value <= hi && value - lo < kTwoPi && hi - value < kTwoPi) return c;
   const double kmin = -floor_fast((value - lo) / kTwoPi), kmax = floor_fast((hi - value) / kTwoPi);
   if (kmin > kmax) {  // none fits: the copy nearest the range
     c.within = false;
