@@ -39,10 +39,6 @@ constexpr double kBackTolerance = 1e-6;
 double sign_of(double v) { return v > 0 ? 1.0 : v < 0 ? -1.0 : 0.0; }
 std::int8_t label(double v) { return static_cast<std::int8_t>(sign_of(v)); }
 
-Rigid motion(const PoeJoint& j, const JointValue& v) {
-  return j.revolute ? revolute_motion(j.h, j.o, v.c, v.s) : prismatic_motion(j.h, v.t);
-}
-
 /// Every (t0, t1, t2) that takes ps.w0 to wt; emit(PositionSolution) for each.
 template <class Emit>
 void solve_positioner(const PositionerSetup& ps, const Vector3d& wt, const double* preferred, Emit&& emit) {
@@ -527,34 +523,48 @@ void parallel_wrists(const PoeChain& chain, const ParallelSetup& s, const Parall
 void parallel_finish(const PoeChain& chain, const ParallelSetup& s, const ParallelStage& stage, const ParallelWrist& pw,
                      const double* preferred, Candidates& out) {
   const auto& js = chain.joints;
-  std::array<JointValue, kMaxClosedFormJoints> w{};
-  w[0] = pw.j[0];
-  w[4] = pw.j[1];
-  w[5] = pw.j[2];
-  // G = e1 e2 e3 = e0^-1 (T M^-1) e5^-1 e4^-1: a rotation about h by theta = sum sign_k q_k.
-  const Rigid g =
-      motion(js[0], w[0]).inverse() * stage.tm * motion(js[5], w[5]).inverse() * motion(js[4], w[4]).inverse();
-  const Vector3d p3 = g(js[3].o);
-  double ct, st;
-  twist_about(g.r, s.ea, s.eb, ct, st);
+  const JointValue &v0 = pw.j[0], &v4 = pw.j[1], &v5 = pw.j[2];
+  // G = e1 e2 e3 = e0^-1 (T M^-1) e5^-1 e4^-1: a rotation about h by theta = sum sign_k q_k, used
+  // on vectors only (G ea and G eb for its twist, G o3 for the planar arm's target), each taken
+  // through the motions one by one rather than as products of 3 x 3 matrices.
+  auto g_turn = [&](const Vector3d& x) {
+    return unturn(js[0], v0, stage.tm.r * unturn(js[5], v5, unturn(js[4], v4, x)));
+  };
+  auto unmove = [](const PoeJoint& j, const JointValue& v, const Vector3d& x) {  // e_j^-1 (x)
+    return Vector3d(j.o + rotate(j.h, v.c, -v.s, x - j.o));
+  };
+  const Vector3d p3 = unmove(js[0], v0, stage.tm(unmove(js[5], v5, unmove(js[4], v4, js[3].o))));
+  const Vector3d gea = g_turn(s.ea), geb = g_turn(s.eb);
+  double ct = 1, st = 0;  // twist_about's formula: the twist of G about h = ea x eb
+  unit_pair(s.ea.dot(gea) + s.eb.dot(geb), s.eb.dot(gea) - s.ea.dot(geb), ct, st);
   planar_2r(s.a2, s.b2, s.c2, {s.ea.dot(p3), s.eb.dot(p3)},
             [&](double ca, double sa, double cb, double sb, bool free_a, bool sing, double elbow) {
-              std::array<JointValue, kMaxClosedFormJoints> x = w;
               std::uint32_t fr = pw.free;
               if (free_a) {
                 const double pa = s.sign[0] * preferred[1];
-                ca = std::cos(pa);
-                sa = std::sin(pa);
+                sincos(pa, sa, ca);
                 fr |= 2u;
               }
               // phi3 = theta - phi1 - phi2
               const double c12 = ca * cb - sa * sb, s12 = sa * cb + ca * sb;
               const double c3 = ct * c12 + st * s12, s3 = st * c12 - ct * s12;
-              x[1] = {ca, s.sign[0] * sa, 0};
-              x[2] = {cb, s.sign[1] * sb, 0};
-              x[3] = {c3, s.sign[2] * s3, 0};
-              for (std::size_t j = 1; j < 4; ++j) set_angle(x[j]);
-              store(chain, x, fr, fr, pw.singular || sing || free_a, {pw.shoulder, label(elbow), pw.wrist}, out);
+              Candidate* c = out.add();
+              if (!c) return;
+              const std::array<JointValue, 6> x = {v0,
+                                                   JointValue{ca, s.sign[0] * sa, 0},
+                                                   JointValue{cb, s.sign[1] * sb, 0},
+                                                   JointValue{c3, s.sign[2] * s3, 0},
+                                                   v4,
+                                                   v5};
+              for (std::size_t j = 0; j < 6; ++j) {
+                c->q[j] = j >= 1 && j <= 3 ? angle_of(x[j].c, x[j].s) : x[j].t;
+                c->c[j] = x[j].c;
+                c->s[j] = x[j].s;
+              }
+              c->free = fr;
+              c->preset = fr;
+              c->singular = pw.singular || sing || free_a;
+              c->branch = {pw.shoulder, label(elbow), pw.wrist};
             });
 }
 
