@@ -334,10 +334,11 @@ inline constexpr double kIdenticallyZero = 1e-11;
 inline bool solve_cos_sin(double a, double b, double c, double tolerance, AngleRoots& out) {
   const double rho = norm2(a, b);
   if (!(rho > 0)) return false;
-  double k = c / rho;
+  const double inv = 1.0 / rho;  // one division, not three: they are the latency of this call
+  double k = c * inv;
   if (std::abs(k) > 1 + tolerance || !std::isfinite(k)) return true;
   k = std::clamp(k, -1.0, 1.0);
-  const double ca = a / rho, sa = b / rho;  // t = phi +- delta, phi = atan2(b, a), cos delta = k
+  const double ca = a * inv, sa = b * inv;  // t = phi +- delta, phi = atan2(b, a), cos delta = k
   const double sd = std::sqrt(std::max(0.0, 1 - k * k));
   const bool near = sd <= 1e-7;
   out.push(ca * k - sa * sd, sa * k + ca * sd, near);

@@ -126,8 +126,8 @@ void solve_positioner(const PositionerSetup& ps, const Vector3d& wt, const doubl
         const Vector3d z = o1 + p.yh * h1 + (c1 * p.ya - s1 * p.yb) * ps.ea + (s1 * p.ya + c1 * p.yb) * ps.eb;
         finish(z, out);
       };
-      const double yp = norm2(p.ya, p.yb);
-      if (!(yp > kFreeTolerance * (v - o1).norm())) {  // the point on axis 2: joint 2 is free
+      // The point on axis 2 (compared squared: no square roots): joint 2 is free.
+      if (!(p.ya * p.ya + p.yb * p.yb > kFreeTolerance * kFreeTolerance * (v - o1).squaredNorm())) {
         const JointValue f = from_angle(preferred[1]);
         sol.free |= 2u;
         sol.singular = true;
@@ -135,11 +135,12 @@ void solve_positioner(const PositionerSetup& ps, const Vector3d& wt, const doubl
         return;
       }
       if (ps.rank != Rank::one) {  // U = adj(mu) sigma / det, the rotated normal part
-        const double u0 = (ps.mu[1][1] * p.s0 - ps.mu[0][1] * p.s1) / ps.det;
-        const double u1 = (-ps.mu[1][0] * p.s0 + ps.mu[0][0] * p.s1) / ps.det;
-        const double c1 = p.ya * u0 + p.yb * u1, s1 = p.ya * u1 - p.yb * u0;
-        const double n = norm2(c1, s1);
-        if (n > 0) with(c1 / n, s1 / n);
+        // Only U's direction counts (joint 1's angle turns Y onto it): det's sign, not a division.
+        const double sign = ps.det > 0 ? 1.0 : -1.0;
+        const double u0 = sign * (ps.mu[1][1] * p.s0 - ps.mu[0][1] * p.s1);
+        const double u1 = sign * (-ps.mu[1][0] * p.s0 + ps.mu[0][0] * p.s1);
+        double c1, s1;
+        if (unit_pair(p.ya * u0 + p.yb * u1, p.ya * u1 - p.yb * u0, c1, s1)) with(c1, s1);
       }
       if (ps.rank != Rank::two) {  // subproblem 4 on the dominant equation
         const auto& m = ps.mu[static_cast<std::size_t>(ps.dominant)];
@@ -480,10 +481,11 @@ void parallel_wrists(const PoeChain& chain, const ParallelSetup& s, const Parall
     // q4: (cos, sin) = adj(mu) sigma / det, and/or subproblem 4 on the dominant equation.
     AngleRoots r4;
     if (s.rank != Rank::one) {
-      const double c4 = (s.mu[1][1] * s0v - s.mu[0][1] * s1v) / s.det;
-      const double s4 = (-s.mu[1][0] * s0v + s.mu[0][0] * s1v) / s.det;
-      const double n = norm2(c4, s4);
-      if (n > 0) r4.push(c4 / n, s4 / n, false);
+      const double sign = s.det > 0 ? 1.0 : -1.0;  // normalised below: det's sign, not a division
+      double c4, s4;
+      if (unit_pair(sign * (s.mu[1][1] * s0v - s.mu[0][1] * s1v), sign * (-s.mu[1][0] * s0v + s.mu[0][0] * s1v), c4,
+                    s4))
+        r4.push(c4, s4, false);
     }
     if (s.rank != Rank::two) {
       const auto& m = s.mu[static_cast<std::size_t>(s.dominant)];
