@@ -265,6 +265,10 @@ Vector3d turn(const PoeJoint& j, const JointValue& v, const Vector3d& x) {
 Vector3d unturn(const PoeJoint& j, const JointValue& v, const Vector3d& x) {
   return j.revolute ? rotate(j.h, v.c, -v.s, x) : x;
 }
+/// x moved back by joint j at value v: move's inverse.
+Vector3d unmove(const PoeJoint& j, const JointValue& v, const Vector3d& x) {
+  return j.revolute ? Vector3d(j.o + rotate(j.h, v.c, -v.s, x - j.o)) : Vector3d(x - v.t * j.h);
+}
 
 /// The target as the rigid motion T_target M^-1 = e^(S1 q1) ... e^(Sn qn).
 Rigid chain_motion(const PoeChain& chain, const Transform& target) {
@@ -336,14 +340,16 @@ void spherical_wrists(const PoeChain& chain, const SphericalSetup& setup, const 
   const double qa3 = setup.e3a.dot(rd_h5), qb3 = setup.e3b.dot(rd_h5);
   const double qa5 = stage.tx5.dot(r03h3), qb5 = stage.tx5b.dot(r03h3);
   // Branch labels shared by the wrist's two solutions.
+  // Each taken in joint 0's frame before it moves (joint 0's motion leaves the triple products
+  // alone): wt moved back by joint 0 is where joints 1 and 2 put the wrist centre.
   Branch branch;
-  if (out.labels && js[0].revolute)
-    branch.shoulder = label((wt - ps.o[0]).dot(turn(js[0], pos.j[0], js[1].h).cross(js[0].h)));
-  if (out.labels && js[1].revolute && js[2].revolute) {
-    const Vector3d p1 = move(js[0], pos.j[0], ps.elbow_base);
-    const Vector3d p2 = move(js[0], pos.j[0], move(js[1], pos.j[1], ps.centre));
-    const Vector3d h2q = turn(js[0], pos.j[0], turn(js[1], pos.j[1], js[2].h));
-    branch.elbow = label(h2q.dot((p2 - p1).cross(wt - p2)));
+  if (out.labels && (js[0].revolute || (js[1].revolute && js[2].revolute))) {
+    const Vector3d w1 = unmove(js[0], pos.j[0], wt);
+    if (js[0].revolute) branch.shoulder = label((w1 - ps.o[0]).dot(js[1].h.cross(js[0].h)));
+    if (js[1].revolute && js[2].revolute) {
+      const Vector3d p2 = move(js[1], pos.j[1], ps.centre);
+      branch.elbow = label(turn(js[1], pos.j[1], js[2].h).dot((p2 - ps.elbow_base).cross(w1 - p2)));
+    }
   }
   // q4 from h3 . R(h4, q4) h5 = h3 . Rd h5 (subproblem 4).
   AngleRoots r4;
@@ -531,9 +537,6 @@ void parallel_finish(const PoeChain& chain, const ParallelSetup& s, const Parall
   // through the motions one by one rather than as products of 3 x 3 matrices.
   auto g_turn = [&](const Vector3d& x) {
     return unturn(js[0], v0, stage.tm.r * unturn(js[5], v5, unturn(js[4], v4, x)));
-  };
-  auto unmove = [](const PoeJoint& j, const JointValue& v, const Vector3d& x) {  // e_j^-1 (x)
-    return Vector3d(j.o + rotate(j.h, v.c, -v.s, x - j.o));
   };
   const Vector3d p3 = unmove(js[0], v0, stage.tm(unmove(js[5], v5, unmove(js[4], v4, js[3].o))));
   const Vector3d gea = g_turn(s.ea), geb = g_turn(s.eb);

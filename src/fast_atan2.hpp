@@ -4,14 +4,16 @@
 /// atan(0), atan(1/2), atan(1), atan(3/2) or atan(inf) and the odd minimax polynomial evaluated as
 /// in fdlibm's s_atan.c; the coefficients and the split constants are those published there (Sun
 /// Microsystems, 1993), the quadrant handling is e_atan2.c's. Error: within 2 ulp of libm
-/// (tests/test_math.cpp). Non-finite arguments and (0, 0) go to libm.
+/// (tests/test_math.cpp). Non-finite arguments, (0, 0) and extreme magnitudes go to libm.
 
 #include <cmath>
 
 namespace dhik::detail {
 
-/// atan(x) for x >= 0.
-inline double atan_nonnegative(double x) noexcept {
+/// atan(y / x) for y, x >= 0 (not both zero, neither huge): fdlibm's reduction to |t| < 7/16 with
+/// t's quotient taken from y and x directly (atan(x) reduces x = y / x by (2x - 1) / (2 + x) and
+/// the like; the same t is (2y - x) / (2x + y)): one division instead of two.
+inline double atan_ratio(double y, double x) noexcept {
   static constexpr double kHi[4] = {4.63647609000806093515e-01, 7.85398163397448278999e-01, 9.82793723247329054082e-01,
                                     1.57079632679489655800e+00};
   static constexpr double kLo[4] = {2.26987774529616870924e-17, 3.06161699786838301793e-17, 1.39033110312309984516e-17,
@@ -22,21 +24,21 @@ inline double atan_nonnegative(double x) noexcept {
       4.97687799461593236017e-02, -3.65315727442169155270e-02, 1.62858201153657823623e-02};
   int id;
   double t;
-  if (x < 0.4375) {
+  if (y < 0.4375 * x) {
     id = -1;
-    t = x;
-  } else if (x < 0.6875) {
+    t = y / x;
+  } else if (y < 0.6875 * x) {
     id = 0;
-    t = (2.0 * x - 1.0) / (2.0 + x);
-  } else if (x < 1.1875) {
+    t = (2.0 * y - x) / (2.0 * x + y);
+  } else if (y < 1.1875 * x) {
     id = 1;
-    t = (x - 1.0) / (x + 1.0);
-  } else if (x < 2.4375) {
+    t = (y - x) / (y + x);
+  } else if (y < 2.4375 * x) {
     id = 2;
-    t = (x - 1.5) / (1.0 + 1.5 * x);
+    t = (y - 1.5 * x) / (x + 1.5 * y);
   } else {
     id = 3;
-    t = -1.0 / x;
+    t = -x / y;
   }
   const double z = t * t, w = z * z;
   const double s1 = z * (kT[0] + w * (kT[2] + w * (kT[4] + w * (kT[6] + w * (kT[8] + w * kT[10])))));
@@ -47,15 +49,11 @@ inline double atan_nonnegative(double x) noexcept {
 
 inline double atan2(double y, double x) noexcept {
   const double ax = std::abs(x), ay = std::abs(y);
-  if (!(ax < INFINITY && ay < INFINITY) || (ax == 0 && ay == 0)) return std::atan2(y, x);
+  // Non-finite arguments, (0, 0), and magnitudes where the reduction's products could overflow or
+  // lose digits to underflow: libm (the solvers' arguments are components of unit vectors).
+  if (!(ax < 1e300 && ay < 1e300) || (ax < 1e-290 && ay < 1e-290)) return std::atan2(y, x);
   constexpr double kPi = 3.1415926535897931160e+00, kPiLo = 1.2246467991473531772e-16;
-  double a;
-  if (ay <= ax) {
-    a = atan_nonnegative(ay / ax);
-  } else {  // atan(y/x) = pi/2 - atan(x/y): keeps the division's argument in [0, 1]
-    constexpr double kPio2Lo = 6.12323399573676603587e-17;
-    a = 1.57079632679489655800e+00 - (atan_nonnegative(ax / ay) - kPio2Lo);
-  }
+  double a = atan_ratio(ay, ax);
   if (x < 0) a = kPi - (a - kPiLo);
   return std::copysign(a, y);
 }
