@@ -560,11 +560,13 @@ inline bool sp1(const Eigen::Vector3d& h, const Eigen::Vector3d& p, const Eigen:
   return unit_pair(cc, ss, c, s);
 }
 
-/// SP1 in 2-D coordinates of the plane normal to h (basis a, b = h x a) of unit vectors p and q:
-/// the same answer as sp1 from their components there, without the 3-D products.
-inline bool sp1_plane(double pa, double pb, double qa, double qb, double& c, double& s) {
+/// SP1 in 2-D coordinates of the plane normal to h (basis a, b = h x a) of p and q, given their
+/// squared lengths in 3-D (1 for unit vectors): the same answer as sp1 from their components
+/// there, without the 3-D products.
+inline bool sp1_plane(double pa, double pb, double qa, double qb, double& c, double& s, double p2 = 1.0,
+                      double q2 = 1.0) {
   constexpr double kTol2 = kFreeTolerance * kFreeTolerance;
-  if (!(pa * pa + pb * pb > kTol2) || !(qa * qa + qb * qb > kTol2)) return false;
+  if (!(pa * pa + pb * pb > kTol2 * p2) || !(qa * qa + qb * qb > kTol2 * q2)) return false;
   return unit_pair(pa * qa + pb * qb, pa * qb - pb * qa, c, s);
 }
 

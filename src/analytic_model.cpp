@@ -177,10 +177,8 @@ bool prepare_positioner(const std::array<PoeJoint, 3>& j, const Eigen::Vector3d&
     ps.o[0] = ap.on_a;
     ps.o[1] = ap.on_b;
   }
-  if (!ps.rev[0]) {
-    ps.u0 = normal_to(h0);
-    ps.v0 = h0.cross(ps.u0);
-  }
+  ps.u0 = normal_to(h0);  // joint 0 revolute: the plane its SP1 turns in
+  ps.v0 = h0.cross(ps.u0);
   if (ps.rev[1]) {
     ps.ea = normal_to(h1);
     ps.eb = h1.cross(ps.ea);

@@ -38,7 +38,7 @@ struct PositionerSetup {
   std::array<bool, 3> rev{};
   std::array<Eigen::Vector3d, 3> h, o;
   Eigen::Vector3d w0 = Eigen::Vector3d::Zero();  ///< the point at q = 0
-  // Joint 0 prismatic: an orthonormal pair normal to its axis.
+  // An orthonormal pair normal to joint 0's axis (v0 = h0 x u0).
   Eigen::Vector3d u0 = Eigen::Vector3d::Zero(), v0 = Eigen::Vector3d::Zero();
   // Joint 1 revolute: a basis (ea, eb = h1 x ea) of the plane normal to axis 1; the two invariant
   // equations of joint 0 read mu_i . U = sigma_i for U, the rotated normal part of the point.

@@ -45,11 +45,16 @@ void solve_positioner(const PositionerSetup& ps, const Vector3d& wt, const doubl
   const Vector3d &h0 = ps.h[0], &h1 = ps.h[1], &o0 = ps.o[0], &o1 = ps.o[1];
   const bool rev0 = ps.rev[0];
 
-  // Joint 0 last: rotate (or slide) z, where joints 1 and 2 put the point, onto wt.
+  // Joint 0 last: rotate (or slide) z, where joints 1 and 2 put the point, onto wt; SP1 in the
+  // plane normal to h0 (basis u0, v0).
+  const Vector3d wq = wt - o0;
+  const double wqa = ps.u0.dot(wq), wqb = ps.v0.dot(wq), wq2 = wq.squaredNorm();
   auto finish = [&](const Vector3d& z, PositionSolution sol) {
     if (rev0) {
       JointValue& v = sol.j[0];
-      if (!sp1(h0, z - o0, wt - o0, v.c, v.s)) {  // the point on axis 1: joint 1 is free
+      const Vector3d zq = z - o0;
+      if (!sp1_plane(ps.u0.dot(zq), ps.v0.dot(zq), wqa, wqb, v.c, v.s, zq.squaredNorm(), wq2)) {
+        // the point on axis 1: joint 1 is free
         v = from_angle(preferred[0]);
         sol.free |= 1u;
         sol.singular = true;
