@@ -337,6 +337,17 @@ bool prepare_parallel(const PoeChain& chain, ParallelSetup& s) {
   s.a2 = plane(js[1].o);
   s.b2 = plane(js[2].o);
   s.c2 = plane(js[3].o);
+  const Eigen::Vector3d& h5 = js[5].h;
+  s.x5 = normal_to(h5);
+  s.y5 = h5.cross(s.x5);
+  const double k4h = h4.dot(s.h), k45 = h4.dot(h5);
+  const Eigen::Vector3d p4h = s.h - k4h * h4, q4h = h4.cross(p4h), n45 = h5 - k45 * h4, m45 = h4.cross(n45);
+  auto plane5 = [&](const Eigen::Vector3d& v) { return std::array<double, 2>{s.x5.dot(v), s.y5.dot(v)}; };
+  s.r4h_k = plane5(k4h * h4);
+  s.r4h_c = plane5(p4h);
+  s.r4h_s = plane5(q4h);
+  s.flip_c = s.h.dot(h4.cross(n45));
+  s.flip_s = s.h.dot(h4.cross(m45));
   return true;
 }
 

@@ -92,6 +92,12 @@ struct ParallelSetup {
   double kappa = 0;
   double delta1 = 0;                       ///< h . (o4 - o0)
   std::array<double, 2> a2{}, b2{}, c2{};  ///< axes 1, 2 and the point of axis 3, in (ea, eb)
+  // Joint 5's SP1 with its constant part worked out (prepare_parallel): R(h4, -q4) h = r4h_k + cos
+  // r4h_c - sin r4h_s in 2-D coordinates of the plane normal to h5 (basis x5, h5 x x5); the wrist
+  // label h . (h4 x R(h4, q4) h5) = cos flip_c + sin flip_s.
+  Eigen::Vector3d x5 = Eigen::Vector3d::UnitX(), y5 = Eigen::Vector3d::UnitY();
+  std::array<double, 2> r4h_k{}, r4h_c{}, r4h_s{};
+  double flip_c = 0, flip_s = 0;
 };
 
 /// Planar and SCARA arms.
@@ -196,6 +202,7 @@ struct ParallelStage {
   AngleRoots r0;
   std::array<double, 4> q0;  ///< joint 0's angle at each root (AngleRoots holds four)
   std::uint32_t free0 = 0;
+  Eigen::Vector3d tx5, ty5;  ///< h5's plane turned by the target: tm.r x5, tm.r y5
 };
 void parallel_stage(const PoeChain& chain, const ParallelSetup& s, const Transform& target, const double* preferred,
                     ParallelStage& stage);
@@ -212,7 +219,7 @@ struct ParallelWrists {
   int count = 0;
 };
 void parallel_wrists(const PoeChain& chain, const ParallelSetup& s, const ParallelStage& stage, const double* preferred,
-                     ParallelWrists& out);
+                     bool labels, ParallelWrists& out);
 /// Joints 1-3 (a planar 2R arm) for one family: its candidates.
 void parallel_finish(const PoeChain& chain, const ParallelSetup& s, const ParallelStage& stage,
                      const ParallelWrist& wrist, const double* preferred, Candidates& out);

@@ -439,6 +439,8 @@ void parallel_stage(const PoeChain& chain, const ParallelSetup& s, const Transfo
   st.tm = chain_motion(chain, target);
   const Vector3d &h = s.h, &h0 = js[0].h, &h5 = js[5].h, &o0 = js[0].o;
   st.p6 = st.tm(s.o5);
+  st.tx5 = st.tm.r * s.x5;
+  st.ty5 = st.tm.r * s.y5;
   // alpha_i(q0) = h . R(h0, -q0) a_i = A0 + Ac cos q0 + As sin q0
   const std::array<Vector3d, 2> a = {st.p6 - o0, st.tm.r * h5};
   const double hh0 = h.dot(h0);
@@ -475,10 +477,9 @@ void parallel_stage(const PoeChain& chain, const ParallelSetup& s, const Transfo
 }
 
 void parallel_wrists(const PoeChain& chain, const ParallelSetup& s, const ParallelStage& stage, const double* preferred,
-                     ParallelWrists& out) {
+                     bool labels, ParallelWrists& out) {
   const auto& js = chain.joints;
-  const Rigid& tm = stage.tm;
-  const Vector3d &h = s.h, &h0 = js[0].h, &h4 = js[4].h, &h5 = js[5].h, &o0 = js[0].o;
+  const Vector3d &h = s.h, &h0 = js[0].h, &o0 = js[0].o;
   const AngleRoots& r0 = stage.r0;
   using Rank = PositionerSetup::Rank;
   out.count = 0;
@@ -503,8 +504,9 @@ void parallel_wrists(const PoeChain& chain, const ParallelSetup& s, const Parall
       solve_cos_sin(m[0], m[1], s.dominant == 0 ? s0v : s1v, kBackTolerance, r4);
     }
     const Vector3d r0h = rotate(h0, v0.c, v0.s, h);
-    const std::int8_t shoulder = label((stage.p6 - o0).dot(r0h.cross(h0)));
-    const Vector3d target_h = tm.r.transpose() * r0h;
+    const std::int8_t shoulder = labels ? label((stage.p6 - o0).dot(r0h.cross(h0))) : std::int8_t{0};
+    // Rd^T R0 h = tm.r^T R0 h in h5's plane: its coordinates along tm.r x5 and tm.r y5.
+    const double ta = stage.tx5.dot(r0h), tb = stage.ty5.dot(r0h);
     for (int i4 = 0; i4 < r4.count && out.count < ParallelWrists::kCapacity; ++i4) {
       const auto k4 = static_cast<std::size_t>(i4);
       ParallelWrist& pw = out.items[static_cast<std::size_t>(out.count++)];
@@ -517,9 +519,10 @@ void parallel_wrists(const PoeChain& chain, const ParallelSetup& s, const Parall
       v4.c = r4.c[k4];
       v4.s = r4.s[k4];
       set_angle(v4);
-      // q5: R(h5, -q5) R(h4, q4)^T h = Rd^T R0 h
+      // q5: R(h5, -q5) R(h4, q4)^T h = Rd^T R0 h, in h5's plane
       double c, sn;
-      if (sp1(h5, rotate(h4, v4.c, -v4.s, h), target_h, c, sn)) {
+      if (sp1_plane(s.r4h_k[0] + v4.c * s.r4h_c[0] - v4.s * s.r4h_s[0],
+                    s.r4h_k[1] + v4.c * s.r4h_c[1] - v4.s * s.r4h_s[1], ta, tb, c, sn)) {
         v5.c = c;
         v5.s = -sn;
         set_angle(v5);
@@ -528,7 +531,7 @@ void parallel_wrists(const PoeChain& chain, const ParallelSetup& s, const Parall
         pw.free |= 32u;
         pw.singular = true;
       }
-      pw.wrist = label(h.dot(h4.cross(rotate(h4, v4.c, v4.s, h5))));
+      pw.wrist = labels ? label(v4.c * s.flip_c + v4.s * s.flip_s) : std::int8_t{0};
     }
   }
 }
@@ -583,7 +586,7 @@ void solve_parallel(const PoeChain& chain, const ParallelSetup& s, const Transfo
   ParallelStage stage;
   parallel_stage(chain, s, target, preferred, stage);
   ParallelWrists wrists;
-  parallel_wrists(chain, s, stage, preferred, wrists);
+  parallel_wrists(chain, s, stage, preferred, out.labels, wrists);
   for (int k = 0; k < wrists.count; ++k)
     parallel_finish(chain, s, stage, wrists.items[static_cast<std::size_t>(k)], preferred, out);
 }

@@ -191,10 +191,34 @@ struct Unpacked {
   std::uint32_t free, preset;
 };
 
+/// Row i's inputs to the verifying FK: cos and sin of theta (its offset added) and d.
+inline void fk_input(const Robot& robot, const ClosedFormModel& model, std::size_t i, double cq, double sq, double q,
+                     Unpacked& u) noexcept {
+  if (robot.joints()[i].type == JointType::revolute) {
+    u.ct[i] = cq * model.cos_theta[i] - sq * model.sin_theta[i];
+    u.st[i] = sq * model.cos_theta[i] + cq * model.sin_theta[i];
+    u.dv[i] = model.d[i];
+  } else {
+    u.ct[i] = model.cos_theta[i];
+    u.st[i] = model.sin_theta[i];
+    u.dv[i] = model.d[i] + q;
+  }
+}
+
 void unpack(const Robot& robot, const ClosedFormModel& model, const Generated& g, const Candidate& cand, Unpacked& u,
             bool fk_inputs = true) noexcept {
   const auto n = static_cast<int>(robot.dof());
   u.q.resize(n);
+  if (g.lock < 0) {  // the chain's order is the robot's
+    u.free = cand.free;
+    u.preset = cand.preset;
+    for (int i = 0; i < n; ++i) {
+      const auto ii = static_cast<std::size_t>(i);
+      u.q[i] = cand.q[ii];
+      if (fk_inputs) fk_input(robot, model, ii, cand.c[ii], cand.s[ii], u.q[i], u);
+    }
+    return;
+  }
   // With a lock, the chain's bits move to the robot's order.
   u.free = g.lock >= 0 ? 0u : cand.free;
   u.preset = g.lock >= 0 ? 1u << g.lock : cand.preset;
@@ -214,16 +238,7 @@ void unpack(const Robot& robot, const ClosedFormModel& model, const Generated& g
       if (g.lock >= 0 && (cand.preset & (1u << k))) u.preset |= 1u << i;
       ++k;
     }
-    if (!fk_inputs) continue;
-    if (robot.joints()[ii].type == JointType::revolute) {
-      u.ct[ii] = cq * model.cos_theta[ii] - sq * model.sin_theta[ii];
-      u.st[ii] = sq * model.cos_theta[ii] + cq * model.sin_theta[ii];
-      u.dv[ii] = model.d[ii];
-    } else {
-      u.ct[ii] = model.cos_theta[ii];
-      u.st[ii] = model.sin_theta[ii];
-      u.dv[ii] = model.d[ii] + u.q[i];
-    }
+    if (fk_inputs) fk_input(robot, model, ii, cq, sq, u.q[i], u);
   }
 }
 
@@ -420,7 +435,7 @@ bool staged_nearest(const Robot& robot, const ClosedFormModel& model, const IkRe
     ParallelStage stage;
     parallel_stage(model.chain, model.parallel, request.target, preferred.data(), stage);
     ParallelWrists wrists;
-    parallel_wrists(model.chain, model.parallel, stage, preferred.data(), wrists);
+    parallel_wrists(model.chain, model.parallel, stage, preferred.data(), false, wrists);
     std::array<std::array<double, 6>, ParallelWrists::kCapacity> values;  // [0, count) set
     for (int f = 0; f < wrists.count; ++f) {
       const auto& j = wrists.items[static_cast<std::size_t>(f)].j;  // joints 0, 4 and 5
