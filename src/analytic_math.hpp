@@ -275,7 +275,41 @@ inline void roots_in(const std::array<double, 5>& c, int degree, double lo, doub
       out.push(b, i + 1 < m - 1);
     } else if ((fa < 0) != (fb < 0) && fa != 0) {
       // One root in (a, b): Newton from the middle, bisecting when a step leaves the bracket.
-      double fl = fa, x = 0.5 * (a + b);
+      double fl = fa;
+      // A piece reaching to an end of the interval (lo and hi lie far beyond the joint's range, the
+      // turning points near it): the root is bracketed first by steps doubling out from
+      // the near end (from 0 when neither end is near), so that Newton starts close to it rather
+      // than crawling in from half way to the far end.
+      bool far_a = i == 0, far_b = i + 1 == m - 1;
+      if (far_a && far_b && a < 0 && 0 < b) {
+        const double f0 = p(0.0);
+        if ((f0 < 0) == (fl < 0)) {
+          a = 0;
+          fl = f0;
+          far_a = false;
+        } else {
+          b = 0;
+          far_b = false;
+        }
+      }
+      if (far_a != far_b) {
+        const double near = far_a ? b : a;
+        const bool near_negative = (far_a ? p(b) : fl) < 0;
+        for (double step = 1.0;; step *= 2) {
+          const double xs = far_a ? near - step : near + step;
+          if (far_a ? !(xs > a) : !(xs < b)) break;
+          const double fs = p(xs);
+          const bool same = (fs < 0) == near_negative && fs != 0;
+          if (same == far_a) {  // xs becomes the new b
+            b = xs;
+          } else {
+            a = xs;
+            fl = fs;
+          }
+          if (!same) break;
+        }
+      }
+      double x = 0.5 * (a + b);
       for (int it = 0; it < 100; ++it) {
         double dfx;
         const double fx = poly_value(c, degree, x, dfx);
@@ -286,9 +320,14 @@ inline void roots_in(const std::array<double, 5>& c, int degree, double lo, doub
         } else {
           b = x;
         }
+        // Converged once Newton's step is within a few ulp (judged before the bracket's test:
+        // rounding can put that last step just outside the bracket, and bisecting from there
+        // would halve the bracket down to the ulp, 20 steps and more).
+        constexpr double kUlps = 4 * std::numeric_limits<double>::epsilon();
         double nx = dfx != 0 ? x - fx / dfx : 0.5 * (a + b);
+        if (std::abs(nx - x) <= kUlps * std::abs(x)) break;
         if (!(nx > a && nx < b)) nx = 0.5 * (a + b);
-        if (nx == x || b - a <= 4 * std::numeric_limits<double>::epsilon() * std::max(std::abs(a), std::abs(b))) break;
+        if (nx == x || b - a <= kUlps * std::max(std::abs(a), std::abs(b))) break;
         x = nx;
       }
       out.push(x, false);
