@@ -277,13 +277,17 @@ inline void roots_in(const std::array<double, 5>& c, int degree, double lo, doub
       // One root in (a, b): Newton from the middle, bisecting when a step leaves the bracket.
       double fl = fa;
       // A piece reaching to an end of the interval (lo and hi lie far beyond the joint's range, the
-      // turning points near it): the root is bracketed first by steps doubling out from
-      // the near end (from 0 when neither end is near), so that Newton starts close to it rather
-      // than crawling in from half way to the far end.
-      bool far_a = i == 0, far_b = i + 1 == m - 1;
+      // turning points near it): the root is bracketed first by steps doubling out from the near
+      // end (from 0 when neither end is near), so that Newton starts close to it rather than
+      // crawling in from half way to the far end. A probe landing on the root exactly is the root
+      // (the bracket needs a sign at each end: fuzz/reproducers/analytic_root_on_probe.bin).
+      bool far_a = i == 0, far_b = i + 1 == m - 1, exact = false;
+      double x = 0;
       if (far_a && far_b && a < 0 && 0 < b) {
         const double f0 = p(0.0);
-        if ((f0 < 0) == (fl < 0)) {
+        if (f0 == 0) {
+          exact = true;
+        } else if ((f0 < 0) == (fl < 0)) {
           a = 0;
           fl = f0;
           far_a = false;
@@ -292,14 +296,19 @@ inline void roots_in(const std::array<double, 5>& c, int degree, double lo, doub
           far_b = false;
         }
       }
-      if (far_a != far_b) {
+      if (!exact && far_a != far_b) {
         const double near = far_a ? b : a;
         const bool near_negative = (far_a ? p(b) : fl) < 0;
         for (double step = 1.0;; step *= 2) {
           const double xs = far_a ? near - step : near + step;
           if (far_a ? !(xs > a) : !(xs < b)) break;
           const double fs = p(xs);
-          const bool same = (fs < 0) == near_negative && fs != 0;
+          if (fs == 0) {
+            exact = true;
+            x = xs;
+            break;
+          }
+          const bool same = (fs < 0) == near_negative;
           if (same == far_a) {  // xs becomes the new b
             b = xs;
           } else {
@@ -309,8 +318,8 @@ inline void roots_in(const std::array<double, 5>& c, int degree, double lo, doub
           if (!same) break;
         }
       }
-      double x = 0.5 * (a + b);
-      for (int it = 0; it < 100; ++it) {
+      if (!exact) x = 0.5 * (a + b);
+      for (int it = 0; it < 100 && !exact; ++it) {
         double dfx;
         const double fx = poly_value(c, degree, x, dfx);
         if (fx == 0) break;

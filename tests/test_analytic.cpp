@@ -804,6 +804,27 @@ TEST(AnalyticFuzzFindings, PrismaticPositionerRootsOfVeryDifferentSizes) {
   }
 }
 
+TEST(AnalyticFuzzFindings, APrismaticRootOnABracketingProbe) {
+  // Joint 3 prismatic at its lower limit: the quartic in its value has a root exactly where the
+  // search that brackets an end piece probed (u = -1, one step out from 0). The probe's value was
+  // exactly 0, taken for a sign, and Newton's bracket then had none at that end: no solution.
+  RobotBuilder b;
+  b.add_revolute({0.016, 5.8670582946760059e-304, 0.412, 0}, JointLimits{-1, 16.377});
+  b.add_revolute({-3, 3, -0.001, -1}, JointLimits{-1, 0.154});
+  b.add_prismatic({-1, -1, -1, -1}, {0, 1});
+  b.add_revolute({0, -1, -1, -1}, JointLimits{0.011, 0.244});
+  b.add_revolute({0, -6, 0, -1}, JointLimits{0, 28.716});
+  b.add_revolute({-1, -1, -1, -1}, JointLimits{0, 0});
+  const Robot robot = b.build();
+  ASSERT_EQ(robot.kinematic_class(), KinematicClass::spherical_wrist);
+  Eigen::VectorXd q(6);
+  q << 0, 0, 0, 0.011, 0, 0;
+  const IkRequest req = request_for(fk(robot, q));
+  const IkSolutions sols = solve_all(robot, req);
+  EXPECT_TRUE(contains(robot, sols, q, recoverable(robot, q)));
+  expect_all_verified(robot, req, sols);
+}
+
 TEST(Analytic, ACopiedSetKeepsItsCapacity) {
   const Robot robot = io::load_robot("ur5");
   const IkRequest req = request_for(fk(robot, test::deg({10, -50, 60, -30, 40, 20})));
