@@ -214,7 +214,10 @@ struct ParallelWrist {
   std::int8_t shoulder, wrist;
 };
 struct ParallelWrists {
-  static constexpr int kCapacity = 8;  ///< four roots of joint 0, two of joint 4 each
+  /// Four roots of joint 0, up to three values of joint 4 each: with an ill-conditioned rank both
+  /// readings are tried (adj(mu) sigma and SP4's two). Eight, the generic count, dropped the last
+  /// root's families there: fuzz/reproducers/analytic_ur_ill_rank_families.bin.
+  static constexpr int kCapacity = 12;
   std::array<ParallelWrist, kCapacity> items;
   int count = 0;
 };

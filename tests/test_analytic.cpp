@@ -825,6 +825,27 @@ TEST(AnalyticFuzzFindings, APrismaticRootOnABracketingProbe) {
   expect_all_verified(robot, req, sols);
 }
 
+TEST(AnalyticFuzzFindings, AnIllConditionedThreeParallelArmKeepsEveryFamily) {
+  // Joint 5's axis 1 deg from parallel to joints 2-4: the rank is ill-conditioned, each of joint 1's
+  // four roots gives up to three values of joint 5, and the families' capacity of eight dropped the
+  // fourth root's, the generating configuration's: no solution at all.
+  RobotBuilder b;
+  b.add_revolute({0.4, -0.001, -1, -225});
+  b.add_revolute({-1, M_PI, -1, 0.017476});
+  b.add_revolute({0.017476, M_PI, 0.017476, 0.017476});
+  b.add_revolute({0.017476, 0.017476, 0.017476, 0.017476});
+  b.add_revolute({0.017476, 0.017476, 0.017476, 0.017476});
+  b.add_revolute({0.01745, -4, -1, -1});
+  const Robot robot = b.build();
+  ASSERT_EQ(robot.kinematic_class(), KinematicClass::three_parallel);
+  Eigen::VectorXd q(6);
+  q << -1, -1, -1, -1, 1.9213319398184368, -1;
+  const IkRequest req = request_for(fk(robot, q));
+  const IkSolutions sols = solve_all(robot, req);
+  EXPECT_TRUE(contains(robot, sols, q, recoverable(robot, q)));
+  expect_all_verified(robot, req, sols);
+}
+
 TEST(Analytic, ACopiedSetKeepsItsCapacity) {
   const Robot robot = io::load_robot("ur5");
   const IkRequest req = request_for(fk(robot, test::deg({10, -50, 60, -30, 40, 20})));
