@@ -1,8 +1,9 @@
 #pragma once
 // The closed-form solvers' mathematics: real roots of polynomials up to degree 4, roots of
 // trigonometric polynomials of degree 1 and 2 in one angle, rotations about an axis, the
-// subproblems (Paden-Kahan's: rotate a vector onto another, SP1; a dot product equation, SP4) and
-// rigid motions. Everything is inline, fixed-size and allocation-free.
+// subproblems (Paden-Kahan's: rotate a vector onto another, SP1, in 3-D or in a plane's
+// coordinates; a dot product equation, SP4, as its A cos t + B sin t = C core) and rigid motions.
+// Everything is inline, fixed-size and allocation-free.
 //
 // Angles are carried as (cos, sin) pairs wherever possible: a subproblem's answer is the pair, the
 // next rotation uses it directly, and atan2 is taken once, for the output.
@@ -616,15 +617,6 @@ inline bool sp1_plane(double pa, double pb, double qa, double qb, double& c, dou
   constexpr double kTol2 = kFreeTolerance * kFreeTolerance;
   if (!(pa * pa + pb * pb > kTol2 * p2) || !(qa * qa + qb * qb > kTol2 * q2)) return false;
   return unit_pair(pa * qa + pb * qb, pa * qb - pb * qa, c, s);
-}
-
-/// SP4: the angles t with h^T R(k, t) p = d; up to two, appended to out (tolerance as for
-/// solve_cos_sin). Returns false when h^T R(k, t) p does not depend on t.
-inline bool sp4(const Eigen::Vector3d& h, const Eigen::Vector3d& k, const Eigen::Vector3d& p, double d,
-                double tolerance, AngleRoots& out) {
-  const double kp = k.dot(p);
-  const Eigen::Vector3d pp = p - kp * k;
-  return solve_cos_sin(h.dot(pp), h.dot(k.cross(pp)), d - kp * h.dot(k), tolerance, out);
 }
 
 /// The angle (as cos, sin) of the twist of r about the unit axis h = ea x eb: r = R(h, t) S with

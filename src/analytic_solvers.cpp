@@ -238,8 +238,8 @@ void solve_positioner(const PositionerSetup& ps, const Vector3d& wt, const doubl
 void set_angle(JointValue& v) { v.t = angle_of(v.c, v.s); }
 
 /// Appends a candidate; revolute joints' angles must be set (set_angle).
-void store(const PoeChain& chain, const std::array<JointValue, kMaxClosedFormJoints>& v, std::uint32_t free,
-           std::uint32_t preset, bool singular, Branch branch, Candidates& out) {
+void store(const PoeChain& chain, const JointValue* v, std::uint32_t free, std::uint32_t preset, bool singular,
+           Branch branch, Candidates& out) {
   Candidate* c = out.add();
   if (!c) return;
   for (int i = 0; i < chain.n; ++i) {
@@ -394,22 +394,11 @@ void spherical_wrists(const PoeChain& chain, const SphericalSetup& setup, const 
       preset |= 8u;
       singular = true;
     }
-    Candidate* cand = out.add();
-    if (!cand) return;
-    for (std::size_t j = 0; j < 3; ++j) {
-      const JointValue& v = pos.j[j];
-      cand->q[j] = v.t;
-      cand->c[j] = js[j].revolute ? v.c : 1.0;  // unit pairs already (subproblems and roots normalise)
-      cand->s[j] = js[j].revolute ? v.s : 0.0;
-      cand->q[j + 3] = angle_of(w[j].c, w[j].s);
-      cand->c[j + 3] = w[j].c;
-      cand->s[j + 3] = w[j].s;
-    }
-    cand->free = free;
-    cand->preset = preset;
-    cand->singular = singular;
-    cand->branch = branch;
-    cand->branch.wrist = label(c4 * setup.flip_c + s4 * setup.flip_s);
+    for (JointValue& v : w) set_angle(v);
+    Branch b = branch;
+    b.wrist = label(c4 * setup.flip_c + s4 * setup.flip_s);
+    const std::array<JointValue, 6> x = {pos.j[0], pos.j[1], pos.j[2], w[0], w[1], w[2]};
+    store(chain, x.data(), free, preset, singular, b, out);
   }
 }
 
@@ -561,23 +550,14 @@ void parallel_finish(const PoeChain& chain, const ParallelSetup& s, const Parall
               // phi3 = theta - phi1 - phi2
               const double c12 = ca * cb - sa * sb, s12 = sa * cb + ca * sb;
               const double c3 = ct * c12 + st * s12, s3 = st * c12 - ct * s12;
-              Candidate* c = out.add();
-              if (!c) return;
-              const std::array<JointValue, 6> x = {v0,
-                                                   JointValue{ca, s.sign[0] * sa, 0},
-                                                   JointValue{cb, s.sign[1] * sb, 0},
-                                                   JointValue{c3, s.sign[2] * s3, 0},
-                                                   v4,
-                                                   v5};
-              for (std::size_t j = 0; j < 6; ++j) {
-                c->q[j] = j >= 1 && j <= 3 ? angle_of(x[j].c, x[j].s) : x[j].t;
-                c->c[j] = x[j].c;
-                c->s[j] = x[j].s;
-              }
-              c->free = fr;
-              c->preset = fr;
-              c->singular = pw.singular || sing || free_a;
-              c->branch = {pw.shoulder, label(elbow), pw.wrist};
+              std::array<JointValue, 6> x = {v0,
+                                             JointValue{ca, s.sign[0] * sa, 0},
+                                             JointValue{cb, s.sign[1] * sb, 0},
+                                             JointValue{c3, s.sign[2] * s3, 0},
+                                             v4,
+                                             v5};
+              for (std::size_t j = 1; j < 4; ++j) set_angle(x[j]);
+              store(chain, x.data(), fr, fr, pw.singular || sing || free_a, {pw.shoulder, label(elbow), pw.wrist}, out);
             });
 }
 
@@ -632,7 +612,7 @@ void solve_planar(const PoeChain& chain, const PlanarSetup& s, const Transform& 
                 if (chain.joints[static_cast<std::size_t>(j)].revolute) set_angle(x[static_cast<std::size_t>(j)]);
               Branch b;
               b.elbow = label(elbow);
-              store(chain, x, free, free, sing || free_a, b, out);
+              store(chain, x.data(), free, free, sing || free_a, b, out);
             });
 }
 

@@ -804,6 +804,14 @@ TEST(AnalyticFuzzFindings, PrismaticPositionerRootsOfVeryDifferentSizes) {
   }
 }
 
+/// solve_all of q's pose holds q (within what its conditioning allows), every solution verified.
+void expect_recovers(const Robot& robot, const Eigen::VectorXd& q) {
+  const IkRequest req = request_for(fk(robot, q));
+  const IkSolutions sols = solve_all(robot, req);
+  EXPECT_TRUE(contains(robot, sols, q, recoverable(robot, q)));
+  expect_all_verified(robot, req, sols);
+}
+
 TEST(AnalyticFuzzFindings, APrismaticRootOnABracketingProbe) {
   // Joint 3 prismatic at its lower limit: the quartic in its value has a root exactly where the
   // search that brackets an end piece probed (u = -1, one step out from 0). The probe's value was
@@ -819,10 +827,7 @@ TEST(AnalyticFuzzFindings, APrismaticRootOnABracketingProbe) {
   ASSERT_EQ(robot.kinematic_class(), KinematicClass::spherical_wrist);
   Eigen::VectorXd q(6);
   q << 0, 0, 0, 0.011, 0, 0;
-  const IkRequest req = request_for(fk(robot, q));
-  const IkSolutions sols = solve_all(robot, req);
-  EXPECT_TRUE(contains(robot, sols, q, recoverable(robot, q)));
-  expect_all_verified(robot, req, sols);
+  expect_recovers(robot, q);
 }
 
 TEST(AnalyticFuzzFindings, AnIllConditionedThreeParallelArmKeepsEveryFamily) {
@@ -840,10 +845,7 @@ TEST(AnalyticFuzzFindings, AnIllConditionedThreeParallelArmKeepsEveryFamily) {
   ASSERT_EQ(robot.kinematic_class(), KinematicClass::three_parallel);
   Eigen::VectorXd q(6);
   q << -1, -1, -1, -1, 1.9213319398184368, -1;
-  const IkRequest req = request_for(fk(robot, q));
-  const IkSolutions sols = solve_all(robot, req);
-  EXPECT_TRUE(contains(robot, sols, q, recoverable(robot, q)));
-  expect_all_verified(robot, req, sols);
+  expect_recovers(robot, q);
 }
 
 TEST(Analytic, ACopiedSetKeepsItsCapacity) {
