@@ -665,6 +665,16 @@ inline Rigid prismatic_motion(const Eigen::Vector3d& h, double t) {
 /// An angle from its (cos, sin) pair.
 inline double angle_of(double c, double s) { return detail::atan2(s, c); }
 
+/// t in (-3 pi, 3 pi] taken into (-pi, pi] by whole turns.
+inline double wrap_half_turns(double t) {
+  constexpr double kPi = std::numbers::pi, kTwoPi = 2 * std::numbers::pi;
+  if (t > kPi) t -= kTwoPi;
+  if (t > kPi) t -= kTwoPi;
+  if (t <= -kPi) t += kTwoPi;
+  if (t <= -kPi) t += kTwoPi;
+  return t;
+}
+
 /// x rounded to the nearest integer (ties to even), |x| < 2^51, without a libm call.
 inline double round_nearest(double x) {
   constexpr double kShift = 6755399441055744.0;  // 1.5 * 2^52

@@ -248,6 +248,10 @@ void prepare_wrist(SphericalSetup& w) {
   w.r43_s = plane(w.x5, w.e5b, q43);
   w.flip_c = h3.dot(h4.cross(p45));
   w.flip_s = h3.dot(h4.cross(q45));
+  // Within this of exact, the flip is exact to a few ulp (D-H twists of +-pi/2 give 1e-16).
+  constexpr double kOrthogonal = 1e-14;
+  w.orthogonal = std::abs(k43) <= kOrthogonal && std::abs(k45) <= kOrthogonal;
+  w.two_beta = 2 * std::atan2(h4.dot(h3.cross(h5)), h3.dot(h5));
 }
 
 }  // namespace

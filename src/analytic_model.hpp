@@ -77,6 +77,11 @@ struct SphericalSetup {
   Eigen::Vector3d e5b = Eigen::Vector3d::UnitY();  ///< h5 x x5
   std::array<double, 2> r45_k{}, r45_c{}, r45_s{}, r43_k{}, r43_c{}, r43_s{};
   double flip_c = 0, flip_s = 0;
+  // Axis 4 normal to axes 3 and 5 (every D-H wrist with twists of +-90 deg): the wrist's second
+  // solution is the first one flipped, (q3 + pi, -q4 - 2 beta, q5 + pi), where R(h4, beta) takes h3
+  // to h5 at home; then it costs no subproblem and no atan2.
+  bool orthogonal = false;
+  double two_beta = 0;
 };
 
 /// The UR family: joints 1, 2, 3 parallel.
@@ -163,6 +168,11 @@ struct Candidates {
 struct JointValue {
   double c = 1, s = 0, t = 0;
 };
+
+/// A revolute joint's value turned by half a turn, its angle kept in (-pi, pi].
+inline JointValue flip_half_turn(const JointValue& v) {
+  return {-v.c, -v.s, v.t > 0 ? v.t - std::numbers::pi : v.t + std::numbers::pi};
+}
 
 /// The first three joints of a spherical-wrist arm (revolute ones with their angles set).
 struct PositionSolution {

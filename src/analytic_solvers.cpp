@@ -359,42 +359,55 @@ void spherical_wrists(const PoeChain& chain, const SphericalSetup& setup, const 
   // q4 from h3 . R(h4, q4) h5 = h3 . Rd h5 (subproblem 4).
   AngleRoots r4;
   solve_cos_sin(setup.sp4_a, setup.sp4_b, h3.dot(rd_h5) - setup.sp4_c, kBackTolerance, r4);
+  // A generic orthogonal wrist's second solution is its first flipped (SphericalSetup::orthogonal).
+  const bool flips = setup.orthogonal && r4.count == 2 && !r4.near_double[0] && !r4.near_double[1];
+  bool flip_next = false;
+  std::array<JointValue, 3> w;  // joints 3, 4, 5
   for (int i = 0; i < r4.count; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    std::array<JointValue, 3> w;  // joints 3, 4, 5
     std::uint32_t free = pos.free, preset = pos.free;
     bool singular = pos.singular || r4.near_double[k];
     const double c4 = r4.c[k], s4 = r4.s[k];
-    w[1].c = c4;
-    w[1].s = s4;
-    // q3: R(h3, q3) R(h4, q4) h5 = Rd h5, in h3's plane.
-    if (sp1_plane(setup.r45_k[0] + c4 * setup.r45_c[0] + s4 * setup.r45_s[0],
-                  setup.r45_k[1] + c4 * setup.r45_c[1] + s4 * setup.r45_s[1], qa3, qb3, w[0].c, w[0].s)) {
-      // q5: R(h5, -q5) R(h4, -q4) h3 = Rd^T h3, in h5's plane.
-      double c, s;
-      if (sp1_plane(setup.r43_k[0] + c4 * setup.r43_c[0] - s4 * setup.r43_s[0],
-                    setup.r43_k[1] + c4 * setup.r43_c[1] - s4 * setup.r43_s[1], qa5, qb5, c, s)) {
-        w[2].c = c;
-        w[2].s = -s;
-      } else {
-        w[2] = from_angle(preferred[5]);
-        free |= 32u;
-        preset |= 32u;
-        singular = true;
-      }
+    if (flip_next) {  // w holds the first solution, a generic one
+      w[0] = flip_half_turn(w[0]);
+      w[1] = {c4, s4, wrap_half_turns(-w[1].t - setup.two_beta)};
+      w[2] = flip_half_turn(w[2]);
     } else {
-      // Axes 4 and 6 in line: q4 + q6 (or their difference) is fixed, q4 is taken from the start;
-      // q6 from R(h5, q6) x5 = R(h4, q4)^T R(h3, q3)^T Rd x5.
-      w[0] = from_angle(preferred[3]);
-      Vector3d rd_x5 = stage.tx5;
-      for (std::size_t j = 0; j < 3; ++j) rd_x5 = unturn(js[j], pos.j[j], rd_x5);
-      const Vector3d target_x5 = rotate(h4, c4, -s4, rotate(h3, w[0].c, -w[0].s, rd_x5));
-      if (!sp1(h5, setup.x5, target_x5, w[2].c, w[2].s)) w[2] = from_angle(preferred[5]);
-      free |= 8u | 32u;
-      preset |= 8u;
-      singular = true;
+      bool generic = true;
+      w[1].c = c4;
+      w[1].s = s4;
+      // q3: R(h3, q3) R(h4, q4) h5 = Rd h5, in h3's plane.
+      if (sp1_plane(setup.r45_k[0] + c4 * setup.r45_c[0] + s4 * setup.r45_s[0],
+                    setup.r45_k[1] + c4 * setup.r45_c[1] + s4 * setup.r45_s[1], qa3, qb3, w[0].c, w[0].s)) {
+        // q5: R(h5, -q5) R(h4, -q4) h3 = Rd^T h3, in h5's plane.
+        double c, s;
+        if (sp1_plane(setup.r43_k[0] + c4 * setup.r43_c[0] - s4 * setup.r43_s[0],
+                      setup.r43_k[1] + c4 * setup.r43_c[1] - s4 * setup.r43_s[1], qa5, qb5, c, s)) {
+          w[2].c = c;
+          w[2].s = -s;
+        } else {
+          w[2] = from_angle(preferred[5]);
+          free |= 32u;
+          preset |= 32u;
+          singular = true;
+          generic = false;
+        }
+      } else {
+        // Axes 4 and 6 in line: q4 + q6 (or their difference) is fixed, q4 is taken from the start;
+        // q6 from R(h5, q6) x5 = R(h4, q4)^T R(h3, q3)^T Rd x5.
+        w[0] = from_angle(preferred[3]);
+        Vector3d rd_x5 = stage.tx5;
+        for (std::size_t j = 0; j < 3; ++j) rd_x5 = unturn(js[j], pos.j[j], rd_x5);
+        const Vector3d target_x5 = rotate(h4, c4, -s4, rotate(h3, w[0].c, -w[0].s, rd_x5));
+        if (!sp1(h5, setup.x5, target_x5, w[2].c, w[2].s)) w[2] = from_angle(preferred[5]);
+        free |= 8u | 32u;
+        preset |= 8u;
+        singular = true;
+        generic = false;
+      }
+      flip_next = flips && generic;  // else (a singular first solution) the second is solved in full
+      for (JointValue& v : w) set_angle(v);
     }
-    for (JointValue& v : w) set_angle(v);
     Branch b = branch;
     b.wrist = label(c4 * setup.flip_c + s4 * setup.flip_s);
     const std::array<JointValue, 6> x = {pos.j[0], pos.j[1], pos.j[2], w[0], w[1], w[2]};

@@ -35,6 +35,37 @@ struct Chain {
   c.r.col(2) = z * j.ca - y * j.sa;
 }
 
+/// apply_standard_cs with alpha's common values taken exactly (Precomputed::twist): the closed
+/// forms' verifying FK.
+[[gnu::always_inline]] inline void apply_standard_twist(Chain& c, const Precomputed& j, double ct, double st,
+                                                        double d) {
+  const Eigen::Vector3d x = c.r.col(0) * ct + c.r.col(1) * st;
+  const Eigen::Vector3d y = c.r.col(1) * ct - c.r.col(0) * st;
+  const Eigen::Vector3d z = c.r.col(2);
+  c.p += d * z + j.a * x;
+  c.r.col(0) = x;
+  switch (j.twist) {
+    case 1:  // 0
+      c.r.col(1) = y;
+      break;
+    case 2:  // pi/2
+      c.r.col(1) = z;
+      c.r.col(2) = -y;
+      break;
+    case 3:  // -pi/2
+      c.r.col(1) = -z;
+      c.r.col(2) = y;
+      break;
+    case 4:  // pi
+      c.r.col(1) = -y;
+      c.r.col(2) = -z;
+      break;
+    default:
+      c.r.col(1) = y * j.ca + z * j.sa;
+      c.r.col(2) = z * j.ca - y * j.sa;
+  }
+}
+
 inline void apply_standard(Chain& c, const Precomputed& j, double theta, double d) {
   double st, ct;
   detail::sincos(theta, st, ct);
@@ -144,7 +175,7 @@ Transform FkCosSin::operator()(const Robot& robot, const double* ct, const doubl
   const bool standard = robot.convention() == DhConvention::standard;
   for (; i < n; ++i) {
     if (standard) {
-      apply_standard_cs(c, pre[i], ct[i], st[i], d[i]);
+      apply_standard_twist(c, pre[i], ct[i], st[i], d[i]);
     } else {
       apply_modified_fixed(c, pre[i]);
       apply_modified_joint_cs(c, ct[i], st[i], d[i]);

@@ -187,9 +187,14 @@ Robot RobotBuilder::build() const {
   }
   r.fingerprint_ = f.value();
   r.pre_.clear();
-  for (const Joint& j : r.joints_)
-    r.pre_.push_back(
-        {std::cos(j.dh.alpha), std::sin(j.dh.alpha), j.dh.a, j.dh.d, j.dh.theta, j.type == JointType::revolute});
+  for (const Joint& j : r.joints_) {
+    const double ca = std::cos(j.dh.alpha), sa = std::sin(j.dh.alpha);
+    constexpr double kExact = 1e-15;
+    const std::uint8_t twist = std::abs(sa) <= kExact   ? (ca > 0 ? 1 : 4)
+                               : std::abs(ca) <= kExact ? (sa > 0 ? 2 : 3)
+                                                        : 0;
+    r.pre_.push_back({ca, sa, j.dh.a, j.dh.d, j.dh.theta, j.type == JointType::revolute, twist});
+  }
   r.closed_form_ = detail::analyse(r);  // the kinematic class, once, from the finished robot
   return r;
 }

@@ -137,6 +137,7 @@ Robot random_spherical(Rng& rng) {
   for (int i = 0; i < 6; ++i)
     r[static_cast<std::size_t>(i)] = {i < 3 && rng.uniform() < 0.25, uniform(rng, -0.5, 0.5), generic_angle(rng),
                                       uniform(rng, -0.5, 0.5), uniform(rng, -3, 3)};
+  const std::size_t link = conv == DhConvention::standard ? 3 : 4;  // the rows linking axes 4-5 and 5-6
   if (conv == DhConvention::standard) {
     // axes 4, 5, 6 = z3, z4, z5: a4 = a5 = 0 (rows 3, 4) and d5 = 0 (row 4).
     r[3].a = 0;
@@ -148,6 +149,10 @@ Robot random_spherical(Rng& rng) {
     r[5].a = 0;
     r[4].d = 0;
   }
+  // Half of them with the usual orthogonal wrist (twists of +-90 deg; its theta offsets random):
+  // the closed form's flipped second wrist solution.
+  if (rng.uniform() < 0.5)
+    for (std::size_t i = link; i < link + 2; ++i) r[i].alpha = (rng.uniform() < 0.5 ? -0.5 : 0.5) * M_PI;
   return build(r, conv, rng, rng.uniform() < 0.5);
 }
 

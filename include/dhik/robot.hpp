@@ -115,6 +115,9 @@ class Robot {
   struct Precomputed {
     double ca, sa, a, d, theta;
     bool revolute;
+    /// alpha within 1e-15 of 0, pi/2, -pi/2 or pi (1..4; 0: another twist), for the closed forms'
+    /// verifying FK, whose row products then need no multiplications by cos and sin of alpha.
+    std::uint8_t twist;
   };
 
   std::string name_;
