@@ -85,7 +85,14 @@ TEST(Path, FollowsGeneratedPathsWithoutJumps) {
         Jacobian j;
         fk_jacobian(r, qs[k + 1], j);
         const double sigma = Eigen::JacobiSVD<Eigen::MatrixXd>(j).singularValues().minCoeff();
-        EXPECT_LE((p.points[k].q - qs[k + 1]).cwiseAbs().maxCoeff(), std::max(1e-6, 1e-8 / sigma)) << k;
+        const double off = (p.points[k].q - qs[k + 1]).cwiseAbs().maxCoeff();
+        if (off <= std::max(1e-6, 1e-8 / sigma)) continue;
+        // Near a fold (a stretched elbow, say) two exact solutions lie closer together than a step:
+        // the path may take the other one, when it is no further from the previous point (puma560,
+        // DHIK_TEST_CASES=3000, trial 1090: 9e-4 rad apart at sigma 7e-5, both to 1e-14).
+        const Eigen::VectorXd previous = k == 0 ? qs[0] : Eigen::VectorXd(p.points[k - 1].q);
+        EXPECT_LT(sigma, 1e-3) << k << ": q is " << off << " off the generating path away from any singularity";
+        EXPECT_LE((p.points[k].q - previous).norm(), (qs[k + 1] - previous).norm()) << k;
       }
     }
     EXPECT_GE(followed, redundant ? trials * 9 / 10 : trials) << name;
