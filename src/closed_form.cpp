@@ -251,10 +251,12 @@ void unpack(const Robot& robot, const ClosedFormModel& model, const Generated& g
 /// is a solution; u.q is then the (polished, wrapped) solution and `errors` its full-pose errors.
 bool verify(const Robot& robot, const IkRequest& request, int lock, FkCosSin& fk_cs, Unpacked& u, PoseError& errors,
             bool& doubtful) noexcept {
-  if (!u.q.allFinite()) return false;
+  // A candidate's values are finite where its FK inputs are (angles come from finite cos-sin
+  // pairs, prismatic values enter d): a NaN fails the error tests below.
   const MaskedError m = weighted_error(request, fk_cs(robot, u.ct.data(), u.st.data(), u.dv.data()),
                                        all_weighted(request.weights), errors);
   if (m.position <= kPolishPosition && m.orientation <= kPolishOrientation) return true;
+  if (!u.q.allFinite()) return false;
   // A polish, not a search: a candidate far off (another branch's position with the wrong
   // orientation, say) is no solution.
   if (!(m.position <= kPolishReach * (1 + robot.reach_bound()) && m.orientation <= kPolishReach)) return false;

@@ -162,7 +162,8 @@ Transform fk_unchecked(const Robot& robot, const Eigen::Ref<const Eigen::VectorX
 Transform FkCosSin::operator()(const Robot& robot, const double* ct, const double* st, const double* d) noexcept {
   const auto& pre = RobotAccess::precomputed(robot);
   const std::size_t n = pre.size();
-  // Rows equal to the previous call's keep its chain up to the first that differs (of the first kRows).
+  const std::size_t keep = std::min(n > 3 ? n - 3 : n, kRows);
+  // Rows equal to the previous call's keep its chain up to the first that differs (of the first keep).
   std::size_t i = 0;
   while (i < valid_ && ct[i] == ct_[i] && st[i] == st_[i] && d[i] == d_[i]) ++i;
   Chain c;
@@ -180,7 +181,7 @@ Transform FkCosSin::operator()(const Robot& robot, const double* ct, const doubl
       apply_modified_fixed(c, pre[i]);
       apply_modified_joint_cs(c, ct[i], st[i], d[i]);
     }
-    if (i < kRows) {
+    if (i < keep) {
       ct_[i] = ct[i];
       st_[i] = st[i];
       d_[i] = d[i];
@@ -188,7 +189,7 @@ Transform FkCosSin::operator()(const Robot& robot, const double* ct, const doubl
       p_[i] = c.p;
     }
   }
-  valid_ = std::min(n, kRows);
+  valid_ = keep;
   return finish(robot, c);
 }
 

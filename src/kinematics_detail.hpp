@@ -11,11 +11,12 @@ namespace dhik::detail {
 Transform fk_unchecked(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
 /// fk from each row's cos(theta_i), sin(theta_i) and d_i, offsets included (the closed forms have
 /// the cosines and sines of their angles already: no sincos). It keeps the chain of its last call
-/// over the first three rows and starts again at the first row that differs: the closed forms'
-/// solutions come in runs that share their first joints (a spherical wrist's two flips).
+/// over the rows before the last three (at most kRows) and starts again at the first row that
+/// differs: the closed forms' solutions come in runs that share all but their wrist joints (a
+/// spherical wrist's two flips).
 class FkCosSin {
  public:
-  static constexpr std::size_t kRows = 3;
+  static constexpr std::size_t kRows = 4;
   Transform operator()(const Robot& robot, const double* ct, const double* st, const double* d) noexcept;
 
  private:

@@ -81,27 +81,25 @@ void expand_copies(const Robot& robot, const JointVector& start, bool periodic, 
   auto& list = SolutionsAccess::list(out);
   const std::size_t bases = list.size();
   const auto n = static_cast<std::size_t>(robot.dof());
-  std::array<detail::JointCopies, kMaxJoints> copies{};
-  auto distance = [&](const JointVector& q) {
-    double sum = 0;
-    for (Eigen::Index i = 0; i < q.size(); ++i) sum += detail::distance_term(q[i], start[i]);
-    return std::sqrt(sum);
-  };
   bool any_copies = false;  // some joint has more than one copy within its limits
+  const double* from = start.data();
   for (std::size_t b = 0; b < bases; ++b) {
     IkSolution& s = list[b];
+    double* q = s.q.data();
     bool within = true;
+    double sum = 0;
     for (std::size_t i = 0; i < n; ++i) {
-      const auto ii = static_cast<Eigen::Index>(i);
-      copies[i] = detail::joint_copies(robot.joints()[i], s.q[ii], start[ii]);
-      within = within && copies[i].within;
-      any_copies = any_copies || copies[i].count > 1;
-      s.q[ii] = copies[i].first + 2 * std::numbers::pi * copies[i].nearest;
+      const detail::JointCopies c = detail::joint_copies(robot.joints()[i], q[i], from[i]);
+      within = within && c.within;
+      any_copies = any_copies || c.count > 1;
+      q[i] = c.first + 2 * std::numbers::pi * c.nearest;
+      sum += detail::distance_term(q[i], from[i]);
     }
     s.within_limits = within;
-    s.distance = distance(s.q);
+    s.distance = std::sqrt(sum);
   }
   if (!periodic || !any_copies) return;
+  std::array<detail::JointCopies, kMaxJoints> copies;
   for (std::size_t b = 0; b < bases; ++b) {
     if (!list[b].within_limits) continue;
     double total = 1;
