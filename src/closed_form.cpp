@@ -2,6 +2,7 @@
 #include "closed_form.hpp"
 
 #include <Eigen/Cholesky>
+#include <bit>
 
 namespace dhik::detail {
 
@@ -319,8 +320,10 @@ namespace {
 /// at its copy nearest the start within its limits; +inf when one has none or is not finite.
 double copies_distance(const Robot& robot, const double* v, const JointVector& start, std::uint32_t mask) noexcept {
   double d = 0;
-  for (Eigen::Index i = 0; i < start.size(); ++i) {
-    if (!(mask & (1u << i))) continue;
+  const auto n = static_cast<int>(start.size());
+  if (n < 32) mask &= (1u << n) - 1;
+  for (; mask != 0; mask &= mask - 1) {  // the joints in mask, lowest first
+    const int i = std::countr_zero(mask);
     if (!std::isfinite(v[i])) return INFINITY;
     const JointCopies jc = joint_copies(robot.joints()[static_cast<std::size_t>(i)], v[i], start[i]);
     if (!jc.within) return INFINITY;
