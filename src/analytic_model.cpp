@@ -73,6 +73,22 @@ Eigen::Vector3d normal_to(const Eigen::Vector3d& h) {
   return (seed - seed.dot(h) * h).normalized();
 }
 
+/// R(h, t) v's parts in the plane with basis (a, b): k = (h.v) h, c = v - k, s = h x c.
+PlaneTurn turn_in_plane(const Eigen::Vector3d& h, const Eigen::Vector3d& v, const Eigen::Vector3d& a,
+                        const Eigen::Vector3d& b) {
+  const double kv = h.dot(v);
+  const Eigen::Vector3d c = v - kv * h, s = h.cross(c);
+  auto plane = [&](const Eigen::Vector3d& x) { return std::array<double, 2>{a.dot(x), b.dot(x)}; };
+  return {plane(kv * h), plane(c), plane(s)};
+}
+
+/// A wrist label x . (h x R(h, t) v) = cos t fc + sin t fs.
+void label_turn(const Eigen::Vector3d& h, const Eigen::Vector3d& v, const Eigen::Vector3d& x, double& fc, double& fs) {
+  const Eigen::Vector3d c = v - h.dot(v) * h, s = h.cross(c);
+  fc = x.dot(h.cross(c));
+  fs = x.dot(h.cross(s));
+}
+
 PoeChain make_chain(const Robot& robot) {
   PoeChain c;
   c.n = static_cast<int>(robot.dof());
@@ -230,24 +246,15 @@ void prepare_wrist(SphericalSetup& w) {
   const Eigen::Vector3d &h3 = w.h3, &h4 = w.h4, &h5 = w.h5;
   const double k45 = h4.dot(h5), k43 = h4.dot(h3);
   const Eigen::Vector3d p45 = h5 - k45 * h4, q45 = h4.cross(p45);
-  const Eigen::Vector3d p43 = h3 - k43 * h4, q43 = h4.cross(p43);
   w.sp4_a = h3.dot(p45);
   w.sp4_b = h3.dot(q45);
   w.sp4_c = k45 * k43;
   w.e3a = normal_to(h3);
   w.e3b = h3.cross(w.e3a);
   w.e5b = h5.cross(w.x5);
-  auto plane = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& v) {
-    return std::array<double, 2>{a.dot(v), b.dot(v)};
-  };
-  w.r45_k = plane(w.e3a, w.e3b, k45 * h4);
-  w.r45_c = plane(w.e3a, w.e3b, p45);
-  w.r45_s = plane(w.e3a, w.e3b, q45);
-  w.r43_k = plane(w.x5, w.e5b, k43 * h4);
-  w.r43_c = plane(w.x5, w.e5b, p43);
-  w.r43_s = plane(w.x5, w.e5b, q43);
-  w.flip_c = h3.dot(h4.cross(p45));
-  w.flip_s = h3.dot(h4.cross(q45));
+  w.r45 = turn_in_plane(h4, h5, w.e3a, w.e3b);
+  w.r43 = turn_in_plane(h4, h3, w.x5, w.e5b);
+  label_turn(h4, h5, h3, w.flip_c, w.flip_s);
   // Within this of exact, the flip is exact to a few ulp (D-H twists of +-pi/2 give 1e-16).
   constexpr double kOrthogonal = 1e-14;
   w.orthogonal = std::abs(k43) <= kOrthogonal && std::abs(k45) <= kOrthogonal;
@@ -344,14 +351,8 @@ bool prepare_parallel(const PoeChain& chain, ParallelSetup& s) {
   const Eigen::Vector3d& h5 = js[5].h;
   s.x5 = normal_to(h5);
   s.y5 = h5.cross(s.x5);
-  const double k4h = h4.dot(s.h), k45 = h4.dot(h5);
-  const Eigen::Vector3d p4h = s.h - k4h * h4, q4h = h4.cross(p4h), n45 = h5 - k45 * h4, m45 = h4.cross(n45);
-  auto plane5 = [&](const Eigen::Vector3d& v) { return std::array<double, 2>{s.x5.dot(v), s.y5.dot(v)}; };
-  s.r4h_k = plane5(k4h * h4);
-  s.r4h_c = plane5(p4h);
-  s.r4h_s = plane5(q4h);
-  s.flip_c = s.h.dot(h4.cross(n45));
-  s.flip_s = s.h.dot(h4.cross(m45));
+  s.r4h = turn_in_plane(h4, s.h, s.x5, s.y5);
+  label_turn(h4, h5, s.h, s.flip_c, s.flip_s);
   return true;
 }
 

@@ -61,6 +61,16 @@ struct PositionerSetup {
   Eigen::Vector3d elbow_base = Eigen::Vector3d::Zero();
 };
 
+/// R(h, t) v = k + cos t c + sin t s for a fixed axis h and vector v, each part in 2-D coordinates
+/// of a plane (turn_in_plane): the constant part of an SP1 in that plane.
+struct PlaneTurn {
+  std::array<double, 2> k{}, c{}, s{};
+  /// R(h, t) v in the plane's coordinates, from cos t and sin t.
+  std::array<double, 2> at(double cos_t, double sin_t) const {
+    return {k[0] + cos_t * c[0] + sin_t * s[0], k[1] + cos_t * c[1] + sin_t * s[1]};
+  }
+};
+
 /// A spherical wrist: joints 3, 4, 5 revolute with axes through one point.
 struct SphericalSetup {
   PositionerSetup pos;
@@ -68,14 +78,14 @@ struct SphericalSetup {
   Eigen::Vector3d x5;  ///< a unit vector normal to h5
   // The wrist's subproblems with their constant parts worked out (prepare_wrist):
   //  - q4 (SP4): h3 . R(h4, q4) h5 = d reads sp4_a cos + sp4_b sin = d - sp4_c;
-  //  - R(h4, q4) h5 = r45_k + cos r45_c + sin r45_s, and R(h4, -q4) h3 = r43_k + cos r43_c - sin r43_s,
-  //    each in 2-D coordinates of the plane normal to the axis the next subproblem turns about
-  //    (h3's plane: basis e3a, h3 x e3a; h5's plane: x5, h5 x x5);
+  //  - R(h4, q4) h5 (r45) and R(h4, q4) h3 (r43), each in 2-D coordinates of the plane normal to
+  //    the axis the next subproblem turns about (h3's plane: basis e3a, h3 x e3a; h5's plane: x5,
+  //    h5 x x5);
   //  - the wrist label h3 . (h4 x R(h4, q4) h5) = cos flip_c + sin flip_s.
   double sp4_a = 0, sp4_b = 0, sp4_c = 0;
   Eigen::Vector3d e3a = Eigen::Vector3d::UnitX(), e3b = Eigen::Vector3d::UnitY();
   Eigen::Vector3d e5b = Eigen::Vector3d::UnitY();  ///< h5 x x5
-  std::array<double, 2> r45_k{}, r45_c{}, r45_s{}, r43_k{}, r43_c{}, r43_s{};
+  PlaneTurn r45, r43;
   double flip_c = 0, flip_s = 0;
   // Axis 4 normal to axes 3 and 5 (every D-H wrist with twists of +-90 deg): the wrist's second
   // solution is the first one flipped, (q3 + pi, -q4 - 2 beta, q5 + pi), where R(h4, beta) takes h3
@@ -97,11 +107,11 @@ struct ParallelSetup {
   double kappa = 0;
   double delta1 = 0;                       ///< h . (o4 - o0)
   std::array<double, 2> a2{}, b2{}, c2{};  ///< axes 1, 2 and the point of axis 3, in (ea, eb)
-  // Joint 5's SP1 with its constant part worked out (prepare_parallel): R(h4, -q4) h = r4h_k + cos
-  // r4h_c - sin r4h_s in 2-D coordinates of the plane normal to h5 (basis x5, h5 x x5); the wrist
-  // label h . (h4 x R(h4, q4) h5) = cos flip_c + sin flip_s.
+  // Joint 5's SP1 with its constant part worked out (prepare_parallel): R(h4, q4) h in 2-D
+  // coordinates of the plane normal to h5 (basis x5, h5 x x5); the wrist label h . (h4 x R(h4, q4)
+  // h5) = cos flip_c + sin flip_s.
   Eigen::Vector3d x5 = Eigen::Vector3d::UnitX(), y5 = Eigen::Vector3d::UnitY();
-  std::array<double, 2> r4h_k{}, r4h_c{}, r4h_s{};
+  PlaneTurn r4h;
   double flip_c = 0, flip_s = 0;
 };
 

@@ -377,12 +377,11 @@ void spherical_wrists(const PoeChain& chain, const SphericalSetup& setup, const 
       w[1].c = c4;
       w[1].s = s4;
       // q3: R(h3, q3) R(h4, q4) h5 = Rd h5, in h3's plane.
-      if (sp1_plane(setup.r45_k[0] + c4 * setup.r45_c[0] + s4 * setup.r45_s[0],
-                    setup.r45_k[1] + c4 * setup.r45_c[1] + s4 * setup.r45_s[1], qa3, qb3, w[0].c, w[0].s)) {
+      const std::array<double, 2> p3 = setup.r45.at(c4, s4), p5 = setup.r43.at(c4, -s4);
+      if (sp1_plane(p3[0], p3[1], qa3, qb3, w[0].c, w[0].s)) {
         // q5: R(h5, -q5) R(h4, -q4) h3 = Rd^T h3, in h5's plane.
         double c, s;
-        if (sp1_plane(setup.r43_k[0] + c4 * setup.r43_c[0] - s4 * setup.r43_s[0],
-                      setup.r43_k[1] + c4 * setup.r43_c[1] - s4 * setup.r43_s[1], qa5, qb5, c, s)) {
+        if (sp1_plane(p5[0], p5[1], qa5, qb5, c, s)) {
           w[2].c = c;
           w[2].s = -s;
         } else {
@@ -523,8 +522,8 @@ void parallel_wrists(const PoeChain& chain, const ParallelSetup& s, const Parall
       set_angle(v4);
       // q5: R(h5, -q5) R(h4, q4)^T h = Rd^T R0 h, in h5's plane
       double c, sn;
-      if (sp1_plane(s.r4h_k[0] + v4.c * s.r4h_c[0] - v4.s * s.r4h_s[0],
-                    s.r4h_k[1] + v4.c * s.r4h_c[1] - v4.s * s.r4h_s[1], ta, tb, c, sn)) {
+      const std::array<double, 2> p4 = s.r4h.at(v4.c, -v4.s);
+      if (sp1_plane(p4[0], p4[1], ta, tb, c, sn)) {
         v5.c = c;
         v5.s = -sn;
         set_angle(v5);

@@ -22,15 +22,23 @@ struct Chain {
   Eigen::Vector3d p;
 };
 
+/// A standard D-H row's RotZ(theta) TransZ(d) TransX(a), in place: the new x column set, the turned
+/// y column returned (RotX(alpha) then mixes it with the z column).
+[[gnu::always_inline]] inline Eigen::Vector3d standard_turn(Chain& c, const Precomputed& j, double ct, double st,
+                                                            double d) {
+  const Eigen::Vector3d x = c.r.col(0) * ct + c.r.col(1) * st;
+  const Eigen::Vector3d y = c.r.col(1) * ct - c.r.col(0) * st;
+  c.p += d * c.r.col(2) + j.a * x;
+  c.r.col(0) = x;
+  return y;
+}
+
 /// Frame i-1 -> frame i of a standard D-H row, applied in place: RotZ(theta) TransZ(d) TransX(a) RotX(alpha).
 /// Before the call, c.r's z column and c.p are the joint's axis and a point on it.
 // Always inlined: the chain walks (LM's FK included) must compile as they did before the split.
 [[gnu::always_inline]] inline void apply_standard_cs(Chain& c, const Precomputed& j, double ct, double st, double d) {
-  const Eigen::Vector3d x = c.r.col(0) * ct + c.r.col(1) * st;
-  const Eigen::Vector3d y = c.r.col(1) * ct - c.r.col(0) * st;
+  const Eigen::Vector3d y = standard_turn(c, j, ct, st, d);
   const Eigen::Vector3d z = c.r.col(2);
-  c.p += d * z + j.a * x;
-  c.r.col(0) = x;
   c.r.col(1) = y * j.ca + z * j.sa;
   c.r.col(2) = z * j.ca - y * j.sa;
 }
@@ -39,11 +47,12 @@ struct Chain {
 /// forms' verifying FK.
 [[gnu::always_inline]] inline void apply_standard_twist(Chain& c, const Precomputed& j, double ct, double st,
                                                         double d) {
-  const Eigen::Vector3d x = c.r.col(0) * ct + c.r.col(1) * st;
-  const Eigen::Vector3d y = c.r.col(1) * ct - c.r.col(0) * st;
+  if (j.twist == 0) {
+    apply_standard_cs(c, j, ct, st, d);
+    return;
+  }
+  const Eigen::Vector3d y = standard_turn(c, j, ct, st, d);
   const Eigen::Vector3d z = c.r.col(2);
-  c.p += d * z + j.a * x;
-  c.r.col(0) = x;
   switch (j.twist) {
     case 1:  // 0
       c.r.col(1) = y;
@@ -56,13 +65,9 @@ struct Chain {
       c.r.col(1) = -z;
       c.r.col(2) = y;
       break;
-    case 4:  // pi
+    default:  // 4: pi
       c.r.col(1) = -y;
       c.r.col(2) = -z;
-      break;
-    default:
-      c.r.col(1) = y * j.ca + z * j.sa;
-      c.r.col(2) = z * j.ca - y * j.sa;
   }
 }
 
