@@ -316,21 +316,64 @@ bool closed_form_solutions(const Robot& robot, const ClosedFormModel& model, con
 
 namespace {
 
-/// The squared distance from the start over the joints in `mask` of values v (robot order), each
-/// at its copy nearest the start within its limits; +inf when one has none or is not finite.
-double copies_distance(const Robot& robot, const double* v, const JointVector& start, std::uint32_t mask) noexcept {
-  double d = 0;
-  const auto n = static_cast<int>(start.size());
-  if (n < 32) mask &= (1u << n) - 1;
-  for (; mask != 0; mask &= mask - 1) {  // the joints in mask, lowest first
-    const int i = std::countr_zero(mask);
-    if (!std::isfinite(v[i])) return INFINITY;
-    const JointCopies jc = joint_copies(robot.joints()[static_cast<std::size_t>(i)], v[i], start[i]);
-    if (!jc.within) return INFINITY;
-    d += distance_term(jc.first + 2 * std::numbers::pi * jc.nearest, start[i]);
+/// The squared distances from the start of each joint's copy nearest it within the limits, for
+/// one request: distance(v, mask) sums them over the joints in `mask` of values v (robot order),
+/// +inf when one has no copy within its limits or is not finite. The start's side is set once:
+/// a revolute joint's nearest copy is then one rounding, and joint_copies runs only where that copy
+/// falls outside the limits.
+class NearestCopies {
+ public:
+  NearestCopies(const Robot& robot, const JointVector& start) noexcept : robot_(robot), start_(start) {
+    n_ = static_cast<int>(start.size());
+    for (int i = 0; i < n_ && i < kMaxClosedFormJoints; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      const Joint& j = robot.joints()[k];
+      kind_[k] = j.type == JointType::prismatic ? Kind::prismatic
+                 : std::abs(start[i]) <= kFarStart ? Kind::rounded
+                                                   : Kind::general;
+      lo_[k] = j.limits ? j.limits->lower - kLimitTolerance : -INFINITY;
+      hi_[k] = j.limits ? j.limits->upper + kLimitTolerance : INFINITY;
+    }
   }
-  return d;
-}
+
+  double distance(const double* v, std::uint32_t mask) const noexcept {
+    double d = 0;
+    if (n_ < 32) mask &= (1u << n_) - 1;
+    for (; mask != 0; mask &= mask - 1) {  // the joints in mask, lowest first
+      const int i = std::countr_zero(mask);
+      d += term(i, v[i]);
+    }
+    return d;
+  }
+
+ private:
+  enum class Kind : std::uint8_t { prismatic, rounded, general };
+
+  double term(int i, double v) const noexcept {
+    const auto k = static_cast<std::size_t>(i);
+    const double s = start_[i];
+    if (i < kMaxClosedFormJoints) {
+      if (kind_[k] == Kind::prismatic)  // a NaN fails the comparisons
+        return v >= lo_[k] && v <= hi_[k] ? distance_term(v, s) : INFINITY;
+      if (kind_[k] == Kind::rounded) {
+        constexpr double kTwoPi = 2 * std::numbers::pi, kInverse = 1 / kTwoPi;
+        const double x = v + kTwoPi * round_nearest((s - v) * kInverse);  // the copy nearest the start
+        if (x >= lo_[k] && x <= hi_[k]) return distance_term(x, s);
+      }
+    }
+    // The nearest copy is outside the limits (or v is not finite): the one nearest within, if any.
+    if (!std::isfinite(v)) return INFINITY;
+    const JointCopies jc = joint_copies(robot_.joints()[k], v, s);
+    if (!jc.within) return INFINITY;
+    return distance_term(jc.first + 2 * std::numbers::pi * jc.nearest, s);
+  }
+
+  const Robot& robot_;
+  const JointVector& start_;
+  int n_ = 0;
+  std::array<Kind, kMaxClosedFormJoints> kind_{};
+  std::array<double, kMaxClosedFormJoints> lo_{}, hi_{};
+};
 
 constexpr std::uint32_t kAllJoints = ~0u;
 
@@ -361,7 +404,7 @@ bool accept_nearest(const Robot& robot, const ClosedFormModel& model, const IkRe
 /// candidate in order, with usually one group expanded.
 template <std::size_t kGroups, class Expand>
 bool best_first(const Robot& robot, const ClosedFormModel& model, const IkRequest& request, const JointVector& start,
-                int groups, const std::array<double, kGroups>& bound, std::uint32_t counted, Generated& g,
+                const NearestCopies& near, int groups, const std::array<double, kGroups>& bound, std::uint32_t counted, Generated& g,
                 Expand&& expand, JointVector& q, PoseError& errors) noexcept {
   std::array<int, kGroups> order{};
   int m = 0;
@@ -402,7 +445,7 @@ bool best_first(const Robot& robot, const ClosedFormModel& model, const IkReques
         unpack(robot, model, g, cand, u, false);
         values = u.q.data();
       }
-      const double d = copies_distance(robot, values, start, kAllJoints & ~counted);
+      const double d = near.distance(values, kAllJoints & ~counted);
       pending[static_cast<std::size_t>(c)] = d < INFINITY;
       distance[static_cast<std::size_t>(c)] = d + bound[static_cast<std::size_t>(group)];
     }
@@ -418,12 +461,12 @@ bool staged_nearest(const Robot& robot, const ClosedFormModel& model, const IkRe
   // Each group's bound: the distance over the joints it fixes (values in robot order).
   auto search = [&]<std::size_t kGroups>(int groups, const std::array<std::array<double, 6>, kGroups>& values,
                                          std::uint32_t counted, auto&& expand) {
+    const NearestCopies near(robot, start);
     std::array<double, kGroups> bound{};
     for (int k = 0; k < groups; ++k)
-      bound[static_cast<std::size_t>(k)] =
-          copies_distance(robot, values[static_cast<std::size_t>(k)].data(), start, counted);
+      bound[static_cast<std::size_t>(k)] = near.distance(values[static_cast<std::size_t>(k)].data(), counted);
     Generated g;
-    found = best_first(robot, model, request, start, groups, bound, counted, g, expand, q, errors);
+    found = best_first(robot, model, request, start, near, groups, bound, counted, g, expand, q, errors);
     return true;
   };
   if (model.kind == KinematicClass::spherical_wrist) {
@@ -469,8 +512,9 @@ bool closed_form_nearest(const Robot& robot, const ClosedFormModel& model, const
   Generated g;
   bool ran = false;
   const std::array<double, 1> whole{0.0};
+  const NearestCopies near(robot, start);
   const bool found = best_first(
-      robot, model, request, start, 1, whole, 0u, g,
+      robot, model, request, start, near, 1, whole, 0u, g,
       [&](int, Candidates&) { ran = generate(robot, model, request, start, locked_joint, locked_value, false, g); }, q,
       errors);
   return ran && found;
