@@ -198,18 +198,58 @@ struct PositionSolutions {
   int count = 0;
 };
 
+/// Joint 2's values for one target (the positioner's roots), before joints 1 and 0: j[2] set (a
+/// revolute joint's angle included), with its free and singular flags.
+struct PositionRoots {
+  static constexpr int kCapacity = 4;
+  std::array<PositionSolution, kCapacity> items;
+  int count = 0;
+};
+
+/// The positioner's equations' constants for one wrist-centre target wt.
+struct PositionerTarget {
+  Eigen::Vector3d wt;
+  double wqa, wqb, wq2;  ///< wt - o0 along u0 and v0, and its squared length
+  double k1, k2;         ///< joint 1 revolute: joint 0's invariants' target sides
+  double zeta, rho;      ///< joint 1 prismatic, joint 0 revolute: wt's height along h0 and squared distance
+  double mu_size;
+};
+
 /// A spherical-wrist solve of one target in stages, so that a search for the nearest solution can
-/// solve the wrist for the nearest positions only: the target's constants, the positions (every
-/// wrist-centre solution), then the wrist's candidates for one position.
+/// go on only with the nearest partial solutions: the target's constants, joint 2's roots, each
+/// root's positions (joints 0 and 1: the wrist-centre solutions), each position's wrist start
+/// (joint 4's values), then its candidates.
 struct SphericalStage {
   Rigid tm;  ///< T_target M^-1
   Eigen::Vector3d wt, th5, tx5;
   Eigen::Vector3d tx5b;  ///< tm.r (h5 x x5): with tx5, h5's plane turned by the target
+  PositionerTarget pt;
 };
 void spherical_stage(const PoeChain& chain, const SphericalSetup& setup, const Transform& target,
                      SphericalStage& stage);
+void spherical_roots(const SphericalSetup& setup, const SphericalStage& stage, const double* preferred,
+                     PositionRoots& out);
+/// Appends the positions of one of spherical_roots' roots (joints 0 and 1 set) to out.
+void spherical_back(const PoeChain& chain, const SphericalSetup& setup, const SphericalStage& stage,
+                    const PositionSolution& root, const double* preferred, PositionSolutions& out);
+/// Every position: each root's, in order.
 void spherical_positions(const PoeChain& chain, const SphericalSetup& setup, const SphericalStage& stage,
                          const double* preferred, PositionSolutions& out);
+/// One position's wrist before its subproblems: joint 4's values (SP4's roots) and their angles.
+/// Left uninitialised until spherical_wrist_start sets it.
+struct WristStart {
+  Eigen::Vector3d rd_h5;  ///< R03^T Tr h5
+  int count;
+  std::array<double, 2> c4, s4, t4;
+  std::array<bool, 2> near_double;
+  bool flips;  ///< the second solution is the first flipped (SphericalSetup::orthogonal)
+};
+void spherical_wrist_start(const PoeChain& chain, const SphericalSetup& setup, const SphericalStage& stage,
+                           const PositionSolution& pos, WristStart& out);
+/// The wrist's candidates for one position, from its start.
+void spherical_wrist_finish(const PoeChain& chain, const SphericalSetup& setup, const SphericalStage& stage,
+                            const PositionSolution& pos, const WristStart& start, const double* preferred,
+                            Candidates& out);
 void spherical_wrists(const PoeChain& chain, const SphericalSetup& setup, const SphericalStage& stage,
                       const PositionSolution& pos, const double* preferred, Candidates& out);
 
@@ -243,9 +283,24 @@ struct ParallelWrists {
 };
 void parallel_wrists(const PoeChain& chain, const ParallelSetup& s, const ParallelStage& stage, const double* preferred,
                      bool labels, ParallelWrists& out);
-/// Joints 1-3 (a planar 2R arm) for one family: its candidates.
+/// A planar 2R arm's start (its links and target in 2-D) and its elbow's values (cos, sin).
+/// Left uninitialised until set.
+struct PlanarStart {
+  double ux, uy, vx, vy, ex, ey;
+  int count;
+  std::array<double, 2> cb, sb;
+  std::array<bool, 2> near_double;
+};
+/// One family's planar arm (joints 1-3) before its last steps: joint 2's values and their angles.
+struct ElbowStart {
+  PlanarStart planar;
+  std::array<double, 2> t2;
+};
+void parallel_elbow(const PoeChain& chain, const ParallelSetup& s, const ParallelStage& stage,
+                    const ParallelWrist& wrist, ElbowStart& out);
+/// Joints 1-3 for one family, from its elbow's start: its candidates.
 void parallel_finish(const PoeChain& chain, const ParallelSetup& s, const ParallelStage& stage,
-                     const ParallelWrist& wrist, const double* preferred, Candidates& out);
+                     const ParallelWrist& wrist, const ElbowStart& elbow, const double* preferred, Candidates& out);
 
 /// Each solver: every candidate solution of target (base_T_tool) into out, free joints set from
 /// `preferred` (chain order).

@@ -39,117 +39,95 @@ constexpr double kBackTolerance = 1e-6;
 double sign_of(double v) { return v > 0 ? 1.0 : v < 0 ? -1.0 : 0.0; }
 std::int8_t label(double v) { return static_cast<std::int8_t>(sign_of(v)); }
 
-/// Every (t0, t1, t2) that takes ps.w0 to wt; emit(PositionSolution) for each.
-template <class Emit>
-void solve_positioner(const PositionerSetup& ps, const Vector3d& wt, const double* preferred, Emit&& emit) {
-  const Vector3d &h0 = ps.h[0], &h1 = ps.h[1], &o0 = ps.o[0], &o1 = ps.o[1];
-  const bool rev0 = ps.rev[0];
+/// The angle of a revolute joint's value, once.
+void set_angle(JointValue& v) { v.t = angle_of(v.c, v.s); }
 
-  // Joint 0 last: rotate (or slide) z, where joints 1 and 2 put the point, onto wt; SP1 in the
-  // plane normal to h0 (basis u0, v0).
-  const Vector3d wq = wt - o0;
-  const double wqa = ps.u0.dot(wq), wqb = ps.v0.dot(wq), wq2 = wq.squaredNorm();
-  auto finish = [&](const Vector3d& z, PositionSolution sol) {
-    if (rev0) {
-      JointValue& v = sol.j[0];
-      const Vector3d zq = z - o0;
-      if (!sp1_plane(ps.u0.dot(zq), ps.v0.dot(zq), wqa, wqb, v.c, v.s, zq.squaredNorm(), wq2)) {
-        // the point on axis 1: joint 1 is free
-        v = from_angle(preferred[0]);
-        sol.free |= 1u;
-        sol.singular = true;
+/// Every (t0, t1, t2) that takes ps.w0 to wt, in two steps: joint 2's roots, then joints 1 and 0
+/// for one root (back), so that a search for the nearest solution back-substitutes the nearest
+/// roots only. The target's side (PositionerTarget) is worked out once per target.
+class Positioner {
+ public:
+  Positioner(const PositionerSetup& ps, const PositionerTarget& pt, const double* preferred)
+      : ps_(ps), pt_(pt), preferred_(preferred) {}
+
+  /// Joint 2's values (revolute ones with their angles set), each with its free and singular
+  /// flags: the equation's roots, or the start's value where it vanishes for every value.
+  void roots(PositionRoots& out) const {
+    out.count = 0;
+    PositionSolution root;
+    auto add = [&](bool singular) {
+      root.singular = singular;
+      if (ps_.rev[2]) set_angle(root.j[2]);
+      out.items[static_cast<std::size_t>(out.count++)] = root;
+    };
+    if (ps_.rev[2]) {
+      auto e = [&](double c, double s) { return equation(ps_.centre + c * ps_.a + s * ps_.b); };
+      const bool linear_in_cs = ps_.rev[1] ? ps_.rank == Rank::one : !(ps_.rev[0] && ps_.linear);
+      const AngleRoots r = linear_in_cs ? trig1_roots(e) : trig2_roots(e);
+      if (r.identically_zero) {
+        root.j[2] = from_angle(preferred_[2]);
+        root.free = 4u;
+        add(true);
+        return;
       }
-    } else {
-      sol.j[0].t = h0.dot(wt - z);
+      for (int i = 0; i < r.count; ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        root.j[2].c = r.c[k];
+        root.j[2].s = r.s[k];
+        add(r.near_double[k]);
+      }
+      return;
     }
-    emit(sol);
-  };
-
-  // The two invariant equations of joint 0, as functions of the point v that joint 2 places.
-  double k1 = 0, k2 = 0, zeta = 0, rho = 0;
-  if (ps.rev[1]) {
-    if (rev0) {
-      k1 = (wt - o0).squaredNorm() - ps.o10;
-      k2 = h0.dot(wt - o1);
-    } else {
-      k1 = ps.u0.dot(wt - o1);
-      k2 = ps.v0.dot(wt - o1);
+    const LinearRoots r =
+        poly4_roots([&](double t) { return equation(ps_.w0 + t * ps_.h[2]); }, ps_.t_centre, ps_.t_half);
+    if (r.identically_zero) {
+      root.j[2].t = preferred_[2];
+      root.free = 4u;
+      add(true);
+      return;
     }
-  } else if (rev0) {
-    zeta = h0.dot(wt - o0);
-    rho = (wt - o0).squaredNorm();
+    for (int i = 0; i < r.count; ++i) {
+      root.j[2].t = r.t[static_cast<std::size_t>(i)];
+      add(r.near_double[static_cast<std::size_t>(i)]);
+    }
   }
-  const double mu_size = norm2(norm2(ps.mu[0][0], ps.mu[0][1]), norm2(ps.mu[1][0], ps.mu[1][1]));
 
-  struct Parts {
-    double s0, s1, ya, yb, yh, mag;
-  };
-  auto parts = [&](const Vector3d& v) {
-    const Vector3d y = v - o1;
-    Parts p;
-    p.yh = h1.dot(y);
-    p.ya = ps.ea.dot(y);
-    p.yb = ps.eb.dot(y);
-    const double y2 = y.squaredNorm();
-    p.s0 = (rev0 ? k1 - y2 : k1) - ps.mh[0] * p.yh;
-    p.s1 = k2 - ps.mh[1] * p.yh;
-    p.mag = std::abs(k1) + y2 + std::abs(k2) + (std::abs(ps.mh[0]) + std::abs(ps.mh[1])) * std::abs(p.yh);
-    return p;
-  };
-  using Rank = PositionerSetup::Rank;
-  auto equation = [&](const Vector3d& v) -> Sample {
-    if (ps.rev[1]) {
-      const Parts p = parts(v);
-      if (ps.rank == Rank::one) {
-        const double sd = ps.dominant == 0 ? p.s0 : p.s1, so = ps.dominant == 0 ? p.s1 : p.s0;
-        return {so - ps.kappa * sd, p.mag * (1 + std::abs(ps.kappa))};
-      }
-      const double ad0 = ps.mu[1][1] * p.s0 - ps.mu[0][1] * p.s1, ad1 = -ps.mu[1][0] * p.s0 + ps.mu[0][0] * p.s1;
-      const double lhs = ad0 * ad0 + ad1 * ad1, rhs = ps.det * ps.det * (p.ya * p.ya + p.yb * p.yb);
-      return {lhs - rhs, lhs + rhs + (mu_size * p.mag) * (mu_size * p.mag)};
-    }
-    if (rev0) {
-      const Vector3d x = v - o0;
-      if (ps.linear) {
-        const Vector3d w = x + ((zeta - h0.dot(x)) / ps.hh) * h1;
-        return {w.squaredNorm() - rho, w.squaredNorm() + rho};
-      }
-      return {h0.dot(x) - zeta, std::abs(h0.dot(x)) + std::abs(zeta) + x.norm()};
-    }
-    const double r0 = ps.u0.dot(wt - v), r1 = ps.v0.dot(wt - v);
-    return {ps.k0 * r1 - ps.k1 * r0, (std::abs(ps.k0) + std::abs(ps.k1)) * (std::abs(r0) + std::abs(r1))};
-  };
-
-  // Joints 1 and 0 once joint 2 has placed the point at v.
-  auto back = [&](const Vector3d& v, PositionSolution sol) {
-    if (ps.rev[1]) {
+  /// Joints 1 and 0 once joint 2 is at root's value: emit(PositionSolution) for each.
+  template <class Emit>
+  void back(const PositionSolution& root, Emit&& emit) const {
+    const Vector3d v = ps_.rev[2] ? Vector3d(ps_.centre + root.j[2].c * ps_.a + root.j[2].s * ps_.b)
+                                  : Vector3d(ps_.w0 + root.j[2].t * ps_.h[2]);
+    const Vector3d &h0 = ps_.h[0], &h1 = ps_.h[1], &o0 = ps_.o[0], &o1 = ps_.o[1];
+    const Vector3d& wt = pt_.wt;
+    PositionSolution sol = root;
+    if (ps_.rev[1]) {
       const Parts p = parts(v);
       auto with = [&](double c1, double s1) {
         PositionSolution out = sol;
         out.j[1].c = c1;
         out.j[1].s = s1;
-        const Vector3d z = o1 + p.yh * h1 + (c1 * p.ya - s1 * p.yb) * ps.ea + (s1 * p.ya + c1 * p.yb) * ps.eb;
-        finish(z, out);
+        const Vector3d z = o1 + p.yh * h1 + (c1 * p.ya - s1 * p.yb) * ps_.ea + (s1 * p.ya + c1 * p.yb) * ps_.eb;
+        finish(z, out, emit);
       };
       // The point on axis 2 (compared squared: no square roots): joint 2 is free.
       if (!(p.ya * p.ya + p.yb * p.yb > kFreeTolerance * kFreeTolerance * (v - o1).squaredNorm())) {
-        const JointValue f = from_angle(preferred[1]);
+        const JointValue f = from_angle(preferred_[1]);
         sol.free |= 2u;
         sol.singular = true;
         with(f.c, f.s);
         return;
       }
-      if (ps.rank != Rank::one) {  // U = adj(mu) sigma / det, the rotated normal part
+      if (ps_.rank != Rank::one) {  // U = adj(mu) sigma / det, the rotated normal part
         // Only U's direction counts (joint 1's angle turns Y onto it): det's sign, not a division.
-        const double sign = ps.det > 0 ? 1.0 : -1.0;
-        const double u0 = sign * (ps.mu[1][1] * p.s0 - ps.mu[0][1] * p.s1);
-        const double u1 = sign * (-ps.mu[1][0] * p.s0 + ps.mu[0][0] * p.s1);
+        const double sign = ps_.det > 0 ? 1.0 : -1.0;
+        const double u0 = sign * (ps_.mu[1][1] * p.s0 - ps_.mu[0][1] * p.s1);
+        const double u1 = sign * (-ps_.mu[1][0] * p.s0 + ps_.mu[0][0] * p.s1);
         double c1, s1;
         if (unit_pair(p.ya * u0 + p.yb * u1, p.ya * u1 - p.yb * u0, c1, s1)) with(c1, s1);
       }
-      if (ps.rank != Rank::two) {  // subproblem 4 on the dominant equation
-        const auto& m = ps.mu[static_cast<std::size_t>(ps.dominant)];
-        const double sd = ps.dominant == 0 ? p.s0 : p.s1;
+      if (ps_.rank != Rank::two) {  // subproblem 4 on the dominant equation
+        const auto& m = ps_.mu[static_cast<std::size_t>(ps_.dominant)];
+        const double sd = ps_.dominant == 0 ? p.s0 : p.s1;
         AngleRoots r;
         solve_cos_sin(m[0] * p.ya + m[1] * p.yb, m[1] * p.ya - m[0] * p.yb, sd, kBackTolerance, r);
         for (int i = 0; i < r.count; ++i) {
@@ -163,23 +141,23 @@ void solve_positioner(const PositionerSetup& ps, const Vector3d& wt, const doubl
     auto with_t = [&](double t1) {
       PositionSolution out = sol;
       out.j[1].t = t1;
-      finish(v + t1 * h1, out);
+      finish(v + t1 * h1, out, emit);
     };
-    if (rev0) {
+    if (ps_.rev[0]) {
       const Vector3d x = v - o0;
-      if (ps.linear) {
-        with_t((zeta - h0.dot(x)) / ps.hh);
+      if (ps_.linear) {
+        with_t((pt_.zeta - h0.dot(x)) / ps_.hh);
         return;
       }
       // |x + t1 h1|^2 = rho: t1^2 + 2 (x . h1) t1 + |x|^2 - rho = 0
-      const double b = x.dot(h1), c = x.squaredNorm() - rho;
+      const double b = x.dot(h1), c = x.squaredNorm() - pt_.rho;
       double disc = b * b - c;
       if (disc < 0) {
-        if (disc < -kBackTolerance * (b * b + std::abs(c) + rho)) return;
+        if (disc < -kBackTolerance * (b * b + std::abs(c) + pt_.rho)) return;
         disc = 0;
       }
       const double sq = std::sqrt(disc);
-      if (sq <= 1e-7 * (std::abs(b) + std::sqrt(std::abs(c) + rho))) {
+      if (sq <= 1e-7 * (std::abs(b) + std::sqrt(std::abs(c) + pt_.rho))) {
         sol.singular = true;
         with_t(-b);
       } else {
@@ -188,54 +166,77 @@ void solve_positioner(const PositionerSetup& ps, const Vector3d& wt, const doubl
       }
       return;
     }
-    const double r0 = ps.u0.dot(wt - v), r1 = ps.v0.dot(wt - v);
-    with_t((ps.k0 * r0 + ps.k1 * r1) / (ps.k0 * ps.k0 + ps.k1 * ps.k1));
+    const double r0 = ps_.u0.dot(wt - v), r1 = ps_.v0.dot(wt - v);
+    with_t((ps_.k0 * r0 + ps_.k1 * r1) / (ps_.k0 * ps_.k0 + ps_.k1 * ps_.k1));
+  }
+
+ private:
+  using Rank = PositionerSetup::Rank;
+  struct Parts {
+    double s0, s1, ya, yb, yh, mag;
   };
 
-  // Joint 2's equation: its degree in (cos, sin) or in t decides the root finder.
-  PositionSolution base;
-  if (ps.rev[2]) {
-    auto e = [&](double c, double s) { return equation(ps.centre + c * ps.a + s * ps.b); };
-    const bool linear_in_cs = ps.rev[1] ? ps.rank == Rank::one : !(rev0 && ps.linear);
-    const AngleRoots roots = linear_in_cs ? trig1_roots(e) : trig2_roots(e);
-    if (roots.identically_zero) {
-      const JointValue f = from_angle(preferred[2]);
-      base.j[2] = f;
-      base.free |= 4u;
-      base.singular = true;
-      back(ps.centre + f.c * ps.a + f.s * ps.b, base);
-      return;
+  /// Joint 0 last: rotate (or slide) z, where joints 1 and 2 put the point, onto wt; SP1 in the
+  /// plane normal to h0 (basis u0, v0).
+  template <class Emit>
+  void finish(const Vector3d& z, PositionSolution sol, Emit& emit) const {
+    if (ps_.rev[0]) {
+      JointValue& v = sol.j[0];
+      const Vector3d zq = z - ps_.o[0];
+      if (!sp1_plane(ps_.u0.dot(zq), ps_.v0.dot(zq), pt_.wqa, pt_.wqb, v.c, v.s, zq.squaredNorm(), pt_.wq2)) {
+        // the point on axis 1: joint 1 is free
+        v = from_angle(preferred_[0]);
+        sol.free |= 1u;
+        sol.singular = true;
+      }
+    } else {
+      sol.j[0].t = ps_.h[0].dot(pt_.wt - z);
     }
-    for (int i = 0; i < roots.count; ++i) {
-      const auto k = static_cast<std::size_t>(i);
-      PositionSolution sol = base;
-      sol.j[2].c = roots.c[k];
-      sol.j[2].s = roots.s[k];
-      sol.singular = roots.near_double[k];
-      back(ps.centre + roots.c[k] * ps.a + roots.s[k] * ps.b, sol);
-    }
-    return;
+    emit(sol);
   }
-  const LinearRoots roots =
-      poly4_roots([&](double t) { return equation(ps.w0 + t * ps.h[2]); }, ps.t_centre, ps.t_half);
-  if (roots.identically_zero) {
-    base.j[2].t = preferred[2];
-    base.free |= 4u;
-    base.singular = true;
-    back(ps.w0 + preferred[2] * ps.h[2], base);
-    return;
-  }
-  for (int i = 0; i < roots.count; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    PositionSolution sol = base;
-    sol.j[2].t = roots.t[k];
-    sol.singular = roots.near_double[k];
-    back(ps.w0 + roots.t[k] * ps.h[2], sol);
-  }
-}
 
-/// The angle of a revolute joint's value, once.
-void set_angle(JointValue& v) { v.t = angle_of(v.c, v.s); }
+  /// The two invariant equations of joint 0, as functions of the point v that joint 2 places.
+  Parts parts(const Vector3d& v) const {
+    const Vector3d y = v - ps_.o[1];
+    Parts p;
+    p.yh = ps_.h[1].dot(y);
+    p.ya = ps_.ea.dot(y);
+    p.yb = ps_.eb.dot(y);
+    const double y2 = y.squaredNorm();
+    p.s0 = (ps_.rev[0] ? pt_.k1 - y2 : pt_.k1) - ps_.mh[0] * p.yh;
+    p.s1 = pt_.k2 - ps_.mh[1] * p.yh;
+    p.mag = std::abs(pt_.k1) + y2 + std::abs(pt_.k2) + (std::abs(ps_.mh[0]) + std::abs(ps_.mh[1])) * std::abs(p.yh);
+    return p;
+  }
+
+  Sample equation(const Vector3d& v) const {
+    const Vector3d& h0 = ps_.h[0];
+    if (ps_.rev[1]) {
+      const Parts p = parts(v);
+      if (ps_.rank == Rank::one) {
+        const double sd = ps_.dominant == 0 ? p.s0 : p.s1, so = ps_.dominant == 0 ? p.s1 : p.s0;
+        return {so - ps_.kappa * sd, p.mag * (1 + std::abs(ps_.kappa))};
+      }
+      const double ad0 = ps_.mu[1][1] * p.s0 - ps_.mu[0][1] * p.s1, ad1 = -ps_.mu[1][0] * p.s0 + ps_.mu[0][0] * p.s1;
+      const double lhs = ad0 * ad0 + ad1 * ad1, rhs = ps_.det * ps_.det * (p.ya * p.ya + p.yb * p.yb);
+      return {lhs - rhs, lhs + rhs + (pt_.mu_size * p.mag) * (pt_.mu_size * p.mag)};
+    }
+    if (ps_.rev[0]) {
+      const Vector3d x = v - ps_.o[0];
+      if (ps_.linear) {
+        const Vector3d w = x + ((pt_.zeta - h0.dot(x)) / ps_.hh) * ps_.h[1];
+        return {w.squaredNorm() - pt_.rho, w.squaredNorm() + pt_.rho};
+      }
+      return {h0.dot(x) - pt_.zeta, std::abs(h0.dot(x)) + std::abs(pt_.zeta) + x.norm()};
+    }
+    const double r0 = ps_.u0.dot(pt_.wt - v), r1 = ps_.v0.dot(pt_.wt - v);
+    return {ps_.k0 * r1 - ps_.k1 * r0, (std::abs(ps_.k0) + std::abs(ps_.k1)) * (std::abs(r0) + std::abs(r1))};
+  }
+
+  const PositionerSetup& ps_;
+  const PositionerTarget& pt_;
+  const double* preferred_;
+};
 
 /// Appends a candidate; revolute joints' angles must be set (set_angle).
 void store(const PoeChain& chain, const JointValue* v, std::uint32_t free, std::uint32_t preset, bool singular,
@@ -281,21 +282,36 @@ Rigid chain_motion(const PoeChain& chain, const Transform& target) {
 }
 
 /// The planar 2R problem: angles (phi_a, phi_b) about the common direction that take the point c
-/// (rotating first about b, then about a) to target; 2D coordinates. emit(ca, sa, cb, sb, free_a,
-/// singular, elbow) for each.
-template <class Emit>
-void planar_2r(const std::array<double, 2>& a, const std::array<double, 2>& b, const std::array<double, 2>& c,
-               const std::array<double, 2>& target, Emit&& emit) {
-  const double ux = c[0] - b[0], uy = c[1] - b[1];  // second link
-  const double vx = b[0] - a[0], vy = b[1] - a[1];  // first link
-  const double ex = target[0] - a[0], ey = target[1] - a[1];
-  const double k = 0.5 * (ex * ex + ey * ey - (vx * vx + vy * vy) - (ux * ux + uy * uy));
+/// (rotating first about b, then about a) to target; 2D coordinates. The start finds phi_b (the
+/// elbow); the finish calls emit(ca, sa, cb, sb, free_a, singular, elbow) for each.
+void planar_2r_start(const std::array<double, 2>& a, const std::array<double, 2>& b, const std::array<double, 2>& c,
+                     const std::array<double, 2>& target, PlanarStart& out) {
+  out.ux = c[0] - b[0];  // second link
+  out.uy = c[1] - b[1];
+  out.vx = b[0] - a[0];  // first link
+  out.vy = b[1] - a[1];
+  out.ex = target[0] - a[0];
+  out.ey = target[1] - a[1];
+  const double ux = out.ux, uy = out.uy, vx = out.vx, vy = out.vy;
+  const double k = 0.5 * (out.ex * out.ex + out.ey * out.ey - (vx * vx + vy * vy) - (ux * ux + uy * uy));
   // v . R(phi_b) u = k: cos (v . u) + sin (v . J u) = k, J u = (-uy, ux)
   AngleRoots rb;
   solve_cos_sin(vx * ux + vy * uy, -vx * uy + vy * ux, k, kBackTolerance, rb);
-  for (int i = 0; i < rb.count; ++i) {
+  out.count = std::min(rb.count, 2);  // two roots at most
+  for (int i = 0; i < out.count; ++i) {
     const auto n = static_cast<std::size_t>(i);
-    const double cb = rb.c[n], sb = rb.s[n];
+    out.cb[n] = rb.c[n];
+    out.sb[n] = rb.s[n];
+    out.near_double[n] = rb.near_double[n];
+  }
+}
+
+template <class Emit>
+void planar_2r_finish(const PlanarStart& p, Emit&& emit) {
+  const double ux = p.ux, uy = p.uy, vx = p.vx, vy = p.vy, ex = p.ex, ey = p.ey;
+  for (int i = 0; i < p.count; ++i) {
+    const auto n = static_cast<std::size_t>(i);
+    const double cb = p.cb[n], sb = p.sb[n];
     const double dx = vx + cb * ux - sb * uy, dy = vy + sb * ux + cb * uy;  // a -> the placed point
     const double ca = dx * ex + dy * ey, sa = dx * ey - dy * ex;
     const double norm = norm2(ca, sa);
@@ -303,8 +319,33 @@ void planar_2r(const std::array<double, 2>& a, const std::array<double, 2>& b, c
     if (!(norm > kFreeTolerance * (dx * dx + dy * dy + ex * ex + ey * ey)))
       emit(1.0, 0.0, cb, sb, true, true, elbow);
     else
-      emit(ca / norm, sa / norm, cb, sb, false, rb.near_double[n], elbow);
+      emit(ca / norm, sa / norm, cb, sb, false, p.near_double[n], elbow);
   }
+}
+
+PositionerTarget positioner_target(const PositionerSetup& ps, const Vector3d& wt) {
+  PositionerTarget pt;
+  const Vector3d &h0 = ps.h[0], &o0 = ps.o[0], &o1 = ps.o[1];
+  pt.wt = wt;
+  const Vector3d wq = wt - o0;
+  pt.wqa = ps.u0.dot(wq);
+  pt.wqb = ps.v0.dot(wq);
+  pt.wq2 = wq.squaredNorm();
+  pt.k1 = pt.k2 = pt.zeta = pt.rho = 0;
+  if (ps.rev[1]) {
+    if (ps.rev[0]) {
+      pt.k1 = (wt - o0).squaredNorm() - ps.o10;
+      pt.k2 = h0.dot(wt - o1);
+    } else {
+      pt.k1 = ps.u0.dot(wt - o1);
+      pt.k2 = ps.v0.dot(wt - o1);
+    }
+  } else if (ps.rev[0]) {
+    pt.zeta = h0.dot(wt - o0);
+    pt.rho = (wt - o0).squaredNorm();
+  }
+  pt.mu_size = norm2(norm2(ps.mu[0][0], ps.mu[0][1]), norm2(ps.mu[1][0], ps.mu[1][1]));
+  return pt;
 }
 
 }  // namespace
@@ -316,33 +357,68 @@ void spherical_stage(const PoeChain& chain, const SphericalSetup& setup, const T
   stage.th5 = stage.tm.r * setup.h5;
   stage.tx5 = stage.tm.r * setup.x5;
   stage.tx5b = stage.tm.r * setup.e5b;
+  stage.pt = positioner_target(setup.pos, stage.wt);
+}
+
+void spherical_roots(const SphericalSetup& setup, const SphericalStage& stage, const double* preferred,
+                     PositionRoots& out) {
+  Positioner(setup.pos, stage.pt, preferred).roots(out);
+}
+
+void spherical_back(const PoeChain& chain, const SphericalSetup& setup, const SphericalStage& stage,
+                    const PositionSolution& root, const double* preferred, PositionSolutions& out) {
+  Positioner(setup.pos, stage.pt, preferred).back(root, [&](const PositionSolution& pos) {
+    if (out.count == PositionSolutions::kCapacity) return;
+    PositionSolution& p = out.items[static_cast<std::size_t>(out.count++)];
+    p = pos;
+    for (std::size_t k = 0; k < 2; ++k)  // joint 2's angle comes with its root
+      if (chain.joints[k].revolute) set_angle(p.j[k]);
+  });
 }
 
 void spherical_positions(const PoeChain& chain, const SphericalSetup& setup, const SphericalStage& stage,
                          const double* preferred, PositionSolutions& out) {
   out.count = 0;
-  solve_positioner(setup.pos, stage.wt, preferred, [&](const PositionSolution& pos) {
-    if (out.count == PositionSolutions::kCapacity) return;
-    PositionSolution& p = out.items[static_cast<std::size_t>(out.count++)];
-    p = pos;
-    for (std::size_t k = 0; k < 3; ++k)
-      if (chain.joints[k].revolute) set_angle(p.j[k]);
-  });
+  PositionRoots roots;
+  spherical_roots(setup, stage, preferred, roots);
+  for (int r = 0; r < roots.count; ++r)
+    spherical_back(chain, setup, stage, roots.items[static_cast<std::size_t>(r)], preferred, out);
 }
 
-void spherical_wrists(const PoeChain& chain, const SphericalSetup& setup, const SphericalStage& stage,
-                      const PositionSolution& pos, const double* preferred, Candidates& out) {
+void spherical_wrist_start(const PoeChain& chain, const SphericalSetup& setup, const SphericalStage& stage,
+                           const PositionSolution& pos, WristStart& out) {
+  // Rd = R03^T Tr = R(h3, q3) R(h4, q4) R(h5, q5), used on vectors only: Rd h5 = R03^T Tr h5.
+  Vector3d rd_h5 = stage.th5;  // R03^T th5
+  for (std::size_t k = 0; k < 3; ++k) rd_h5 = unturn(chain.joints[k], pos.j[k], rd_h5);
+  out.rd_h5 = rd_h5;
+  // q4 from h3 . R(h4, q4) h5 = h3 . Rd h5 (subproblem 4).
+  AngleRoots r4;
+  solve_cos_sin(setup.sp4_a, setup.sp4_b, setup.h3.dot(rd_h5) - setup.sp4_c, kBackTolerance, r4);
+  out.count = std::min(r4.count, 2);  // a subproblem 4: two roots at most
+  // A generic orthogonal wrist's second solution is its first flipped (SphericalSetup::orthogonal).
+  out.flips = setup.orthogonal && r4.count == 2 && !r4.near_double[0] && !r4.near_double[1];
+  for (int i = 0; i < out.count; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    out.c4[k] = r4.c[k];
+    out.s4[k] = r4.s[k];
+    out.near_double[k] = r4.near_double[k];
+  }
+  if (out.count > 0) out.t4[0] = angle_of(out.c4[0], out.s4[0]);
+  if (out.count > 1)
+    out.t4[1] = out.flips ? wrap_half_turns(-out.t4[0] - setup.two_beta) : angle_of(out.c4[1], out.s4[1]);
+}
+
+void spherical_wrist_finish(const PoeChain& chain, const SphericalSetup& setup, const SphericalStage& stage,
+                            const PositionSolution& pos, const WristStart& start, const double* preferred,
+                            Candidates& out) {
   const PositionerSetup& ps = setup.pos;
   const Vector3d& wt = stage.wt;
   const auto& js = chain.joints;
   const Vector3d &h3 = setup.h3, &h4 = setup.h4, &h5 = setup.h5;
-  // Rd = R03^T Tr = R(h3, q3) R(h4, q4) R(h5, q5), used on vectors only: Rd h5 = R03^T Tr h5 and
-  // Rd^T h3 = Tr^T R03 h3, the latter only through its coordinates in h5's plane.
-  Vector3d rd_h5 = stage.th5;  // R03^T th5
-  for (std::size_t k = 0; k < 3; ++k) rd_h5 = unturn(js[k], pos.j[k], rd_h5);
+  // Rd^T h3 = Tr^T R03 h3, only through its coordinates in h5's plane.
   Vector3d r03h3 = h3;  // R03 h3
   for (std::size_t k = 3; k-- > 0;) r03h3 = turn(js[k], pos.j[k], r03h3);
-  const double qa3 = setup.e3a.dot(rd_h5), qb3 = setup.e3b.dot(rd_h5);
+  const double qa3 = setup.e3a.dot(start.rd_h5), qb3 = setup.e3b.dot(start.rd_h5);
   const double qa5 = stage.tx5.dot(r03h3), qb5 = stage.tx5b.dot(r03h3);
   // Branch labels shared by the wrist's two solutions.
   // Each taken in joint 0's frame before it moves (joint 0's motion leaves the triple products
@@ -356,26 +432,20 @@ void spherical_wrists(const PoeChain& chain, const SphericalSetup& setup, const 
       branch.elbow = label(turn(js[1], pos.j[1], js[2].h).dot((p2 - ps.elbow_base).cross(w1 - p2)));
     }
   }
-  // q4 from h3 . R(h4, q4) h5 = h3 . Rd h5 (subproblem 4).
-  AngleRoots r4;
-  solve_cos_sin(setup.sp4_a, setup.sp4_b, h3.dot(rd_h5) - setup.sp4_c, kBackTolerance, r4);
-  // A generic orthogonal wrist's second solution is its first flipped (SphericalSetup::orthogonal).
-  const bool flips = setup.orthogonal && r4.count == 2 && !r4.near_double[0] && !r4.near_double[1];
   bool flip_next = false;
   std::array<JointValue, 3> w;  // joints 3, 4, 5
-  for (int i = 0; i < r4.count; ++i) {
+  for (int i = 0; i < start.count; ++i) {
     const auto k = static_cast<std::size_t>(i);
     std::uint32_t free = pos.free, preset = pos.free;
-    bool singular = pos.singular || r4.near_double[k];
-    const double c4 = r4.c[k], s4 = r4.s[k];
+    bool singular = pos.singular || start.near_double[k];
+    const double c4 = start.c4[k], s4 = start.s4[k];
     if (flip_next) {  // w holds the first solution, a generic one
       w[0] = flip_half_turn(w[0]);
-      w[1] = {c4, s4, wrap_half_turns(-w[1].t - setup.two_beta)};
+      w[1] = {c4, s4, start.t4[k]};
       w[2] = flip_half_turn(w[2]);
     } else {
       bool generic = true;
-      w[1].c = c4;
-      w[1].s = s4;
+      w[1] = {c4, s4, start.t4[k]};
       // q3: R(h3, q3) R(h4, q4) h5 = Rd h5, in h3's plane.
       const std::array<double, 2> p3 = setup.r45.at(c4, s4), p5 = setup.r43.at(c4, -s4);
       if (sp1_plane(p3[0], p3[1], qa3, qb3, w[0].c, w[0].s)) {
@@ -404,14 +474,22 @@ void spherical_wrists(const PoeChain& chain, const SphericalSetup& setup, const 
         singular = true;
         generic = false;
       }
-      flip_next = flips && generic;  // else (a singular first solution) the second is solved in full
-      for (JointValue& v : w) set_angle(v);
+      flip_next = start.flips && generic;  // else (a singular first solution) the second is solved in full
+      set_angle(w[0]);                     // joint 4's angle comes with the start
+      set_angle(w[2]);
     }
     Branch b = branch;
     b.wrist = label(c4 * setup.flip_c + s4 * setup.flip_s);
     const std::array<JointValue, 6> x = {pos.j[0], pos.j[1], pos.j[2], w[0], w[1], w[2]};
     store(chain, x.data(), free, preset, singular, b, out);
   }
+}
+
+void spherical_wrists(const PoeChain& chain, const SphericalSetup& setup, const SphericalStage& stage,
+                      const PositionSolution& pos, const double* preferred, Candidates& out) {
+  WristStart start;
+  spherical_wrist_start(chain, setup, stage, pos, start);
+  spherical_wrist_finish(chain, setup, stage, pos, start, preferred, out);
 }
 
 void solve_spherical(const PoeChain& chain, const SphericalSetup& setup, const Transform& target,
@@ -537,40 +615,54 @@ void parallel_wrists(const PoeChain& chain, const ParallelSetup& s, const Parall
   }
 }
 
+void parallel_elbow(const PoeChain& chain, const ParallelSetup& s, const ParallelStage& stage, const ParallelWrist& pw,
+                    ElbowStart& out) {
+  const auto& js = chain.joints;
+  const JointValue &v0 = pw.j[0], &v4 = pw.j[1], &v5 = pw.j[2];
+  // G o3 = e0^-1 (T M^-1) e5^-1 e4^-1 o3, the planar arm's target, through the motions one by one.
+  const Vector3d p3 = unmove(js[0], v0, stage.tm(unmove(js[5], v5, unmove(js[4], v4, js[3].o))));
+  planar_2r_start(s.a2, s.b2, s.c2, {s.ea.dot(p3), s.eb.dot(p3)}, out.planar);
+  for (int i = 0; i < out.planar.count; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    out.t2[k] = angle_of(out.planar.cb[k], s.sign[1] * out.planar.sb[k]);
+  }
+}
+
 void parallel_finish(const PoeChain& chain, const ParallelSetup& s, const ParallelStage& stage, const ParallelWrist& pw,
-                     const double* preferred, Candidates& out) {
+                     const ElbowStart& elbow_start, const double* preferred, Candidates& out) {
   const auto& js = chain.joints;
   const JointValue &v0 = pw.j[0], &v4 = pw.j[1], &v5 = pw.j[2];
   // G = e1 e2 e3 = e0^-1 (T M^-1) e5^-1 e4^-1: a rotation about h by theta = sum sign_k q_k, used
-  // on vectors only (G ea and G eb for its twist, G o3 for the planar arm's target), each taken
-  // through the motions one by one rather than as products of 3 x 3 matrices.
+  // on vectors only (G ea and G eb for its twist), each taken through the motions one by one
+  // rather than as products of 3 x 3 matrices.
   auto g_turn = [&](const Vector3d& x) {
     return unturn(js[0], v0, stage.tm.r * unturn(js[5], v5, unturn(js[4], v4, x)));
   };
-  const Vector3d p3 = unmove(js[0], v0, stage.tm(unmove(js[5], v5, unmove(js[4], v4, js[3].o))));
   const Vector3d gea = g_turn(s.ea), geb = g_turn(s.eb);
   double ct = 1, st = 0;  // twist_about's formula: the twist of G about h = ea x eb
   unit_pair(s.ea.dot(gea) + s.eb.dot(geb), s.eb.dot(gea) - s.ea.dot(geb), ct, st);
-  planar_2r(s.a2, s.b2, s.c2, {s.ea.dot(p3), s.eb.dot(p3)},
-            [&](double ca, double sa, double cb, double sb, bool free_a, bool sing, double elbow) {
-              std::uint32_t fr = pw.free;
-              if (free_a) {
-                const double pa = s.sign[0] * preferred[1];
-                sincos(pa, sa, ca);
-                fr |= 2u;
-              }
-              // phi3 = theta - phi1 - phi2
-              const double c12 = ca * cb - sa * sb, s12 = sa * cb + ca * sb;
-              const double c3 = ct * c12 + st * s12, s3 = st * c12 - ct * s12;
-              std::array<JointValue, 6> x = {v0,
-                                             JointValue{ca, s.sign[0] * sa, 0},
-                                             JointValue{cb, s.sign[1] * sb, 0},
-                                             JointValue{c3, s.sign[2] * s3, 0},
-                                             v4,
-                                             v5};
-              for (std::size_t j = 1; j < 4; ++j) set_angle(x[j]);
-              store(chain, x.data(), fr, fr, pw.singular || sing || free_a, {pw.shoulder, label(elbow), pw.wrist}, out);
-            });
+  int root = 0;  // the elbow's root of this call of emit
+  planar_2r_finish(
+      elbow_start.planar, [&](double ca, double sa, double cb, double sb, bool free_a, bool sing, double elbow) {
+        std::uint32_t fr = pw.free;
+        if (free_a) {
+          const double pa = s.sign[0] * preferred[1];
+          sincos(pa, sa, ca);
+          fr |= 2u;
+        }
+        // phi3 = theta - phi1 - phi2
+        const double c12 = ca * cb - sa * sb, s12 = sa * cb + ca * sb;
+        const double c3 = ct * c12 + st * s12, s3 = st * c12 - ct * s12;
+        std::array<JointValue, 6> x = {v0,
+                                       JointValue{ca, s.sign[0] * sa, 0},
+                                       JointValue{cb, s.sign[1] * sb, elbow_start.t2[static_cast<std::size_t>(root++)]},
+                                       JointValue{c3, s.sign[2] * s3, 0},
+                                       v4,
+                                       v5};
+        set_angle(x[1]);  // the elbow's angle comes with its start
+        set_angle(x[3]);
+        store(chain, x.data(), fr, fr, pw.singular || sing || free_a, {pw.shoulder, label(elbow), pw.wrist}, out);
+      });
 }
 
 void solve_parallel(const PoeChain& chain, const ParallelSetup& s, const Transform& target, const double* preferred,
@@ -579,8 +671,12 @@ void solve_parallel(const PoeChain& chain, const ParallelSetup& s, const Transfo
   parallel_stage(chain, s, target, preferred, stage);
   ParallelWrists wrists;
   parallel_wrists(chain, s, stage, preferred, out.labels, wrists);
-  for (int k = 0; k < wrists.count; ++k)
-    parallel_finish(chain, s, stage, wrists.items[static_cast<std::size_t>(k)], preferred, out);
+  for (int k = 0; k < wrists.count; ++k) {
+    const ParallelWrist& pw = wrists.items[static_cast<std::size_t>(k)];
+    ElbowStart elbow;
+    parallel_elbow(chain, s, stage, pw, elbow);
+    parallel_finish(chain, s, stage, pw, elbow, preferred, out);
+  }
 }
 
 void solve_planar(const PoeChain& chain, const PlanarSetup& s, const Transform& target, const double* preferred,
@@ -603,29 +699,30 @@ void solve_planar(const PoeChain& chain, const PlanarSetup& s, const Transform& 
   Vector3d placed = tool - t * (s.prismatic >= 0 ? s.sign[static_cast<std::size_t>(s.prismatic)] : 0.0) * s.h;
   if (s.revolute_count == 3) placed -= rotate(s.h, ct, st, home_tool - s.point);
   const auto ra = static_cast<std::size_t>(s.rev[0]), rb = static_cast<std::size_t>(s.rev[1]);
-  planar_2r(s.a2, s.b2, {s.ea.dot(s.point), s.eb.dot(s.point)}, {s.ea.dot(placed), s.eb.dot(placed)},
-            [&](double ca, double sa, double cb, double sb, bool free_a, bool sing, double elbow) {
-              std::array<JointValue, kMaxClosedFormJoints> x = v;
-              std::uint32_t free = 0;
-              if (free_a) {
-                const double pa = s.sign[ra] * preferred[ra];
-                ca = std::cos(pa);
-                sa = std::sin(pa);
-                free |= 1u << ra;
-              }
-              x[ra] = {ca, s.sign[ra] * sa, 0};
-              x[rb] = {cb, s.sign[rb] * sb, 0};
-              if (s.revolute_count == 3) {
-                const auto rc = static_cast<std::size_t>(s.rev[2]);
-                const double c12 = ca * cb - sa * sb, s12 = sa * cb + ca * sb;
-                x[rc] = {ct * c12 + st * s12, s.sign[rc] * (st * c12 - ct * s12), 0};
-              }
-              for (int j = 0; j < chain.n; ++j)
-                if (chain.joints[static_cast<std::size_t>(j)].revolute) set_angle(x[static_cast<std::size_t>(j)]);
-              Branch b;
-              b.elbow = label(elbow);
-              store(chain, x.data(), free, free, sing || free_a, b, out);
-            });
+  PlanarStart arm;
+  planar_2r_start(s.a2, s.b2, {s.ea.dot(s.point), s.eb.dot(s.point)}, {s.ea.dot(placed), s.eb.dot(placed)}, arm);
+  planar_2r_finish(arm, [&](double ca, double sa, double cb, double sb, bool free_a, bool sing, double elbow) {
+    std::array<JointValue, kMaxClosedFormJoints> x = v;
+    std::uint32_t free = 0;
+    if (free_a) {
+      const double pa = s.sign[ra] * preferred[ra];
+      ca = std::cos(pa);
+      sa = std::sin(pa);
+      free |= 1u << ra;
+    }
+    x[ra] = {ca, s.sign[ra] * sa, 0};
+    x[rb] = {cb, s.sign[rb] * sb, 0};
+    if (s.revolute_count == 3) {
+      const auto rc = static_cast<std::size_t>(s.rev[2]);
+      const double c12 = ca * cb - sa * sb, s12 = sa * cb + ca * sb;
+      x[rc] = {ct * c12 + st * s12, s.sign[rc] * (st * c12 - ct * s12), 0};
+    }
+    for (int j = 0; j < chain.n; ++j)
+      if (chain.joints[static_cast<std::size_t>(j)].revolute) set_angle(x[static_cast<std::size_t>(j)]);
+    Branch b;
+    b.elbow = label(elbow);
+    store(chain, x.data(), free, free, sing || free_a, b, out);
+  });
 }
 
 }  // namespace dhik::detail

@@ -328,7 +328,7 @@ class NearestCopies {
     for (int i = 0; i < n_ && i < kMaxClosedFormJoints; ++i) {
       const auto k = static_cast<std::size_t>(i);
       const Joint& j = robot.joints()[k];
-      kind_[k] = j.type == JointType::prismatic ? Kind::prismatic
+      kind_[k] = j.type == JointType::prismatic    ? Kind::prismatic
                  : std::abs(start[i]) <= kFarStart ? Kind::rounded
                                                    : Kind::general;
       lo_[k] = j.limits ? j.limits->lower - kLimitTolerance : -INFINITY;
@@ -346,9 +346,7 @@ class NearestCopies {
     return d;
   }
 
- private:
-  enum class Kind : std::uint8_t { prismatic, rounded, general };
-
+  /// Joint i's squared distance at value v (its copy nearest the start within the limits).
   double term(int i, double v) const noexcept {
     const auto k = static_cast<std::size_t>(i);
     const double s = start_[i];
@@ -367,6 +365,9 @@ class NearestCopies {
     if (!jc.within) return INFINITY;
     return distance_term(jc.first + 2 * std::numbers::pi * jc.nearest, s);
   }
+
+ private:
+  enum class Kind : std::uint8_t { prismatic, rounded, general };
 
   const Robot& robot_;
   const JointVector& start_;
@@ -395,111 +396,160 @@ bool accept_nearest(const Robot& robot, const ClosedFormModel& model, const IkRe
   return true;
 }
 
-/// The nearest solution, best first, over groups of candidates (the positions of a spherical
-/// wrist, the families of three parallel axes; or one group of every candidate): bound[k] is the
-/// distance of group k's candidates over the joints in `counted`, whose values they share (+inf:
-/// none within the limits), so a lower bound on their distance; expand(k, cands) appends them to
-/// g's candidates. Groups are expanded nearest bound first and the candidates verified nearest
-/// first, while no unexpanded group could hold a nearer one: the same answer as verifying every
-/// candidate in order, with usually one group expanded.
-template <std::size_t kGroups, class Expand>
-bool best_first(const Robot& robot, const ClosedFormModel& model, const IkRequest& request, const JointVector& start,
-                const NearestCopies& near, int groups, const std::array<double, kGroups>& bound, std::uint32_t counted, Generated& g,
-                Expand&& expand, JointVector& q, PoseError& errors) noexcept {
-  std::array<int, kGroups> order{};
-  int m = 0;
-  for (int k = 0; k < groups; ++k)
-    if (bound[static_cast<std::size_t>(k)] < INFINITY) order[static_cast<std::size_t>(m++)] = k;
-  for (int k = 1; k < m; ++k)  // insertion sort: a handful of groups
-    for (int j = k; j > 0 && bound[static_cast<std::size_t>(order[static_cast<std::size_t>(j)])] <
-                                 bound[static_cast<std::size_t>(order[static_cast<std::size_t>(j - 1)])];
-         --j)
-      std::swap(order[static_cast<std::size_t>(j)], order[static_cast<std::size_t>(j - 1)]);
-  g.cands.labels = false;
-  std::array<double, Candidates::kCapacity> distance{};
-  std::array<bool, Candidates::kCapacity> pending{};
-  FkCosSin fk_cs;
-  Unpacked u;
-  int next = 0;
-  while (true) {
-    int best = -1;
-    for (int c = 0; c < g.cands.count; ++c)
-      if (pending[static_cast<std::size_t>(c)] &&
-          (best < 0 || distance[static_cast<std::size_t>(c)] < distance[static_cast<std::size_t>(best)]))
-        best = c;
-    const double next_bound =
-        next < m ? bound[static_cast<std::size_t>(order[static_cast<std::size_t>(next)])] : INFINITY;
-    if (best >= 0 && distance[static_cast<std::size_t>(best)] <= next_bound) {
-      pending[static_cast<std::size_t>(best)] = false;
-      if (accept_nearest(robot, model, request, g, best, start, fk_cs, u, q, errors)) return true;
-      continue;
-    }
-    if (next == m) return false;
-    const int first = g.cands.count;
-    const int group = order[static_cast<std::size_t>(next++)];
-    expand(group, g.cands);
-    for (int c = first; c < g.cands.count; ++c) {
-      const Candidate& cand = g.cands.items[static_cast<std::size_t>(c)];
-      const double* values = cand.q.data();  // in the robot's order without a lock
-      if (g.lock >= 0) {
-        unpack(robot, model, g, cand, u, false);
-        values = u.q.data();
-      }
-      const double d = near.distance(values, kAllJoints & ~counted);
-      pending[static_cast<std::size_t>(c)] = d < INFINITY;
-      distance[static_cast<std::size_t>(c)] = d + bound[static_cast<std::size_t>(group)];
-    }
+/// The search for the nearest solution, best first: partial solutions (a class's stages: a root,
+/// a position, a wrist's start...) and candidates, each with a lower bound on the distance of
+/// every candidate it leads to (the distance over the joints it fixes, to which each later stage
+/// adds its joints' terms). The nearest is taken next: a partial solution is solved one stage
+/// further, a candidate is verified. The first candidate verified is the nearest solution: the
+/// same answer as verifying every candidate nearest first, with most stages solved for the
+/// nearest partial solutions only.
+class NearestSearch {
+ public:
+  static constexpr int kCandidate = 3;  ///< the stage of a candidate (g.cands' index)
+  struct Node {
+    double bound;
+    int stage, index;
+  };
+
+  /// Adds a node; one that leads nowhere within the limits (+inf) is dropped.
+  void push(double bound, int stage, int index) noexcept {
+    if (bound < INFINITY && count_ < kCapacity) nodes_[static_cast<std::size_t>(count_++)] = {bound, stage, index};
   }
-}
+
+  /// Takes the nearest node (at equal bounds, the later stage); false when none is left.
+  bool pop(Node& out) noexcept {
+    if (count_ == 0) return false;
+    int best = 0;
+    for (int k = 1; k < count_; ++k) {
+      const Node& a = nodes_[static_cast<std::size_t>(k)];
+      const Node& b = nodes_[static_cast<std::size_t>(best)];
+      if (a.bound < b.bound || (a.bound == b.bound && a.stage > b.stage)) best = k;
+    }
+    out = nodes_[static_cast<std::size_t>(best)];
+    nodes_[static_cast<std::size_t>(best)] = nodes_[static_cast<std::size_t>(--count_)];
+    return true;
+  }
+
+  /// Runs the search: refine(node) solves a partial solution's next stage (pushing what it
+  /// leads to); candidates are verified by accept_nearest. True when one is accepted.
+  template <class Refine>
+  bool run(const Robot& robot, const ClosedFormModel& model, const IkRequest& request, const JointVector& start,
+           const Generated& g, Refine&& refine, JointVector& q, PoseError& errors) noexcept {
+    FkCosSin fk_cs;
+    Unpacked u;
+    Node node{};
+    while (pop(node)) {
+      if (node.stage != kCandidate)
+        refine(node);
+      else if (accept_nearest(robot, model, request, g, node.index, start, fk_cs, u, q, errors))
+        return true;
+    }
+    return false;
+  }
+
+ private:
+  // Every root, position and family with its candidates: 4 + 16 + 32 is the most at once.
+  static constexpr int kCapacity = 64;
+  std::array<Node, kCapacity> nodes_;
+  int count_ = 0;
+};
 
 /// The classes with a staged solver (spherical wrist, three parallel axes): the nearest solution
 /// best first. False when the class has none (the caller generates every candidate).
 bool staged_nearest(const Robot& robot, const ClosedFormModel& model, const IkRequest& request,
                     const JointVector& start, bool& found, JointVector& q, PoseError& errors) noexcept {
+  if (model.kind != KinematicClass::spherical_wrist && model.kind != KinematicClass::three_parallel) return false;
   std::array<double, kMaxClosedFormJoints> preferred{};
   preferred_values(robot, start, preferred);
-  // Each group's bound: the distance over the joints it fixes (values in robot order).
-  auto search = [&]<std::size_t kGroups>(int groups, const std::array<std::array<double, 6>, kGroups>& values,
-                                         std::uint32_t counted, auto&& expand) {
-    const NearestCopies near(robot, start);
-    std::array<double, kGroups> bound{};
-    for (int k = 0; k < groups; ++k)
-      bound[static_cast<std::size_t>(k)] = near.distance(values[static_cast<std::size_t>(k)].data(), counted);
-    Generated g;
-    found = best_first(robot, model, request, start, near, groups, bound, counted, g, expand, q, errors);
-    return true;
+  const NearestCopies near(robot, start);
+  NearestSearch search;
+  Generated g;
+  g.cands.labels = false;
+  const PoeChain& chain = model.chain;
+  // A stage's candidates: `bound` (their partial solution's) plus their other joints' terms.
+  auto push_candidates = [&](int first, double bound, std::array<int, 3> joints) {
+    for (int c = first; c < g.cands.count; ++c) {
+      const auto& v = g.cands.items[static_cast<std::size_t>(c)].q;  // in the robot's order (no lock)
+      double d = bound;
+      for (const int j : joints) d += near.term(j, v[static_cast<std::size_t>(j)]);
+      search.push(d, NearestSearch::kCandidate, c);
+    }
+  };
+  // A partial solution whose next stage gave one joint's values t[0, count): stage 2, its bound
+  // the nearest of them added.
+  auto push_started = [&](const NearestSearch::Node& node, int joint, const std::array<double, 2>& t, int count) {
+    double nearest = INFINITY;
+    for (int i = 0; i < count; ++i) nearest = std::min(nearest, near.term(joint, t[static_cast<std::size_t>(i)]));
+    search.push(node.bound + nearest, 2, node.index);
   };
   if (model.kind == KinematicClass::spherical_wrist) {
+    // Stages: joint 2's roots (0), positions (1: joints 0 and 1), wrist starts (2: joint 4), candidates.
+    const SphericalSetup& setup = model.spherical;
     SphericalStage stage;
-    spherical_stage(model.chain, model.spherical, request.target, stage);
+    spherical_stage(chain, setup, request.target, stage);
+    PositionRoots roots;
+    spherical_roots(setup, stage, preferred.data(), roots);
+    for (int r = 0; r < roots.count; ++r)
+      search.push(near.term(2, roots.items[static_cast<std::size_t>(r)].j[2].t), 0, r);
     PositionSolutions positions;
-    spherical_positions(model.chain, model.spherical, stage, preferred.data(), positions);
-    std::array<std::array<double, 6>, PositionSolutions::kCapacity> values;  // [0, count) set
-    for (int p = 0; p < positions.count; ++p) {
-      const auto& j = positions.items[static_cast<std::size_t>(p)].j;
-      values[static_cast<std::size_t>(p)] = {j[0].t, j[1].t, j[2].t, 0, 0, 0};
-    }
-    return search(positions.count, values, 0b000111u, [&](int p, Candidates& out) {
-      spherical_wrists(model.chain, model.spherical, stage, positions.items[static_cast<std::size_t>(p)],
-                       preferred.data(), out);
-    });
+    std::array<double, PositionSolutions::kCapacity> position_bound;  // [0, positions.count) set
+    std::array<WristStart, PositionSolutions::kCapacity> wrists;      // set at stage 1
+    found = search.run(
+        robot, model, request, start, g,
+        [&](const NearestSearch::Node& node) {
+          const auto k = static_cast<std::size_t>(node.index);
+          if (node.stage == 0) {
+            const int first = positions.count;
+            spherical_back(chain, setup, stage, roots.items[k], preferred.data(), positions);
+            for (int p = first; p < positions.count; ++p) {
+              const auto& j = positions.items[static_cast<std::size_t>(p)].j;
+              const double b = node.bound + near.term(0, j[0].t) + near.term(1, j[1].t);
+              position_bound[static_cast<std::size_t>(p)] = b;
+              search.push(b, 1, p);
+            }
+          } else if (node.stage == 1) {
+            WristStart& w = wrists[k];
+            spherical_wrist_start(chain, setup, stage, positions.items[k], w);
+            push_started(node, 4, w.t4, w.count);
+          } else {
+            const int first = g.cands.count;
+            spherical_wrist_finish(chain, setup, stage, positions.items[k], wrists[k], preferred.data(), g.cands);
+            push_candidates(first, position_bound[k], {4, 3, 5});
+          }
+        },
+        q, errors);
+    return true;
   }
-  if (model.kind == KinematicClass::three_parallel) {
-    ParallelStage stage;
-    parallel_stage(model.chain, model.parallel, request.target, preferred.data(), stage);
-    ParallelWrists wrists;
-    parallel_wrists(model.chain, model.parallel, stage, preferred.data(), false, wrists);
-    std::array<std::array<double, 6>, ParallelWrists::kCapacity> values;  // [0, count) set
-    for (int f = 0; f < wrists.count; ++f) {
-      const auto& j = wrists.items[static_cast<std::size_t>(f)].j;  // joints 0, 4 and 5
-      values[static_cast<std::size_t>(f)] = {j[0].t, 0, 0, 0, j[1].t, j[2].t};
-    }
-    return search(wrists.count, values, 0b110001u, [&](int f, Candidates& out) {
-      parallel_finish(model.chain, model.parallel, stage, wrists.items[static_cast<std::size_t>(f)], preferred.data(),
-                      out);
-    });
+  // Three parallel axes. Stages: families (1: joints 0, 4 and 5), elbow starts (2: joint 2), candidates.
+  const ParallelSetup& setup = model.parallel;
+  ParallelStage stage;
+  parallel_stage(chain, setup, request.target, preferred.data(), stage);
+  ParallelWrists families;
+  parallel_wrists(chain, setup, stage, preferred.data(), false, families);
+  std::array<double, ParallelWrists::kCapacity> family_bound;  // [0, families.count) set
+  std::array<ElbowStart, ParallelWrists::kCapacity> elbows;    // set at stage 1
+  for (int f = 0; f < families.count; ++f) {
+    const auto& j = families.items[static_cast<std::size_t>(f)].j;  // joints 0, 4 and 5
+    const double b = near.term(0, j[0].t) + near.term(4, j[1].t) + near.term(5, j[2].t);
+    family_bound[static_cast<std::size_t>(f)] = b;
+    search.push(b, 1, f);
   }
-  return false;
+  found = search.run(
+      robot, model, request, start, g,
+      [&](const NearestSearch::Node& node) {
+        const auto k = static_cast<std::size_t>(node.index);
+        if (node.stage == 1) {
+          ElbowStart& e = elbows[k];
+          parallel_elbow(chain, setup, stage, families.items[k], e);
+          push_started(node, 2, e.t2, e.planar.count);
+        } else {
+          const int first = g.cands.count;
+          parallel_finish(chain, setup, stage, families.items[k], elbows[k], preferred.data(), g.cands);
+          push_candidates(first, family_bound[k], {2, 1, 3});
+        }
+      },
+      q, errors);
+  return true;
 }
 
 }  // namespace
@@ -508,15 +558,29 @@ bool closed_form_nearest(const Robot& robot, const ClosedFormModel& model, const
                          const JointVector& start, int locked_joint, double locked_value, JointVector& q,
                          PoseError& errors) noexcept {
   if (bool found = false; staged_nearest(robot, model, request, start, found, q, errors)) return found;
-  // The other classes: one group, every candidate.
+  // The other classes: one stage, every candidate.
   Generated g;
   bool ran = false;
-  const std::array<double, 1> whole{0.0};
   const NearestCopies near(robot, start);
-  const bool found = best_first(
-      robot, model, request, start, near, 1, whole, 0u, g,
-      [&](int, Candidates&) { ran = generate(robot, model, request, start, locked_joint, locked_value, false, g); }, q,
-      errors);
+  NearestSearch search;
+  search.push(0.0, 0, 0);
+  const bool found = search.run(
+      robot, model, request, start, g,
+      [&](const NearestSearch::Node&) {
+        ran = generate(robot, model, request, start, locked_joint, locked_value, false, g);
+        if (!ran) return;
+        Unpacked u;
+        for (int c = 0; c < g.cands.count; ++c) {
+          const Candidate& cand = g.cands.items[static_cast<std::size_t>(c)];
+          const double* values = cand.q.data();  // in the robot's order without a lock
+          if (g.lock >= 0) {
+            unpack(robot, model, g, cand, u, false);
+            values = u.q.data();
+          }
+          search.push(near.distance(values, kAllJoints), NearestSearch::kCandidate, c);
+        }
+      },
+      q, errors);
   return ran && found;
 }
 

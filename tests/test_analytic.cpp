@@ -704,7 +704,7 @@ TEST(AutoSolver, ClosedFormNearestTheStart) {
       random_configuration(robot, rng, q);
       IkRequest req = request_for(fk(robot, q));
       if (name == "scara") req.weights << 1, 1, 1, 0, 0, 1;
-      random_configuration(robot, rng, req.start);
+      if (t % 3 != 0) random_configuration(robot, rng, req.start);  // else the middle of the limits
       const IkResult r = solver.solve(robot, req, ws);
       ASSERT_TRUE(r.ok()) << name;
       EXPECT_EQ(r.iterations, 0) << name;  // no fallback
