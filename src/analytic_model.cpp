@@ -433,6 +433,10 @@ std::shared_ptr<const ClosedFormModel> analyse(const Robot& robot) {
     model->cos_theta[i] = std::cos(dh.theta);
     model->sin_theta[i] = std::sin(dh.theta);
     model->d[i] = dh.d;
+    const Joint& j = robot.joints()[i];
+    model->copy_lower[i] = j.limits ? j.limits->lower - kLimitTolerance : -INFINITY;
+    model->copy_upper[i] = j.limits ? j.limits->upper + kLimitTolerance : INFINITY;
+    if (j.type == JointType::prismatic) model->prismatic |= 1u << i;
   }
   const PoeChain& chain = model->chain;
   if (!chain.home.matrix().allFinite() || !chain_has_full_rank(robot)) return model;

@@ -19,6 +19,8 @@ namespace dhik::detail {
 
 /// The most joints a closed-form class has.
 inline constexpr int kMaxClosedFormJoints = 7;
+/// Joint limits are met within this (the closed forms' solutions and their copies).
+inline constexpr double kLimitTolerance = 1e-10;
 
 struct PoeJoint {
   Eigen::Vector3d h = Eigen::Vector3d::UnitZ();  ///< unit direction at q = 0, base frame
@@ -131,6 +133,10 @@ struct ClosedFormModel {
   PoeChain chain;
   /// Each D-H row's offsets: cos and sin of theta, and d, for fk_cos_sin.
   std::array<double, kMaxClosedFormJoints> cos_theta{}, sin_theta{}, d{};
+  /// Each joint's limits widened by kLimitTolerance (+-inf for a continuous joint), and the
+  /// prismatic joints (bit i): what a search for the nearest solution tests its copies against.
+  std::array<double, kMaxClosedFormJoints> copy_lower{}, copy_upper{};
+  std::uint32_t prismatic = 0;
   SphericalSetup spherical;
   ParallelSetup parallel;
   PlanarSetup planar;

@@ -323,17 +323,11 @@ namespace {
 /// falls outside the limits.
 class NearestCopies {
  public:
-  NearestCopies(const Robot& robot, const JointVector& start) noexcept : robot_(robot), start_(start) {
+  NearestCopies(const Robot& robot, const ClosedFormModel& model, const JointVector& start) noexcept
+      : robot_(robot), model_(model), start_(start) {
     n_ = static_cast<int>(start.size());
-    for (int i = 0; i < n_ && i < kMaxClosedFormJoints; ++i) {
-      const auto k = static_cast<std::size_t>(i);
-      const Joint& j = robot.joints()[k];
-      kind_[k] = j.type == JointType::prismatic    ? Kind::prismatic
-                 : std::abs(start[i]) <= kFarStart ? Kind::rounded
-                                                   : Kind::general;
-      lo_[k] = j.limits ? j.limits->lower - kLimitTolerance : -INFINITY;
-      hi_[k] = j.limits ? j.limits->upper + kLimitTolerance : INFINITY;
-    }
+    for (int i = 0; i < n_ && i < kMaxClosedFormJoints; ++i)
+      if (!(std::abs(start[i]) <= kFarStart)) far_ |= 1u << i;
   }
 
   double distance(const double* v, std::uint32_t mask) const noexcept {
@@ -351,12 +345,13 @@ class NearestCopies {
     const auto k = static_cast<std::size_t>(i);
     const double s = start_[i];
     if (i < kMaxClosedFormJoints) {
-      if (kind_[k] == Kind::prismatic)  // a NaN fails the comparisons
-        return v >= lo_[k] && v <= hi_[k] ? distance_term(v, s) : INFINITY;
-      if (kind_[k] == Kind::rounded) {
+      const double lo = model_.copy_lower[k], hi = model_.copy_upper[k];
+      if (model_.prismatic & (1u << i))  // a NaN fails the comparisons
+        return v >= lo && v <= hi ? distance_term(v, s) : INFINITY;
+      if (!(far_ & (1u << i))) {
         constexpr double kTwoPi = 2 * std::numbers::pi, kInverse = 1 / kTwoPi;
         const double x = v + kTwoPi * round_nearest((s - v) * kInverse);  // the copy nearest the start
-        if (x >= lo_[k] && x <= hi_[k]) return distance_term(x, s);
+        if (x >= lo && x <= hi) return distance_term(x, s);
       }
     }
     // The nearest copy is outside the limits (or v is not finite): the one nearest within, if any.
@@ -367,13 +362,11 @@ class NearestCopies {
   }
 
  private:
-  enum class Kind : std::uint8_t { prismatic, rounded, general };
-
   const Robot& robot_;
+  const ClosedFormModel& model_;
   const JointVector& start_;
   int n_ = 0;
-  std::array<Kind, kMaxClosedFormJoints> kind_{};
-  std::array<double, kMaxClosedFormJoints> lo_{}, hi_{};
+  std::uint32_t far_ = 0;  ///< revolute joints whose start is beyond kFarStart (no copy near it)
 };
 
 constexpr std::uint32_t kAllJoints = ~0u;
@@ -461,7 +454,7 @@ bool staged_nearest(const Robot& robot, const ClosedFormModel& model, const IkRe
   if (model.kind != KinematicClass::spherical_wrist && model.kind != KinematicClass::three_parallel) return false;
   std::array<double, kMaxClosedFormJoints> preferred{};
   preferred_values(robot, start, preferred);
-  const NearestCopies near(robot, start);
+  const NearestCopies near(robot, model, start);
   NearestSearch search;
   Generated g;
   g.cands.labels = false;
@@ -561,7 +554,7 @@ bool closed_form_nearest(const Robot& robot, const ClosedFormModel& model, const
   // The other classes: one stage, every candidate.
   Generated g;
   bool ran = false;
-  const NearestCopies near(robot, start);
+  const NearestCopies near(robot, model, start);
   NearestSearch search;
   search.push(0.0, 0, 0);
   const bool found = search.run(

@@ -21,8 +21,6 @@ inline constexpr double kPolishOrientation = 1e-14;
 inline constexpr double kPolishReach = 1e-4;
 /// Two solutions closer than this (max over joints, revolute joints modulo 2 pi) are one.
 inline constexpr double kSameSolution = 1e-6;
-/// Joint limits are met within this.
-inline constexpr double kLimitTolerance = 1e-10;
 
 /// A verified, geometrically distinct solution (before its 2-pi copies).
 /// Set in full when stored (not zeroed on construction: BaseSolutions is made per solve).
