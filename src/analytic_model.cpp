@@ -436,7 +436,10 @@ std::shared_ptr<const ClosedFormModel> analyse(const Robot& robot) {
     const Joint& j = robot.joints()[i];
     model->copy_lower[i] = j.limits ? j.limits->lower - kLimitTolerance : -INFINITY;
     model->copy_upper[i] = j.limits ? j.limits->upper + kLimitTolerance : INFINITY;
-    if (j.type == JointType::prismatic) model->prismatic |= 1u << i;
+    if (j.type == JointType::prismatic)
+      model->prismatic |= 1u << i;
+    else if (model->copy_upper[i] - model->copy_lower[i] < 2 * std::numbers::pi)
+      model->narrow |= 1u << i;
   }
   const PoeChain& chain = model->chain;
   if (!chain.home.matrix().allFinite() || !chain_has_full_rank(robot)) return model;

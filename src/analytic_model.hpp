@@ -137,6 +137,7 @@ struct ClosedFormModel {
   /// prismatic joints (bit i): what a search for the nearest solution tests its copies against.
   std::array<double, kMaxClosedFormJoints> copy_lower{}, copy_upper{};
   std::uint32_t prismatic = 0;
+  std::uint32_t narrow = 0;  ///< revolute joints whose widened limits span less than a turn
   SphericalSetup spherical;
   ParallelSetup parallel;
   PlanarSetup planar;

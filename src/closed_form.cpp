@@ -348,10 +348,11 @@ class NearestCopies {
       const double lo = model_.copy_lower[k], hi = model_.copy_upper[k];
       if (model_.prismatic & (1u << i))  // a NaN fails the comparisons
         return v >= lo && v <= hi ? distance_term(v, s) : INFINITY;
-      constexpr double kTwoPi = 2 * std::numbers::pi, kInverse = 1 / kTwoPi;
-      // Within limits less than a turn away on both sides: v is the one copy (joint_copies' first case).
-      if (v >= lo && v <= hi && v - lo < kTwoPi && hi - v < kTwoPi) return distance_term(v, s);
-      if (!(far_ & (1u << i))) {
+      if (model_.narrow & (1u << i)) {
+        // Within limits less than a turn wide, v is the one copy (joint_copies' first case).
+        if (v >= lo && v <= hi) return distance_term(v, s);
+      } else if (!(far_ & (1u << i))) {
+        constexpr double kTwoPi = 2 * std::numbers::pi, kInverse = 1 / kTwoPi;
         const double x = v + kTwoPi * round_nearest((s - v) * kInverse);  // the copy nearest the start
         if (x >= lo && x <= hi) return distance_term(x, s);
       }
