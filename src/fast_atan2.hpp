@@ -8,6 +8,8 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 
 namespace dhik::detail {
 
@@ -46,7 +48,15 @@ inline double atan2(double y, double x) noexcept {
   constexpr double kPi = 3.1415926535897931160e+00, kPiLo = 1.2246467991473531772e-16;
   const double a = atan_ratio(ay, ax);
   const double flipped = kPi - (a - kPiLo);
-  return std::copysign(x < 0 ? flipped : a, y);
+  // x < 0 selects flipped by a bit mask: the compiler's select of doubles is a branch.
+  const std::uint64_t left = std::uint64_t{0} - static_cast<std::uint64_t>(x < 0);
+  std::uint64_t ab, fb;
+  std::memcpy(&ab, &a, sizeof ab);
+  std::memcpy(&fb, &flipped, sizeof fb);
+  const std::uint64_t rb = (ab & ~left) | (fb & left);
+  double r;
+  std::memcpy(&r, &rb, sizeof r);
+  return std::copysign(r, y);
 }
 
 }  // namespace dhik::detail
