@@ -416,11 +416,11 @@ class NearestSearch {
   bool pop(Node& out) noexcept {
     if (count_ == 0) return false;
     int best = 0;
-    for (int k = 1; k < count_; ++k) {  // comparisons of random distances: selects, not branches
+    // A branch, not a select: a select makes each step wait for the last one's load (measured slower).
+    for (int k = 1; k < count_; ++k) {
       const Node& a = nodes_[static_cast<std::size_t>(k)];
       const Node& b = nodes_[static_cast<std::size_t>(best)];
-      const bool nearer = (a.bound < b.bound) | ((a.bound == b.bound) & (a.stage > b.stage));
-      best = nearer ? k : best;
+      if (a.bound < b.bound || (a.bound == b.bound && a.stage > b.stage)) best = k;
     }
     out = nodes_[static_cast<std::size_t>(best)];
     nodes_[static_cast<std::size_t>(best)] = nodes_[static_cast<std::size_t>(--count_)];
