@@ -318,9 +318,10 @@ namespace {
 
 /// The squared distances from the start of each joint's copy nearest it within the limits, for
 /// one request: distance(v, mask) sums them over the joints in `mask` of values v (robot order),
-/// +inf when one has no copy within its limits or is not finite. The start's side is set once:
-/// a revolute joint's nearest copy is then one rounding, and joint_copies runs only where that copy
-/// falls outside the limits.
+/// +inf when one has no copy within its limits or is not finite. The start's side is set once
+/// (the limits come from ClosedFormModel): within limits less than a turn wide a value is its one
+/// copy, elsewhere the copy nearest the start is one rounding, and joint_copies runs only where
+/// these fall outside the limits.
 class NearestCopies {
  public:
   NearestCopies(const Robot& robot, const ClosedFormModel& model, const JointVector& start) noexcept
