@@ -219,7 +219,11 @@ class Positioner {
       }
       const double ad0 = ps_.mu[1][1] * p.s0 - ps_.mu[0][1] * p.s1, ad1 = -ps_.mu[1][0] * p.s0 + ps_.mu[0][0] * p.s1;
       const double lhs = ad0 * ad0 + ad1 * ad1, rhs = ps_.det * ps_.det * (p.ya * p.ya + p.yb * p.yb);
-      return {lhs - rhs, lhs + rhs + (pt_.mu_size * p.mag) * (pt_.mu_size * p.mag)};
+      // The magnitude that rounding scales with: lhs's error is 2 |adj(mu) sigma| times adj(mu)
+      // sigma's, which is about mu's size times sigma's terms. (The square of the latter, the bound
+      // before, made an equation whose terms cancel, as with nearly parallel axes 1 and 2, look
+      // identically zero: fuzz/reproducers/analytic_parallel_axes_vanish.bin.)
+      return {lhs - rhs, lhs + rhs + 2 * std::sqrt(lhs) * (pt_.mu_size * p.mag)};
     }
     if (ps_.rev[0]) {
       const Vector3d x = v - ps_.o[0];

@@ -853,6 +853,32 @@ TEST(AnalyticFuzzFindings, AnIllConditionedThreeParallelArmKeepsEveryFamily) {
   expect_recovers(robot, q);
 }
 
+TEST(AnalyticFuzzFindings, NearlyParallelShoulderAxesKeepTheirRoots) {
+  // Axes 1 and 2 0.001 rad from parallel, 32 m apart along them: joint 3's equation is the
+  // difference of two terms that nearly cancel (values about 1e-6), against a magnitude bound of
+  // 4e7 that squared the worst case of its inputs. It was taken for identically zero, joint 3 for
+  // free, and the closed form said it was complete with no solution.
+  Transform base = Transform::Identity(), tool = Transform::Identity();
+  base.matrix() << 0.87319830445628177, -0.48727477738055441, -0.009381493666039617, 0.1, 0.47703040785184297,
+      0.85058048970277178, 0.2212573626383931, 0.136, -0.099833416646828155, -0.19767681165408388, 0.97517032720181596,
+      0.3, 0, 0, 0, 1;
+  tool.matrix() << 0.96664657544860977, -0.25106800976836435, -0.050589056567874234, 0.001, 0, -0.19752551576208857,
+      0.98029774590321328, 0, -0.25611403353482032, -0.9476014589973325, -0.1909373633751433, 0.1, 0, 0, 0, 1;
+  RobotBuilder b;
+  b.base(base).tool(tool);
+  b.add_revolute({2.048, 0.001, 0.006, 0});
+  b.add_revolute({0.044, 0, -31.744, 768});
+  b.add_revolute({-0.4, 1, 3.598, 1});
+  b.add_revolute({0, 1, 1, 1});
+  b.add_revolute({0, 1, 0, 1});
+  b.add_revolute({1, 0.3, -0.4, 0.5});
+  const Robot robot = b.build();
+  ASSERT_EQ(robot.kinematic_class(), KinematicClass::spherical_wrist);
+  Eigen::VectorXd q(6);
+  q << -0.013108, 0.0163, -1.024, 0.1, 0.1, 0;
+  expect_recovers(robot, q);
+}
+
 TEST(Analytic, ACopiedSetKeepsItsCapacity) {
   const Robot robot = io::load_robot("ur5");
   const IkRequest req = request_for(fk(robot, test::deg({10, -50, 60, -30, 40, 20})));
