@@ -107,10 +107,12 @@ PoeChain make_chain(const Robot& robot) {
   return c;
 }
 
-/// The 2 x 2 system's rank from its rows' sizes (each against its own scale) and their angle.
+/// The 2 x 2 system's rank from its rows' sizes (each against its own scale) and their angle; its size
+/// (Frobenius norm) too.
 void choose_rank(const std::array<std::array<double, 2>, 2>& mu, const std::array<double, 2>& scale,
-                 PositionerSetup::Rank& rank, int& dominant, double& kappa, double& det) {
+                 PositionerSetup::Rank& rank, int& dominant, double& kappa, double& det, double& size) {
   const double n0 = norm2(mu[0][0], mu[0][1]), n1 = norm2(mu[1][0], mu[1][1]);
+  size = norm2(n0, n1);
   const double r0 = n0 / scale[0], r1 = n1 / scale[1];
   det = mu[0][0] * mu[1][1] - mu[0][1] * mu[1][0];
   dominant = r0 >= r1 ? 0 : 1;
@@ -212,7 +214,7 @@ bool prepare_positioner(const std::array<PoeJoint, 3>& j, const Eigen::Vector3d&
       ps.mh[i] = m[i].dot(h1);
     }
     ps.o10 = (ps.o[1] - ps.o[0]).squaredNorm();
-    choose_rank(ps.mu, scale, ps.rank, ps.dominant, ps.kappa, ps.det);
+    choose_rank(ps.mu, scale, ps.rank, ps.dominant, ps.kappa, ps.det, ps.mu_size);
     const auto& d = ps.mu[static_cast<std::size_t>(ps.dominant)];
     if (!(norm2(d[0], d[1]) > kRankOne * scale[static_cast<std::size_t>(ps.dominant)])) return false;
   } else if (ps.rev[0]) {
@@ -340,7 +342,7 @@ bool prepare_parallel(const PoeChain& chain, ParallelSetup& s) {
     s.mu[i] = {s.h.dot(perp), s.h.dot(h4.cross(b[i]))};
     s.b0[i] = s.h.dot(h4) * h4.dot(b[i]);
   }
-  choose_rank(s.mu, {length, 1.0}, s.rank, s.dominant, s.kappa, s.det);
+  choose_rank(s.mu, {length, 1.0}, s.rank, s.dominant, s.kappa, s.det, s.mu_size);
   const auto& d = s.mu[static_cast<std::size_t>(s.dominant)];
   if (!(norm2(d[0], d[1]) > kRankOne * (s.dominant == 0 ? length : 1.0))) return false;
   s.delta1 = s.h.dot(s.o4 - js[0].o);

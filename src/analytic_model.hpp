@@ -48,6 +48,7 @@ struct PositionerSetup {
   std::array<std::array<double, 2>, 2> mu{};
   std::array<double, 2> mh{};  ///< the equations' vectors along axis 1
   double det = 0;
+  double mu_size = 0;  ///< |mu| (Frobenius): the equations' rounding scales with it
   enum class Rank : std::uint8_t { two, two_ill, one } rank = Rank::two;
   int dominant = 0;    ///< rank one (or ill): the row with the larger vector
   double kappa = 0.0;  ///< rank one: mu_other = kappa mu_dominant
@@ -104,6 +105,7 @@ struct ParallelSetup {
   std::array<std::array<double, 2>, 2> mu{};
   std::array<double, 2> b0{};
   double det = 0;
+  double mu_size = 0;  ///< |mu| (Frobenius)
   PositionerSetup::Rank rank = PositionerSetup::Rank::two;
   int dominant = 0;
   double kappa = 0;
@@ -219,7 +221,6 @@ struct PositionerTarget {
   double wqa, wqb, wq2;  ///< wt - o0 along u0 and v0, and its squared length
   double k1, k2;         ///< joint 1 revolute: joint 0's invariants' target sides
   double zeta, rho;      ///< joint 1 prismatic, joint 0 revolute: wt's height along h0 and squared distance
-  double mu_size;
 };
 
 /// A spherical-wrist solve of one target in stages, so that a search for the nearest solution can

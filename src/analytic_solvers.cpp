@@ -223,7 +223,7 @@ class Positioner {
       // sigma's, which is about mu's size times sigma's terms. (The square of the latter, the bound
       // before, made an equation whose terms cancel, as with nearly parallel axes 1 and 2, look
       // identically zero: fuzz/reproducers/analytic_parallel_axes_vanish.bin.)
-      return {lhs - rhs, lhs + rhs + 2 * std::sqrt(lhs) * (pt_.mu_size * p.mag)};
+      return {lhs - rhs, lhs + rhs + 2 * std::sqrt(lhs) * (ps_.mu_size * p.mag)};
     }
     if (ps_.rev[0]) {
       const Vector3d x = v - ps_.o[0];
@@ -348,7 +348,6 @@ PositionerTarget positioner_target(const PositionerSetup& ps, const Vector3d& wt
     pt.zeta = h0.dot(wt - o0);
     pt.rho = (wt - o0).squaredNorm();
   }
-  pt.mu_size = norm2(norm2(ps.mu[0][0], ps.mu[0][1]), norm2(ps.mu[1][0], ps.mu[1][1]));
   return pt;
 }
 
@@ -535,7 +534,6 @@ void parallel_stage(const PoeChain& chain, const ParallelSetup& s, const Transfo
   const double mag = std::abs(st.al[0][0]) + std::abs(st.al[0][1]) + std::abs(st.al[0][2]) + std::abs(s.b0[0]) +
                      std::abs(s.delta1) + std::abs(st.al[1][0]) + std::abs(st.al[1][1]) + std::abs(st.al[1][2]) +
                      std::abs(s.b0[1]);
-  const double mu_size = norm2(norm2(s.mu[0][0], s.mu[0][1]), norm2(s.mu[1][0], s.mu[1][1]));
   auto equation = [&](double c0, double s0) -> Sample {
     const double s0v = parallel_sigma(st, s, c0, s0, 0), s1v = parallel_sigma(st, s, c0, s0, 1);
     if (s.rank == Rank::one) {
@@ -544,7 +542,7 @@ void parallel_stage(const PoeChain& chain, const ParallelSetup& s, const Transfo
     }
     const double ad0 = s.mu[1][1] * s0v - s.mu[0][1] * s1v, ad1 = -s.mu[1][0] * s0v + s.mu[0][0] * s1v;
     const double lhs = ad0 * ad0 + ad1 * ad1, rhs = s.det * s.det;
-    return {lhs - rhs, lhs + rhs + (mu_size * mag) * (mu_size * mag)};
+    return {lhs - rhs, lhs + rhs + (s.mu_size * mag) * (s.mu_size * mag)};
   };
   st.r0 = s.rank == Rank::one ? trig1_roots(equation) : trig2_roots(equation);
   st.free0 = 0;
