@@ -243,13 +243,29 @@ void spherical_back(const PoeChain& chain, const SphericalSetup& setup, const Sp
 /// Every position: each root's, in order.
 void spherical_positions(const PoeChain& chain, const SphericalSetup& setup, const SphericalStage& stage,
                          const double* preferred, PositionSolutions& out);
+/// The (at most two) roots of one a cos t + b sin t = c (solve_cos_sin's), kept between stages:
+/// AngleRoots' fields without its zeroing, left uninitialised until take() sets them.
+struct TwoRoots {
+  int count;
+  std::array<double, 2> c, s;
+  std::array<bool, 2> near_double;
+  void take(const AngleRoots& r) noexcept {
+    count = std::min(r.count, 2);
+    for (int i = 0; i < count; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      c[k] = r.c[k];
+      s[k] = r.s[k];
+      near_double[k] = r.near_double[k];
+    }
+  }
+};
+
 /// One position's wrist before its subproblems: joint 4's values (SP4's roots) and their angles.
 /// Left uninitialised until spherical_wrist_start sets it.
 struct WristStart {
   Eigen::Vector3d rd_h5;  ///< R03^T Tr h5
-  int count;
-  std::array<double, 2> c4, s4, t4;
-  std::array<bool, 2> near_double;
+  TwoRoots r4;
+  std::array<double, 2> t4;
   bool flips;  ///< the second solution is the first flipped (SphericalSetup::orthogonal)
 };
 void spherical_wrist_start(const PoeChain& chain, const SphericalSetup& setup, const SphericalStage& stage,
@@ -295,9 +311,7 @@ void parallel_wrists(const PoeChain& chain, const ParallelSetup& s, const Parall
 /// Left uninitialised until set.
 struct PlanarStart {
   double ux, uy, vx, vy, ex, ey;
-  int count;
-  std::array<double, 2> cb, sb;
-  std::array<bool, 2> near_double;
+  TwoRoots rb;
 };
 /// One family's planar arm (joints 1-3) before its last steps: joint 2's values and their angles.
 struct ElbowStart {

@@ -287,7 +287,8 @@ Rigid chain_motion(const PoeChain& chain, const Transform& target) {
 
 /// The planar 2R problem: angles (phi_a, phi_b) about the common direction that take the point c
 /// (rotating first about b, then about a) to target; 2D coordinates. The start finds phi_b (the
-/// elbow); the finish calls emit(ca, sa, cb, sb, free_a, singular, elbow) for each.
+/// elbow); the finish calls emit(root, ca, sa, cb, sb, free_a, singular, elbow) for each, root the
+/// index of phi_b's root in the start.
 void planar_2r_start(const std::array<double, 2>& a, const std::array<double, 2>& b, const std::array<double, 2>& c,
                      const std::array<double, 2>& target, PlanarStart& out) {
   out.ux = c[0] - b[0];  // second link
@@ -301,29 +302,23 @@ void planar_2r_start(const std::array<double, 2>& a, const std::array<double, 2>
   // v . R(phi_b) u = k: cos (v . u) + sin (v . J u) = k, J u = (-uy, ux)
   AngleRoots rb;
   solve_cos_sin(vx * ux + vy * uy, -vx * uy + vy * ux, k, kBackTolerance, rb);
-  out.count = std::min(rb.count, 2);  // two roots at most
-  for (int i = 0; i < out.count; ++i) {
-    const auto n = static_cast<std::size_t>(i);
-    out.cb[n] = rb.c[n];
-    out.sb[n] = rb.s[n];
-    out.near_double[n] = rb.near_double[n];
-  }
+  out.rb.take(rb);
 }
 
 template <class Emit>
 void planar_2r_finish(const PlanarStart& p, Emit&& emit) {
   const double ux = p.ux, uy = p.uy, vx = p.vx, vy = p.vy, ex = p.ex, ey = p.ey;
-  for (int i = 0; i < p.count; ++i) {
+  for (int i = 0; i < p.rb.count; ++i) {
     const auto n = static_cast<std::size_t>(i);
-    const double cb = p.cb[n], sb = p.sb[n];
+    const double cb = p.rb.c[n], sb = p.rb.s[n];
     const double dx = vx + cb * ux - sb * uy, dy = vy + sb * ux + cb * uy;  // a -> the placed point
     const double ca = dx * ex + dy * ey, sa = dx * ey - dy * ex;
     const double norm = norm2(ca, sa);
     const double elbow = vx * (sb * ux + cb * uy) - vy * (cb * ux - sb * uy);
     if (!(norm > kFreeTolerance * (dx * dx + dy * dy + ex * ex + ey * ey)))
-      emit(1.0, 0.0, cb, sb, true, true, elbow);
+      emit(i, 1.0, 0.0, cb, sb, true, true, elbow);
     else
-      emit(ca / norm, sa / norm, cb, sb, false, p.near_double[n], elbow);
+      emit(i, ca / norm, sa / norm, cb, sb, false, p.rb.near_double[n], elbow);
   }
 }
 
@@ -397,18 +392,12 @@ void spherical_wrist_start(const PoeChain& chain, const SphericalSetup& setup, c
   // q4 from h3 . R(h4, q4) h5 = h3 . Rd h5 (subproblem 4).
   AngleRoots r4;
   solve_cos_sin(setup.sp4_a, setup.sp4_b, setup.h3.dot(rd_h5) - setup.sp4_c, kBackTolerance, r4);
-  out.count = std::min(r4.count, 2);  // a subproblem 4: two roots at most
+  out.r4.take(r4);
   // A generic orthogonal wrist's second solution is its first flipped (SphericalSetup::orthogonal).
   out.flips = setup.orthogonal && r4.count == 2 && !r4.near_double[0] && !r4.near_double[1];
-  for (int i = 0; i < out.count; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    out.c4[k] = r4.c[k];
-    out.s4[k] = r4.s[k];
-    out.near_double[k] = r4.near_double[k];
-  }
-  if (out.count > 0) out.t4[0] = angle_of(out.c4[0], out.s4[0]);
-  if (out.count > 1)
-    out.t4[1] = out.flips ? wrap_half_turns(-out.t4[0] - setup.two_beta) : angle_of(out.c4[1], out.s4[1]);
+  const TwoRoots& w = out.r4;
+  if (w.count > 0) out.t4[0] = angle_of(w.c[0], w.s[0]);
+  if (w.count > 1) out.t4[1] = out.flips ? wrap_half_turns(-out.t4[0] - setup.two_beta) : angle_of(w.c[1], w.s[1]);
 }
 
 void spherical_wrist_finish(const PoeChain& chain, const SphericalSetup& setup, const SphericalStage& stage,
@@ -437,11 +426,11 @@ void spherical_wrist_finish(const PoeChain& chain, const SphericalSetup& setup, 
   }
   bool flip_next = false;
   std::array<JointValue, 3> w;  // joints 3, 4, 5
-  for (int i = 0; i < start.count; ++i) {
+  for (int i = 0; i < start.r4.count; ++i) {
     const auto k = static_cast<std::size_t>(i);
     std::uint32_t free = pos.free, preset = pos.free;
-    bool singular = pos.singular || start.near_double[k];
-    const double c4 = start.c4[k], s4 = start.s4[k];
+    bool singular = pos.singular || start.r4.near_double[k];
+    const double c4 = start.r4.c[k], s4 = start.r4.s[k];
     if (flip_next) {  // w holds the first solution, a generic one
       w[0] = flip_half_turn(w[0]);
       w[1] = {c4, s4, start.t4[k]};
@@ -624,9 +613,10 @@ void parallel_elbow(const PoeChain& chain, const ParallelSetup& s, const Paralle
   // G o3 = e0^-1 (T M^-1) e5^-1 e4^-1 o3, the planar arm's target, through the motions one by one.
   const Vector3d p3 = unmove(js[0], v0, stage.tm(unmove(js[5], v5, unmove(js[4], v4, js[3].o))));
   planar_2r_start(s.a2, s.b2, s.c2, {s.ea.dot(p3), s.eb.dot(p3)}, out.planar);
-  for (int i = 0; i < out.planar.count; ++i) {
+  const TwoRoots& rb = out.planar.rb;
+  for (int i = 0; i < rb.count; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    out.t2[k] = angle_of(out.planar.cb[k], s.sign[1] * out.planar.sb[k]);
+    out.t2[k] = angle_of(rb.c[k], s.sign[1] * rb.s[k]);
   }
 }
 
@@ -643,28 +633,27 @@ void parallel_finish(const PoeChain& chain, const ParallelSetup& s, const Parall
   const Vector3d gea = g_turn(s.ea), geb = g_turn(s.eb);
   double ct = 1, st = 0;  // twist_about's formula: the twist of G about h = ea x eb
   unit_pair(s.ea.dot(gea) + s.eb.dot(geb), s.eb.dot(gea) - s.ea.dot(geb), ct, st);
-  int root = 0;  // the elbow's root of this call of emit
-  planar_2r_finish(
-      elbow_start.planar, [&](double ca, double sa, double cb, double sb, bool free_a, bool sing, double elbow) {
-        std::uint32_t fr = pw.free;
-        if (free_a) {
-          const double pa = s.sign[0] * preferred[1];
-          sincos(pa, sa, ca);
-          fr |= 2u;
-        }
-        // phi3 = theta - phi1 - phi2
-        const double c12 = ca * cb - sa * sb, s12 = sa * cb + ca * sb;
-        const double c3 = ct * c12 + st * s12, s3 = st * c12 - ct * s12;
-        std::array<JointValue, 6> x = {v0,
-                                       JointValue{ca, s.sign[0] * sa, 0},
-                                       JointValue{cb, s.sign[1] * sb, elbow_start.t2[static_cast<std::size_t>(root++)]},
-                                       JointValue{c3, s.sign[2] * s3, 0},
-                                       v4,
-                                       v5};
-        set_angle(x[1]);  // the elbow's angle comes with its start
-        set_angle(x[3]);
-        store(chain, x.data(), fr, fr, pw.singular || sing || free_a, {pw.shoulder, label(elbow), pw.wrist}, out);
-      });
+  planar_2r_finish(elbow_start.planar, [&](int root, double ca, double sa, double cb, double sb, bool free_a, bool sing,
+                                           double elbow) {
+    std::uint32_t fr = pw.free;
+    if (free_a) {
+      const double pa = s.sign[0] * preferred[1];
+      sincos(pa, sa, ca);
+      fr |= 2u;
+    }
+    // phi3 = theta - phi1 - phi2
+    const double c12 = ca * cb - sa * sb, s12 = sa * cb + ca * sb;
+    const double c3 = ct * c12 + st * s12, s3 = st * c12 - ct * s12;
+    std::array<JointValue, 6> x = {v0,
+                                   JointValue{ca, s.sign[0] * sa, 0},
+                                   JointValue{cb, s.sign[1] * sb, elbow_start.t2[static_cast<std::size_t>(root)]},
+                                   JointValue{c3, s.sign[2] * s3, 0},
+                                   v4,
+                                   v5};
+    set_angle(x[1]);  // the elbow's angle comes with its start
+    set_angle(x[3]);
+    store(chain, x.data(), fr, fr, pw.singular || sing || free_a, {pw.shoulder, label(elbow), pw.wrist}, out);
+  });
 }
 
 void solve_parallel(const PoeChain& chain, const ParallelSetup& s, const Transform& target, const double* preferred,
@@ -703,7 +692,7 @@ void solve_planar(const PoeChain& chain, const PlanarSetup& s, const Transform& 
   const auto ra = static_cast<std::size_t>(s.rev[0]), rb = static_cast<std::size_t>(s.rev[1]);
   PlanarStart arm;
   planar_2r_start(s.a2, s.b2, {s.ea.dot(s.point), s.eb.dot(s.point)}, {s.ea.dot(placed), s.eb.dot(placed)}, arm);
-  planar_2r_finish(arm, [&](double ca, double sa, double cb, double sb, bool free_a, bool sing, double elbow) {
+  planar_2r_finish(arm, [&](int, double ca, double sa, double cb, double sb, bool free_a, bool sing, double elbow) {
     std::array<JointValue, kMaxClosedFormJoints> x = v;
     std::uint32_t free = 0;
     if (free_a) {

@@ -508,7 +508,7 @@ bool staged_nearest(const Robot& robot, const ClosedFormModel& model, const IkRe
           } else if (node.stage == 1) {
             WristStart& w = wrists[k];
             spherical_wrist_start(chain, setup, stage, positions.items[k], w);
-            push_started(node, 4, w.t4, w.count);
+            push_started(node, 4, w.t4, w.r4.count);
           } else {
             const int first = g.cands.count;
             spherical_wrist_finish(chain, setup, stage, positions.items[k], wrists[k], preferred.data(), g.cands);
@@ -539,7 +539,7 @@ bool staged_nearest(const Robot& robot, const ClosedFormModel& model, const IkRe
         if (node.stage == 1) {
           ElbowStart& e = elbows[k];
           parallel_elbow(chain, setup, stage, families.items[k], e);
-          push_started(node, 2, e.t2, e.planar.count);
+          push_started(node, 2, e.t2, e.planar.rb.count);
         } else {
           const int first = g.cands.count;
           parallel_finish(chain, setup, stage, families.items[k], elbows[k], preferred.data(), g.cands);
