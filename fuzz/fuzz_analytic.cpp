@@ -7,7 +7,7 @@
 //             bit4 move one defining parameter 1e-9 off the class, bit5 a start follows,
 //             bit6 also the numerical method, bit7 no 2-pi copies
 //   u8 shape: spherical: bits 0-2 joints 1-3 prismatic, bit3 wrist twists of +-pi/2 (signs: bits
-//             4-5); three parallel: bits 0-1 twists of pi, bit2
+//             4-5), bit6 axes 2 and 3 parallel (twist 0, or pi with bit7); three parallel: bits 0-1 twists of pi, bit2
 //             axes 5 and 6 meet; planar/SCARA: bit0 three revolute joints, bits 1-2 where the
 //             prismatic joint goes, bits 3-6 twists of pi; 7-DoF: bits 0-1 the held joint
 //   [base: 6 num] [tool: 6 num]
@@ -131,6 +131,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       rows[r].dh.alpha = (shape & 16) ? -kPi / 2 : kPi / 2;
       rows[r + 1].dh.alpha = (shape & 32) ? -kPi / 2 : kPi / 2;
     }
+    if (shape & 64) rows[modified ? 2 : 1].dh.alpha = (shape & 128) ? kPi : 0.0;  // an industrial arm's shoulder
     defining = &rows[4].dh.d;
     // Moving d5 off takes the wrist axes apart only where their twists are generic.
     generic = std::abs(std::sin(rows[r].dh.alpha)) > 0.1 && std::abs(std::sin(rows[r + 1].dh.alpha)) > 0.1;

@@ -174,6 +174,29 @@ bool positioner_has_full_rank(const std::array<PoeJoint, 3>& j, const Eigen::Vec
   return false;
 }
 
+/// PositionerSetup::shoulder_first: three revolute joints, axes 1 and 2 parallel (as the UR class
+/// tests them), links of some length, and a rank-two system (rank one needs no quartic).
+void prepare_shoulder_first(const std::array<PoeJoint, 3>& j, PositionerSetup& ps) {
+  if (!ps.rev[0] || !ps.rev[1] || !ps.rev[2] || ps.rank == PositionerSetup::Rank::one) return;
+  if (relate(line(j[1]), line(j[2])).relation != AxisRelation::parallel) return;
+  const Eigen::Vector3d &h0 = ps.h[0], &h1 = ps.h[1], &o0 = ps.o[0];
+  if (!(h0.cross(h1).norm() > kAxisAngleTolerance)) return;
+  auto plane = [&](const Eigen::Vector3d& p) { return std::array<double, 2>{ps.ea.dot(p), ps.eb.dot(p)}; };
+  ps.arm_a = plane(ps.o[1]);
+  ps.arm_b = plane(ps.o[2]);
+  ps.arm_c = plane(ps.w0);
+  if (!(norm2(ps.arm_b[0] - ps.arm_a[0], ps.arm_b[1] - ps.arm_a[1]) > kAxisLengthTolerance) ||
+      !(norm2(ps.arm_c[0] - ps.arm_b[0], ps.arm_c[1] - ps.arm_b[1]) > kAxisLengthTolerance))
+    return;
+  ps.hh01 = h0.dot(h1);
+  ps.p01 = h1 - ps.hh01 * h0;
+  ps.q01 = h0.cross(h1);
+  ps.g01 = h1.dot(ps.w0 - o0);
+  ps.sign2 = ps.h[2].dot(h1) > 0 ? 1.0 : -1.0;
+  ps.shoulder_first = true;
+  ps.root_joint = 0;
+}
+
 bool prepare_positioner(const std::array<PoeJoint, 3>& j, const Eigen::Vector3d& w0, PositionerSetup& ps) {
   for (std::size_t k = 0; k < 3; ++k) {
     ps.rev[k] = j[k].revolute;
@@ -236,6 +259,7 @@ bool prepare_positioner(const std::array<PoeJoint, 3>& j, const Eigen::Vector3d&
     ps.t_half = std::max({0.5 * (hi - lo), 0.1 * length, 1e-3});
   }
   ps.elbow_base = relate(line(j[1]), line(j[2])).on_a;
+  prepare_shoulder_first(j, ps);
   return true;
 }
 

@@ -62,6 +62,17 @@ struct PositionerSetup {
   double t_centre = 0.0, t_half = 1.0;  ///< joint 2 prismatic: its range, for sampling
   /// Where the elbow label's triangle starts: axis 1's point nearest axis 2.
   Eigen::Vector3d elbow_base = Eigen::Vector3d::Zero();
+  // Axes 1 and 2 parallel where joint 2's equation would be a quartic (rank two: an offset
+  // shoulder, as in KUKA's and ABB's arms). Joints 1 and 2 leave the point's component along h1
+  // alone, so joint 0 comes first, from one cos-sin equation: A cos t0 + B sin t0 = C with
+  // A = p01 . v, B = q01 . v and C = g01 - hh01 (h0 . v), for v = wt - o0. Then joints 1 and 2 are
+  // a planar 2R arm in (ea, eb). root_joint is the joint the roots fix: 0 here, else 2.
+  bool shoulder_first = false;
+  int root_joint = 2;
+  Eigen::Vector3d p01 = Eigen::Vector3d::Zero(), q01 = Eigen::Vector3d::Zero();  ///< h1 - hh01 h0, h0 x h1
+  double hh01 = 0, g01 = 0;                                                      ///< h0 . h1, h1 . (w0 - o0)
+  std::array<double, 2> arm_a{}, arm_b{}, arm_c{};  ///< axes 1's and 2's points and w0 in (ea, eb)
+  double sign2 = 1;                                 ///< h2 . h1's sign
 };
 
 /// R(h, t) v = k + cos t c + sin t s for a fixed axis h and vector v, each part in 2-D coordinates

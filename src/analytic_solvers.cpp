@@ -42,6 +42,43 @@ std::int8_t label(double v) { return static_cast<std::int8_t>(sign_of(v)); }
 /// The angle of a revolute joint's value, once.
 void set_angle(JointValue& v) { v.t = angle_of(v.c, v.s); }
 
+/// The planar 2R problem: angles (phi_a, phi_b) about the common direction that take the point c
+/// (rotating first about b, then about a) to target; 2D coordinates. The start finds phi_b (the
+/// elbow); the finish calls emit(root, ca, sa, cb, sb, free_a, singular, elbow) for each, root the
+/// index of phi_b's root in the start.
+void planar_2r_start(const std::array<double, 2>& a, const std::array<double, 2>& b, const std::array<double, 2>& c,
+                     const std::array<double, 2>& target, PlanarStart& out) {
+  out.ux = c[0] - b[0];  // second link
+  out.uy = c[1] - b[1];
+  out.vx = b[0] - a[0];  // first link
+  out.vy = b[1] - a[1];
+  out.ex = target[0] - a[0];
+  out.ey = target[1] - a[1];
+  const double ux = out.ux, uy = out.uy, vx = out.vx, vy = out.vy;
+  const double k = 0.5 * (out.ex * out.ex + out.ey * out.ey - (vx * vx + vy * vy) - (ux * ux + uy * uy));
+  // v . R(phi_b) u = k: cos (v . u) + sin (v . J u) = k, J u = (-uy, ux)
+  AngleRoots rb;
+  solve_cos_sin(vx * ux + vy * uy, -vx * uy + vy * ux, k, kBackTolerance, rb);
+  out.rb.take(rb);
+}
+
+template <class Emit>
+void planar_2r_finish(const PlanarStart& p, Emit&& emit) {
+  const double ux = p.ux, uy = p.uy, vx = p.vx, vy = p.vy, ex = p.ex, ey = p.ey;
+  for (int i = 0; i < p.rb.count; ++i) {
+    const auto n = static_cast<std::size_t>(i);
+    const double cb = p.rb.c[n], sb = p.rb.s[n];
+    const double dx = vx + cb * ux - sb * uy, dy = vy + sb * ux + cb * uy;  // a -> the placed point
+    const double ca = dx * ex + dy * ey, sa = dx * ey - dy * ex;
+    const double norm = norm2(ca, sa);
+    const double elbow = vx * (sb * ux + cb * uy) - vy * (cb * ux - sb * uy);
+    if (!(norm > kFreeTolerance * (dx * dx + dy * dy + ex * ex + ey * ey)))
+      emit(i, 1.0, 0.0, cb, sb, true, true, elbow);
+    else
+      emit(i, ca / norm, sa / norm, cb, sb, false, p.rb.near_double[n], elbow);
+  }
+}
+
 /// Every (t0, t1, t2) that takes ps.w0 to wt, in two steps: joint 2's roots, then joints 1 and 0
 /// for one root (back), so that a search for the nearest solution back-substitutes the nearest
 /// roots only. The target's side (PositionerTarget) is worked out once per target.
@@ -55,6 +92,10 @@ class Positioner {
   void roots(PositionRoots& out) const {
     out.count = 0;
     PositionSolution root;
+    if (ps_.shoulder_first) {
+      shoulder_roots(root, out);
+      return;
+    }
     auto add = [&](bool singular) {
       root.singular = singular;
       if (ps_.rev[2]) set_angle(root.j[2]);
@@ -95,6 +136,10 @@ class Positioner {
   /// Joints 1 and 0 once joint 2 is at root's value: emit(PositionSolution) for each.
   template <class Emit>
   void back(const PositionSolution& root, Emit&& emit) const {
+    if (ps_.shoulder_first) {
+      shoulder_back(root, emit);
+      return;
+    }
     const Vector3d v = ps_.rev[2] ? Vector3d(ps_.centre + root.j[2].c * ps_.a + root.j[2].s * ps_.b)
                                   : Vector3d(ps_.w0 + root.j[2].t * ps_.h[2]);
     const Vector3d &h0 = ps_.h[0], &h1 = ps_.h[1], &o0 = ps_.o[0], &o1 = ps_.o[1];
@@ -172,6 +217,58 @@ class Positioner {
 
  private:
   using Rank = PositionerSetup::Rank;
+
+  /// Joint 0's roots where axes 1 and 2 are parallel (PositionerSetup::shoulder_first).
+  void shoulder_roots(PositionSolution& root, PositionRoots& out) const {
+    const Vector3d v = pt_.wt - ps_.o[0];
+    const double a = ps_.p01.dot(v), b = ps_.q01.dot(v), c = ps_.g01 - ps_.hh01 * ps_.h[0].dot(v);
+    auto add = [&](bool singular) {
+      root.singular = singular;
+      set_angle(root.j[0]);
+      out.items[static_cast<std::size_t>(out.count++)] = root;
+    };
+    if (!(a * a + b * b > kFreeTolerance * kFreeTolerance * v.squaredNorm())) {
+      // The point on axis 0 (h1's component no longer depends on joint 0): joint 0 is free. Where
+      // the target cannot be reached so, the candidates fail their verification.
+      root.j[0] = from_angle(preferred_[0]);
+      root.free = 1u;
+      add(true);
+      return;
+    }
+    AngleRoots r;
+    solve_cos_sin(a, b, c, kBackTolerance, r);
+    for (int i = 0; i < r.count; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      root.j[0].c = r.c[k];
+      root.j[0].s = r.s[k];
+      add(r.near_double[k]);
+    }
+  }
+
+  /// Joints 1 and 2 once joint 0 is at root's value: a planar 2R arm placing the point at wt
+  /// turned back by joint 0.
+  template <class Emit>
+  void shoulder_back(const PositionSolution& root, Emit& emit) const {
+    const JointValue& v0 = root.j[0];
+    const Vector3d w = ps_.o[0] + rotate(ps_.h[0], v0.c, -v0.s, Vector3d(pt_.wt - ps_.o[0]));
+    PlanarStart arm;
+    planar_2r_start(ps_.arm_a, ps_.arm_b, ps_.arm_c, {ps_.ea.dot(w), ps_.eb.dot(w)}, arm);
+    planar_2r_finish(arm, [&](int, double ca, double sa, double cb, double sb, bool free_a, bool singular, double) {
+      PositionSolution out = root;
+      if (free_a) {  // the point on axis 1
+        out.j[1] = from_angle(preferred_[1]);
+        out.free |= 2u;
+      } else {
+        out.j[1].c = ca;
+        out.j[1].s = sa;
+      }
+      out.j[2].c = cb;
+      out.j[2].s = ps_.sign2 * sb;
+      out.singular = out.singular || singular;
+      emit(out);
+    });
+  }
+
   struct Parts {
     double s0, s1, ya, yb, yh, mag;
   };
@@ -285,43 +382,6 @@ Rigid chain_motion(const PoeChain& chain, const Transform& target) {
   return rigid(target) * rigid(chain.home).inverse();
 }
 
-/// The planar 2R problem: angles (phi_a, phi_b) about the common direction that take the point c
-/// (rotating first about b, then about a) to target; 2D coordinates. The start finds phi_b (the
-/// elbow); the finish calls emit(root, ca, sa, cb, sb, free_a, singular, elbow) for each, root the
-/// index of phi_b's root in the start.
-void planar_2r_start(const std::array<double, 2>& a, const std::array<double, 2>& b, const std::array<double, 2>& c,
-                     const std::array<double, 2>& target, PlanarStart& out) {
-  out.ux = c[0] - b[0];  // second link
-  out.uy = c[1] - b[1];
-  out.vx = b[0] - a[0];  // first link
-  out.vy = b[1] - a[1];
-  out.ex = target[0] - a[0];
-  out.ey = target[1] - a[1];
-  const double ux = out.ux, uy = out.uy, vx = out.vx, vy = out.vy;
-  const double k = 0.5 * (out.ex * out.ex + out.ey * out.ey - (vx * vx + vy * vy) - (ux * ux + uy * uy));
-  // v . R(phi_b) u = k: cos (v . u) + sin (v . J u) = k, J u = (-uy, ux)
-  AngleRoots rb;
-  solve_cos_sin(vx * ux + vy * uy, -vx * uy + vy * ux, k, kBackTolerance, rb);
-  out.rb.take(rb);
-}
-
-template <class Emit>
-void planar_2r_finish(const PlanarStart& p, Emit&& emit) {
-  const double ux = p.ux, uy = p.uy, vx = p.vx, vy = p.vy, ex = p.ex, ey = p.ey;
-  for (int i = 0; i < p.rb.count; ++i) {
-    const auto n = static_cast<std::size_t>(i);
-    const double cb = p.rb.c[n], sb = p.rb.s[n];
-    const double dx = vx + cb * ux - sb * uy, dy = vy + sb * ux + cb * uy;  // a -> the placed point
-    const double ca = dx * ex + dy * ey, sa = dx * ey - dy * ex;
-    const double norm = norm2(ca, sa);
-    const double elbow = vx * (sb * ux + cb * uy) - vy * (cb * ux - sb * uy);
-    if (!(norm > kFreeTolerance * (dx * dx + dy * dy + ex * ex + ey * ey)))
-      emit(i, 1.0, 0.0, cb, sb, true, true, elbow);
-    else
-      emit(i, ca / norm, sa / norm, cb, sb, false, p.rb.near_double[n], elbow);
-  }
-}
-
 PositionerTarget positioner_target(const PositionerSetup& ps, const Vector3d& wt) {
   PositionerTarget pt;
   const Vector3d &h0 = ps.h[0], &o0 = ps.o[0], &o1 = ps.o[1];
@@ -369,8 +429,8 @@ void spherical_back(const PoeChain& chain, const SphericalSetup& setup, const Sp
     if (out.count == PositionSolutions::kCapacity) return;
     PositionSolution& p = out.items[static_cast<std::size_t>(out.count++)];
     p = pos;
-    for (std::size_t k = 0; k < 2; ++k)  // joint 2's angle comes with its root
-      if (chain.joints[k].revolute) set_angle(p.j[k]);
+    for (std::size_t k = 0; k < 3; ++k)  // the root's joint's angle comes with it
+      if (chain.joints[k].revolute && static_cast<int>(k) != setup.pos.root_joint) set_angle(p.j[k]);
   });
 }
 

@@ -481,14 +481,16 @@ bool staged_nearest(const Robot& robot, const ClosedFormModel& model, const IkRe
     search.push(node.bound + nearest, 2, node.index);
   };
   if (model.kind == KinematicClass::spherical_wrist) {
-    // Stages: joint 2's roots (0), positions (1: joints 0 and 1), wrist starts (2: joint 4), candidates.
+    // Stages: the roots (0: joint 2, or joint 0 where PositionerSetup::shoulder_first), positions
+    // (1: the other two of joints 0-2), wrist starts (2: joint 4), candidates.
     const SphericalSetup& setup = model.spherical;
+    const int rj = setup.pos.root_joint, other1 = rj == 0 ? 1 : 0, other2 = rj == 0 ? 2 : 1;
     SphericalStage stage;
     spherical_stage(chain, setup, request.target, stage);
     PositionRoots roots;
     spherical_roots(setup, stage, preferred.data(), roots);
     for (int r = 0; r < roots.count; ++r)
-      search.push(near.term(2, roots.items[static_cast<std::size_t>(r)].j[2].t), 0, r);
+      search.push(near.term(rj, roots.items[static_cast<std::size_t>(r)].j[static_cast<std::size_t>(rj)].t), 0, r);
     PositionSolutions positions;
     std::array<double, PositionSolutions::kCapacity> position_bound;  // [0, positions.count) set
     std::array<WristStart, PositionSolutions::kCapacity> wrists;      // set at stage 1
@@ -501,7 +503,8 @@ bool staged_nearest(const Robot& robot, const ClosedFormModel& model, const IkRe
             spherical_back(chain, setup, stage, roots.items[k], preferred.data(), positions);
             for (int p = first; p < positions.count; ++p) {
               const auto& j = positions.items[static_cast<std::size_t>(p)].j;
-              const double b = node.bound + near.term(0, j[0].t) + near.term(1, j[1].t);
+              const double b = node.bound + near.term(other1, j[static_cast<std::size_t>(other1)].t) +
+                               near.term(other2, j[static_cast<std::size_t>(other2)].t);
               position_bound[static_cast<std::size_t>(p)] = b;
               search.push(b, 1, p);
             }

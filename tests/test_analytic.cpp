@@ -8,6 +8,7 @@
 #include <sstream>
 #include <tuple>
 
+#include "analytic_model.hpp"  // the class's setup, to check which solve runs
 #include "test_support.hpp"
 
 using namespace dhik;
@@ -153,6 +154,10 @@ Robot random_spherical(Rng& rng) {
   // the closed form's flipped second wrist solution.
   if (rng.uniform() < 0.5)
     for (std::size_t i = link; i < link + 2; ++i) r[i].alpha = (rng.uniform() < 0.5 ? -0.5 : 0.5) * M_PI;
+  // A third of the all-revolute ones with axes 2 and 3 parallel (the row linking them: a twist of
+  // 0 or pi), as in most industrial arms: with an offset shoulder the closed form solves joint 1 first.
+  if (rng.uniform() < 1.0 / 3 && !r[0].prismatic && !r[1].prismatic && !r[2].prismatic)
+    r[conv == DhConvention::standard ? 1 : 2].alpha = rng.uniform() < 0.5 ? 0.0 : M_PI;
   return build(r, conv, rng, rng.uniform() < 0.5);
 }
 
@@ -335,6 +340,46 @@ int matching_on(const Robot& robot, const IkSolutions& sols, const Eigen::Vector
   return n;
 }
 
+/// A q2 that puts the wrist centre on axis 1 at q1 = 0 (x = 0 there: axis 1 is the base's z axis),
+/// with the elbow at q3: the first sign change of a coarse scan, then bisection.
+double wrist_on_axis1(const Robot& robot, double q3) {
+  auto x_of = [&](double q2) { return wrist_centre(robot, (Eigen::VectorXd(6) << 0, q2, q3, 0, 0, 0).finished()).x(); };
+  double lo = -M_PI, hi = -M_PI;
+  for (int i = 1; i <= 360 && x_of(lo) * x_of(hi) >= 0; ++i) {
+    lo = hi;
+    hi = -M_PI + i * kTwoPi / 360;
+  }
+  EXPECT_LT(x_of(lo) * x_of(hi), 0);
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (x_of(lo) * x_of(mid) <= 0 ? hi : lo) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+/// The q3 that stretches the elbow at q2: the wrist centre farthest from axis 2's foot on joint
+/// 1's frame (frame 1's origin), which joint 2 does not move; a coarse scan, then golden section.
+double stretching_q3(const Robot& robot, double q2) {
+  Workspace ws(robot);
+  fk_frames(robot, Eigen::VectorXd::Zero(6), ws);
+  const Eigen::Vector3d shoulder = ws.frames()[1].translation();
+  auto reach = [&](double q3) {
+    return (wrist_centre(robot, (Eigen::VectorXd(6) << 0, q2, q3, 0, 0, 0).finished()) - shoulder).norm();
+  };
+  double best = -M_PI;
+  for (int i = 0; i <= 720; ++i) {
+    const double t = -M_PI + i * kTwoPi / 720;
+    if (reach(t) > reach(best)) best = t;
+  }
+  double a = best - 0.02, b = best + 0.02;
+  const double g = (std::sqrt(5.0) - 1) / 2;
+  for (int i = 0; i < 200; ++i) {
+    const double c = b - g * (b - a), d = a + g * (b - a);
+    (reach(c) > reach(d) ? b : a) = reach(c) > reach(d) ? d : c;
+  }
+  return 0.5 * (a + b);
+}
+
 }  // namespace
 
 TEST(AnalyticSingular, WristWithAxes4And6InLine) {
@@ -363,25 +408,13 @@ TEST(AnalyticSingular, WristWithAxes4And6InLine) {
   EXPECT_TRUE(family);
 }
 
-TEST(AnalyticSingular, WristCentreOnAxis1) {
-  const Robot robot = plain_puma();
-  ASSERT_EQ(robot.kinematic_class(), KinematicClass::spherical_wrist);
-  // With the elbow bent, find q2 that puts the wrist centre on axis 1 (x = 0 at q1 = 0): bisection.
-  const double q3 = 0.9;
-  auto x_of = [&](double q2) {
-    return wrist_centre(robot, test::deg({0, 0, 0, 0, 0, 0}) +
-                                   Eigen::VectorXd((Eigen::VectorXd(6) << 0, q2, q3, 0, 0, 0).finished()))
-        .x();
-  };
-  double lo = -M_PI, hi = 0;
-  ASSERT_LT(x_of(lo) * x_of(hi), 0);
-  for (int i = 0; i < 200; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (x_of(lo) * x_of(mid) <= 0 ? hi : lo) = mid;
-  }
+/// The wrist centre on axis 1 (q2 from wrist_on_axis1, the elbow at q3): every solution has joint
+/// 1 free, taken from the start, and the generating arm is among them (q2 and q3 as generated, up
+/// to the rotation about axis 1).
+void expect_free_joint1_at_wrist_on_axis1(const Robot& robot, double q3) {
   Eigen::VectorXd q(6);
-  q << 0.7, 0.5 * (lo + hi), q3, 0.3, 0.8, -0.4;
-  ASSERT_LT(wrist_centre(robot, q).head<2>().norm(), 1e-15);
+  q << 0.7, wrist_on_axis1(robot, q3), q3, 0.3, 0.8, -0.4;
+  ASSERT_LT(wrist_centre(robot, q).head<2>().norm(), 1e-14);
   IkRequest req = request_for(fk(robot, q));
   req.start = Eigen::VectorXd::Constant(6, 0.25);
   const IkSolutions sols = solve_all(robot, req);
@@ -390,34 +423,22 @@ TEST(AnalyticSingular, WristCentreOnAxis1) {
   expect_all_verified(robot, req, sols);
   for (const IkSolution& s : sols) {
     EXPECT_TRUE(s.free_joints & 1u) << s.q.transpose();
+    EXPECT_TRUE(s.singular);
     EXPECT_NEAR(std::remainder(s.q[0] - 0.25, kTwoPi), 0.0, 1e-9);  // q1 from the start
   }
-  // The generating elbow is among them (q2, q3 as generated, up to the rotation about axis 1).
   EXPECT_GE(matching_on(robot, sols, q, {1, 2}, 1e-9), 1);
+}
+
+TEST(AnalyticSingular, WristCentreOnAxis1) {
+  const Robot robot = plain_puma();
+  ASSERT_EQ(robot.kinematic_class(), KinematicClass::spherical_wrist);
+  expect_free_joint1_at_wrist_on_axis1(robot, 0.9);
 }
 
 TEST(AnalyticSingular, StretchedElbow) {
   const Robot robot = plain_puma();
-  // The q3 that stretches the arm: |wrist centre| is largest (golden section).
-  auto reach = [&](double q3) {
-    return wrist_centre(robot, (Eigen::VectorXd(6) << 0, 0.3, q3, 0, 0, 0).finished()).norm();
-  };
-  double a = -M_PI, b = M_PI;
-  // Coarse scan first: the distance has one maximum per turn.
-  double best = a;
-  for (int i = 0; i <= 720; ++i) {
-    const double t = -M_PI + i * kTwoPi / 720;
-    if (reach(t) > reach(best)) best = t;
-  }
-  a = best - 0.02;
-  b = best + 0.02;
-  const double g = (std::sqrt(5.0) - 1) / 2;
-  for (int i = 0; i < 200; ++i) {
-    const double c = b - g * (b - a), d = a + g * (b - a);
-    (reach(c) > reach(d) ? b : a) = reach(c) > reach(d) ? d : c;
-  }
   Eigen::VectorXd q(6);
-  q << 0.4, 0.3, 0.5 * (a + b), -0.6, 1.1, 0.2;
+  q << 0.4, 0.3, stretching_q3(robot, 0.3), -0.6, 1.1, 0.2;
   IkRequest req = request_for(fk(robot, q));
   const IkSolutions sols = solve_all(robot, req);
   ASSERT_EQ(sols.method, SolveMethod::closed_form);
@@ -426,6 +447,39 @@ TEST(AnalyticSingular, StretchedElbow) {
   EXPECT_EQ(sols.distinct, 4);
   for (const IkSolution& s : sols) EXPECT_TRUE(s.singular) << s.q.transpose();
   EXPECT_TRUE(contains(robot, sols, q, 1e-7));  // a fold: the angle is known to sqrt(eps)
+}
+
+// An offset shoulder (kuka: axes 1 and 2 a1 = 0.75 m apart, axes 2 and 3 parallel), which solves
+// joint 1 first (PositionerSetup::shoulder_first), at its own singularities.
+TEST(AnalyticSingular, OffsetShoulderSolvesJoint1First) {
+  EXPECT_TRUE(detail::closed_form_model(io::load_robot("kuka")).spherical.pos.shoulder_first);
+  // puma560's axes 1 and 2 meet: joint 3 from the distance, no quartic to avoid.
+  EXPECT_FALSE(detail::closed_form_model(io::load_robot("puma560")).spherical.pos.shoulder_first);
+  EXPECT_FALSE(detail::closed_form_model(io::load_robot("stanford")).spherical.pos.shoulder_first);
+}
+
+TEST(AnalyticSingular, OffsetShoulderWithTheWristCentreOnAxis1) {
+  expect_free_joint1_at_wrist_on_axis1(io::load_robot("kuka"), 0.6);
+}
+
+TEST(AnalyticSingular, OffsetShoulderWithAStretchedElbow) {
+  const Robot robot = io::load_robot("kuka");
+  Eigen::VectorXd q(6);
+  q << 0.4, -0.5, stretching_q3(robot, -0.5), -0.6, 1.1, 0.2;
+  IkRequest req = request_for(fk(robot, q));
+  const IkSolutions sols = solve_all(robot, req);
+  ASSERT_EQ(sols.method, SolveMethod::closed_form);
+  expect_all_verified(robot, req, sols);
+  EXPECT_TRUE(contains(robot, sols, q, 1e-7));  // a fold: the angle is known to sqrt(eps)
+  // With the generating shoulder, elbow up and down are one: two wrists, each singular. The other
+  // shoulder puts axis 2 on the far side of axis 1, where the elbow is bent.
+  int same_shoulder = 0;
+  for (const IkSolution& s : sols) {
+    if (std::abs(std::remainder(s.q[0] - q[0], kTwoPi)) > 1e-9) continue;
+    ++same_shoulder;
+    EXPECT_TRUE(s.singular) << s.q.transpose();
+  }
+  EXPECT_EQ(same_shoulder, 2);
 }
 
 TEST(AnalyticSingular, UrWristWithAxis6ParallelToTheArm) {
