@@ -309,6 +309,27 @@ bool prepare_spherical(const PoeChain& chain, SphericalSetup& setup) {
   return true;
 }
 
+bool locked_spherical(const ClosedFormModel& model, const PoeChain& chain, double c, double s, SphericalSetup& setup) {
+  if (!model.lock_template_ok) return false;
+  // The turn from the template's value to (c, s) about joint 2's axis.
+  double ct, st;
+  sincos(kLockTemplate, st, ct);
+  const PoeJoint& l = model.chain.joints[2];
+  const Rigid d = revolute_motion(l.h, l.o, c * ct + s * st, s * ct - c * st);
+  setup = model.lock_template;
+  PositionerSetup& ps = setup.pos;
+  ps.h[2] = d.r * ps.h[2];
+  ps.o[2] = d(ps.o[2]);
+  ps.w0 = d(ps.w0);
+  ps.centre = d(ps.centre);
+  ps.a = d.r * ps.a;
+  ps.b = d.r * ps.b;
+  ps.elbow_base = relate(line(chain.joints[1]), line(chain.joints[2])).on_a;
+  for (Eigen::Vector3d* v : {&setup.h3, &setup.h4, &setup.h5, &setup.x5, &setup.e3a, &setup.e3b, &setup.e5b})
+    *v = d.r * *v;
+  return true;
+}
+
 PoeChain lock_joint(const PoeChain& chain, int locked, double value) {
   double c, s;
   sincos(value, s, c);
@@ -482,8 +503,15 @@ std::shared_ptr<const ClosedFormModel> analyse(const Robot& robot) {
       // Probed at a generic value: at some values (joint 2 at 0 lines axes 1 and 3 up) the held
       // chain degenerates, and a solve there goes to the numerical method.
       for (int l = 0; l < 3; ++l)
-        if (prepare_spherical(lock_joint(chain, l, 0.7), probe)) model->lockable |= 1u << l;
-      if (model->lockable & 4u) model->kind = KinematicClass::spherical_shoulder_wrist;
+        if (prepare_spherical(lock_joint(chain, l, kLockTemplate), probe)) model->lockable |= 1u << l;
+      if (model->lockable & 4u) {
+        model->kind = KinematicClass::spherical_shoulder_wrist;
+        // The positioner's first two joints meet joint 2's axis at the shoulder point (rank one:
+        // no shoulder-first solve), which the template's turn relies on.
+        model->lock_template_ok = prepare_spherical(lock_joint(chain, 2, kLockTemplate), model->lock_template) &&
+                                  model->lock_template.pos.rank == PositionerSetup::Rank::one &&
+                                  !model->lock_template.pos.shoulder_first;
+      }
     }
   }
   if (model->kind == KinematicClass::general && prepare_planar(chain, model->planar))

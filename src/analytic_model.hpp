@@ -155,7 +155,14 @@ struct ClosedFormModel {
   ParallelSetup parallel;
   PlanarSetup planar;
   std::uint32_t lockable = 0;  ///< spherical_shoulder_wrist: the joints that may be held fixed
+  /// spherical_shoulder_wrist with joint 2 lockable: the held chain's setup at kLockTemplate, which
+  /// locked_spherical turns to any other value of joint 2 (set where lock_template_ok).
+  SphericalSetup lock_template;
+  bool lock_template_ok = false;
 };
+
+/// The value of joint 2 that ClosedFormModel::lock_template is prepared at.
+inline constexpr double kLockTemplate = 0.7;
 
 /// Recognises the class and prepares its constants. Never throws on a valid robot.
 std::shared_ptr<const ClosedFormModel> analyse(const Robot& robot);
@@ -166,6 +173,14 @@ const ClosedFormModel& closed_form_model(const Robot& robot) noexcept;
 /// The constants of a spherical-wrist solve of a 6-joint chain; false when the chain is not one
 /// (or its positioner is degenerate).
 bool prepare_spherical(const PoeChain& chain, SphericalSetup& setup);
+
+/// The setup of `chain`, the model's chain with joint 2 held at (c, s) (lock_joint's), from the
+/// model's lock template: what prepare_spherical gives, without its checks and with most of its
+/// work done once. Joint 2's axis passes through the shoulder point, so turning it moves the
+/// positioner's third joint and the wrist rigidly about that axis: the constants that do not
+/// depend on the frame stay, the vectors and points turn. False where there is no template (the
+/// caller runs prepare_spherical).
+bool locked_spherical(const ClosedFormModel& model, const PoeChain& chain, double c, double s, SphericalSetup& setup);
 
 /// `chain` (7 joints) with joint `locked` held at (cos, sin) or t: a 6-joint chain.
 PoeChain lock_joint(const PoeChain& chain, int locked, double value);

@@ -176,7 +176,9 @@ bool generate(const Robot& robot, const ClosedFormModel& model, const IkRequest&
       sincos(g.lock_value, g.lock_s, g.lock_c);
       const PoeChain chain = lock_joint(model.chain, g.lock, g.lock_value, g.lock_c, g.lock_s);
       SphericalSetup setup;
-      if (!prepare_spherical(chain, setup)) return false;
+      if (g.lock == 2 ? !locked_spherical(model, chain, g.lock_c, g.lock_s, setup) && !prepare_spherical(chain, setup)
+                      : !prepare_spherical(chain, setup))
+        return false;
       std::array<double, kMaxClosedFormJoints> pref6{};
       for (int i = 0, k = 0; i < n; ++i)
         if (i != g.lock) pref6[static_cast<std::size_t>(k++)] = preferred[static_cast<std::size_t>(i)];

@@ -710,6 +710,48 @@ TEST(Analytic, Iiwa7WithAJointHeld) {
   EXPECT_EQ(solve_all(robot, request_for(fk(robot, Eigen::VectorXd::Zero(7))), bad).method, SolveMethod::numerical);
 }
 
+// The held chain's setup turned from the model's template (locked_spherical) solves as a fresh
+// prepare_spherical at the held value does: the same candidates.
+TEST(Analytic, TheHeldJointsTemplateSolvesAsAFreshSetup) {
+  Rng rng(31);
+  std::vector<Robot> robots = {io::load_robot("iiwa7")};
+  for (int i = 0; i < test::cases(20); ++i) robots.push_back(random_srs(rng));
+  int compared = 0;
+  for (const Robot& robot : robots) {
+    const detail::ClosedFormModel& model = detail::closed_form_model(robot);
+    ASSERT_TRUE(model.lock_template_ok) << table(robot);
+    for (const double t : {0.0, 1e-9, detail::kLockTemplate, -2.0, M_PI, rng.uniform(-M_PI, M_PI)}) {
+      const detail::PoeChain chain = detail::lock_joint(model.chain, 2, t);
+      detail::SphericalSetup fresh, turned;
+      if (!detail::prepare_spherical(chain, fresh)) continue;  // degenerate there: the numerical method
+      ASSERT_TRUE(detail::locked_spherical(model, chain, std::cos(t), std::sin(t), turned));
+      Eigen::VectorXd q;
+      random_configuration(robot, rng, q);
+      q[2] = t;
+      const std::array<double, 7> preferred{};
+      detail::Candidates a, b;
+      detail::solve_spherical(chain, fresh, fk(robot, q), preferred.data(), a);
+      detail::solve_spherical(chain, turned, fk(robot, q), preferred.data(), b);
+      ASSERT_EQ(a.count, b.count) << table(robot) << "held at " << t;
+      ASSERT_GT(a.count, 0);
+      for (int i = 0; i < a.count; ++i) {
+        double nearest = INFINITY;
+        for (int k = 0; k < b.count; ++k) {
+          double d = 0;
+          for (std::size_t j = 0; j < 6; ++j)
+            d = std::max(
+                d, std::abs(std::remainder(
+                       a.items[static_cast<std::size_t>(i)].q[j] - b.items[static_cast<std::size_t>(k)].q[j], kTwoPi)));
+          nearest = std::min(nearest, d);
+        }
+        EXPECT_LE(nearest, 1e-9) << table(robot) << "held at " << t;
+      }
+      ++compared;
+    }
+  }
+  EXPECT_GE(compared, 5 * static_cast<int>(robots.size()));
+}
+
 TEST(Analytic, InvalidRequestsAreAnsweredNotThrown) {
   const Robot robot = io::load_robot("puma560");
   IkRequest req;
