@@ -150,6 +150,27 @@ void preferred_values(const Robot& robot, const JointVector& start,
   }
 }
 
+/// A 7-DoF arm's held chain (spherical_shoulder_wrist): joint `locked_joint` at `locked_value` (NaN:
+/// its preferred value), g's lock fields set, the chain's spherical setup, and the preferred values
+/// in the chain's order. False where the closed form cannot hold that joint (not lockable, or the
+/// held chain degenerate at that value).
+bool hold_joint(const ClosedFormModel& model, const std::array<double, kMaxClosedFormJoints>& preferred, int n,
+                int locked_joint, double locked_value, Generated& g, PoeChain& chain, SphericalSetup& setup,
+                std::array<double, kMaxClosedFormJoints>& held_preferred) noexcept {
+  if (locked_joint < 0 || locked_joint > 2 || !(model.lockable & (1u << locked_joint))) return false;
+  g.lock = locked_joint;
+  g.lock_value = std::isfinite(locked_value) ? locked_value : preferred[static_cast<std::size_t>(g.lock)];
+  if (std::abs(g.lock_value) > kFarStart) g.lock_value = wrap_angle(g.lock_value);
+  sincos(g.lock_value, g.lock_s, g.lock_c);
+  chain = lock_joint(model.chain, g.lock, g.lock_value, g.lock_c, g.lock_s);
+  if (g.lock == 2 ? !locked_spherical(model, chain, g.lock_c, g.lock_s, setup) && !prepare_spherical(chain, setup)
+                  : !prepare_spherical(chain, setup))
+    return false;
+  for (int i = 0, k = 0; i < n; ++i)
+    if (i != g.lock) held_preferred[static_cast<std::size_t>(k++)] = preferred[static_cast<std::size_t>(i)];
+  return true;
+}
+
 /// Runs the class's solver. False when the closed form cannot run (the lock is not allowed).
 bool generate(const Robot& robot, const ClosedFormModel& model, const IkRequest& request, const JointVector& start,
               int locked_joint, double locked_value, bool labels, Generated& g) noexcept {
@@ -169,20 +190,11 @@ bool generate(const Robot& robot, const ClosedFormModel& model, const IkRequest&
       solve_planar(model.chain, model.planar, request.target, preferred.data(), g.cands);
       return true;
     case KinematicClass::spherical_shoulder_wrist: {
-      if (locked_joint < 0 || locked_joint > 2 || !(model.lockable & (1u << locked_joint))) return false;
-      g.lock = locked_joint;
-      g.lock_value = std::isfinite(locked_value) ? locked_value : preferred[static_cast<std::size_t>(g.lock)];
-      if (std::abs(g.lock_value) > kFarStart) g.lock_value = wrap_angle(g.lock_value);
-      sincos(g.lock_value, g.lock_s, g.lock_c);
-      const PoeChain chain = lock_joint(model.chain, g.lock, g.lock_value, g.lock_c, g.lock_s);
+      PoeChain chain;
       SphericalSetup setup;
-      if (g.lock == 2 ? !locked_spherical(model, chain, g.lock_c, g.lock_s, setup) && !prepare_spherical(chain, setup)
-                      : !prepare_spherical(chain, setup))
-        return false;
-      std::array<double, kMaxClosedFormJoints> pref6{};
-      for (int i = 0, k = 0; i < n; ++i)
-        if (i != g.lock) pref6[static_cast<std::size_t>(k++)] = preferred[static_cast<std::size_t>(i)];
-      solve_spherical(chain, setup, request.target, pref6.data(), g.cands);
+      std::array<double, kMaxClosedFormJoints> held_preferred{};
+      if (!hold_joint(model, preferred, n, locked_joint, locked_value, g, chain, setup, held_preferred)) return false;
+      solve_spherical(chain, setup, request.target, held_preferred.data(), g.cands);
       return true;
     }
     case KinematicClass::general:
@@ -289,7 +301,13 @@ bool closed_form_solutions(const Robot& robot, const ClosedFormModel& model, con
     const Candidate& cand = g.cands.items[static_cast<std::size_t>(c)];
     unpack(robot, model, g, cand, u);
     PoseError errors;
-    if (!verify(robot, request, g.lock, fk_cs, u, errors, out.doubtful)) continue;
+    if (!verify(robot, request, g.lock, fk_cs, u, errors, out.doubtful)) {
+      // A singular candidate (a near-double root, a free joint) that fails: where the setup is ill-
+      // conditioned its solution may lie further off than the polish reaches, so the set is not
+      // known to be complete (fuzz/reproducers/analytic_ill_conditioned_double_root.bin).
+      out.doubtful = out.doubtful || cand.singular;
+      continue;
+    }
     bool duplicate = false;
     for (int b = 0; b < out.count && !duplicate; ++b) {
       BaseSolution& other = out.items[static_cast<std::size_t>(b)];
@@ -457,21 +475,36 @@ class NearestSearch {
 /// The classes with a staged solver (spherical wrist, three parallel axes): the nearest solution
 /// best first. False when the class has none (the caller generates every candidate).
 bool staged_nearest(const Robot& robot, const ClosedFormModel& model, const IkRequest& request,
-                    const JointVector& start, bool& found, JointVector& q, PoseError& errors) noexcept {
-  if (model.kind != KinematicClass::spherical_wrist && model.kind != KinematicClass::three_parallel) return false;
+                    const JointVector& start, int locked_joint, double locked_value, bool& found, JointVector& q,
+                    PoseError& errors) noexcept {
+  const bool held = model.kind == KinematicClass::spherical_shoulder_wrist;
+  if (model.kind != KinematicClass::spherical_wrist && model.kind != KinematicClass::three_parallel && !held)
+    return false;
   std::array<double, kMaxClosedFormJoints> preferred{};
   preferred_values(robot, start, preferred);
   const NearestCopies near(robot, model, start);
   NearestSearch search;
   Generated g;
   g.cands.labels = false;
-  const PoeChain& chain = model.chain;
+  // A 7-DoF arm's held chain: its joints, setup and preferred values, in the chain's order.
+  PoeChain held_chain;
+  SphericalSetup held_setup;
+  std::array<double, kMaxClosedFormJoints> held_preferred{};
+  if (held && !hold_joint(model, preferred, static_cast<int>(robot.dof()), locked_joint, locked_value, g, held_chain,
+                          held_setup, held_preferred)) {
+    found = false;
+    return true;
+  }
+  const PoeChain& chain = held ? held_chain : model.chain;
+  const double* pref = held ? held_preferred.data() : preferred.data();
+  // Joint k of the chain's term at value v: the robot's joint k, or k + 1 past the held one.
+  auto term = [&](int k, double v) { return near.term(g.lock >= 0 && k >= g.lock ? k + 1 : k, v); };
   // A stage's candidates: `bound` (their partial solution's) plus their other joints' terms.
   auto push_candidates = [&](int first, double bound, std::array<int, 3> joints) {
     for (int c = first; c < g.cands.count; ++c) {
-      const auto& v = g.cands.items[static_cast<std::size_t>(c)].q;  // in the robot's order (no lock)
+      const auto& v = g.cands.items[static_cast<std::size_t>(c)].q;  // in the chain's order
       double d = bound;
-      for (const int j : joints) d += near.term(j, v[static_cast<std::size_t>(j)]);
+      for (const int j : joints) d += term(j, v[static_cast<std::size_t>(j)]);
       search.push(d, NearestSearch::kCandidate, c);
     }
   };
@@ -479,20 +512,21 @@ bool staged_nearest(const Robot& robot, const ClosedFormModel& model, const IkRe
   // the nearest of them added.
   auto push_started = [&](const NearestSearch::Node& node, int joint, const std::array<double, 2>& t, int count) {
     double nearest = INFINITY;
-    for (int i = 0; i < count; ++i) nearest = std::min(nearest, near.term(joint, t[static_cast<std::size_t>(i)]));
+    for (int i = 0; i < count; ++i) nearest = std::min(nearest, term(joint, t[static_cast<std::size_t>(i)]));
     search.push(node.bound + nearest, 2, node.index);
   };
-  if (model.kind == KinematicClass::spherical_wrist) {
+  if (model.kind != KinematicClass::three_parallel) {
     // Stages: the roots (0: joint 2, or joint 0 where PositionerSetup::shoulder_first), positions
-    // (1: the other two of joints 0-2), wrist starts (2: joint 4), candidates.
-    const SphericalSetup& setup = model.spherical;
+    // (1: the other two of joints 0-2), wrist starts (2: joint 4), candidates. A held joint's term
+    // is the same for every candidate: it is left out.
+    const SphericalSetup& setup = held ? held_setup : model.spherical;
     const int rj = setup.pos.root_joint, other1 = rj == 0 ? 1 : 0, other2 = rj == 0 ? 2 : 1;
     SphericalStage stage;
     spherical_stage(chain, setup, request.target, stage);
     PositionRoots roots;
-    spherical_roots(setup, stage, preferred.data(), roots);
+    spherical_roots(setup, stage, pref, roots);
     for (int r = 0; r < roots.count; ++r)
-      search.push(near.term(rj, roots.items[static_cast<std::size_t>(r)].j[static_cast<std::size_t>(rj)].t), 0, r);
+      search.push(term(rj, roots.items[static_cast<std::size_t>(r)].j[static_cast<std::size_t>(rj)].t), 0, r);
     PositionSolutions positions;
     std::array<double, PositionSolutions::kCapacity> position_bound;  // [0, positions.count) set
     std::array<WristStart, PositionSolutions::kCapacity> wrists;      // set at stage 1
@@ -502,11 +536,11 @@ bool staged_nearest(const Robot& robot, const ClosedFormModel& model, const IkRe
           const auto k = static_cast<std::size_t>(node.index);
           if (node.stage == 0) {
             const int first = positions.count;
-            spherical_back(chain, setup, stage, roots.items[k], preferred.data(), positions);
+            spherical_back(chain, setup, stage, roots.items[k], pref, positions);
             for (int p = first; p < positions.count; ++p) {
               const auto& j = positions.items[static_cast<std::size_t>(p)].j;
-              const double b = node.bound + near.term(other1, j[static_cast<std::size_t>(other1)].t) +
-                               near.term(other2, j[static_cast<std::size_t>(other2)].t);
+              const double b = node.bound + term(other1, j[static_cast<std::size_t>(other1)].t) +
+                               term(other2, j[static_cast<std::size_t>(other2)].t);
               position_bound[static_cast<std::size_t>(p)] = b;
               search.push(b, 1, p);
             }
@@ -516,7 +550,7 @@ bool staged_nearest(const Robot& robot, const ClosedFormModel& model, const IkRe
             push_started(node, 4, w.t4, w.r4.count);
           } else {
             const int first = g.cands.count;
-            spherical_wrist_finish(chain, setup, stage, positions.items[k], wrists[k], preferred.data(), g.cands);
+            spherical_wrist_finish(chain, setup, stage, positions.items[k], wrists[k], pref, g.cands);
             push_candidates(first, position_bound[k], {4, 3, 5});
           }
         },
@@ -533,7 +567,7 @@ bool staged_nearest(const Robot& robot, const ClosedFormModel& model, const IkRe
   std::array<ElbowStart, ParallelWrists::kCapacity> elbows;    // set at stage 1
   for (int f = 0; f < families.count; ++f) {
     const auto& j = families.items[static_cast<std::size_t>(f)].j;  // joints 0, 4 and 5
-    const double b = near.term(0, j[0].t) + near.term(4, j[1].t) + near.term(5, j[2].t);
+    const double b = term(0, j[0].t) + term(4, j[1].t) + term(5, j[2].t);
     family_bound[static_cast<std::size_t>(f)] = b;
     search.push(b, 1, f);
   }
@@ -560,7 +594,8 @@ bool staged_nearest(const Robot& robot, const ClosedFormModel& model, const IkRe
 bool closed_form_nearest(const Robot& robot, const ClosedFormModel& model, const IkRequest& request,
                          const JointVector& start, int locked_joint, double locked_value, JointVector& q,
                          PoseError& errors) noexcept {
-  if (bool found = false; staged_nearest(robot, model, request, start, found, q, errors)) return found;
+  if (bool found = false; staged_nearest(robot, model, request, start, locked_joint, locked_value, found, q, errors))
+    return found;
   // The other classes: one stage, every candidate.
   Generated g;
   bool ran = false;

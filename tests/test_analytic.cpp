@@ -975,6 +975,33 @@ TEST(AnalyticFuzzFindings, NearlyParallelShoulderAxesKeepTheirRoots) {
   expect_recovers(robot, q);
 }
 
+TEST(AnalyticFuzzFindings, AnIllConditionedDoubleRootIsNotCalledComplete) {
+  // Axes 1 and 2 2 mm apart at 17 m (the positioner's system nearly rank one) and the generating
+  // configuration at a double root of the prismatic joint's equation: the root is 6e-5 m off, the
+  // back-substitution multiplies that into 0.7 rad, and no candidate verifies. The closed form
+  // said its empty set was complete; now a singular candidate that fails makes it "what was found",
+  // and AutoSolver goes on to LM.
+  RobotBuilder b;
+  b.add_revolute({-0.002048, 1.28, -17.453, 0.084}, JointLimits{-0.021332, 0});
+  b.add_revolute({0, 0.1, 0, 0}, JointLimits{0, 511});
+  b.add_prismatic({0, 0, 0, 0}, {-21.504, 24.672});
+  b.add_revolute({0, M_PI / 2, 0.000289, 0}, JointLimits{-0.021332, -0.021332});
+  b.add_revolute({0, -M_PI / 2, 0, 0.000684}, JointLimits{-0.021332, -0.021332});
+  b.add_revolute({0, 0, M_PI, -0.021332}, JointLimits{-0.021332, -0.001109});
+  const Robot robot = b.build();
+  ASSERT_EQ(robot.kinematic_class(), KinematicClass::spherical_wrist);
+  Eigen::VectorXd q(6);
+  q << 0, 0, 0, -0.021332, -0.021332, -0.001109;
+  const IkRequest req = request_for(fk(robot, q));
+  const IkSolutions sols = solve_all(robot, req);
+  ASSERT_EQ(sols.method, SolveMethod::closed_form);
+  expect_all_verified(robot, req, sols);
+  EXPECT_TRUE(!sols.complete || contains(robot, sols, q)) << sols.size() << " solutions";
+  const IkResult r = AutoSolver().solve(robot, req);
+  EXPECT_TRUE(r.ok());
+  EXPECT_LE(reference_error(robot, req.target, r.q).position, 1e-6);
+}
+
 TEST(Analytic, ACopiedSetKeepsItsCapacity) {
   const Robot robot = io::load_robot("ur5");
   const IkRequest req = request_for(fk(robot, test::deg({10, -50, 60, -30, 40, 20})));
