@@ -472,66 +472,38 @@ class NearestSearch {
   int count_ = 0;
 };
 
-/// The classes with a staged solver (spherical wrist, three parallel axes): the nearest solution
-/// best first. False when the class has none (the caller generates every candidate).
-bool staged_nearest(const Robot& robot, const ClosedFormModel& model, const IkRequest& request,
-                    const JointVector& start, int locked_joint, double locked_value, bool& found, JointVector& q,
-                    PoseError& errors) noexcept {
-  const bool held = model.kind == KinematicClass::spherical_shoulder_wrist;
-  if (model.kind != KinematicClass::spherical_wrist && model.kind != KinematicClass::three_parallel && !held)
-    return false;
-  std::array<double, kMaxClosedFormJoints> preferred{};
-  preferred_values(robot, start, preferred);
-  const NearestCopies near(robot, model, start);
-  NearestSearch search;
-  Generated g;
-  g.cands.labels = false;
-  // A 7-DoF arm's held chain: its joints, setup and preferred values, in the chain's order.
-  PoeChain held_chain;
-  SphericalSetup held_setup;
-  std::array<double, kMaxClosedFormJoints> held_preferred{};
-  if (held && !hold_joint(model, preferred, static_cast<int>(robot.dof()), locked_joint, locked_value, g, held_chain,
-                          held_setup, held_preferred)) {
-    found = false;
-    return true;
+/// The classes' staged searches for the nearest solution (NearestSearch), sharing the request's
+/// start, copies and candidates; kHeld: on a 7-DoF arm's held chain, whose joints past the held
+/// one are the robot's next.
+template <bool kHeld>
+class StagedSearch {
+ public:
+  StagedSearch(const Robot& robot, const ClosedFormModel& model, const IkRequest& request,
+               const JointVector& start) noexcept
+      : robot_(robot), model_(model), request_(request), start_(start), near_(robot, model, start) {
+    g_.cands.labels = false;
   }
-  const PoeChain& chain = held ? held_chain : model.chain;
-  const double* pref = held ? held_preferred.data() : preferred.data();
-  // Joint k of the chain's term at value v: the robot's joint k, or k + 1 past the held one.
-  auto term = [&](int k, double v) { return near.term(g.lock >= 0 && k >= g.lock ? k + 1 : k, v); };
-  // A stage's candidates: `bound` (their partial solution's) plus their other joints' terms.
-  auto push_candidates = [&](int first, double bound, std::array<int, 3> joints) {
-    for (int c = first; c < g.cands.count; ++c) {
-      const auto& v = g.cands.items[static_cast<std::size_t>(c)].q;  // in the chain's order
-      double d = bound;
-      for (const int j : joints) d += term(j, v[static_cast<std::size_t>(j)]);
-      search.push(d, NearestSearch::kCandidate, c);
-    }
-  };
-  // A partial solution whose next stage gave one joint's values t[0, count): stage 2, its bound
-  // the nearest of them added.
-  auto push_started = [&](const NearestSearch::Node& node, int joint, const std::array<double, 2>& t, int count) {
-    double nearest = INFINITY;
-    for (int i = 0; i < count; ++i) nearest = std::min(nearest, term(joint, t[static_cast<std::size_t>(i)]));
-    search.push(node.bound + nearest, 2, node.index);
-  };
-  if (model.kind != KinematicClass::three_parallel) {
-    // Stages: the roots (0: joint 2, or joint 0 where PositionerSetup::shoulder_first), positions
-    // (1: the other two of joints 0-2), wrist starts (2: joint 4), candidates. A held joint's term
-    // is the same for every candidate: it is left out.
-    const SphericalSetup& setup = held ? held_setup : model.spherical;
+
+  Generated& generated() noexcept { return g_; }
+
+  /// A spherical wrist's chain (or a 7-DoF arm's held chain, g's lock set). Stages: the roots (0:
+  /// joint 2, or joint 0 where PositionerSetup::shoulder_first), positions (1: the other two of
+  /// joints 0-2), wrist starts (2: joint 4), candidates. A held joint's term is the same for every
+  /// candidate: it is left out.
+  bool spherical(const PoeChain& chain, const SphericalSetup& setup, const double* pref, JointVector& q,
+                 PoseError& errors) noexcept {
     const int rj = setup.pos.root_joint, other1 = rj == 0 ? 1 : 0, other2 = rj == 0 ? 2 : 1;
     SphericalStage stage;
-    spherical_stage(chain, setup, request.target, stage);
+    spherical_stage(chain, setup, request_.target, stage);
     PositionRoots roots;
     spherical_roots(setup, stage, pref, roots);
     for (int r = 0; r < roots.count; ++r)
-      search.push(term(rj, roots.items[static_cast<std::size_t>(r)].j[static_cast<std::size_t>(rj)].t), 0, r);
+      search_.push(term(rj, roots.items[static_cast<std::size_t>(r)].j[static_cast<std::size_t>(rj)].t), 0, r);
     PositionSolutions positions;
     std::array<double, PositionSolutions::kCapacity> position_bound;  // [0, positions.count) set
     std::array<WristStart, PositionSolutions::kCapacity> wrists;      // set at stage 1
-    found = search.run(
-        robot, model, request, start, g,
+    return search_.run(
+        robot_, model_, request_, start_, g_,
         [&](const NearestSearch::Node& node) {
           const auto k = static_cast<std::size_t>(node.index);
           if (node.stage == 0) {
@@ -542,50 +514,122 @@ bool staged_nearest(const Robot& robot, const ClosedFormModel& model, const IkRe
               const double b = node.bound + term(other1, j[static_cast<std::size_t>(other1)].t) +
                                term(other2, j[static_cast<std::size_t>(other2)].t);
               position_bound[static_cast<std::size_t>(p)] = b;
-              search.push(b, 1, p);
+              search_.push(b, 1, p);
             }
           } else if (node.stage == 1) {
             WristStart& w = wrists[k];
             spherical_wrist_start(chain, setup, stage, positions.items[k], w);
             push_started(node, 4, w.t4, w.r4.count);
           } else {
-            const int first = g.cands.count;
-            spherical_wrist_finish(chain, setup, stage, positions.items[k], wrists[k], pref, g.cands);
+            const int first = g_.cands.count;
+            spherical_wrist_finish(chain, setup, stage, positions.items[k], wrists[k], pref, g_.cands);
             push_candidates(first, position_bound[k], {4, 3, 5});
           }
         },
         q, errors);
+  }
+
+  /// Three parallel axes. Stages: families (1: joints 0, 4 and 5), elbow starts (2: joint 2), candidates.
+  bool parallel(const double* pref, JointVector& q, PoseError& errors) noexcept {
+    const PoeChain& chain = model_.chain;
+    const ParallelSetup& setup = model_.parallel;
+    ParallelStage stage;
+    parallel_stage(chain, setup, request_.target, pref, stage);
+    ParallelWrists families;
+    parallel_wrists(chain, setup, stage, pref, false, families);
+    std::array<double, ParallelWrists::kCapacity> family_bound;  // [0, families.count) set
+    std::array<ElbowStart, ParallelWrists::kCapacity> elbows;    // set at stage 1
+    for (int f = 0; f < families.count; ++f) {
+      const auto& j = families.items[static_cast<std::size_t>(f)].j;  // joints 0, 4 and 5
+      const double b = term(0, j[0].t) + term(4, j[1].t) + term(5, j[2].t);
+      family_bound[static_cast<std::size_t>(f)] = b;
+      search_.push(b, 1, f);
+    }
+    return search_.run(
+        robot_, model_, request_, start_, g_,
+        [&](const NearestSearch::Node& node) {
+          const auto k = static_cast<std::size_t>(node.index);
+          if (node.stage == 1) {
+            ElbowStart& e = elbows[k];
+            parallel_elbow(chain, setup, stage, families.items[k], e);
+            push_started(node, 2, e.t2, e.planar.rb.count);
+          } else {
+            const int first = g_.cands.count;
+            parallel_finish(chain, setup, stage, families.items[k], elbows[k], pref, g_.cands);
+            push_candidates(first, family_bound[k], {2, 1, 3});
+          }
+        },
+        q, errors);
+  }
+
+ private:
+  /// Joint k of the chain's term at value v: the robot's joint k, or k + 1 past a held one.
+  double term(int k, double v) const noexcept {
+    if constexpr (kHeld) return near_.term(k >= g_.lock ? k + 1 : k, v);
+    return near_.term(k, v);
+  }
+
+  /// A stage's candidates: `bound` (their partial solution's) plus their other joints' terms.
+  void push_candidates(int first, double bound, std::array<int, 3> joints) noexcept {
+    for (int c = first; c < g_.cands.count; ++c) {
+      const auto& v = g_.cands.items[static_cast<std::size_t>(c)].q;  // in the chain's order
+      double d = bound;
+      for (const int j : joints) d += term(j, v[static_cast<std::size_t>(j)]);
+      search_.push(d, NearestSearch::kCandidate, c);
+    }
+  }
+
+  /// A partial solution whose next stage gave one joint's values t[0, count): stage 2, its bound
+  /// the nearest of them added.
+  void push_started(const NearestSearch::Node& node, int joint, const std::array<double, 2>& t, int count) noexcept {
+    double nearest = INFINITY;
+    for (int i = 0; i < count; ++i) nearest = std::min(nearest, term(joint, t[static_cast<std::size_t>(i)]));
+    search_.push(node.bound + nearest, 2, node.index);
+  }
+
+  const Robot& robot_;
+  const ClosedFormModel& model_;
+  const IkRequest& request_;
+  const JointVector& start_;
+  const NearestCopies near_;
+  NearestSearch search_;
+  Generated g_;
+};
+
+/// A 7-DoF arm's staged search on its held chain (built here only); false when the closed form
+/// cannot hold the joint.
+bool held_nearest(StagedSearch<true>& s, const ClosedFormModel& model,
+                  const std::array<double, kMaxClosedFormJoints>& preferred, int n, int locked_joint,
+                  double locked_value, JointVector& q, PoseError& errors) noexcept {
+  PoeChain chain;
+  SphericalSetup setup;
+  std::array<double, kMaxClosedFormJoints> held_preferred{};
+  if (!hold_joint(model, preferred, n, locked_joint, locked_value, s.generated(), chain, setup, held_preferred))
+    return false;
+  return s.spherical(chain, setup, held_preferred.data(), q, errors);
+}
+
+/// The classes with a staged solver (spherical wrist, three parallel axes, 7-DoF arms with a held
+/// joint): the nearest solution best first. False when the class has none (the caller generates
+/// every candidate).
+bool staged_nearest(const Robot& robot, const ClosedFormModel& model, const IkRequest& request,
+                    const JointVector& start, int locked_joint, double locked_value, bool& found, JointVector& q,
+                    PoseError& errors) noexcept {
+  const KinematicClass kind = model.kind;
+  if (kind != KinematicClass::spherical_wrist && kind != KinematicClass::three_parallel &&
+      kind != KinematicClass::spherical_shoulder_wrist)
+    return false;
+  std::array<double, kMaxClosedFormJoints> preferred{};
+  preferred_values(robot, start, preferred);
+  if (kind == KinematicClass::spherical_shoulder_wrist) {
+    StagedSearch<true> s(robot, model, request, start);
+    found = held_nearest(s, model, preferred, static_cast<int>(robot.dof()), locked_joint, locked_value, q, errors);
     return true;
   }
-  // Three parallel axes. Stages: families (1: joints 0, 4 and 5), elbow starts (2: joint 2), candidates.
-  const ParallelSetup& setup = model.parallel;
-  ParallelStage stage;
-  parallel_stage(chain, setup, request.target, preferred.data(), stage);
-  ParallelWrists families;
-  parallel_wrists(chain, setup, stage, preferred.data(), false, families);
-  std::array<double, ParallelWrists::kCapacity> family_bound;  // [0, families.count) set
-  std::array<ElbowStart, ParallelWrists::kCapacity> elbows;    // set at stage 1
-  for (int f = 0; f < families.count; ++f) {
-    const auto& j = families.items[static_cast<std::size_t>(f)].j;  // joints 0, 4 and 5
-    const double b = term(0, j[0].t) + term(4, j[1].t) + term(5, j[2].t);
-    family_bound[static_cast<std::size_t>(f)] = b;
-    search.push(b, 1, f);
-  }
-  found = search.run(
-      robot, model, request, start, g,
-      [&](const NearestSearch::Node& node) {
-        const auto k = static_cast<std::size_t>(node.index);
-        if (node.stage == 1) {
-          ElbowStart& e = elbows[k];
-          parallel_elbow(chain, setup, stage, families.items[k], e);
-          push_started(node, 2, e.t2, e.planar.rb.count);
-        } else {
-          const int first = g.cands.count;
-          parallel_finish(chain, setup, stage, families.items[k], elbows[k], preferred.data(), g.cands);
-          push_candidates(first, family_bound[k], {2, 1, 3});
-        }
-      },
-      q, errors);
+  StagedSearch<false> s(robot, model, request, start);
+  found = kind == KinematicClass::spherical_wrist
+              ? s.spherical(model.chain, model.spherical, preferred.data(), q, errors)
+              : s.parallel(preferred.data(), q, errors);
   return true;
 }
 
