@@ -220,7 +220,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const double scale = 1 + robot.reach_bound();
   DHIK_FUZZ_CHECK(sols.status != IkStatus::invalid_input);
   DHIK_FUZZ_CHECK(sols.size() <= sols.capacity());
-  const double tolerance = sols.method == SolveMethod::closed_form ? 1e-9 : 2e-6;
+  // A closed-form set not known complete is topped up by LM's restarts: their solutions meet the
+  // numerical method's tolerance.
+  const double tolerance = sols.method == SolveMethod::closed_form && sols.complete ? 1e-9 : 2e-6;
   for (std::size_t i = 0; i < sols.size(); ++i) {
     const IkSolution& s = sols[i];
     DHIK_FUZZ_CHECK(s.q.size() == n && s.q.allFinite());

@@ -247,6 +247,15 @@ void solve_all(const Robot& robot, const IkRequest& request, IkWorkspace& ws, Ik
       s.family = b;
       list.push_back(s);
     }
+    if (bases.doubtful) {
+      // The set is not known to be complete (a candidate near the target that did not verify, or a
+      // singular one that failed: FUZZING.md, finding 8): LM's seeded restarts add what they find.
+      Collector collector{robot, request, out};
+      const IkResult r = detail::lm_restarts(robot, request, ws, options.lm, std::max(1, options.max_attempts),
+                                             &Collector::add, &collector);
+      out.iterations = r.iterations;
+      out.attempts = r.attempts;
+    }
     out.distinct = static_cast<int>(list.size());
     expand_copies(robot, start, options.periodic_copies, out);
     out.complete = !bases.doubtful && !out.truncated && out.distinct == bases.count;

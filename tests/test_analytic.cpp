@@ -980,7 +980,7 @@ TEST(AnalyticFuzzFindings, AnIllConditionedDoubleRootIsNotCalledComplete) {
   // configuration at a double root of the prismatic joint's equation: the root is 6e-5 m off, the
   // back-substitution multiplies that into 0.7 rad, and no candidate verifies. The closed form
   // said its empty set was complete; now a singular candidate that fails makes it "what was found",
-  // and AutoSolver goes on to LM.
+  // LM's restarts top the set up, and AutoSolver goes on to LM.
   RobotBuilder b;
   b.add_revolute({-0.002048, 1.28, -17.453, 0.084}, JointLimits{-0.021332, 0});
   b.add_revolute({0, 0.1, 0, 0}, JointLimits{0, 511});
@@ -995,8 +995,13 @@ TEST(AnalyticFuzzFindings, AnIllConditionedDoubleRootIsNotCalledComplete) {
   const IkRequest req = request_for(fk(robot, q));
   const IkSolutions sols = solve_all(robot, req);
   ASSERT_EQ(sols.method, SolveMethod::closed_form);
-  expect_all_verified(robot, req, sols);
-  EXPECT_TRUE(!sols.complete || contains(robot, sols, q)) << sols.size() << " solutions";
+  EXPECT_FALSE(sols.complete);
+  EXPECT_GT(sols.attempts, 0);  // the top-up ran
+  ASSERT_FALSE(sols.empty());   // and found the target's solutions
+  // LM's solutions, within the request's 1e-6 (the zero-width limits of joints 4 and 5 keep the
+  // polish from taking them further).
+  expect_all_verified(robot, req, sols, 2e-6);
+  EXPECT_TRUE(contains(robot, sols, q, 1e-5)) << sols.size() << " solutions";
   const IkResult r = AutoSolver().solve(robot, req);
   EXPECT_TRUE(r.ok());
   EXPECT_LE(reference_error(robot, req.target, r.q).position, 1e-6);

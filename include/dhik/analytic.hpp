@@ -115,7 +115,10 @@ class IkSolutions {
   KinematicClass kinematic_class = KinematicClass::general;
   /// True when the set is known to be every solution: the closed form, with no candidate that came
   /// within 1e-6 of the target but could not be verified to 1e-10 (a target at the edge of the
-  /// workspace), and nothing dropped for want of capacity. False for the numerical method.
+  /// workspace) and no singular candidate (a near-double root, a free joint) that failed its
+  /// verification, and nothing dropped for want of capacity. False for the numerical method. A
+  /// closed-form set that is not known complete for either reason is topped up by the numerical
+  /// method's restarts (their solutions carry no branch labels, and attempts and iterations count).
   bool complete = false;
   bool truncated = false;  ///< the capacity was too small: the nearest copies were kept
   /// Geometrically distinct solutions, before 2-pi copies: at most 8 for the 6-DoF classes, except
