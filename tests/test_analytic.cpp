@@ -749,7 +749,7 @@ TEST(Analytic, TheHeldJointsTemplateSolvesAsAFreshSetup) {
       ++compared;
     }
   }
-  EXPECT_GE(compared, 5 * static_cast<int>(robots.size()));
+  EXPECT_EQ(compared, 6 * static_cast<int>(robots.size()));  // the fresh setup degenerates at none of them
 }
 
 TEST(Analytic, InvalidRequestsAreAnsweredNotThrown) {
