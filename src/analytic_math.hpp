@@ -431,9 +431,11 @@ Samples<N> take_samples(F&& sample_k) {
 }
 
 /// Roots of E(t) = e0 + e1 cos t + f1 sin t (a trigonometric polynomial of degree 1), from three
-/// samples of the callable E(cos t, sin t) -> Sample.
+/// samples of the callable E(cos t, sin t) -> Sample. `slack`: how far E itself may be off (an
+/// equation that approximates another); a miss of the tangent by no more than that is taken as
+/// the double root there.
 template <class F>
-AngleRoots trig1_roots(F&& e) {
+AngleRoots trig1_roots(F&& e, double slack = 0) {
   AngleRoots out;
   const Samples<3> smp = take_samples<3>([&](std::size_t k) { return e(trig::kC3[k], trig::kS3[k]); });
   if (smp.vanish()) {
@@ -444,7 +446,8 @@ AngleRoots trig1_roots(F&& e) {
   const double e0 = (v[0] + v[1] + v[2]) / 3;
   const double e1 = (2.0 / 3.0) * (v[0] * trig::kC3[0] + v[1] * trig::kC3[1] + v[2] * trig::kC3[2]);
   const double f1 = (2.0 / 3.0) * (v[0] * trig::kS3[0] + v[1] * trig::kS3[1] + v[2] * trig::kS3[2]);
-  solve_cos_sin(e1, f1, -e0, 1e-9, out);
+  const double rho = norm2(e1, f1);
+  solve_cos_sin(e1, f1, -e0, std::max(1e-9, rho > 0 ? slack / rho : 0.0), out);
   return out;
 }
 

@@ -253,6 +253,12 @@ bool prepare_positioner(const std::array<PoeJoint, 3>& j, const Eigen::Vector3d&
     ps.a = w0 - ps.centre;
     ps.b = h2.cross(ps.a);
     if (!(ps.a.norm() > kAxisLengthTolerance)) return false;  // the point on axis 3: it cannot move it
+    if (ps.rev[1] && ps.rank == PositionerSetup::Rank::one) {
+      const auto& d = ps.mu[static_cast<std::size_t>(ps.dominant)];
+      const auto& o = ps.mu[static_cast<std::size_t>(1 - ps.dominant)];
+      ps.rank_slack =
+          norm2(o[0] - ps.kappa * d[0], o[1] - ps.kappa * d[1]) * ((ps.centre - ps.o[1]).norm() + ps.a.norm());
+    }
   } else {
     const double lo = j[2].lower, hi = j[2].upper;
     ps.t_centre = 0.5 * (lo + hi);

@@ -52,7 +52,11 @@ struct PositionerSetup {
   enum class Rank : std::uint8_t { two, two_ill, one } rank = Rank::two;
   int dominant = 0;    ///< rank one (or ill): the row with the larger vector
   double kappa = 0.0;  ///< rank one: mu_other = kappa mu_dominant
-  double o10 = 0.0;    ///< |o1 - o0|^2
+  /// Rank one: how far joint 2's equation may be off for it: |mu_other - kappa mu_dominant| (what
+  /// the reading drops) times the largest |U|. A nearly rank-one system (axes 1 and 2 a micrometre
+  /// apart at 25 m) otherwise moves a tangent root off the circle: no root at all.
+  double rank_slack = 0.0;
+  double o10 = 0.0;  ///< |o1 - o0|^2
   // Joint 1 prismatic.
   double hh = 0.0;        ///< h0 . h1 (joint 0 revolute)
   bool linear = false;    ///< |h0 . h1| large enough to solve for t1 from the height equation

@@ -104,7 +104,7 @@ class Positioner {
     if (ps_.rev[2]) {
       auto e = [&](double c, double s) { return equation(ps_.centre + c * ps_.a + s * ps_.b); };
       const bool linear_in_cs = ps_.rev[1] ? ps_.rank == Rank::one : !(ps_.rev[0] && ps_.linear);
-      const AngleRoots r = linear_in_cs ? trig1_roots(e) : trig2_roots(e);
+      const AngleRoots r = linear_in_cs ? trig1_roots(e, ps_.rank_slack) : trig2_roots(e);
       if (r.identically_zero) {
         root.j[2] = from_angle(preferred_[2]);
         root.free = 4u;

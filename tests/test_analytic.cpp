@@ -1007,6 +1007,36 @@ TEST(AnalyticFuzzFindings, AnIllConditionedDoubleRootIsNotCalledComplete) {
   EXPECT_LE(reference_error(robot, req.target, r.q).position, 1e-6);
 }
 
+TEST(AnalyticFuzzFindings, ANearlyRankOneShoulderKeepsItsTangentRoot) {
+  // Axes 1 and 2 a micrometre apart at 25 m: the positioner's system is read as rank one, and
+  // joint 3's equation, which drops the weak row's 2e-6, put the generating configuration's tangent
+  // (double) root 2e-5 beyond the circle: no root at all, and an empty set called complete. The
+  // rank-one reading's own error (PositionerSetup::rank_slack) is now the equation's slack.
+  Transform base = Transform::Identity();
+  base.matrix() << 0.99999950000004167, -0.0009684155148952055, 0.00024934124644142845, 0, 0.00099999983333334168,
+      0.96841519209001237, -0.24934116332767409, 25.6, 0, 0.24934128799830768, 0.96841567629781011, 0, 0, 0, 0, 1;
+  RobotBuilder b;
+  b.base(base);
+  b.add_revolute({1e-6, 25.602, 25.6, 25.6});
+  b.add_revolute({25.6, M_PI, 0.0256, 0});
+  b.add_revolute({0.013674, 0, 0, 0.01024});
+  b.add_revolute({0, M_PI / 2, 0, 0});
+  b.add_revolute({0, M_PI / 2, 0, 0});
+  b.add_revolute({0, 0, 0, 0.064});
+  const Robot robot = b.build();
+  ASSERT_EQ(robot.kinematic_class(), KinematicClass::spherical_wrist);
+  ASSERT_EQ(detail::closed_form_model(robot).spherical.pos.rank, detail::PositionerSetup::Rank::one);
+  Eigen::VectorXd q(6);
+  q << 0, 0, 0, 0.217, 0.032, 0;
+  const IkRequest req = request_for(fk(robot, q));
+  const IkSolutions sols = solve_all(robot, req);
+  ASSERT_EQ(sols.method, SolveMethod::closed_form);
+  // The tangent's other back-substitution (the far shoulder) is no solution and fails: the set is
+  // then "what was found", topped up by LM; the generating configuration comes from the closed form.
+  EXPECT_TRUE(contains(robot, sols, q, recoverable(robot, q)));
+  expect_all_verified(robot, req, sols);
+}
+
 TEST(Analytic, ACopiedSetKeepsItsCapacity) {
   const Robot robot = io::load_robot("ur5");
   const IkRequest req = request_for(fk(robot, test::deg({10, -50, 60, -30, 40, 20})));
