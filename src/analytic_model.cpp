@@ -174,11 +174,12 @@ bool positioner_has_full_rank(const std::array<PoeJoint, 3>& j, const Eigen::Vec
   return false;
 }
 
-/// PositionerSetup::shoulder_first: three revolute joints, axes 1 and 2 parallel (as the UR class
-/// tests them), links of some length, and a rank-two system (rank one needs no quartic).
-void prepare_shoulder_first(const std::array<PoeJoint, 3>& j, PositionerSetup& ps) {
+/// PositionerSetup::shoulder_first: three revolute joints, axes 1 and 2 parallel (p12, their
+/// relation, as the UR class tests it), links of some length, and a rank-two system (rank one needs
+/// no quartic).
+void prepare_shoulder_first(const AxisPair& p12, PositionerSetup& ps) {
   if (!ps.rev[0] || !ps.rev[1] || !ps.rev[2] || ps.rank == PositionerSetup::Rank::one) return;
-  if (relate(line(j[1]), line(j[2])).relation != AxisRelation::parallel) return;
+  if (p12.relation != AxisRelation::parallel) return;
   const Eigen::Vector3d &h0 = ps.h[0], &h1 = ps.h[1], &o0 = ps.o[0];
   if (!(h0.cross(h1).norm() > kAxisAngleTolerance)) return;
   auto plane = [&](const Eigen::Vector3d& p) { return std::array<double, 2>{ps.ea.dot(p), ps.eb.dot(p)}; };
@@ -264,8 +265,9 @@ bool prepare_positioner(const std::array<PoeJoint, 3>& j, const Eigen::Vector3d&
     ps.t_centre = 0.5 * (lo + hi);
     ps.t_half = std::max({0.5 * (hi - lo), 0.1 * length, 1e-3});
   }
-  ps.elbow_base = relate(line(j[1]), line(j[2])).on_a;
-  prepare_shoulder_first(j, ps);
+  const AxisPair p12 = relate(line(j[1]), line(j[2]));
+  ps.elbow_base = p12.on_a;
+  prepare_shoulder_first(p12, ps);
   return true;
 }
 
@@ -315,11 +317,11 @@ bool prepare_spherical(const PoeChain& chain, SphericalSetup& setup) {
   return true;
 }
 
-bool locked_spherical(const ClosedFormModel& model, const PoeChain& chain, double c, double s, SphericalSetup& setup) {
+bool locked_spherical(const ClosedFormModel& model, const PoeChain& chain, double c, double s, bool labels,
+                      SphericalSetup& setup) {
   if (!model.lock_template_ok) return false;
   // The turn from the template's value to (c, s) about joint 2's axis.
-  double ct, st;
-  sincos(kLockTemplate, st, ct);
+  const double ct = model.lock_template_c, st = model.lock_template_s;
   const PoeJoint& l = model.chain.joints[2];
   const Rigid d = revolute_motion(l.h, l.o, c * ct + s * st, s * ct - c * st);
   setup = model.lock_template;
@@ -330,7 +332,7 @@ bool locked_spherical(const ClosedFormModel& model, const PoeChain& chain, doubl
   ps.centre = d(ps.centre);
   ps.a = d.r * ps.a;
   ps.b = d.r * ps.b;
-  ps.elbow_base = relate(line(chain.joints[1]), line(chain.joints[2])).on_a;
+  if (labels) ps.elbow_base = relate(line(chain.joints[1]), line(chain.joints[2])).on_a;
   for (Eigen::Vector3d* v : {&setup.h3, &setup.h4, &setup.h5, &setup.x5, &setup.e3a, &setup.e3b, &setup.e5b})
     *v = d.r * *v;
   return true;
@@ -517,6 +519,7 @@ std::shared_ptr<const ClosedFormModel> analyse(const Robot& robot) {
         model->lock_template_ok = prepare_spherical(lock_joint(chain, 2, kLockTemplate), model->lock_template) &&
                                   model->lock_template.pos.rank == PositionerSetup::Rank::one &&
                                   !model->lock_template.pos.shoulder_first;
+        sincos(kLockTemplate, model->lock_template_s, model->lock_template_c);
       }
     }
   }

@@ -163,6 +163,7 @@ struct ClosedFormModel {
   /// locked_spherical turns to any other value of joint 2 (set where lock_template_ok).
   SphericalSetup lock_template;
   bool lock_template_ok = false;
+  double lock_template_c = 1, lock_template_s = 0;  ///< cos and sin of kLockTemplate
 };
 
 /// The value of joint 2 that ClosedFormModel::lock_template is prepared at.
@@ -183,8 +184,10 @@ bool prepare_spherical(const PoeChain& chain, SphericalSetup& setup);
 /// work done once. Joint 2's axis passes through the shoulder point, so turning it moves the
 /// positioner's third joint and the wrist rigidly about that axis: the constants that do not
 /// depend on the frame stay, the vectors and points turn. False where there is no template (the
-/// caller runs prepare_spherical).
-bool locked_spherical(const ClosedFormModel& model, const PoeChain& chain, double c, double s, SphericalSetup& setup);
+/// caller runs prepare_spherical). Without `labels` the elbow label's base point is left as the
+/// template's (only the branch labels read it).
+bool locked_spherical(const ClosedFormModel& model, const PoeChain& chain, double c, double s, bool labels,
+                      SphericalSetup& setup);
 
 /// `chain` (7 joints) with joint `locked` held at (cos, sin) or t: a 6-joint chain.
 PoeChain lock_joint(const PoeChain& chain, int locked, double value);

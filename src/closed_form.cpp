@@ -163,7 +163,8 @@ bool hold_joint(const ClosedFormModel& model, const std::array<double, kMaxClose
   if (std::abs(g.lock_value) > kFarStart) g.lock_value = wrap_angle(g.lock_value);
   sincos(g.lock_value, g.lock_s, g.lock_c);
   chain = lock_joint(model.chain, g.lock, g.lock_value, g.lock_c, g.lock_s);
-  if (g.lock == 2 ? !locked_spherical(model, chain, g.lock_c, g.lock_s, setup) && !prepare_spherical(chain, setup)
+  if (g.lock == 2 ? !locked_spherical(model, chain, g.lock_c, g.lock_s, g.cands.labels, setup) &&
+                        !prepare_spherical(chain, setup)
                   : !prepare_spherical(chain, setup))
     return false;
   for (int i = 0, k = 0; i < n; ++i)
@@ -225,8 +226,8 @@ inline void fk_input(const Robot& robot, const ClosedFormModel& model, std::size
   }
 }
 
-void unpack(const Robot& robot, const ClosedFormModel& model, const Generated& g, const Candidate& cand, Unpacked& u,
-            bool fk_inputs = true) noexcept {
+void unpack(const Robot& robot, const ClosedFormModel& model, const Generated& g, const Candidate& cand,
+            Unpacked& u) noexcept {
   const auto n = static_cast<int>(robot.dof());
   u.q.resize(n);
   if (g.lock < 0) {  // the chain's order is the robot's
@@ -235,13 +236,13 @@ void unpack(const Robot& robot, const ClosedFormModel& model, const Generated& g
     for (int i = 0; i < n; ++i) {
       const auto ii = static_cast<std::size_t>(i);
       u.q[i] = cand.q[ii];
-      if (fk_inputs) fk_input(robot, model, ii, cand.c[ii], cand.s[ii], u.q[i], u);
+      fk_input(robot, model, ii, cand.c[ii], cand.s[ii], u.q[i], u);
     }
     return;
   }
   // With a lock, the chain's bits move to the robot's order.
-  u.free = g.lock >= 0 ? 0u : cand.free;
-  u.preset = g.lock >= 0 ? 1u << g.lock : cand.preset;
+  u.free = 0;
+  u.preset = 1u << g.lock;
   for (int i = 0, k = 0; i < n; ++i) {
     const auto ii = static_cast<std::size_t>(i);
     double cq, sq;
@@ -254,11 +255,11 @@ void unpack(const Robot& robot, const ClosedFormModel& model, const Generated& g
       u.q[i] = cand.q[kk];
       cq = cand.c[kk];
       sq = cand.s[kk];
-      if (g.lock >= 0 && (cand.free & (1u << k))) u.free |= 1u << i;
-      if (g.lock >= 0 && (cand.preset & (1u << k))) u.preset |= 1u << i;
+      if (cand.free & (1u << k)) u.free |= 1u << i;
+      if (cand.preset & (1u << k)) u.preset |= 1u << i;
       ++k;
     }
-    if (fk_inputs) fk_input(robot, model, ii, cq, sq, u.q[i], u);
+    fk_input(robot, model, ii, cq, sq, u.q[i], u);
   }
 }
 
@@ -640,7 +641,7 @@ bool closed_form_nearest(const Robot& robot, const ClosedFormModel& model, const
                          PoseError& errors) noexcept {
   if (bool found = false; staged_nearest(robot, model, request, start, locked_joint, locked_value, found, q, errors))
     return found;
-  // The other classes: one stage, every candidate.
+  // The other classes (planar, SCARA): one stage, every candidate.
   Generated g;
   bool ran = false;
   const NearestCopies near(robot, model, start);
@@ -651,16 +652,9 @@ bool closed_form_nearest(const Robot& robot, const ClosedFormModel& model, const
       [&](const NearestSearch::Node&) {
         ran = generate(robot, model, request, start, locked_joint, locked_value, false, g);
         if (!ran) return;
-        Unpacked u;
-        for (int c = 0; c < g.cands.count; ++c) {
-          const Candidate& cand = g.cands.items[static_cast<std::size_t>(c)];
-          const double* values = cand.q.data();  // in the robot's order without a lock
-          if (g.lock >= 0) {
-            unpack(robot, model, g, cand, u, false);
-            values = u.q.data();
-          }
-          search.push(near.distance(values, kAllJoints), NearestSearch::kCandidate, c);
-        }
+        for (int c = 0; c < g.cands.count; ++c)  // no lock here (held arms are staged): the robot's order
+          search.push(near.distance(g.cands.items[static_cast<std::size_t>(c)].q.data(), kAllJoints),
+                      NearestSearch::kCandidate, c);
       },
       q, errors);
   return ran && found;

@@ -231,6 +231,16 @@ void solve_all(const Robot& robot, const IkRequest& request, IkWorkspace& ws, Ik
   detail::request_start(robot, request, start);
   auto& list = SolutionsAccess::list(out);
 
+  // LM's seeded restarts, every converged attempt collected: the numerical method, and the top-up
+  // of a closed-form set not known to be complete.
+  auto restarts = [&] {
+    Collector collector{robot, request, out};
+    const IkResult r = detail::lm_restarts(robot, request, ws, options.lm, std::max(1, options.max_attempts),
+                                           &Collector::add, &collector);
+    out.iterations = r.iterations;
+    out.attempts = r.attempts;
+    return r.status;
+  };
   detail::BaseSolutions bases;
   if (options.closed_form && detail::closed_form_applies(model, request.weights) &&
       detail::closed_form_solutions(robot, model, request, start, options.locked_joint, options.locked_value, bases)) {
@@ -247,28 +257,18 @@ void solve_all(const Robot& robot, const IkRequest& request, IkWorkspace& ws, Ik
       s.family = b;
       list.push_back(s);
     }
-    if (bases.doubtful) {
-      // The set is not known to be complete (a candidate near the target that did not verify, or a
-      // singular one that failed: FUZZING.md, finding 8): LM's seeded restarts add what they find.
-      Collector collector{robot, request, out};
-      const IkResult r = detail::lm_restarts(robot, request, ws, options.lm, std::max(1, options.max_attempts),
-                                             &Collector::add, &collector);
-      out.iterations = r.iterations;
-      out.attempts = r.attempts;
-    }
+    // Not known to be complete (a candidate near the target that did not verify, or a singular one
+    // that failed: FUZZING.md, finding 8): LM's restarts add what they find.
+    if (bases.doubtful) restarts();
     out.distinct = static_cast<int>(list.size());
     expand_copies(robot, start, options.periodic_copies, out);
     out.complete = !bases.doubtful && !out.truncated && out.distinct == bases.count;
     out.status = IkStatus::unreachable;
   } else {
-    Collector collector{robot, request, out};
-    const IkResult r = detail::lm_restarts(robot, request, ws, options.lm, std::max(1, options.max_attempts),
-                                           &Collector::add, &collector);
-    out.iterations = r.iterations;
-    out.attempts = r.attempts;
+    const IkStatus status = restarts();
     out.distinct = static_cast<int>(list.size());
     expand_copies(robot, start, options.periodic_copies, out);
-    out.status = r.status == IkStatus::converged ? IkStatus::unreachable : r.status;
+    out.status = status == IkStatus::converged ? IkStatus::unreachable : status;
   }
   sort_solutions(out);
   if (!list.empty() && list.front().within_limits) out.status = IkStatus::converged;

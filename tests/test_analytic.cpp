@@ -724,7 +724,7 @@ TEST(Analytic, TheHeldJointsTemplateSolvesAsAFreshSetup) {
       const detail::PoeChain chain = detail::lock_joint(model.chain, 2, t);
       detail::SphericalSetup fresh, turned;
       if (!detail::prepare_spherical(chain, fresh)) continue;  // degenerate there: the numerical method
-      ASSERT_TRUE(detail::locked_spherical(model, chain, std::cos(t), std::sin(t), turned));
+      ASSERT_TRUE(detail::locked_spherical(model, chain, std::cos(t), std::sin(t), true, turned));
       Eigen::VectorXd q;
       random_configuration(robot, rng, q);
       q[2] = t;
