@@ -7,8 +7,8 @@
 //  - lm (LmSolver, from the middle of the limits) on the same targets;
 //  - auto (AutoSolver) on bench_ik's protocol: seeds at the middle of the limits and random,
 //    success = 1e-6 m and 1e-6 rad within the limits; lm on each request right after, for the ratio;
-//  - iiwa7 with joint 3 held at the generating value: solve_all's time, the generating
-//    configuration among the solutions, the counts.
+//  - iiwa7 with joint 3 held at the generating value, and at the generating arm angle: solve_all's
+//    time, the generating configuration among the solutions, the counts.
 //   build/bench/bench_solve_all [--n 10000] [--robots puma560,puma260,kuka,stanford,ur5,ur10] [--seed 7]
 //   valgrind --tool=callgrind build/bench/bench_solve_all --only auto --robots puma560 --n 1000   (and --n 2000)
 #include <fmt/format.h>
@@ -96,6 +96,18 @@ Timing timing(std::vector<double> t) {
   return {dhik::bench::percentile(t, 0.5), sum / static_cast<double>(t.size()), dhik::bench::percentile(t, 0.99)};
 }
 
+/// A 7-DoF arm's redundancy held at configuration q's: joint 3's value, or the arm angle.
+dhik::SolveAllOptions redundancy_held(const dhik::Robot& robot, const Eigen::VectorXd& q, bool by_arm_angle) {
+  dhik::SolveAllOptions o;
+  if (by_arm_angle) {
+    o.arm_angle = dhik::arm_angle(robot, q);
+  } else {
+    o.locked_joint = 2;
+    o.locked_value = q[2];
+  }
+  return o;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) try {
@@ -114,7 +126,7 @@ int main(int argc, char** argv) try {
   app.add_option("--only", only,
                  "Run just this over the targets of the first robot, untimed and unchecked (for "
                  "valgrind --tool=callgrind: instructions per target are the difference of two N)")
-      ->check(CLI::IsMember({"solve_all", "solve_all_no_copies", "auto", "lm", "iiwa_held"}));
+      ->check(CLI::IsMember({"solve_all", "solve_all_no_copies", "auto", "lm", "iiwa_held", "iiwa_arm"}));
   CLI11_PARSE(app, argc, argv);
   if (!only.empty()) {
     const dhik::Robot robot = dhik::io::load_robot(robots.front());
@@ -132,11 +144,8 @@ int main(int argc, char** argv) try {
       const dhik::IkRequest req = request_for(dhik::fk(robot, q), budget_ms, static_cast<std::size_t>(i));
       if (only == "lm") {
         sink += lm.solve(robot, req, ws).q[0];
-      } else if (only == "iiwa_held") {  // --robots iiwa7: joint 3 held at the generating value
-        dhik::SolveAllOptions held;
-        held.locked_joint = 2;
-        held.locked_value = q[2];
-        dhik::solve_all(robot, req, ws, sols, held);
+      } else if (only == "iiwa_held" || only == "iiwa_arm") {  // --robots iiwa7: at the generating value
+        dhik::solve_all(robot, req, ws, sols, redundancy_held(robot, q, only == "iiwa_arm"));
         sink += static_cast<double>(sols.size());
       } else if (only == "auto") {
         sink += automatic.solve(robot, req, ws).q[0];
@@ -270,40 +279,41 @@ int main(int argc, char** argv) try {
 
   if (iiwa) {
     const dhik::Robot robot = dhik::io::load_robot("iiwa7");
-    dhik::Rng rng(seed);
-    dhik::IkWorkspace ws(robot);
-    dhik::IkSolutions sols;
-    std::vector<double> t_all, t_nc;
-    std::map<int, int> distinct, total;
-    Found found;
-    for (int i = 0; i < n; ++i) {
-      Eigen::VectorXd q;
-      dhik::random_configuration(robot, rng, q);
-      dhik::IkRequest req;
-      req.target = dhik::fk(robot, q);
-      dhik::SolveAllOptions held;
-      held.locked_joint = 2;
-      held.locked_value = q[2];
-      auto t0 = Clock::now();
-      dhik::solve_all(robot, req, ws, sols, held);
-      t_all.push_back(us_since(t0));
-      check(robot, q, req.target, sols, found);
-      ++distinct[sols.distinct];
-      ++total[static_cast<int>(sols.size())];
-      held.periodic_copies = false;
-      t0 = Clock::now();
-      dhik::solve_all(robot, req, ws, sols, held);
-      t_nc.push_back(us_since(t0));
+    // The 7-DoF arm's two redundancy parameters, each at the generating configuration's value.
+    for (const bool by_arm_angle : {false, true}) {
+      dhik::Rng rng(seed);
+      dhik::IkWorkspace ws(robot);
+      dhik::IkSolutions sols;
+      std::vector<double> t_all, t_nc;
+      std::map<int, int> distinct, total;
+      Found found;
+      for (int i = 0; i < n; ++i) {
+        Eigen::VectorXd q;
+        dhik::random_configuration(robot, rng, q);
+        dhik::IkRequest req;
+        req.target = dhik::fk(robot, q);
+        const dhik::SolveAllOptions held = redundancy_held(robot, q, by_arm_angle);
+        auto t0 = Clock::now();
+        dhik::solve_all(robot, req, ws, sols, held);
+        t_all.push_back(us_since(t0));
+        check(robot, q, req.target, sols, found);
+        ++distinct[sols.distinct];
+        ++total[static_cast<int>(sols.size())];
+        dhik::SolveAllOptions one = held;
+        one.periodic_copies = false;
+        t0 = Clock::now();
+        dhik::solve_all(robot, req, ws, sols, one);
+        t_nc.push_back(us_since(t0));
+      }
+      const Timing a = timing(t_all), b = timing(t_nc);
+      fmt::print(
+          "\niiwa7, {} at the generating value: solve_all {:.2f} / {:.2f} / {:.2f} us, no copies {:.2f} / {:.2f} / "
+          "{:.2f} us\n  generating q found: {} within 1e-9, {} ill-conditioned, {} missing; worst error {:.1e} m "
+          "{:.1e} rad\n  distinct solutions: {}\n  with copies: {}\n",
+          by_arm_angle ? "the arm angle" : "joint 3 held", a.median, a.mean, a.p99, b.median, b.mean, b.p99,
+          found.exact, found.conditioned, found.missing, found.worst_pos, found.worst_rot, histogram(distinct),
+          histogram(total));
     }
-    const Timing a = timing(t_all), b = timing(t_nc);
-    fmt::print(
-        "\niiwa7, joint 3 held at the generating value: solve_all {:.2f} / {:.2f} / {:.2f} us, no copies {:.2f} / "
-        "{:.2f} "
-        "/ {:.2f} us\n  generating q found: {} within 1e-9, {} ill-conditioned, {} missing; worst error {:.1e} m "
-        "{:.1e} "
-        "rad\n  distinct solutions: {}\n  with copies: {}\n",
-        a.median, a.mean, a.p99, b.median, b.mean, b.p99, found.exact, found.conditioned, found.missing,
-        found.worst_pos, found.worst_rot, histogram(distinct), histogram(total));
   }
   return 0;
 } catch (const std::exception& e) {

@@ -54,6 +54,27 @@ double conditioning(const Robot& robot, const Eigen::VectorXd& q, int held) {
   return sv.largest > 0 ? sv.smallest / sv.largest : 0.0;
 }
 
+/// The arm-angle problem's conditioning: the Jacobian with the arm angle's gradient as a seventh
+/// row (central differences), smallest over largest singular value. Near-coincident shoulder axes,
+/// say, make the arm angle a poor handle on joints 2 and 3 though joint 3 held is a good one.
+double arm_angle_conditioning(const Robot& robot, const Eigen::VectorXd& q) {
+  Jacobian jac;
+  fk_jacobian(robot, q, jac);
+  Eigen::MatrixXd a(7, jac.cols());
+  a.topRows(6) = jac;
+  constexpr double kStep = 1e-6;
+  for (Eigen::Index c = 0; c < jac.cols(); ++c) {
+    Eigen::VectorXd up = q, down = q;
+    up[c] += kStep;
+    down[c] -= kStep;
+    a(6, c) = std::remainder(arm_angle(robot, up) - arm_angle(robot, down), 2 * kPi) / (2 * kStep);
+  }
+  if (!a.allFinite()) return 0.0;
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd{a};
+  const auto& sv = svd.singularValues();
+  return sv[0] > 0 ? sv[sv.size() - 1] / sv[0] : 0.0;
+}
+
 double wrapped_distance(const Robot& robot, const Eigen::VectorXd& a, const JointVector& b) {
   double d = 0;
   for (Eigen::Index i = 0; i < a.size(); ++i) {
@@ -262,6 +283,48 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     DHIK_FUZZ_CHECK(r.position_error <= req.position_tolerance * (1 + 1e-6) + 1e-12);
     DHIK_FUZZ_CHECK(r.orientation_error <= req.orientation_tolerance * (1 + 1e-6) + 1e-9);
     DHIK_FUZZ_CHECK(r.within_limits);
+  }
+
+  // A 7-DoF arm at the generating configuration's arm angle: every solution reproduces the target
+  // and holds the arm angle; where the set is complete and the configuration well conditioned, the
+  // generating configuration is among them. AutoSolver's closed-form answer holds it too.
+  if (kind == 2 && has_arm_angle(robot)) {
+    const double psi = arm_angle(robot, q);
+    if (std::isfinite(psi)) {
+      SolveAllOptions at = options;
+      at.arm_angle = psi;
+      IkSolutions set(256);
+      solve_all(robot, req, ws, set, at);
+      DHIK_FUZZ_CHECK(set.status != IkStatus::invalid_input);
+      for (const IkSolution& s : set) {
+        DHIK_FUZZ_CHECK(s.q.size() == n && s.q.allFinite());
+        Transform reached;
+        reached.matrix() = test::reference_fk(robot, Eigen::VectorXd(s.q));
+        const PoseError e = pose_error(req.target, reached);
+        if (set.method == SolveMethod::closed_form) {
+          DHIK_FUZZ_CHECK(e.position <= 1e-9 * scale && e.orientation <= 1e-9);
+          const double a = arm_angle(robot, Eigen::VectorXd(s.q));
+          if (!s.singular && std::isfinite(a)) DHIK_FUZZ_CHECK(std::abs(std::remainder(a - psi, 2 * kPi)) <= 1e-7);
+        }
+      }
+      if (set.method == SolveMethod::closed_form && set.complete && robot.reach_bound() <= 100 &&
+          robot.reach_bound() >= 1e-2) {
+        const double cond = arm_angle_conditioning(robot, q);
+        if (cond > 1e-6) {
+          double best = INFINITY;
+          for (const IkSolution& s : set) best = std::min(best, wrapped_distance(robot, q, s.q));
+          DHIK_FUZZ_CHECK(best <= std::max(1e-9, 1e-12 / cond));
+        }
+      }
+      AutoOptions aa;
+      aa.arm_angle = psi;
+      const IkResult ra = AutoSolver(aa).solve(robot, req, ws);
+      DHIK_FUZZ_CHECK(ra.q.size() == n && ra.q.allFinite());
+      if (ra.ok() && ra.iterations == 0) {
+        const double a = arm_angle(robot, ra.q);
+        if (std::isfinite(a)) DHIK_FUZZ_CHECK(std::abs(std::remainder(a - psi, 2 * kPi)) <= 1e-6);
+      }
+    }
   }
 
   // The numerical method on the same request: finite, within its tolerance.

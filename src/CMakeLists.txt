@@ -27,6 +27,7 @@ add_library(dhik
   lm_solver.cpp
   analytic_model.cpp
   analytic_solvers.cpp
+  arm_angle.cpp
   closed_form.cpp
   solve_all.cpp
   auto_solver.cpp

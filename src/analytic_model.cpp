@@ -41,7 +41,8 @@ const char* describe(KinematicClass kind) noexcept {
     case KinematicClass::scara:
       return "parallel revolute axes and a prismatic joint along them: closed form, up to 2 solutions";
     case KinematicClass::spherical_shoulder_wrist:
-      return "axes 1-3 and 5-7 meet in points: closed form for a fixed joint 1, 2 or 3, up to 8 solutions";
+      return "axes 1-3 and 5-7 meet in points: closed form for a fixed joint 1, 2 or 3 or a fixed arm angle, up to 8 "
+             "solutions";
   }
   return "unknown";
 }
@@ -520,6 +521,7 @@ std::shared_ptr<const ClosedFormModel> analyse(const Robot& robot) {
                                   model->lock_template.pos.rank == PositionerSetup::Rank::one &&
                                   !model->lock_template.pos.shoulder_first;
         sincos(kLockTemplate, model->lock_template_s, model->lock_template_c);
+        prepare_arm_angle(chain, model->arm);
       }
     }
   }

@@ -145,6 +145,38 @@ struct PlanarSetup {
   std::array<double, 2> a2{}, b2{};                 ///< their axes in (ea, eb)
 };
 
+/// Three revolute axes through one point (a spherical shoulder or wrist) that turn a frame:
+/// R(a, t0) R(b, t1) R(c, t2) = R, solved as subproblem 4 for t1 (a . R(b, t1) c = a . R c), then
+/// subproblem 1 for t0 and for t2 (three_axes).
+struct ThreeAxesSetup {
+  Eigen::Vector3d a = Eigen::Vector3d::UnitZ(), b = Eigen::Vector3d::UnitY(), c = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d xc = Eigen::Vector3d::UnitX();  ///< a unit vector normal to c
+  double sp_a = 0, sp_b = 0, sp_off = 0;          ///< a . R(b, t) c = sp_a cos t + sp_b sin t + sp_off
+  /// b normal to a and c (every D-H shoulder and wrist with twists of +-90 deg): the second
+  /// solution is the first flipped, (t0 + pi, 2 beta - t1, t2 + pi), where R(b, beta) takes c to a.
+  bool flips = false;
+  double two_beta = 0;
+  double cos_beta = 1, sin_beta = 0;
+};
+
+/// spherical_shoulder_wrist arms at a given arm angle (solve_arm_angle). The shoulder point s
+/// (axes 1-3 meet there), the elbow point e0 (axis 4's point nearest s) and the wrist point w0
+/// (axes 5-7 meet there) make the arm's triangle; its shape depends on joint 4 alone. The arm
+/// angle turns the triangle about the shoulder-wrist line: 0 where the elbow lies in the plane of
+/// that line and axis 1, on axis 1's side, positive about s -> w by the right-hand rule.
+struct ArmAngleSetup {
+  bool ok = false;  ///< the triangle has sides: s off axis 4, w0 off axis 4
+  Eigen::Vector3d s = Eigen::Vector3d::Zero(), e0 = Eigen::Vector3d::Zero(), w0 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d x = Eigen::Vector3d::Zero();    ///< w0 - e0
+  Eigen::Vector3d h4 = Eigen::Vector3d::UnitZ();  ///< joint 4's axis
+  /// Joint 4: |w - s|^2 = q4_a cos q4 + q4_b sin q4 + q4_c.
+  double q4_a = 0, q4_b = 0, q4_c = 0;
+  /// The reference plane's direction (axis 1), and the one used where the shoulder-wrist line lies
+  /// along it (axis 2 at q = 0).
+  Eigen::Vector3d ref = Eigen::Vector3d::UnitZ(), ref2 = Eigen::Vector3d::UnitX();
+  ThreeAxesSetup shoulder, wrist;  ///< joints 1-3 and 5-7
+};
+
 struct ClosedFormModel {
   KinematicClass kind = KinematicClass::general;
   PoeChain chain;
@@ -164,6 +196,7 @@ struct ClosedFormModel {
   SphericalSetup lock_template;
   bool lock_template_ok = false;
   double lock_template_c = 1, lock_template_s = 0;  ///< cos and sin of kLockTemplate
+  ArmAngleSetup arm;  ///< spherical_shoulder_wrist: the arm angle's constants (where arm.ok)
 };
 
 /// The value of joint 2 that ClosedFormModel::lock_template is prepared at.
@@ -188,6 +221,14 @@ bool prepare_spherical(const PoeChain& chain, SphericalSetup& setup);
 /// template's (only the branch labels read it).
 bool locked_spherical(const ClosedFormModel& model, const PoeChain& chain, double c, double s, bool labels,
                       SphericalSetup& setup);
+
+/// The arm angle's constants of a spherical_shoulder_wrist chain; false (setup.ok false) where the
+/// arm's triangle has no sides.
+bool prepare_arm_angle(const PoeChain& chain, ArmAngleSetup& setup);
+
+/// The arm angle of configuration q (the chain's 7 values), in (-pi, pi]; NaN where it is not
+/// defined (the elbow on the shoulder-wrist line, or the wrist at the shoulder).
+double arm_angle_of(const PoeChain& chain, const ArmAngleSetup& setup, const double* q);
 
 /// `chain` (7 joints) with joint `locked` held at (cos, sin) or t: a 6-joint chain.
 PoeChain lock_joint(const PoeChain& chain, int locked, double value);
@@ -220,6 +261,17 @@ struct Candidates {
 struct JointValue {
   double c = 1, s = 0, t = 0;
 };
+
+/// A revolute joint's value from its angle.
+inline JointValue from_angle(double angle) {
+  JointValue v;
+  sincos(angle, v.s, v.c);
+  v.t = angle;
+  return v;
+}
+
+/// A branch label: the sign of v (+1, -1, 0 for 0 or NaN).
+inline std::int8_t sign_label(double v) { return static_cast<std::int8_t>(v > 0 ? 1 : v < 0 ? -1 : 0); }
 
 /// A revolute joint's value turned by half a turn, its angle kept in (-pi, pi].
 inline JointValue flip_half_turn(const JointValue& v) {
@@ -365,5 +417,11 @@ void solve_parallel(const PoeChain& chain, const ParallelSetup& setup, const Tra
                     Candidates& out);
 void solve_planar(const PoeChain& chain, const PlanarSetup& setup, const Transform& target, const double* preferred,
                   Candidates& out);
+/// A spherical_shoulder_wrist arm at arm angle psi (rad): joint 4 from the shoulder-wrist distance
+/// (two roots), the shoulder's rotation from the triangle placed at psi, joints 1-3 and 5-7 from
+/// three_axes (two each): up to 8 candidates. Each holds joint 3 in the polish (preset bit 2), so
+/// that the polish does not move the arm angle.
+void solve_arm_angle(const PoeChain& chain, const ArmAngleSetup& setup, const Transform& target, double psi,
+                     const double* preferred, Candidates& out);
 
 }  // namespace dhik::detail

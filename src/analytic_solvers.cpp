@@ -24,20 +24,10 @@ namespace {
 
 using Eigen::Vector3d;
 
-JointValue from_angle(double angle) {
-  JointValue v;
-  sincos(angle, v.s, v.c);
-  v.t = angle;
-  return v;
-}
-
 /// Tolerance on |C| / sqrt(A^2 + B^2) - 1 for a back-substitution: its inputs come from a root that
 /// may be a near-double one, so the answer is taken as the double root a little beyond; the polish
 /// and the verification judge it.
 constexpr double kBackTolerance = 1e-6;
-
-double sign_of(double v) { return v > 0 ? 1.0 : v < 0 ? -1.0 : 0.0; }
-std::int8_t label(double v) { return static_cast<std::int8_t>(sign_of(v)); }
 
 /// The angle of a revolute joint's value, once.
 void set_angle(JointValue& v) { v.t = angle_of(v.c, v.s); }
@@ -478,10 +468,10 @@ void spherical_wrist_finish(const PoeChain& chain, const SphericalSetup& setup, 
   Branch branch;
   if (out.labels && (js[0].revolute || (js[1].revolute && js[2].revolute))) {
     const Vector3d w1 = unmove(js[0], pos.j[0], wt);
-    if (js[0].revolute) branch.shoulder = label((w1 - ps.o[0]).dot(js[1].h.cross(js[0].h)));
+    if (js[0].revolute) branch.shoulder = sign_label((w1 - ps.o[0]).dot(js[1].h.cross(js[0].h)));
     if (js[1].revolute && js[2].revolute) {
       const Vector3d p2 = move(js[1], pos.j[1], ps.centre);
-      branch.elbow = label(turn(js[1], pos.j[1], js[2].h).dot((p2 - ps.elbow_base).cross(w1 - p2)));
+      branch.elbow = sign_label(turn(js[1], pos.j[1], js[2].h).dot((p2 - ps.elbow_base).cross(w1 - p2)));
     }
   }
   bool flip_next = false;
@@ -531,7 +521,7 @@ void spherical_wrist_finish(const PoeChain& chain, const SphericalSetup& setup, 
       set_angle(w[2]);
     }
     Branch b = branch;
-    b.wrist = label(c4 * setup.flip_c + s4 * setup.flip_s);
+    b.wrist = sign_label(c4 * setup.flip_c + s4 * setup.flip_s);
     const std::array<JointValue, 6> x = {pos.j[0], pos.j[1], pos.j[2], w[0], w[1], w[2]};
     store(chain, x.data(), free, preset, singular, b, out);
   }
@@ -634,7 +624,7 @@ void parallel_wrists(const PoeChain& chain, const ParallelSetup& s, const Parall
       solve_cos_sin(m[0], m[1], s.dominant == 0 ? s0v : s1v, kBackTolerance, r4);
     }
     const Vector3d r0h = rotate(h0, v0.c, v0.s, h);
-    const std::int8_t shoulder = labels ? label((stage.p6 - o0).dot(r0h.cross(h0))) : std::int8_t{0};
+    const std::int8_t shoulder = labels ? sign_label((stage.p6 - o0).dot(r0h.cross(h0))) : std::int8_t{0};
     // Rd^T R0 h = tm.r^T R0 h in h5's plane: its coordinates along tm.r x5 and tm.r y5.
     const double ta = stage.tx5.dot(r0h), tb = stage.ty5.dot(r0h);
     for (int i4 = 0; i4 < r4.count && out.count < ParallelWrists::kCapacity; ++i4) {
@@ -661,7 +651,7 @@ void parallel_wrists(const PoeChain& chain, const ParallelSetup& s, const Parall
         pw.free |= 32u;
         pw.singular = true;
       }
-      pw.wrist = labels ? label(v4.c * s.flip_c + v4.s * s.flip_s) : std::int8_t{0};
+      pw.wrist = labels ? sign_label(v4.c * s.flip_c + v4.s * s.flip_s) : std::int8_t{0};
     }
   }
 }
@@ -712,7 +702,7 @@ void parallel_finish(const PoeChain& chain, const ParallelSetup& s, const Parall
                                    v5};
     set_angle(x[1]);  // the elbow's angle comes with its start
     set_angle(x[3]);
-    store(chain, x.data(), fr, fr, pw.singular || sing || free_a, {pw.shoulder, label(elbow), pw.wrist}, out);
+    store(chain, x.data(), fr, fr, pw.singular || sing || free_a, {pw.shoulder, sign_label(elbow), pw.wrist}, out);
   });
 }
 
@@ -771,7 +761,7 @@ void solve_planar(const PoeChain& chain, const PlanarSetup& s, const Transform& 
     for (int j = 0; j < chain.n; ++j)
       if (chain.joints[static_cast<std::size_t>(j)].revolute) set_angle(x[static_cast<std::size_t>(j)]);
     Branch b;
-    b.elbow = label(elbow);
+    b.elbow = sign_label(elbow);
     store(chain, x.data(), free, free, sing || free_a, b, out);
   });
 }

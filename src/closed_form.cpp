@@ -191,6 +191,11 @@ bool generate(const Robot& robot, const ClosedFormModel& model, const IkRequest&
       solve_planar(model.chain, model.planar, request.target, preferred.data(), g.cands);
       return true;
     case KinematicClass::spherical_shoulder_wrist: {
+      if (locked_joint == kArmAngle) {  // the robot's order: no joint is held
+        if (!model.arm.ok || !std::isfinite(locked_value)) return false;
+        solve_arm_angle(model.chain, model.arm, request.target, locked_value, preferred.data(), g.cands);
+        return true;
+      }
       PoeChain chain;
       SphericalSetup setup;
       std::array<double, kMaxClosedFormJoints> held_preferred{};
@@ -618,7 +623,7 @@ bool staged_nearest(const Robot& robot, const ClosedFormModel& model, const IkRe
                     PoseError& errors) noexcept {
   const KinematicClass kind = model.kind;
   if (kind != KinematicClass::spherical_wrist && kind != KinematicClass::three_parallel &&
-      kind != KinematicClass::spherical_shoulder_wrist)
+      (kind != KinematicClass::spherical_shoulder_wrist || locked_joint == kArmAngle))
     return false;
   std::array<double, kMaxClosedFormJoints> preferred{};
   preferred_values(robot, start, preferred);
@@ -641,7 +646,7 @@ bool closed_form_nearest(const Robot& robot, const ClosedFormModel& model, const
                          PoseError& errors) noexcept {
   if (bool found = false; staged_nearest(robot, model, request, start, locked_joint, locked_value, found, q, errors))
     return found;
-  // The other classes (planar, SCARA): one stage, every candidate.
+  // The other classes (planar, SCARA, a 7-DoF arm at an arm angle): one stage, every candidate.
   Generated g;
   bool ran = false;
   const NearestCopies near(robot, model, start);
@@ -652,7 +657,7 @@ bool closed_form_nearest(const Robot& robot, const ClosedFormModel& model, const
       [&](const NearestSearch::Node&) {
         ran = generate(robot, model, request, start, locked_joint, locked_value, false, g);
         if (!ran) return;
-        for (int c = 0; c < g.cands.count; ++c)  // no lock here (held arms are staged): the robot's order
+        for (int c = 0; c < g.cands.count; ++c)  // no held joint here (those arms are staged): the robot's order
           search.push(near.distance(g.cands.items[static_cast<std::size_t>(c)].q.data(), kAllJoints),
                       NearestSearch::kCandidate, c);
       },

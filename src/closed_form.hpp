@@ -51,6 +51,10 @@ bool closed_form_applies(const ClosedFormModel& model, const Vector6& weights) n
 bool polish_and_verify(const Robot& robot, const IkRequest& request, JointVector& q, PoseError& errors, bool& near,
                        std::uint32_t fixed = 0) noexcept;
 
+/// locked_joint's value that makes locked_value the arm angle (spherical_shoulder_wrist arms with
+/// ArmAngleSetup::ok), not a joint's value.
+inline constexpr int kArmAngle = -2;
+
 /// Runs the class's closed form: every verified, distinct solution of the request into out (q's
 /// revolute joints in (-pi, pi], or at the locked value). `start` (one entry per joint) gives the
 /// free joints' values and, for a 7-joint arm, the locked joint's value when locked_value is NaN.

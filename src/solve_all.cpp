@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "closed_form.hpp"
+#include "dhik/error.hpp"
 #include "lm_internal.hpp"
 
 namespace dhik {
@@ -83,12 +84,22 @@ void expand_copies(const Robot& robot, const JointVector& start, bool periodic, 
   const auto n = static_cast<std::size_t>(robot.dof());
   bool any_copies = false;  // some joint has more than one copy within its limits
   const double* from = start.data();
+  // Joints whose limits span less than a turn: a value within them is its one copy (joint_copies'
+  // first case), read off the model's widened limits without the joint's optional and type.
+  const detail::ClosedFormModel& model = detail::closed_form_model(robot);
+  const std::uint32_t narrow = n <= static_cast<std::size_t>(detail::kMaxClosedFormJoints) ? model.narrow : 0u;
   for (std::size_t b = 0; b < bases; ++b) {
     IkSolution& s = list[b];
     double* q = s.q.data();
     bool within = true;
     double sum = 0;
     for (std::size_t i = 0; i < n; ++i) {
+      if ((narrow >> i) & 1u) {
+        if (q[i] >= model.copy_lower[i] && q[i] <= model.copy_upper[i]) {
+          sum += detail::distance_term(q[i], from[i]);
+          continue;
+        }
+      }
       const detail::JointCopies c = detail::joint_copies(robot.joints()[i], q[i], from[i]);
       within = within && c.within;
       any_copies = any_copies || c.count > 1;
@@ -242,8 +253,11 @@ void solve_all(const Robot& robot, const IkRequest& request, IkWorkspace& ws, Ik
     return r.status;
   };
   detail::BaseSolutions bases;
+  const bool by_arm_angle = std::isfinite(options.arm_angle);
+  const int locked_joint = by_arm_angle ? detail::kArmAngle : options.locked_joint;
+  const double locked_value = by_arm_angle ? options.arm_angle : options.locked_value;
   if (options.closed_form && detail::closed_form_applies(model, request.weights) &&
-      detail::closed_form_solutions(robot, model, request, start, options.locked_joint, options.locked_value, bases)) {
+      detail::closed_form_solutions(robot, model, request, start, locked_joint, locked_value, bases)) {
     out.method = SolveMethod::closed_form;
     for (int b = 0; b < bases.count && list.size() < out.capacity(); ++b) {
       const detail::BaseSolution& base = bases.items[static_cast<std::size_t>(b)];
@@ -259,7 +273,8 @@ void solve_all(const Robot& robot, const IkRequest& request, IkWorkspace& ws, Ik
     }
     // Not known to be complete (a candidate near the target that did not verify, or a singular one
     // that failed: FUZZING.md, finding 8): LM's restarts add what they find.
-    if (bases.doubtful) restarts();
+    // An arm angle: the restarts would not hold it.
+    if (bases.doubtful && !by_arm_angle) restarts();
     out.distinct = static_cast<int>(list.size());
     expand_copies(robot, start, options.periodic_copies, out);
     out.complete = !bases.doubtful && !out.truncated && out.distinct == bases.count;
@@ -299,6 +314,22 @@ Branch branch_of(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q)
   IkWorkspace ws(robot);
   IkSolutions scratch(64);
   return branch_of(robot, q, ws, scratch);
+}
+
+bool has_arm_angle(const Robot& robot) noexcept { return detail::closed_form_model(robot).arm.ok; }
+
+double arm_angle(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q) {
+  const detail::ClosedFormModel& model = detail::closed_form_model(robot);
+  if (!model.arm.ok)
+    throw Error(ErrorContext{{}, {}, {}, "robot", robot.name()},
+                fmt::format("has no arm angle: its kinematic class is {}, not a 7-joint arm with a spherical shoulder "
+                            "and wrist and an elbow off their axes",
+                            to_string(model.kind)));
+  if (q.size() != static_cast<Eigen::Index>(robot.dof()))
+    throw Error(ErrorContext{{}, {}, {}, "q", fmt::format("{} values", q.size())},
+                fmt::format("arm_angle: q must have {} values, one per joint", robot.dof()));
+  if (!q.allFinite()) return std::numeric_limits<double>::quiet_NaN();
+  return detail::arm_angle_of(model.chain, model.arm, q.data());
 }
 
 std::string to_string(const Branch& b) {

@@ -710,6 +710,164 @@ TEST(Analytic, Iiwa7WithAJointHeld) {
   EXPECT_EQ(solve_all(robot, request_for(fk(robot, Eigen::VectorXd::Zero(7))), bad).method, SolveMethod::numerical);
 }
 
+// The arm angle from the D-H frames, written apart from the library's screws: for standard D-H
+// tables of the iiwa's kind (shoulder at frame 1's origin, elbow at frame 3's, wrist at frame 5's,
+// axis 1 the base z axis).
+double reference_arm_angle(const Robot& robot, const Eigen::VectorXd& q) {
+  Workspace ws(robot);
+  fk_frames(robot, q, ws);
+  const Eigen::Vector3d s = ws.frames()[1].translation(), e = ws.frames()[3].translation(),
+                        w = ws.frames()[5].translation();
+  const Eigen::Vector3d n = (w - s).normalized(), z = ws.frames()[0].linear().col(2);
+  const Eigen::Vector3d u = (z - z.dot(n) * n).normalized(), v = n.cross(u);
+  return std::atan2((e - s).dot(v), (e - s).dot(u));
+}
+
+/// The distance between two angles, modulo 2 pi.
+double angle_apart(double a, double b) { return std::abs(std::remainder(a - b, 2 * M_PI)); }
+
+TEST(ArmAngle, AgreesWithTheDhFramesOnIiwa7) {
+  const Robot robot = io::load_robot("iiwa7");
+  ASSERT_TRUE(has_arm_angle(robot));
+  Rng rng(41);
+  for (int t = 0; t < test::cases(200); ++t) {
+    Eigen::VectorXd q;
+    random_configuration(robot, rng, q);
+    // Near a stretched elbow the angle is ill-conditioned: rounding over the triangle's height.
+    const double tolerance = 1e-12 + 1e-15 / std::abs(std::sin(q[3]));
+    EXPECT_LE(angle_apart(arm_angle(robot, q), reference_arm_angle(robot, q)), tolerance) << q.transpose();
+  }
+  // Joint 3 at 0 puts the elbow in the plane of axis 1 and the shoulder-wrist line: 0 or pi.
+  Eigen::VectorXd q(7);
+  q << 0.4, 0.7, 0.0, -1.1, 0.3, 0.5, 0.2;
+  EXPECT_LE(std::min(angle_apart(arm_angle(robot, q), 0), angle_apart(arm_angle(robot, q), M_PI)), 1e-12);
+  // Joint 1 turns the arm and the reference plane together (axis 1 is the reference direction),
+  // and the wrist joints move neither point: the arm angle stays.
+  const double a0 = arm_angle(robot, q);
+  q[0] += 1.3;
+  q[4] -= 0.7;
+  q[6] += 2.0;
+  EXPECT_LE(angle_apart(arm_angle(robot, q), a0), 1e-12);
+}
+
+TEST(ArmAngle, WhereItIsNotDefined) {
+  const Robot robot = io::load_robot("iiwa7");
+  Eigen::VectorXd q(7);
+  q << 0.4, 0.7, 0.3, 0.0, 0.3, 0.5, 0.2;  // a stretched elbow: no triangle
+  EXPECT_TRUE(std::isnan(arm_angle(robot, q)));
+  q[3] = NAN;
+  EXPECT_TRUE(std::isnan(arm_angle(robot, q)));
+  EXPECT_THROW((void)arm_angle(robot, Eigen::VectorXd::Zero(6)), Error);
+  for (const char* name : {"puma560", "ur5", "panda"}) {
+    const Robot other = io::load_robot(name);
+    EXPECT_FALSE(has_arm_angle(other)) << name;
+    EXPECT_THROW((void)arm_angle(other, Eigen::VectorXd::Zero(static_cast<Eigen::Index>(other.dof()))), Error);
+  }
+}
+
+// Every solution at an arm angle: the generating configuration among them, each verified by FK and
+// at that arm angle, at most 8, labelled apart. On iiwa7 and on random SRS arms with elbow offsets.
+TEST(ArmAngle, EverySolutionAtAGivenArmAngle) {
+  Rng rng(43);
+  std::vector<Robot> robots = {io::load_robot("iiwa7")};
+  for (int i = 0; i < 10; ++i) robots.push_back(random_srs(rng));
+  std::map<int, int> counts;
+  for (const Robot& robot : robots) {
+    ASSERT_TRUE(has_arm_angle(robot)) << table(robot);
+    for (int t = 0; t < test::cases(40); ++t) {
+      Eigen::VectorXd q;
+      random_configuration(robot, rng, q);
+      const double psi = arm_angle(robot, q);
+      const IkRequest req = request_for(fk(robot, q));
+      SolveAllOptions o;
+      o.arm_angle = psi;
+      o.periodic_copies = false;
+      const IkSolutions sols = solve_all(robot, req, o);
+      ASSERT_EQ(sols.method, SolveMethod::closed_form);
+      EXPECT_TRUE(sols.complete) << table(robot) << q.transpose();
+      // The arm angle fixes the redundancy: the generating configuration is as recoverable as
+      // with joint 3 held (to its rounding through the Jacobian), and at least to 1e-9.
+      EXPECT_TRUE(contains(robot, sols, q, 10 * recoverable(robot, q, 2))) << table(robot) << q.transpose();
+      expect_all_verified(robot, req, sols);
+      EXPECT_LE(sols.distinct, 8);
+      std::set<std::tuple<int, int, int>> labels;
+      for (const IkSolution& s : sols) {
+        EXPECT_LE(angle_apart(arm_angle(robot, s.q), psi), 1e-9) << s.q.transpose();
+        if (!s.singular) labels.insert({s.branch.shoulder, s.branch.elbow, s.branch.wrist});
+        for (const int b : {s.branch.shoulder, s.branch.elbow, s.branch.wrist}) EXPECT_NE(b, 0);
+      }
+      int regular = 0;
+      for (const IkSolution& s : sols) regular += s.singular ? 0 : 1;
+      if (&robot == &robots.front()) {  // iiwa7's axes meet at right angles: the labels tell every solution apart
+        EXPECT_EQ(static_cast<int>(labels.size()), regular) << q.transpose();
+        ++counts[sols.distinct];
+        EXPECT_LE(angle_apart(psi, reference_arm_angle(robot, q)), 1e-12);
+      }
+    }
+  }
+  EXPECT_GE(counts[8], test::cases(40) * 9 / 10) << "iiwa7: 8 solutions for generic targets";
+}
+
+TEST(ArmAngle, SingularTargetsGiveFlaggedSolutions) {
+  const Robot robot = io::load_robot("iiwa7");
+  // The wrist point on axis 1 (d3 = d5: joint 4 at -2 q2 brings it back): the reference plane is
+  // undefined, axis 2 stands in. Joint 2 at 0: axes 1 and 3 in line (joints 1 and 3 free together).
+  // Joint 6 at 0: axes 5 and 7 in line.
+  std::vector<Eigen::VectorXd> configs(3, Eigen::VectorXd(7));
+  configs[0] << 0.3, 0.6, 0.0, -1.2, 0.4, 0.5, 0.1;
+  configs[1] << 0.3, 0.0, 0.2, -1.2, 0.4, 0.5, 0.1;
+  configs[2] << 0.3, 0.6, 0.2, -1.2, 0.4, 0.0, 0.1;
+  for (const Eigen::VectorXd& q : configs) {
+    const double psi = arm_angle(robot, q);
+    ASSERT_TRUE(std::isfinite(psi)) << q.transpose();
+    IkRequest req = request_for(fk(robot, q));
+    req.start = q;
+    SolveAllOptions o;
+    o.arm_angle = psi;
+    const IkSolutions sols = solve_all(robot, req, o);
+    ASSERT_EQ(sols.method, SolveMethod::closed_form);
+    expect_all_verified(robot, req, sols);
+    EXPECT_TRUE(contains(robot, sols, q, 1e-9)) << q.transpose();
+    bool flagged = false;
+    for (const IkSolution& s : sols) flagged = flagged || s.singular;
+    EXPECT_TRUE(flagged) << q.transpose();
+  }
+  // A stretched elbow at any arm angle: solutions, flagged, no NaN.
+  Eigen::VectorXd q(7);
+  q << 0.3, 0.6, 0.2, 0.0, 0.4, 0.5, 0.1;
+  SolveAllOptions o;
+  o.arm_angle = 1.0;
+  const IkRequest req = request_for(fk(robot, q));
+  const IkSolutions sols = solve_all(robot, req, o);
+  expect_all_verified(robot, req, sols, 1e-9);
+  ASSERT_FALSE(sols.empty());
+  for (const IkSolution& s : sols) EXPECT_TRUE(s.singular);
+}
+
+TEST(ArmAngle, AutoSolverReturnsTheNearestAtTheArmAngle) {
+  const Robot robot = io::load_robot("iiwa7");
+  Rng rng(47);
+  IkWorkspace ws(robot);
+  for (int t = 0; t < test::cases(50); ++t) {
+    Eigen::VectorXd q, start;
+    random_configuration(robot, rng, q);
+    random_configuration(robot, rng, start);
+    IkRequest req = request_for(fk(robot, q));
+    req.start = start;
+    AutoOptions ao;
+    ao.arm_angle = arm_angle(robot, q);
+    SolveAllOptions so;
+    so.arm_angle = ao.arm_angle;
+    const IkSolutions sols = solve_all(robot, req, so);
+    const IkResult r = AutoSolver(ao).solve(robot, req, ws);
+    ASSERT_EQ(r.status, IkStatus::converged);
+    ASSERT_NE(sols.nearest(), nullptr);
+    EXPECT_LE(wrapped_distance(robot, r.q, sols.nearest()->q), 1e-9);
+    EXPECT_EQ(r.iterations, 0) << "the closed form's";
+    EXPECT_LE(angle_apart(arm_angle(robot, r.q), ao.arm_angle), 1e-9);
+  }
+}
+
 // The held chain's setup turned from the model's template (locked_spherical) solves as a fresh
 // prepare_spherical at the held value does: the same candidates.
 TEST(Analytic, TheHeldJointsTemplateSolvesAsAFreshSetup) {

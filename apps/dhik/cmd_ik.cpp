@@ -27,6 +27,7 @@ struct IkArgs {
   bool all = false, nearest = false, no_copies = false;          // every solution; the nearest of them; one copy each
   int hold_joint = 0;                                            // 7-DoF closed form: the held joint, 1-based (0: 3)
   double hold_value = std::numeric_limits<double>::quiet_NaN();  // robot units (NaN: the start's or mid-limits)
+  double arm_angle = std::numeric_limits<double>::quiet_NaN();   // 7-DoF closed form: the arm angle (robot units)
   int batch_threads = 0;          // targets file: --threads, or its older spelling --batch-threads (0: all cores)
   std::uint64_t first_index = 0;  // targets file: the global index of its first row
 };
@@ -87,7 +88,26 @@ SolveAllOptions solve_all_options(const Robot& r, const IkArgs& a) {
     const auto j = static_cast<std::size_t>(o.locked_joint);
     o.locked_value = j < r.dof() ? a.hold_value * r.units().joint_to_si(r.joints()[j].type) : a.hold_value;
   }
+  if (std::isfinite(a.arm_angle)) {
+    if (!has_arm_angle(r))
+      throw Error(ErrorContext{{}, {}, {}, "--arm-angle", fmt::format("{}", a.arm_angle)},
+                  fmt::format("robot '{}' has no arm angle (class {}): it is for 7-joint arms with a spherical "
+                              "shoulder and wrist",
+                              r.name(), to_string(classify(r))));
+    o.arm_angle = a.arm_angle * r.units().angle_to_si();
+  }
   return o;
+}
+
+/// The solver of --solver, with the 7-DoF closed form's held joint or arm angle for auto.
+std::unique_ptr<Solver> ik_solver(const Robot& r, const IkArgs& a, int threads) {
+  SolverChoice c = a.solver;
+  c.threads = threads;
+  const SolveAllOptions o = solve_all_options(r, a);
+  c.locked_joint = o.locked_joint;
+  c.locked_value = o.locked_value;
+  c.arm_angle = o.arm_angle;
+  return make_solver(c);
 }
 
 /// --nearest: the solution of the set nearest the start within the limits, as one result; without
@@ -166,7 +186,7 @@ int run_single(const IkArgs& a) {
   req.target = target_from_args(r, a);
   if (!a.start.empty()) req.start = joints_from_cli(r, a.start, "--start");
   req.record_trace = !a.trace.empty();
-  const auto solver = make_solver(a.solver);
+  const auto solver = ik_solver(r, a, a.solver.threads);
   IkResult res;
   if (a.nearest) {
     IkWorkspace ws(r);
@@ -248,9 +268,8 @@ int run_batch(const IkArgs& a) {
   }
   io::TargetReader reader(*in, a.targets == "-" ? "<stdin>" : a.targets, r, a.keep_going);
   const IkRequest base = base_request(r, a);
-  SolverChoice single = a.solver;
-  single.threads = 1;  // the batch uses the cores across targets (BatchSolver enforces it too)
-  const auto solver = make_solver(single);
+  // One thread a solve: the batch uses the cores across targets (BatchSolver enforces it too).
+  const auto solver = ik_solver(r, a, 1);
   BatchOptions opts;
   opts.threads = a.batch_threads;
   BatchSolver batch(r, opts);
@@ -353,12 +372,20 @@ void add_ik(CLI::App& app, Outcome& out) {
   cmd->add_flag("--no-copies", a->no_copies,
                 "--all / --nearest: one copy of each solution (revolute joints whose limits span more than 2 pi "
                 "otherwise give every 2-pi-shifted copy that fits)");
-  cmd->add_option("--hold-joint", a->hold_joint,
-                  "--all / --nearest on a 7-DoF arm with a spherical shoulder and wrist: the joint held fixed "
-                  "(1, 2 or 3; default 3)")
-      ->check(CLI::Range(1, 3));
-  cmd->add_option("--hold-value", a->hold_value,
-                  "The held joint's value (robot units; default: the start's value, else the middle of its limits)");
+  auto* hold_joint =
+      cmd->add_option("--hold-joint", a->hold_joint,
+                      "--all / --nearest on a 7-DoF arm with a spherical shoulder and wrist: the joint held fixed "
+                      "(1, 2 or 3; default 3)")
+          ->check(CLI::Range(1, 3));
+  auto* hold_value = cmd->add_option(
+      "--hold-value", a->hold_value,
+      "The held joint's value (robot units; default: the start's value, else the middle of its limits)");
+  auto* arm = cmd->add_option("--arm-angle", a->arm_angle,
+                              "--all / --nearest on a 7-DoF arm with a spherical shoulder and wrist: hold the arm "
+                              "angle (the elbow's turn about the shoulder-wrist line from the plane of that line and "
+                              "axis 1; robot angle units) instead of a joint");
+  arm->excludes(hold_value)->excludes(hold_joint);
+  arm->check(CLI::Number);
   cmd->add_option("--tol", a->tol, "Position tolerance in the robot's length unit (default 1e-6 m)");
   cmd->add_option("--angle-tol", a->angle_tol, "Orientation tolerance in the robot's angle unit (default 1e-6 rad)");
   cmd->add_option("--budget-ms", a->budget_ms,

@@ -110,6 +110,9 @@ std::unique_ptr<Solver> make_solver(const SolverChoice& c) {
   if (c.name == "auto") {
     AutoOptions a;
     a.lm = lm;
+    a.locked_joint = c.locked_joint;
+    a.locked_value = c.locked_value;
+    a.arm_angle = c.arm_angle;
     return std::make_unique<AutoSolver>(a);
   }
   return std::make_unique<LmSolver>(lm);

@@ -2,6 +2,7 @@
 // Shared by the subcommands: robot loading, unit conversion for printing, JSON helpers.
 
 #include <CLI/CLI.hpp>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -61,6 +62,11 @@ struct SolverChoice {
   int candidates = 16;
   double sigma = ParallelOptions{}.sigma;
   double paper_tolerance = 0.0;  ///< eps_r on the pose vector (robot units); 0: true errors
+  /// auto on a 7-DoF arm with a spherical shoulder and wrist: AutoOptions' held joint and value,
+  /// or arm angle (SI).
+  int locked_joint = 2;
+  double locked_value = std::numeric_limits<double>::quiet_NaN();
+  double arm_angle = std::numeric_limits<double>::quiet_NaN();
 };
 void add_solver_options(CLI::App& cmd, SolverChoice& choice);
 std::unique_ptr<Solver> make_solver(const SolverChoice& choice);

@@ -24,7 +24,8 @@ enum class KinematicClass : std::uint8_t {
   planar,                    ///< 2 or 3 revolute joints, all axes parallel
   scara,                     ///< 2 or 3 revolute joints with parallel axes and one prismatic joint along them
   spherical_shoulder_wrist,  ///< 7 revolute joints, axes 1-3 meeting in a point and 5-7 meeting in another
-                             ///< (the iiwa): closed form for a fixed value of joint 1, 2 or 3
+                             ///< (the iiwa): closed form for a fixed value of joint 1, 2 or 3, or for a
+                             ///< fixed arm angle (see arm_angle)
 };
 const char* to_string(KinematicClass kind) noexcept;
 /// One line for people: what the class is and how many solutions its closed form gives.
@@ -155,6 +156,11 @@ struct SolveAllOptions {
   /// start's value, else the middle of its limits). The set is complete for that value.
   int locked_joint = 2;
   double locked_value = std::numeric_limits<double>::quiet_NaN();
+  /// spherical_shoulder_wrist: when finite, the arm angle (rad, see arm_angle) is held instead of a
+  /// joint. The set is complete for that arm angle (a set that is not known complete is not topped
+  /// up: the numerical method does not hold an arm angle). On an arm without one (has_arm_angle
+  /// false) the numerical method runs, which does not hold it either: `method` says so.
+  double arm_angle = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Every solution of the request: the closed form of the robot's class where it applies (all six
@@ -176,6 +182,21 @@ IkSolutions solve_all(const Robot& robot, const IkRequest& request, const SolveA
 Branch branch_of(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, IkWorkspace& ws, IkSolutions& scratch);
 /// Convenience: makes the workspace and the set (allocates).
 Branch branch_of(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q);
+/// The arm angle of a 7-DoF arm with a spherical shoulder and wrist (kinematic class
+/// spherical_shoulder_wrist, as the iiwa): the shoulder point s (where axes 1-3 meet), the elbow
+/// point e (axis 4's point nearest s) and the wrist point w (where axes 5-7 meet) make the arm's
+/// triangle, whose shape joint 4 alone sets. The arm angle is the angle of the triangle's plane
+/// about the line s -> w (right-hand rule), 0 where the elbow lies in the reference plane (that
+/// line and axis 1) on axis 1's side. Where the line runs along axis 1 the reference plane is
+/// undefined and axis 2's direction at q = 0 stands in for axis 1 (the solutions there are flagged
+/// singular). The convention of Kreutz-Delgado, Long and Seraji (1992), with axis 1 as the fixed
+/// direction. In (-pi, pi]; NaN where q is not finite or the elbow lies on the line (a stretched or
+/// folded elbow). Throws dhik::Error when the robot has no arm angle or q has the wrong length.
+double arm_angle(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q);
+/// The robot has an arm angle (class spherical_shoulder_wrist, with the elbow off the shoulder's
+/// and the wrist's points' lines along axis 4).
+bool has_arm_angle(const Robot& robot) noexcept;
+
 /// "right/up/noflip": the three labels, "-" for a 0.
 std::string to_string(const Branch& branch);
 
@@ -184,6 +205,8 @@ struct AutoOptions {
   /// spherical_shoulder_wrist arms: as SolveAllOptions.
   int locked_joint = 2;
   double locked_value = std::numeric_limits<double>::quiet_NaN();
+  /// spherical_shoulder_wrist arms: as SolveAllOptions (LM, the fallback, does not hold it).
+  double arm_angle = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// The closed form where the robot's class and the request's weights allow it, returning the

@@ -29,6 +29,7 @@ struct SolverSpec {
   ParallelOptions parallel;  ///< .paper is Algorithm 1's options too
   int locked_joint = 2;      ///< auto on a spherical_shoulder_wrist arm: AutoOptions' (0-based)
   double locked_value = std::numeric_limits<double>::quiet_NaN();
+  double arm_angle = std::numeric_limits<double>::quiet_NaN();  ///< likewise
 };
 
 const char* kind_name(Kind k) {
@@ -107,7 +108,7 @@ constexpr const char* kLmOptions =
 constexpr const char* kPaperOptions =
     "attenuation, paper_tol, fd_step, alpha_min, decay, stall_iterations, respect_limits";
 constexpr const char* kParallelOptions = "candidates, sigma, threads, keep_unperturbed";
-constexpr const char* kAutoOptions = "hold_joint, hold_value";
+constexpr const char* kAutoOptions = "hold_joint, hold_value, arm_angle";
 
 bool set_lm_option(LmOptions& o, std::string_view k, const py::handle& v) {
   if (k == "threads")
@@ -150,8 +151,17 @@ double hold_value_arg(const py::handle& v) {
   return x;
 }
 
+/// The arm angle (rad): a finite number.
+double arm_angle_arg(const py::handle& v) {
+  const double x = number_arg(v, "arm_angle");
+  if (!std::isfinite(x)) throw py::value_error(fmt::format("arm_angle must be finite, got {:g}", x));
+  return x;
+}
+
 bool set_auto_option(SolverSpec& spec, std::string_view k, const py::handle& v) {
-  if (k == "hold_joint")
+  if (k == "arm_angle")
+    spec.arm_angle = arm_angle_arg(v);
+  else if (k == "hold_joint")
     spec.locked_joint = hold_joint_arg(v);
   else if (k == "hold_value")
     spec.locked_value = hold_value_arg(v);
@@ -247,7 +257,7 @@ decltype(auto) with_solver(const SolverSpec& spec, F&& f) {
     case Kind::parallel:
       return f(ParallelSolver(spec.parallel));
     case Kind::automatic:
-      return f(AutoSolver(AutoOptions{spec.lm, spec.locked_joint, spec.locked_value}));
+      return f(AutoSolver(AutoOptions{spec.lm, spec.locked_joint, spec.locked_value, spec.arm_angle}));
     case Kind::lm:
       break;
   }
@@ -823,7 +833,7 @@ struct PySolutions {
 };
 
 PySolutions ik_all(PyRobot& self, const py::object& target, const py::object& q0, double tol, double angle_tol,
-                   bool copies, const py::object& hold_joint, const py::object& hold_value,
+                   bool copies, const py::object& hold_joint, const py::object& hold_value, const py::object& arm_angle,
                    const py::object& max_attempts, const py::object& budget_ms, const py::object& max_iterations,
                    const py::object& seed) {
   const Robot& robot = self.robot;
@@ -833,6 +843,11 @@ PySolutions ik_all(PyRobot& self, const py::object& target, const py::object& q0
   options.max_attempts = int_option(max_attempts, "max_attempts", 1, 1000000);
   if (given(hold_joint)) options.locked_joint = hold_joint_arg(hold_joint);
   if (given(hold_value)) options.locked_value = hold_value_arg(hold_value);
+  if (given(arm_angle)) {
+    if (given(hold_joint) || given(hold_value))
+      throw py::value_error("arm_angle holds the redundancy instead of a joint: give it or hold_joint/hold_value");
+    options.arm_angle = arm_angle_arg(arm_angle);
+  }
   IkRequest req = base_request({tol, angle_tol, budget_ms, max_iterations, {}, seed_arg(seed, "seed")}, Kind::lm);
   TargetProblem problem;
   req.target = single_target(target, problem);
@@ -1075,6 +1090,21 @@ py::array_t<double> line(const PyRobot& /*self*/, const py::object& start_pose, 
   return out;
 }
 
+double arm_angle_q(PyRobot& self, const py::object& q_obj) {
+  const Robot& robot = self.robot;
+  const auto n = static_cast<py::ssize_t>(robot.dof());
+  const Doubles q(q_obj, "q");
+  if (q.ndim() != 1 || q.shape(0) != n) q.shape_error(fmt::format("({},) for {}", n, robot.name()));
+  if (!has_arm_angle(robot))
+    throw py::value_error(
+        fmt::format("robot '{}' has no arm angle (kinematic_class '{}'): it is for 7-joint arms "
+                    "with a spherical shoulder and wrist",
+                    robot.name(), to_string(classify(robot))));
+  Eigen::VectorXd v(n);
+  for (py::ssize_t j = 0; j < n; ++j) v[j] = q(j);
+  return arm_angle(robot, v);
+}
+
 py::tuple branch_of_q(PyRobot& self, const py::object& q_obj) {
   const Robot& robot = self.robot;
   const auto n = static_cast<py::ssize_t>(robot.dof());
@@ -1128,7 +1158,8 @@ record_trace: keep the error after every iteration in result.trace.
     auto: lm's (for its fallback), and on a 7-DoF arm with a spherical shoulder and wrist
         (kinematic_class 'spherical_shoulder_wrist') hold_joint (1, 2 or 3; default 3), the joint
         the closed form holds fixed, and hold_value (rad; default: its value in q0, else the
-        middle of its limits).
+        middle of its limits); or arm_angle (rad, see Robot.arm_angle) held instead of a joint
+        (lm, the fallback, holds neither).
     jacobian and parallel: attenuation ('constant', 'exponential', 'error_ratio'), paper_tol (the
         paper's eps_r on the pose vector in the robot's units; 0 = tol/angle_tol), fd_step,
         alpha_min, decay, stall_iterations, respect_limits.
@@ -1178,6 +1209,8 @@ copies: a revolute joint's 2-pi-shifted copies that fit inside its limits count 
 hold_joint, hold_value: kinematic_class 'spherical_shoulder_wrist' (7 joints): the joint held
     fixed (1, 2 or 3; None: 3) and its value (rad; None: its value in q0, else the middle of its
     limits). The set is complete for that value.
+arm_angle: kinematic_class 'spherical_shoulder_wrist': the arm angle (rad, see Robot.arm_angle)
+    held instead of a joint; the set is complete for it. Not with hold_joint or hold_value.
 max_attempts: the numerical method's most lm attempts (within max_iterations and budget_ms).
 budget_ms, max_iterations, seed: the numerical method's, as Robot.ik (None: 5 ms, 100000).
 
@@ -1194,6 +1227,19 @@ solution nearest q0 within the limits, or None.
 Never raises for the numbers in the request (NaN, inf, a non-rotation): status 'invalid_input'
 says why. Raises ValueError for a wrong shape or an out-of-range hold_joint or max_attempts. The
 GIL is released while it solves.)doc";
+
+constexpr const char* kArmAngleDoc =
+    R"doc(The arm angle of configuration q (n,) of a 7-joint arm with a spherical shoulder and wrist
+(kinematic_class 'spherical_shoulder_wrist', as the iiwa), in rad, in (-pi, pi].
+
+The shoulder point (where axes 1-3 meet), the elbow point (axis 4's point nearest it) and the
+wrist point (where axes 5-7 meet) make a triangle whose shape joint 4 alone sets; the arm angle
+is the triangle's turn about the shoulder-wrist line (right-hand rule), 0 with the elbow in the
+plane of that line and axis 1, on axis 1's side. Where the line runs along axis 1, axis 2's
+direction at q = 0 stands in for axis 1. NaN where q is not finite or the elbow is stretched or
+folded (no triangle). Give it to Robot.ik_all(..., arm_angle=) or Robot.ik(..., solver='auto',
+arm_angle=) to keep an arm's self-motion where it is. Raises ValueError for a wrong shape or a
+robot without an arm angle.)doc";
 
 constexpr const char* kIkSolutionsDoc = R"doc(The result of Robot.ik_all: every solution of one target. SI units.
 
@@ -1515,14 +1561,19 @@ float64; within_limits (N,) bool; input_error (N,) uint8, names in dhik.INPUT_ER
             py::arg("weights") = py::none(), py::arg("solver") = "lm", kIkBatchDoc);
   robot.def("ik_all", &ik_all, py::arg("target"), py::arg("q0") = py::none(), py::kw_only(), py::arg("tol") = 1e-6,
             py::arg("angle_tol") = 1e-6, py::arg("copies") = true, py::arg("hold_joint") = py::none(),
-            py::arg("hold_value") = py::none(), py::arg("max_attempts") = 50, py::arg("budget_ms") = py::none(),
-            py::arg("max_iterations") = py::none(), py::arg("seed") = 0, kIkAllDoc);
+            py::arg("hold_value") = py::none(), py::arg("arm_angle") = py::none(), py::arg("max_attempts") = 50,
+            py::arg("budget_ms") = py::none(), py::arg("max_iterations") = py::none(), py::arg("seed") = 0, kIkAllDoc);
   robot.def("path", &path, py::arg("poses"), py::arg("start"), py::kw_only(), py::arg("max_joint_step") = py::none(),
             py::arg("max_prismatic_step") = py::none(), py::arg("max_depth") = 8, py::arg("tol") = 1e-6,
             py::arg("angle_tol") = 1e-6, py::arg("weights") = py::none(), py::arg("secondary") = "near_start",
             py::arg("branch_labels") = false, py::arg("keep_branch") = false, py::arg("smooth") = true, kPathDoc);
   robot.def("line", &line, py::arg("start_pose"), py::arg("end_pose"), py::arg("steps"), kLineDoc);
   robot.def("branch_of", &branch_of_q, py::arg("q"), kBranchOfDoc);
+  robot.def("arm_angle", &arm_angle_q, py::arg("q"), kArmAngleDoc);
+  robot.def_property_readonly(
+      "has_arm_angle", [](const PyRobot& self) { return has_arm_angle(self.robot); },
+      "True for a 7-joint arm with a spherical shoulder and wrist (kinematic_class "
+      "'spherical_shoulder_wrist'): Robot.arm_angle and the arm_angle options apply.");
 }
 
 }  // namespace dhik::python

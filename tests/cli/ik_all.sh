@@ -65,4 +65,45 @@ $py -c '
 import json
 a=json.load(open("ur5.json"));b=json.load(open("ur5_one.json"))
 assert b["count"]==8 and a["count"]==512, (a["count"], b["count"])' || fail "ur5 copies"
+# 6. iiwa7 at an arm angle: the generating configuration's (from its D-H frames, worked out here) gives
+#    a complete set of at most 8 that holds it, and auto's answer is its nearest.
+q7="20 35 -40 -70 25 60 10"
+"$dhik" fk iiwa7 $q7 --json > fk7.json
+read -r -a pose7 < <($py -c 'import json;d=json.load(open("fk7.json"));print(*d["position"],*d["abc"])')
+psi=$($py - $q7 <<'PY'
+import sys
+import numpy as np
+def dh(d, alpha, theta):
+    ct, st, ca, sa = np.cos(theta), np.sin(theta), np.cos(alpha), np.sin(alpha)
+    return np.array([[ct, -st * ca, st * sa, 0], [st, ct * ca, -ct * sa, 0], [0, sa, ca, d], [0, 0, 0, 1]])
+q = np.radians([float(v) for v in sys.argv[1:]])
+d, alpha = [340, 0, 400, 0, 400, 0, 126], np.radians([-90, 90, -90, 90, -90, 90, 0])
+frames = [np.eye(4)]
+for i in range(7):
+    frames.append(frames[-1] @ dh(d[i], alpha[i], q[i]))
+s, e, w = (frames[k][:3, 3] for k in (1, 3, 5))
+n = (w - s) / np.linalg.norm(w - s)
+u = np.array([0, 0, 1.0]) - n[2] * n
+u /= np.linalg.norm(u)
+print(np.degrees(np.arctan2((e - s).dot(np.cross(n, u)), (e - s).dot(u))))
+PY
+)
+"$dhik" ik iiwa7 --pose "${pose7[@]}" --all --arm-angle "$psi" --json > arm.json
+"$dhik" ik iiwa7 --pose "${pose7[@]}" --arm-angle "$psi" --json > arm_auto.json
+$py - "$dhik" $q7 <<'PY'
+import json, subprocess, sys
+d = json.load(open("arm.json")); t = json.load(open("fk7.json")); a = json.load(open("arm_auto.json"))
+assert d["method"] == "closed_form" and d["complete"] is True and 1 <= d["distinct"] <= 8, d
+found = False
+for s in d["solutions"]:
+    f = json.loads(subprocess.check_output([sys.argv[1], "fk", "iiwa7", *map(str, s["q"]), "--json"]))
+    err = max(abs(x - y) for x, y in zip(sum(f["matrix"], []), sum(t["matrix"], [])))
+    assert err < 1e-8, (s["q"], err)
+    found |= max(abs(x - float(y)) for x, y in zip(s["q"], sys.argv[2:])) < 1e-7
+assert found, "the generating configuration is not among the arm angle's solutions"
+first = next(s for s in d["solutions"] if s["within_limits"])
+assert a["status"] == "converged" and max(abs(x - y) for x, y in zip(first["q"], a["q"])) < 1e-9, (first, a)
+PY
+if "$dhik" ik puma560 --pose "${pose[@]}" --all --arm-angle 30 2> arm_err.txt; then fail "--arm-angle on puma560"; fi
+grep -q "field '--arm-angle'.*has no arm angle" arm_err.txt || fail "--arm-angle on puma560: $(cat arm_err.txt)"
 echo "ik --all: ok"

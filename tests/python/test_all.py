@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 
 import dhik
-from conftest import cases, expect_forked_child_passes, random_q, reference_fk, rot_x, rot_z, run_in_threads, trans
+from conftest import (cases, expect_forked_child_passes, random_q, reference_fk, reference_frames, rot_x, rot_z,
+                      run_in_threads, trans)
 from test_ik import EXACT, quaternion_wxyz
 
 CLOSED_FORM = ["iiwa7", "kuka", "puma260", "puma560", "scara", "stanford", "ur10", "ur5"]
@@ -207,6 +208,47 @@ def test_the_held_joint_of_a_seven_dof_arm():
         # by default joint 3 is held at its value in q0
         s = robot.ik_all(target, q0=q_true)
         np.testing.assert_allclose(s.q[:, 2], q_true[2], atol=1e-12)
+
+
+def reference_arm_angle(robot, q):
+    """The iiwa's arm angle from numpy's D-H frames: shoulder, elbow and wrist at frames 1, 3 and 5."""
+    frames = reference_frames(robot, q)
+    s, e, w = (frames[k][:3, 3] for k in (1, 3, 5))
+    z = frames[0][:3, 2]
+    n = (w - s) / np.linalg.norm(w - s)
+    u = z - z.dot(n) * n
+    u /= np.linalg.norm(u)
+    return float(np.arctan2((e - s).dot(np.cross(n, u)), (e - s).dot(u)))
+
+
+def test_the_arm_angle_of_a_seven_dof_arm():
+    robot = dhik.Robot.load("iiwa7")
+    assert robot.has_arm_angle and not dhik.Robot.load("panda").has_arm_angle
+    rng = np.random.default_rng(5)
+    for q_true in random_q(robot, rng, cases(10)):
+        psi = robot.arm_angle(q_true)
+        assert abs(np.angle(np.exp(1j * (psi - reference_arm_angle(robot, q_true))))) < 1e-9
+        target = reference_fk(robot, q_true)
+        s = robot.ik_all(target, arm_angle=psi)
+        assert s.method == "closed_form" and s.ok and s.complete, s
+        check_solutions(robot, s, target, None)
+        assert contains(robot, s, q_true)
+        assert s.distinct <= 8
+        for q in s.q:
+            assert abs(np.angle(np.exp(1j * (robot.arm_angle(q) - psi)))) < 1e-9
+        r = robot.ik(target, solver="auto", arm_angle=psi, **EXACT)
+        assert r.ok and r.iterations == 0
+        np.testing.assert_allclose(r.q, s.q[s.nearest()], rtol=0, atol=1e-10)
+    q = np.array([0.4, 0.7, 0.3, 0.0, 0.3, 0.5, 0.2])  # a stretched elbow: no triangle
+    assert np.isnan(robot.arm_angle(q))
+    with pytest.raises(ValueError, match="has no arm angle"):
+        dhik.Robot.load("ur5").arm_angle(np.zeros(6))
+    with pytest.raises(ValueError, match=r"q must have shape \(7,\)"):
+        robot.arm_angle(np.zeros(6))
+    with pytest.raises(ValueError, match="arm_angle must be finite"):
+        robot.ik_all(reference_fk(robot, q), arm_angle=np.nan)
+    with pytest.raises(ValueError, match="give it or hold_joint"):
+        robot.ik_all(reference_fk(robot, q), arm_angle=0.5, hold_joint=2)
 
 
 def test_an_arm_without_a_closed_form_is_solved_numerically():
