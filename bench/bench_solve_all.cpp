@@ -137,17 +137,20 @@ int main(int argc, char** argv) try {
     options.periodic_copies = only != "solve_all_no_copies";
     const dhik::LmSolver lm;
     const dhik::AutoSolver automatic;
+    // Read once: string compares in the loop would count as the solve's instructions.
+    const bool run_lm = only == "lm", run_auto = only == "auto", by_arm_angle = only == "iiwa_arm";
+    const bool held = only == "iiwa_held" || by_arm_angle;
     double sink = 0;
     for (int i = 0; i < n; ++i) {
       Eigen::VectorXd q;
       dhik::random_configuration(robot, rng, q);
       const dhik::IkRequest req = request_for(dhik::fk(robot, q), budget_ms, static_cast<std::size_t>(i));
-      if (only == "lm") {
+      if (run_lm) {
         sink += lm.solve(robot, req, ws).q[0];
-      } else if (only == "iiwa_held" || only == "iiwa_arm") {  // --robots iiwa7: at the generating value
-        dhik::solve_all(robot, req, ws, sols, redundancy_held(robot, q, only == "iiwa_arm"));
+      } else if (held) {  // --robots iiwa7: at the generating value (the arm angle's computed here)
+        dhik::solve_all(robot, req, ws, sols, redundancy_held(robot, q, by_arm_angle));
         sink += static_cast<double>(sols.size());
-      } else if (only == "auto") {
+      } else if (run_auto) {
         sink += automatic.solve(robot, req, ws).q[0];
       } else {
         dhik::solve_all(robot, req, ws, sols, options);

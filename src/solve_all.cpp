@@ -78,7 +78,8 @@ void reset(IkSolutions& out) {
 
 /// Places entries [0, bases) at their copies nearest the start, then appends the other copies of
 /// those within the limits while capacity lasts.
-void expand_copies(const Robot& robot, const JointVector& start, bool periodic, IkSolutions& out) {
+void expand_copies(const Robot& robot, const detail::ClosedFormModel& model, const JointVector& start, bool periodic,
+                   IkSolutions& out) {
   auto& list = SolutionsAccess::list(out);
   const std::size_t bases = list.size();
   const auto n = static_cast<std::size_t>(robot.dof());
@@ -86,16 +87,15 @@ void expand_copies(const Robot& robot, const JointVector& start, bool periodic, 
   const double* from = start.data();
   // Joints whose limits span less than a turn: a value within them is its one copy (joint_copies'
   // first case), read off the model's widened limits without the joint's optional and type.
-  const detail::ClosedFormModel& model = detail::closed_form_model(robot);
   const std::uint32_t narrow = n <= static_cast<std::size_t>(detail::kMaxClosedFormJoints) ? model.narrow : 0u;
-  for (std::size_t b = 0; b < bases; ++b) {
-    IkSolution& s = list[b];
+  // kNarrow: some joint is narrow (a robot with none, as a UR arm, skips the test).
+  auto place = [&]<bool kNarrow>(IkSolution& s) {
     double* q = s.q.data();
     bool within = true;
     double sum = 0;
     for (std::size_t i = 0; i < n; ++i) {
-      if ((narrow >> i) & 1u) {
-        if (q[i] >= model.copy_lower[i] && q[i] <= model.copy_upper[i]) {
+      if constexpr (kNarrow) {
+        if (((narrow >> i) & 1u) && q[i] >= model.copy_lower[i] && q[i] <= model.copy_upper[i]) {
           sum += detail::distance_term(q[i], from[i]);
           continue;
         }
@@ -108,6 +108,12 @@ void expand_copies(const Robot& robot, const JointVector& start, bool periodic, 
     }
     s.within_limits = within;
     s.distance = std::sqrt(sum);
+  };
+  for (std::size_t b = 0; b < bases; ++b) {
+    if (narrow != 0)
+      place.template operator()<true>(list[b]);
+    else
+      place.template operator()<false>(list[b]);
   }
   if (!periodic || !any_copies) return;
   std::array<detail::JointCopies, kMaxJoints> copies;
@@ -273,16 +279,16 @@ void solve_all(const Robot& robot, const IkRequest& request, IkWorkspace& ws, Ik
     }
     // Not known to be complete (a candidate near the target that did not verify, or a singular one
     // that failed: FUZZING.md, finding 8): LM's restarts add what they find.
-    // An arm angle: the restarts would not hold it.
-    if (bases.doubtful && !by_arm_angle) restarts();
+    // Not on a 7-DoF arm: the restarts would not hold its joint or its arm angle.
+    if (bases.doubtful && model.kind != KinematicClass::spherical_shoulder_wrist) restarts();
     out.distinct = static_cast<int>(list.size());
-    expand_copies(robot, start, options.periodic_copies, out);
+    expand_copies(robot, model, start, options.periodic_copies, out);
     out.complete = !bases.doubtful && !out.truncated && out.distinct == bases.count;
     out.status = IkStatus::unreachable;
   } else {
     const IkStatus status = restarts();
     out.distinct = static_cast<int>(list.size());
-    expand_copies(robot, start, options.periodic_copies, out);
+    expand_copies(robot, model, start, options.periodic_copies, out);
     out.status = status == IkStatus::converged ? IkStatus::unreachable : status;
   }
   sort_solutions(out);

@@ -136,29 +136,44 @@ TEST(NoAllocation, BatchAfterTheFirst) {
 
 // solve_all (closed forms, 2-pi copies, the numerical method) and AutoSolver allocate nothing once
 // the workspace and the solution set exist and one solve has run.
-TEST(NoAllocation, SolveAllAndAuto) {
-  for (const std::string name : {"puma560", "ur5", "stanford", "scara", "iiwa7", "panda"}) {
-    const Robot robot = io::load_robot(name);
-    IkWorkspace ws(robot);
-    IkSolutions sols;
-    const AutoSolver automatic;
-    SolveAllOptions options;
-    options.max_attempts = 5;
-    const std::vector<IkRequest> reqs = random_requests(robot, 3);
-    solve_all(robot, reqs[0], ws, sols, options);
-    (void)automatic.solve(robot, reqs[0], ws);
-    g_allocations = 0;
-    g_counting = true;
-    std::size_t found = 0;
-    for (const auto& r : reqs) {
-      solve_all(robot, r, ws, sols, options);
-      found += sols.size();
-      found += automatic.solve(robot, r, ws).ok() ? 1 : 0;
-    }
-    g_counting = false;
-    EXPECT_EQ(g_allocations.load(), 0) << name;
-    EXPECT_GT(found, reqs.size()) << name;
+namespace {
+void expect_solve_all_and_auto_allocate_nothing(const std::string& name, const SolveAllOptions& options,
+                                                const AutoOptions& auto_options) {
+  const Robot robot = io::load_robot(name);
+  IkWorkspace ws(robot);
+  IkSolutions sols;
+  const AutoSolver automatic(auto_options);
+  const std::vector<IkRequest> reqs = random_requests(robot, 3);
+  solve_all(robot, reqs[0], ws, sols, options);
+  (void)automatic.solve(robot, reqs[0], ws);
+  g_allocations = 0;
+  g_counting = true;
+  std::size_t found = 0;
+  for (const auto& r : reqs) {
+    solve_all(robot, r, ws, sols, options);
+    found += sols.size();
+    found += automatic.solve(robot, r, ws).ok() ? 1 : 0;
   }
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0) << name;
+  EXPECT_GT(found, reqs.size()) << name;
+}
+}  // namespace
+
+TEST(NoAllocation, SolveAllAndAuto) {
+  SolveAllOptions options;
+  options.max_attempts = 5;
+  for (const std::string name : {"puma560", "ur5", "stanford", "scara", "iiwa7", "panda"})
+    expect_solve_all_and_auto_allocate_nothing(name, options, {});
+}
+
+// A 7-DoF arm at an arm angle: solve_all's closed form and auto's search over its candidates.
+TEST(NoAllocation, SolveAllAndAutoAtAnArmAngle) {
+  SolveAllOptions options;
+  options.arm_angle = 0.7;
+  AutoOptions auto_options;
+  auto_options.arm_angle = 0.7;
+  expect_solve_all_and_auto_allocate_nothing("iiwa7", options, auto_options);
 }
 
 // A copied solution set has its capacity reserved: solving into it allocates nothing either.

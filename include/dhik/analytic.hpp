@@ -119,7 +119,8 @@ class IkSolutions {
   /// workspace) and no singular candidate (a near-double root, a free joint) that failed its
   /// verification, and nothing dropped for want of capacity. False for the numerical method. A
   /// closed-form set that is not known complete for either reason is topped up by the numerical
-  /// method's restarts (their solutions carry no branch labels, and attempts and iterations count).
+  /// method's restarts (their solutions carry no branch labels, and attempts and iterations count),
+  /// except on a 7-DoF arm, whose restarts would not hold its joint or arm angle.
   bool complete = false;
   bool truncated = false;  ///< the capacity was too small: the nearest copies were kept
   /// Geometrically distinct solutions, before 2-pi copies: at most 8 for the 6-DoF classes, except
@@ -157,9 +158,8 @@ struct SolveAllOptions {
   int locked_joint = 2;
   double locked_value = std::numeric_limits<double>::quiet_NaN();
   /// spherical_shoulder_wrist: when finite, the arm angle (rad, see arm_angle) is held instead of a
-  /// joint. The set is complete for that arm angle (a set that is not known complete is not topped
-  /// up: the numerical method does not hold an arm angle). On an arm without one (has_arm_angle
-  /// false) the numerical method runs, which does not hold it either: `method` says so.
+  /// joint. The set is complete for that arm angle (IkSolutions::complete). On an arm without one
+  /// (has_arm_angle false) the numerical method runs, which does not hold it: `method` says so.
   double arm_angle = std::numeric_limits<double>::quiet_NaN();
 };
 
