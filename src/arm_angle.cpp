@@ -187,11 +187,15 @@ void solve_arm_angle(const PoeChain& chain, const ArmAngleSetup& a, const Transf
   const Rigid tm = rigid(target) * rigid(chain.home).inverse();  // e^(S1 q1) ... e^(S7 q7)
   const Vector3d d = tm(a.w0) - a.s;                             // joints 5-7 leave w0 where it is
   const double l2 = d.squaredNorm();
-  if (!(l2 > 0) || !std::isfinite(l2)) return;
-  const Vector3d n = d / std::sqrt(l2);
+  if (!std::isfinite(l2)) return;
+  // The wrist point at the shoulder point (a folded elbow): any line through it will do; its
+  // candidates are flagged singular, and the verification judges them.
+  const bool at_shoulder = !(l2 > kAxisLengthTolerance * kAxisLengthTolerance);
+  const Vector3d n = at_shoulder ? a.ref2 : Vector3d(d / std::sqrt(l2));
   Vector3d u, v;
   bool fallback = false;
   reference(a, n, u, v, fallback);
+  fallback = fallback || at_shoulder;
   double cp, sp;
   sincos(psi, sp, cp);
   const Vector3d dir = cp * u + sp * v;  // from the shoulder-wrist line to the elbow

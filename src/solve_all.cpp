@@ -278,8 +278,8 @@ void solve_all(const Robot& robot, const IkRequest& request, IkWorkspace& ws, Ik
       list.push_back(s);
     }
     // Not known to be complete (a candidate near the target that did not verify, or a singular one
-    // that failed: FUZZING.md, finding 8): LM's restarts add what they find.
-    // Not on a 7-DoF arm: the restarts would not hold its joint or its arm angle.
+    // that failed: FUZZING.md, finding 8): LM's restarts add what they find, except on a 7-DoF arm,
+    // where they would hold neither its joint nor its arm angle.
     if (bases.doubtful && model.kind != KinematicClass::spherical_shoulder_wrist) restarts();
     out.distinct = static_cast<int>(list.size());
     expand_copies(robot, model, start, options.periodic_copies, out);

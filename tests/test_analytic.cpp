@@ -832,16 +832,20 @@ TEST(ArmAngle, SingularTargetsGiveFlaggedSolutions) {
     for (const IkSolution& s : sols) flagged = flagged || s.singular;
     EXPECT_TRUE(flagged) << q.transpose();
   }
-  // A stretched elbow at any arm angle: solutions, flagged, no NaN.
-  Eigen::VectorXd q(7);
-  q << 0.3, 0.6, 0.2, 0.0, 0.4, 0.5, 0.1;
-  SolveAllOptions o;
-  o.arm_angle = 1.0;
-  const IkRequest req = request_for(fk(robot, q));
-  const IkSolutions sols = solve_all(robot, req, o);
-  expect_all_verified(robot, req, sols, 1e-9);
-  ASSERT_FALSE(sols.empty());
-  for (const IkSolution& s : sols) EXPECT_TRUE(s.singular);
+  // A stretched elbow, and one folded back to put the wrist point on the shoulder point (d3 = d5),
+  // at any arm angle: solutions, flagged, no NaN.
+  for (const double q4 : {0.0, M_PI}) {
+    Eigen::VectorXd q(7);
+    q << 0.3, 0.6, 0.2, q4, 0.4, 0.5, 0.1;
+    EXPECT_TRUE(std::isnan(arm_angle(robot, q))) << q4;
+    SolveAllOptions o;
+    o.arm_angle = 1.0;
+    const IkRequest req = request_for(fk(robot, q));
+    const IkSolutions sols = solve_all(robot, req, o);
+    expect_all_verified(robot, req, sols, 1e-9);
+    ASSERT_FALSE(sols.empty()) << q4;
+    for (const IkSolution& s : sols) EXPECT_TRUE(s.singular) << q4;
+  }
 }
 
 TEST(ArmAngle, AutoSolverReturnsTheNearestAtTheArmAngle) {

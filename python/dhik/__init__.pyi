@@ -294,7 +294,7 @@ class Robot:
         """(steps + 1, 4, 4): the straight line between two poses, positions linear, orientations slerped."""
     def branch_of(self, q: ArrayLike) -> Tuple[int, int, int]:
         """(shoulder, elbow, wrist) of q: +1 / -1, 0 where there is none."""
-    def arm_angle(self, q: ArrayLike) -> float:
-        """A 7-DoF arm's arm angle (rad): the elbow's turn about the shoulder-wrist line; help(dhik.Robot.arm_angle)."""
+    def arm_angle(self, q: ArrayLike) -> float | FloatArray:
+        """A 7-DoF arm's arm angle (rad): a float for q (n,), (N,) for q (N, n); help(dhik.Robot.arm_angle)."""
     @property
     def has_arm_angle(self) -> bool: ...

@@ -98,6 +98,20 @@ py::array_t<double> frames_of(const Robot& robot, const Doubles& q, const py::ob
   });
 }
 
+/// The arm angle of each configuration: a float for q (n,), (N,) for q (N, n).
+py::object arm_angles_of(const Robot& robot, const Doubles& q) {
+  const py::ssize_t count = configurations(robot, q);  // the shape's error first
+  if (!has_arm_angle(robot))
+    throw py::value_error(
+        fmt::format("robot '{}' has no arm angle (kinematic_class '{}'): it is for 7-joint arms "
+                    "with a spherical shoulder and wrist",
+                    robot.name(), to_string(classify(robot))));
+  const py::array_t<double> out =
+      per_configuration(robot, q, {}, py::none(), [&](const JointVector& v, double* o) { *o = arm_angle(robot, v); });
+  if (count < 0) return py::float_(*out.data());
+  return out;
+}
+
 py::array_t<double> jacobians_of(const Robot& robot, const Doubles& q, const py::object& out) {
   const auto n = static_cast<py::ssize_t>(robot.dof());
   Jacobian jac;
@@ -362,6 +376,25 @@ flange; robot.fk(q) == frames[n] @ robot.tool.)doc")
           py::arg("q"), py::kw_only(), py::arg("out") = py::none(),
           R"doc(The geometric Jacobian at the tool point in the base frame: (6, n) for q (n,), (N, 6, n) for
 q (N, n); `out` as in fk. Rows: v_x, v_y, v_z (m per joint unit), w_x, w_y, w_z (rad per joint unit).)doc")
+      .def(
+          "arm_angle",
+          [](const PyRobot& self, const py::object& q) { return arm_angles_of(self.robot, Doubles(q, "q")); },
+          py::arg("q"),
+          R"doc(The arm angle (rad, in (-pi, pi]) of a 7-joint arm with a spherical shoulder and wrist
+(kinematic_class 'spherical_shoulder_wrist', as the iiwa): a float for q (n,), (N,) for q (N, n).
+
+The shoulder point (where axes 1-3 meet), the elbow point (axis 4's point nearest it) and the
+wrist point (where axes 5-7 meet) make a triangle whose shape joint 4 alone sets; the arm angle
+is the triangle's turn about the shoulder-wrist line (right-hand rule), 0 with the elbow in the
+plane of that line and axis 1, on axis 1's side. Where the line runs along axis 1, axis 2's
+direction at q = 0 stands in for axis 1. NaN where q is not finite or the elbow is stretched or
+folded (no triangle). Give it to Robot.ik_all(..., arm_angle=) or Robot.ik(..., solver='auto',
+arm_angle=) to keep an arm's self-motion where it is. Raises ValueError for a wrong shape or a
+robot without an arm angle. Large batches release the GIL.)doc")
+      .def_property_readonly(
+          "has_arm_angle", [](const PyRobot& self) { return has_arm_angle(self.robot); },
+          "True for a 7-joint arm with a spherical shoulder and wrist (kinematic_class "
+          "'spherical_shoulder_wrist'): Robot.arm_angle and the arm_angle options apply.")
       .def("__repr__",
            [](const PyRobot& self) {
              return fmt::format("dhik.Robot({}, dof={}, convention='{}')",

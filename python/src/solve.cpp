@@ -1090,21 +1090,6 @@ py::array_t<double> line(const PyRobot& /*self*/, const py::object& start_pose, 
   return out;
 }
 
-double arm_angle_q(PyRobot& self, const py::object& q_obj) {
-  const Robot& robot = self.robot;
-  const auto n = static_cast<py::ssize_t>(robot.dof());
-  const Doubles q(q_obj, "q");
-  if (q.ndim() != 1 || q.shape(0) != n) q.shape_error(fmt::format("({},) for {}", n, robot.name()));
-  if (!has_arm_angle(robot))
-    throw py::value_error(
-        fmt::format("robot '{}' has no arm angle (kinematic_class '{}'): it is for 7-joint arms "
-                    "with a spherical shoulder and wrist",
-                    robot.name(), to_string(classify(robot))));
-  Eigen::VectorXd v(n);
-  for (py::ssize_t j = 0; j < n; ++j) v[j] = q(j);
-  return arm_angle(robot, v);
-}
-
 py::tuple branch_of_q(PyRobot& self, const py::object& q_obj) {
   const Robot& robot = self.robot;
   const auto n = static_cast<py::ssize_t>(robot.dof());
@@ -1227,19 +1212,6 @@ solution nearest q0 within the limits, or None.
 Never raises for the numbers in the request (NaN, inf, a non-rotation): status 'invalid_input'
 says why. Raises ValueError for a wrong shape or an out-of-range hold_joint or max_attempts. The
 GIL is released while it solves.)doc";
-
-constexpr const char* kArmAngleDoc =
-    R"doc(The arm angle of configuration q (n,) of a 7-joint arm with a spherical shoulder and wrist
-(kinematic_class 'spherical_shoulder_wrist', as the iiwa), in rad, in (-pi, pi].
-
-The shoulder point (where axes 1-3 meet), the elbow point (axis 4's point nearest it) and the
-wrist point (where axes 5-7 meet) make a triangle whose shape joint 4 alone sets; the arm angle
-is the triangle's turn about the shoulder-wrist line (right-hand rule), 0 with the elbow in the
-plane of that line and axis 1, on axis 1's side. Where the line runs along axis 1, axis 2's
-direction at q = 0 stands in for axis 1. NaN where q is not finite or the elbow is stretched or
-folded (no triangle). Give it to Robot.ik_all(..., arm_angle=) or Robot.ik(..., solver='auto',
-arm_angle=) to keep an arm's self-motion where it is. Raises ValueError for a wrong shape or a
-robot without an arm angle.)doc";
 
 constexpr const char* kIkSolutionsDoc = R"doc(The result of Robot.ik_all: every solution of one target. SI units.
 
@@ -1569,11 +1541,6 @@ float64; within_limits (N,) bool; input_error (N,) uint8, names in dhik.INPUT_ER
             py::arg("branch_labels") = false, py::arg("keep_branch") = false, py::arg("smooth") = true, kPathDoc);
   robot.def("line", &line, py::arg("start_pose"), py::arg("end_pose"), py::arg("steps"), kLineDoc);
   robot.def("branch_of", &branch_of_q, py::arg("q"), kBranchOfDoc);
-  robot.def("arm_angle", &arm_angle_q, py::arg("q"), kArmAngleDoc);
-  robot.def_property_readonly(
-      "has_arm_angle", [](const PyRobot& self) { return has_arm_angle(self.robot); },
-      "True for a 7-joint arm with a spherical shoulder and wrist (kinematic_class "
-      "'spherical_shoulder_wrist'): Robot.arm_angle and the arm_angle options apply.");
 }
 
 }  // namespace dhik::python

@@ -241,6 +241,17 @@ def test_the_arm_angle_of_a_seven_dof_arm():
         np.testing.assert_allclose(r.q, s.q[s.nearest()], rtol=0, atol=1e-10)
     q = np.array([0.4, 0.7, 0.3, 0.0, 0.3, 0.5, 0.2])  # a stretched elbow: no triangle
     assert np.isnan(robot.arm_angle(q))
+    # Many at once, as the one-by-one values; a constant arm angle in a batch, for auto.
+    qs = random_q(robot, rng, 20)
+    many = robot.arm_angle(qs)
+    assert many.shape == (20,) and isinstance(robot.arm_angle(qs[0]), float)
+    np.testing.assert_array_equal(many, [robot.arm_angle(x) for x in qs])
+    targets = np.array([reference_fk(robot, x) for x in qs])
+    b = robot.ik_batch(targets, solver="auto", arm_angle=0.4, **EXACT)
+    closed = np.flatnonzero(b.ok & (b.iterations == 0))  # the limits may rule the arm angle out: then lm
+    assert len(closed) >= 10, b.iterations
+    for i in closed:
+        assert abs(np.angle(np.exp(1j * (robot.arm_angle(b.q[i]) - 0.4)))) < 1e-9
     with pytest.raises(ValueError, match="has no arm angle"):
         dhik.Robot.load("ur5").arm_angle(np.zeros(6))
     with pytest.raises(ValueError, match=r"q must have shape \(7,\)"):
