@@ -846,6 +846,11 @@ PySolutions ik_all(PyRobot& self, const py::object& target, const py::object& q0
   if (given(arm_angle)) {
     if (given(hold_joint) || given(hold_value))
       throw py::value_error("arm_angle holds the redundancy instead of a joint: give it or hold_joint/hold_value");
+    if (!has_arm_angle(robot))
+      throw py::value_error(
+          fmt::format("robot '{}' has no arm angle (kinematic_class '{}'): it is for 7-joint "
+                      "arms with a spherical shoulder and wrist",
+                      robot.name(), to_string(classify(robot))));
     options.arm_angle = arm_angle_arg(arm_angle);
   }
   IkRequest req = base_request({tol, angle_tol, budget_ms, max_iterations, {}, seed_arg(seed, "seed")}, Kind::lm);
@@ -1195,7 +1200,8 @@ hold_joint, hold_value: kinematic_class 'spherical_shoulder_wrist' (7 joints): t
     fixed (1, 2 or 3; None: 3) and its value (rad; None: its value in q0, else the middle of its
     limits). The set is complete for that value.
 arm_angle: kinematic_class 'spherical_shoulder_wrist': the arm angle (rad, see Robot.arm_angle)
-    held instead of a joint; the set is complete for it. Not with hold_joint or hold_value.
+    held instead of a joint; the set is complete for it. Not with hold_joint or hold_value;
+    ValueError on a robot without an arm angle.
 max_attempts: the numerical method's most lm attempts (within max_iterations and budget_ms).
 budget_ms, max_iterations, seed: the numerical method's, as Robot.ik (None: 5 ms, 100000).
 

@@ -254,6 +254,8 @@ def test_the_arm_angle_of_a_seven_dof_arm():
         assert abs(np.angle(np.exp(1j * (robot.arm_angle(b.q[i]) - 0.4)))) < 1e-9
     with pytest.raises(ValueError, match="has no arm angle"):
         dhik.Robot.load("ur5").arm_angle(np.zeros(6))
+    with pytest.raises(ValueError, match="robot 'ur5' has no arm angle"):
+        dhik.Robot.load("ur5").ik_all(np.eye(4), arm_angle=0.5)
     with pytest.raises(ValueError, match=r"q must have shape \(7,\)"):
         robot.arm_angle(np.zeros(6))
     with pytest.raises(ValueError, match="arm_angle must be finite"):
