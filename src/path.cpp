@@ -27,6 +27,8 @@ const char* to_string(SecondaryGoal goal) noexcept {
       return "mid-limits";
     case SecondaryGoal::manipulability:
       return "manipulability";
+    case SecondaryGoal::arm_angle:
+      return "arm-angle";
   }
   return "unknown";
 }
@@ -84,8 +86,15 @@ class Tracker {
     detail::joint_bounds(robot, lower_, upper_);
     redundant_ = robot.dof() > static_cast<std::size_t>((options.weights.array() > 0.0).count());
     const detail::ClosedFormModel& model = detail::closed_form_model(robot);
+    // The arm angle held: seven joints, seven constraints, and the closed form solves every pose.
+    by_arm_angle_ = options.secondary == SecondaryGoal::arm_angle && model.arm.ok &&
+                    detail::closed_form_applies(model, options.weights);
+    if (by_arm_angle_) redundant_ = false;
     if (!redundant_ && detail::closed_form_applies(model, options.weights)) closed_form_ = &model;
   }
+
+  /// SecondaryGoal::arm_angle: the arm angle every pose is solved at.
+  void hold_arm_angle(double psi) noexcept { arm_angle_ = psi; }
 
   /// The largest joint step from a to b relative to its joint's maximum, and that joint.
   [[nodiscard]] std::pair<double, int> step(const JointVector& a, const JointVector& b) const {
@@ -109,6 +118,7 @@ class Tracker {
   IkResult solve(const Transform& target, const JointVector& from) {
     request_.target = target;
     request_.start = from;
+    if (by_arm_angle_) return solve_at_arm_angle(from);
     IkResult r = solver_.solve(robot_, request_, ws_);
     // Non-redundant tasks: where the solve took more than one iteration (slow convergence: near a
     // singular pose, where the tolerance pins q only loosely, q's error being the pose error over
@@ -201,6 +211,27 @@ class Tracker {
     return false;
   }
 
+  /// The closed form's solution at the held arm angle nearest `from` within the limits (request_
+  /// set); without one, `from` with its errors and status unreachable (classify says why).
+  IkResult solve_at_arm_angle(const JointVector& from) {
+    IkResult r;
+    PoseError e;
+    JointVector q;
+    r.attempts = 1;
+    if (detail::closed_form_nearest(robot_, *closed_form_, request_, from, detail::kArmAngle, arm_angle_, q, e)) {
+      r.status = IkStatus::converged;
+      r.q = q;
+      r.within_limits = true;
+    } else {
+      r.status = IkStatus::unreachable;
+      r.q = from;
+      e = pose_error(request_.target, detail::fk_unchecked(robot_, from));
+    }
+    r.position_error = e.position;
+    r.orientation_error = e.orientation;
+    return r;
+  }
+
   /// The first joint of q on one of its limits, or -1.
   [[nodiscard]] int at_limit(const JointVector& q) const {
     for (Eigen::Index i = 0; i < q.size(); ++i) {
@@ -241,6 +272,7 @@ class Tracker {
     if (!redundant_ && dhik::classify(robot_) != KinematicClass::general) {
       SolveAllOptions exact;
       exact.periodic_copies = false;
+      if (by_arm_angle_) exact.arm_angle = arm_angle_;
       const IkSolutions all = solve_all(robot_, request_, exact);
       reachable = all.nearest() != nullptr;
       proven = !reachable && all.method == SolveMethod::closed_form && all.complete;
@@ -308,6 +340,7 @@ class Tracker {
     } else {
       switch (*goal) {
         case SecondaryGoal::near_start:
+        case SecondaryGoal::arm_angle:  // no null space left (the tracker is not redundant then)
           return q;
         case SecondaryGoal::mid_limits:
           for (Eigen::Index i = 0; i < n; ++i) {
@@ -428,6 +461,8 @@ class Tracker {
   JointVector lower_, upper_;
   bool redundant_ = false;
   const detail::ClosedFormModel* closed_form_ = nullptr;  ///< non-redundant arms with a class
+  bool by_arm_angle_ = false;                             ///< SecondaryGoal::arm_angle on an arm with one
+  double arm_angle_ = std::numeric_limits<double>::quiet_NaN();
   int iterations_ = 0;
 };
 
@@ -591,7 +626,19 @@ PathResult solve_path(const Robot& robot, std::span<const Transform> poses, cons
       return invalid(fmt::format("pose {} is not a finite rigid transform", k));
   }
 
+  if (options.secondary == SecondaryGoal::arm_angle) {
+    if (!has_arm_angle(robot))
+      return invalid(
+          fmt::format("the secondary goal arm-angle needs a 7-joint arm with a spherical shoulder and "
+                      "wrist; {} is of class {}",
+                      robot.name(), to_string(classify(robot))));
+    if (!(options.weights.array() > 0.0).all())
+      return invalid("the secondary goal arm-angle needs all six task components weighted");
+    if (!std::isfinite(arm_angle(robot, start)))
+      return invalid("the start's arm angle is not defined (its elbow is stretched or folded)");
+  }
   Tracker tracker(robot, options, ws);
+  if (options.secondary == SecondaryGoal::arm_angle) tracker.hold_arm_angle(arm_angle(robot, start));
   result.points.reserve(poses.size());
   // Branch labels: the last known sign of each label (0 until one is known).
   const bool labels = (options.branch_labels || options.keep_branch) && !tracker.redundant() &&

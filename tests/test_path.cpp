@@ -210,6 +210,56 @@ TEST(Path, SecondaryGoalsMoveTheNullSpace) {
     }
 }
 
+// The arm angle held: every point at the start's arm angle and in closed form, the steps within
+// the limit, and a closed path (out and back) brings the arm back to its start, which the null
+// space's drift does not promise.
+TEST(Path, TheArmAngleHeldMakesAClosedPathRepeatable) {
+  const Robot r = io::load_robot("iiwa7");
+  IkWorkspace ws(r);
+  Rng rng(12);
+  int followed = 0;
+  for (int t = 0; t < test::cases(10); ++t) {
+    const auto qs = joint_segment(r, rng, 60, 0.3, 0.4);
+    std::vector<Transform> poses = poses_of(r, qs);
+    for (std::size_t k = qs.size() - 1; k-- > 0;) poses.push_back(fk(r, qs[k]));  // and back to qs[0]
+    PathOptions o;
+    o.secondary = SecondaryGoal::arm_angle;
+    const PathResult p = solve_path(r, poses, qs[0], o, ws);
+    if (!p.ok()) {  // the held arm angle may run into a limit on the way: said so, at a waypoint
+      EXPECT_GE(p.failed_index, 0) << p.message;
+      continue;
+    }
+    ++followed;
+    const double psi = arm_angle(r, qs[0]);
+    for (const PathPoint& pt : p.points) {
+      EXPECT_LE(std::abs(std::remainder(arm_angle(r, pt.q) - psi, 2 * M_PI)), 1e-9);
+      EXPECT_LE(pt.position_error, 1e-10);
+      EXPECT_LE(pt.orientation_error, 1e-10);
+      if (pt.subdivisions == 0) {  // else split into steps within it
+        EXPECT_LE(pt.max_step, 5 * M_PI / 180 + 1e-12);
+      }
+    }
+    EXPECT_LE((p.points.back().q - qs[0]).cwiseAbs().maxCoeff(), 1e-9) << "back at the start";
+    EXPECT_EQ(p.iterations, 0) << "the closed form's";
+  }
+  EXPECT_GE(followed, test::cases(10) / 2);
+  // Only for arms with an arm angle, a full task and a start where it is defined.
+  const auto qs = joint_segment(r, rng, 5, 0.3, 0.1);
+  PathOptions o;
+  o.secondary = SecondaryGoal::arm_angle;
+  Eigen::VectorXd stretched = qs[0];
+  stretched[3] = 0;
+  EXPECT_EQ(solve_path(r, poses_of(r, qs), stretched, o, ws).status, PathStatus::invalid_input);
+  o.weights[5] = 0;
+  EXPECT_EQ(solve_path(r, poses_of(r, qs), qs[0], o, ws).status, PathStatus::invalid_input);
+  const Robot puma = io::load_robot("puma560");
+  IkWorkspace pws(puma);
+  const std::vector<Transform> one = {fk(puma, Eigen::VectorXd::Zero(6))};
+  const PathResult p = solve_path(puma, one, Eigen::VectorXd::Zero(6), o, pws);
+  EXPECT_EQ(p.status, PathStatus::invalid_input);
+  EXPECT_NE(p.message.find("arm-angle"), std::string::npos) << p.message;
+}
+
 TEST(Path, LinesAndBadInput) {
   const Transform a = transform_from_xyz_abc({0.1, 0.2, 0.3}, {0, 0, 0});
   const Transform b = transform_from_xyz_abc({0.3, 0.2, 0.3}, {M_PI / 2, 0, 0});

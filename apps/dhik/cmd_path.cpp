@@ -119,6 +119,7 @@ int run(const PathArgs& a) {
   o.smooth = a.smooth;
   o.secondary = a.secondary == "mid-limits"       ? SecondaryGoal::mid_limits
                 : a.secondary == "manipulability" ? SecondaryGoal::manipulability
+                : a.secondary == "arm-angle"      ? SecondaryGoal::arm_angle
                                                   : SecondaryGoal::near_start;
   IkWorkspace ws(r);
   const PathResult p = solve_path(r, poses, start, o, ws);
@@ -158,8 +159,10 @@ void add_path(CLI::App& app, Outcome& out) {
                   "larger steps are subdivided")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--max-depth", a->max_depth, "Subdivisions of a step, at most this deep")->check(CLI::Range(0, 30));
-  cmd->add_option("--secondary", a->secondary, "Redundant robots: near-start, mid-limits or manipulability")
-      ->check(CLI::IsMember({"near-start", "mid-limits", "manipulability"}));
+  cmd->add_option("--secondary", a->secondary,
+                  "Redundant robots: near-start, mid-limits or manipulability; arm-angle (7-DoF arms with a "
+                  "spherical shoulder and wrist): the start's arm angle held, every pose in closed form")
+      ->check(CLI::IsMember({"near-start", "mid-limits", "manipulability", "arm-angle"}));
   cmd->add_option("--tol", a->tol, "Position tolerance in the robot's length unit (default 1e-6 m)");
   cmd->add_option("--angle-tol", a->angle_tol, "Orientation tolerance in the robot's angle unit (default 1e-6 rad)");
   cmd->add_option("--out", a->out, "Write the rows here (atomically) instead of stdout");

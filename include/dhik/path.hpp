@@ -19,6 +19,10 @@ enum class SecondaryGoal {
   near_start,      ///< the solution nearest the previous one, moved away from a limit closer than 5 % of its range
   mid_limits,      ///< drift towards the middle of the joint limits
   manipulability,  ///< drift up the manipulability sqrt(det(J J^T)), away from singularities
+  /// 7-DoF arms with an arm angle (has_arm_angle; all six task components weighted): the start's
+  /// arm angle held, every pose in closed form (its solution at that arm angle nearest the
+  /// previous one). No null-space drift: a closed path brings the arm back to its start.
+  arm_angle,
 };
 const char* to_string(SecondaryGoal goal) noexcept;
 

@@ -134,7 +134,7 @@ class IkSolutions:
 
 PathStatus = Literal["complete", "discontinuous", "invalid_input"]
 PathIssue = Literal["none", "unreachable", "joint_limit", "singularity", "other_branch"]
-SecondaryGoal = Literal["near_start", "mid_limits", "manipulability"]
+SecondaryGoal = Literal["near_start", "mid_limits", "manipulability", "arm_angle"]
 
 class PathResult:
     """The result of Robot.path: one entry (row) per waypoint reached, in order; where it stopped and why."""

@@ -884,13 +884,14 @@ PySolutions ik_all(PyRobot& self, const py::object& target, const py::object& q0
 // ---------------------------------------------------------------------------------------------
 // Paths: Robot.path and PathResult, Robot.line, Robot.branch_of
 
-constexpr const char* kSecondaryNames = "'near_start', 'mid_limits' or 'manipulability'";
+constexpr const char* kSecondaryNames = "'near_start', 'mid_limits', 'manipulability' or 'arm_angle'";
 
 SecondaryGoal parse_secondary(const py::handle& v) {
   const std::string s = py::isinstance<py::str>(v) ? v.cast<std::string>() : std::string();
   if (s == "near_start") return SecondaryGoal::near_start;
   if (s == "mid_limits") return SecondaryGoal::mid_limits;
   if (s == "manipulability") return SecondaryGoal::manipulability;
+  if (s == "arm_angle") return SecondaryGoal::arm_angle;
   throw py::value_error(fmt::format("secondary must be {}, got {}", kSecondaryNames, py::repr(v).cast<std::string>()));
 }
 
@@ -1248,7 +1249,9 @@ tol, angle_tol: the position (m) and orientation (rad) tolerances of every point
 weights: (6,) weights of the error's vx vy vz wx wy wz, as Robot.ik's; 0 masks a component.
 secondary: what the redundant joints do (7-DoF arms, or a masked task): 'near_start' (the solution
     nearest the previous one, kept off the limits), 'mid_limits' (drift towards the middle of the
-    limits) or 'manipulability' (drift away from singularities).
+    limits), 'manipulability' (drift away from singularities) or 'arm_angle' (7-DoF arms with
+    Robot.has_arm_angle: the start's arm angle held, every pose in closed form; a closed path
+    brings the arm back to its start).
 branch_labels: non-redundant arms with a closed form: label every point with its branch (shoulder,
     elbow, wrist, as Robot.branch_of) and count the changes (about one ik_all per waypoint).
 keep_branch: implies branch_labels; a change of branch (which a continuous path makes only

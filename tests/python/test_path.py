@@ -116,6 +116,20 @@ def test_the_secondary_goal_moves_the_null_space():
     assert_reaches(robot, mid, poses)
 
 
+def test_the_arm_angle_held_brings_a_closed_path_back():
+    robot = dhik.Robot.load("iiwa7")
+    qs = joint_segment(robot, np.random.default_rng(12), 60, margin=0.3, spread=0.4)
+    poses = reference_poses(robot, np.concatenate([qs[1:], qs[-2::-1]]))  # out and back to qs[0]
+    p = robot.path(poses, qs[0], secondary="arm_angle")
+    assert p.ok, p
+    assert p.iterations == 0  # every pose in closed form
+    assert_reaches(robot, p, poses)
+    np.testing.assert_allclose(robot.arm_angle(p.q), robot.arm_angle(qs[0]), rtol=0, atol=1e-9)
+    np.testing.assert_allclose(p.q[-1], qs[0], rtol=0, atol=1e-9)
+    bad = robot.path(poses[:3], np.array([0.3, 0.6, 0.2, 0.0, 0.4, 0.5, 0.1]), secondary="arm_angle")
+    assert bad.status == "invalid_input" and "stretched" in bad.message
+
+
 def puma_wrist_path():
     """puma560's q5 from +20 to -20 deg, the other joints fixed: through the wrist singularity q5 = 0."""
     robot = dhik.Robot.load("puma560")
@@ -241,7 +255,7 @@ def test_wrong_shapes_and_options_raise():
         robot.path(poses, start, weights=[1, 1, 1])
     with pytest.raises(ValueError, match="weights must select"):
         robot.path(poses, start, weights=np.zeros(6))
-    with pytest.raises(ValueError, match="secondary must be 'near_start', 'mid_limits' or 'manipulability'"):
+    with pytest.raises(ValueError, match="secondary must be 'near_start', 'mid_limits', 'manipulability' or 'arm_angle'"):
         robot.path(poses, start, secondary="near-start")
     with pytest.raises(ValueError, match=r"max_depth must be in \[0, 30\], got 31"):
         robot.path(poses, start, max_depth=31)
