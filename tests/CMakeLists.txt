@@ -71,6 +71,11 @@ if(DHIK_BUILD_CLI)
   cli_test(path_refused "path discontinuous at waypoint 0 of 1" path puma560 --start 10 -40 30 0 45 0 --line 500 100 300 0 90 0 --steps 1 --max-depth 0)
   cli_test(path_no_smooth "\"status\": \"complete\",\n +\"waypoints\": 10," path iiwa7 --start 0 30 0 -60 0 45 0 --line 150 0 1100 0 15 0 --steps 10 --no-smooth --json)
   cli_test(path_bad_start "--start needs exactly 6 joint values" path puma560 --start 1 2 --line 1 2 3 4 5 6)
+  # The arm angle held: every point in closed form (0 LM iterations), and refused where there is none.
+  cli_test(path_arm_angle "\"status\": \"complete\",\n +\"waypoints\": 10,\n +\"followed\": 10,\n +\"iterations\": 0,"
+           path iiwa7 --start 20 35 -40 -70 25 60 10 --line 400 -100 700 0 150 0 --steps 10 --secondary arm-angle --json)
+  cli_test(path_arm_angle_refused "field '--secondary': robot 'puma560' has no arm angle"
+           path puma560 --start 10 -40 30 0 45 0 --line 500 100 300 0 90 0 --secondary arm-angle)
   cli_test(paper_plots "wrote 30 figures into" paper --threads 2 --plots ${CMAKE_CURRENT_BINARY_DIR}/paper_plots)
   # URDF in: import-urdf, and ROBOT as a .urdf path with --base/--tip/--units.
   set(URDF ${CMAKE_CURRENT_SOURCE_DIR}/data/urdf)

@@ -121,6 +121,15 @@ int run(const PathArgs& a) {
                 : a.secondary == "manipulability" ? SecondaryGoal::manipulability
                 : a.secondary == "arm-angle"      ? SecondaryGoal::arm_angle
                                                   : SecondaryGoal::near_start;
+  if (o.secondary == SecondaryGoal::arm_angle && !has_arm_angle(r))
+    throw Error(ErrorContext{{}, {}, {}, "--secondary", a.secondary},
+                fmt::format("robot '{}' has no arm angle (class {}): it is for 7-joint arms with a spherical "
+                            "shoulder and wrist",
+                            r.name(), to_string(classify(r))));
+  if (o.secondary == SecondaryGoal::arm_angle && !std::isfinite(arm_angle(r, start)))
+    throw Error(ErrorContext{{}, {}, {}, "--start", {}},
+                "the start's arm angle is not defined (its elbow is stretched or folded): --secondary arm-angle "
+                "holds it");
   IkWorkspace ws(r);
   const PathResult p = solve_path(r, poses, start, o, ws);
   if (p.status == PathStatus::invalid_input)
