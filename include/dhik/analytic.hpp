@@ -47,7 +47,10 @@ const char* to_string(SolveMethod method) noexcept;
 ///    axis 3 (for UR arms: the triangle of axes 2, 3, 4 about their common direction), -1 "down";
 ///  - wrist: +1 when det[axis 4, axis 5, axis 6] > 0 ("no flip"), -1 ("flip").
 /// The wrist point is the wrist centre (spherical wrists) or the point where axes 5 and 6 come
-/// closest (UR). Planar and SCARA arms have an elbow only.
+/// closest (UR). Planar and SCARA arms have an elbow only. A 7-DoF arm with a joint held has its
+/// held 6-joint chain's labels; at an arm angle (SolveAllOptions::arm_angle) the shoulder is as
+/// above (axis 2 at the solution's joint 1), the elbow the sign of the arm's triangle (shoulder,
+/// elbow, wrist point: see arm_angle) turning about axis 4, and the wrist det[axis 5, 6, 7].
 struct Branch {
   std::int8_t shoulder = 0;
   std::int8_t elbow = 0;
