@@ -10,6 +10,7 @@
 //  2. Straight lines of 200 mm (1 mm steps, orientation kept) from random configurations: the
 //     fraction followed fully, and the reasons for the rest.
 //   build/bench/bench_path [--paths 100] [--lines 100] [--robots iiwa7,panda,ur5,puma560,stanford]
+//                          [--secondary near-start|mid-limits|manipulability|arm-angle]
 #include <fmt/format.h>
 
 #include <chrono>
@@ -50,16 +51,26 @@ int main(int argc, char** argv) try {
   app.add_option("--lines", lines, "Straight lines per robot");
   app.add_option("--robots", robots, "Robots")->delimiter(',');
   app.add_option("--tol", tol, "Generated paths: position (m) and orientation (rad) tolerance");
+  std::string secondary = "near-start";
+  app.add_option("--secondary", secondary, "Redundant robots' secondary goal, as dhik path's")
+      ->check(CLI::IsMember({"near-start", "mid-limits", "manipulability", "arm-angle"}));
   CLI11_PARSE(app, argc, argv);
   if (robots.empty()) robots = {"iiwa7", "panda", "ur5", "puma560", "stanford"};
   const double deg = std::numbers::pi / 180;
   // Generated paths at 1e-9 m and rad, so that q can be compared with the generating one to 1e-6
   // (q's error is the pose error over the smallest singular value of J); lines at the default 1e-6.
-  PathOptions tight;
+  PathOptions defaults;
+  defaults.secondary = secondary == "mid-limits"       ? SecondaryGoal::mid_limits
+                       : secondary == "manipulability" ? SecondaryGoal::manipulability
+                       : secondary == "arm-angle"      ? SecondaryGoal::arm_angle
+                                                       : SecondaryGoal::near_start;
+  PathOptions tight = defaults;
   tight.position_tolerance = tight.orientation_tolerance = tol;
   tight.max_iterations_per_pose = 200;
-  fmt::print("bench_path: {} generated paths of 200 points ({:g} m and rad) and {} lines of 200 mm (1e-6) per robot\n",
-             paths, tol, lines);
+  fmt::print(
+      "bench_path: {} generated paths of 200 points ({:g} m and rad) and {} lines of 200 mm (1e-6) per robot; "
+      "secondary goal {}\n",
+      paths, tol, lines, secondary);
   fmt::print("machine: {}, {} hardware threads\n\n", bench::cpu_model(), std::thread::hardware_concurrency());
   fmt::print("{:<9} {:>9} {:>10} {:>10} {:>11} {:>7} {:>11} {:>9} {:>10} {:>11} {:>9} {:>9}\n", "robot", "followed",
              "steps<=3x", "max ratio", "q to 1e-6", "flips", "us/point", "iter/pt", "indep us", "indep >5deg", ">10deg",
@@ -145,7 +156,7 @@ int main(int argc, char** argv) try {
       to.translation() += 0.2 * dir;
       std::vector<Transform> poses = line_poses(from, to, 200);
       poses.erase(poses.begin());
-      const PathResult p = solve_path(r, poses, q0, PathOptions{}, ws);
+      const PathResult p = solve_path(r, poses, q0, defaults, ws);
       if (p.ok())
         ++lines_followed;
       else

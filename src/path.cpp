@@ -276,6 +276,21 @@ class Tracker {
       const IkSolutions all = solve_all(robot_, request_, exact);
       reachable = all.nearest() != nullptr;
       proven = !reachable && all.method == SolveMethod::closed_form && all.complete;
+      if (by_arm_angle_ && !reachable && !all.empty()) {
+        // Solutions at the held arm angle, every one outside the limits: a limit, not the workspace's
+        // edge. The joint: the first one the nearest of them takes beyond its limit.
+        const JointVector& q = all[0].q;
+        for (Eigen::Index i = 0; i < q.size(); ++i) {
+          if (q[i] >= lower_[i] - 1e-10 && q[i] <= upper_[i] + 1e-10) continue;
+          f.issue = PathIssue::joint_limit;
+          f.joint = static_cast<int>(i);
+          f.why = fmt::format(
+              "at the held arm angle every solution of the next pose lies outside the joint limits (the nearest "
+              "takes joint {} to {:.6g}, beyond {:.6g})",
+              i + 1, q[i], q[i] < lower_[i] ? lower_[i] : upper_[i]);
+          return f;
+        }
+      }
     }
     if (!reachable && !proven) {
       IkRequest global = request_;

@@ -260,6 +260,45 @@ TEST(Path, TheArmAngleHeldMakesAClosedPathRepeatable) {
   EXPECT_NE(p.message.find("arm-angle"), std::string::npos) << p.message;
 }
 
+// At a held arm angle a line stops where every solution leaves the limits (joint_limit) or where it
+// leaves the workspace (unreachable, which a global search confirms), not at a pose another arm
+// angle reaches called "outside the workspace".
+TEST(Path, TheArmAngleHeldTellsALimitFromTheWorkspacesEdge) {
+  const Robot r = io::load_robot("iiwa7");
+  IkWorkspace ws(r);
+  Rng rng(99);
+  int limits = 0, edges = 0;
+  for (int t = 0; t < 60; ++t) {
+    Eigen::VectorXd q0;
+    random_configuration(r, rng, q0);
+    const Transform from = fk(r, q0);
+    Eigen::Vector3d dir(rng.normal(), rng.normal(), rng.normal());
+    Transform to = from;
+    to.translation() += 0.2 * dir.normalized();
+    std::vector<Transform> poses = line_poses(from, to, 100);
+    poses.erase(poses.begin());
+    PathOptions o;
+    o.secondary = SecondaryGoal::arm_angle;
+    if (!std::isfinite(arm_angle(r, q0))) continue;
+    const PathResult p = solve_path(r, poses, q0, o, ws);
+    if (p.issue == PathIssue::joint_limit) {
+      ++limits;
+      EXPECT_GE(p.joint, 0) << p.message;
+      EXPECT_LT(p.joint, 7) << p.message;
+    }
+    if (p.issue == PathIssue::unreachable) {
+      ++edges;
+      IkRequest global;
+      global.target = poses[static_cast<std::size_t>(p.failed_index)];
+      global.max_iterations = 3000;
+      global.time_budget_s = 0;
+      EXPECT_FALSE(LmSolver().solve(r, global).ok()) << p.message;
+    }
+  }
+  EXPECT_GE(limits, 1);
+  EXPECT_GE(edges, 1);
+}
+
 TEST(Path, LinesAndBadInput) {
   const Transform a = transform_from_xyz_abc({0.1, 0.2, 0.3}, {0, 0, 0});
   const Transform b = transform_from_xyz_abc({0.3, 0.2, 0.3}, {M_PI / 2, 0, 0});
