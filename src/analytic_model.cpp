@@ -446,13 +446,36 @@ bool prepare_planar(const PoeChain& chain, PlanarSetup& s) {
          norm2(c2[0] - s.b2[0], c2[1] - s.b2[1]) > kAxisLengthTolerance;
 }
 
+/// Where two intersecting axes meet: the middle of their closest points.
+Eigen::Vector3d meeting_point(const AxisPair& p) { return 0.5 * (p.on_a + p.on_b); }
+
 /// Axes a, b, c meet in one point.
 bool meet(const PoeChain& chain, int a, int b, int c) {
   const auto& js = chain.joints;
   const AxisPair ab = relate(line(js[static_cast<std::size_t>(a)]), line(js[static_cast<std::size_t>(b)]));
   const AxisPair bc = relate(line(js[static_cast<std::size_t>(b)]), line(js[static_cast<std::size_t>(c)]));
   if (ab.relation != AxisRelation::intersecting || bc.relation != AxisRelation::intersecting) return false;
-  return (0.5 * (ab.on_a + ab.on_b) - 0.5 * (bc.on_a + bc.on_b)).norm() <= kAxisLengthTolerance;
+  return (meeting_point(ab) - meeting_point(bc)).norm() <= kAxisLengthTolerance;
+}
+
+/// R(b, t) c's constants for three_axes, and the flip where b is normal to a and c.
+ThreeAxesSetup three_axes_setup(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  ThreeAxesSetup t;
+  t.a = a;
+  t.b = b;
+  t.c = c;
+  t.xc = c.unitOrthogonal();
+  // R(b, t) c = cos t (c - (b.c) b) + sin t (b x c) + (b.c) b
+  const double bc = b.dot(c);
+  t.sp_a = a.dot(c - bc * b);
+  t.sp_b = a.dot(b.cross(c));
+  t.sp_off = bc * a.dot(b);
+  double cb = 1, sb = 0;
+  t.flips = std::abs(a.dot(b)) <= kAxisAngleTolerance && std::abs(bc) <= kAxisAngleTolerance && sp1(b, c, a, cb, sb);
+  t.two_beta = t.flips ? 2 * std::atan2(sb, cb) : 0.0;
+  t.cos_beta = cb;
+  t.sin_beta = sb;
+  return t;
 }
 
 /// The whole chain has a full-rank Jacobian somewhere (rank = min(6, n)): no coincident axes that
@@ -479,6 +502,40 @@ bool chain_has_full_rank(const Robot& robot) {
 }
 
 }  // namespace
+
+bool prepare_arm_angle(const PoeChain& chain, ArmAngleSetup& s) {
+  s = ArmAngleSetup{};
+  if (chain.n != 7) return false;
+  const auto& js = chain.joints;
+  for (int i = 0; i < 7; ++i)
+    if (!js[static_cast<std::size_t>(i)].revolute) return false;
+  s.s = meeting_point(relate(line(js[0]), line(js[1])));
+  s.w0 = meeting_point(relate(line(js[4]), line(js[5])));
+  s.h4 = js[3].h;
+  s.e0 = js[3].o + s.h4 * s.h4.dot(s.s - js[3].o);
+  s.x = s.w0 - s.e0;
+  const Eigen::Vector3d e = s.e0 - s.s;
+  const double scale = 1 + e.norm() + s.x.norm();
+  const Eigen::Vector3d x_normal = s.x - s.h4.dot(s.x) * s.h4;
+  if (!(e.norm() > kAxisLengthTolerance * scale) || !(x_normal.norm() > kAxisLengthTolerance * scale)) return false;
+  // |e + R(h4, q4) x|^2 = |e|^2 + |x|^2 + 2 e . R(h4, q4) x, with e normal to h4.
+  s.q4_a = 2 * e.dot(s.x);
+  s.q4_b = 2 * e.dot(s.h4.cross(s.x));
+  s.q4_c = e.squaredNorm() + s.x.squaredNorm();
+  s.ref = js[0].h;
+  s.ref2 = js[1].h - js[1].h.dot(s.ref) * s.ref;
+  if (!(s.ref2.norm() > kAxisAngleTolerance)) s.ref2 = s.ref.unitOrthogonal();
+  s.ref2.normalize();
+  s.shoulder = three_axes_setup(js[0].h, js[1].h, js[2].h);
+  s.wrist = three_axes_setup(js[4].h, js[5].h, js[6].h);
+  // The middle joints' equations must depend on their angles (axes 1 and 3, or 5 and 7, not
+  // both along the middle axis).
+  if (!(norm2(s.shoulder.sp_a, s.shoulder.sp_b) > kAxisAngleTolerance) ||
+      !(norm2(s.wrist.sp_a, s.wrist.sp_b) > kAxisAngleTolerance))
+    return false;
+  s.ok = true;
+  return true;
+}
 
 std::shared_ptr<const ClosedFormModel> analyse(const Robot& robot) {
   auto model = std::make_shared<ClosedFormModel>();

@@ -262,6 +262,14 @@ struct JointValue {
   double c = 1, s = 0, t = 0;
 };
 
+/// Tolerance on |C| / sqrt(A^2 + B^2) - 1 in a cos-sin equation whose inputs come from a root that
+/// may be a near-double one (a back-substitution), or from a target at the edge of the workspace:
+/// the answer is taken as the double root a little beyond; the polish and the verification judge it.
+inline constexpr double kBackTolerance = 1e-6;
+
+/// The angle of a revolute joint's value, once.
+inline void set_angle(JointValue& v) { v.t = angle_of(v.c, v.s); }
+
 /// A revolute joint's value from its angle.
 inline JointValue from_angle(double angle) {
   JointValue v;

@@ -24,14 +24,6 @@ namespace {
 
 using Eigen::Vector3d;
 
-/// Tolerance on |C| / sqrt(A^2 + B^2) - 1 for a back-substitution: its inputs come from a root that
-/// may be a near-double one, so the answer is taken as the double root a little beyond; the polish
-/// and the verification judge it.
-constexpr double kBackTolerance = 1e-6;
-
-/// The angle of a revolute joint's value, once.
-void set_angle(JointValue& v) { v.t = angle_of(v.c, v.s); }
-
 /// The planar 2R problem: angles (phi_a, phi_b) about the common direction that take the point c
 /// (rotating first about b, then about a) to target; 2D coordinates. The start finds phi_b (the
 /// elbow); the finish calls emit(root, ca, sa, cb, sb, free_a, singular, elbow) for each, root the

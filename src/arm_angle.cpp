@@ -10,7 +10,7 @@
 #include <cmath>
 
 #include "analytic_model.hpp"
-#include "dhik/geometry.hpp"
+#include "dhik/geometry.hpp"  // the axis tolerances
 
 namespace dhik::detail {
 
@@ -18,38 +18,6 @@ namespace {
 
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
-
-/// Tolerance on |C| / sqrt(A^2 + B^2) - 1 in the cos-sin equations: a target at the edge of the
-/// workspace gives its double root; the polish and the verification judge it.
-constexpr double kRootTolerance = 1e-6;
-
-void set_angle(JointValue& v) { v.t = angle_of(v.c, v.s); }
-
-/// The point where axes a and b meet (the middle of their closest points).
-Vector3d meeting_point(const PoeChain& chain, int a, int b) {
-  const PoeJoint &ja = chain.joints[static_cast<std::size_t>(a)], &jb = chain.joints[static_cast<std::size_t>(b)];
-  const AxisPair p = relate(Line{ja.o, ja.h}, Line{jb.o, jb.h});
-  return 0.5 * (p.on_a + p.on_b);
-}
-
-ThreeAxesSetup three_axes_setup(const Vector3d& a, const Vector3d& b, const Vector3d& c) {
-  ThreeAxesSetup t;
-  t.a = a;
-  t.b = b;
-  t.c = c;
-  t.xc = c.unitOrthogonal();
-  // R(b, t) c = cos t (c - (b.c) b) + sin t (b x c) + (b.c) b
-  const double bc = b.dot(c);
-  t.sp_a = a.dot(c - bc * b);
-  t.sp_b = a.dot(b.cross(c));
-  t.sp_off = bc * a.dot(b);
-  double cb = 1, sb = 0;
-  t.flips = std::abs(a.dot(b)) <= kAxisAngleTolerance && std::abs(bc) <= kAxisAngleTolerance && sp1(b, c, a, cb, sb);
-  t.two_beta = t.flips ? 2 * std::atan2(sb, cb) : 0.0;
-  t.cos_beta = cb;
-  t.sin_beta = sb;
-  return t;
-}
 
 struct ThreeAxesSolution {
   std::array<JointValue, 3> j;
@@ -77,7 +45,7 @@ void three_axes(const ThreeAxesSetup& t, const Matrix3d& r, double preferred0, T
     const bool near = sd <= 1e-7 * std::abs(cd);
     r1.push(t.cos_beta * cd - t.sin_beta * sd, t.sin_beta * cd + t.cos_beta * sd, near);
     if (!near) r1.push(t.cos_beta * cd + t.sin_beta * sd, t.sin_beta * cd - t.cos_beta * sd, false);
-  } else if (!solve_cos_sin(t.sp_a, t.sp_b, t.a.dot(rc) - t.sp_off, kRootTolerance, r1)) {
+  } else if (!solve_cos_sin(t.sp_a, t.sp_b, t.a.dot(rc) - t.sp_off, kBackTolerance, r1)) {
     return;
   }
   for (int i = 0; i < r1.count && out.count < 2; ++i) {
@@ -125,40 +93,6 @@ void reference(const ArmAngleSetup& a, const Vector3d& n, Vector3d& u, Vector3d&
 
 }  // namespace
 
-bool prepare_arm_angle(const PoeChain& chain, ArmAngleSetup& s) {
-  s = ArmAngleSetup{};
-  if (chain.n != 7) return false;
-  const auto& js = chain.joints;
-  for (int i = 0; i < 7; ++i)
-    if (!js[static_cast<std::size_t>(i)].revolute) return false;
-  s.s = meeting_point(chain, 0, 1);
-  s.w0 = meeting_point(chain, 4, 5);
-  s.h4 = js[3].h;
-  s.e0 = js[3].o + s.h4 * s.h4.dot(s.s - js[3].o);
-  s.x = s.w0 - s.e0;
-  const Vector3d e = s.e0 - s.s;
-  const double scale = 1 + e.norm() + s.x.norm();
-  const Vector3d x_normal = s.x - s.h4.dot(s.x) * s.h4;
-  if (!(e.norm() > kAxisLengthTolerance * scale) || !(x_normal.norm() > kAxisLengthTolerance * scale)) return false;
-  // |e + R(h4, q4) x|^2 = |e|^2 + |x|^2 + 2 e . R(h4, q4) x, with e normal to h4.
-  s.q4_a = 2 * e.dot(s.x);
-  s.q4_b = 2 * e.dot(s.h4.cross(s.x));
-  s.q4_c = e.squaredNorm() + s.x.squaredNorm();
-  s.ref = js[0].h;
-  s.ref2 = js[1].h - js[1].h.dot(s.ref) * s.ref;
-  if (!(s.ref2.norm() > kAxisAngleTolerance)) s.ref2 = s.ref.unitOrthogonal();
-  s.ref2.normalize();
-  s.shoulder = three_axes_setup(js[0].h, js[1].h, js[2].h);
-  s.wrist = three_axes_setup(js[4].h, js[5].h, js[6].h);
-  // The middle joints' equations must depend on their angles (axes 1 and 3, or 5 and 7, not
-  // both along the middle axis).
-  if (!(norm2(s.shoulder.sp_a, s.shoulder.sp_b) > kAxisAngleTolerance) ||
-      !(norm2(s.wrist.sp_a, s.wrist.sp_b) > kAxisAngleTolerance))
-    return false;
-  s.ok = true;
-  return true;
-}
-
 double arm_angle_of(const PoeChain& chain, const ArmAngleSetup& a, const double* q) {
   const auto& js = chain.joints;
   Matrix3d r = Matrix3d::Identity();
@@ -201,7 +135,7 @@ void solve_arm_angle(const PoeChain& chain, const ArmAngleSetup& a, const Transf
   const Vector3d dir = cp * u + sp * v;  // from the shoulder-wrist line to the elbow
   const Vector3d side = n.cross(dir);
   AngleRoots r4;
-  if (!solve_cos_sin(a.q4_a, a.q4_b, l2 - a.q4_c, kRootTolerance, r4)) return;
+  if (!solve_cos_sin(a.q4_a, a.q4_b, l2 - a.q4_c, kBackTolerance, r4)) return;
   const Vector3d e = a.e0 - a.s;
   for (int i = 0; i < r4.count; ++i) {
     const auto k = static_cast<std::size_t>(i);
