@@ -60,10 +60,7 @@ int main(int argc, char** argv) try {
   // Generated paths at 1e-9 m and rad, so that q can be compared with the generating one to 1e-6
   // (q's error is the pose error over the smallest singular value of J); lines at the default 1e-6.
   PathOptions defaults;
-  defaults.secondary = secondary == "mid-limits"       ? SecondaryGoal::mid_limits
-                       : secondary == "manipulability" ? SecondaryGoal::manipulability
-                       : secondary == "arm-angle"      ? SecondaryGoal::arm_angle
-                                                       : SecondaryGoal::near_start;
+  defaults.secondary = secondary_goal(secondary).value_or(SecondaryGoal::near_start);  // checked by CLI11
   PathOptions tight = defaults;
   tight.position_tolerance = tight.orientation_tolerance = tol;
   tight.max_iterations_per_pose = 200;

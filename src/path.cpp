@@ -33,6 +33,13 @@ const char* to_string(SecondaryGoal goal) noexcept {
   return "unknown";
 }
 
+std::optional<SecondaryGoal> secondary_goal(std::string_view name) noexcept {
+  for (const SecondaryGoal g :
+       {SecondaryGoal::near_start, SecondaryGoal::mid_limits, SecondaryGoal::manipulability, SecondaryGoal::arm_angle})
+    if (name == to_string(g)) return g;
+  return std::nullopt;
+}
+
 const char* to_string(PathStatus status) noexcept {
   switch (status) {
     case PathStatus::complete:
@@ -76,8 +83,10 @@ using detail::Clock;
 /// Everything one path solve shares.
 class Tracker {
  public:
-  Tracker(const Robot& robot, const PathOptions& options, IkWorkspace& ws)
-      : robot_(robot), options_(options), ws_(ws), solver_(lm_options(options)) {
+  /// arm_angle: SecondaryGoal::arm_angle's, the start's (solve_path checked that the arm has one
+  /// and the task is full); NaN otherwise.
+  Tracker(const Robot& robot, const PathOptions& options, IkWorkspace& ws, double arm_angle)
+      : robot_(robot), options_(options), ws_(ws), solver_(lm_options(options)), arm_angle_(arm_angle) {
     request_.position_tolerance = options.position_tolerance;
     request_.orientation_tolerance = options.orientation_tolerance;
     request_.weights = options.weights;
@@ -87,14 +96,10 @@ class Tracker {
     redundant_ = robot.dof() > static_cast<std::size_t>((options.weights.array() > 0.0).count());
     const detail::ClosedFormModel& model = detail::closed_form_model(robot);
     // The arm angle held: seven joints, seven constraints, and the closed form solves every pose.
-    by_arm_angle_ = options.secondary == SecondaryGoal::arm_angle && model.arm.ok &&
-                    detail::closed_form_applies(model, options.weights);
+    by_arm_angle_ = std::isfinite(arm_angle);
     if (by_arm_angle_) redundant_ = false;
     if (!redundant_ && detail::closed_form_applies(model, options.weights)) closed_form_ = &model;
   }
-
-  /// SecondaryGoal::arm_angle: the arm angle every pose is solved at.
-  void hold_arm_angle(double psi) noexcept { arm_angle_ = psi; }
 
   /// The largest joint step from a to b relative to its joint's maximum, and that joint.
   [[nodiscard]] std::pair<double, int> step(const JointVector& a, const JointVector& b) const {
@@ -281,7 +286,7 @@ class Tracker {
         // edge. The joint: the first one the nearest of them takes beyond its limit.
         const JointVector& q = all[0].q;
         for (Eigen::Index i = 0; i < q.size(); ++i) {
-          if (q[i] >= lower_[i] - 1e-10 && q[i] <= upper_[i] + 1e-10) continue;
+          if (q[i] >= lower_[i] - detail::kLimitTolerance && q[i] <= upper_[i] + detail::kLimitTolerance) continue;
           f.issue = PathIssue::joint_limit;
           f.joint = static_cast<int>(i);
           f.why = fmt::format(
@@ -476,8 +481,8 @@ class Tracker {
   JointVector lower_, upper_;
   bool redundant_ = false;
   const detail::ClosedFormModel* closed_form_ = nullptr;  ///< non-redundant arms with a class
-  bool by_arm_angle_ = false;                             ///< SecondaryGoal::arm_angle on an arm with one
-  double arm_angle_ = std::numeric_limits<double>::quiet_NaN();
+  double arm_angle_;                                      ///< SecondaryGoal::arm_angle: the one held, else NaN
+  bool by_arm_angle_ = false;                             ///< arm_angle_ is finite
   int iterations_ = 0;
 };
 
@@ -641,6 +646,7 @@ PathResult solve_path(const Robot& robot, std::span<const Transform> poses, cons
       return invalid(fmt::format("pose {} is not a finite rigid transform", k));
   }
 
+  double held_arm_angle = std::numeric_limits<double>::quiet_NaN();
   if (options.secondary == SecondaryGoal::arm_angle) {
     if (!has_arm_angle(robot))
       return invalid(
@@ -649,11 +655,11 @@ PathResult solve_path(const Robot& robot, std::span<const Transform> poses, cons
                       robot.name(), to_string(classify(robot))));
     if (!(options.weights.array() > 0.0).all())
       return invalid("the secondary goal arm-angle needs all six task components weighted");
-    if (!std::isfinite(arm_angle(robot, start)))
+    held_arm_angle = arm_angle(robot, start);
+    if (!std::isfinite(held_arm_angle))
       return invalid("the start's arm angle is not defined (its elbow is stretched or folded)");
   }
-  Tracker tracker(robot, options, ws);
-  if (options.secondary == SecondaryGoal::arm_angle) tracker.hold_arm_angle(arm_angle(robot, start));
+  Tracker tracker(robot, options, ws, held_arm_angle);
   result.points.reserve(poses.size());
   // Branch labels: the last known sign of each label (0 until one is known).
   const bool labels = (options.branch_labels || options.keep_branch) && !tracker.redundant() &&

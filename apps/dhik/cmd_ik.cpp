@@ -89,11 +89,7 @@ SolveAllOptions solve_all_options(const Robot& r, const IkArgs& a) {
     o.locked_value = j < r.dof() ? a.hold_value * r.units().joint_to_si(r.joints()[j].type) : a.hold_value;
   }
   if (std::isfinite(a.arm_angle)) {
-    if (!has_arm_angle(r))
-      throw Error(ErrorContext{{}, {}, {}, "--arm-angle", fmt::format("{}", a.arm_angle)},
-                  fmt::format("robot '{}' has no arm angle (class {}): it is for 7-joint arms with a spherical "
-                              "shoulder and wrist",
-                              r.name(), to_string(classify(r))));
+    require_arm_angle(r, "--arm-angle", fmt::format("{}", a.arm_angle));
     o.arm_angle = a.arm_angle * r.units().angle_to_si();
   }
   return o;

@@ -117,15 +117,8 @@ int run(const PathArgs& a) {
   o.branch_labels = labelled(r);
   o.keep_branch = a.keep_branch;
   o.smooth = a.smooth;
-  o.secondary = a.secondary == "mid-limits"       ? SecondaryGoal::mid_limits
-                : a.secondary == "manipulability" ? SecondaryGoal::manipulability
-                : a.secondary == "arm-angle"      ? SecondaryGoal::arm_angle
-                                                  : SecondaryGoal::near_start;
-  if (o.secondary == SecondaryGoal::arm_angle && !has_arm_angle(r))
-    throw Error(ErrorContext{{}, {}, {}, "--secondary", a.secondary},
-                fmt::format("robot '{}' has no arm angle (class {}): it is for 7-joint arms with a spherical "
-                            "shoulder and wrist",
-                            r.name(), to_string(classify(r))));
+  o.secondary = secondary_goal(a.secondary).value_or(SecondaryGoal::near_start);  // checked by CLI11
+  if (o.secondary == SecondaryGoal::arm_angle) require_arm_angle(r, "--secondary", a.secondary);
   if (o.secondary == SecondaryGoal::arm_angle && !std::isfinite(arm_angle(r, start)))
     throw Error(ErrorContext{{}, {}, {}, "--start", {}},
                 "the start's arm angle is not defined (its elbow is stretched or folded): --secondary arm-angle "

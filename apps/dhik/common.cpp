@@ -27,6 +27,14 @@ void write_file_or_stdout(const std::string& path, const std::string& content) {
   write_file_uninterrupted(path, content);
 }
 
+void require_arm_angle(const Robot& robot, const std::string& option, const std::string& value) {
+  if (!has_arm_angle(robot))
+    throw Error(ErrorContext{{}, {}, {}, option, value},
+                fmt::format("robot '{}' has no arm angle (class {}): it is for 7-joint arms with a spherical "
+                            "shoulder and wrist",
+                            robot.name(), to_string(classify(robot))));
+}
+
 Eigen::VectorXd joints_from_cli(const Robot& robot, const std::vector<double>& values, const std::string& option) {
   if (values.size() != robot.dof())
     throw Error(ErrorContext{{}, {}, {}, option, fmt::format("{} values", values.size())},

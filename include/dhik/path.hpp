@@ -3,8 +3,10 @@
 /// steps too large subdivided, and where the path cannot be followed without a jump, the waypoint,
 /// the reason and the joint named. Never a silent jump.
 
+#include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "dhik/analytic.hpp"
@@ -25,6 +27,8 @@ enum class SecondaryGoal {
   arm_angle,
 };
 const char* to_string(SecondaryGoal goal) noexcept;
+/// The goal to_string names ("near-start", "mid-limits", "manipulability", "arm-angle"), or none.
+std::optional<SecondaryGoal> secondary_goal(std::string_view name) noexcept;
 
 struct PathOptions {
   double max_revolute_step = 5.0 * 3.14159265358979323846 / 180.0;  ///< rad, per joint between points

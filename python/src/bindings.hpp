@@ -100,6 +100,9 @@ PyObject* guarded(F&& f) noexcept {
   return nullptr;
 }
 
+/// Raises ValueError unless the robot has an arm angle (robot.cpp).
+void require_arm_angle(const Robot& robot);
+
 using RobotClass = py::class_<PyRobot>;
 
 /// robot.cpp: Robot (loading, the model, FK, Jacobians, pickling) and robots().

@@ -101,11 +101,7 @@ py::array_t<double> frames_of(const Robot& robot, const Doubles& q, const py::ob
 /// The arm angle of each configuration: a float for q (n,), (N,) for q (N, n).
 py::object arm_angles_of(const Robot& robot, const Doubles& q) {
   const py::ssize_t count = configurations(robot, q);  // the shape's error first
-  if (!has_arm_angle(robot))
-    throw py::value_error(
-        fmt::format("robot '{}' has no arm angle (kinematic_class '{}'): it is for 7-joint arms "
-                    "with a spherical shoulder and wrist",
-                    robot.name(), to_string(classify(robot))));
+  require_arm_angle(robot);
   const py::array_t<double> out =
       per_configuration(robot, q, {}, py::none(), [&](const JointVector& v, double* o) { *o = arm_angle(robot, v); });
   if (count < 0) return py::float_(*out.data());
@@ -182,6 +178,14 @@ std::unique_ptr<PyRobot> robot_from_state(const py::tuple& s) {
 }
 
 }  // namespace
+
+void require_arm_angle(const Robot& robot) {
+  if (!has_arm_angle(robot))
+    throw py::value_error(
+        fmt::format("robot '{}' has no arm angle (kinematic_class '{}'): it is for 7-joint arms "
+                    "with a spherical shoulder and wrist",
+                    robot.name(), to_string(classify(robot))));
+}
 
 RobotClass bind_robot(py::module_& m) {
   m.def("robots", &io::builtin_robot_names, "The names of the built-in robots, sorted.");

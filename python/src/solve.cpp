@@ -846,11 +846,7 @@ PySolutions ik_all(PyRobot& self, const py::object& target, const py::object& q0
   if (given(arm_angle)) {
     if (given(hold_joint) || given(hold_value))
       throw py::value_error("arm_angle holds the redundancy instead of a joint: give it or hold_joint/hold_value");
-    if (!has_arm_angle(robot))
-      throw py::value_error(
-          fmt::format("robot '{}' has no arm angle (kinematic_class '{}'): it is for 7-joint "
-                      "arms with a spherical shoulder and wrist",
-                      robot.name(), to_string(classify(robot))));
+    require_arm_angle(robot);
     options.arm_angle = arm_angle_arg(arm_angle);
   }
   IkRequest req = base_request({tol, angle_tol, budget_ms, max_iterations, {}, seed_arg(seed, "seed")}, Kind::lm);
