@@ -417,6 +417,11 @@ void parallel_elbow(const PoeChain& chain, const ParallelSetup& s, const Paralle
 void parallel_finish(const PoeChain& chain, const ParallelSetup& s, const ParallelStage& stage,
                      const ParallelWrist& wrist, const ElbowStart& elbow, const double* preferred, Candidates& out);
 
+/// Appends a candidate of `chain` from its joints' values v (chain order; revolute joints' angles
+/// set: set_angle), with its flags and labels; nothing when out is full.
+void store(const PoeChain& chain, const JointValue* v, std::uint32_t free, std::uint32_t preset, bool singular,
+           Branch branch, Candidates& out);
+
 /// Each solver: every candidate solution of target (base_T_tool) into out, free joints set from
 /// `preferred` (chain order).
 void solve_spherical(const PoeChain& chain, const SphericalSetup& setup, const Transform& target,

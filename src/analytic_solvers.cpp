@@ -321,28 +321,6 @@ class Positioner {
   const double* preferred_;
 };
 
-/// Appends a candidate; revolute joints' angles must be set (set_angle).
-void store(const PoeChain& chain, const JointValue* v, std::uint32_t free, std::uint32_t preset, bool singular,
-           Branch branch, Candidates& out) {
-  Candidate* c = out.add();
-  if (!c) return;
-  for (int i = 0; i < chain.n; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    c->q[k] = v[k].t;
-    if (chain.joints[k].revolute) {  // unit pairs already (subproblems and roots normalise)
-      c->c[k] = v[k].c;
-      c->s[k] = v[k].s;
-    } else {
-      c->c[k] = 1;
-      c->s[k] = 0;
-    }
-  }
-  c->free = free;
-  c->preset = preset;
-  c->singular = singular;
-  c->branch = branch;
-}
-
 /// x moved by joint j at value v: o + R (x - o), or x + t h.
 Vector3d move(const PoeJoint& j, const JointValue& v, const Vector3d& x) {
   return j.revolute ? Vector3d(j.o + rotate(j.h, v.c, v.s, x - j.o)) : Vector3d(x + v.t * j.h);
@@ -389,6 +367,28 @@ PositionerTarget positioner_target(const PositionerSetup& ps, const Vector3d& wt
 }
 
 }  // namespace
+
+/// Appends a candidate; revolute joints' angles must be set (set_angle).
+void store(const PoeChain& chain, const JointValue* v, std::uint32_t free, std::uint32_t preset, bool singular,
+           Branch branch, Candidates& out) {
+  Candidate* c = out.add();
+  if (!c) return;
+  for (int i = 0; i < chain.n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    c->q[k] = v[k].t;
+    if (chain.joints[k].revolute) {  // unit pairs already (subproblems and roots normalise)
+      c->c[k] = v[k].c;
+      c->s[k] = v[k].s;
+    } else {
+      c->c[k] = 1;
+      c->s[k] = 0;
+    }
+  }
+  c->free = free;
+  c->preset = preset;
+  c->singular = singular;
+  c->branch = branch;
+}
 
 void spherical_stage(const PoeChain& chain, const SphericalSetup& setup, const Transform& target,
                      SphericalStage& stage) {

@@ -170,24 +170,15 @@ void solve_arm_angle(const PoeChain& chain, const ArmAngleSetup& a, const Transf
       }
       for (int wi = 0; wi < wrists.count; ++wi) {
         const ThreeAxesSolution& wr = wrists.items[static_cast<std::size_t>(wi)];
-        Candidate* c = out.add();
-        if (!c) return;
-        const std::array<JointValue, 7> x = {sh.j[0], sh.j[1], sh.j[2], j4, wr.j[0], wr.j[1], wr.j[2]};
-        for (std::size_t j = 0; j < 7; ++j) {
-          c->q[j] = x[j].t;
-          c->c[j] = x[j].c;
-          c->s[j] = x[j].s;
-        }
-        c->free = sh.free | (wr.free << 4);
-        // Joint 3 held in the polish (the arm angle stays), and the free joints set from the start.
-        c->preset = (sh.free & 1u) | ((wr.free & 1u) << 4) | 4u;
-        c->singular = singular || sh.singular || wr.singular;
         if (out.labels) {
           // det[axis 5, axis 6, axis 7] > 0: the wrist's label (joint 6's angle alone decides it).
           const Vector3d axis7 = rotate(a.wrist.b, wr.j[1].c, wr.j[1].s, a.wrist.c);
           branch.wrist = sign_label(a.wrist.a.dot(a.wrist.b.cross(axis7)));
         }
-        c->branch = branch;
+        const std::array<JointValue, 7> x = {sh.j[0], sh.j[1], sh.j[2], j4, wr.j[0], wr.j[1], wr.j[2]};
+        // Joint 3 held in the polish (the arm angle stays), and the free joints set from the start.
+        store(chain, x.data(), sh.free | (wr.free << 4), (sh.free & 1u) | ((wr.free & 1u) << 4) | 4u,
+              singular || sh.singular || wr.singular, branch, out);
       }
     }
   }
