@@ -14,10 +14,10 @@ IkResult AutoSolver::solve(const Robot& robot, const IkRequest& request, IkWorks
     JointVector& start = ws.mid;  // workspace buffers: no allocation
     detail::request_start(robot, request, start);
     PoseError errors;
-    const bool by_arm_angle = std::isfinite(options_.arm_angle);
-    if (detail::closed_form_nearest(robot, model, request, start,
-                                    by_arm_angle ? detail::kArmAngle : options_.locked_joint,
-                                    by_arm_angle ? options_.arm_angle : options_.locked_value, ws.q_best, errors)) {
+    const detail::HeldRedundancy held =
+        detail::held_redundancy(options_.locked_joint, options_.locked_value, options_.arm_angle);
+    if (detail::closed_form_nearest(robot, model, request, start, held.locked_joint, held.locked_value, ws.q_best,
+                                    errors)) {
       result.status = IkStatus::converged;
       result.q = ws.q_best;
       result.iterations = 0;

@@ -3,6 +3,7 @@
 // candidates into verified, distinct solutions; the Newton polish; 2-pi copies within the limits.
 
 #include <array>
+#include <cmath>
 
 #include "analytic_model.hpp"
 #include "ik_common.hpp"
@@ -54,6 +55,17 @@ bool polish_and_verify(const Robot& robot, const IkRequest& request, JointVector
 /// locked_joint's value that makes locked_value the arm angle (spherical_shoulder_wrist arms with
 /// ArmAngleSetup::ok), not a joint's value.
 inline constexpr int kArmAngle = -2;
+
+/// The held redundancy of SolveAllOptions / AutoOptions as (locked_joint, locked_value): the arm
+/// angle where it is finite, else the joint.
+struct HeldRedundancy {
+  int locked_joint;
+  double locked_value;
+};
+inline HeldRedundancy held_redundancy(int locked_joint, double locked_value, double arm_angle) noexcept {
+  if (std::isfinite(arm_angle)) return {kArmAngle, arm_angle};
+  return {locked_joint, locked_value};
+}
 
 /// Runs the class's closed form: every verified, distinct solution of the request into out (q's
 /// revolute joints in (-pi, pi], or at the locked value). `start` (one entry per joint) gives the

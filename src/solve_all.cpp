@@ -259,11 +259,10 @@ void solve_all(const Robot& robot, const IkRequest& request, IkWorkspace& ws, Ik
     return r.status;
   };
   detail::BaseSolutions bases;
-  const bool by_arm_angle = std::isfinite(options.arm_angle);
-  const int locked_joint = by_arm_angle ? detail::kArmAngle : options.locked_joint;
-  const double locked_value = by_arm_angle ? options.arm_angle : options.locked_value;
+  const detail::HeldRedundancy held =
+      detail::held_redundancy(options.locked_joint, options.locked_value, options.arm_angle);
   if (options.closed_form && detail::closed_form_applies(model, request.weights) &&
-      detail::closed_form_solutions(robot, model, request, start, locked_joint, locked_value, bases)) {
+      detail::closed_form_solutions(robot, model, request, start, held.locked_joint, held.locked_value, bases)) {
     out.method = SolveMethod::closed_form;
     for (int b = 0; b < bases.count && list.size() < out.capacity(); ++b) {
       const detail::BaseSolution& base = bases.items[static_cast<std::size_t>(b)];
