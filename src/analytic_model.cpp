@@ -539,8 +539,7 @@ bool prepare_arm_angle(const PoeChain& chain, ArmAngleSetup& s) {
 
 std::shared_ptr<const ClosedFormModel> analyse(const Robot& robot) {
   auto model = std::make_shared<ClosedFormModel>();
-  if (robot.dof() > static_cast<std::size_t>(kMaxClosedFormJoints) || robot.dof() < 2) return model;
-  model->chain = make_chain(robot);
+  if (robot.dof() > static_cast<std::size_t>(kMaxClosedFormJoints)) return model;
   for (std::size_t i = 0; i < robot.dof(); ++i) {
     const DhRow& dh = robot.joints()[i].dh;
     model->cos_theta[i] = std::cos(dh.theta);
@@ -553,7 +552,12 @@ std::shared_ptr<const ClosedFormModel> analyse(const Robot& robot) {
       model->prismatic |= 1u << i;
     else if (model->copy_upper[i] - model->copy_lower[i] < 2 * std::numbers::pi)
       model->narrow |= 1u << i;
+    else if (j.limits)
+      model->wide |= 1u << i;
   }
+  model->limits_ok = true;
+  if (robot.dof() < 2) return model;
+  model->chain = make_chain(robot);
   const PoeChain& chain = model->chain;
   if (!chain.home.matrix().allFinite() || !chain_has_full_rank(robot)) return model;
   if (chain.n == 6) {

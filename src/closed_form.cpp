@@ -344,18 +344,11 @@ namespace {
 
 /// The squared distances from the start of each joint's copy nearest it within the limits, for
 /// one request: distance(v, mask) sums them over the joints in `mask` of values v (robot order),
-/// +inf when one has no copy within its limits or is not finite. The start's side is set once
-/// (the limits come from ClosedFormModel): within limits less than a turn wide a value is its one
-/// copy, elsewhere the copy nearest the start is one rounding, and joint_copies runs only where
-/// these fall outside the limits.
+/// +inf when one has no copy within its limits or is not finite (nearest_copy).
 class NearestCopies {
  public:
   NearestCopies(const Robot& robot, const ClosedFormModel& model, const JointVector& start) noexcept
-      : robot_(robot), model_(model), start_(start) {
-    n_ = static_cast<int>(start.size());
-    for (int i = 0; i < n_ && i < kMaxClosedFormJoints; ++i)
-      if (!(std::abs(start[i]) <= kFarStart)) far_ |= 1u << i;
-  }
+      : robot_(robot), model_(model), start_(start), n_(static_cast<int>(start.size())) {}
 
   double distance(const double* v, std::uint32_t mask) const noexcept {
     double d = 0;
@@ -369,26 +362,9 @@ class NearestCopies {
 
   /// Joint i's squared distance at value v (its copy nearest the start within the limits).
   double term(int i, double v) const noexcept {
-    const auto k = static_cast<std::size_t>(i);
-    const double s = start_[i];
-    if (i < kMaxClosedFormJoints) {
-      const double lo = model_.copy_lower[k], hi = model_.copy_upper[k];
-      if (model_.prismatic & (1u << i))  // a NaN fails the comparisons
-        return v >= lo && v <= hi ? distance_term(v, s) : INFINITY;
-      if (model_.narrow & (1u << i)) {
-        // Within limits less than a turn wide, v is the one copy (joint_copies' first case).
-        if (v >= lo && v <= hi) return distance_term(v, s);
-      } else if (!(far_ & (1u << i))) {
-        constexpr double kTwoPi = 2 * std::numbers::pi, kInverse = 1 / kTwoPi;
-        const double x = v + kTwoPi * round_nearest((s - v) * kInverse);  // the copy nearest the start
-        if (x >= lo && x <= hi) return distance_term(x, s);
-      }
-    }
-    // The nearest copy is outside the limits (or v is not finite): the one nearest within, if any.
-    if (!std::isfinite(v)) return INFINITY;
-    const JointCopies jc = joint_copies(robot_.joints()[k], v, s);
-    if (!jc.within) return INFINITY;
-    return distance_term(jc.first + 2 * std::numbers::pi * jc.nearest, s);
+    double x;
+    return nearest_copy(robot_, model_, static_cast<std::size_t>(i), v, start_[i], x) ? distance_term(x, start_[i])
+                                                                                      : INFINITY;
   }
 
  private:
@@ -396,7 +372,6 @@ class NearestCopies {
   const ClosedFormModel& model_;
   const JointVector& start_;
   int n_ = 0;
-  std::uint32_t far_ = 0;  ///< revolute joints whose start is beyond kFarStart (no copy near it)
 };
 
 constexpr std::uint32_t kAllJoints = ~0u;
@@ -411,9 +386,9 @@ bool accept_nearest(const Robot& robot, const ClosedFormModel& model, const IkRe
   if (!verify(robot, request, g.lock, fk_cs, u, errors, doubtful)) return false;
   if (errors.position > request.position_tolerance || errors.orientation > request.orientation_tolerance) return false;
   for (Eigen::Index i = 0; i < u.q.size(); ++i) {
-    const JointCopies jc = joint_copies(robot.joints()[static_cast<std::size_t>(i)], u.q[i], start[i]);
-    if (!jc.within) return false;
-    u.q[i] = jc.first + 2 * std::numbers::pi * jc.nearest;
+    double x;
+    if (!nearest_copy(robot, model, static_cast<std::size_t>(i), u.q[i], start[i], x)) return false;
+    u.q[i] = x;
   }
   q = u.q;
   return true;

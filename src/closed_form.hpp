@@ -98,7 +98,7 @@ struct JointCopies {
   bool within = true;
 };
 inline JointCopies joint_copies(const Joint& joint, double value, double start) noexcept {
-  constexpr double kTwoPi = 2 * std::numbers::pi;
+  constexpr double kTwoPi = 2 * std::numbers::pi, kInverse = 1 / kTwoPi;  // products, not divisions
   JointCopies c;
   c.first = value;
   if (joint.type == JointType::prismatic) {
@@ -106,24 +106,54 @@ inline JointCopies joint_copies(const Joint& joint, double value, double start) 
     return c;
   }
   if (!joint.limits) {  // continuous: the copy nearest the start (a start beyond any limit's 1e3 rad: wrapped)
-    if (std::abs(start) <= kFarStart) c.first = value + kTwoPi * round_nearest((start - value) / kTwoPi);
+    if (std::abs(start) <= kFarStart) c.first = value + kTwoPi * round_nearest((start - value) * kInverse);
     return c;
   }
   const double lo = joint.limits->lower - kLimitTolerance, hi = joint.limits->upper + kLimitTolerance;
   // Within the limits and less than a turn from both: the one copy (kmin = kmax = 0 below), without
-  // the divisions. The common case: limits within +-pi and a wrapped value.
+  // the roundings. The common case: limits within +-pi and a wrapped value.
   if (value >= lo && value <= hi && value - lo < kTwoPi && hi - value < kTwoPi) return c;
-  const double kmin = -floor_fast((value - lo) / kTwoPi), kmax = floor_fast((hi - value) / kTwoPi);
+  const double kmin = -floor_fast((value - lo) * kInverse), kmax = floor_fast((hi - value) * kInverse);
   if (kmin > kmax) {  // none fits: the copy nearest the range
     c.within = false;
-    c.first = value + kTwoPi * round_nearest((0.5 * (lo + hi) - value) / kTwoPi);
+    c.first = value + kTwoPi * round_nearest((0.5 * (lo + hi) - value) * kInverse);
     return c;
   }
   c.first = value + kTwoPi * kmin;
   const double span = std::min(kmax - kmin, 1e6);  // limits are below 1e4 rad: far fewer
   c.count = static_cast<int>(span) + 1;
-  c.nearest = static_cast<int>(std::clamp(round_nearest((start - c.first) / kTwoPi), 0.0, span));
+  c.nearest = static_cast<int>(std::clamp(round_nearest((start - c.first) * kInverse), 0.0, span));
   return c;
+}
+
+/// Joint i's copy of value v nearest the start s within its limits, into `placed`: false when none
+/// fits (`placed` is then the copy nearest the limits' range; a NaN stays NaN). For any robot.
+inline bool nearest_copy_general(const Joint& joint, double v, double s, double& placed) noexcept {
+  placed = v;
+  if (!std::isfinite(v)) return false;
+  const JointCopies jc = joint_copies(joint, v, s);
+  placed = jc.first + 2 * std::numbers::pi * jc.nearest;
+  return jc.within;
+}
+
+/// nearest_copy_general where the model holds the limits (model.limits_ok, so i < the robot's dof
+/// <= kMaxClosedFormJoints): within limits less than a turn wide v is its one copy, elsewhere the
+/// copy nearest the start is one rounding (a start beyond kFarStart is no guide), and joint_copies
+/// runs only where that falls outside the limits.
+inline bool nearest_copy(const Robot& robot, const ClosedFormModel& model, std::size_t i, double v, double s,
+                         double& placed) noexcept {
+  constexpr double kTwoPi = 2 * std::numbers::pi, kInverse = 1 / kTwoPi;
+  const double lo = model.copy_lower[i], hi = model.copy_upper[i];
+  const std::uint32_t bit = 1u << i;
+  placed = v;
+  if (model.prismatic & bit) return v >= lo && v <= hi;  // a NaN fails the comparisons
+  if (model.narrow & bit) {
+    if (v >= lo && v <= hi) return true;  // joint_copies' first case
+  } else if (std::abs(s) <= kFarStart) {
+    placed = v + kTwoPi * round_nearest((s - v) * kInverse);
+    if (placed >= lo && placed <= hi) return true;
+  }
+  return nearest_copy_general(robot.joints()[i], v, s, placed);
 }
 
 /// A joint's squared distance from the start, capped so that an absurd start (1e200) gives no

@@ -80,53 +80,50 @@ void reset(IkSolutions& out) {
 /// those within the limits while capacity lasts.
 void expand_copies(const Robot& robot, const detail::ClosedFormModel& model, const JointVector& start, bool periodic,
                    IkSolutions& out) {
+  constexpr double kTwoPi = 2 * std::numbers::pi, kInverse = 1 / kTwoPi;
   auto& list = SolutionsAccess::list(out);
   const std::size_t bases = list.size();
   const auto n = static_cast<std::size_t>(robot.dof());
-  bool any_copies = false;  // some joint has more than one copy within its limits
   const double* from = start.data();
-  // Joints whose limits span less than a turn: a value within them is its one copy (joint_copies'
-  // first case), read off the model's widened limits without the joint's optional and type.
-  const std::uint32_t narrow = n <= static_cast<std::size_t>(detail::kMaxClosedFormJoints) ? model.narrow : 0u;
-  // kNarrow: some joint is narrow (a robot with none, as a UR arm, skips the test).
-  auto place = [&]<bool kNarrow>(IkSolution& s) {
+  const bool fast = model.limits_ok;  // the model's limits and joint kinds
+  for (std::size_t b = 0; b < bases; ++b) {
+    IkSolution& s = list[b];
     double* q = s.q.data();
     bool within = true;
     double sum = 0;
     for (std::size_t i = 0; i < n; ++i) {
-      if constexpr (kNarrow) {
-        if (((narrow >> i) & 1u) && q[i] >= model.copy_lower[i] && q[i] <= model.copy_upper[i]) {
-          sum += detail::distance_term(q[i], from[i]);
-          continue;
-        }
-      }
-      const detail::JointCopies c = detail::joint_copies(robot.joints()[i], q[i], from[i]);
-      within = within && c.within;
-      any_copies = any_copies || c.count > 1;
-      q[i] = c.first + 2 * std::numbers::pi * c.nearest;
-      sum += detail::distance_term(q[i], from[i]);
+      double x;
+      within = (fast ? detail::nearest_copy(robot, model, i, q[i], from[i], x)
+                     : detail::nearest_copy_general(robot.joints()[i], q[i], from[i], x)) &&
+               within;
+      q[i] = x;
+      sum += detail::distance_term(x, from[i]);
     }
     s.within_limits = within;
     s.distance = std::sqrt(sum);
-  };
-  for (std::size_t b = 0; b < bases; ++b) {
-    if (narrow != 0)
-      place.template operator()<true>(list[b]);
-    else
-      place.template operator()<false>(list[b]);
   }
-  if (!periodic || !any_copies) return;
+  // Only revolute joints with limits (a turn or more wide) have copies.
+  if (!periodic || (fast && model.wide == 0)) return;
   std::array<detail::JointCopies, kMaxJoints> copies;
+  std::array<int, kMaxJoints> placed{};
   for (std::size_t b = 0; b < bases; ++b) {
     if (!list[b].within_limits) continue;
     double total = 1;
     for (std::size_t i = 0; i < n; ++i) {
       const auto ii = static_cast<Eigen::Index>(i);
-      copies[i] = detail::joint_copies(robot.joints()[i], list[b].q[ii], start[ii]);
+      const double v = list[b].q[ii];
+      if (fast && !(model.wide & (1u << i))) {
+        copies[i] = detail::JointCopies{v, 1, 0, true};
+        placed[i] = 0;
+        continue;
+      }
+      copies[i] = detail::joint_copies(robot.joints()[i], v, start[ii]);
+      // The placed value's own index (it is a copy: the difference is a whole number of turns).
+      placed[i] = static_cast<int>(detail::round_nearest((v - copies[i].first) * kInverse));
       total *= copies[i].count;
     }
     if (total <= 1) continue;
-    // Every combination but the nearest one (already listed), as a mixed-radix counter; each
+    // Every combination but the placed one (already listed), as a mixed-radix counter; each
     // joint's squared distance term kept, so that a step updates one joint's value and term.
     std::array<int, kMaxJoints> k{};
     std::array<double, kMaxJoints> value{}, term{};
@@ -137,9 +134,9 @@ void expand_copies(const Robot& robot, const detail::ClosedFormModel& model, con
       sum += term[i];
     }
     while (true) {
-      bool nearest = true;
-      for (std::size_t i = 0; i < n && nearest; ++i) nearest = k[i] == copies[i].nearest;
-      if (!nearest) {
+      bool same = true;
+      for (std::size_t i = 0; i < n && same; ++i) same = k[i] == placed[i];
+      if (!same) {
         if (list.size() >= out.capacity()) {
           out.truncated = true;
           break;
@@ -154,7 +151,7 @@ void expand_copies(const Robot& robot, const detail::ClosedFormModel& model, con
         const auto ii = static_cast<Eigen::Index>(i);
         const bool carry = ++k[i] == copies[i].count;
         if (carry) k[i] = 0;
-        value[i] = copies[i].first + 2 * std::numbers::pi * k[i];
+        value[i] = copies[i].first + kTwoPi * k[i];
         sum -= term[i];
         term[i] = detail::distance_term(value[i], start[ii]);
         sum += term[i];

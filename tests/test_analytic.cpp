@@ -947,6 +947,93 @@ TEST(Analytic, CapacityIsKeptAndTheNearestCopiesFirst) {
   EXPECT_TRUE((small[0].q - all[0].q).isZero(0));
 }
 
+TEST(Analytic, CopiesAgreeWithABruteForceCount) {
+  // A PUMA without offsets whose joints have every kind of limit: less than a turn, a turn and a
+  // bit (asymmetric), several turns, none (continuous), a range off zero, and +-360 deg.
+  RobotBuilder b;
+  b.name("every_limit");
+  b.add_revolute({0, -M_PI / 2, 0, 0}, JointLimits{-2.9, 2.9});
+  b.add_revolute({0.4, 0, 0, 0}, JointLimits{-7.0, 5.0});
+  b.add_revolute({0, M_PI / 2, 0, 0}, JointLimits{-18.8, 15.7});
+  b.add_revolute({0, -M_PI / 2, 0.4, 0});
+  b.add_revolute({0, M_PI / 2, 0, 0}, JointLimits{0.2, 3.5});
+  b.add_revolute({0, 0, 0.1, 0}, JointLimits{-kTwoPi, kTwoPi});
+  const Robot robot = b.build();
+  Rng rng(31);
+  int copied = 0, outside = 0;
+  for (int t = 0; t < test::cases(60); ++t) {
+    Eigen::VectorXd q;
+    random_configuration(robot, rng, q);
+    IkRequest req = request_for(fk(robot, q));
+    req.start = Eigen::VectorXd(6);
+    for (int i = 0; i < 6; ++i) req.start[i] = uniform(rng, -12.0, 12.0);
+    if (t % 4 == 1) req.start[1] = 2e3;  // beyond any copy: the one nearest it is the highest
+    SolveAllOptions one;
+    one.periodic_copies = false;
+    const IkSolutions bases = solve_all(robot, req, one);
+    const IkSolutions all = solve_all(robot, req);
+    ASSERT_EQ(bases.method, SolveMethod::closed_form);
+    ASSERT_EQ(bases.size(), static_cast<std::size_t>(bases.distinct));
+    ASSERT_EQ(all.distinct, bases.distinct);
+    expect_all_verified(robot, req, bases);
+    expect_all_verified(robot, req, all);
+    std::size_t expected = 0;
+    for (const IkSolution& base : bases) {
+      // Each joint's copies within its limits (widened by 1e-10), by brute force; a continuous
+      // joint's one copy is the one nearest the start.
+      std::vector<std::vector<double>> per_joint(6);
+      for (int i = 0; i < 6; ++i) {
+        const Joint& j = robot.joints()[static_cast<std::size_t>(i)];
+        const double v = std::remainder(base.q[i], kTwoPi), s = req.start[i];
+        if (!j.limits) {
+          per_joint[static_cast<std::size_t>(i)].push_back(v + kTwoPi * std::round((s - v) / kTwoPi));
+          continue;
+        }
+        for (int k = -10; k <= 10; ++k) {
+          const double x = v + kTwoPi * k;
+          if (x >= j.limits->lower - 1e-10 && x <= j.limits->upper + 1e-10)
+            per_joint[static_cast<std::size_t>(i)].push_back(x);
+        }
+      }
+      std::size_t product = 1;
+      for (const auto& c : per_joint) product *= c.size();
+      std::vector<const IkSolution*> members;
+      for (const IkSolution& s : all)
+        if (s.family == base.family) members.push_back(&s);
+      if (product == 0) {  // some joint has no copy within its limits: listed once, outside
+        ++outside;
+        EXPECT_FALSE(base.within_limits);
+        ASSERT_EQ(members.size(), 1u);
+        ++expected;
+        continue;
+      }
+      ASSERT_TRUE(base.within_limits);
+      ASSERT_EQ(members.size(), product) << "family " << base.family;
+      expected += product;
+      copied += product > 1 ? 1 : 0;
+      // Every member is one of the brute-force copies, and the base is the one nearest the start.
+      double nearest = INFINITY;
+      for (const IkSolution* m : members) {
+        for (int i = 0; i < 6; ++i) {
+          const auto& c = per_joint[static_cast<std::size_t>(i)];
+          double gap = INFINITY;
+          for (const double x : c) gap = std::min(gap, std::abs(x - m->q[i]));
+          EXPECT_LE(gap, 1e-12) << "joint " << i;
+        }
+        EXPECT_NEAR(m->distance, (m->q - JointVector(req.start)).norm(), 1e-9 * (1 + m->distance));
+        nearest = std::min(nearest, m->distance);
+      }
+      EXPECT_NEAR(base.distance, nearest, 1e-9 * (1 + nearest));
+      for (std::size_t x = 0; x < members.size(); ++x)
+        for (std::size_t y = x + 1; y < members.size(); ++y)
+          EXPECT_GT((members[x]->q - members[y]->q).cwiseAbs().maxCoeff(), 1.0);
+    }
+    EXPECT_EQ(all.size(), expected);
+  }
+  EXPECT_GT(copied, 0);
+  EXPECT_GT(outside, 0);
+}
+
 // ---------------------------------------------------------------------------------------------
 // AutoSolver: the closed form's nearest solution within the limits, else LM.
 
