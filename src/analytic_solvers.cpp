@@ -666,15 +666,13 @@ void parallel_finish(const PoeChain& chain, const ParallelSetup& s, const Parall
                      const ElbowStart& elbow_start, const double* preferred, Candidates& out) {
   const auto& js = chain.joints;
   const JointValue &v0 = pw.j[0], &v4 = pw.j[1], &v5 = pw.j[2];
-  // G = e1 e2 e3 = e0^-1 (T M^-1) e5^-1 e4^-1: a rotation about h by theta = sum sign_k q_k, used
-  // on vectors only (G ea and G eb for its twist), each taken through the motions one by one
+  // G = e1 e2 e3 = e0^-1 (T M^-1) e5^-1 e4^-1: a rotation about h by theta = sum sign_k q_k. Its
+  // twist is G ea's angle in the plane (ea, eb): with eb = h x ea, G eb = h x G ea, so that
+  // twist_about's two terms are each twice this one. G ea is taken through the motions one by one
   // rather than as products of 3 x 3 matrices.
-  auto g_turn = [&](const Vector3d& x) {
-    return unturn(js[0], v0, stage.tm.r * unturn(js[5], v5, unturn(js[4], v4, x)));
-  };
-  const Vector3d gea = g_turn(s.ea), geb = g_turn(s.eb);
-  double ct = 1, st = 0;  // twist_about's formula: the twist of G about h = ea x eb
-  unit_pair(s.ea.dot(gea) + s.eb.dot(geb), s.eb.dot(gea) - s.ea.dot(geb), ct, st);
+  const Vector3d gea = unturn(js[0], v0, stage.tm.r * unturn(js[5], v5, unturn(js[4], v4, s.ea)));
+  double ct = 1, st = 0;
+  unit_pair(s.ea.dot(gea), s.eb.dot(gea), ct, st);
   planar_2r_finish(elbow_start.planar, [&](int root, double ca, double sa, double cb, double sb, bool free_a, bool sing,
                                            double elbow) {
     std::uint32_t fr = pw.free;
