@@ -298,16 +298,22 @@ struct PositionSolution {
 struct PositionSolutions {
   /// A quartic's four roots, each with at most three back-substitutions (an ill-conditioned rank).
   static constexpr int kCapacity = 16;
-  std::array<PositionSolution, kCapacity> items;
+  union {  // left uninitialised, not kCapacity default values per solve: [0, count) are set
+    std::array<PositionSolution, kCapacity> items;
+  };
   int count = 0;
+  PositionSolutions() noexcept {}
 };
 
 /// Joint 2's values for one target (the positioner's roots), before joints 1 and 0: j[2] set (a
 /// revolute joint's angle included), with its free and singular flags.
 struct PositionRoots {
   static constexpr int kCapacity = 4;
-  std::array<PositionSolution, kCapacity> items;
+  union {  // left uninitialised: [0, count) are set
+    std::array<PositionSolution, kCapacity> items;
+  };
   int count = 0;
+  PositionRoots() noexcept {}
 };
 
 /// The positioner's equations' constants for one wrist-centre target wt.
@@ -397,8 +403,11 @@ struct ParallelWrists {
   /// readings are tried (adj(mu) sigma and SP4's two). Eight, the generic count, dropped the last
   /// root's families there: fuzz/reproducers/analytic_ur_ill_rank_families.bin.
   static constexpr int kCapacity = 12;
-  std::array<ParallelWrist, kCapacity> items;
+  union {  // left uninitialised: [0, count) are set
+    std::array<ParallelWrist, kCapacity> items;
+  };
   int count = 0;
+  ParallelWrists() noexcept {}
 };
 void parallel_wrists(const PoeChain& chain, const ParallelSetup& s, const ParallelStage& stage, const double* preferred,
                      bool labels, ParallelWrists& out);
