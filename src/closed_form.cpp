@@ -218,9 +218,9 @@ struct Unpacked {
 };
 
 /// Row i's inputs to the verifying FK: cos and sin of theta (its offset added) and d.
-inline void fk_input(const Robot& robot, const ClosedFormModel& model, std::size_t i, double cq, double sq, double q,
+inline void fk_input(const ClosedFormModel& model, std::size_t i, double cq, double sq, double q,
                      Unpacked& u) noexcept {
-  if (robot.joints()[i].type == JointType::revolute) {
+  if (!(model.prismatic & (1u << i))) {
     u.ct[i] = cq * model.cos_theta[i] - sq * model.sin_theta[i];
     u.st[i] = sq * model.cos_theta[i] + cq * model.sin_theta[i];
     u.dv[i] = model.d[i];
@@ -241,7 +241,7 @@ void unpack(const Robot& robot, const ClosedFormModel& model, const Generated& g
     for (int i = 0; i < n; ++i) {
       const auto ii = static_cast<std::size_t>(i);
       u.q[i] = cand.q[ii];
-      fk_input(robot, model, ii, cand.c[ii], cand.s[ii], u.q[i], u);
+      fk_input(model, ii, cand.c[ii], cand.s[ii], u.q[i], u);
     }
     return;
   }
@@ -264,7 +264,7 @@ void unpack(const Robot& robot, const ClosedFormModel& model, const Generated& g
       if (cand.preset & (1u << k)) u.preset |= 1u << i;
       ++k;
     }
-    fk_input(robot, model, ii, cq, sq, u.q[i], u);
+    fk_input(model, ii, cq, sq, u.q[i], u);
   }
 }
 
