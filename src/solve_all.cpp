@@ -86,12 +86,19 @@ void expand_copies(const Robot& robot, const detail::ClosedFormModel& model, con
   const auto n = static_cast<std::size_t>(robot.dof());
   const double* from = start.data();
   const bool fast = model.limits_ok;  // the model's limits and joint kinds
-  for (std::size_t b = 0; b < bases; ++b) {
-    IkSolution& s = list[b];
+  // kNarrow: every joint's limits span less than a turn (iiwa7, the pumas' limited joints): a value
+  // within them is its one copy, the test nearest_copy makes after its others.
+  auto place = [&]<bool kNarrow>(IkSolution& s) {
     double* q = s.q.data();
     bool within = true;
     double sum = 0;
     for (std::size_t i = 0; i < n; ++i) {
+      if constexpr (kNarrow) {
+        if (q[i] >= model.copy_lower[i] && q[i] <= model.copy_upper[i]) {
+          sum += detail::distance_term(q[i], from[i]);
+          continue;
+        }
+      }
       double x;
       within = (fast ? detail::nearest_copy(robot, model, i, q[i], from[i], x)
                      : detail::nearest_copy_general(robot.joints()[i], q[i], from[i], x)) &&
@@ -101,6 +108,13 @@ void expand_copies(const Robot& robot, const detail::ClosedFormModel& model, con
     }
     s.within_limits = within;
     s.distance = std::sqrt(sum);
+  };
+  const bool all_narrow = fast && n > 0 && model.narrow == (1u << n) - 1;
+  for (std::size_t b = 0; b < bases; ++b) {
+    if (all_narrow)
+      place.template operator()<true>(list[b]);
+    else
+      place.template operator()<false>(list[b]);
   }
   // Only revolute joints with limits (a turn or more wide) have copies.
   if (!periodic || (fast && model.wide == 0)) return;
