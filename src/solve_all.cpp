@@ -86,8 +86,8 @@ void expand_copies(const Robot& robot, const detail::ClosedFormModel& model, con
   const auto n = static_cast<std::size_t>(robot.dof());
   const double* from = start.data();
   const bool fast = model.limits_ok;  // the model's limits and joint kinds
-  // kNarrow: every joint's limits span less than a turn (iiwa7, the pumas' limited joints): a value
-  // within them is its one copy, the test nearest_copy makes after its others.
+  // kNarrow: every joint's limits span less than a turn (iiwa7), so that a value within them is its
+  // one copy: that test first, before nearest_copy's others.
   auto place = [&]<bool kNarrow>(IkSolution& s) {
     double* q = s.q.data();
     bool within = true;
