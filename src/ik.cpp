@@ -97,16 +97,11 @@ InputError validate_request(const Robot& robot, const IkRequest& r, const IkWork
   // Targets farther than any robot file allows (1e4 m per field) are typing errors, not requests.
   if (r.target.translation().cwiseAbs().maxCoeff() > 1e9)
     return fail(InputError::target_too_far, "the target is more than 1e9 m away");
-  // |R^T R - I|^2 from R's columns (the symmetric matrix's six entries) and det R = c0 . (c1 x c2).
-  const auto c0 = m.col(0).head<3>(), c1 = m.col(1).head<3>(), c2 = m.col(2).head<3>();
-  const double d00 = c0.squaredNorm() - 1, d11 = c1.squaredNorm() - 1, d22 = c2.squaredNorm() - 1;
-  const double d01 = c0.dot(c1), d02 = c0.dot(c2), d12 = c1.dot(c2);
-  const double orth2 = d00 * d00 + d11 * d11 + d22 * d22 + 2 * (d01 * d01 + d02 * d02 + d12 * d12);
-  const double det = c0.dot(c1.cross(c2));
-  if (!(orth2 < 1e-12) || !(det > 0)) {
+  const double orth = (r.target.linear().transpose() * r.target.linear() - Eigen::Matrix3d::Identity()).norm();
+  if (!(orth < 1e-6) || !(r.target.linear().determinant() > 0)) {
     std::snprintf(message, size,
-                  "the target's rotation is not a rotation (|R^T R - I| = %.3g, det = %.3g; need < 1e-6 and > 0)",
-                  std::sqrt(orth2), det);
+                  "the target's rotation is not a rotation (|R^T R - I| = %.3g, det = %.3g; need < 1e-6 and > 0)", orth,
+                  r.target.linear().determinant());
     return InputError::target_not_rotation;
   }
   if (!(r.position_tolerance > 0) || !(r.orientation_tolerance > 0) || !std::isfinite(r.position_tolerance) ||
