@@ -555,7 +555,6 @@ std::shared_ptr<const ClosedFormModel> analyse(const Robot& robot) {
     else if (j.limits)
       model->wide |= 1u << i;
   }
-  model->limits_ok = true;
   if (robot.dof() < 2) return model;
   model->chain = make_chain(robot);
   const PoeChain& chain = model->chain;

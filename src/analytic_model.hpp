@@ -188,7 +188,6 @@ struct ClosedFormModel {
   std::uint32_t prismatic = 0;
   std::uint32_t narrow = 0;  ///< revolute joints whose widened limits span less than a turn
   std::uint32_t wide = 0;    ///< revolute joints with limits a turn or more wide: those with 2-pi copies
-  bool limits_ok = false;    ///< copy_lower to wide are set (robots of at most kMaxClosedFormJoints joints)
   SphericalSetup spherical;
   ParallelSetup parallel;
   PlanarSetup planar;

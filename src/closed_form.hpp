@@ -136,10 +136,10 @@ inline bool nearest_copy_general(const Joint& joint, double v, double s, double&
   return jc.within;
 }
 
-/// nearest_copy_general where the model holds the limits (model.limits_ok, so i < the robot's dof
-/// <= kMaxClosedFormJoints): within limits less than a turn wide v is its one copy, elsewhere the
-/// copy nearest the start is one rounding (a start beyond kFarStart is no guide), and joint_copies
-/// runs only where that falls outside the limits.
+/// nearest_copy_general where the model holds the limits (robots of at most kMaxClosedFormJoints
+/// joints): within limits less than a turn wide v is its one copy, elsewhere the copy nearest the
+/// start is one rounding (a start beyond kFarStart is no guide), and joint_copies runs only where
+/// that falls outside the limits.
 inline bool nearest_copy(const Robot& robot, const ClosedFormModel& model, std::size_t i, double v, double s,
                          double& placed) noexcept {
   constexpr double kTwoPi = 2 * std::numbers::pi, kInverse = 1 / kTwoPi;

@@ -85,7 +85,8 @@ void expand_copies(const Robot& robot, const detail::ClosedFormModel& model, con
   const std::size_t bases = list.size();
   const auto n = static_cast<std::size_t>(robot.dof());
   const double* from = start.data();
-  const bool fast = model.limits_ok;  // the model's limits and joint kinds
+  // The model holds the joints' limits and kinds up to kMaxClosedFormJoints joints.
+  const bool fast = n <= static_cast<std::size_t>(detail::kMaxClosedFormJoints);
   // kNarrow: every joint's limits span less than a turn (iiwa7), so that a value within them is its
   // one copy: that test first, before nearest_copy's others.
   auto place = [&]<bool kNarrow>(IkSolution& s) {
