@@ -47,25 +47,46 @@ void BatchSolver::solve(const Solver& solver, std::span<const IkRequest> request
       &job);
 }
 
+namespace {
+
+/// solve_all of every request on the batch's threads: options[i * stride] for request i (a stride
+/// of 0: one set of options for all).
+struct AllJob {
+  const Robot& robot;
+  std::span<const IkRequest> requests;
+  std::span<IkSolutions> solutions;
+  const SolveAllOptions* options;
+  std::size_t stride;
+};
+
+void solve_one(void* job, std::size_t i, IkWorkspace& ws) {
+  const auto& b = *static_cast<const AllJob*>(job);
+  dhik::solve_all(b.robot, b.requests[i], ws, b.solutions[i], b.options[i * b.stride]);
+}
+
+void check_sizes(std::size_t requests, std::size_t given, const char* field) {
+  if (requests != given)
+    throw Error(ErrorContext{{}, {}, {}, field, fmt::format("{} entries", given)},
+                fmt::format("BatchSolver::solve_all: expected one entry of {} per request ({}), got {}", field,
+                            requests, given));
+}
+
+}  // namespace
+
 void BatchSolver::solve_all(std::span<const IkRequest> requests, std::span<IkSolutions> solutions,
                             const SolveAllOptions& options) {
-  if (requests.size() != solutions.size())
-    throw Error(ErrorContext{{}, {}, {}, "solutions", fmt::format("{} entries", solutions.size())},
-                fmt::format("BatchSolver::solve_all: expected one solution set per request ({}), got {}",
-                            requests.size(), solutions.size()));
-  struct Job {
-    const Robot& robot;
-    std::span<const IkRequest> requests;
-    std::span<IkSolutions> solutions;
-    const SolveAllOptions& options;
-  } job{robot_, requests, solutions, options};
-  run(
-      requests.size(),
-      [](void* j, std::size_t i, IkWorkspace& ws) {
-        auto& b = *static_cast<Job*>(j);
-        dhik::solve_all(b.robot, b.requests[i], ws, b.solutions[i], b.options);
-      },
-      &job);
+  check_sizes(requests.size(), solutions.size(), "solutions");
+  AllJob job{robot_, requests, solutions, &options, 0};
+  run(requests.size(), solve_one, &job);
+}
+
+void BatchSolver::solve_all(std::span<const IkRequest> requests, std::span<IkSolutions> solutions,
+                            std::span<const SolveAllOptions> options) {
+  check_sizes(requests.size(), solutions.size(), "solutions");
+  check_sizes(requests.size(), options.size(), "options");
+  if (requests.empty()) return;
+  AllJob job{robot_, requests, solutions, options.data(), 1};
+  run(requests.size(), solve_one, &job);
 }
 
 void BatchSolver::run(std::size_t n, void (*task)(void*, std::size_t, IkWorkspace&), void* user) {

@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <thread>
 
 #include "test_support.hpp"
@@ -245,4 +247,47 @@ TEST(Batch, SolveAllMatchesTheSerialSets) {
   EXPECT_THROW(batch.solve_all(reqs, wrong), Error);
   io::ResultWriter per_target(r, io::ResultFormat::csv);
   EXPECT_THROW(per_target.append(io::TargetRow{}, sets[0]), Error);
+}
+
+// Per-request options: each target of a 7-DoF arm at its own arm angle (the generating
+// configuration's, so that the set must hold it) gets the set that solve_all gives it alone with
+// those options, and every solution in it has that arm angle.
+TEST(Batch, SolveAllTakesOptionsPerRequest) {
+  const Robot r = io::load_robot("iiwa7");
+  ASSERT_TRUE(has_arm_angle(r));
+  Rng rng(19);
+  std::vector<IkRequest> reqs(24);
+  std::vector<SolveAllOptions> options(reqs.size());
+  std::vector<Eigen::VectorXd> truth(reqs.size());
+  for (std::size_t i = 0; i < reqs.size(); ++i) {
+    random_configuration(r, rng, truth[i]);
+    reqs[i].target = fk(r, truth[i]);
+    options[i].arm_angle = arm_angle(r, truth[i]);
+    options[i].periodic_copies = false;
+  }
+  std::vector<IkSolutions> sets(reqs.size());
+  BatchOptions two;
+  two.threads = 2;
+  BatchSolver batch(r, two);
+  batch.solve_all(reqs, sets, options);
+  for (std::size_t i = 0; i < reqs.size(); ++i) {
+    const IkSolutions alone = solve_all(r, reqs[i], options[i]);
+    ASSERT_EQ(sets[i].size(), alone.size()) << i;
+    ASSERT_GE(sets[i].size(), 1u) << i;
+    EXPECT_EQ(sets[i].method, SolveMethod::closed_form) << i;
+    bool found = false;
+    for (std::size_t k = 0; k < alone.size(); ++k) {
+      EXPECT_EQ(sets[i][k].q, alone[k].q) << i << " " << k;
+      EXPECT_NEAR(std::remainder(arm_angle(r, sets[i][k].q) - options[i].arm_angle, 2 * std::numbers::pi), 0, 1e-8)
+          << i << " " << k;
+      found = found || (sets[i][k].q - truth[i]).cwiseAbs().maxCoeff() < 1e-9;
+    }
+    EXPECT_TRUE(found) << "target " << i << ": the generating configuration is among its solutions";
+  }
+  // The arm angles differ from target to target: one set of options for all would not hold them.
+  EXPECT_GT(std::abs(options[0].arm_angle - options[1].arm_angle), 1e-3);
+  std::vector<SolveAllOptions> short_options(reqs.size() - 1);
+  EXPECT_THROW(batch.solve_all(reqs, sets, short_options), Error);
+  std::vector<IkSolutions> wrong(3);
+  EXPECT_THROW(batch.solve_all(reqs, wrong, options), Error);
 }

@@ -53,6 +53,10 @@ class BatchSolver {
   /// capacity).
   void solve_all(std::span<const IkRequest> requests, std::span<IkSolutions> solutions,
                  const SolveAllOptions& options = {});
+  /// As above with options[i] for requests[i]: a held joint's value or an arm angle per target (a
+  /// 7-DoF arm's redundancy swept across a dataset, say). Throws dhik::Error when the sizes differ.
+  void solve_all(std::span<const IkRequest> requests, std::span<IkSolutions> solutions,
+                 std::span<const SolveAllOptions> options);
   [[nodiscard]] const Robot& robot() const noexcept { return robot_; }
   /// Threads, the caller's included, that a batch of this size would run on.
   [[nodiscard]] std::size_t threads(std::size_t requests) const { return batch_threads(options_, requests); }

@@ -9,14 +9,18 @@ leading dimension.
     result = robot.ik(pose)                   # result.q, result.status, result.ok, ...
     batch = robot.ik_batch(poses)             # (N, 4, 4) or (N, 7): numpy arrays, the GIL released
     every = robot.ik_all(pose)                # every solution: every.q (k, n), every.branch, ...
+    sets = robot.ik_all_batch(poses)          # every solution of each: sets.q (M, n), sets.offsets (N + 1,)
     path = robot.path(robot.line(pose, other_pose, 100)[1:], result.q)  # path.ok, path.q (k, n), ...
 
-See help(dhik.Robot.ik), help(dhik.Robot.ik_batch), help(dhik.Robot.ik_all) and help(dhik.Robot.path).
+See help(dhik.Robot.ik), help(dhik.Robot.ik_batch), help(dhik.Robot.ik_all),
+help(dhik.Robot.ik_all_batch) and help(dhik.Robot.path).
 """
 
 from ._dhik import (
     INPUT_ERROR_NAMES,
+    METHOD_NAMES,
     STATUS_NAMES,
+    AllBatchResult,
     BatchResult,
     Error,
     IkResult,
@@ -30,7 +34,9 @@ from ._dhik import (
 
 __all__ = [
     "INPUT_ERROR_NAMES",
+    "METHOD_NAMES",
     "STATUS_NAMES",
+    "AllBatchResult",
     "BatchResult",
     "Error",
     "IkResult",

@@ -12,6 +12,8 @@ __version__: str
 STATUS_NAMES: Tuple[str, ...]
 #: The names of BatchResult.input_error values, by code ('none' = 0).
 INPUT_ERROR_NAMES: Tuple[str, ...]
+#: The names of AllBatchResult.method values, by code: ('closed_form', 'numerical').
+METHOD_NAMES: Tuple[str, ...]
 
 ArrayLike = npt.ArrayLike
 FloatArray = npt.NDArray[np.float64]
@@ -87,6 +89,36 @@ class BatchResult:
     time_us: FloatArray
     within_limits: npt.NDArray[np.bool_]
     input_error: npt.NDArray[np.uint8]
+    def __len__(self) -> int: ...
+
+class AllBatchResult:
+    """The result of Robot.ik_all_batch: every solution of every target, one row per solution
+    (target by target, in Robot.ik_all's order), and one entry per target."""
+
+    target: npt.NDArray[np.int64]
+    q: FloatArray
+    within_limits: npt.NDArray[np.bool_]
+    position_error: FloatArray
+    orientation_error: FloatArray
+    distance: FloatArray
+    singular: npt.NDArray[np.bool_]
+    branch: npt.NDArray[np.int8]
+    family: npt.NDArray[np.int32]
+    free_joints: npt.NDArray[np.uint32]
+    offsets: npt.NDArray[np.int64]
+    """(N + 1,): target i's rows are offsets[i]:offsets[i + 1]."""
+    status: npt.NDArray[np.uint8]
+    input_error: npt.NDArray[np.uint8]
+    method: npt.NDArray[np.uint8]
+    ok: npt.NDArray[np.bool_]
+    complete: npt.NDArray[np.bool_]
+    truncated: npt.NDArray[np.bool_]
+    distinct: npt.NDArray[np.int32]
+    iterations: npt.NDArray[np.int32]
+    attempts: npt.NDArray[np.int32]
+    time_us: FloatArray
+    def solutions(self, i: int) -> dict[str, npt.NDArray[np.generic]]:
+        """Target i's rows (views of q, within_limits, position_error, ..., free_joints), by field name."""
     def __len__(self) -> int: ...
 
 class IkSolutions:
@@ -273,6 +305,25 @@ class Robot:
         seed: int = 0,
     ) -> IkSolutions:
         """Every solution of one pose (closed form where the kinematic class has one); help(dhik.Robot.ik_all)."""
+    def ik_all_batch(
+        self,
+        targets: ArrayLike,
+        q0: ArrayLike | None = None,
+        *,
+        threads: int = 0,
+        tol: float = 1e-6,
+        angle_tol: float = 1e-6,
+        copies: bool = True,
+        hold_joint: Literal[1, 2, 3] | None = None,
+        hold_value: float | ArrayLike | None = None,
+        arm_angle: float | ArrayLike | None = None,
+        max_attempts: int = 50,
+        budget_ms: float | None = None,
+        max_iterations: int | None = None,
+        seed: int = 0,
+        first_index: int = 0,
+    ) -> AllBatchResult:
+        """Every solution of many poses on several threads, the GIL released; help(dhik.Robot.ik_all_batch)."""
     def path(
         self,
         poses: ArrayLike,

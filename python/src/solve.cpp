@@ -375,6 +375,84 @@ Transform single_target(const py::handle& target, TargetProblem& problem) {
   return t;
 }
 
+/// Many targets: (N, 4, 4) poses, or (N, 7) rows of x y z qw qx qy qz. Read without the GIL.
+class PoseArray {
+ public:
+  PoseArray(const py::handle& object, const char* what) : a_(object, what) {
+    matrices_ = a_.ndim() == 3 && a_.shape(1) == 4 && a_.shape(2) == 4;
+    if (!matrices_ && !(a_.ndim() == 2 && a_.shape(1) == 7)) a_.shape_error("(N, 4, 4) or (N, 7) (x y z qw qx qy qz)");
+  }
+  [[nodiscard]] py::ssize_t size() const { return a_.shape(0); }
+  /// Target i, with the reason where it is no rigid transform.
+  void read(py::ssize_t i, Transform& t, TargetProblem& problem) const {
+    if (matrices_) {
+      pose_from_matrix([&](int r, int c) { return a_(i, r, c); }, t, problem);
+      return;
+    }
+    double v[7];
+    for (int c = 0; c < 7; ++c) v[c] = a_(i, c);
+    pose_from_xyz_quaternion(v, t, problem);
+  }
+
+ private:
+  Doubles a_;
+  bool matrices_ = false;
+};
+
+/// The starts of a batch: None, one (n,) for every target, or one per target (N, n).
+class StartArray {
+ public:
+  StartArray(const py::object& object, py::ssize_t count, const Robot& robot)
+      : n_(static_cast<py::ssize_t>(robot.dof())) {
+    if (object.is_none()) return;
+    a_.emplace(object, "q0");
+    per_target_ = a_->ndim() == 2 && a_->shape(0) == count && a_->shape(1) == n_;
+    if (!per_target_ && !(a_->ndim() == 1 && a_->shape(0) == n_))
+      a_->shape_error(fmt::format("({},) or ({}, {}) for {} and {} targets", n_, count, n_, robot.name(), count));
+  }
+  [[nodiscard]] bool given() const { return a_.has_value(); }
+  /// Target i's start into `start` (sized already).
+  void read(py::ssize_t i, Eigen::VectorXd& start) const {
+    for (py::ssize_t j = 0; j < n_; ++j) start[j] = per_target_ ? (*a_)(i, j) : (*a_)(j);
+  }
+
+ private:
+  std::optional<Doubles> a_;
+  py::ssize_t n_;
+  bool per_target_ = false;
+};
+
+/// A batch's requests, built a chunk at a time from its targets and starts (without the GIL).
+struct RequestChunk {
+  std::vector<IkRequest> requests;
+  std::vector<TargetProblem> problems;
+  RequestChunk(std::size_t size, const IkRequest& base, const StartArray& q0, py::ssize_t dof)
+      : requests(size, base), problems(size) {
+    if (q0.given())
+      for (IkRequest& r : requests) r.start.resize(dof);
+  }
+  /// Targets [begin, begin + len) into the first len requests, target i seeded batch_random_seed(seed, first + i).
+  void fill(const PoseArray& targets, const StartArray& q0, std::uint64_t seed, std::uint64_t first, std::size_t begin,
+            std::size_t len) {
+    for (std::size_t k = 0; k < len; ++k) {
+      const auto i = static_cast<py::ssize_t>(begin + k);
+      IkRequest& req = requests[k];
+      problems[k] = {};
+      targets.read(i, req.target, problems[k]);
+      if (q0.given()) q0.read(i, req.start);
+      req.random_seed = batch_random_seed(seed, first + begin + k);
+    }
+  }
+};
+
+/// The robot's BatchSolver, or one of the call's own (in `own`) while another thread uses it.
+BatchSolver& batch_runner(PyRobot& self, int threads, std::unique_lock<std::mutex>& lock,
+                          std::unique_ptr<BatchSolver>& own) {
+  lock = std::unique_lock(self.batch_mutex, std::try_to_lock);
+  auto make = [&] { return std::make_unique<BatchSolver>(self.robot, BatchOptions{threads, {}}); };
+  return lock.owns_lock() ? self.batch.get(threads, make) : *(own = make());
+}
+
 // ---------------------------------------------------------------------------------------------
 // Results
 
@@ -641,55 +719,27 @@ BatchResult ik_batch(PyRobot& self, const py::object& targets_obj, const py::obj
   if (threads < 0 || threads > 256) throw py::value_error(fmt::format("threads must be in [0, 256], got {}", threads));
   const IkRequest base = base_request({tol, angle_tol, budget_ms, max_iterations, weights, seed}, spec.kind);
 
-  const Doubles targets(targets_obj, "targets");
-  const bool matrices = targets.ndim() == 3 && targets.shape(1) == 4 && targets.shape(2) == 4;
-  if (!matrices && !(targets.ndim() == 2 && targets.shape(1) == 7))
-    targets.shape_error("(N, 4, 4) or (N, 7) (x y z qw qx qy qz)");
-  const py::ssize_t count = targets.shape(0);
-  std::optional<Doubles> q0;
-  bool q0_per_target = false;
-  if (!q0_obj.is_none()) {
-    q0.emplace(q0_obj, "q0");
-    q0_per_target = q0->ndim() == 2 && q0->shape(0) == count && q0->shape(1) == n;
-    if (!q0_per_target && !(q0->ndim() == 1 && q0->shape(0) == n))
-      q0->shape_error(fmt::format("({},) or ({}, {}) for {} and {} targets", n, count, n, robot.name(), count));
-  }
+  const PoseArray targets(targets_obj, "targets");
+  const py::ssize_t count = targets.size();
+  const StartArray q0(q0_obj, count, robot);
 
   BatchResult result(count, n);
   const BatchResult::Out out = result.out(n);
   const std::size_t chunk = std::min<std::size_t>(kChunk, static_cast<std::size_t>(count));
   {
     py::gil_scoped_release release;
-    std::vector<IkRequest> requests(chunk, base);
+    RequestChunk in(chunk, base, q0, n);
     std::vector<IkResult> results(chunk);
-    std::vector<TargetProblem> problems(chunk);
-    if (q0)
-      for (IkRequest& r : requests) r.start.resize(n);
-    std::unique_lock lock(self.batch_mutex, std::try_to_lock);
-    std::unique_ptr<BatchSolver> own;  // another thread is using the robot's
-    auto make = [&] { return std::make_unique<BatchSolver>(robot, BatchOptions{threads, {}}); };
-    BatchSolver& runner = lock.owns_lock() ? self.batch.get(threads, make) : *(own = make());
+    std::unique_lock<std::mutex> lock;
+    std::unique_ptr<BatchSolver> own;
+    BatchSolver& runner = batch_runner(self, threads, lock, own);
     with_solver(spec, [&](const Solver& s) {
       for (std::size_t begin = 0; begin < static_cast<std::size_t>(count); begin += chunk) {
         const std::size_t len = std::min(chunk, static_cast<std::size_t>(count) - begin);
+        in.fill(targets, q0, seed, first_index, begin, len);
+        runner.solve(s, std::span(in.requests.data(), len), std::span(results.data(), len));
         for (std::size_t k = 0; k < len; ++k) {
-          const auto i = static_cast<py::ssize_t>(begin + k);
-          IkRequest& req = requests[k];
-          problems[k] = {};
-          if (matrices) {
-            pose_from_matrix([&](int r, int c) { return targets(i, r, c); }, req.target, problems[k]);
-          } else {
-            double v[7];
-            for (int c = 0; c < 7; ++c) v[c] = targets(i, c);
-            pose_from_xyz_quaternion(v, req.target, problems[k]);
-          }
-          if (q0)
-            for (py::ssize_t j = 0; j < n; ++j) req.start[j] = q0_per_target ? (*q0)(i, j) : (*q0)(j);
-          req.random_seed = batch_random_seed(seed, first_index + begin + k);
-        }
-        runner.solve(s, std::span(requests.data(), len), std::span(results.data(), len));
-        for (std::size_t k = 0; k < len; ++k) {
-          report_problem(problems[k], results[k]);
+          report_problem(in.problems[k], results[k]);
           out.write(begin + k, results[k]);
         }
         py::gil_scoped_acquire gil;  // Ctrl-C between chunks
@@ -832,12 +882,9 @@ struct PySolutions {
   }
 };
 
-PySolutions ik_all(PyRobot& self, const py::object& target, const py::object& q0, double tol, double angle_tol,
-                   bool copies, const py::object& hold_joint, const py::object& hold_value, const py::object& arm_angle,
-                   const py::object& max_attempts, const py::object& budget_ms, const py::object& max_iterations,
-                   const py::object& seed) {
-  const Robot& robot = self.robot;
-  const auto n = static_cast<py::ssize_t>(robot.dof());
+/// ik_all's options (and ik_all_batch's, with hold_value and arm_angle numbers there).
+SolveAllOptions all_options(const Robot& robot, bool copies, const py::handle& hold_joint, const py::handle& hold_value,
+                            const py::handle& arm_angle, const py::handle& max_attempts) {
   SolveAllOptions options;
   options.periodic_copies = copies;
   options.max_attempts = int_option(max_attempts, "max_attempts", 1, 1000000);
@@ -849,6 +896,16 @@ PySolutions ik_all(PyRobot& self, const py::object& target, const py::object& q0
     require_arm_angle(robot);
     options.arm_angle = arm_angle_arg(arm_angle);
   }
+  return options;
+}
+
+PySolutions ik_all(PyRobot& self, const py::object& target, const py::object& q0, double tol, double angle_tol,
+                   bool copies, const py::object& hold_joint, const py::object& hold_value, const py::object& arm_angle,
+                   const py::object& max_attempts, const py::object& budget_ms, const py::object& max_iterations,
+                   const py::object& seed) {
+  const Robot& robot = self.robot;
+  const auto n = static_cast<py::ssize_t>(robot.dof());
+  const SolveAllOptions options = all_options(robot, copies, hold_joint, hold_value, arm_angle, max_attempts);
   IkRequest req = base_request({tol, angle_tol, budget_ms, max_iterations, {}, seed_arg(seed, "seed")}, Kind::lm);
   TargetProblem problem;
   req.target = single_target(target, problem);
@@ -875,6 +932,224 @@ PySolutions ik_all(PyRobot& self, const py::object& target, const py::object& q0
     out->message = problem_message(problem);
   }
   return std::move(*out);
+}
+
+/// What ik_all_batch returns: every target's solutions as the rows of flat arrays (target i's are
+/// rows offsets[i] to offsets[i + 1], in ik_all's order), and one entry per target.
+struct AllBatchResult {
+  static constexpr int kVersion = 1;  ///< of the pickled state
+  // One row per solution (M in all).
+  Array<std::int64_t> target;  ///< (M,): the row's target
+  Array<double> q;             ///< (M, n)
+  Array<bool> within_limits;
+  Array<double> position_error, orientation_error, distance;
+  Array<bool> singular;
+  Array<std::int8_t> branch;  ///< (M, 3)
+  Array<std::int32_t> family;
+  Array<std::uint32_t> free_joints;
+  // One entry per target (N).
+  Array<std::int64_t> offsets;  ///< (N + 1,)
+  Array<std::uint8_t> status, input_error, method;
+  Array<bool> ok, complete, truncated;
+  Array<std::int32_t> distinct, iterations, attempts;
+  Array<double> time_us;
+
+  [[nodiscard]] py::ssize_t targets() const { return status.size(); }
+  [[nodiscard]] py::tuple state() const {
+    return py::make_tuple(kVersion, target, q, within_limits, position_error, orientation_error, distance, singular,
+                          branch, family, free_joints, offsets, status, input_error, method, ok, complete, truncated,
+                          distinct, iterations, attempts, time_us);
+  }
+  static AllBatchResult from_state(const py::tuple& t) {
+    if (t.size() != 22 || t[0].cast<int>() != kVersion)
+      throw py::value_error("not the state of a pickled dhik.AllBatchResult");
+    AllBatchResult b;
+    std::size_t k = 1;
+    auto next = [&]<class T>(Array<T>& a) { a = t[k++].cast<Array<T>>(); };
+    next(b.target), next(b.q), next(b.within_limits), next(b.position_error), next(b.orientation_error);
+    next(b.distance), next(b.singular), next(b.branch), next(b.family), next(b.free_joints), next(b.offsets);
+    next(b.status), next(b.input_error), next(b.method), next(b.ok), next(b.complete), next(b.truncated);
+    next(b.distinct), next(b.iterations), next(b.attempts), next(b.time_us);
+    const py::ssize_t m = b.target.size(), n = b.status.size();
+    if (b.q.ndim() != 2 || b.q.shape(0) != m || b.branch.ndim() != 2 || b.branch.shape(0) != m ||
+        b.branch.shape(1) != 3 || b.offsets.size() != n + 1)
+      throw py::value_error("not the state of a pickled dhik.AllBatchResult");
+    return b;
+  }
+};
+
+/// A column of ik_all_batch's rows, filled while it solves (without the GIL) and handed to numpy
+/// without a copy (the array owns the vector).
+template <class T>
+struct Column {
+  std::vector<T> v;
+  /// As a numpy array of element type A (bool over 0/1 bytes), shape (rows, width) or (rows,).
+  template <class A = T>
+  Array<A> take(py::ssize_t rows, py::ssize_t width = 0) {
+    static_assert(sizeof(A) == sizeof(T));
+    auto* owner = new std::vector<T>(std::move(v));
+    const py::capsule free_when_done(owner, [](void* p) { delete static_cast<std::vector<T>*>(p); });
+    std::vector<py::ssize_t> shape{rows};
+    if (width > 0) shape.push_back(width);
+    return Array<A>(shape, reinterpret_cast<const A*>(owner->data()), free_when_done);
+  }
+};
+
+/// ik_all_batch's rows, one per solution.
+struct AllRows {
+  Column<std::int64_t> target;
+  Column<double> q, position_error, orientation_error, distance;
+  Column<std::uint8_t> within_limits, singular;
+  Column<std::int8_t> branch;
+  Column<std::int32_t> family;
+  Column<std::uint32_t> free_joints;
+  std::size_t size = 0;
+
+  void reserve(std::size_t rows, py::ssize_t dof) {
+    target.v.reserve(rows), q.v.reserve(rows * static_cast<std::size_t>(dof)), position_error.v.reserve(rows);
+    orientation_error.v.reserve(rows), distance.v.reserve(rows), within_limits.v.reserve(rows);
+    singular.v.reserve(rows), branch.v.reserve(3 * rows), family.v.reserve(rows), free_joints.v.reserve(rows);
+  }
+  void append(std::int64_t i, const IkSolutions& set, py::ssize_t dof) {
+    for (const IkSolution& x : set) {
+      target.v.push_back(i);
+      q.v.insert(q.v.end(), x.q.data(), x.q.data() + dof);
+      within_limits.v.push_back(x.within_limits ? 1 : 0);
+      position_error.v.push_back(x.position_error);
+      orientation_error.v.push_back(x.orientation_error);
+      distance.v.push_back(x.distance);
+      singular.v.push_back(x.singular ? 1 : 0);
+      branch.v.insert(branch.v.end(), {x.branch.shoulder, x.branch.elbow, x.branch.wrist});
+      family.v.push_back(x.family);
+      free_joints.v.push_back(x.free_joints);
+    }
+    size += set.size();
+  }
+};
+
+/// hold_value or arm_angle of ik_all_batch: None, a number for every target, or one per target (N,)
+/// (then read here, each finite, and the number given to all_options is a stand-in).
+std::optional<std::vector<double>> per_target(py::object& value, const char* name, py::ssize_t count) {
+  if (!given(value)) return std::nullopt;
+  const Doubles d(value, name);
+  if (d.ndim() == 0) return std::nullopt;
+  if (d.ndim() != 1 || d.shape(0) != count)
+    d.shape_error(fmt::format("a number, or ({},) for {} targets", count, count));
+  std::vector<double> v(static_cast<std::size_t>(count));
+  for (py::ssize_t i = 0; i < count; ++i) {
+    v[static_cast<std::size_t>(i)] = d(i);
+    if (!std::isfinite(d(i))) throw py::value_error(fmt::format("{}[{}] must be finite, got {:g}", name, i, d(i)));
+  }
+  value = py::float_(0.0);
+  return v;
+}
+
+// Sets of every solution are solved this many at a time: with copies, each set takes about 300 KB
+// (IkSolutions' default capacity, for UR arms' 512 copies); without, the distinct solutions only.
+constexpr std::size_t kAllChunk = 64, kDistinctChunk = 512;
+
+AllBatchResult ik_all_batch(PyRobot& self, const py::object& targets_obj, const py::object& q0_obj, int threads,
+                            double tol, double angle_tol, bool copies, const py::object& hold_joint,
+                            py::object hold_value, py::object arm_angle, const py::object& max_attempts,
+                            const py::object& budget_ms, const py::object& max_iterations, const py::object& seed_obj,
+                            const py::object& first_index_obj) {
+  const Robot& robot = self.robot;
+  const auto n = static_cast<py::ssize_t>(robot.dof());
+  if (threads < 0 || threads > 256) throw py::value_error(fmt::format("threads must be in [0, 256], got {}", threads));
+  const std::uint64_t seed = seed_arg(seed_obj, "seed"), first_index = seed_arg(first_index_obj, "first_index");
+  const PoseArray targets(targets_obj, "targets");
+  const py::ssize_t count = targets.size();
+  const StartArray q0(q0_obj, count, robot);
+  const std::optional<std::vector<double>> hold_values = per_target(hold_value, "hold_value", count);
+  const std::optional<std::vector<double>> arm_angles = per_target(arm_angle, "arm_angle", count);
+  const SolveAllOptions base_options = all_options(robot, copies, hold_joint, hold_value, arm_angle, max_attempts);
+  const IkRequest base = base_request({tol, angle_tol, budget_ms, max_iterations, {}, seed}, Kind::lm);
+
+  AllBatchResult result;
+  result.offsets = Array<std::int64_t>(count + 1);
+  result.status = Array<std::uint8_t>(count);
+  result.input_error = Array<std::uint8_t>(count);
+  result.method = Array<std::uint8_t>(count);
+  result.ok = Array<bool>(count);
+  result.complete = Array<bool>(count);
+  result.truncated = Array<bool>(count);
+  result.distinct = Array<std::int32_t>(count);
+  result.iterations = Array<std::int32_t>(count);
+  result.attempts = Array<std::int32_t>(count);
+  result.time_us = Array<double>(count);
+  struct {
+    std::int64_t* offsets;
+    std::uint8_t *status, *input_error, *method;
+    bool *ok, *complete, *truncated;
+    std::int32_t *distinct, *iterations, *attempts;
+    double* time_us;
+  } out{result.offsets.mutable_data(),   result.status.mutable_data(),   result.input_error.mutable_data(),
+        result.method.mutable_data(),    result.ok.mutable_data(),       result.complete.mutable_data(),
+        result.truncated.mutable_data(), result.distinct.mutable_data(), result.iterations.mutable_data(),
+        result.attempts.mutable_data(),  result.time_us.mutable_data()};
+  out.offsets[0] = 0;
+  AllRows rows;
+  {
+    py::gil_scoped_release release;
+    const std::size_t chunk =
+        std::min<std::size_t>(copies ? kAllChunk : kDistinctChunk, static_cast<std::size_t>(count));
+    // Without copies: at most the closed form's candidates, or one solution per lm attempt.
+    const std::size_t capacity = copies ? IkSolutions::kDefaultCapacity
+                                        : std::clamp<std::size_t>(static_cast<std::size_t>(base_options.max_attempts),
+                                                                  32, IkSolutions::kDefaultCapacity);
+    RequestChunk in(chunk, base, q0, n);
+    std::vector<IkSolutions> sets(chunk, IkSolutions(capacity));
+    std::vector<SolveAllOptions> options(hold_values || arm_angles ? chunk : 0, base_options);
+    if (!copies) rows.reserve(8 * static_cast<std::size_t>(count), n);  // 8: the 6-DoF classes' generic count
+    std::unique_lock<std::mutex> lock;
+    std::unique_ptr<BatchSolver> own;
+    BatchSolver& runner = batch_runner(self, threads, lock, own);
+    for (std::size_t begin = 0; begin < static_cast<std::size_t>(count); begin += chunk) {
+      const std::size_t len = std::min(chunk, static_cast<std::size_t>(count) - begin);
+      in.fill(targets, q0, seed, first_index, begin, len);
+      for (std::size_t k = 0; k < len; ++k) {
+        if (hold_values) options[k].locked_value = (*hold_values)[begin + k];
+        if (arm_angles) options[k].arm_angle = (*arm_angles)[begin + k];
+      }
+      const std::span<const IkRequest> reqs(in.requests.data(), len);
+      const std::span<IkSolutions> out_sets(sets.data(), len);
+      if (options.empty())
+        runner.solve_all(reqs, out_sets, base_options);
+      else
+        runner.solve_all(reqs, out_sets, std::span<const SolveAllOptions>(options.data(), len));
+      for (std::size_t k = 0; k < len; ++k) {
+        const std::size_t i = begin + k;
+        const IkSolutions& set = sets[k];
+        const bool bad = in.problems[k].bad;
+        if (!bad) rows.append(static_cast<std::int64_t>(i), set, n);
+        out.offsets[i + 1] = static_cast<std::int64_t>(rows.size);
+        out.status[i] = static_cast<std::uint8_t>(bad ? IkStatus::invalid_input : set.status);
+        out.input_error[i] = static_cast<std::uint8_t>(bad ? InputError::target_not_rotation : set.input_error);
+        out.method[i] = static_cast<std::uint8_t>(set.method);
+        out.ok[i] = !bad && set.ok();
+        out.complete[i] = !bad && set.complete;
+        out.truncated[i] = set.truncated;
+        out.distinct[i] = bad ? 0 : set.distinct;
+        out.iterations[i] = set.iterations;
+        out.attempts[i] = set.attempts;
+        out.time_us[i] = set.time_us;
+      }
+      py::gil_scoped_acquire gil;  // Ctrl-C between chunks
+      if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+    }
+  }
+  const auto m = static_cast<py::ssize_t>(rows.size);
+  result.target = rows.target.take(m);
+  result.q = rows.q.take(m, n);
+  result.within_limits = rows.within_limits.take<bool>(m);
+  result.position_error = rows.position_error.take(m);
+  result.orientation_error = rows.orientation_error.take(m);
+  result.distance = rows.distance.take(m);
+  result.singular = rows.singular.take<bool>(m);
+  result.branch = rows.branch.take(m, 3);
+  result.family = rows.family.take(m);
+  result.free_joints = rows.free_joints.take(m);
+  return result;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1041,10 +1316,7 @@ PyPath path(PyRobot& self, const py::object& poses_obj, const py::object& start_
   o.keep_branch = bool_option(keep_branch, "keep_branch");
   o.smooth = bool_option(smooth, "smooth");
 
-  const Doubles poses(poses_obj, "poses");
-  const bool matrices = poses.ndim() == 3 && poses.shape(1) == 4 && poses.shape(2) == 4;
-  if (!matrices && !(poses.ndim() == 2 && poses.shape(1) == 7))
-    poses.shape_error("(N, 4, 4) or (N, 7) (x y z qw qx qy qz)");
+  const PoseArray poses(poses_obj, "poses");
   const Doubles start(start_obj, "start");
   // A 1-D start of the wrong length is solve_path's to refuse (invalid_input), as are its values.
   if (start.ndim() != 1) start.shape_error(fmt::format("({},) for {}", n, robot.name()));
@@ -1052,18 +1324,11 @@ PyPath path(PyRobot& self, const py::object& poses_obj, const py::object& start_
   std::optional<PyPath> out;
   {
     py::gil_scoped_release release;
-    const py::ssize_t count = poses.shape(0);
+    const py::ssize_t count = poses.size();
     std::vector<Transform> targets(static_cast<std::size_t>(count));
     for (py::ssize_t i = 0; i < count; ++i) {
       TargetProblem problem;  // a non-rigid pose comes out non-finite: solve_path names it
-      Transform& t = targets[static_cast<std::size_t>(i)];
-      if (matrices) {
-        pose_from_matrix([&](int r, int c) { return poses(i, r, c); }, t, problem);
-      } else {
-        double v[7];
-        for (int c = 0; c < 7; ++c) v[c] = poses(i, c);
-        pose_from_xyz_quaternion(v, t, problem);
-      }
+      poses.read(i, targets[static_cast<std::size_t>(i)], problem);
     }
     Eigen::VectorXd q0(start.shape(0));
     for (py::ssize_t j = 0; j < start.shape(0); ++j) q0[j] = start(j);
@@ -1216,6 +1481,32 @@ Never raises for the numbers in the request (NaN, inf, a non-rotation): status '
 says why. Raises ValueError for a wrong shape or an out-of-range hold_joint or max_attempts. The
 GIL is released while it solves.)doc";
 
+constexpr const char* kIkAllBatchDoc =
+    R"doc(Every solution of many targets (as Robot.ik_all for each), on several threads with the GIL
+released: the dataset generator's call.
+
+targets: (N, 4, 4) poses, or (N, 7) rows of x y z qw qx qy qz (metres).
+q0: None, one start (n,) for every target, or one per target (N, n).
+threads: worker threads, the caller's included; 0: every core.
+copies, hold_joint, max_attempts, tol, angle_tol, budget_ms, max_iterations: as Robot.ik_all.
+hold_value, arm_angle: as Robot.ik_all, a number for every target or one per target (N,) (a 7-DoF
+    arm's redundancy swept across a dataset); each finite (ValueError naming the entry).
+seed, first_index: target i's random seed (the numerical method's) is
+    dhik.batch_random_seed(seed, first_index + i), as in Robot.ik_batch.
+
+Returns an AllBatchResult. One row per solution (M in all), target by target, each target's rows
+in Robot.ik_all's order (within the limits first, each group by distance from its start): target
+(M,) int64 (the row's target), q (M, n), within_limits, position_error (m), orientation_error
+(rad), distance, singular, branch (M, 3) int8, family, free_joints. One entry per target (N):
+offsets (N + 1,) int64 (target i's rows are offsets[i]:offsets[i + 1]), status (uint8 codes, names
+in dhik.STATUS_NAMES), ok, input_error (names in dhik.INPUT_ERROR_NAMES), method (0 'closed_form',
+1 'numerical', dhik.METHOD_NAMES), complete, truncated, distinct, iterations, attempts, time_us.
+r.solutions(i) gives target i's rows as a dict of arrays.
+
+The sets are solved 64 at a time; UR arms with copies=True give about 460 rows a target (their
++-360 deg limits), copies=False at most 8. Never raises for the numbers in a target (status
+'invalid_input' says why); raises ValueError for a wrong shape. Ctrl-C stops it between chunks.)doc";
+
 constexpr const char* kIkSolutionsDoc = R"doc(The result of Robot.ik_all: every solution of one target. SI units.
 
 One entry (row) per solution, the solutions within the limits first, each group by distance from
@@ -1309,6 +1600,7 @@ void bind_solve(py::module_& m, RobotClass& robot) {
   for (int i = 0; i < 10; ++i) input_error_names[static_cast<std::size_t>(i)] = to_string(static_cast<InputError>(i));
   m.attr("STATUS_NAMES") = status_names;
   m.attr("INPUT_ERROR_NAMES") = input_error_names;
+  m.attr("METHOD_NAMES") = py::make_tuple(to_string(SolveMethod::closed_form), to_string(SolveMethod::numerical));
   m.def(
       "batch_random_seed", [](std::uint64_t seed, std::uint64_t index) { return batch_random_seed(seed, index); },
       py::arg("seed"), py::arg("index"),
@@ -1482,6 +1774,61 @@ float64; within_limits (N,) bool; input_error (N,) uint8, names in dhik.INPUT_ER
       .def("__repr__", &PySolutions::repr)
       .def(py::pickle([](const PySolutions& self) { return self.state(); }, &PySolutions::from_state));
 
+  py::class_<AllBatchResult>(m, "AllBatchResult",
+                             R"doc(The result of Robot.ik_all_batch: every solution of every target.
+
+Per solution (M rows, target by target): target (M,) int64, q (M, n) float64, within_limits (M,)
+bool, position_error (m), orientation_error (rad), distance (M,) float64, singular (M,) bool,
+branch (M, 3) int8, family (M,) int32, free_joints (M,) uint32. Per target (N): offsets (N + 1,)
+int64, status, input_error, method (N,) uint8 codes (dhik.STATUS_NAMES, dhik.INPUT_ERROR_NAMES,
+dhik.METHOD_NAMES), ok, complete, truncated (N,) bool, distinct, iterations, attempts (N,) int32,
+time_us (N,) float64. len(r) is N.)doc")
+      .def_readonly("target", &AllBatchResult::target, "(M,) int64: the target of each row.")
+      .def_readonly("q", &AllBatchResult::q, "(M, n) float64: the solutions (rad, m).")
+      .def_readonly("within_limits", &AllBatchResult::within_limits, "(M,) bool.")
+      .def_readonly("position_error", &AllBatchResult::position_error, "(M,) float64, m, of the full pose.")
+      .def_readonly("orientation_error", &AllBatchResult::orientation_error, "(M,) float64, rad, of the full pose.")
+      .def_readonly("distance", &AllBatchResult::distance, "(M,) float64: |q - q0| of the row's target's start.")
+      .def_readonly("singular", &AllBatchResult::singular, "(M,) bool.")
+      .def_readonly("branch", &AllBatchResult::branch, "(M, 3) int8: shoulder, elbow, wrist signs (0: none).")
+      .def_readonly("family", &AllBatchResult::family, "(M,) int32: the geometrically distinct solution, per target.")
+      .def_readonly("free_joints", &AllBatchResult::free_joints, "(M,) uint32: bit i where joint i is free.")
+      .def_readonly("offsets", &AllBatchResult::offsets, "(N + 1,) int64: target i's rows are offsets[i]:offsets[i+1].")
+      .def_readonly("status", &AllBatchResult::status, "(N,) uint8: indices into dhik.STATUS_NAMES.")
+      .def_readonly("input_error", &AllBatchResult::input_error, "(N,) uint8: indices into dhik.INPUT_ERROR_NAMES.")
+      .def_readonly("method", &AllBatchResult::method, "(N,) uint8: indices into dhik.METHOD_NAMES.")
+      .def_readonly("ok", &AllBatchResult::ok, "(N,) bool: some solution within the limits.")
+      .def_readonly("complete", &AllBatchResult::complete, "(N,) bool: the set is known to be every solution.")
+      .def_readonly("truncated", &AllBatchResult::truncated, "(N,) bool: the set's capacity (1024) was too small.")
+      .def_readonly("distinct", &AllBatchResult::distinct, "(N,) int32: distinct solutions before 2-pi copies.")
+      .def_readonly("iterations", &AllBatchResult::iterations, "(N,) int32: the numerical method's iterations.")
+      .def_readonly("attempts", &AllBatchResult::attempts, "(N,) int32: the numerical method's attempts.")
+      .def_readonly("time_us", &AllBatchResult::time_us, "(N,) float64: each target's solve, microseconds.")
+      .def(
+          "solutions",
+          [](const AllBatchResult& self, py::ssize_t i) {
+            const py::ssize_t count = self.targets();
+            if (i < -count || i >= count)
+              throw py::index_error(fmt::format("target {} out of range for {} targets", i, count));
+            if (i < 0) i += count;
+            const py::slice rows(self.offsets.at(i), self.offsets.at(i + 1), 1);
+            py::dict d;
+            for (const char* name : {"q", "within_limits", "position_error", "orientation_error", "distance",
+                                     "singular", "branch", "family", "free_joints"})
+              d[name] = py::cast(self).attr(name)[rows];
+            return d;
+          },
+          py::arg("i"), "Target i's rows: a dict of the per-solution arrays, sliced (views).")
+      .def("__len__", &AllBatchResult::targets)
+      .def("__repr__",
+           [](const AllBatchResult& self) {
+             py::ssize_t ok = 0;
+             for (py::ssize_t i = 0; i < self.ok.size(); ++i) ok += self.ok.data()[i] ? 1 : 0;
+             return fmt::format("AllBatchResult({} targets, {} with a solution within the limits, {} solutions)",
+                                self.targets(), ok, self.target.size());
+           })
+      .def(py::pickle([](const AllBatchResult& self) { return self.state(); }, &AllBatchResult::from_state));
+
   py::class_<PyPath>(m, "PathResult", kPathResultDoc)
       .def_readonly("q", &PyPath::q, "(k, n) float64: the points reached, one per waypoint (rad, m).")
       .def_readonly("position_error", &PyPath::position_error, "(k,) float64, m.")
@@ -1540,6 +1887,11 @@ float64; within_limits (N,) bool; input_error (N,) uint8, names in dhik.INPUT_ER
             py::arg("angle_tol") = 1e-6, py::arg("copies") = true, py::arg("hold_joint") = py::none(),
             py::arg("hold_value") = py::none(), py::arg("arm_angle") = py::none(), py::arg("max_attempts") = 50,
             py::arg("budget_ms") = py::none(), py::arg("max_iterations") = py::none(), py::arg("seed") = 0, kIkAllDoc);
+  robot.def("ik_all_batch", &ik_all_batch, py::arg("targets"), py::arg("q0") = py::none(), py::kw_only(),
+            py::arg("threads") = 0, py::arg("tol") = 1e-6, py::arg("angle_tol") = 1e-6, py::arg("copies") = true,
+            py::arg("hold_joint") = py::none(), py::arg("hold_value") = py::none(), py::arg("arm_angle") = py::none(),
+            py::arg("max_attempts") = 50, py::arg("budget_ms") = py::none(), py::arg("max_iterations") = py::none(),
+            py::arg("seed") = 0, py::arg("first_index") = 0, kIkAllBatchDoc);
   robot.def("path", &path, py::arg("poses"), py::arg("start"), py::kw_only(), py::arg("max_joint_step") = py::none(),
             py::arg("max_prismatic_step") = py::none(), py::arg("max_depth") = 8, py::arg("tol") = 1e-6,
             py::arg("angle_tol") = 1e-6, py::arg("weights") = py::none(), py::arg("secondary") = "near_start",

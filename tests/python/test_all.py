@@ -344,6 +344,114 @@ def test_a_batch_with_auto_is_a_loop_of_ik(name):
         assert np.all(b.q[b.iterations == 0, 0] == 0.25) and (b.iterations == 0).any()
 
 
+ALL_FIELDS = ("q", "within_limits", "position_error", "orientation_error", "distance", "singular", "branch",
+              "family", "free_joints")
+
+
+def check_all_batch_against_ik_all(robot, b, targets, q0, **options):
+    """Every target's rows of an AllBatchResult are Robot.ik_all's set of that target, bit for bit."""
+    n = len(targets)
+    assert len(b) == n and b.offsets.shape == (n + 1,) and b.offsets[0] == 0
+    assert np.all(np.diff(b.offsets) >= 0) and b.offsets[-1] == len(b.target) == b.q.shape[0]
+    assert b.q.shape[1] == robot.dof and b.branch.shape == (len(b.target), 3)
+    for i, t in enumerate(targets):
+        per = {k: (v[i] if isinstance(v, np.ndarray) and v.ndim == 1 and k in ("hold_value", "arm_angle") else v)
+               for k, v in options.items()}
+        alone = robot.ik_all(t, None if q0 is None else (q0[i] if np.ndim(q0) == 2 else q0), **per)
+        rows = b.solutions(i)
+        assert np.all(b.target[b.offsets[i]:b.offsets[i + 1]] == i)
+        for field in ALL_FIELDS:
+            np.testing.assert_array_equal(rows[field], getattr(alone, field), err_msg=f"{field} of target {i}")
+        assert dhik.STATUS_NAMES[b.status[i]] == alone.status and b.ok[i] == alone.ok
+        assert dhik.METHOD_NAMES[b.method[i]] == alone.method
+        assert b.complete[i] == alone.complete and b.distinct[i] == alone.distinct
+        assert b.truncated[i] == alone.truncated and dhik.INPUT_ERROR_NAMES[b.input_error[i]] == alone.input_error
+
+
+@pytest.mark.parametrize("name", ["puma560", "ur5", "stanford", "scara"])
+def test_a_batch_of_every_solution_is_a_loop_of_ik_all(name):
+    robot = dhik.Robot.load(name)
+    rng = np.random.default_rng(8)
+    qs = random_q(robot, rng, cases(24))
+    targets = np.array([reference_fk(robot, q) for q in qs])
+    targets[3, :3, 3] = [9.0, 0.0, 0.0]  # beyond reach
+    starts = random_q(robot, rng, len(targets))
+    for threads in (1, 2):
+        b = robot.ik_all_batch(targets, starts, threads=threads, copies=(name != "ur5"))
+        check_all_batch_against_ik_all(robot, b, targets, starts, copies=(name != "ur5"))
+        # beyond reach within the limits (stanford's prismatic joint reaches it outside them)
+        assert dhik.STATUS_NAMES[b.status[3]] == "unreachable" and b.complete[3]
+        assert not b.solutions(3)["within_limits"].any() and (b.offsets[4] == b.offsets[3]) == (name != "stanford")
+        for i, q in enumerate(qs):  # the generating configuration is among its target's rows
+            if i != 3:
+                rows = b.solutions(i)["q"]
+                assert np.abs(wrapped_difference(robot, rows, q)).max(axis=1).min() < 1e-7, (name, i)
+                assert fk_deviation(robot, rows[0], targets[i]) < 1e-9
+    # (N, 7) rows as the 4 x 4s; one start for all; a copy through pickle
+    xyzq = np.array([np.concatenate([t[:3, 3], quaternion_wxyz(t[:3, :3])]) for t in targets])
+    c = robot.ik_all_batch(xyzq, starts[0], copies=False)
+    d = robot.ik_all_batch(targets, starts[0], copies=False)
+    np.testing.assert_array_equal(c.offsets, d.offsets)
+    np.testing.assert_allclose(c.q, d.q, rtol=0, atol=1e-9)
+    e = pickle.loads(pickle.dumps(d))
+    for field in ALL_FIELDS + ("target", "offsets", "status", "method", "complete", "distinct", "time_us"):
+        np.testing.assert_array_equal(getattr(e, field), getattr(d, field))
+    assert repr(e).startswith(f"AllBatchResult({len(targets)} targets, ")
+
+
+def test_a_batch_of_every_solution_takes_an_arm_angle_per_target():
+    robot = dhik.Robot.load("iiwa7")
+    rng = np.random.default_rng(9)
+    qs = random_q(robot, rng, cases(16))
+    targets = np.array([reference_fk(robot, q) for q in qs])
+    psi = np.array([robot.arm_angle(q) for q in qs])
+    b = robot.ik_all_batch(targets, arm_angle=psi, copies=False, threads=2)
+    check_all_batch_against_ik_all(robot, b, targets, None, arm_angle=psi, copies=False)
+    for i, q in enumerate(qs):
+        rows = b.solutions(i)["q"]
+        assert dhik.METHOD_NAMES[b.method[i]] == "closed_form" and b.complete[i]
+        assert np.abs(wrapped_difference(robot, rows, q)).max(axis=1).min() < 1e-7, i  # its own arm angle held
+        for x in rows:
+            assert abs(np.angle(np.exp(1j * (robot.arm_angle(x) - psi[i])))) < 1e-9
+    # a held joint's value per target; one value for all
+    values = qs[:, 1]
+    h = robot.ik_all_batch(targets, hold_joint=2, hold_value=values, copies=False)
+    check_all_batch_against_ik_all(robot, h, targets, None, hold_joint=2, hold_value=values, copies=False)
+    assert np.all(h.q[:, 1] == values[h.target])
+    one = robot.ik_all_batch(targets, hold_joint=2, hold_value=0.3, copies=False)
+    assert np.all(one.q[:, 1] == 0.3)
+    with pytest.raises(ValueError, match=r"arm_angle\[2\] must be finite, got nan"):
+        robot.ik_all_batch(targets, arm_angle=np.where(np.arange(len(targets)) == 2, np.nan, 0.1))
+    with pytest.raises(ValueError, match="arm_angle"):
+        robot.ik_all_batch(targets, arm_angle=np.zeros(len(targets) + 1))
+    with pytest.raises(ValueError, match="give it or hold_joint"):
+        robot.ik_all_batch(targets, arm_angle=psi, hold_value=0.2)
+    with pytest.raises(ValueError, match="robot 'ur5' has no arm angle"):
+        dhik.Robot.load("ur5").ik_all_batch(np.eye(4)[None], arm_angle=[0.5])
+
+
+def test_a_batch_of_every_solution_reports_bad_targets_and_shapes():
+    robot = dhik.Robot.load("puma560")
+    targets = np.repeat(reference_fk(robot, np.zeros(6))[None], 4, axis=0)
+    targets[1, 0, 3] = np.nan
+    targets[2, 3, :] = [0, 0, 1, 1]  # bottom row not 0 0 0 1
+    b = robot.ik_all_batch(targets)
+    names = [dhik.STATUS_NAMES[s] for s in b.status]
+    assert names == ["converged", "invalid_input", "invalid_input", "converged"], names
+    assert [dhik.INPUT_ERROR_NAMES[e] for e in b.input_error[1:3]] == ["target_not_finite", "target_not_rotation"]
+    assert list(np.diff(b.offsets)[1:3]) == [0, 0] and len(b.solutions(-1)["q"]) == np.diff(b.offsets)[3]
+    empty = robot.ik_all_batch(np.zeros((0, 4, 4)))
+    assert len(empty) == 0 and empty.q.shape == (0, 6) and list(empty.offsets) == [0]
+    with pytest.raises(ValueError, match=r"\(N, 4, 4\) or \(N, 7\)"):
+        robot.ik_all_batch(np.zeros((3, 4)))
+    with pytest.raises(ValueError, match="q0"):
+        robot.ik_all_batch(targets, np.zeros(5))
+    with pytest.raises(IndexError, match="out of range"):
+        b.solutions(4)
+    with pytest.raises(ValueError, match="threads"):
+        robot.ik_all_batch(targets, threads=-1)
+
+
 def test_an_unreachable_target_gives_a_complete_empty_set():
     robot = dhik.Robot.load("puma560")
     t = np.eye(4)
