@@ -25,6 +25,11 @@ nothing but that the KDL chains agree with dhik's FK.
    the chain built from the D-H table as bench/kdl_compare.cpp builds it, unit weights, eps
    1e-6, maxiter 500; restarts from random q within the limits until success or the 5 ms budget,
    success judged on dhik's FK for both (1e-6 m, 1e-6 rad, q within the limits).
+5. robot.ik_all_batch (every solution, copies=False) against dhik::BatchSolver::solve_all on the
+   same targets with its requests and sets made beforehand (dhik._dhik._bench.AllTimer), and a
+   Python loop of robot.ik_all: targets per second, alternating runs after a warm-up, medians.
+   ik_all_batch also copies each solution's row out of its set, on the calling thread.
+--sections picks some of them (default: all), e.g. --sections 5.
 """
 
 import argparse
@@ -107,6 +112,28 @@ def batch_throughput(robot, targets, threads, runs):
         assert len(r) == len(targets)
     n = len(targets)
     return n / statistics.median(cpp), n / statistics.median(py), statistics.median(c / p for c, p in zip(cpp, py))
+
+
+def all_batch_throughput(robot, targets, threads, runs, loop_n):
+    """Targets per second (medians over the runs) of the C++ BatchSolver::solve_all, of ik_all_batch
+    and of a Python loop of ik_all over the first loop_n targets; the rows ik_all_batch returned."""
+    timer = _bench.AllTimer(robot, targets, threads, False)
+    timer.run()  # warm-up, both sides
+    robot.ik_all_batch(targets, threads=threads, copies=False)
+    cpp, py, loop = [], [], []
+    for _ in range(runs):
+        seconds, rows = timer.run()
+        cpp.append(seconds)
+        t0 = time.perf_counter()
+        r = robot.ik_all_batch(targets, threads=threads, copies=False)
+        py.append(time.perf_counter() - t0)
+        assert len(r.target) == rows, (len(r.target), rows)
+        t0 = time.perf_counter()
+        for t in targets[:loop_n]:
+            robot.ik_all(t, copies=False)
+        loop.append((time.perf_counter() - t0) / loop_n * len(targets))
+    n = len(targets)
+    return n / statistics.median(cpp), n / statistics.median(py), n / statistics.median(loop), rows
 
 
 def fk_throughput(robot, qs, runs):
@@ -248,7 +275,10 @@ def main(argv=None):
     parser.add_argument("--fk-runs", type=int, default=9, help="runs of each FK variant")
     parser.add_argument("--robots", default=",".join(ROBOTS))
     parser.add_argument("--out", help="also write the Markdown here")
+    parser.add_argument("--loop-n", type=int, default=2000, help="targets of the ik_all loop (section 5)")
+    parser.add_argument("--sections", default="1,2,3,4,5", help="which of the sections above to run")
     args = parser.parse_args(argv)
+    sections = {int(x) for x in args.sections.split(",")}
     robots = [dhik.Robot.load(name) for name in args.robots.split(",")]
     lines = []
 
@@ -268,70 +298,91 @@ def main(argv=None):
     emit("- load average at the start (1, 5, 15 min): " + ", ".join(f"{x:.2f}" for x in os.getloadavg()))
     emit()
 
-    emit(f"### robot.ik against the C++ solve (N = {args.n} targets per robot, {args.passes} alternating passes; "
-         "medians of the passes' medians, us)")
-    emit()
-    emit("| robot | C++ solve (bench_ik's timing) | robot.ik wall | IkResult.time_us | overhead: wall - C++ | "
-         "per call: wall - time_us |")
-    emit("|---|--:|--:|--:|--:|--:|")
-    for robot in robots:
-        cpp, py, inside, overhead, outside = ik_overhead(robot, targets_for(robot, args.n), args.passes)
-        emit(f"| {robot.name} | {cpp:.2f} | {py:.2f} | {inside:.2f} | {overhead:+.2f} | {outside:.2f} |")
-    emit()
+    if 1 in sections:
+        emit(f"### robot.ik against the C++ solve (N = {args.n} targets per robot, {args.passes} alternating passes; "
+             "medians of the passes' medians, us)")
+        emit()
+        emit("| robot | C++ solve (bench_ik's timing) | robot.ik wall | IkResult.time_us | overhead: wall - C++ | "
+             "per call: wall - time_us |")
+        emit("|---|--:|--:|--:|--:|--:|")
+        for robot in robots:
+            cpp, py, inside, overhead, outside = ik_overhead(robot, targets_for(robot, args.n), args.passes)
+            emit(f"| {robot.name} | {cpp:.2f} | {py:.2f} | {inside:.2f} | {overhead:+.2f} | {outside:.2f} |")
+        emit()
 
     threads = sorted({1, os.cpu_count() or 1})
-    emit(f"### robot.ik_batch against dhik::BatchSolver (N = {args.batch_n}, same targets and seeds, "
-         f"{args.runs} alternating runs after a warm-up; medians, and the median of each run's ratio)")
-    emit()
-    emit("| robot | threads | C++ solves/s | Python solves/s | Python / C++, paired runs |")
-    emit("|---|--:|--:|--:|--:|")
-    for robot in robots:
-        targets = targets_for(robot, args.batch_n)
-        for t in threads:
-            cpp, py, ratio = batch_throughput(robot, targets, t, args.runs)
-            emit(f"| {robot.name} | {t} | {cpp:,.0f} | {py:,.0f} | {ratio:.3f} |")
-    emit()
-
-    emit(f"### robot.fk on (N, n), N = {args.fk_n:,} (one thread, {args.fk_runs} runs taking turns, medians; "
-         "millions of poses per second of CPU time / of wall time)")
-    emit()
-    emit("| robot | C++ dhik::fk loop | robot.fk(q) | robot.fk(q, out=buffer) | Python / C++ (CPU) | "
-         "with out= / C++ (CPU) |")
-    emit("|---|--:|--:|--:|--:|--:|")
-    for robot in robots:
-        qs = robot.random_configurations(args.fk_n, 3)
-        r = fk_throughput(robot, qs, args.fk_runs)
-        cells = " | ".join(f"{r[k][1] / 1e6:.2f} / {r[k][0] / 1e6:.2f}" for k in ("cpp", "py", "into"))
-        emit(f"| {robot.name} | {cells} | {r['py'][1] / r['cpp'][1]:.3f} | {r['into'][1] / r['cpp'][1]:.3f} |")
-    emit()
-
-    try:
-        import PyKDL as kdl
-    except ImportError:
-        emit("PyKDL is not installed (python3-pykdl): no comparison.")
-    else:
-        emit(f"### PyKDL ChainIkSolverPos_LMA beside robot.ik, from Python (N = {args.kdl_n} targets per robot, "
-             "start at the middle of the limits, 5 ms budget, us)")
+    if 2 in sections:
+        emit(f"### robot.ik_batch against dhik::BatchSolver (N = {args.batch_n}, same targets and seeds, "
+             f"{args.runs} alternating runs after a warm-up; medians, and the median of each run's ratio)")
         emit()
-        emit("| robot | solver | success % | median | mean | p99 | KDL attempts | median ratio KDL / dhik |")
-        emit("|---|---|--:|--:|--:|--:|--:|--:|")
-        chains = []
+        emit("| robot | threads | C++ solves/s | Python solves/s | Python / C++, paired runs |")
+        emit("|---|--:|--:|--:|--:|")
         for robot in robots:
-            worst, times, ok, attempts = kdl_compare(kdl, robot, targets_for(robot, args.kdl_n), 5e-3, 1)
-            chains.append(f"{robot.name} {worst:.1e}")
-            med = {k: float(np.median(v)) for k, v in times.items()}
-            for key, label in (("dhik", "dhik robot.ik"), ("kdl", "PyKDL LMA")):
-                v = np.array(times[key])
-                ratio = "" if key == "dhik" else f"{med[key] / med['dhik']:.1f}"
-                tries = "" if key == "dhik" else f"{attempts:.2f}"
-                emit(f"| {robot.name} | {label} | {100 * ok[key] / len(v):.1f} | {med[key]:.1f} | {v.mean():.1f} | "
-                     f"{np.percentile(v, 99):.1f} | {tries} | {ratio} |")
+            targets = targets_for(robot, args.batch_n)
+            for t in threads:
+                cpp, py, ratio = batch_throughput(robot, targets, t, args.runs)
+                emit(f"| {robot.name} | {t} | {cpp:,.0f} | {py:,.0f} | {ratio:.3f} |")
         emit()
-        emit(f"KDL chains: FK agrees with dhik's on 100 random q, worst entry: {', '.join(chains)}. "
-             "Success for both: dhik's FK of the returned q within 1e-6 m and 1e-6 rad, q within the limits "
-             "(1e-9); the KDL loop converts and judges in Python, as a Python user has to.")
-    emit()
-    emit("- load average at the end (1, 5, 15 min): " + ", ".join(f"{x:.2f}" for x in os.getloadavg()))
+
+    if 3 in sections:
+        emit(f"### robot.fk on (N, n), N = {args.fk_n:,} (one thread, {args.fk_runs} runs taking turns, medians; "
+             "millions of poses per second of CPU time / of wall time)")
+        emit()
+        emit("| robot | C++ dhik::fk loop | robot.fk(q) | robot.fk(q, out=buffer) | Python / C++ (CPU) | "
+             "with out= / C++ (CPU) |")
+        emit("|---|--:|--:|--:|--:|--:|")
+        for robot in robots:
+            qs = robot.random_configurations(args.fk_n, 3)
+            r = fk_throughput(robot, qs, args.fk_runs)
+            cells = " | ".join(f"{r[k][1] / 1e6:.2f} / {r[k][0] / 1e6:.2f}" for k in ("cpp", "py", "into"))
+            emit(f"| {robot.name} | {cells} | {r['py'][1] / r['cpp'][1]:.3f} | {r['into'][1] / r['cpp'][1]:.3f} |")
+        emit()
+
+    if 4 in sections:
+        try:
+            import PyKDL as kdl
+        except ImportError:
+            emit("PyKDL is not installed (python3-pykdl): no comparison.")
+        else:
+            emit(f"### PyKDL ChainIkSolverPos_LMA beside robot.ik, from Python (N = {args.kdl_n} targets per robot, "
+                 "start at the middle of the limits, 5 ms budget, us)")
+            emit()
+            emit("| robot | solver | success % | median | mean | p99 | KDL attempts | median ratio KDL / dhik |")
+            emit("|---|---|--:|--:|--:|--:|--:|--:|")
+            chains = []
+            for robot in robots:
+                worst, times, ok, attempts = kdl_compare(kdl, robot, targets_for(robot, args.kdl_n), 5e-3, 1)
+                chains.append(f"{robot.name} {worst:.1e}")
+                med = {k: float(np.median(v)) for k, v in times.items()}
+                for key, label in (("dhik", "dhik robot.ik"), ("kdl", "PyKDL LMA")):
+                    v = np.array(times[key])
+                    ratio = "" if key == "dhik" else f"{med[key] / med['dhik']:.1f}"
+                    tries = "" if key == "dhik" else f"{attempts:.2f}"
+                    emit(f"| {robot.name} | {label} | {100 * ok[key] / len(v):.1f} | {med[key]:.1f} | {v.mean():.1f} | "
+                         f"{np.percentile(v, 99):.1f} | {tries} | {ratio} |")
+            emit()
+            emit(f"KDL chains: FK agrees with dhik's on 100 random q, worst entry: {', '.join(chains)}. "
+                 "Success for both: dhik's FK of the returned q within 1e-6 m and 1e-6 rad, q within the limits "
+                 "(1e-9); the KDL loop converts and judges in Python, as a Python user has to.")
+        emit()
+        emit("- load average at the end (1, 5, 15 min): " + ", ".join(f"{x:.2f}" for x in os.getloadavg()))
+    if 5 in sections:
+        emit(f"### robot.ik_all_batch against dhik::BatchSolver::solve_all (N = {args.batch_n}, copies=False, "
+             f"{args.runs} alternating runs after a warm-up; medians; the loop of robot.ik_all on the first "
+             f"{args.loop_n} targets)")
+        emit()
+        emit("| robot | threads | solutions | C++ targets/s | ik_all_batch targets/s | ik_all_batch / C++ | "
+             "loop of ik_all targets/s |")
+        emit("|---|--:|--:|--:|--:|--:|--:|")
+        for robot in robots:
+            if robot.kinematic_class == "general":
+                continue  # the numerical method: seeded restarts, not the closed form's sets
+            targets = targets_for(robot, args.batch_n)
+            for t in threads:
+                cpp, py, loop, rows = all_batch_throughput(robot, targets, t, args.runs, args.loop_n)
+                emit(f"| {robot.name} | {t} | {rows:,} | {cpp:,.0f} | {py:,.0f} | {py / cpp:.3f} | {loop:,.0f} |")
+        emit()
+
     if args.out:
         with open(args.out, "w") as f:
             f.write("\n".join(lines) + "\n")

@@ -32,6 +32,18 @@ std::vector<Transform> read_targets(const Doubles& t) {
   return out;
 }
 
+/// The requests a batch of these targets makes: target i seeded batch_random_seed(seed, i).
+std::vector<IkRequest> batch_requests(const py::object& targets_obj, std::uint64_t seed, double budget_ms) {
+  const std::vector<Transform> targets = read_targets(Doubles(targets_obj, "targets"));
+  std::vector<IkRequest> requests(targets.size());
+  for (std::size_t i = 0; i < targets.size(); ++i) {
+    requests[i].target = targets[i];
+    requests[i].time_budget_s = budget_ms * 1e-3;
+    requests[i].random_seed = batch_random_seed(seed, i);
+  }
+  return requests;
+}
+
 }  // namespace
 
 void bind_bench(py::module_& bench) {
@@ -75,14 +87,7 @@ void bind_bench(py::module_& bench) {
                          "robot.ik_batch(targets, threads=threads, seed=seed).")
       .def(py::init([](const PyRobot& self, const py::object& targets_obj, int threads, std::uint64_t seed,
                        double budget_ms) {
-             const std::vector<Transform> targets = read_targets(Doubles(targets_obj, "targets"));
-             std::vector<IkRequest> requests(targets.size());
-             for (std::size_t i = 0; i < targets.size(); ++i) {
-               requests[i].target = targets[i];
-               requests[i].time_budget_s = budget_ms * 1e-3;
-               requests[i].random_seed = batch_random_seed(seed, i);
-             }
-             return std::make_unique<BatchTimer>(self, std::move(requests), threads);
+             return std::make_unique<BatchTimer>(self, batch_requests(targets_obj, seed, budget_ms), threads);
            }),
            py::arg("robot"), py::arg("targets"), py::arg("threads"), py::arg("seed") = 0, py::arg("budget_ms") = 5.0)
       .def(
@@ -94,6 +99,44 @@ void bind_bench(py::module_& bench) {
             return std::chrono::duration<double>(Clock::now() - t0).count();
           },
           "Solves the batch once; its wall time, s.");
+  // BatchSolver::solve_all with its requests and sets made once (the sets' capacity as
+  // ik_all_batch's): the baseline for robot.ik_all_batch, which also copies the rows out.
+  struct AllTimer {
+    AllTimer(const PyRobot& r, std::vector<IkRequest> q, int threads, bool copies)
+        : robot(r.robot),
+          requests(std::move(q)),
+          sets(requests.size(), IkSolutions(copies ? IkSolutions::kDefaultCapacity : 50)),
+          batch(robot, BatchOptions{threads, {}}) {
+      options.periodic_copies = copies;
+    }
+    Robot robot;
+    std::vector<IkRequest> requests;
+    std::vector<IkSolutions> sets;
+    BatchSolver batch;
+    SolveAllOptions options;
+  };
+  py::class_<AllTimer>(bench, "AllTimer",
+                       "dhik::BatchSolver::solve_all on the targets with the requests and sets made beforehand: the "
+                       "same solves as robot.ik_all_batch(targets, threads=threads, copies=copies).")
+      .def(py::init([](const PyRobot& self, const py::object& targets_obj, int threads, bool copies) {
+             return std::make_unique<AllTimer>(self, batch_requests(targets_obj, 0, 5.0), threads, copies);
+           }),
+           py::arg("robot"), py::arg("targets"), py::arg("threads"), py::arg("copies") = false)
+      .def(
+          "run",
+          [](AllTimer& self) {
+            double seconds = 0;
+            std::size_t rows = 0;
+            {
+              py::gil_scoped_release release;
+              const auto t0 = Clock::now();
+              self.batch.solve_all(self.requests, self.sets, self.options);
+              seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+              for (const IkSolutions& set : self.sets) rows += set.size();
+            }
+            return py::make_tuple(seconds, rows);
+          },
+          "Solves the batch once: (wall time in s, solutions in all).");
   bench.def(
       "fk_seconds",
       [](const PyRobot& self, const py::array_t<double, py::array::c_style | py::array::forcecast>& q) {

@@ -8,6 +8,7 @@
 #include <memory>
 #include <mutex>
 #include <string_view>
+#include <vector>
 
 #include "dhik/dhik.hpp"
 
@@ -65,6 +66,9 @@ struct PyRobot {
   Cached<AllSolve> all;
   std::mutex batch_mutex;
   Cached<BatchSolver> batch;
+  /// ik_all_batch's sets without copies (key: their capacity), under batch_mutex: made once, so that
+  /// later calls touch no fresh pages for them (sets with copies, 300 KB each, are not kept).
+  Cached<std::vector<IkSolutions>> distinct_sets;
 };
 
 /// Text from a robot file or a message as str: invalid UTF-8 is replaced (U+FFFD), never an error.

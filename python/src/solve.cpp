@@ -1046,7 +1046,7 @@ std::optional<std::vector<double>> per_target(py::object& value, const char* nam
 
 // Sets of every solution are solved this many at a time: with copies, each set takes about 300 KB
 // (IkSolutions' default capacity, for UR arms' 512 copies); without, the distinct solutions only.
-constexpr std::size_t kAllChunk = 64, kDistinctChunk = 512;
+constexpr std::size_t kAllChunk = 64, kDistinctChunk = 128;
 
 AllBatchResult ik_all_batch(PyRobot& self, const py::object& targets_obj, const py::object& q0_obj, int threads,
                             double tol, double angle_tol, bool copies, const py::object& hold_joint,
@@ -1098,12 +1098,17 @@ AllBatchResult ik_all_batch(PyRobot& self, const py::object& targets_obj, const 
                                         : std::clamp<std::size_t>(static_cast<std::size_t>(base_options.max_attempts),
                                                                   32, IkSolutions::kDefaultCapacity);
     RequestChunk in(chunk, base, q0, n);
-    std::vector<IkSolutions> sets(chunk, IkSolutions(capacity));
     std::vector<SolveAllOptions> options(hold_values || arm_angles ? chunk : 0, base_options);
     if (!copies) rows.reserve(8 * static_cast<std::size_t>(count), n);  // 8: the 6-DoF classes' generic count
     std::unique_lock<std::mutex> lock;
     std::unique_ptr<BatchSolver> own;
     BatchSolver& runner = batch_runner(self, threads, lock, own);
+    auto make_sets = [&] { return std::make_unique<std::vector<IkSolutions>>(kDistinctChunk, IkSolutions(capacity)); };
+    std::unique_ptr<std::vector<IkSolutions>> own_sets;
+    std::vector<IkSolutions>& sets =
+        !copies && lock.owns_lock()
+            ? self.distinct_sets.get(static_cast<int>(capacity), make_sets)
+            : *(own_sets = std::make_unique<std::vector<IkSolutions>>(chunk, IkSolutions(capacity)));
     for (std::size_t begin = 0; begin < static_cast<std::size_t>(count); begin += chunk) {
       const std::size_t len = std::min(chunk, static_cast<std::size_t>(count) - begin);
       in.fill(targets, q0, seed, first_index, begin, len);
