@@ -30,6 +30,8 @@ def test_no_growth_over_100000_calls():
     targets = robot.fk(random_q(robot, np.random.default_rng(4), 100))
     bad = np.full((4, 4), np.nan)
     qs = random_q(robot, np.random.default_rng(5), 16)
+    iiwa = dhik.Robot.load("iiwa7")  # every solution of 4 targets, in closed form
+    all_targets = iiwa.fk(random_q(iiwa, np.random.default_rng(6), 4))
 
     def calls(n):
         for i in range(n):
@@ -37,6 +39,8 @@ def test_no_growth_over_100000_calls():
             if k == 0:
                 robot.ik(bad)  # invalid input: the message path
                 robot.ik_batch(targets[:8], threads=2)
+                all_of = iiwa.ik_all_batch(all_targets, threads=2, copies=False)  # rows owned by numpy
+                assert len(all_of.target) > 0
                 robot.ik(targets[k], record_trace=True)
             robot.ik(targets[k], seed=i, max_iterations=60, budget_ms=0)
             robot.fk(qs)
