@@ -357,6 +357,7 @@ def check_all_batch_against_ik_all(robot, b, targets, q0, **options):
     for i, t in enumerate(targets):
         per = {k: (v[i] if isinstance(v, np.ndarray) and v.ndim == 1 and k in ("hold_value", "arm_angle") else v)
                for k, v in options.items()}
+        per["seed"] = dhik.batch_random_seed(options.get("seed", 0), i)  # as ik_batch seeds target i
         alone = robot.ik_all(t, None if q0 is None else (q0[i] if np.ndim(q0) == 2 else q0), **per)
         rows = b.solutions(i)
         assert np.all(b.target[b.offsets[i]:b.offsets[i + 1]] == i)
@@ -397,6 +398,16 @@ def test_a_batch_of_every_solution_is_a_loop_of_ik_all(name):
     for field in ALL_FIELDS + ("target", "offsets", "status", "method", "complete", "distinct", "time_us"):
         np.testing.assert_array_equal(getattr(e, field), getattr(d, field))
     assert repr(e).startswith(f"AllBatchResult({len(targets)} targets, ")
+
+
+def test_a_batch_of_every_solution_on_an_arm_without_a_closed_form():
+    robot = dhik.Robot.load("panda")  # seeded lm restarts, iterations only: the same sets on any thread
+    targets = np.array([reference_fk(robot, q) for q in random_q(robot, np.random.default_rng(10), cases(6))])
+    options = dict(copies=False, budget_ms=0, max_iterations=3000, max_attempts=12, seed=5)
+    b = robot.ik_all_batch(targets, threads=2, **options)
+    check_all_batch_against_ik_all(robot, b, targets, None, **options)
+    assert all(dhik.METHOD_NAMES[m] == "numerical" for m in b.method) and not b.complete.any()
+    assert b.ok.all() and np.all(b.distinct >= 1)
 
 
 def test_a_batch_of_every_solution_takes_an_arm_angle_per_target():
