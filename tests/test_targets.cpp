@@ -249,6 +249,32 @@ TEST(Batch, SolveAllMatchesTheSerialSets) {
   EXPECT_THROW(per_target.append(io::TargetRow{}, sets[0]), Error);
 }
 
+// for_each runs every index once, on the batch's threads, each with a workspace for the robot:
+// the work a caller does beside the solves (reading inputs, writing outputs) spread like them.
+TEST(Batch, ForEachRunsEveryIndexOnceWithAWorkspace) {
+  const Robot r = io::load_robot("ur5");
+  BatchOptions two;
+  two.threads = 2;
+  BatchSolver batch(r, two);
+  const std::vector<IkRequest> reqs = batch_requests(r, 300, 8);
+  std::vector<int> runs(reqs.size(), 0);
+  std::vector<IkResult> results(reqs.size());
+  auto task = [&](std::size_t i, IkWorkspace& ws) noexcept {
+    ++runs[i];  // each index belongs to one thread
+    if (ws.fits(r)) results[i] = AutoSolver().solve(r, reqs[i], ws);
+  };
+  batch.for_each(reqs.size(), task);
+  for (std::size_t i = 0; i < reqs.size(); ++i) {
+    EXPECT_EQ(runs[i], 1) << i;
+    EXPECT_TRUE(results[i].ok()) << i;
+    EXPECT_EQ(results[i].q, AutoSolver().solve(r, reqs[i]).q) << i;
+  }
+  std::size_t none = 0;
+  auto count = [&](std::size_t, IkWorkspace&) noexcept { ++none; };
+  batch.for_each(0, count);
+  EXPECT_EQ(none, 0u);
+}
+
 // Per-request options: each target of a 7-DoF arm at its own arm angle (the generating
 // configuration's, so that the set must hold it) gets the set that solve_all gives it alone with
 // those options, and every solution in it has that arm angle.

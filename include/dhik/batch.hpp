@@ -57,6 +57,16 @@ class BatchSolver {
   /// 7-DoF arm's redundancy swept across a dataset, say). Throws dhik::Error when the sizes differ.
   void solve_all(std::span<const IkRequest> requests, std::span<IkSolutions> solutions,
                  std::span<const SolveAllOptions> options);
+  /// Runs task(i, workspace) for i in [0, n) on the batch's threads (the caller's included), each
+  /// thread with its own workspace for this robot: work of one's own per request beside a solve
+  /// (reading its input, writing its output), so that nothing of it runs on one thread alone. The
+  /// task must be safe to call from several threads at once and must not throw (std::terminate).
+  template <class Task>
+  void for_each(std::size_t n, Task& task) {
+    run(
+        n, [](void* t, std::size_t i, IkWorkspace& ws) noexcept { (*static_cast<Task*>(t))(i, ws); }, &task);
+  }
+
   [[nodiscard]] const Robot& robot() const noexcept { return robot_; }
   /// Threads, the caller's included, that a batch of this size would run on.
   [[nodiscard]] std::size_t threads(std::size_t requests) const { return batch_threads(options_, requests); }

@@ -431,17 +431,15 @@ struct RequestChunk {
     if (q0.given())
       for (IkRequest& r : requests) r.start.resize(dof);
   }
-  /// Targets [begin, begin + len) into the first len requests, target i seeded batch_random_seed(seed, first + i).
-  void fill(const PoseArray& targets, const StartArray& q0, std::uint64_t seed, std::uint64_t first, std::size_t begin,
-            std::size_t len) {
-    for (std::size_t k = 0; k < len; ++k) {
-      const auto i = static_cast<py::ssize_t>(begin + k);
-      IkRequest& req = requests[k];
-      problems[k] = {};
-      targets.read(i, req.target, problems[k]);
-      if (q0.given()) q0.read(i, req.start);
-      req.random_seed = batch_random_seed(seed, first + begin + k);
-    }
+  /// Target i into request k, seeded batch_random_seed(seed, first + i). Any thread, without the GIL
+  /// (the arrays are only read).
+  void fill(const PoseArray& targets, const StartArray& q0, std::uint64_t seed, std::uint64_t first, std::size_t i,
+            std::size_t k) noexcept {
+    IkRequest& req = requests[k];
+    problems[k] = {};
+    targets.read(static_cast<py::ssize_t>(i), req.target, problems[k]);
+    if (q0.given()) q0.read(static_cast<py::ssize_t>(i), req.start);
+    req.random_seed = batch_random_seed(seed, first + i);
   }
 };
 
@@ -736,12 +734,18 @@ BatchResult ik_batch(PyRobot& self, const py::object& targets_obj, const py::obj
     with_solver(spec, [&](const Solver& s) {
       for (std::size_t begin = 0; begin < static_cast<std::size_t>(count); begin += chunk) {
         const std::size_t len = std::min(chunk, static_cast<std::size_t>(count) - begin);
-        in.fill(targets, q0, seed, first_index, begin, len);
-        runner.solve(s, std::span(in.requests.data(), len), std::span(results.data(), len));
-        for (std::size_t k = 0; k < len; ++k) {
-          report_problem(in.problems[k], results[k]);
-          out.write(begin + k, results[k]);
-        }
+        // Each thread reads its targets, solves them and writes their results: nothing runs on one alone.
+        auto solve = [&](std::size_t k, IkWorkspace& ws) noexcept {
+          in.fill(targets, q0, seed, first_index, begin + k, k);
+          results[k] = s.solve(robot, in.requests[k], ws);
+          if (!in.problems[k].bad) out.write(begin + k, results[k]);
+        };
+        runner.for_each(len, solve);
+        for (std::size_t k = 0; k < len; ++k)  // the rare target that is no rigid transform: its message here
+          if (in.problems[k].bad) {
+            report_problem(in.problems[k], results[k]);
+            out.write(begin + k, results[k]);
+          }
         py::gil_scoped_acquire gil;  // Ctrl-C between chunks
         if (PyErr_CheckSignals() != 0) throw py::error_already_set();
       }
@@ -978,20 +982,32 @@ struct AllBatchResult {
   }
 };
 
-/// A column of ik_all_batch's rows, filled while it solves (without the GIL) and handed to numpy
-/// without a copy (the array owns the vector).
+/// A column of ik_all_batch's rows: room made on one thread, the rows written on any, handed to
+/// numpy without a copy (the array owns the buffer). Grown without zero-filling.
 template <class T>
 struct Column {
-  std::vector<T> v;
+  std::unique_ptr<T[]> data;
+  std::size_t capacity = 0;
+
+  /// Room for `size` values, the first `used` kept.
+  void grow(std::size_t size, std::size_t used) {
+    if (size <= capacity) return;
+    const std::size_t c = std::max(size, 2 * capacity);
+    auto fresh = std::make_unique_for_overwrite<T[]>(c);
+    std::copy_n(data.get(), used, fresh.get());
+    data = std::move(fresh);
+    capacity = c;
+  }
   /// As a numpy array of element type A (bool over 0/1 bytes), shape (rows, width) or (rows,).
   template <class A = T>
   Array<A> take(py::ssize_t rows, py::ssize_t width = 0) {
     static_assert(sizeof(A) == sizeof(T));
-    auto* owner = new std::vector<T>(std::move(v));
-    const py::capsule free_when_done(owner, [](void* p) { delete static_cast<std::vector<T>*>(p); });
     std::vector<py::ssize_t> shape{rows};
     if (width > 0) shape.push_back(width);
-    return Array<A>(shape, reinterpret_cast<const A*>(owner->data()), free_when_done);
+    if (!data) return Array<A>(shape);  // no rows were ever made room for
+    T* owned = data.release();
+    const py::capsule free_when_done(owned, [](void* p) { delete[] static_cast<T*>(p); });
+    return Array<A>(shape, reinterpret_cast<const A*>(owned), free_when_done);
   }
 };
 
@@ -1003,27 +1019,32 @@ struct AllRows {
   Column<std::int8_t> branch;
   Column<std::int32_t> family;
   Column<std::uint32_t> free_joints;
-  std::size_t size = 0;
+  std::size_t size = 0;  ///< rows so far
+  std::size_t dof = 0;
 
-  void reserve(std::size_t rows, py::ssize_t dof) {
-    target.v.reserve(rows), q.v.reserve(rows * static_cast<std::size_t>(dof)), position_error.v.reserve(rows);
-    orientation_error.v.reserve(rows), distance.v.reserve(rows), within_limits.v.reserve(rows);
-    singular.v.reserve(rows), branch.v.reserve(3 * rows), family.v.reserve(rows), free_joints.v.reserve(rows);
+  /// Room for `rows` rows in all, the `size` so far kept.
+  void grow(std::size_t rows) {
+    target.grow(rows, size), q.grow(rows * dof, size * dof), position_error.grow(rows, size);
+    orientation_error.grow(rows, size), distance.grow(rows, size), within_limits.grow(rows, size);
+    singular.grow(rows, size), branch.grow(3 * rows, 3 * size), family.grow(rows, size), free_joints.grow(rows, size);
   }
-  void append(std::int64_t i, const IkSolutions& set, py::ssize_t dof) {
+  /// Target i's set as rows [at, at + set.size()), room made. Any thread.
+  void write(std::size_t at, std::int64_t i, const IkSolutions& set) const noexcept {
     for (const IkSolution& x : set) {
-      target.v.push_back(i);
-      q.v.insert(q.v.end(), x.q.data(), x.q.data() + dof);
-      within_limits.v.push_back(x.within_limits ? 1 : 0);
-      position_error.v.push_back(x.position_error);
-      orientation_error.v.push_back(x.orientation_error);
-      distance.v.push_back(x.distance);
-      singular.v.push_back(x.singular ? 1 : 0);
-      branch.v.insert(branch.v.end(), {x.branch.shoulder, x.branch.elbow, x.branch.wrist});
-      family.v.push_back(x.family);
-      free_joints.v.push_back(x.free_joints);
+      target.data[at] = i;
+      std::copy_n(x.q.data(), dof, q.data.get() + at * dof);
+      within_limits.data[at] = x.within_limits ? 1 : 0;
+      position_error.data[at] = x.position_error;
+      orientation_error.data[at] = x.orientation_error;
+      distance.data[at] = x.distance;
+      singular.data[at] = x.singular ? 1 : 0;
+      branch.data[3 * at] = x.branch.shoulder;
+      branch.data[3 * at + 1] = x.branch.elbow;
+      branch.data[3 * at + 2] = x.branch.wrist;
+      family.data[at] = x.family;
+      free_joints.data[at] = x.free_joints;
+      ++at;
     }
-    size += set.size();
   }
 };
 
@@ -1046,7 +1067,7 @@ std::optional<std::vector<double>> per_target(py::object& value, const char* nam
 
 // Sets of every solution are solved this many at a time: with copies, each set takes about 300 KB
 // (IkSolutions' default capacity, for UR arms' 512 copies); without, the distinct solutions only.
-constexpr std::size_t kAllChunk = 64, kDistinctChunk = 128;
+constexpr std::size_t kAllChunk = 64, kDistinctChunk = 512;
 
 AllBatchResult ik_all_batch(PyRobot& self, const py::object& targets_obj, const py::object& q0_obj, int threads,
                             double tol, double angle_tol, bool copies, const py::object& hold_joint,
@@ -1099,7 +1120,9 @@ AllBatchResult ik_all_batch(PyRobot& self, const py::object& targets_obj, const 
                                                                   32, IkSolutions::kDefaultCapacity);
     RequestChunk in(chunk, base, q0, n);
     std::vector<SolveAllOptions> options(hold_values || arm_angles ? chunk : 0, base_options);
-    if (!copies) rows.reserve(8 * static_cast<std::size_t>(count), n);  // 8: the 6-DoF classes' generic count
+    std::vector<std::size_t> first_row(chunk);
+    rows.dof = static_cast<std::size_t>(n);
+    if (!copies) rows.grow(8 * static_cast<std::size_t>(count));  // 8: the 6-DoF classes' generic count
     std::unique_lock<std::mutex> lock;
     std::unique_ptr<BatchSolver> own;
     BatchSolver& runner = batch_runner(self, threads, lock, own);
@@ -1111,23 +1134,29 @@ AllBatchResult ik_all_batch(PyRobot& self, const py::object& targets_obj, const 
             : *(own_sets = std::make_unique<std::vector<IkSolutions>>(chunk, IkSolutions(capacity)));
     for (std::size_t begin = 0; begin < static_cast<std::size_t>(count); begin += chunk) {
       const std::size_t len = std::min(chunk, static_cast<std::size_t>(count) - begin);
-      in.fill(targets, q0, seed, first_index, begin, len);
+      // Each thread reads its targets and solves them; then, once the rows have room, writes them.
+      auto solve = [&](std::size_t k, IkWorkspace& ws) noexcept {
+        const std::size_t i = begin + k;
+        in.fill(targets, q0, seed, first_index, i, k);
+        SolveAllOptions* own_options = options.empty() ? nullptr : &options[k];
+        if (own_options && hold_values) own_options->locked_value = (*hold_values)[i];
+        if (own_options && arm_angles) own_options->arm_angle = (*arm_angles)[i];
+        solve_all(robot, in.requests[k], ws, sets[k], own_options ? *own_options : base_options);
+      };
+      runner.for_each(len, solve);
+      std::size_t total = rows.size;
       for (std::size_t k = 0; k < len; ++k) {
-        if (hold_values) options[k].locked_value = (*hold_values)[begin + k];
-        if (arm_angles) options[k].arm_angle = (*arm_angles)[begin + k];
+        first_row[k] = total;
+        if (!in.problems[k].bad) total += sets[k].size();
+        out.offsets[begin + k + 1] = static_cast<std::int64_t>(total);
       }
-      const std::span<const IkRequest> reqs(in.requests.data(), len);
-      const std::span<IkSolutions> out_sets(sets.data(), len);
-      if (options.empty())
-        runner.solve_all(reqs, out_sets, base_options);
-      else
-        runner.solve_all(reqs, out_sets, std::span<const SolveAllOptions>(options.data(), len));
-      for (std::size_t k = 0; k < len; ++k) {
+      rows.grow(total);  // keeps the rows so far
+      rows.size = total;
+      auto write = [&](std::size_t k, IkWorkspace&) noexcept {
         const std::size_t i = begin + k;
         const IkSolutions& set = sets[k];
         const bool bad = in.problems[k].bad;
-        if (!bad) rows.append(static_cast<std::int64_t>(i), set, n);
-        out.offsets[i + 1] = static_cast<std::int64_t>(rows.size);
+        if (!bad) rows.write(first_row[k], static_cast<std::int64_t>(i), set);
         out.status[i] = static_cast<std::uint8_t>(bad ? IkStatus::invalid_input : set.status);
         out.input_error[i] = static_cast<std::uint8_t>(bad ? InputError::target_not_rotation : set.input_error);
         out.method[i] = static_cast<std::uint8_t>(set.method);
@@ -1138,7 +1167,8 @@ AllBatchResult ik_all_batch(PyRobot& self, const py::object& targets_obj, const 
         out.iterations[i] = set.iterations;
         out.attempts[i] = set.attempts;
         out.time_us[i] = set.time_us;
-      }
+      };
+      runner.for_each(len, write);
       py::gil_scoped_acquire gil;  // Ctrl-C between chunks
       if (PyErr_CheckSignals() != 0) throw py::error_already_set();
     }
