@@ -58,9 +58,16 @@ Layout read_header(const std::vector<std::string>& h, const std::string& file, i
     for (const auto& s : h) got += (got.empty() ? "" : ",") + s;
     fail("the header must start with x,y,z,A,B,C or x,y,z,qw,qx,qy,qz", got);
   }
-  const std::size_t extra = h.size() - first_seed;
+  std::size_t end = h.size();
+  if (end > first_seed && (h.back() == "arm_angle" || h.back() == "hold_value")) {
+    l.redundancy = h.back() == "arm_angle" ? RowRedundancy::arm_angle : RowRedundancy::hold_value;
+    --end;
+  }
+  const std::size_t extra = end - first_seed;
   if (extra != 0 && extra != dof)
-    fail(fmt::format("a seed needs exactly {} columns q1..q{} (one per joint)", dof, dof),
+    fail(fmt::format("a seed needs exactly {} columns q1..q{} (one per joint), then optionally arm_angle or "
+                     "hold_value",
+                     dof, dof),
          fmt::format("{} seed columns", extra));
   for (std::size_t i = 0; i < extra; ++i)
     if (h[first_seed + i] != fmt::format("q{}", i + 1))
@@ -106,6 +113,7 @@ TargetRow read_row(const std::vector<std::string>& cells, const std::vector<std:
     for (std::size_t i = 0; i < robot.dof(); ++i) q[static_cast<Eigen::Index>(i)] = v[first + i];
     row.request.start = from_robot_units(robot, q);
   }
+  if (layout.redundancy != RowRedundancy::none) row.redundancy = v.back();
   return row;
 }
 

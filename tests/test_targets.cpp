@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <sstream>
 #include <thread>
 
 #include "test_support.hpp"
@@ -29,6 +30,33 @@ TEST(Targets, SeedColumns) {
   ASSERT_EQ(rows[0].request.start.size(), 4);
   EXPECT_NEAR(rows[0].request.start[2], 0.03, 1e-15);  // prismatic: mm -> m
   EXPECT_NEAR(rows[0].request.start[0], 10 * M_PI / 180, 1e-15);
+}
+
+// The optional last column: a 7-DoF arm's redundancy per row, kept in the robot's units.
+TEST(Targets, RedundancyColumn) {
+  const Robot r = io::load_robot("iiwa7");
+  std::istringstream in("x,y,z,A,B,C,q1,q2,q3,q4,q5,q6,q7,arm_angle\n400,0,600,0,90,0,0,10,0,-60,0,30,0,-25.5\n");
+  io::TargetReader reader(in, "t.csv", r);
+  std::vector<io::TargetRow> rows;
+  ASSERT_TRUE(reader.read(8, rows));
+  EXPECT_EQ(reader.layout().redundancy, io::RowRedundancy::arm_angle);
+  EXPECT_TRUE(reader.layout().start);
+  EXPECT_EQ(rows[0].redundancy, -25.5);
+  EXPECT_NEAR(rows[0].request.start[3], -60 * M_PI / 180, 1e-15);
+  const auto held = io::parse_targets_csv("x,y,z,qw,qx,qy,qz,hold_value\n400,0,600,1,0,0,0,7\n", "t.csv", r);
+  EXPECT_EQ(held[0].redundancy, 7);
+  EXPECT_EQ(held[0].request.start.size(), 0);
+  const auto none = io::parse_targets_csv("x,y,z,A,B,C\n400,0,600,0,90,0\n", "t.csv", r);
+  EXPECT_TRUE(std::isnan(none[0].redundancy));
+  try {
+    (void)io::parse_targets_csv("x,y,z,A,B,C,arm_angle\n400,0,600,0,90,0,abc\n", "t.csv", r);
+    ADD_FAILURE() << "a bad arm_angle value";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.context().line, 2);
+    EXPECT_EQ(e.context().field, "arm_angle");
+    EXPECT_EQ(e.context().value, "abc");
+  }
+  EXPECT_THROW((void)io::parse_targets_csv("x,y,z,A,B,C,arm_angle,q1\n", "t.csv", r), Error);  // it comes last
 }
 
 TEST(Targets, ErrorsNameFileLineColumnAndValue) {

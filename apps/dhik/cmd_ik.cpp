@@ -250,6 +250,25 @@ io::ResultFormat result_format(const IkArgs& a) {
   return f == "jsonl" ? io::ResultFormat::jsonl : f == "json" ? io::ResultFormat::json : io::ResultFormat::csv;
 }
 
+/// A target file's arm_angle or hold_value column: for --all and --nearest (solve_all holds it per
+/// row), on a robot that has the redundancy, and not given on the command line as well.
+void check_row_redundancy(const Robot& r, const IkArgs& a, io::RowRedundancy redundancy) {
+  const bool arm = redundancy == io::RowRedundancy::arm_angle;
+  const std::string column = arm ? "arm_angle" : "hold_value";
+  auto fail = [&](const std::string& what) { throw Error(ErrorContext{a.targets, 1, {}, column, "(column)"}, what); };
+  if (!a.all && !a.nearest)
+    fail(fmt::format("the {} column holds a 7-DoF arm's redundancy per target: it needs --all or --nearest", column));
+  if (arm && !has_arm_angle(r))
+    fail(
+        fmt::format("robot '{}' has no arm angle (class {}): it is for 7-joint arms with a spherical shoulder and "
+                    "wrist",
+                    r.name(), to_string(classify(r))));
+  if (std::isfinite(a.arm_angle) || std::isfinite(a.hold_value))
+    fail(fmt::format("the {} column sets each target's redundancy: leave out --arm-angle and --hold-value", column));
+  if (arm && a.hold_joint > 0)
+    fail("the arm_angle column holds the arm angle instead of a joint: leave out --hold-joint");
+}
+
 /// Reads, solves and writes a chunk at a time: memory stays flat whatever the number of targets,
 /// rows come out in input order, and target i (0-based, counting bad rows) draws its random numbers
 /// from batch_random_seed(--seed, --first-index + i), so shards of a file give the results of the whole.
@@ -280,6 +299,7 @@ int run_batch(const IkArgs& a) {
   std::vector<IkRequest> requests;
   std::vector<IkResult> results;
   std::vector<IkSolutions> solution_sets(a.all || a.nearest ? kChunk : 0);
+  std::vector<SolveAllOptions> row_options;
   std::size_t total = 0, bad = 0, ok = 0, threads = 1;
   const bool show_progress = isatty(STDERR_FILENO) && !out.is_stdout();
   while (true) {
@@ -295,10 +315,24 @@ int run_batch(const IkArgs& a) {
       q.random_seed = batch_random_seed(a.seed, a.first_index + first + i);
     }
     const std::span<IkSolutions> sets(solution_sets.data(), solution_sets.empty() ? 0 : rows.size());
-    if (a.all || a.nearest)
+    const io::RowRedundancy redundancy = reader.layout().redundancy;
+    if (redundancy != io::RowRedundancy::none) {  // each row's own arm angle or held joint's value
+      if (first == 0) check_row_redundancy(r, a, redundancy);
+      row_options.assign(rows.size(), all_options);
+      const auto held = static_cast<std::size_t>(all_options.locked_joint);
+      for (std::size_t i = 0; i < rows.size(); ++i) {
+        const double v = rows[i].redundancy;
+        if (redundancy == io::RowRedundancy::arm_angle)
+          row_options[i].arm_angle = v * r.units().angle_to_si();
+        else
+          row_options[i].locked_value = held < r.dof() ? v * r.units().joint_to_si(r.joints()[held].type) : v;
+      }
+      batch.solve_all(requests, sets, row_options);
+    } else if (a.all || a.nearest) {
       batch.solve_all(requests, sets, all_options);
-    else
+    } else {
       batch.solve(*solver, requests, results);
+    }
     threads = std::max(threads, batch.threads(rows.size()));
     for (std::size_t i = 0; i < rows.size(); ++i) {
       if (a.nearest) results[i] = nearest_result(r, requests[i], sets[i]);

@@ -2,10 +2,13 @@
 /// Target files (CSV) in and results (CSV, JSON) out, in the robot's units.
 ///
 /// Input: a header row, then one target per row. Columns `x, y, z`, then either `A, B, C` (Z-Y-X
-/// Euler) or `qw, qx, qy, qz`, and optionally a seed `q1 ... qn`. A quaternion whose norm is within
-/// 1e-3 of 1 is normalised; any other is rejected (it is more likely a typing error than a rotation).
+/// Euler) or `qw, qx, qy, qz`, optionally a seed `q1 ... qn`, and optionally last a 7-DoF arm's
+/// redundancy for that target, `arm_angle` or `hold_value` (`dhik ik --all` and `--nearest`). A
+/// quaternion whose norm is within 1e-3 of 1 is normalised; any other is rejected (it is more
+/// likely a typing error than a rotation).
 
 #include <istream>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -14,9 +17,15 @@
 
 namespace dhik::io {
 
+/// A target file's optional last column: the redundancy a 7-DoF arm holds for that row.
+enum class RowRedundancy { none, arm_angle, hold_value };
+
 struct TargetRow {
   int line = 0;       ///< 1-based line in the file
   IkRequest request;  ///< target and seed filled in (SI); the rest left at defaults
+  /// The `arm_angle` or `hold_value` column's value, in the robot's units (the held joint's unit is
+  /// the caller's to know); NaN without the column.
+  double redundancy = std::numeric_limits<double>::quiet_NaN();
   std::string error;  ///< non-empty when the row could not be read (with keep_going)
 };
 
@@ -37,8 +46,11 @@ class TargetReader {
   struct Layout {
     bool quaternion = false;
     bool start = false;
+    RowRedundancy redundancy = RowRedundancy::none;
     std::size_t columns = 0;
   };
+  /// The header's layout, once the first read has seen it.
+  [[nodiscard]] const Layout& layout() const noexcept { return layout_; }
 
  private:
   std::istream& in_;

@@ -106,4 +106,49 @@ assert a["status"] == "converged" and max(abs(x - y) for x, y in zip(first["q"],
 PY
 if "$dhik" ik puma560 --pose "${pose[@]}" --all --arm-angle 30 2> arm_err.txt; then fail "--arm-angle on puma560"; fi
 grep -q "field '--arm-angle'.*has no arm angle" arm_err.txt || fail "--arm-angle on puma560: $(cat arm_err.txt)"
+# A targets file whose last column is each target's arm angle (degrees): each row's solutions are
+# those of --pose ... --arm-angle for that row; a hold_value column holds joint 2 per row.
+psi_a=12.5 psi_b=-40
+{
+  echo "x,y,z,A,B,C,arm_angle"
+  echo "${pose7[*]} $psi_a" | tr ' ' ','
+  echo "${pose7[*]} $psi_b" | tr ' ' ','
+  echo "${pose7[*]} $psi" | tr ' ' ','
+} > arm_targets.csv
+"$dhik" ik iiwa7 --targets arm_targets.csv --all --format jsonl --out arm_rows.jsonl
+for k in 1 2 3; do
+  angle=$psi_a
+  [ $k = 2 ] && angle=$psi_b
+  [ $k = 3 ] && angle=$psi
+  "$dhik" ik iiwa7 --pose "${pose7[@]}" --all --arm-angle "$angle" --json > "arm_one_$k.json"
+done
+$py <<'PY'
+import json
+rows = [json.loads(line) for line in open("arm_rows.jsonl")]
+assert len(rows) == 3, len(rows)
+for k, row in enumerate(rows, 1):
+    one = json.load(open(f"arm_one_{k}.json"))
+    assert row["count"] == one["count"] >= 1 and row["status"] == one["status"], (k, row["count"], one["count"])
+    for a, b in zip(row["solutions"], one["solutions"]):
+        assert max(abs(x - y) for x, y in zip(a["q"], b["q"])) < 1e-9, (k, a["q"], b["q"])
+assert rows[0]["solutions"][0]["q"] != rows[1]["solutions"][0]["q"], "the rows' arm angles were not each their own"
+PY
+{
+  echo "x,y,z,A,B,C,hold_value"
+  echo "${pose7[*]} 25" | tr ' ' ','
+  echo "${pose7[*]} -15" | tr ' ' ','
+} > hold_targets.csv
+"$dhik" ik iiwa7 --targets hold_targets.csv --all --no-copies --hold-joint 2 --out hold_rows.csv
+$py <<'PY'
+import csv
+rows = list(csv.DictReader(open("hold_rows.csv")))
+held = {line: {round(float(r["q2"]), 9) for r in rows if r["line"] == line} for line in ("2", "3")}
+assert held == {"2": {25.0}, "3": {-15.0}}, held
+PY
+if "$dhik" ik iiwa7 --targets arm_targets.csv 2> col_err.txt; then fail "an arm_angle column without --all"; fi
+grep -q "arm_targets.csv:1: field 'arm_angle'.*needs --all or --nearest" col_err.txt || fail "$(cat col_err.txt)"
+if "$dhik" ik iiwa7 --targets arm_targets.csv --all --arm-angle 5 2> col_err.txt; then fail "column and flag"; fi
+grep -q "leave out --arm-angle" col_err.txt || fail "column and flag: $(cat col_err.txt)"
+if "$dhik" ik puma560 --targets arm_targets.csv --all 2> col_err.txt; then fail "an arm_angle column on puma560"; fi
+grep -q "field 'arm_angle'.*has no arm angle" col_err.txt || fail "arm_angle column on puma560: $(cat col_err.txt)"
 echo "ik --all: ok"
