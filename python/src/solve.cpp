@@ -1192,12 +1192,13 @@ AllBatchResult ik_all_batch(PyRobot& self, const py::object& targets_obj, const 
 
 constexpr const char* kSecondaryNames = "'near_start', 'mid_limits', 'manipulability' or 'arm_angle'";
 
+/// The library's names (dhik::secondary_goal), spelt with underscores as Python's keywords are.
 SecondaryGoal parse_secondary(const py::handle& v) {
-  const std::string s = py::isinstance<py::str>(v) ? v.cast<std::string>() : std::string();
-  if (s == "near_start") return SecondaryGoal::near_start;
-  if (s == "mid_limits") return SecondaryGoal::mid_limits;
-  if (s == "manipulability") return SecondaryGoal::manipulability;
-  if (s == "arm_angle") return SecondaryGoal::arm_angle;
+  std::string s = py::isinstance<py::str>(v) ? v.cast<std::string>() : std::string();
+  if (s.find('-') == std::string::npos) {  // the library's own spelling ("near-start") is not Python's
+    std::replace(s.begin(), s.end(), '_', '-');
+    if (const std::optional<SecondaryGoal> g = secondary_goal(s)) return *g;
+  }
   throw py::value_error(fmt::format("secondary must be {}, got {}", kSecondaryNames, py::repr(v).cast<std::string>()));
 }
 
