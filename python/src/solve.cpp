@@ -1539,9 +1539,10 @@ in dhik.STATUS_NAMES), ok, input_error (names in dhik.INPUT_ERROR_NAMES), method
 1 'numerical', dhik.METHOD_NAMES), complete, truncated, distinct, iterations, attempts, time_us.
 r.solutions(i) gives target i's rows as a dict of arrays.
 
-The sets are solved 64 at a time; UR arms with copies=True give about 460 rows a target (their
-+-360 deg limits), copies=False at most 8. Never raises for the numbers in a target (status
-'invalid_input' says why); raises ValueError for a wrong shape. Ctrl-C stops it between chunks.)doc";
+The sets are solved 64 at a time with copies and 512 at a time without; UR arms with copies=True
+give about 460 rows a target (their +-360 deg limits), copies=False 8 for a generic target of the
+6-DoF classes. Never raises for the numbers in a target (status 'invalid_input' says why); raises
+ValueError for a wrong shape. Ctrl-C stops it between chunks.)doc";
 
 constexpr const char* kIkSolutionsDoc = R"doc(The result of Robot.ik_all: every solution of one target. SI units.
 
