@@ -84,7 +84,6 @@ void BatchSolver::solve_all(std::span<const IkRequest> requests, std::span<IkSol
                             std::span<const SolveAllOptions> options) {
   check_sizes(requests.size(), solutions.size(), "solutions");
   check_sizes(requests.size(), options.size(), "options");
-  if (requests.empty()) return;
   AllJob job{robot_, requests, solutions, options.data(), 1};
   run(requests.size(), solve_one, &job);
 }

@@ -80,16 +80,19 @@ Transform target_from_args(const Robot& r, const IkArgs& a) {
   return t;
 }
 
+/// A held joint's value in the robot's units, in SI (a joint the robot lacks: as given, for the solve to refuse).
+double held_value_si(const Robot& r, int locked_joint, double value) {
+  const auto j = static_cast<std::size_t>(locked_joint);
+  return j < r.dof() ? value * r.units().joint_to_si(r.joints()[j].type) : value;
+}
+
 SolveAllOptions solve_all_options(const Robot& r, const IkArgs& a) {
   SolveAllOptions o;
   o.periodic_copies = !a.no_copies;
   if (a.hold_joint > 0) o.locked_joint = a.hold_joint - 1;
-  if (std::isfinite(a.hold_value)) {
-    const auto j = static_cast<std::size_t>(o.locked_joint);
-    o.locked_value = j < r.dof() ? a.hold_value * r.units().joint_to_si(r.joints()[j].type) : a.hold_value;
-  }
+  if (std::isfinite(a.hold_value)) o.locked_value = held_value_si(r, o.locked_joint, a.hold_value);
   if (std::isfinite(a.arm_angle)) {
-    require_arm_angle(r, "--arm-angle", fmt::format("{}", a.arm_angle));
+    require_arm_angle(r, ErrorContext{{}, {}, {}, "--arm-angle", fmt::format("{}", a.arm_angle)});
     o.arm_angle = a.arm_angle * r.units().angle_to_si();
   }
   return o;
@@ -255,14 +258,11 @@ io::ResultFormat result_format(const IkArgs& a) {
 void check_row_redundancy(const Robot& r, const IkArgs& a, io::RowRedundancy redundancy) {
   const bool arm = redundancy == io::RowRedundancy::arm_angle;
   const std::string column = arm ? "arm_angle" : "hold_value";
-  auto fail = [&](const std::string& what) { throw Error(ErrorContext{a.targets, 1, {}, column, "(column)"}, what); };
+  const ErrorContext where{a.targets, 1, {}, column, "(column)"};  // the header's column
+  auto fail = [&](const std::string& what) { throw Error(where, what); };
   if (!a.all && !a.nearest)
     fail(fmt::format("the {} column holds a 7-DoF arm's redundancy per target: it needs --all or --nearest", column));
-  if (arm && !has_arm_angle(r))
-    fail(
-        fmt::format("robot '{}' has no arm angle (class {}): it is for 7-joint arms with a spherical shoulder and "
-                    "wrist",
-                    r.name(), to_string(classify(r))));
+  if (arm) require_arm_angle(r, where);
   if (std::isfinite(a.arm_angle) || std::isfinite(a.hold_value))
     fail(fmt::format("the {} column sets each target's redundancy: leave out --arm-angle and --hold-value", column));
   if (arm && a.hold_joint > 0)
@@ -319,13 +319,12 @@ int run_batch(const IkArgs& a) {
     if (redundancy != io::RowRedundancy::none) {  // each row's own arm angle or held joint's value
       if (first == 0) check_row_redundancy(r, a, redundancy);
       row_options.assign(rows.size(), all_options);
-      const auto held = static_cast<std::size_t>(all_options.locked_joint);
       for (std::size_t i = 0; i < rows.size(); ++i) {
         const double v = rows[i].redundancy;
         if (redundancy == io::RowRedundancy::arm_angle)
           row_options[i].arm_angle = v * r.units().angle_to_si();
         else
-          row_options[i].locked_value = held < r.dof() ? v * r.units().joint_to_si(r.joints()[held].type) : v;
+          row_options[i].locked_value = held_value_si(r, all_options.locked_joint, v);
       }
       batch.solve_all(requests, sets, row_options);
     } else if (a.all || a.nearest) {

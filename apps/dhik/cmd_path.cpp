@@ -118,7 +118,8 @@ int run(const PathArgs& a) {
   o.keep_branch = a.keep_branch;
   o.smooth = a.smooth;
   o.secondary = secondary_goal(a.secondary).value_or(SecondaryGoal::near_start);  // checked by CLI11
-  if (o.secondary == SecondaryGoal::arm_angle) require_arm_angle(r, "--secondary", a.secondary);
+  if (o.secondary == SecondaryGoal::arm_angle)
+    require_arm_angle(r, ErrorContext{{}, {}, {}, "--secondary", a.secondary});
   if (o.secondary == SecondaryGoal::arm_angle && !std::isfinite(arm_angle(r, start)))
     throw Error(ErrorContext{{}, {}, {}, "--start", {}},
                 "the start's arm angle is not defined (its elbow is stretched or folded): --secondary arm-angle "

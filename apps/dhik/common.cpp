@@ -4,6 +4,7 @@
 #include <signal.h>
 
 #include <cstdio>
+#include <utility>
 
 namespace dhik::cli {
 
@@ -27,9 +28,9 @@ void write_file_or_stdout(const std::string& path, const std::string& content) {
   write_file_uninterrupted(path, content);
 }
 
-void require_arm_angle(const Robot& robot, const std::string& option, const std::string& value) {
+void require_arm_angle(const Robot& robot, ErrorContext where) {
   if (!has_arm_angle(robot))
-    throw Error(ErrorContext{{}, {}, {}, option, value},
+    throw Error(std::move(where),
                 fmt::format("robot '{}' has no arm angle (class {}): it is for 7-joint arms with a spherical "
                             "shoulder and wrist",
                             robot.name(), to_string(classify(robot))));

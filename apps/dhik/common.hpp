@@ -31,8 +31,9 @@ void add_plot(CLI::App& app, Outcome& out);
 void add_view(CLI::App& app, Outcome& out);
 void add_import_urdf(CLI::App& app, Outcome& out);
 
-/// Throws the error for `option` (given as `value`) unless the robot has an arm angle.
-void require_arm_angle(const Robot& robot, const std::string& option, const std::string& value);
+/// Throws the error at `where` (an option or a file's column, and its value) unless the robot has an
+/// arm angle.
+void require_arm_angle(const Robot& robot, ErrorContext where);
 
 /// Joint values given on the command line (robot units) -> SI; checks the count.
 Eigen::VectorXd joints_from_cli(const Robot& robot, const std::vector<double>& values, const std::string& option);

@@ -757,6 +757,34 @@ BatchResult ik_batch(PyRobot& self, const py::object& targets_obj, const py::obj
 // ---------------------------------------------------------------------------------------------
 // Every solution: Robot.ik_all and IkSolutions
 
+/// Where solutions go as rows of per-solution columns (IkSolutions' and AllBatchResult's arrays).
+struct SolutionRowsOut {
+  double *q, *position_error, *orientation_error, *distance;
+  bool *within_limits, *singular;
+  std::int8_t* branch;  ///< 3 a row: shoulder, elbow, wrist
+  std::int32_t* family;
+  std::uint32_t* free_joints;
+  std::size_t dof;
+
+  /// The solutions of `set` as rows [at, at + set.size()). Any thread, without the GIL.
+  void write(std::size_t at, const IkSolutions& set) const noexcept {
+    for (const IkSolution& x : set) {
+      std::copy_n(x.q.data(), dof, q + at * dof);
+      within_limits[at] = x.within_limits;
+      position_error[at] = x.position_error;
+      orientation_error[at] = x.orientation_error;
+      distance[at] = x.distance;
+      singular[at] = x.singular;
+      branch[3 * at] = x.branch.shoulder;
+      branch[3 * at + 1] = x.branch.elbow;
+      branch[3 * at + 2] = x.branch.wrist;
+      family[at] = x.family;
+      free_joints[at] = x.free_joints;
+      ++at;
+    }
+  }
+};
+
 /// What ik_all returns: the set's scalars, and numpy arrays with one entry (row) per solution.
 struct PySolutions {
   Array<double> q;  ///< (k, n)
@@ -788,23 +816,17 @@ struct PySolutions {
 
   /// A copy of the library's set (with the GIL held).
   PySolutions(const IkSolutions& s, py::ssize_t dof) : PySolutions(static_cast<py::ssize_t>(s.size()), dof) {
-    double* qo = q.mutable_data();
-    std::int8_t* bo = branch.mutable_data();
-    for (std::size_t i = 0; i < s.size(); ++i) {
-      const IkSolution& x = s[i];
-      const auto row = static_cast<py::ssize_t>(i);
-      for (py::ssize_t j = 0; j < dof; ++j) qo[row * dof + j] = x.q[j];
-      within_limits.mutable_data()[i] = x.within_limits;
-      position_error.mutable_data()[i] = x.position_error;
-      orientation_error.mutable_data()[i] = x.orientation_error;
-      distance.mutable_data()[i] = x.distance;
-      singular.mutable_data()[i] = x.singular;
-      bo[3 * i] = x.branch.shoulder;
-      bo[3 * i + 1] = x.branch.elbow;
-      bo[3 * i + 2] = x.branch.wrist;
-      family.mutable_data()[i] = x.family;
-      free_joints.mutable_data()[i] = x.free_joints;
-    }
+    SolutionRowsOut{q.mutable_data(),
+                    position_error.mutable_data(),
+                    orientation_error.mutable_data(),
+                    distance.mutable_data(),
+                    within_limits.mutable_data(),
+                    singular.mutable_data(),
+                    branch.mutable_data(),
+                    family.mutable_data(),
+                    free_joints.mutable_data(),
+                    static_cast<std::size_t>(dof)}
+        .write(0, s);
     status = s.status;
     input_error = s.input_error;
     message = std::string(s.message());
@@ -998,16 +1020,14 @@ struct Column {
     data = std::move(fresh);
     capacity = c;
   }
-  /// As a numpy array of element type A (bool over 0/1 bytes), shape (rows, width) or (rows,).
-  template <class A = T>
-  Array<A> take(py::ssize_t rows, py::ssize_t width = 0) {
-    static_assert(sizeof(A) == sizeof(T));
+  /// As a numpy array, shape (rows, width) or (rows,).
+  Array<T> take(py::ssize_t rows, py::ssize_t width = 0) {
     std::vector<py::ssize_t> shape{rows};
     if (width > 0) shape.push_back(width);
-    if (!data) return Array<A>(shape);  // no rows were ever made room for
+    if (!data) return Array<T>(shape);  // no rows were ever made room for
     T* owned = data.release();
     const py::capsule free_when_done(owned, [](void* p) { delete[] static_cast<T*>(p); });
-    return Array<A>(shape, reinterpret_cast<const A*>(owned), free_when_done);
+    return Array<T>(shape, owned, free_when_done);
   }
 };
 
@@ -1015,7 +1035,7 @@ struct Column {
 struct AllRows {
   Column<std::int64_t> target;
   Column<double> q, position_error, orientation_error, distance;
-  Column<std::uint8_t> within_limits, singular;
+  Column<bool> within_limits, singular;
   Column<std::int8_t> branch;
   Column<std::int32_t> family;
   Column<std::uint32_t> free_joints;
@@ -1030,21 +1050,18 @@ struct AllRows {
   }
   /// Target i's set as rows [at, at + set.size()), room made. Any thread.
   void write(std::size_t at, std::int64_t i, const IkSolutions& set) const noexcept {
-    for (const IkSolution& x : set) {
-      target.data[at] = i;
-      std::copy_n(x.q.data(), dof, q.data.get() + at * dof);
-      within_limits.data[at] = x.within_limits ? 1 : 0;
-      position_error.data[at] = x.position_error;
-      orientation_error.data[at] = x.orientation_error;
-      distance.data[at] = x.distance;
-      singular.data[at] = x.singular ? 1 : 0;
-      branch.data[3 * at] = x.branch.shoulder;
-      branch.data[3 * at + 1] = x.branch.elbow;
-      branch.data[3 * at + 2] = x.branch.wrist;
-      family.data[at] = x.family;
-      free_joints.data[at] = x.free_joints;
-      ++at;
-    }
+    std::fill_n(target.data.get() + at, set.size(), i);
+    SolutionRowsOut{q.data.get(),
+                    position_error.data.get(),
+                    orientation_error.data.get(),
+                    distance.data.get(),
+                    within_limits.data.get(),
+                    singular.data.get(),
+                    branch.data.get(),
+                    family.data.get(),
+                    free_joints.data.get(),
+                    dof}
+        .write(at, set);
   }
 };
 
@@ -1176,11 +1193,11 @@ AllBatchResult ik_all_batch(PyRobot& self, const py::object& targets_obj, const 
   const auto m = static_cast<py::ssize_t>(rows.size);
   result.target = rows.target.take(m);
   result.q = rows.q.take(m, n);
-  result.within_limits = rows.within_limits.take<bool>(m);
+  result.within_limits = rows.within_limits.take(m);
   result.position_error = rows.position_error.take(m);
   result.orientation_error = rows.orientation_error.take(m);
   result.distance = rows.distance.take(m);
-  result.singular = rows.singular.take<bool>(m);
+  result.singular = rows.singular.take(m);
   result.branch = rows.branch.take(m, 3);
   result.family = rows.family.take(m);
   result.free_joints = rows.free_joints.take(m);
