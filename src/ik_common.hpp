@@ -72,8 +72,8 @@ IkResult invalid_result(const Robot& robot, const IkRequest& request, InputError
                         Clock::time_point start) noexcept;
 
 /// Validates the request; on failure fills `out` with invalid_result and returns false.
-inline bool accept_request(const Robot& robot, const IkRequest& request, const IkWorkspace& ws, IkResult& out,
-                           Clock::time_point start) noexcept {
+[[gnu::always_inline]] inline bool accept_request(const Robot& robot, const IkRequest& request, const IkWorkspace& ws,
+                                                  IkResult& out, Clock::time_point start) noexcept {
   char message[160];
   const InputError e = validate_request(robot, request, ws, message, sizeof message);
   if (e == InputError::none) return true;

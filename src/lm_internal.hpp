@@ -6,6 +6,12 @@
 
 namespace dhik::detail {
 
+/// LmSolver::solve with joint `held` (0-based; -1, or one the robot lacks: none) held at
+/// `held_value` (finite): its bounds collapse to the value, so that every attempt starts there and
+/// no step moves it. The result's within_limits says whether the value is within the joint's limits.
+IkResult lm_solve_held(const Robot& robot, const IkRequest& request, IkWorkspace& ws, const LmOptions& options,
+                       int held, double held_value);
+
 /// Called with each converged attempt (its number and its workspace, q in ws.q); true stops the solve.
 using ConvergedCallback = bool (*)(void* context, int attempt, const IkWorkspace& ws);
 

@@ -26,7 +26,9 @@ struct LmProblem {
   const LmOptions& options;
   Vector6 sqrt_w;
   bool weighted;   ///< some weight differs from 1
-  bool redundant;  ///< more joints than task components with a weight
+  bool redundant;  ///< more joints than task components with a weight (the held one not counted)
+  int held = -1;   ///< the joint held at held_value (its bounds collapse there), or -1
+  double held_value = 0;
 };
 
 inline Vector6 weighted_error(const LmProblem& p, const Transform& pose) {
@@ -86,11 +88,14 @@ inline void cholesky_solve6(const Eigen::Matrix<double, 6, 6>& l, const Vector6&
 /// With centring > 0 (a redundant task) the step also moves in the (damped) null space of Jw towards
 /// the middle of the limits: dq += z - Jw^T (Jw Jw^T + lambda I)^-1 Jw z, z_k = -centring * (q_k -
 /// mid_k) * scale_k. That is the minimiser of |Jw dq - ew|^2 + lambda |dq - z|^2.
+///
+/// A held joint (`held` >= 0) is frozen from the start.
 inline void damped_step(const Jacobian& jac, const Vector6& sqrt_w, bool weighted, const Vector6& ew, double lambda,
-                        const IkWorkspace& ws, double centring, JointVector& dq) {
+                        const IkWorkspace& ws, double centring, int held, JointVector& dq) {
   const Eigen::Index n = jac.cols();
   const JointVector &q = ws.q, &lower = ws.lower, &upper = ws.upper;
   std::array<bool, kMaxJoints> frozen{};
+  if (held >= 0) frozen[static_cast<std::size_t>(held)] = true;
   dq.resize(n);
   for (int pass = 0; pass < 2; ++pass) {
     Eigen::Matrix<double, 6, 6> a = Eigen::Matrix<double, 6, 6>::Identity() * lambda;
@@ -160,7 +165,7 @@ AttemptResult run_attempt(const LmProblem& p, IkWorkspace& ws, int max_iteration
     const double centring = attempt == 0 && p.redundant
                                 ? o.centring * std::min(1.0, std::sqrt(e2)) * std::min(1.0, o.damping_initial / c)
                                 : 0.0;
-    damped_step(ws.jacobian, p.sqrt_w, p.weighted, ew, lambda, ws, centring, ws.step);
+    damped_step(ws.jacobian, p.sqrt_w, p.weighted, ew, lambda, ws, centring, p.held, ws.step);
     ws.q_trial = ws.q + ws.step;
     detail::project(ws.q_trial, ws.lower, ws.upper);
     const Transform pose_trial = detail::fk_jacobian_unchecked(p.robot, ws.q_trial, jac_trial);
@@ -226,10 +231,12 @@ void attempt_start(const Robot& robot, const IkRequest& request, const LmOptions
   random_configuration(robot, rng, ws.q);
 }
 
-/// The joint bounds, and the middle and scale the centring pulls with.
-void prepare_bounds(const Robot& robot, IkWorkspace& ws) {
+/// The joint bounds, and the middle and scale the centring pulls with; a held joint's bounds
+/// collapse to its value (every start is projected there).
+void prepare_bounds(const Robot& robot, int held, double held_value, IkWorkspace& ws) {
   detail::joint_bounds(robot, ws.lower, ws.upper);
   mid_configuration(robot, ws.mid);
+  if (held >= 0) ws.lower[held] = ws.upper[held] = ws.mid[held] = held_value;
   const auto n = ws.lower.size();
   ws.centring_scale.resize(n);
   for (Eigen::Index k = 0; k < n; ++k) {
@@ -240,19 +247,23 @@ void prepare_bounds(const Robot& robot, IkWorkspace& ws) {
   }
 }
 
-LmProblem make_problem(const Robot& robot, const IkRequest& request, const LmOptions& options) {
+LmProblem make_problem(const Robot& robot, const IkRequest& request, const LmOptions& options, int held = -1,
+                       double held_value = 0) {
+  const std::size_t moving = robot.dof() - (held >= 0 ? 1 : 0);
   return {robot,
           request,
           options,
           request.weights.cwiseSqrt(),
           (request.weights.array() != 1.0).any(),
-          robot.dof() > static_cast<std::size_t>((request.weights.array() > 0.0).count())};
+          moving > static_cast<std::size_t>((request.weights.array() > 0.0).count()),
+          held,
+          held_value};
 }
 
 /// LM's calculator for the restart policy (src/restart_policy.hpp).
 struct LmAttempts {
   const LmProblem& p;
-  void prepare(IkWorkspace& ws) const { prepare_bounds(p.robot, ws); }
+  void prepare(IkWorkspace& ws) const { prepare_bounds(p.robot, p.held, p.held_value, ws); }
   void start(int k, IkWorkspace& ws) const { attempt_start(p.robot, p.request, p.options, k, ws); }
   AttemptResult run(int k, int cap, IkWorkspace& ws, std::vector<TraceRow>* trace, int trace_offset,
                     const detail::StopSignal& stop) const {
@@ -268,26 +279,31 @@ detail::RestartLimits restart_limits(const LmOptions& options, bool beyond, int 
 }  // namespace
 
 IkResult LmSolver::solve(const Robot& robot, const IkRequest& request, IkWorkspace& ws) const {
-  const auto start = Clock::now();
-  IkResult result;
-  if (!detail::accept_request(robot, request, ws, result, start)) return result;
-  const LmProblem p = make_problem(robot, request, options_);
-  const LmAttempts attempts{p};
-  const bool beyond = detail::beyond_reach(robot, request);
-  const detail::RestartLimits limits = restart_limits(options_, beyond, std::numeric_limits<int>::max());
-  const detail::Deadline deadline = detail::Deadline::after(start, request.time_budget_s);
-  const int helpers = request.record_trace ? 0 : detail::allowed_helpers(options_.threads - 1, ws);
-  if (helpers > 0)
-    detail::run_racing(robot, attempts, request, ws, limits, deadline, beyond, helpers,
-                       std::chrono::duration<double, std::micro>(options_.race_after_us), options_.deterministic, start,
-                       result);
-  else
-    detail::run_serial(attempts, request, ws, limits, detail::StopSignal{deadline}, beyond, result);
-  detail::finish_result(robot, request, result, start);
-  return result;
+  return detail::lm_solve_held(robot, request, ws, options_, -1, 0.0);
 }
 
 namespace detail {
+
+IkResult lm_solve_held(const Robot& robot, const IkRequest& request, IkWorkspace& ws, const LmOptions& options,
+                       int held, double held_value) {
+  const auto start = Clock::now();
+  IkResult result;
+  if (!accept_request(robot, request, ws, result, start)) return result;
+  if (held >= static_cast<int>(robot.dof()) || (held >= 0 && !std::isfinite(held_value))) held = -1;
+  const LmProblem p = make_problem(robot, request, options, held, held_value);
+  const LmAttempts attempts{p};
+  const bool beyond = beyond_reach(robot, request);
+  const RestartLimits limits = restart_limits(options, beyond, std::numeric_limits<int>::max());
+  const Deadline deadline = Deadline::after(start, request.time_budget_s);
+  const int helpers = request.record_trace ? 0 : allowed_helpers(options.threads - 1, ws);
+  if (helpers > 0)
+    run_racing(robot, attempts, request, ws, limits, deadline, beyond, helpers,
+               std::chrono::duration<double, std::micro>(options.race_after_us), options.deterministic, start, result);
+  else
+    run_serial(attempts, request, ws, limits, StopSignal{deadline}, beyond, result);
+  finish_result(robot, request, result, start);
+  return result;
+}
 
 IkResult lm_restarts(const Robot& robot, const IkRequest& request, IkWorkspace& ws, const LmOptions& options,
                      int max_attempts, ConvergedCallback on_converged, void* context) {

@@ -9,6 +9,7 @@
 #include <tuple>
 
 #include "analytic_model.hpp"  // the class's setup, to check which solve runs
+#include "lm_internal.hpp"     // LM with a joint held
 #include "test_support.hpp"
 
 using namespace dhik;
@@ -869,6 +870,89 @@ TEST(ArmAngle, AutoSolverReturnsTheNearestAtTheArmAngle) {
     EXPECT_LE(wrapped_distance(robot, r.q, sols.nearest()->q), 1e-9);
     EXPECT_EQ(r.iterations, 0) << "the closed form's";
     EXPECT_LE(angle_apart(arm_angle(robot, r.q), ao.arm_angle), 1e-9);
+  }
+}
+
+// At an arm angle where the closed form (every solution at it) has none within the limits, auto
+// says so instead of answering LM's solution at another arm angle.
+TEST(ArmAngle, AutoSolverHoldsTheArmAngleOrSaysItCannot) {
+  const Robot robot = io::load_robot("iiwa7");
+  Rng rng(53);
+  IkWorkspace ws(robot);
+  int held = 0, none = 0;
+  for (int t = 0; t < test::cases(60); ++t) {
+    Eigen::VectorXd q;
+    random_configuration(robot, rng, q);
+    const IkRequest req = request_for(fk(robot, q));
+    AutoOptions ao;
+    ao.arm_angle = rng.uniform(-M_PI, M_PI);  // mostly not the generating configuration's
+    SolveAllOptions so;
+    so.arm_angle = ao.arm_angle;
+    so.periodic_copies = false;
+    const IkSolutions sols = solve_all(robot, req, so);
+    ASSERT_TRUE(sols.complete);
+    const IkResult r = AutoSolver(ao).solve(robot, req, ws);
+    if (sols.nearest() != nullptr) {
+      ++held;
+      ASSERT_EQ(r.status, IkStatus::converged);
+      EXPECT_LE(angle_apart(arm_angle(robot, r.q), ao.arm_angle), 1e-9);
+    } else {
+      ++none;
+      EXPECT_EQ(r.status, IkStatus::unreachable) << "arm angle " << ao.arm_angle << ", q " << q.transpose();
+      EXPECT_TRUE((r.q - robot.mid_configuration()).isZero(0)) << "the start";
+      EXPECT_EQ(r.iterations, 0);
+    }
+  }
+  EXPECT_GT(held, 0);
+  EXPECT_GT(none, 0) << "no arm angle without a solution: the test shows nothing";
+}
+
+// A held joint (hold_value) stays held when the closed form has no solution within the limits and
+// LM takes over: LM runs with that joint fixed, and a converged answer has it at the value.
+TEST(AutoSolver, TheFallbackKeepsAHeldJointHeld) {
+  const Robot robot = io::load_robot("iiwa7");
+  Rng rng(59);
+  IkWorkspace ws(robot);
+  int fallbacks = 0;
+  for (int t = 0; t < test::cases(40); ++t) {
+    Eigen::VectorXd q;
+    random_configuration(robot, rng, q);
+    IkRequest req = request_for(fk(robot, q));
+    req.max_iterations = 600;
+    AutoOptions ao;
+    ao.locked_joint = 2;
+    ao.locked_value = q[2] + rng.uniform(0.5, 2.0);
+    const IkResult r = AutoSolver(ao).solve(robot, req, ws);
+    if (r.iterations > 0) ++fallbacks;
+    if (r.ok()) {
+      EXPECT_LE(std::abs(std::remainder(r.q[2] - ao.locked_value, kTwoPi)), 1e-12) << "joint 3 moved";
+      EXPECT_TRUE(r.within_limits);
+      EXPECT_LE(reference_error(robot, req.target, r.q).position, 1e-6);
+    } else {
+      EXPECT_NE(r.status, IkStatus::converged);
+    }
+  }
+  EXPECT_GT(fallbacks, 0) << "the closed form answered every target: the test shows nothing";
+}
+
+// LM with a joint held: converges with the joint exactly at its value (no closed form: the panda).
+TEST(LmHeld, AHeldJointStaysAtItsValue) {
+  for (const char* name : {"panda", "iiwa7"}) {
+    const Robot robot = io::load_robot(name);
+    Rng rng(61);
+    IkWorkspace ws(robot);
+    for (int t = 0; t < test::cases(20); ++t) {
+      Eigen::VectorXd q;
+      random_configuration(robot, rng, q);
+      const IkRequest req = request_for(fk(robot, q));
+      const int j = t % 7;
+      const IkResult r = detail::lm_solve_held(robot, req, ws, LmOptions{}, j, q[j]);
+      ASSERT_TRUE(r.ok()) << name << " joint " << j << ": " << to_string(r.status);
+      EXPECT_EQ(r.q[j], q[j]) << name << " joint " << j;
+      const PoseError e = reference_error(robot, req.target, r.q);
+      EXPECT_LE(e.position, 1e-6);
+      EXPECT_LE(e.orientation, 1e-6);
+    }
   }
 }
 

@@ -205,16 +205,22 @@ std::string to_string(const Branch& branch);
 
 struct AutoOptions {
   LmOptions lm;  ///< the fallback's options
-  /// spherical_shoulder_wrist arms: as SolveAllOptions.
+  /// spherical_shoulder_wrist arms: as SolveAllOptions. A finite locked_value stays held where LM
+  /// takes over: LM runs with that joint fixed at the value's copy nearest the start within its
+  /// limits (a converged answer has it there; none within the limits: `unreachable`). NaN (the
+  /// start's value) holds nothing in LM.
   int locked_joint = 2;
   double locked_value = std::numeric_limits<double>::quiet_NaN();
-  /// spherical_shoulder_wrist arms: as SolveAllOptions (LM, the fallback, does not hold it).
+  /// spherical_shoulder_wrist arms: as SolveAllOptions. LM cannot hold it: where the closed form
+  /// (every solution at that arm angle) has none within the limits, the result is `unreachable`
+  /// with q the start, iterations 0.
   double arm_angle = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// The closed form where the robot's class and the request's weights allow it, returning the
 /// solution nearest the start within the limits (iterations 0, attempts 1); else, or when the
-/// closed form has no solution within the limits, LmSolver with the options' lm.
+/// closed form has no solution within the limits, LmSolver with the options' lm (holding a given
+/// held joint, and not run for a given arm angle: see AutoOptions).
 class AutoSolver final : public Solver {
  public:
   explicit AutoSolver(AutoOptions options = {});

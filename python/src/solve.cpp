@@ -1463,8 +1463,10 @@ record_trace: keep the error after every iteration in result.trace.
     auto: lm's (for its fallback), and on a 7-DoF arm with a spherical shoulder and wrist
         (kinematic_class 'spherical_shoulder_wrist') hold_joint (1, 2 or 3; default 3), the joint
         the closed form holds fixed, and hold_value (rad; default: its value in q0, else the
-        middle of its limits); or arm_angle (rad, see Robot.arm_angle) held instead of a joint
-        (lm, the fallback, holds neither).
+        middle of its limits); or arm_angle (rad, see Robot.arm_angle) held instead of a joint.
+        Given ones stay held: where the closed form has no solution within the limits, the
+        fallback lm holds a given hold_value, and at a given arm_angle (which lm cannot hold)
+        the status is 'unreachable' with q = q0 (no solution within the limits has it).
     jacobian and parallel: attenuation ('constant', 'exponential', 'error_ratio'), paper_tol (the
         paper's eps_r on the pose vector in the robot's units; 0 = tol/angle_tol), fd_step,
         alpha_min, decay, stall_iterations, respect_limits.

@@ -104,6 +104,17 @@ assert found, "the generating configuration is not among the arm angle's solutio
 first = next(s for s in d["solutions"] if s["within_limits"])
 assert a["status"] == "converged" and max(abs(x - y) for x, y in zip(first["q"], a["q"])) < 1e-9, (first, a)
 PY
+# An arm angle at which no solution lies within the limits: auto says unreachable (exit 1), as
+# --all does (its set, every solution at that arm angle, has none within them), instead of lm's
+# answer at another arm angle.
+if "$dhik" ik iiwa7 --pose 400 100 600 10 170 20 --arm-angle 90 --json > arm_none.json; then fail "--arm-angle 90: exit 0"; fi
+if "$dhik" ik iiwa7 --pose 400 100 600 10 170 20 --arm-angle 90 --all --json > arm_none_all.json; then fail "--all: exit 0"; fi
+$py - <<'PY'
+import json
+a = json.load(open("arm_none.json")); d = json.load(open("arm_none_all.json"))
+assert a["status"] == "unreachable" and a["iterations"] == 0, a
+assert d["status"] == "unreachable" and d["complete"] is True and d["count"] > 0 and not any(s["within_limits"] for s in d["solutions"]), d
+PY
 if "$dhik" ik puma560 --pose "${pose[@]}" --all --arm-angle 30 2> arm_err.txt; then fail "--arm-angle on puma560"; fi
 grep -q "field '--arm-angle'.*has no arm angle" arm_err.txt || fail "--arm-angle on puma560: $(cat arm_err.txt)"
 # A targets file whose last column is each target's arm angle (degrees): each row's solutions are

@@ -248,10 +248,17 @@ def test_the_arm_angle_of_a_seven_dof_arm():
     np.testing.assert_array_equal(many, [robot.arm_angle(x) for x in qs])
     targets = np.array([reference_fk(robot, x) for x in qs])
     b = robot.ik_batch(targets, solver="auto", arm_angle=0.4, **EXACT)
-    closed = np.flatnonzero(b.ok & (b.iterations == 0))  # the limits may rule the arm angle out: then lm
+    closed = np.flatnonzero(b.ok & (b.iterations == 0))
     assert len(closed) >= 10, b.iterations
     for i in closed:
         assert abs(np.angle(np.exp(1j * (robot.arm_angle(b.q[i]) - 0.4)))) < 1e-9
+    # Where the limits rule the arm angle out, auto says so (lm cannot hold it), rather than
+    # answering another arm angle's solution.
+    unreachable = dhik.STATUS_NAMES.index("unreachable")
+    for i in np.flatnonzero(~b.ok):
+        assert b.status[i] == unreachable and b.iterations[i] == 0, (b.status[i], b.iterations[i])
+        assert robot.ik_all(targets[i], arm_angle=0.4, copies=False).nearest() is None
+    assert len(closed) + np.count_nonzero(~b.ok) == 20
     with pytest.raises(ValueError, match="has no arm angle"):
         dhik.Robot.load("ur5").arm_angle(np.zeros(6))
     with pytest.raises(ValueError, match="robot 'ur5' has no arm angle"):
