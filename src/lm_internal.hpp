@@ -19,7 +19,9 @@ using ConvergedCallback = bool (*)(void* context, int attempt, const IkWorkspace
 /// draws) for at most max_attempts attempts within the request's budget, calling on_converged for
 /// every converged attempt instead of stopping at the first. The result is the first converged q
 /// (or the closest found), with the iterations and attempts of the whole run.
+/// Joint `held` (-1: none) is held at `held_value` as in lm_solve_held.
 IkResult lm_restarts(const Robot& robot, const IkRequest& request, IkWorkspace& ws, const LmOptions& options,
-                     int max_attempts, ConvergedCallback on_converged, void* context);
+                     int max_attempts, ConvergedCallback on_converged, void* context, int held = -1,
+                     double held_value = 0);
 
 }  // namespace dhik::detail

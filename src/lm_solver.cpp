@@ -247,6 +247,11 @@ void prepare_bounds(const Robot& robot, int held, double held_value, IkWorkspace
   }
 }
 
+/// The held joint, or -1 where the robot lacks it or its value is not finite.
+int valid_held(const Robot& robot, int held, double held_value) {
+  return held >= 0 && held < static_cast<int>(robot.dof()) && std::isfinite(held_value) ? held : -1;
+}
+
 LmProblem make_problem(const Robot& robot, const IkRequest& request, const LmOptions& options, int held = -1,
                        double held_value = 0) {
   const std::size_t moving = robot.dof() - (held >= 0 ? 1 : 0);
@@ -289,7 +294,7 @@ IkResult lm_solve_held(const Robot& robot, const IkRequest& request, IkWorkspace
   const auto start = Clock::now();
   IkResult result;
   if (!accept_request(robot, request, ws, result, start)) return result;
-  if (held >= static_cast<int>(robot.dof()) || (held >= 0 && !std::isfinite(held_value))) held = -1;
+  held = valid_held(robot, held, held_value);
   const LmProblem p = make_problem(robot, request, options, held, held_value);
   const LmAttempts attempts{p};
   const bool beyond = beyond_reach(robot, request);
@@ -306,11 +311,12 @@ IkResult lm_solve_held(const Robot& robot, const IkRequest& request, IkWorkspace
 }
 
 IkResult lm_restarts(const Robot& robot, const IkRequest& request, IkWorkspace& ws, const LmOptions& options,
-                     int max_attempts, ConvergedCallback on_converged, void* context) {
+                     int max_attempts, ConvergedCallback on_converged, void* context, int held, double held_value) {
   const auto start = Clock::now();
   IkResult result;
   if (!accept_request(robot, request, ws, result, start)) return result;
-  const LmProblem p = make_problem(robot, request, options);
+  held = valid_held(robot, held, held_value);
+  const LmProblem p = make_problem(robot, request, options, held, held_value);
   const bool beyond = beyond_reach(robot, request);
   run_serial(LmAttempts{p}, request, ws, restart_limits(options, beyond, max_attempts),
              StopSignal{Deadline::after(start, request.time_budget_s)}, beyond, result,

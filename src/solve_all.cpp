@@ -213,6 +213,7 @@ struct Collector {
   const Robot& robot;
   const IkRequest& request;
   IkSolutions& out;
+  std::uint32_t fixed = 0;  ///< the held joint's bit: the polish keeps it
   static bool add(void* context, int /*attempt*/, const IkWorkspace& ws) {
     auto& self = *static_cast<Collector*>(context);
     auto& list = SolutionsAccess::list(self.out);
@@ -220,7 +221,7 @@ struct Collector {
     PoseError errors;
     bool near = false;
     JointVector polished = q;
-    if (detail::polish_and_verify(self.robot, self.request, polished, errors, near) &&
+    if (detail::polish_and_verify(self.robot, self.request, polished, errors, near, self.fixed) &&
         self.robot.within_limits(polished, detail::kLimitTolerance))
       q = polished;
     else
@@ -260,19 +261,22 @@ void solve_all(const Robot& robot, const IkRequest& request, IkWorkspace& ws, Ik
   detail::request_start(robot, request, start);
   auto& list = SolutionsAccess::list(out);
 
+  const detail::HeldRedundancy held =
+      detail::held_redundancy(options.locked_joint, options.locked_value, options.arm_angle);
   // LM's seeded restarts, every converged attempt collected: the numerical method, and the top-up
-  // of a closed-form set not known to be complete.
-  auto restarts = [&] {
-    Collector collector{robot, request, out};
+  // of a closed-form set not known to be complete. On a 7-DoF arm with a held joint they hold it
+  // (at the value the closed form holds it at, or at a given one); -1: nothing held.
+  auto restarts = [&](int held_joint, double held_value) {
+    Collector collector{robot, request, out, held_joint >= 0 ? 1u << held_joint : 0u};
     const IkResult r = detail::lm_restarts(robot, request, ws, options.lm, std::max(1, options.max_attempts),
-                                           &Collector::add, &collector);
+                                           &Collector::add, &collector, held_joint, held_value);
     out.iterations = r.iterations;
     out.attempts = r.attempts;
     return r.status;
   };
+  const bool seven = model.kind == KinematicClass::spherical_shoulder_wrist;
+  const bool holds_joint = seven && held.locked_joint >= 0 && held.locked_joint < static_cast<int>(robot.dof());
   detail::BaseSolutions bases;
-  const detail::HeldRedundancy held =
-      detail::held_redundancy(options.locked_joint, options.locked_value, options.arm_angle);
   if (options.closed_form && detail::closed_form_applies(model, request.weights) &&
       detail::closed_form_solutions(robot, model, request, start, held.locked_joint, held.locked_value, bases)) {
     out.method = SolveMethod::closed_form;
@@ -289,15 +293,22 @@ void solve_all(const Robot& robot, const IkRequest& request, IkWorkspace& ws, Ik
       list.push_back(s);
     }
     // Not known to be complete (a candidate near the target that did not verify, or a singular one
-    // that failed: FUZZING.md, finding 8): LM's restarts add what they find, except on a 7-DoF arm,
-    // where they would hold neither its joint nor its arm angle.
-    if (bases.doubtful && model.kind != KinematicClass::spherical_shoulder_wrist) restarts();
+    // that failed: FUZZING.md, finding 8): LM's restarts add what they find, holding a 7-DoF arm's
+    // held joint; not at an arm angle, which they cannot hold.
+    if (bases.doubtful && !seven) restarts(-1, 0.0);
+    if (bases.doubtful && holds_joint) {
+      double value = std::isfinite(held.locked_value) ? held.locked_value : start[held.locked_joint];
+      if (std::abs(value) > detail::kFarStart) value = wrap_angle(value);  // as the closed form holds it
+      restarts(held.locked_joint, value);
+    }
     out.distinct = static_cast<int>(list.size());
     expand_copies(robot, model, start, options.periodic_copies, out);
     out.complete = !bases.doubtful && !out.truncated && out.distinct == bases.count;
     out.status = IkStatus::unreachable;
   } else {
-    const IkStatus status = restarts();
+    // The numerical method holds a given held value too (a comparison with the closed form's set).
+    const bool given = holds_joint && std::isfinite(held.locked_value);
+    const IkStatus status = restarts(given ? held.locked_joint : -1, held.locked_value);
     out.distinct = static_cast<int>(list.size());
     expand_copies(robot, model, start, options.periodic_copies, out);
     out.status = status == IkStatus::converged ? IkStatus::unreachable : status;

@@ -935,6 +935,38 @@ TEST(AutoSolver, TheFallbackKeepsAHeldJointHeld) {
   EXPECT_GT(fallbacks, 0) << "the closed form answered every target: the test shows nothing";
 }
 
+// The numerical method holds a given held joint too: its set, from seeded restarts, is the closed
+// form's (each solution with the joint exactly at the value), so that the two compare.
+TEST(SolveAll, TheNumericalMethodHoldsAGivenHeldJoint) {
+  const Robot robot = io::load_robot("iiwa7");
+  Rng rng(67);
+  IkWorkspace ws(robot);
+  for (int t = 0; t < test::cases(8); ++t) {
+    Eigen::VectorXd q;
+    random_configuration(robot, rng, q);
+    const IkRequest req = request_for(fk(robot, q));
+    SolveAllOptions closed;
+    closed.locked_joint = 2;
+    closed.locked_value = q[2];
+    closed.periodic_copies = false;
+    SolveAllOptions numerical = closed;
+    numerical.closed_form = false;
+    numerical.max_attempts = 200;
+    IkSolutions a(64), b(64);
+    solve_all(robot, req, ws, a, closed);
+    solve_all(robot, req, ws, b, numerical);
+    ASSERT_EQ(a.method, SolveMethod::closed_form);
+    ASSERT_EQ(b.method, SolveMethod::numerical);
+    ASSERT_FALSE(b.empty());
+    EXPECT_TRUE(contains(robot, b, q, 1e-6)) << "the generating configuration";
+    for (const IkSolution& s : b) {
+      EXPECT_EQ(s.q[2], q[2]) << "joint 3 moved";
+      EXPECT_TRUE(contains(robot, a, Eigen::VectorXd(s.q), 1e-6))
+          << "not one of the closed form's: " << s.q.transpose();
+    }
+  }
+}
+
 // LM with a joint held: converges with the joint exactly at its value (no closed form: the panda).
 TEST(LmHeld, AHeldJointStaysAtItsValue) {
   for (const char* name : {"panda", "iiwa7"}) {

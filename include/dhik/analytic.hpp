@@ -123,7 +123,7 @@ class IkSolutions {
   /// verification, and nothing dropped for want of capacity. False for the numerical method. A
   /// closed-form set that is not known complete for either reason is topped up by the numerical
   /// method's restarts (their solutions carry no branch labels, and attempts and iterations count),
-  /// except on a 7-DoF arm, whose restarts would not hold its joint or arm angle.
+  /// which on a 7-DoF arm hold its held joint; not at an arm angle, which they cannot hold.
   bool complete = false;
   bool truncated = false;  ///< the capacity was too small: the nearest copies were kept
   /// Geometrically distinct solutions, before 2-pi copies: at most 8 for the 6-DoF classes, except
@@ -157,7 +157,9 @@ struct SolveAllOptions {
   int max_attempts = 50;
   LmOptions lm;  ///< numerical method: LM's options (serial: threads are not used)
   /// spherical_shoulder_wrist: the joint (0-based: 0, 1 or 2) held fixed, and its value (NaN: the
-  /// start's value, else the middle of its limits). The set is complete for that value.
+  /// start's value, else the middle of its limits). The set is complete for that value. A finite
+  /// value is held by the numerical method too (closed_form false, or a joint the closed form
+  /// cannot hold: any joint of the arm), so that the two sets compare.
   int locked_joint = 2;
   double locked_value = std::numeric_limits<double>::quiet_NaN();
   /// spherical_shoulder_wrist: when finite, the arm angle (rad, see arm_angle) is held instead of a
