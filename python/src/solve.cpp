@@ -30,6 +30,7 @@ struct SolverSpec {
   int locked_joint = 2;      ///< auto on a spherical_shoulder_wrist arm: AutoOptions' (0-based)
   double locked_value = std::numeric_limits<double>::quiet_NaN();
   double arm_angle = std::numeric_limits<double>::quiet_NaN();  ///< likewise
+  bool holds_joint = false;                                     ///< hold_joint or hold_value given
 };
 
 const char* kind_name(Kind k) {
@@ -167,6 +168,7 @@ bool set_auto_option(SolverSpec& spec, std::string_view k, const py::handle& v) 
     spec.locked_value = hold_value_arg(v);
   else
     return set_lm_option(spec.lm, k, v);
+  if (k != "arm_angle") spec.holds_joint = true;
   return true;
 }
 
@@ -246,6 +248,15 @@ SolverSpec parse_solver(std::string_view name, const py::handle& options, const 
     }
   }
   return spec;
+}
+
+/// auto's redundancy options against the robot, as ik_all checks them: an arm angle only on an
+/// arm with one, and not with a held joint.
+void check_auto_spec(const Robot& robot, const SolverSpec& spec) {
+  if (spec.kind != Kind::automatic || std::isnan(spec.arm_angle)) return;
+  if (spec.holds_joint)
+    throw py::value_error("arm_angle holds the redundancy instead of a joint: give it or hold_joint/hold_value");
+  require_arm_angle(robot);
 }
 
 /// Calls f(solver) with the solver the spec describes, made on the stack (no allocation).
@@ -592,6 +603,7 @@ struct IkArgs {
 PyIkResult ik(PyRobot& self, const IkArgs& a) {
   const Robot& robot = self.robot;
   const SolverSpec spec = parse_solver(a.solver, a.options, "ik");
+  check_auto_spec(robot, spec);
   IkRequest req = base_request(a.common, spec.kind);
   TargetProblem problem;
   req.target = single_target(a.target, problem);
@@ -700,6 +712,23 @@ PyObject* ik_fastcall(PyObject* self, PyObject* const* args, Py_ssize_t nargs, P
   });
 }
 
+/// hold_value or arm_angle of ik_all_batch (and of ik_batch with auto): None, a number for every target, or one per
+/// target (N,) (then read here, each finite, and the number given to all_options is a stand-in).
+std::optional<std::vector<double>> per_target(py::object& value, const char* name, py::ssize_t count) {
+  if (!given(value)) return std::nullopt;
+  const Doubles d(value, name);
+  if (d.ndim() == 0) return std::nullopt;
+  if (d.ndim() != 1 || d.shape(0) != count)
+    d.shape_error(fmt::format("a number, or ({},) for {} targets", count, count));
+  std::vector<double> v(static_cast<std::size_t>(count));
+  for (py::ssize_t i = 0; i < count; ++i) {
+    v[static_cast<std::size_t>(i)] = d(i);
+    if (!std::isfinite(d(i))) throw py::value_error(fmt::format("{}[{}] must be finite, got {:g}", name, i, d(i)));
+  }
+  value = py::float_(0.0);
+  return v;
+}
+
 // Requests built and solved this many at a time, so that a batch of millions holds no more than
 // its input and output arrays; each chunk runs on all the batch's threads.
 constexpr std::size_t kChunk = 8192;
@@ -711,15 +740,27 @@ BatchResult ik_batch(PyRobot& self, const py::object& targets_obj, const py::obj
   const std::uint64_t seed = seed_arg(seed_obj, "seed"), first_index = seed_arg(first_index_obj, "first_index");
   const Robot& robot = self.robot;
   const auto n = static_cast<py::ssize_t>(robot.dof());
-  SolverSpec spec = parse_solver(solver, options, "ik_batch");
+  const PoseArray targets(targets_obj, "targets");
+  const py::ssize_t count = targets.size();
+  // auto: hold_value and arm_angle may give each target its own (N,), as in ik_all_batch.
+  py::dict solver_options(options);  // a copy: the per-target arrays become stand-ins
+  std::optional<std::vector<double>> hold_values, arm_angles;
+  if (solver == "auto") {
+    for (const char* name : {"hold_value", "arm_angle"})
+      if (solver_options.contains(name) && !py::isinstance<py::str>(solver_options[name])) {  // a str: a number's error
+        py::object value = solver_options[name];
+        (name[0] == 'h' ? hold_values : arm_angles) = per_target(value, name, count);
+        solver_options[name] = value;
+      }
+  }
+  SolverSpec spec = parse_solver(solver, solver_options, "ik_batch");
+  check_auto_spec(robot, spec);
   spec.lm.threads = 1;  // the batch's threads are spread across the targets
   spec.parallel.threads = 1;
   if (threads < 0 || threads > 256) throw py::value_error(fmt::format("threads must be in [0, 256], got {}", threads));
   const IkRequest base = base_request({tol, angle_tol, budget_ms, max_iterations, weights, seed}, spec.kind);
-
-  const PoseArray targets(targets_obj, "targets");
-  const py::ssize_t count = targets.size();
   const StartArray q0(q0_obj, count, robot);
+  const AutoOptions auto_options{spec.lm, spec.locked_joint, spec.locked_value, spec.arm_angle};
 
   BatchResult result(count, n);
   const BatchResult::Out out = result.out(n);
@@ -737,7 +778,14 @@ BatchResult ik_batch(PyRobot& self, const py::object& targets_obj, const py::obj
         // Each thread reads its targets, solves them and writes their results: nothing runs on one alone.
         auto solve = [&](std::size_t k, IkWorkspace& ws) noexcept {
           in.fill(targets, q0, seed, first_index, begin + k, k);
-          results[k] = s.solve(robot, in.requests[k], ws);
+          if (hold_values || arm_angles) {  // auto with this target's own redundancy
+            AutoOptions o = auto_options;
+            if (hold_values) o.locked_value = (*hold_values)[begin + k];
+            if (arm_angles) o.arm_angle = (*arm_angles)[begin + k];
+            results[k] = AutoSolver(o).solve(robot, in.requests[k], ws);
+          } else {
+            results[k] = s.solve(robot, in.requests[k], ws);
+          }
           if (!in.problems[k].bad) out.write(begin + k, results[k]);
         };
         runner.for_each(len, solve);
@@ -1064,23 +1112,6 @@ struct AllRows {
         .write(at, set);
   }
 };
-
-/// hold_value or arm_angle of ik_all_batch: None, a number for every target, or one per target (N,)
-/// (then read here, each finite, and the number given to all_options is a stand-in).
-std::optional<std::vector<double>> per_target(py::object& value, const char* name, py::ssize_t count) {
-  if (!given(value)) return std::nullopt;
-  const Doubles d(value, name);
-  if (d.ndim() == 0) return std::nullopt;
-  if (d.ndim() != 1 || d.shape(0) != count)
-    d.shape_error(fmt::format("a number, or ({},) for {} targets", count, count));
-  std::vector<double> v(static_cast<std::size_t>(count));
-  for (py::ssize_t i = 0; i < count; ++i) {
-    v[static_cast<std::size_t>(i)] = d(i);
-    if (!std::isfinite(d(i))) throw py::value_error(fmt::format("{}[{}] must be finite, got {:g}", name, i, d(i)));
-  }
-  value = py::float_(0.0);
-  return v;
-}
 
 // Sets of every solution are solved this many at a time: with copies, each set takes about 300 KB
 // (IkSolutions' default capacity, for UR arms' 512 copies); without, the distinct solutions only.
@@ -1492,6 +1523,8 @@ seed, first_index: target i's random seed is dhik.batch_random_seed(seed, first_
     shards (give each shard the global index of its first target).
 tol, angle_tol, budget_ms, max_iterations, weights, solver, **solver_options: as Robot.ik
     (a budget applies to each target; time limits are the one thing that varies from run to run).
+    With solver='auto', hold_value and arm_angle also take one value per target, (N,), as in
+    Robot.ik_all_batch: a dataset can sweep a 7-DoF arm's arm angle, one solution a target.
 
 Returns a BatchResult of numpy arrays, one entry per target: q (N, n), status (N,) uint8 codes
 (names in dhik.STATUS_NAMES), ok (N,) bool, iterations, attempts (N,) int32, position_error (m),

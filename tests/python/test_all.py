@@ -271,6 +271,35 @@ def test_the_arm_angle_of_a_seven_dof_arm():
         robot.ik_all(reference_fk(robot, q), arm_angle=0.5, hold_joint=2)
 
 
+def test_ik_batch_with_auto_takes_each_targets_redundancy():
+    robot = dhik.Robot.load("iiwa7")
+    rng = np.random.default_rng(17)
+    qs = random_q(robot, rng, cases(40))
+    targets = np.array([reference_fk(robot, q) for q in qs])
+    psi = robot.arm_angle(qs)  # each target at its own generating configuration's arm angle
+    b = robot.ik_batch(targets, solver="auto", arm_angle=psi, **EXACT)
+    assert b.ok.all() and (b.iterations == 0).all(), (b.status, b.iterations)
+    for i, q in enumerate(b.q):
+        assert abs(np.angle(np.exp(1j * (robot.arm_angle(q) - psi[i])))) < 1e-9
+        r = robot.ik(targets[i], solver="auto", arm_angle=psi[i], **EXACT)  # one by one: the same answer
+        np.testing.assert_array_equal(r.q, q)
+    # A held joint's value per target: joint 3 at each generating value.
+    h = robot.ik_batch(targets, solver="auto", hold_value=qs[:, 2], **EXACT)
+    assert h.ok.all()
+    np.testing.assert_allclose(h.q[:, 2], qs[:, 2], rtol=0, atol=1e-12)
+    with pytest.raises(ValueError, match=r"arm_angle\[1\] must be finite"):
+        robot.ik_batch(targets[:3], solver="auto", arm_angle=[0.1, np.nan, 0.2])
+    with pytest.raises(ValueError, match=r"\(3,\) for 3 targets"):
+        robot.ik_batch(targets[:3], solver="auto", arm_angle=[0.1, 0.2])
+    with pytest.raises(TypeError, match="unexpected keyword argument 'arm_angle'"):
+        robot.ik_batch(targets[:3], solver="lm", arm_angle=[0.1, 0.2, 0.3])
+    # ik and ik_batch check auto's arm angle as ik_all does.
+    with pytest.raises(ValueError, match="robot 'ur5' has no arm angle"):
+        dhik.Robot.load("ur5").ik(np.eye(4), solver="auto", arm_angle=0.5)
+    with pytest.raises(ValueError, match="give it or hold_joint"):
+        robot.ik(targets[0], solver="auto", arm_angle=0.5, hold_value=0.2)
+
+
 def test_an_arm_without_a_closed_form_is_solved_numerically():
     robot = dhik.Robot.load("panda")
     rng = np.random.default_rng(11)
