@@ -254,14 +254,18 @@ io::ResultFormat result_format(const IkArgs& a) {
 }
 
 /// A target file's arm_angle or hold_value column: for --all and --nearest (solve_all holds it per
-/// row), on a robot that has the redundancy, and not given on the command line as well.
+/// row) and for auto (an AutoSolver per row), on a robot that has the redundancy, and not given on
+/// the command line as well.
 void check_row_redundancy(const Robot& r, const IkArgs& a, io::RowRedundancy redundancy) {
   const bool arm = redundancy == io::RowRedundancy::arm_angle;
   const std::string column = arm ? "arm_angle" : "hold_value";
   const ErrorContext where{a.targets, 1, {}, column, "(column)"};  // the header's column
   auto fail = [&](const std::string& what) { throw Error(where, what); };
-  if (!a.all && !a.nearest)
-    fail(fmt::format("the {} column holds a 7-DoF arm's redundancy per target: it needs --all or --nearest", column));
+  if (!a.all && !a.nearest && a.solver.name != "auto")
+    fail(
+        fmt::format("the {} column holds a 7-DoF arm's redundancy per target: it needs --solver auto (the default), "
+                    "--all or --nearest",
+                    column));
   if (arm) require_arm_angle(r, where);
   if (std::isfinite(a.arm_angle) || std::isfinite(a.hold_value))
     fail(fmt::format("the {} column sets each target's redundancy: leave out --arm-angle and --hold-value", column));
@@ -300,6 +304,9 @@ int run_batch(const IkArgs& a) {
   std::vector<IkResult> results;
   std::vector<IkSolutions> solution_sets(a.all || a.nearest ? kChunk : 0);
   std::vector<SolveAllOptions> row_options;
+  AutoOptions auto_options;  // auto with a redundancy column: each row's own solver from these
+  auto_options.lm.threads = 1;
+  auto_options.locked_joint = all_options.locked_joint;
   std::size_t total = 0, bad = 0, ok = 0, threads = 1;
   const bool show_progress = isatty(STDERR_FILENO) && !out.is_stdout();
   while (true) {
@@ -326,7 +333,17 @@ int run_batch(const IkArgs& a) {
         else
           row_options[i].locked_value = held_value_si(r, all_options.locked_joint, v);
       }
-      batch.solve_all(requests, sets, row_options);
+      if (a.all || a.nearest) {
+        batch.solve_all(requests, sets, row_options);
+      } else {
+        auto solve = [&](std::size_t i, IkWorkspace& ws) noexcept {
+          AutoOptions o = auto_options;
+          o.locked_value = row_options[i].locked_value;
+          o.arm_angle = row_options[i].arm_angle;
+          results[i] = AutoSolver(o).solve(r, requests[i], ws);
+        };
+        batch.for_each(rows.size(), solve);
+      }
     } else if (a.all || a.nearest) {
       batch.solve_all(requests, sets, all_options);
     } else {

@@ -3,7 +3,7 @@
 ///
 /// Input: a header row, then one target per row. Columns `x, y, z`, then either `A, B, C` (Z-Y-X
 /// Euler) or `qw, qx, qy, qz`, optionally a seed `q1 ... qn`, and optionally last a 7-DoF arm's
-/// redundancy for that target, `arm_angle` or `hold_value` (`dhik ik --all` and `--nearest`). A
+/// redundancy for that target, `arm_angle` or `hold_value` (`dhik ik` with auto, `--all` or `--nearest`). A
 /// quaternion whose norm is within 1e-3 of 1 is normalised; any other is rejected (it is more
 /// likely a typing error than a rotation).
 

@@ -156,8 +156,22 @@ rows = list(csv.DictReader(open("hold_rows.csv")))
 held = {line: {round(float(r["q2"]), 9) for r in rows if r["line"] == line} for line in ("2", "3")}
 assert held == {"2": {25.0}, "3": {-15.0}}, held
 PY
-if "$dhik" ik iiwa7 --targets arm_targets.csv 2> col_err.txt; then fail "an arm_angle column without --all"; fi
-grep -q "arm_targets.csv:1: field 'arm_angle'.*needs --all or --nearest" col_err.txt || fail "$(cat col_err.txt)"
+# Without --all, auto (the default) solves each row at its own arm angle: the nearest of that row's
+# --all set (no copies) within the limits; lm has no arm angle and refuses the column.
+"$dhik" ik iiwa7 --targets arm_targets.csv --format jsonl --out arm_auto_rows.jsonl
+"$dhik" ik iiwa7 --targets arm_targets.csv --nearest --format jsonl --out arm_nearest_rows.jsonl
+$py <<'PY'
+import json
+auto = [json.loads(line) for line in open("arm_auto_rows.jsonl")]
+near = [json.loads(line) for line in open("arm_nearest_rows.jsonl")]
+assert len(auto) == len(near) == 3
+for a, b in zip(auto, near):
+    assert a["status"] == b["status"] == "converged" and a["iterations"] == 0, (a, b)
+    assert max(abs(x - y) for x, y in zip(a["q"], b["q"])) < 1e-9, (a["q"], b["q"])
+assert auto[0]["q"] != auto[1]["q"], "the rows' arm angles were not each their own"
+PY
+if "$dhik" ik iiwa7 --targets arm_targets.csv --solver lm 2> col_err.txt; then fail "an arm_angle column with lm"; fi
+grep -q "arm_targets.csv:1: field 'arm_angle'.*needs --solver auto (the default), --all or --nearest" col_err.txt || fail "$(cat col_err.txt)"
 if "$dhik" ik iiwa7 --targets arm_targets.csv --all --arm-angle 5 2> col_err.txt; then fail "column and flag"; fi
 grep -q "leave out --arm-angle" col_err.txt || fail "column and flag: $(cat col_err.txt)"
 if "$dhik" ik puma560 --targets arm_targets.csv --all 2> col_err.txt; then fail "an arm_angle column on puma560"; fi
