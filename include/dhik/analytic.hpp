@@ -215,7 +215,8 @@ struct AutoOptions {
   double locked_value = std::numeric_limits<double>::quiet_NaN();
   /// spherical_shoulder_wrist arms: as SolveAllOptions. LM cannot hold it: where the closed form
   /// (every solution at that arm angle) has none within the limits, the result is `unreachable`
-  /// with q the start, iterations 0.
+  /// with q the start, iterations 0. (With a weight masked the closed form does not apply, and LM
+  /// answers without it.)
   double arm_angle = std::numeric_limits<double>::quiet_NaN();
 };
 
