@@ -419,17 +419,19 @@ void add_ik(CLI::App& app, Outcome& out) {
                 "--all / --nearest: one copy of each solution (revolute joints whose limits span more than 2 pi "
                 "otherwise give every 2-pi-shifted copy that fits)");
   auto* hold_joint =
-      cmd->add_option("--hold-joint", a->hold_joint,
-                      "--all / --nearest on a 7-DoF arm with a spherical shoulder and wrist: the joint held fixed "
-                      "(1, 2 or 3; default 3)")
+      cmd->add_option(
+             "--hold-joint", a->hold_joint,
+             "auto, --all and --nearest on a 7-DoF arm with a spherical shoulder and wrist: the joint held fixed "
+             "(1, 2 or 3; default 3)")
           ->check(CLI::Range(1, 3));
   auto* hold_value = cmd->add_option(
       "--hold-value", a->hold_value,
       "The held joint's value (robot units; default: the start's value, else the middle of its limits)");
-  auto* arm = cmd->add_option("--arm-angle", a->arm_angle,
-                              "--all / --nearest on a 7-DoF arm with a spherical shoulder and wrist: hold the arm "
-                              "angle (the elbow's turn about the shoulder-wrist line from the plane of that line and "
-                              "axis 1; robot angle units) instead of a joint");
+  auto* arm =
+      cmd->add_option("--arm-angle", a->arm_angle,
+                      "auto, --all and --nearest on a 7-DoF arm with a spherical shoulder and wrist: hold the arm "
+                      "angle (the elbow's turn about the shoulder-wrist line from the plane of that line and "
+                      "axis 1; robot angle units) instead of a joint");
   arm->excludes(hold_value)->excludes(hold_joint);
   arm->check(CLI::Number);
   cmd->add_option("--tol", a->tol, "Position tolerance in the robot's length unit (default 1e-6 m)");
