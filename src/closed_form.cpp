@@ -159,8 +159,7 @@ bool hold_joint(const ClosedFormModel& model, const std::array<double, kMaxClose
                 std::array<double, kMaxClosedFormJoints>& held_preferred) noexcept {
   if (locked_joint < 0 || locked_joint > 2 || !(model.lockable & (1u << locked_joint))) return false;
   g.lock = locked_joint;
-  g.lock_value = std::isfinite(locked_value) ? locked_value : preferred[static_cast<std::size_t>(g.lock)];
-  if (std::abs(g.lock_value) > kFarStart) g.lock_value = wrap_angle(g.lock_value);
+  g.lock_value = held_joint_value(locked_value, preferred[static_cast<std::size_t>(g.lock)]);
   sincos(g.lock_value, g.lock_s, g.lock_c);
   chain = lock_joint(model.chain, g.lock, g.lock_value, g.lock_c, g.lock_s);
   if (g.lock == 2 ? !locked_spherical(model, chain, g.lock_c, g.lock_s, g.cands.labels, setup) &&

@@ -90,6 +90,13 @@ bool same_solution(const Robot& robot, const JointVector& a, const JointVector& 
 /// angles that large have lost their last digits.
 inline constexpr double kFarStart = 1e3;
 
+/// The value a 7-DoF arm's held joint takes: the given one, else (NaN) the start's; wrapped where
+/// beyond kFarStart.
+inline double held_joint_value(double locked_value, double start) noexcept {
+  const double v = std::isfinite(locked_value) ? locked_value : start;
+  return std::abs(v) > kFarStart ? wrap_angle(v) : v;
+}
+
 /// The copies of one joint's value within its limits: first + 2 pi k for k in [0, count).
 struct JointCopies {
   double first = 0;

@@ -252,8 +252,10 @@ int valid_held(const Robot& robot, int held, double held_value) {
   return held >= 0 && held < static_cast<int>(robot.dof()) && std::isfinite(held_value) ? held : -1;
 }
 
+/// The problem; a held joint the robot lacks, or one with a value that is not finite, holds nothing.
 LmProblem make_problem(const Robot& robot, const IkRequest& request, const LmOptions& options, int held = -1,
                        double held_value = 0) {
+  held = valid_held(robot, held, held_value);
   const std::size_t moving = robot.dof() - (held >= 0 ? 1 : 0);
   return {robot,
           request,
@@ -294,7 +296,6 @@ IkResult lm_solve_held(const Robot& robot, const IkRequest& request, IkWorkspace
   const auto start = Clock::now();
   IkResult result;
   if (!accept_request(robot, request, ws, result, start)) return result;
-  held = valid_held(robot, held, held_value);
   const LmProblem p = make_problem(robot, request, options, held, held_value);
   const LmAttempts attempts{p};
   const bool beyond = beyond_reach(robot, request);
@@ -315,7 +316,6 @@ IkResult lm_restarts(const Robot& robot, const IkRequest& request, IkWorkspace& 
   const auto start = Clock::now();
   IkResult result;
   if (!accept_request(robot, request, ws, result, start)) return result;
-  held = valid_held(robot, held, held_value);
   const LmProblem p = make_problem(robot, request, options, held, held_value);
   const bool beyond = beyond_reach(robot, request);
   run_serial(LmAttempts{p}, request, ws, restart_limits(options, beyond, max_attempts),

@@ -296,11 +296,8 @@ void solve_all(const Robot& robot, const IkRequest& request, IkWorkspace& ws, Ik
     // that failed: FUZZING.md, finding 8): LM's restarts add what they find, holding a 7-DoF arm's
     // held joint; not at an arm angle, which they cannot hold.
     if (bases.doubtful && !seven) restarts(-1, 0.0);
-    if (bases.doubtful && holds_joint) {
-      double value = std::isfinite(held.locked_value) ? held.locked_value : start[held.locked_joint];
-      if (std::abs(value) > detail::kFarStart) value = wrap_angle(value);  // as the closed form holds it
-      restarts(held.locked_joint, value);
-    }
+    if (bases.doubtful && holds_joint)  // at the value the closed form held
+      restarts(held.locked_joint, detail::held_joint_value(held.locked_value, start[held.locked_joint]));
     out.distinct = static_cast<int>(list.size());
     expand_copies(robot, model, start, options.periodic_copies, out);
     out.complete = !bases.doubtful && !out.truncated && out.distinct == bases.count;

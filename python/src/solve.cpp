@@ -250,13 +250,16 @@ SolverSpec parse_solver(std::string_view name, const py::handle& options, const 
   return spec;
 }
 
-/// auto's redundancy options against the robot, as ik_all checks them: an arm angle only on an
-/// arm with one, and not with a held joint.
-void check_auto_spec(const Robot& robot, const SolverSpec& spec) {
-  if (spec.kind != Kind::automatic || std::isnan(spec.arm_angle)) return;
-  if (spec.holds_joint)
+/// A given arm angle: only on an arm with one, and not with a held joint (ik_all's and auto's check).
+void check_arm_angle(const Robot& robot, bool holds_joint) {
+  if (holds_joint)
     throw py::value_error("arm_angle holds the redundancy instead of a joint: give it or hold_joint/hold_value");
   require_arm_angle(robot);
+}
+
+/// auto's redundancy options against the robot, as ik_all checks them.
+void check_auto_spec(const Robot& robot, const SolverSpec& spec) {
+  if (spec.kind == Kind::automatic && !std::isnan(spec.arm_angle)) check_arm_angle(robot, spec.holds_joint);
 }
 
 /// Calls f(solver) with the solver the spec describes, made on the stack (no allocation).
@@ -745,13 +748,16 @@ BatchResult ik_batch(PyRobot& self, const py::object& targets_obj, const py::obj
   // auto: hold_value and arm_angle may give each target its own (N,), as in ik_all_batch.
   py::dict solver_options(options);  // a copy: the per-target arrays become stand-ins
   std::optional<std::vector<double>> hold_values, arm_angles;
+  auto take_per_target = [&](const char* name, std::optional<std::vector<double>>& values) {
+    if (!solver_options.contains(name) || py::isinstance<py::str>(solver_options[name]))
+      return;  // a str: a number's error
+    py::object value = solver_options[name];
+    values = per_target(value, name, count);
+    solver_options[name] = value;
+  };
   if (solver == "auto") {
-    for (const char* name : {"hold_value", "arm_angle"})
-      if (solver_options.contains(name) && !py::isinstance<py::str>(solver_options[name])) {  // a str: a number's error
-        py::object value = solver_options[name];
-        (name[0] == 'h' ? hold_values : arm_angles) = per_target(value, name, count);
-        solver_options[name] = value;
-      }
+    take_per_target("hold_value", hold_values);
+    take_per_target("arm_angle", arm_angles);
   }
   SolverSpec spec = parse_solver(solver, solver_options, "ik_batch");
   check_auto_spec(robot, spec);
@@ -965,9 +971,7 @@ SolveAllOptions all_options(const Robot& robot, bool copies, const py::handle& h
   if (given(hold_joint)) options.locked_joint = hold_joint_arg(hold_joint);
   if (given(hold_value)) options.locked_value = hold_value_arg(hold_value);
   if (given(arm_angle)) {
-    if (given(hold_joint) || given(hold_value))
-      throw py::value_error("arm_angle holds the redundancy instead of a joint: give it or hold_joint/hold_value");
-    require_arm_angle(robot);
+    check_arm_angle(robot, given(hold_joint) || given(hold_value));
     options.arm_angle = arm_angle_arg(arm_angle);
   }
   return options;
