@@ -27,11 +27,20 @@ BatchSolver::BatchSolver(const Robot& robot, BatchOptions options)
 
 BatchSolver::~BatchSolver() = default;
 
+namespace {
+
+/// field: the span's name; entry: what one of its entries is ("result", "set of options").
+void check_sizes(const char* function, std::size_t requests, std::size_t given, const char* field, const char* entry) {
+  if (requests != given)
+    throw Error(
+        ErrorContext{{}, {}, {}, field, fmt::format("{} entries", given)},
+        fmt::format("BatchSolver::{}: expected one {} per request ({}), got {}", function, entry, requests, given));
+}
+
+}  // namespace
+
 void BatchSolver::solve(const Solver& solver, std::span<const IkRequest> requests, std::span<IkResult> results) {
-  if (requests.size() != results.size())
-    throw Error(ErrorContext{{}, {}, {}, "results", fmt::format("{} entries", results.size())},
-                fmt::format("BatchSolver::solve: expected one result per request ({}), got {}", requests.size(),
-                            results.size()));
+  check_sizes("solve", requests.size(), results.size(), "results", "result");
   struct Job {
     const Solver& solver;
     const Robot& robot;
@@ -43,6 +52,25 @@ void BatchSolver::solve(const Solver& solver, std::span<const IkRequest> request
       [](void* j, std::size_t i, IkWorkspace& ws) {
         auto& b = *static_cast<Job*>(j);
         b.results[i] = b.solver.solve(b.robot, b.requests[i], ws);
+      },
+      &job);
+}
+
+void BatchSolver::solve(std::span<const IkRequest> requests, std::span<IkResult> results,
+                        std::span<const AutoOptions> options) {
+  check_sizes("solve", requests.size(), results.size(), "results", "result");
+  check_sizes("solve", requests.size(), options.size(), "options", "set of options");
+  struct Job {
+    const Robot& robot;
+    std::span<const IkRequest> requests;
+    std::span<IkResult> results;
+    std::span<const AutoOptions> options;
+  } job{robot_, requests, results, options};
+  run(
+      requests.size(),
+      [](void* j, std::size_t i, IkWorkspace& ws) {
+        auto& b = *static_cast<Job*>(j);
+        b.results[i] = AutoSolver(b.options[i]).solve(b.robot, b.requests[i], ws);  // no allocation: a few options
       },
       &job);
 }
@@ -64,26 +92,19 @@ void solve_one(void* job, std::size_t i, IkWorkspace& ws) {
   dhik::solve_all(b.robot, b.requests[i], ws, b.solutions[i], b.options[i * b.stride]);
 }
 
-void check_sizes(std::size_t requests, std::size_t given, const char* field) {
-  if (requests != given)
-    throw Error(ErrorContext{{}, {}, {}, field, fmt::format("{} entries", given)},
-                fmt::format("BatchSolver::solve_all: expected one entry of {} per request ({}), got {}", field,
-                            requests, given));
-}
-
 }  // namespace
 
 void BatchSolver::solve_all(std::span<const IkRequest> requests, std::span<IkSolutions> solutions,
                             const SolveAllOptions& options) {
-  check_sizes(requests.size(), solutions.size(), "solutions");
+  check_sizes("solve_all", requests.size(), solutions.size(), "solutions", "set of solutions");
   AllJob job{robot_, requests, solutions, &options, 0};
   run(requests.size(), solve_one, &job);
 }
 
 void BatchSolver::solve_all(std::span<const IkRequest> requests, std::span<IkSolutions> solutions,
                             std::span<const SolveAllOptions> options) {
-  check_sizes(requests.size(), solutions.size(), "solutions");
-  check_sizes(requests.size(), options.size(), "options");
+  check_sizes("solve_all", requests.size(), solutions.size(), "solutions", "set of solutions");
+  check_sizes("solve_all", requests.size(), options.size(), "options", "set of options");
   AllJob job{robot_, requests, solutions, options.data(), 1};
   run(requests.size(), solve_one, &job);
 }

@@ -74,6 +74,12 @@ if(DHIK_BUILD_CLI)
   # The arm angle held: every point in closed form (0 LM iterations), and refused where there is none.
   cli_test(path_arm_angle "\"status\": \"complete\",\n +\"waypoints\": 10,\n +\"followed\": 10,\n +\"iterations\": 0,"
            path iiwa7 --start 20 35 -40 -70 25 60 10 --line 400 -100 700 0 150 0 --steps 10 --secondary arm-angle --json)
+  cli_test(ik_hold_value_refused "field '--hold-value'.*: robot 'puma560' has no joint to hold"
+           ik puma560 --pose 500 100 300 0 90 0 --hold-value 30)
+  cli_test(ik_hold_joint_refused_all "field '--hold-joint'.*: robot 'panda' has no joint to hold"
+           ik panda --pose 400 100 500 0 180 0 --hold-joint 2 --all)
+  cli_test(ik_hold_value_needs_auto "field '--hold-value'.*needs --solver auto .the default., --all or --nearest, not --solver lm"
+           ik iiwa7 --pose 400 100 600 10 170 20 --hold-value 30 --solver lm)
   cli_test(path_arm_angle_refused "field '--secondary': robot 'puma560' has no arm angle"
            path puma560 --start 10 -40 30 0 45 0 --line 500 100 300 0 90 0 --secondary arm-angle)
   cli_test(paper_plots "wrote 30 figures into" paper --threads 2 --plots ${CMAKE_CURRENT_BINARY_DIR}/paper_plots)

@@ -345,3 +345,48 @@ TEST(Batch, SolveAllTakesOptionsPerRequest) {
   std::vector<IkSolutions> wrong(3);
   EXPECT_THROW(batch.solve_all(reqs, wrong, options), Error);
 }
+
+// auto with per-request options: each iiwa7 target at its generating configuration's arm angle
+// (even i) or with joint 3 held at its generating value (odd i). Each answer is the one AutoSolver
+// gives that target alone with its options, and it holds that redundancy: the generating
+// configuration is a solution within the limits there, so auto must find one.
+TEST(Batch, AutoTakesOptionsPerRequest) {
+  const Robot r = io::load_robot("iiwa7");
+  Rng rng(23);
+  std::vector<IkRequest> reqs(30);
+  std::vector<AutoOptions> options(reqs.size());
+  for (std::size_t i = 0; i < reqs.size(); ++i) {
+    Eigen::VectorXd truth;
+    random_configuration(r, rng, truth);
+    reqs[i].target = fk(r, truth);
+    options[i].lm.threads = 1;
+    if (i % 2 == 0)
+      options[i].arm_angle = arm_angle(r, truth);
+    else
+      options[i].locked_value = truth[2];
+  }
+  std::vector<IkResult> results(reqs.size());
+  BatchOptions two;
+  two.threads = 2;
+  BatchSolver batch(r, two);
+  batch.solve(reqs, results, options);
+  for (std::size_t i = 0; i < reqs.size(); ++i) {
+    const IkResult alone = AutoSolver(options[i]).solve(r, reqs[i]);
+    ASSERT_EQ(results[i].status, IkStatus::converged) << i;
+    EXPECT_EQ(results[i].q, alone.q) << i;
+    const PoseError e = pose_error(reqs[i].target, fk(r, results[i].q));
+    EXPECT_LE(e.position, 1e-9) << i;
+    EXPECT_LE(e.orientation, 1e-9) << i;
+    if (i % 2 == 0)
+      EXPECT_NEAR(std::remainder(arm_angle(r, results[i].q) - options[i].arm_angle, 2 * std::numbers::pi), 0, 1e-8)
+          << i;
+    else
+      EXPECT_NEAR(std::remainder(results[i].q[2] - options[i].locked_value, 2 * std::numbers::pi), 0, 1e-12) << i;
+  }
+  // One set of options for all would not hold them: the targets' values differ.
+  EXPECT_GT(std::abs(options[0].arm_angle - options[2].arm_angle), 1e-3);
+  std::vector<AutoOptions> short_options(reqs.size() - 1);
+  EXPECT_THROW(batch.solve(reqs, results, short_options), Error);
+  std::vector<IkResult> wrong(3);
+  EXPECT_THROW(batch.solve(reqs, wrong, options), Error);
+}

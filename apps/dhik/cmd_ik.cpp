@@ -89,6 +89,10 @@ double held_value_si(const Robot& r, int locked_joint, double value) {
 SolveAllOptions solve_all_options(const Robot& r, const IkArgs& a) {
   SolveAllOptions o;
   o.periodic_copies = !a.no_copies;
+  if (a.hold_joint > 0)
+    require_held_joint(r, ErrorContext{{}, {}, {}, "--hold-joint", fmt::format("{}", a.hold_joint)});
+  if (std::isfinite(a.hold_value))
+    require_held_joint(r, ErrorContext{{}, {}, {}, "--hold-value", fmt::format("{}", a.hold_value)});
   if (a.hold_joint > 0) o.locked_joint = a.hold_joint - 1;
   if (std::isfinite(a.hold_value)) o.locked_value = held_value_si(r, o.locked_joint, a.hold_value);
   if (std::isfinite(a.arm_angle)) {
@@ -100,6 +104,18 @@ SolveAllOptions solve_all_options(const Robot& r, const IkArgs& a) {
 
 /// The solver of --solver, with the 7-DoF closed form's held joint or arm angle for auto.
 std::unique_ptr<Solver> ik_solver(const Robot& r, const IkArgs& a, int threads) {
+  if (a.solver.name != "auto" && !a.all && !a.nearest) {  // the other solvers hold nothing
+    const char* given = a.hold_joint > 0              ? "--hold-joint"
+                        : std::isfinite(a.hold_value) ? "--hold-value"
+                        : std::isfinite(a.arm_angle)  ? "--arm-angle"
+                                                      : nullptr;
+    const double value = a.hold_joint > 0 ? a.hold_joint : std::isfinite(a.hold_value) ? a.hold_value : a.arm_angle;
+    if (given)
+      throw Error(ErrorContext{{}, {}, {}, given, fmt::format("{}", value)},
+                  fmt::format("{} holds a 7-DoF arm's redundancy: it needs --solver auto (the default), --all or "
+                              "--nearest, not --solver {}",
+                              given, a.solver.name));
+  }
   SolverChoice c = a.solver;
   c.threads = threads;
   const SolveAllOptions o = solve_all_options(r, a);
@@ -266,7 +282,10 @@ void check_row_redundancy(const Robot& r, const IkArgs& a, io::RowRedundancy red
         fmt::format("the {} column holds a 7-DoF arm's redundancy per target: it needs --solver auto (the default), "
                     "--all or --nearest",
                     column));
-  if (arm) require_arm_angle(r, where);
+  if (arm)
+    require_arm_angle(r, where);
+  else
+    require_held_joint(r, where);
   if (std::isfinite(a.arm_angle) || std::isfinite(a.hold_value))
     fail(fmt::format("the {} column sets each target's redundancy: leave out --arm-angle and --hold-value", column));
   if (arm && a.hold_joint > 0)
@@ -304,7 +323,8 @@ int run_batch(const IkArgs& a) {
   std::vector<IkResult> results;
   std::vector<IkSolutions> solution_sets(a.all || a.nearest ? kChunk : 0);
   std::vector<SolveAllOptions> row_options;
-  AutoOptions auto_options;  // auto with a redundancy column: each row's own solver from these
+  std::vector<AutoOptions> row_auto_options;  // auto with a redundancy column: each row's own
+  AutoOptions auto_options;
   auto_options.lm.threads = 1;
   auto_options.locked_joint = all_options.locked_joint;
   std::size_t total = 0, bad = 0, ok = 0, threads = 1;
@@ -336,13 +356,12 @@ int run_batch(const IkArgs& a) {
       if (a.all || a.nearest) {
         batch.solve_all(requests, sets, row_options);
       } else {
-        auto solve = [&](std::size_t i, IkWorkspace& ws) noexcept {
-          AutoOptions o = auto_options;
-          o.locked_value = row_options[i].locked_value;
-          o.arm_angle = row_options[i].arm_angle;
-          results[i] = AutoSolver(o).solve(r, requests[i], ws);
-        };
-        batch.for_each(rows.size(), solve);
+        row_auto_options.assign(rows.size(), auto_options);
+        for (std::size_t i = 0; i < rows.size(); ++i) {
+          row_auto_options[i].locked_value = row_options[i].locked_value;
+          row_auto_options[i].arm_angle = row_options[i].arm_angle;
+        }
+        batch.solve(requests, results, row_auto_options);
       }
     } else if (a.all || a.nearest) {
       batch.solve_all(requests, sets, all_options);

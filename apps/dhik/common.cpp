@@ -36,6 +36,14 @@ void require_arm_angle(const Robot& robot, ErrorContext where) {
                             robot.name(), to_string(classify(robot))));
 }
 
+void require_held_joint(const Robot& robot, ErrorContext where) {
+  if (classify(robot) != KinematicClass::spherical_shoulder_wrist)
+    throw Error(std::move(where),
+                fmt::format("robot '{}' has no joint to hold (class {}): a held joint is a 7-joint arm's redundancy, "
+                            "for arms with a spherical shoulder and wrist",
+                            robot.name(), to_string(classify(robot))));
+}
+
 Eigen::VectorXd joints_from_cli(const Robot& robot, const std::vector<double>& values, const std::string& option) {
   if (values.size() != robot.dof())
     throw Error(ErrorContext{{}, {}, {}, option, fmt::format("{} values", values.size())},

@@ -34,6 +34,9 @@ void add_import_urdf(CLI::App& app, Outcome& out);
 /// Throws the error at `where` (an option or a file's column, and its value) unless the robot has an
 /// arm angle.
 void require_arm_angle(const Robot& robot, ErrorContext where);
+/// Throws unless the robot's closed form holds a joint (class spherical_shoulder_wrist): --hold-joint,
+/// --hold-value and a hold_value column would otherwise be silently ignored.
+void require_held_joint(const Robot& robot, ErrorContext where);
 
 /// Joint values given on the command line (robot units) -> SI; checks the count.
 Eigen::VectorXd joints_from_cli(const Robot& robot, const std::vector<double>& values, const std::string& option);

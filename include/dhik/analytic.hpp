@@ -159,7 +159,8 @@ struct SolveAllOptions {
   /// spherical_shoulder_wrist: the joint (0-based: 0, 1 or 2) held fixed, and its value (NaN: the
   /// start's value, else the middle of its limits). The set is complete for that value. A finite
   /// value is held by the numerical method too (closed_form false, or a joint the closed form
-  /// cannot hold: any joint of the arm), so that the two sets compare.
+  /// cannot hold: any joint of the arm), so that the two sets compare. Other classes ignore both
+  /// (the CLI and Python refuse them there).
   int locked_joint = 2;
   double locked_value = std::numeric_limits<double>::quiet_NaN();
   /// spherical_shoulder_wrist: when finite, the arm angle (rad, see arm_angle) is held instead of a
@@ -210,7 +211,7 @@ struct AutoOptions {
   /// spherical_shoulder_wrist arms: as SolveAllOptions. A finite locked_value stays held where LM
   /// takes over: LM runs with that joint fixed at the value's copy nearest the start within its
   /// limits (a converged answer has it there; none within the limits: `unreachable`). NaN (the
-  /// start's value) holds nothing in LM.
+  /// start's value) holds nothing in LM. Other classes ignore both (the CLI and Python refuse them).
   int locked_joint = 2;
   double locked_value = std::numeric_limits<double>::quiet_NaN();
   /// spherical_shoulder_wrist arms: as SolveAllOptions. LM cannot hold it: where the closed form

@@ -48,6 +48,9 @@ class BatchSolver {
   /// Solves requests[i] into results[i]. Throws dhik::Error when the sizes differ. The solver must
   /// be thread-safe (every dhik solver is).
   void solve(const Solver& solver, std::span<const IkRequest> requests, std::span<IkResult> results);
+  /// AutoSolver with options[i] for requests[i]: a 7-DoF arm's held joint value or arm angle per
+  /// target, as solve_all's per-target options. Throws dhik::Error when the sizes differ.
+  void solve(std::span<const IkRequest> requests, std::span<IkResult> results, std::span<const AutoOptions> options);
   /// solve_all of requests[i] into solutions[i], on the same threads. Throws dhik::Error when the
   /// sizes differ. Allocates nothing after the first batch when the sets have room (IkSolutions'
   /// capacity).

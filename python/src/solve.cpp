@@ -259,7 +259,9 @@ void check_arm_angle(const Robot& robot, bool holds_joint) {
 
 /// auto's redundancy options against the robot, as ik_all checks them.
 void check_auto_spec(const Robot& robot, const SolverSpec& spec) {
-  if (spec.kind == Kind::automatic && !std::isnan(spec.arm_angle)) check_arm_angle(robot, spec.holds_joint);
+  if (spec.kind != Kind::automatic) return;
+  if (!std::isnan(spec.arm_angle)) check_arm_angle(robot, spec.holds_joint);
+  if (spec.holds_joint) require_held_joint(robot);
 }
 
 /// Calls f(solver) with the solver the spec describes, made on the stack (no allocation).
@@ -970,6 +972,7 @@ SolveAllOptions all_options(const Robot& robot, bool copies, const py::handle& h
   options.max_attempts = int_option(max_attempts, "max_attempts", 1, 1000000);
   if (given(hold_joint)) options.locked_joint = hold_joint_arg(hold_joint);
   if (given(hold_value)) options.locked_value = hold_value_arg(hold_value);
+  if (given(hold_joint) || given(hold_value)) require_held_joint(robot);
   if (given(arm_angle)) {
     check_arm_angle(robot, given(hold_joint) || given(hold_value));
     options.arm_angle = arm_angle_arg(arm_angle);
@@ -1502,6 +1505,8 @@ record_trace: keep the error after every iteration in result.trace.
         Given ones stay held: where the closed form has no solution within the limits, the
         fallback lm holds a given hold_value, and at a given arm_angle (which lm cannot hold)
         the status is 'unreachable' with q = q0 (no solution within the limits has it).
+        ValueError for hold_joint or hold_value on a robot of another class (nothing would hold
+        them), as for arm_angle on a robot without one.
     jacobian and parallel: attenuation ('constant', 'exponential', 'error_ratio'), paper_tol (the
         paper's eps_r on the pose vector in the robot's units; 0 = tol/angle_tol), fd_step,
         alpha_min, decay, stall_iterations, respect_limits.
@@ -1552,7 +1557,7 @@ copies: a revolute joint's 2-pi-shifted copies that fit inside its limits count 
     nearest q0.
 hold_joint, hold_value: kinematic_class 'spherical_shoulder_wrist' (7 joints): the joint held
     fixed (1, 2 or 3; None: 3) and its value (rad; None: its value in q0, else the middle of its
-    limits). The set is complete for that value.
+    limits). The set is complete for that value. ValueError on a robot of another class.
 arm_angle: kinematic_class 'spherical_shoulder_wrist': the arm angle (rad, see Robot.arm_angle)
     held instead of a joint; the set is complete for it. Not with hold_joint or hold_value;
     ValueError on a robot without an arm angle.

@@ -176,4 +176,9 @@ if "$dhik" ik iiwa7 --targets arm_targets.csv --all --arm-angle 5 2> col_err.txt
 grep -q "leave out --arm-angle" col_err.txt || fail "column and flag: $(cat col_err.txt)"
 if "$dhik" ik puma560 --targets arm_targets.csv --all 2> col_err.txt; then fail "an arm_angle column on puma560"; fi
 grep -q "field 'arm_angle'.*has no arm angle" col_err.txt || fail "arm_angle column on puma560: $(cat col_err.txt)"
+# A hold_value column where nothing holds a joint (puma560: 6 joints, no redundancy) is refused, as
+# --hold-value is, rather than ignored.
+if "$dhik" ik puma560 --targets hold_targets.csv 2> col_err.txt; then fail "a hold_value column on puma560"; fi
+grep -q "hold_targets.csv:1: field 'hold_value'.*robot 'puma560' has no joint to hold" col_err.txt ||
+  fail "hold_value column on puma560: $(cat col_err.txt)"
 echo "ik --all: ok"

@@ -296,6 +296,21 @@ def test_ik_batch_with_auto_takes_each_targets_redundancy():
     # ik and ik_batch check auto's arm angle as ik_all does.
     with pytest.raises(ValueError, match="robot 'ur5' has no arm angle"):
         dhik.Robot.load("ur5").ik(np.eye(4), solver="auto", arm_angle=0.5)
+    # A held joint on a robot whose closed form holds none (a 6-DoF arm, or the panda) is refused,
+    # not ignored: joint 3 would come back anywhere.
+    for name in ("ur5", "panda"):
+        other = dhik.Robot.load(name)
+        pose = reference_fk(other, other.mid_configuration())
+        with pytest.raises(ValueError, match=f"robot '{name}' has no joint to hold"):
+            other.ik(pose, solver="auto", hold_value=0.3)
+        with pytest.raises(ValueError, match=f"robot '{name}' has no joint to hold"):
+            other.ik(pose, solver="auto", hold_joint=2)
+        with pytest.raises(ValueError, match=f"robot '{name}' has no joint to hold"):
+            other.ik_batch(pose[None], solver="auto", hold_value=[0.3])
+        with pytest.raises(ValueError, match=f"robot '{name}' has no joint to hold"):
+            other.ik_all(pose, hold_value=0.3)
+        with pytest.raises(ValueError, match=f"robot '{name}' has no joint to hold"):
+            other.ik_all_batch(pose[None], hold_joint=1)
     with pytest.raises(ValueError, match="give it or hold_joint"):
         robot.ik(targets[0], solver="auto", arm_angle=0.5, hold_value=0.2)
 
