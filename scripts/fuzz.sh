@@ -6,7 +6,8 @@
 #   scripts/fuzz.sh [seconds-per-target]       (default 60)
 #
 # Environment: DHIK_FUZZ_BUILD_DIR (default build-fuzz), DHIK_FUZZ_TARGETS (default all six),
-# DHIK_FUZZ_JOBS (parallel build jobs, default 1), DHIK_FUZZ_MASK_KNOWN_BUGS=ON|OFF (default OFF, the bugs being fixed; ON:
+# DHIK_FUZZ_JOBS (parallel build jobs, default 1), DHIK_FUZZ_PARALLEL (targets run at once, default 1),
+# DHIK_FUZZ_MASK_KNOWN_BUGS=ON|OFF (default OFF, the bugs being fixed; ON:
 # steer around the library bugs already reported in FUZZING.md; OFF reproduces them).
 # Findings and logs: <build>/findings/<target>/, <build>/logs/<target>.log. The corpus run happens in
 # <build>/corpus-run/<target>/, so the repository's fuzz/corpus/ is never modified.
@@ -52,38 +53,60 @@ max_len() {
   esac
 }
 
-status=0
-summary=()
-for t in $targets; do
-  run="$build/corpus-run/$t"
-  findings="$build/findings/$t"
-  log="$build/logs/$t.log"
+# One target's run: its report on stdout, its last line "summary: ..."; status 1 on a finding.
+run_target() {
+  local t=$1
+  local run="$build/corpus-run/$t" findings="$build/findings/$t" log="$build/logs/$t.log"
   rm -rf "$run" "$findings"
   mkdir -p "$run" "$findings" "$(dirname "$log")"
   cp -R "$root/fuzz/corpus/$t/." "$run/"
-  dict=()
+  local dict=()
   [ -f "$root/fuzz/$t.dict" ] && dict=("-dict=$root/fuzz/$t.dict")
   echo "== $t: ${seconds}s"
-  rc=0
+  local rc=0
   # -print_final_stats gives stat::number_of_executed_units; ASan/UBSan abort on the first report.
   ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:symbolize=1} \
   UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1} \
     "$build/fuzz/$t" "$run" "${dict[@]}" -max_total_time="$seconds" -max_len="$(max_len "$t")" \
     -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$findings/" \
     </dev/null >"$log" 2>&1 || rc=$?
+  local last execs artifacts
   last=$(grep -E '^#[0-9]+' "$log" | tail -n 1 || true)
   execs=$(grep -E 'stat::number_of_executed_units' "$log" | awk '{print $2}' || true)
   artifacts=$(find "$findings" -type f | wc -l)
   echo "   rc=$rc executions=${execs:-?} $last"
   if [ "$rc" -ne 0 ] || [ "$artifacts" -ne 0 ]; then
-    status=1
     echo "   FINDING in $t (log: $log):"
     find "$findings" -type f -printf '     %p\n'
     grep -E 'ERROR|runtime error|dhik fuzz finding|deadly signal|timeout|out-of-memory' "$log" | head -n 5 | sed 's/^/     /' || true
-    summary+=("$t: FINDING")
-  else
-    summary+=("$t: ok (${execs:-?} runs)")
+    echo "summary: $t: FINDING"
+    return 1
   fi
+  echo "summary: $t: ok (${execs:-?} runs)"
+}
+
+# DHIK_FUZZ_PARALLEL targets at a time (each libFuzzer run is one process on one core); the reports
+# are printed in the targets' order once all have run.
+parallel=${DHIK_FUZZ_PARALLEL:-1}
+case "$parallel" in '' | *[!0-9]* | 0) echo "fuzz.sh: DHIK_FUZZ_PARALLEL must be a positive integer" >&2; exit 2 ;; esac
+mkdir -p "$build/logs"
+for t in $targets; do
+  if [ "$parallel" -eq 1 ]; then
+    run_target "$t" >"$build/logs/$t.report" 2>&1 || true
+    sed '$d' "$build/logs/$t.report"
+  else
+    while [ "$(jobs -rp | wc -l)" -ge "$parallel" ]; do wait -n || true; done
+    run_target "$t" >"$build/logs/$t.report" 2>&1 &
+  fi
+done
+wait
+status=0
+summary=()
+for t in $targets; do
+  [ "$parallel" -eq 1 ] || sed '$d' "$build/logs/$t.report"
+  line=$(tail -n 1 "$build/logs/$t.report")
+  case "$line" in "summary: $t: ok"*) ;; *) status=1 ;; esac
+  summary+=("${line#summary: }")
 done
 
 echo "== summary"
