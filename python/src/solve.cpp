@@ -1482,8 +1482,8 @@ target: a pose, (4, 4) base_T_tool (metres), or a pair (position (3,), quaternio
 q0: the start, (n,) (rad, m). None: the middle of the limits (lm, auto), q = 0 (the paper's
     methods).
 tol, angle_tol: the position (m) and orientation (rad) tolerances; both must be met.
-budget_ms: wall-clock budget; None: 5 ms for lm and auto, 2000 ms for the paper's methods; 0: no
-    time limit (iterations only: the same result on every machine).
+budget_ms: wall-clock budget; None: 5 ms for lm and auto, 2000 ms for the paper's methods; 0 (or
+    less): no time limit (iterations only: the same result on every machine).
 max_iterations: over all attempts; None: 100000 (lm, auto), 20000 (the paper's methods).
 weights: (6,) weights of the error's vx vy vz wx wy wz; 0 masks a component
     (position only: [1, 1, 1, 0, 0, 0]).
