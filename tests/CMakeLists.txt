@@ -80,6 +80,12 @@ if(DHIK_BUILD_CLI)
            ik panda --pose 400 100 500 0 180 0 --hold-joint 2 --all)
   cli_test(ik_hold_value_needs_auto "field '--hold-value'.*needs --solver auto .the default., --all or --nearest, not --solver lm"
            ik iiwa7 --pose 400 100 600 10 170 20 --hold-value 30 --solver lm)
+  cli_test(ik_sigma_needs_parallel "field '--sigma': the parallel solver's option .--solver parallel.; --solver lm does not use it .value: 0.5."
+           ik puma560 --pose 500 100 300 0 90 0 --solver lm --sigma 0.5)
+  cli_test(ik_attenuation_needs_paper "field '--attenuation': an option of the paper's solvers .--solver jacobian or parallel.; --solver auto does not use it .value: constant."
+           ik puma560 --pose 500 100 300 0 90 0 --attenuation constant)
+  cli_test(ik_paper_options_parallel "status: +converged"
+           ik puma560 --pose 450 200 200 0 60 -30 --solver parallel --paper-tol 1 --candidates 8 --sigma 0.02 --attenuation constant --threads 2)
   cli_test(path_arm_angle_refused "field '--secondary': robot 'puma560' has no arm angle"
            path puma560 --start 10 -40 30 0 45 0 --line 500 100 300 0 90 0 --secondary arm-angle)
   cli_test(paper_plots "wrote 30 figures into" paper --threads 2 --plots ${CMAKE_CURRENT_BINARY_DIR}/paper_plots)

@@ -5,6 +5,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "dhik/dhik.hpp"
@@ -74,6 +75,9 @@ struct SolverChoice {
   int locked_joint = 2;
   double locked_value = std::numeric_limits<double>::quiet_NaN();
   double arm_angle = std::numeric_limits<double>::quiet_NaN();
+  /// The paper solvers' options given on the command line (name, value): make_solver refuses those
+  /// that the chosen solver does not use, rather than ignore them.
+  std::vector<std::pair<std::string, std::string>> given;
 };
 void add_solver_options(CLI::App& cmd, SolverChoice& choice);
 std::unique_ptr<Solver> make_solver(const SolverChoice& choice);
