@@ -86,6 +86,8 @@ if(DHIK_BUILD_CLI)
            ik puma560 --pose 500 100 300 0 90 0 --attenuation constant)
   cli_test(ik_paper_options_parallel "status: +converged"
            ik puma560 --pose 450 200 200 0 60 -30 --solver parallel --paper-tol 1 --candidates 8 --sigma 0.02 --attenuation constant --threads 2)
+  cli_test(ik_no_copies_needs_all "field '--no-copies': --no-copies chooses among the copies of --all's and --nearest's solutions"
+           ik ur5 --pose 400 200 300 0 180 0 --no-copies)
   cli_test(path_arm_angle_refused "field '--secondary': robot 'puma560' has no arm angle"
            path puma560 --start 10 -40 30 0 45 0 --line 500 100 300 0 90 0 --secondary arm-angle)
   cli_test(paper_plots "wrote 30 figures into" paper --threads 2 --plots ${CMAKE_CURRENT_BINARY_DIR}/paper_plots)

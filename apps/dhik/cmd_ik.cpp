@@ -104,6 +104,9 @@ SolveAllOptions solve_all_options(const Robot& r, const IkArgs& a) {
 
 /// The solver of --solver, with the 7-DoF closed form's held joint or arm angle for auto.
 std::unique_ptr<Solver> ik_solver(const Robot& r, const IkArgs& a, int threads) {
+  if (a.no_copies && !a.all && !a.nearest)
+    throw Error(ErrorContext{{}, {}, {}, "--no-copies", {}},
+                "--no-copies chooses among the copies of --all's and --nearest's solutions: give one of them");
   if (a.solver.name != "auto" && !a.all && !a.nearest) {  // the other solvers hold nothing
     const char* given = a.hold_joint > 0              ? "--hold-joint"
                         : std::isfinite(a.hold_value) ? "--hold-value"
