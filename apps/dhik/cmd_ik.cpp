@@ -8,6 +8,7 @@
 #include <iostream>
 #include <limits>
 #include <span>
+#include <utility>
 
 #include "common.hpp"
 
@@ -108,16 +109,16 @@ std::unique_ptr<Solver> ik_solver(const Robot& r, const IkArgs& a, int threads) 
     throw Error(ErrorContext{{}, {}, {}, "--no-copies", {}},
                 "--no-copies chooses among the copies of --all's and --nearest's solutions: give one of them");
   if (a.solver.name != "auto" && !a.all && !a.nearest) {  // the other solvers hold nothing
-    const char* given = a.hold_joint > 0              ? "--hold-joint"
-                        : std::isfinite(a.hold_value) ? "--hold-value"
-                        : std::isfinite(a.arm_angle)  ? "--arm-angle"
-                                                      : nullptr;
-    const double value = a.hold_joint > 0 ? a.hold_joint : std::isfinite(a.hold_value) ? a.hold_value : a.arm_angle;
-    if (given)
-      throw Error(ErrorContext{{}, {}, {}, given, fmt::format("{}", value)},
-                  fmt::format("{} holds a 7-DoF arm's redundancy: it needs --solver auto (the default), --all or "
-                              "--nearest, not --solver {}",
-                              given, a.solver.name));
+    const std::pair<const char*, double> holds[] = {
+        {"--hold-joint", a.hold_joint > 0 ? a.hold_joint : std::numeric_limits<double>::quiet_NaN()},  // 0: not given
+        {"--hold-value", a.hold_value},
+        {"--arm-angle", a.arm_angle}};
+    for (const auto& [option, value] : holds)
+      if (std::isfinite(value))
+        throw Error(ErrorContext{{}, {}, {}, option, fmt::format("{}", value)},
+                    fmt::format("{} holds a 7-DoF arm's redundancy: it needs --solver auto (the default), --all or "
+                                "--nearest, not --solver {}",
+                                option, a.solver.name));
   }
   SolverChoice c = a.solver;
   c.threads = threads;

@@ -95,31 +95,30 @@ void add_solver_options(CLI::App& cmd, SolverChoice& c) {
                  "class has one, else lm), lm (damped least squares with restarts), jacobian (paper, Algorithm 1), "
                  "parallel (paper, Algorithm 2)")
       ->check(CLI::IsMember({"lm", "auto", "jacobian", "parallel"}));
-  auto note = [&c](const char* name) {
-    return [&c, name](const std::string& value) { c.given.emplace_back(name, value); };
+  auto note = [&c](const char* option, bool parallel_only) {
+    return [&c, option, parallel_only](const std::string& value) { c.given.push_back({option, value, parallel_only}); };
   };
   cmd.add_option("--attenuation", c.attenuation, "Paper solvers: alpha_t schedule")
       ->check(CLI::IsMember({"constant", "exponential", "error_ratio"}))
-      ->each(note("--attenuation"));
+      ->each(note("--attenuation", false));
   cmd.add_option("--candidates", c.candidates, "Parallel solver: noisy Jacobians per step (m)")
       ->check(CLI::Range(1, 1024))
-      ->each(note("--candidates"));
+      ->each(note("--candidates", true));
   cmd.add_option("--sigma", c.sigma, "Parallel solver: noise, as a fraction of the Jacobian's RMS entry")
       ->check(CLI::Range(0.0, 10.0))
-      ->each(note("--sigma"));
+      ->each(note("--sigma", true));
   cmd.add_option("--paper-tol", c.paper_tolerance,
                  "Paper solvers: stop when |X - X_final| < this (pose vector in the robot's units, the paper's eps_r); "
                  "0 = use --tol/--angle-tol")
       ->check(CLI::Range(0.0, 1e6))
-      ->each(note("--paper-tol"));
+      ->each(note("--paper-tol", false));
 }
 
 std::unique_ptr<Solver> make_solver(const SolverChoice& c) {
   const bool paper_solver = c.name == "jacobian" || c.name == "parallel";
-  for (const auto& [name, value] : c.given) {
-    const bool parallel_only = name == "--candidates" || name == "--sigma";
+  for (const auto& [option, value, parallel_only] : c.given) {
     if (parallel_only ? c.name != "parallel" : !paper_solver)
-      throw Error(ErrorContext{{}, {}, {}, name, value},
+      throw Error(ErrorContext{{}, {}, {}, option, value},
                   fmt::format("{}; --solver {} does not use it",
                               parallel_only ? "the parallel solver's option (--solver parallel)"
                                             : "an option of the paper's solvers (--solver jacobian or parallel)",

@@ -5,7 +5,6 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "dhik/dhik.hpp"
@@ -75,9 +74,13 @@ struct SolverChoice {
   int locked_joint = 2;
   double locked_value = std::numeric_limits<double>::quiet_NaN();
   double arm_angle = std::numeric_limits<double>::quiet_NaN();
-  /// The paper solvers' options given on the command line (name, value): make_solver refuses those
-  /// that the chosen solver does not use, rather than ignore them.
-  std::vector<std::pair<std::string, std::string>> given;
+  /// A paper solver's option given on the command line: make_solver refuses it where the chosen
+  /// solver does not use it, rather than ignore it.
+  struct Given {
+    std::string option, value;
+    bool parallel_only;  ///< --solver parallel's alone, else both paper solvers'
+  };
+  std::vector<Given> given;
 };
 void add_solver_options(CLI::App& cmd, SolverChoice& choice);
 std::unique_ptr<Solver> make_solver(const SolverChoice& choice);

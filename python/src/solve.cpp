@@ -250,18 +250,20 @@ SolverSpec parse_solver(std::string_view name, const py::handle& options, const 
   return spec;
 }
 
-/// A given arm angle: only on an arm with one, and not with a held joint (ik_all's and auto's check).
-void check_arm_angle(const Robot& robot, bool holds_joint) {
-  if (holds_joint)
-    throw py::value_error("arm_angle holds the redundancy instead of a joint: give it or hold_joint/hold_value");
-  require_arm_angle(robot);
+/// The redundancy options given against the robot (ik_all's and auto's check): an arm angle only on
+/// an arm with one and not with a held joint, a held joint only where the closed form holds one.
+void check_redundancy(const Robot& robot, bool holds_joint, bool arm_angle) {
+  if (arm_angle) {
+    if (holds_joint)
+      throw py::value_error("arm_angle holds the redundancy instead of a joint: give it or hold_joint/hold_value");
+    require_arm_angle(robot);
+  }
+  if (holds_joint) require_held_joint(robot);
 }
 
 /// auto's redundancy options against the robot, as ik_all checks them.
 void check_auto_spec(const Robot& robot, const SolverSpec& spec) {
-  if (spec.kind != Kind::automatic) return;
-  if (!std::isnan(spec.arm_angle)) check_arm_angle(robot, spec.holds_joint);
-  if (spec.holds_joint) require_held_joint(robot);
+  if (spec.kind == Kind::automatic) check_redundancy(robot, spec.holds_joint, !std::isnan(spec.arm_angle));
 }
 
 /// Calls f(solver) with the solver the spec describes, made on the stack (no allocation).
@@ -972,11 +974,8 @@ SolveAllOptions all_options(const Robot& robot, bool copies, const py::handle& h
   options.max_attempts = int_option(max_attempts, "max_attempts", 1, 1000000);
   if (given(hold_joint)) options.locked_joint = hold_joint_arg(hold_joint);
   if (given(hold_value)) options.locked_value = hold_value_arg(hold_value);
-  if (given(hold_joint) || given(hold_value)) require_held_joint(robot);
-  if (given(arm_angle)) {
-    check_arm_angle(robot, given(hold_joint) || given(hold_value));
-    options.arm_angle = arm_angle_arg(arm_angle);
-  }
+  check_redundancy(robot, given(hold_joint) || given(hold_value), given(arm_angle));
+  if (given(arm_angle)) options.arm_angle = arm_angle_arg(arm_angle);
   return options;
 }
 
