@@ -1,6 +1,8 @@
 // Running a class's closed form: candidates, the Newton polish, verification by FK, de-duplication.
 #include "closed_form.hpp"
 
+#include <fmt/format.h>
+
 #include <Eigen/Cholesky>
 #include <bit>
 
@@ -124,6 +126,21 @@ void request_start(const Robot& robot, const IkRequest& request, JointVector& st
     start = request.start;
   else
     mid_configuration(robot, start);
+}
+
+void held_joint_message(std::size_t dof, int locked_joint, double locked_value, char* out, std::size_t size) noexcept {
+  if (size == 0) return;
+  const std::size_t n =
+      locked_joint >= -1 && locked_joint < static_cast<int>(dof)
+          ? fmt::format_to_n(out, size - 1,
+                             "locked_value {} without locked_joint: only a 7-joint arm with a spherical shoulder and "
+                             "wrist holds a joint by default (joint 2, 0-based)",
+                             locked_value)
+                .size
+          : fmt::format_to_n(out, size - 1, "locked_joint {} is not a joint of the robot (0 to {}, or -1)",
+                             locked_joint, static_cast<int>(dof) - 1)
+                .size;
+  out[std::min(n, size - 1)] = '\0';
 }
 
 namespace {

@@ -56,16 +56,38 @@ bool polish_and_verify(const Robot& robot, const IkRequest& request, JointVector
 /// ArmAngleSetup::ok), not a joint's value.
 inline constexpr int kArmAngle = -2;
 
-/// The held redundancy of SolveAllOptions / AutoOptions as (locked_joint, locked_value): the arm
-/// angle where it is finite, else the joint.
+/// The held redundancy of SolveAllOptions / AutoOptions, resolved for the robot:
+///  - locked_joint, locked_value: the closed form's (on a 7-DoF arm the arm angle where it is
+///    finite, kArmAngle, else the given joint or, at -1, joint 2; elsewhere the given joint, which
+///    no other class's closed form holds, or -1; other classes ignore the arm angle);
+///  - numerical_joint: the joint the numerical method holds (-1: none), at held_joint_value: the
+///    given joint, else (-1) joint 2 of a 7-DoF arm given a finite value;
+///  - valid: false where locked_joint is no joint of the robot (nor -1), or a finite value comes
+///    without a joint on a robot with no default one (InputError::held_joint).
 struct HeldRedundancy {
-  int locked_joint;
-  double locked_value;
+  int locked_joint = -1;
+  double locked_value = 0;
+  int numerical_joint = -1;
+  bool valid = true;
 };
-inline HeldRedundancy held_redundancy(int locked_joint, double locked_value, double arm_angle) noexcept {
-  if (std::isfinite(arm_angle)) return {kArmAngle, arm_angle};
-  return {locked_joint, locked_value};
+inline HeldRedundancy held_redundancy(KinematicClass kind, std::size_t dof, int locked_joint, double locked_value,
+                                      double arm_angle) noexcept {
+  if (locked_joint < -1 || locked_joint >= static_cast<int>(dof)) return {-1, locked_value, -1, false};
+  const bool seven = kind == KinematicClass::spherical_shoulder_wrist;
+  if (seven && std::isfinite(arm_angle)) return {kArmAngle, arm_angle, -1, true};
+  if (locked_joint >= 0) return {locked_joint, locked_value, locked_joint, true};
+  if (!seven) return {-1, locked_value, -1, !std::isfinite(locked_value)};
+  return {2, locked_value, std::isfinite(locked_value) ? 2 : -1, true};
 }
+
+/// The closed form of the robot's class can hold what is held: nothing is, or the class is the
+/// 7-DoF arm's (which may still refuse a joint: closed_form_solutions is false then).
+inline bool closed_form_holds(KinematicClass kind, const HeldRedundancy& held) noexcept {
+  return held.locked_joint < 0 || kind == KinematicClass::spherical_shoulder_wrist;
+}
+
+/// The message of an invalid held joint (HeldRedundancy::valid false), into `out` (size `size`).
+void held_joint_message(std::size_t dof, int locked_joint, double locked_value, char* out, std::size_t size) noexcept;
 
 /// Runs the class's closed form: every verified, distinct solution of the request into out (q's
 /// revolute joints in (-pi, pi], or at the locked value). `start` (one entry per joint) gives the

@@ -47,6 +47,8 @@ const char* to_string(InputError error) noexcept {
       return "weights";
     case InputError::budget:
       return "budget";
+    case InputError::held_joint:
+      return "held_joint";
   }
   return "unknown";
 }

@@ -262,11 +262,20 @@ void solve_all(const Robot& robot, const IkRequest& request, IkWorkspace& ws, Ik
   auto& list = SolutionsAccess::list(out);
 
   const detail::HeldRedundancy held =
-      detail::held_redundancy(options.locked_joint, options.locked_value, options.arm_angle);
+      detail::held_redundancy(model.kind, robot.dof(), options.locked_joint, options.locked_value, options.arm_angle);
+  if (!held.valid) {
+    char message[160];
+    detail::held_joint_message(robot.dof(), options.locked_joint, options.locked_value, message, sizeof message);
+    out.input_error = InputError::held_joint;
+    SolutionsAccess::set_message(out, message);
+    out.time_us = detail::elapsed_us(start_time);
+    return;
+  }
   // LM's seeded restarts, every converged attempt collected: the numerical method, and the top-up
-  // of a closed-form set not known to be complete. On a 7-DoF arm with a held joint they hold it
-  // (at the value the closed form holds it at, or at a given one); -1: nothing held.
-  auto restarts = [&](int held_joint, double held_value) {
+  // of a closed-form set not known to be complete. They hold joint `held_joint` (-1: none) at the
+  // held value (NaN: the start's).
+  auto restarts = [&](int held_joint) {
+    const double held_value = held_joint >= 0 ? detail::held_joint_value(held.locked_value, start[held_joint]) : 0.0;
     Collector collector{robot, request, out, held_joint >= 0 ? 1u << held_joint : 0u};
     const IkResult r = detail::lm_restarts(robot, request, ws, options.lm, std::max(1, options.max_attempts),
                                            &Collector::add, &collector, held_joint, held_value);
@@ -275,9 +284,9 @@ void solve_all(const Robot& robot, const IkRequest& request, IkWorkspace& ws, Ik
     return r.status;
   };
   const bool seven = model.kind == KinematicClass::spherical_shoulder_wrist;
-  const bool holds_joint = seven && held.locked_joint >= 0 && held.locked_joint < static_cast<int>(robot.dof());
   detail::BaseSolutions bases;
-  if (options.closed_form && detail::closed_form_applies(model, request.weights) &&
+  if (options.closed_form && detail::closed_form_holds(model.kind, held) &&
+      detail::closed_form_applies(model, request.weights) &&
       detail::closed_form_solutions(robot, model, request, start, held.locked_joint, held.locked_value, bases)) {
     out.method = SolveMethod::closed_form;
     for (int b = 0; b < bases.count && list.size() < out.capacity(); ++b) {
@@ -295,17 +304,15 @@ void solve_all(const Robot& robot, const IkRequest& request, IkWorkspace& ws, Ik
     // Not known to be complete (a candidate near the target that did not verify, or a singular one
     // that failed: FUZZING.md, finding 8): LM's restarts add what they find, holding a 7-DoF arm's
     // held joint; not at an arm angle, which they cannot hold.
-    if (bases.doubtful && !seven) restarts(-1, 0.0);
-    if (bases.doubtful && holds_joint)  // at the value the closed form held
-      restarts(held.locked_joint, detail::held_joint_value(held.locked_value, start[held.locked_joint]));
+    if (bases.doubtful && (!seven || held.locked_joint >= 0)) restarts(seven ? held.locked_joint : -1);
     out.distinct = static_cast<int>(list.size());
     expand_copies(robot, model, start, options.periodic_copies, out);
     out.complete = !bases.doubtful && !out.truncated && out.distinct == bases.count;
     out.status = IkStatus::unreachable;
   } else {
-    // The numerical method holds a given held value too (a comparison with the closed form's set).
-    const bool given = holds_joint && std::isfinite(held.locked_value);
-    const IkStatus status = restarts(given ? held.locked_joint : -1, held.locked_value);
+    // The numerical method holds a held joint too: any robot's given one, and a 7-DoF arm's given
+    // value (a comparison with the closed form's set).
+    const IkStatus status = restarts(held.numerical_joint);
     out.distinct = static_cast<int>(list.size());
     expand_copies(robot, model, start, options.periodic_copies, out);
     out.status = status == IkStatus::converged ? IkStatus::unreachable : status;

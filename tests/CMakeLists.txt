@@ -74,10 +74,10 @@ if(DHIK_BUILD_CLI)
   # The arm angle held: every point in closed form (0 LM iterations), and refused where there is none.
   cli_test(path_arm_angle "\"status\": \"complete\",\n +\"waypoints\": 10,\n +\"followed\": 10,\n +\"iterations\": 0,"
            path iiwa7 --start 20 35 -40 -70 25 60 10 --line 400 -100 700 0 150 0 --steps 10 --secondary arm-angle --json)
-  cli_test(ik_hold_value_refused "field '--hold-value'.*: robot 'puma560' has no joint to hold"
+  cli_test(ik_hold_value_refused "field '--hold-value'.*: robot 'puma560' holds no joint by default .class spherical_wrist.: give --hold-joint"
            ik puma560 --pose 500 100 300 0 90 0 --hold-value 30)
-  cli_test(ik_hold_joint_refused_all "field '--hold-joint'.*: robot 'panda' has no joint to hold"
-           ik panda --pose 400 100 500 0 180 0 --hold-joint 2 --all)
+  cli_test(ik_hold_joint_range "field '--hold-joint': robot 'panda' has 7 joints: --hold-joint is 1 to 7 .value: 9."
+           ik panda --pose 400 100 500 0 180 0 --hold-joint 9 --all)
   cli_test(ik_hold_value_needs_auto "field '--hold-value'.*needs --solver auto .the default., --all or --nearest, not --solver lm"
            ik iiwa7 --pose 400 100 600 10 170 20 --hold-value 30 --solver lm)
   cli_test(ik_sigma_needs_parallel "field '--sigma': the parallel solver's option .--solver parallel.; --solver lm does not use it .value: 0.5."

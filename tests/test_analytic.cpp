@@ -706,9 +706,104 @@ TEST(Analytic, Iiwa7WithAJointHeld) {
       for (const IkSolution& s : sols) EXPECT_EQ(s.q[held], q[held]);
     }
   }
-  SolveAllOptions bad;
-  bad.locked_joint = 4;  // not one the closed form can hold: numerical
-  EXPECT_EQ(solve_all(robot, request_for(fk(robot, Eigen::VectorXd::Zero(7))), bad).method, SolveMethod::numerical);
+  SolveAllOptions other;
+  other.locked_joint = 4;  // not one the closed form can hold: numerical, at the start's value (0)
+  const IkSolutions held = solve_all(robot, request_for(fk(robot, Eigen::VectorXd::Zero(7))), other);
+  EXPECT_EQ(held.method, SolveMethod::numerical);
+  ASSERT_FALSE(held.empty());
+  for (const IkSolution& s : held) EXPECT_EQ(s.q[4], 0.0);
+}
+
+// A held joint on a robot whose closed form holds none: the numerical method holds it, on the
+// panda (no closed form: a 6-joint chain remains) and on a 6-DoF arm reaching for a position only
+// (ur5: 5 joints for 3 components). Every solution has the joint exactly at the value and reaches
+// the target; the generating configuration is found where the solutions are isolated (the panda).
+TEST(SolveAll, AHeldJointWhereNoClosedFormHoldsOne) {
+  struct Case {
+    const char* robot;
+    int joint;
+    bool position_only;
+  };
+  for (const Case c : {Case{"panda", 6, false}, Case{"panda", 0, false}, Case{"ur5", 1, true}}) {
+    const Robot robot = io::load_robot(c.robot);
+    Rng rng(71);
+    IkWorkspace ws(robot);
+    IkSolutions sols(64);
+    int found = 0;
+    for (int t = 0; t < test::cases(6); ++t) {
+      Eigen::VectorXd q;
+      random_configuration(robot, rng, q);
+      IkRequest req = request_for(fk(robot, q));
+      if (c.position_only) req.weights << 1, 1, 1, 0, 0, 0;
+      SolveAllOptions o;
+      o.locked_joint = c.joint;
+      o.locked_value = q[c.joint];
+      o.periodic_copies = false;
+      o.max_attempts = 100;
+      solve_all(robot, req, ws, sols, o);
+      ASSERT_EQ(sols.method, SolveMethod::numerical) << c.robot;
+      EXPECT_FALSE(sols.complete);
+      ASSERT_FALSE(sols.empty()) << c.robot << " joint " << c.joint;
+      // The held joint at the value, or (ur5, limits of +-2 pi) at its copy nearest the start.
+      auto held_at = [&](double v) { return std::remainder(v - q[c.joint], kTwoPi) == 0.0; };
+      for (const IkSolution& s : sols) {
+        EXPECT_TRUE(held_at(s.q[c.joint])) << c.robot << ": the held joint moved to " << s.q[c.joint];
+        // Within 1e-9 where the polish reached it; else LM's tolerance (a masked request's
+        // solutions near a wrist singularity).
+        const PoseError e = reference_error(robot, req.target, s.q);
+        EXPECT_LE(e.position, c.position_only ? req.position_tolerance : 1e-9) << c.robot;
+        if (!c.position_only) {
+          EXPECT_LE(e.orientation, 1e-9) << c.robot;
+        }
+      }
+      if (!c.position_only) found += contains(robot, sols, q, 1e-6) ? 1 : 0;
+      // auto: LM at once, holding it.
+      AutoOptions ao;
+      ao.locked_joint = c.joint;
+      ao.locked_value = q[c.joint];
+      const IkResult r = AutoSolver(ao).solve(robot, req, ws);
+      ASSERT_TRUE(r.ok()) << c.robot << ": " << to_string(r.status);
+      EXPECT_GT(r.iterations, 0) << "the closed form answered: it holds nothing";
+      EXPECT_TRUE(held_at(r.q[c.joint])) << c.robot;
+    }
+    // Restarts find what they find: the generating configuration on most targets.
+    if (!c.position_only) {
+      EXPECT_GE(2 * found, test::cases(6)) << c.robot << " joint " << c.joint;
+    }
+  }
+}
+
+// locked_joint names a joint of the robot (or -1), and a value without a joint needs a class that
+// holds one by default: else invalid_input, not a silent free joint.
+TEST(SolveAll, AHeldJointTheRobotLacksIsRefused) {
+  const Robot panda = io::load_robot("panda"), puma = io::load_robot("puma560"), iiwa = io::load_robot("iiwa7");
+  const IkRequest req = request_for(fk(puma, Eigen::VectorXd::Constant(6, 0.3)));
+  SolveAllOptions o;
+  o.locked_joint = 7;
+  IkSolutions s = solve_all(panda, request_for(fk(panda, Eigen::VectorXd::Zero(7))), o);
+  EXPECT_EQ(s.status, IkStatus::invalid_input);
+  EXPECT_EQ(s.input_error, InputError::held_joint);
+  EXPECT_NE(s.message().find("locked_joint 7 is not a joint of the robot (0 to 6"), std::string_view::npos)
+      << s.message();
+  o.locked_joint = -3;
+  EXPECT_EQ(solve_all(puma, req, o).input_error, InputError::held_joint);
+  o.locked_joint = -1;
+  o.locked_value = 0.5;  // puma560 holds no joint by default
+  s = solve_all(puma, req, o);
+  EXPECT_EQ(s.input_error, InputError::held_joint);
+  EXPECT_NE(s.message().find("without locked_joint"), std::string_view::npos) << s.message();
+  AutoOptions ao;
+  ao.locked_value = 0.5;
+  IkWorkspace ws(puma);
+  const IkResult r = AutoSolver(ao).solve(puma, req, ws);
+  EXPECT_EQ(r.status, IkStatus::invalid_input);
+  EXPECT_EQ(r.input_error, InputError::held_joint);
+  // The 7-DoF arm's default is joint 2 (0-based): a value alone holds it.
+  o.locked_value = 0.25;
+  const IkSolutions h = solve_all(iiwa, request_for(fk(iiwa, Eigen::VectorXd::Constant(7, 0.25))), o);
+  ASSERT_EQ(h.method, SolveMethod::closed_form);
+  ASSERT_FALSE(h.empty());
+  for (const IkSolution& x : h) EXPECT_EQ(x.q[2], 0.25);
 }
 
 // The arm angle from the D-H frames, written apart from the library's screws: for standard D-H

@@ -81,21 +81,21 @@ Transform target_from_args(const Robot& r, const IkArgs& a) {
   return t;
 }
 
-/// A held joint's value in the robot's units, in SI (a joint the robot lacks: as given, for the solve to refuse).
+/// A held joint's value (joint `locked_joint`, 0-based: one of the robot's) in the robot's units, in SI.
 double held_value_si(const Robot& r, int locked_joint, double value) {
-  const auto j = static_cast<std::size_t>(locked_joint);
-  return j < r.dof() ? value * r.units().joint_to_si(r.joints()[j].type) : value;
+  return value * r.units().joint_to_si(r.joints()[static_cast<std::size_t>(locked_joint)].type);
 }
 
 SolveAllOptions solve_all_options(const Robot& r, const IkArgs& a) {
   SolveAllOptions o;
   o.periodic_copies = !a.no_copies;
-  if (a.hold_joint > 0)
-    require_held_joint(r, ErrorContext{{}, {}, {}, "--hold-joint", fmt::format("{}", a.hold_joint)});
-  if (std::isfinite(a.hold_value))
-    require_held_joint(r, ErrorContext{{}, {}, {}, "--hold-value", fmt::format("{}", a.hold_value)});
-  if (a.hold_joint > 0) o.locked_joint = a.hold_joint - 1;
-  if (std::isfinite(a.hold_value)) o.locked_value = held_value_si(r, o.locked_joint, a.hold_value);
+  if (a.hold_joint > 0 || std::isfinite(a.hold_value)) {
+    const ErrorContext where = a.hold_joint > 0
+                                   ? ErrorContext{{}, {}, {}, "--hold-joint", fmt::format("{}", a.hold_joint)}
+                                   : ErrorContext{{}, {}, {}, "--hold-value", fmt::format("{}", a.hold_value)};
+    o.locked_joint = held_joint(r, a.hold_joint, where);
+    if (std::isfinite(a.hold_value)) o.locked_value = held_value_si(r, o.locked_joint, a.hold_value);
+  }
   if (std::isfinite(a.arm_angle)) {
     require_arm_angle(r, ErrorContext{{}, {}, {}, "--arm-angle", fmt::format("{}", a.arm_angle)});
     o.arm_angle = a.arm_angle * r.units().angle_to_si();
@@ -116,7 +116,7 @@ std::unique_ptr<Solver> ik_solver(const Robot& r, const IkArgs& a, int threads) 
     for (const auto& [option, value] : holds)
       if (std::isfinite(value))
         throw Error(ErrorContext{{}, {}, {}, option, fmt::format("{}", value)},
-                    fmt::format("{} holds a 7-DoF arm's redundancy: it needs --solver auto (the default), --all or "
+                    fmt::format("{} holds a redundancy: it needs --solver auto (the default), --all or "
                                 "--nearest, not --solver {}",
                                 option, a.solver.name));
   }
@@ -275,25 +275,26 @@ io::ResultFormat result_format(const IkArgs& a) {
 
 /// A target file's arm_angle or hold_value column: for --all and --nearest (solve_all holds it per
 /// row) and for auto (an AutoSolver per row), on a robot that has the redundancy, and not given on
-/// the command line as well.
-void check_row_redundancy(const Robot& r, const IkArgs& a, io::RowRedundancy redundancy) {
+/// the command line as well. The held joint (0-based) of a hold_value column; -1 for arm_angle.
+int check_row_redundancy(const Robot& r, const IkArgs& a, io::RowRedundancy redundancy) {
   const bool arm = redundancy == io::RowRedundancy::arm_angle;
   const std::string column = arm ? "arm_angle" : "hold_value";
   const ErrorContext where{a.targets, 1, {}, column, "(column)"};  // the header's column
   auto fail = [&](const std::string& what) { throw Error(where, what); };
   if (!a.all && !a.nearest && a.solver.name != "auto")
     fail(
-        fmt::format("the {} column holds a 7-DoF arm's redundancy per target: it needs --solver auto (the default), "
-                    "--all or --nearest",
+        fmt::format("the {} column holds a redundancy per target: it needs --solver auto (the default), --all or "
+                    "--nearest",
                     column));
-  if (arm)
-    require_arm_angle(r, where);
-  else
-    require_held_joint(r, where);
   if (std::isfinite(a.arm_angle) || std::isfinite(a.hold_value))
     fail(fmt::format("the {} column sets each target's redundancy: leave out --arm-angle and --hold-value", column));
   if (arm && a.hold_joint > 0)
     fail("the arm_angle column holds the arm angle instead of a joint: leave out --hold-joint");
+  if (arm) {
+    require_arm_angle(r, where);
+    return -1;
+  }
+  return held_joint(r, a.hold_joint, where);
 }
 
 /// Reads, solves and writes a chunk at a time: memory stays flat whatever the number of targets,
@@ -331,6 +332,7 @@ int run_batch(const IkArgs& a) {
   AutoOptions auto_options;
   auto_options.lm.threads = 1;
   auto_options.locked_joint = all_options.locked_joint;
+  int row_joint = -1;  // a hold_value column's joint (0-based)
   std::size_t total = 0, bad = 0, ok = 0, threads = 1;
   const bool show_progress = isatty(STDERR_FILENO) && !out.is_stdout();
   while (true) {
@@ -348,20 +350,23 @@ int run_batch(const IkArgs& a) {
     const std::span<IkSolutions> sets(solution_sets.data(), solution_sets.empty() ? 0 : rows.size());
     const io::RowRedundancy redundancy = reader.layout().redundancy;
     if (redundancy != io::RowRedundancy::none) {  // each row's own arm angle or held joint's value
-      if (first == 0) check_row_redundancy(r, a, redundancy);
+      if (first == 0) row_joint = check_row_redundancy(r, a, redundancy);
       row_options.assign(rows.size(), all_options);
       for (std::size_t i = 0; i < rows.size(); ++i) {
         const double v = rows[i].redundancy;
-        if (redundancy == io::RowRedundancy::arm_angle)
+        if (redundancy == io::RowRedundancy::arm_angle) {
           row_options[i].arm_angle = v * r.units().angle_to_si();
-        else
-          row_options[i].locked_value = held_value_si(r, all_options.locked_joint, v);
+        } else {
+          row_options[i].locked_joint = row_joint;
+          row_options[i].locked_value = held_value_si(r, row_joint, v);
+        }
       }
       if (a.all || a.nearest) {
         batch.solve_all(requests, sets, row_options);
       } else {
         row_auto_options.assign(rows.size(), auto_options);
         for (std::size_t i = 0; i < rows.size(); ++i) {
+          row_auto_options[i].locked_joint = row_options[i].locked_joint;
           row_auto_options[i].locked_value = row_options[i].locked_value;
           row_auto_options[i].arm_angle = row_options[i].arm_angle;
         }
@@ -444,9 +449,10 @@ void add_ik(CLI::App& app, Outcome& out) {
   auto* hold_joint =
       cmd->add_option(
              "--hold-joint", a->hold_joint,
-             "auto, --all and --nearest on a 7-DoF arm with a spherical shoulder and wrist: the joint held fixed "
-             "(1, 2 or 3; default 3)")
-          ->check(CLI::Range(1, 3));
+             "auto, --all and --nearest: the joint held fixed (1-based). A 7-DoF arm with a spherical shoulder "
+             "and wrist holds joint 1, 2 or 3 in closed form (default 3); any other joint, or on any other robot, "
+             "is held by LM's restarts")
+          ->check(CLI::Range(1, static_cast<int>(kMaxJoints)));
   auto* hold_value = cmd->add_option(
       "--hold-value", a->hold_value,
       "The held joint's value (robot units; default: the start's value, else the middle of its limits)");

@@ -36,12 +36,16 @@ void require_arm_angle(const Robot& robot, ErrorContext where) {
                             robot.name(), to_string(classify(robot))));
 }
 
-void require_held_joint(const Robot& robot, ErrorContext where) {
-  if (classify(robot) != KinematicClass::spherical_shoulder_wrist)
-    throw Error(std::move(where),
-                fmt::format("robot '{}' has no joint to hold (class {}): a held joint is a 7-joint arm's redundancy, "
-                            "for arms with a spherical shoulder and wrist",
-                            robot.name(), to_string(classify(robot))));
+int held_joint(const Robot& robot, int hold_joint, ErrorContext where) {
+  const int n = static_cast<int>(robot.dof());
+  if (hold_joint > n)
+    throw Error(std::move(where), fmt::format("robot '{}' has {} joints: --hold-joint is 1 to {}", robot.name(), n, n));
+  if (hold_joint > 0) return hold_joint - 1;
+  if (classify(robot) == KinematicClass::spherical_shoulder_wrist) return 2;
+  throw Error(std::move(where),
+              fmt::format("robot '{}' holds no joint by default (class {}): give --hold-joint (only a 7-joint arm "
+                          "with a spherical shoulder and wrist holds joint 3 unless told)",
+                          robot.name(), to_string(classify(robot))));
 }
 
 Eigen::VectorXd joints_from_cli(const Robot& robot, const std::vector<double>& values, const std::string& option) {

@@ -34,9 +34,10 @@ void add_import_urdf(CLI::App& app, Outcome& out);
 /// Throws the error at `where` (an option or a file's column, and its value) unless the robot has an
 /// arm angle.
 void require_arm_angle(const Robot& robot, ErrorContext where);
-/// Throws unless the robot's closed form holds a joint (class spherical_shoulder_wrist): --hold-joint,
-/// --hold-value and a hold_value column would otherwise be silently ignored.
-void require_held_joint(const Robot& robot, ErrorContext where);
+/// The joint (0-based) that --hold-joint (1-based; 0: not given), --hold-value and a hold_value
+/// column hold: --hold-joint's, which must be one of the robot's, else a 7-DoF arm with a spherical
+/// shoulder and wrist's default, joint 3. Throws the error at `where` on a robot with no default.
+int held_joint(const Robot& robot, int hold_joint, ErrorContext where);
 
 /// Joint values given on the command line (robot units) -> SI; checks the count.
 Eigen::VectorXd joints_from_cli(const Robot& robot, const std::vector<double>& values, const std::string& option);
@@ -69,9 +70,8 @@ struct SolverChoice {
   int candidates = 16;
   double sigma = ParallelOptions{}.sigma;
   double paper_tolerance = 0.0;  ///< eps_r on the pose vector (robot units); 0: true errors
-  /// auto on a 7-DoF arm with a spherical shoulder and wrist: AutoOptions' held joint and value,
-  /// or arm angle (SI).
-  int locked_joint = 2;
+  /// auto: AutoOptions' held joint (-1: the class's default) and value, or a 7-DoF arm's arm angle (SI).
+  int locked_joint = -1;
   double locked_value = std::numeric_limits<double>::quiet_NaN();
   double arm_angle = std::numeric_limits<double>::quiet_NaN();
   /// A paper solver's option given on the command line: make_solver refuses it where the chosen

@@ -156,12 +156,19 @@ struct SolveAllOptions {
   /// Numerical method: at most this many LM attempts (within the request's iteration and time budget).
   int max_attempts = 50;
   LmOptions lm;  ///< numerical method: LM's options (serial: threads are not used)
-  /// spherical_shoulder_wrist: the joint (0-based: 0, 1 or 2) held fixed, and its value (NaN: the
-  /// start's value, else the middle of its limits). The set is complete for that value. A finite
-  /// value is held by the numerical method too (closed_form false, or a joint the closed form
-  /// cannot hold: any joint of the arm), so that the two sets compare. Other classes ignore both
-  /// (the CLI and Python refuse them there).
-  int locked_joint = 2;
+  /// A joint (0-based) held fixed, and its value (NaN: the start's value, else the middle of its
+  /// limits; a revolute joint's value is taken as given, its copies are the set's).
+  ///  - spherical_shoulder_wrist arms: the closed form holds joint 0, 1 or 2 (-1: joint 2) and the
+  ///    set is complete for that value. The numerical method holds a joint given here, and at -1
+  ///    joint 2 where locked_value is finite (closed_form false, or a joint the closed form cannot
+  ///    hold: any joint of the arm), so that the two sets compare.
+  ///  - Any other robot: -1 holds nothing (locked_value must then be NaN); a joint given here is
+  ///    held by the numerical method (no other class's closed form holds one), whose set is what
+  ///    its restarts found with that joint at the value. A 6-joint arm with all six pose
+  ///    components weighted rarely has a solution with a joint held: the set is then empty.
+  /// A joint the robot lacks (or a finite value without a joint, where -1 holds nothing) is
+  /// refused: invalid_input, InputError::held_joint.
+  int locked_joint = -1;
   double locked_value = std::numeric_limits<double>::quiet_NaN();
   /// spherical_shoulder_wrist: when finite, the arm angle (rad, see arm_angle) is held instead of a
   /// joint. The set is complete for that arm angle (IkSolutions::complete). On an arm without one
@@ -171,7 +178,8 @@ struct SolveAllOptions {
 
 /// Every solution of the request: the closed form of the robot's class where it applies (all six
 /// task components weighted for the 6- and 7-joint classes; for planar and SCARA arms at least the
-/// components they control), else the numerical method. The closed form verifies every solution by
+/// components they control) and holding what SolveAllOptions holds, else the numerical method (a
+/// held joint on a robot whose closed form holds none, say). The closed form verifies every solution by
 /// FK (within 1e-10 m and 1e-10 rad on the weighted components, after a Newton polish where the
 /// closed form left more than 1e-12) and drops any that fails. Never throws; allocates nothing when
 /// `ws` was made for this robot and has solved before.
@@ -208,11 +216,13 @@ std::string to_string(const Branch& branch);
 
 struct AutoOptions {
   LmOptions lm;  ///< the fallback's options
-  /// spherical_shoulder_wrist arms: as SolveAllOptions. A finite locked_value stays held where LM
-  /// takes over: LM runs with that joint fixed at the value's copy nearest the start within its
-  /// limits (a converged answer has it there; none within the limits: `unreachable`). NaN (the
-  /// start's value) holds nothing in LM. Other classes ignore both (the CLI and Python refuse them).
-  int locked_joint = 2;
+  /// As SolveAllOptions: -1 holds nothing, except on a spherical_shoulder_wrist arm, whose closed
+  /// form holds joint 2 at the start's value (LM, where it takes over, then holds nothing; with a
+  /// finite locked_value it holds joint 2 at that value). A joint given here stays held where LM
+  /// takes over, and on robots whose closed form holds none LM answers at once: LM runs with that
+  /// joint fixed at the value's copy nearest the start within its limits (a converged answer has it
+  /// there; none within the limits: `unreachable`). Invalid: InputError::held_joint.
+  int locked_joint = -1;
   double locked_value = std::numeric_limits<double>::quiet_NaN();
   /// spherical_shoulder_wrist arms: as SolveAllOptions. LM cannot hold it: where the closed form
   /// (every solution at that arm angle) has none within the limits, the result is `unreachable`
@@ -223,8 +233,8 @@ struct AutoOptions {
 
 /// The closed form where the robot's class and the request's weights allow it, returning the
 /// solution nearest the start within the limits (iterations 0, attempts 1); else, or when the
-/// closed form has no solution within the limits, LmSolver with the options' lm (holding a given
-/// held joint, and not run for a given arm angle: see AutoOptions).
+/// closed form has no solution within the limits or cannot hold the held joint, LmSolver with the
+/// options' lm (holding a held joint, and not run for a given arm angle: see AutoOptions).
 class AutoSolver final : public Solver {
  public:
   explicit AutoSolver(AutoOptions options = {});

@@ -39,6 +39,7 @@ enum class InputError {
   tolerance,            ///< a tolerance is not a finite number > 0
   weights,              ///< a weight is negative, not finite, above 1e12, or all are 0
   budget,               ///< max_iterations < 0 or time_budget_s is NaN
+  held_joint,           ///< solve_all's or AutoSolver's locked_joint names no joint of the robot (see SolveAllOptions)
 };
 const char* to_string(InputError error) noexcept;
 

@@ -106,9 +106,6 @@ PyObject* guarded(F&& f) noexcept {
 
 /// Raises ValueError unless the robot has an arm angle (robot.cpp).
 void require_arm_angle(const Robot& robot);
-/// ValueError unless the robot's closed form holds a joint (spherical_shoulder_wrist): hold_joint
-/// and hold_value would otherwise be silently ignored.
-void require_held_joint(const Robot& robot);
 
 using RobotClass = py::class_<PyRobot>;
 

@@ -187,14 +187,6 @@ void require_arm_angle(const Robot& robot) {
                     robot.name(), to_string(classify(robot))));
 }
 
-void require_held_joint(const Robot& robot) {
-  if (classify(robot) != KinematicClass::spherical_shoulder_wrist)
-    throw py::value_error(
-        fmt::format("robot '{}' has no joint to hold (kinematic_class '{}'): hold_joint and hold_value are a "
-                    "7-joint arm's redundancy, for arms with a spherical shoulder and wrist",
-                    robot.name(), to_string(classify(robot))));
-}
-
 RobotClass bind_robot(py::module_& m) {
   m.def("robots", &io::builtin_robot_names, "The names of the built-in robots, sorted.");
 

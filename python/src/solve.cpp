@@ -27,7 +27,7 @@ struct SolverSpec {
   Kind kind = Kind::lm;
   LmOptions lm;              ///< lm's, and auto's fallback
   ParallelOptions parallel;  ///< .paper is Algorithm 1's options too
-  int locked_joint = 2;      ///< auto on a spherical_shoulder_wrist arm: AutoOptions' (0-based)
+  int locked_joint = -1;     ///< auto: AutoOptions' (0-based; -1: the class's default)
   double locked_value = std::numeric_limits<double>::quiet_NaN();
   double arm_angle = std::numeric_limits<double>::quiet_NaN();  ///< likewise
   bool holds_joint = false;                                     ///< hold_joint or hold_value given
@@ -141,9 +141,9 @@ bool set_lm_option(LmOptions& o, std::string_view k, const py::handle& v) {
   return true;
 }
 
-/// The held joint of a 7-DoF arm with a spherical shoulder and wrist: 1-based (1, 2 or 3) in Python,
-/// 0-based in the library.
-int hold_joint_arg(const py::handle& v) { return int_option(v, "hold_joint", 1, 3) - 1; }
+/// The held joint: 1-based in Python, 0-based in the library (checked against the robot by
+/// check_redundancy).
+int hold_joint_arg(const py::handle& v) { return int_option(v, "hold_joint", 1, static_cast<int>(kMaxJoints)) - 1; }
 
 /// The held joint's value (rad): a finite number.
 double hold_value_arg(const py::handle& v) {
@@ -251,19 +251,31 @@ SolverSpec parse_solver(std::string_view name, const py::handle& options, const 
 }
 
 /// The redundancy options given against the robot (ik_all's and auto's check): an arm angle only on
-/// an arm with one and not with a held joint, a held joint only where the closed form holds one.
-void check_redundancy(const Robot& robot, bool holds_joint, bool arm_angle) {
+/// an arm with one and not with a held joint; a held joint (locked_joint 0-based, -1: hold_joint not
+/// given) one of the robot's, and hold_value without hold_joint only where the class holds a joint
+/// by default (a 7-DoF arm with a spherical shoulder and wrist: joint 3).
+void check_redundancy(const Robot& robot, int locked_joint, bool holds_joint, bool arm_angle) {
   if (arm_angle) {
     if (holds_joint)
       throw py::value_error("arm_angle holds the redundancy instead of a joint: give it or hold_joint/hold_value");
     require_arm_angle(robot);
   }
-  if (holds_joint) require_held_joint(robot);
+  if (!holds_joint) return;
+  const int n = static_cast<int>(robot.dof());
+  if (locked_joint >= n)
+    throw py::value_error(
+        fmt::format("robot '{}' has {} joints: hold_joint is 1 to {}, got {}", robot.name(), n, n, locked_joint + 1));
+  if (locked_joint < 0 && classify(robot) != KinematicClass::spherical_shoulder_wrist)
+    throw py::value_error(
+        fmt::format("robot '{}' holds no joint by default (kinematic_class '{}'): give hold_joint with hold_value "
+                    "(only a 7-joint arm with a spherical shoulder and wrist holds joint 3 unless told)",
+                    robot.name(), to_string(classify(robot))));
 }
 
 /// auto's redundancy options against the robot, as ik_all checks them.
 void check_auto_spec(const Robot& robot, const SolverSpec& spec) {
-  if (spec.kind == Kind::automatic) check_redundancy(robot, spec.holds_joint, !std::isnan(spec.arm_angle));
+  if (spec.kind == Kind::automatic)
+    check_redundancy(robot, spec.locked_joint, spec.holds_joint, !std::isnan(spec.arm_angle));
 }
 
 /// Calls f(solver) with the solver the spec describes, made on the stack (no allocation).
@@ -952,7 +964,7 @@ struct PySolutions {
       throw py::value_error("not the state of a pickled dhik.IkSolutions");
     const auto v = t[10].cast<py::tuple>();
     s.status = static_cast<IkStatus>(std::clamp(v[0].cast<int>(), 0, 5));
-    s.input_error = static_cast<InputError>(std::clamp(v[1].cast<int>(), 0, 9));
+    s.input_error = static_cast<InputError>(std::clamp(v[1].cast<int>(), 0, 10));
     s.message = v[2].cast<std::string>();
     s.method = v[3].cast<int>() == 0 ? SolveMethod::closed_form : SolveMethod::numerical;
     s.kinematic_class = static_cast<KinematicClass>(std::clamp(v[4].cast<int>(), 0, 5));
@@ -974,7 +986,7 @@ SolveAllOptions all_options(const Robot& robot, bool copies, const py::handle& h
   options.max_attempts = int_option(max_attempts, "max_attempts", 1, 1000000);
   if (given(hold_joint)) options.locked_joint = hold_joint_arg(hold_joint);
   if (given(hold_value)) options.locked_value = hold_value_arg(hold_value);
-  check_redundancy(robot, given(hold_joint) || given(hold_value), given(arm_angle));
+  check_redundancy(robot, options.locked_joint, given(hold_joint) || given(hold_value), given(arm_angle));
   if (given(arm_angle)) options.arm_angle = arm_angle_arg(arm_angle);
   return options;
 }
@@ -1497,15 +1509,17 @@ record_trace: keep the error after every iteration in result.trace.
     lm: threads (racing restarts, default 1), race_after_us, deterministic, centring,
         max_iterations_per_attempt, stall_iterations, progress_ratio, damping_initial,
         damping_min, damping_decrease, damping_increase, damping_bias.
-    auto: lm's (for its fallback), and on a 7-DoF arm with a spherical shoulder and wrist
-        (kinematic_class 'spherical_shoulder_wrist') hold_joint (1, 2 or 3; default 3), the joint
-        the closed form holds fixed, and hold_value (rad; default: its value in q0, else the
-        middle of its limits); or arm_angle (rad, see Robot.arm_angle) held instead of a joint.
-        Given ones stay held: where the closed form has no solution within the limits, the
-        fallback lm holds a given hold_value, and at a given arm_angle (which lm cannot hold)
-        the status is 'unreachable' with q = q0 (no solution within the limits has it).
-        ValueError for hold_joint or hold_value on a robot of another class (nothing would hold
-        them), as for arm_angle on a robot without one.
+    auto: lm's (for its fallback); hold_joint (1-based), a joint held fixed, and hold_value
+        (rad or m; default: its value in q0, else the middle of its limits). A 7-DoF arm with a
+        spherical shoulder and wrist (kinematic_class 'spherical_shoulder_wrist') holds joint 1,
+        2 or 3 in closed form (default 3, also without hold_joint); any other joint, and any
+        joint of another robot, is held by lm (a 6-joint arm rarely reaches a full pose so).
+        Or arm_angle (rad, see Robot.arm_angle) held instead of a joint. Given ones stay held:
+        where the closed form has no solution within the limits, the fallback lm holds a given
+        joint or hold_value, and at a given arm_angle (which lm cannot hold) the status is
+        'unreachable' with q = q0 (no solution within the limits has it). ValueError for a
+        joint the robot lacks, for hold_value without hold_joint on a robot of another class,
+        and for arm_angle on a robot without one.
     jacobian and parallel: attenuation ('constant', 'exponential', 'error_ratio'), paper_tol (the
         paper's eps_r on the pose vector in the robot's units; 0 = tol/angle_tol), fd_step,
         alpha_min, decay, stall_iterations, respect_limits.
@@ -1554,9 +1568,11 @@ tol, angle_tol: the numerical method's tolerances (m, rad); the closed form veri
 copies: a revolute joint's 2-pi-shifted copies that fit inside its limits count as solutions
     (UR arms with +-360 deg limits: 2^6 copies of each of 8). False: one copy of each, the one
     nearest q0.
-hold_joint, hold_value: kinematic_class 'spherical_shoulder_wrist' (7 joints): the joint held
-    fixed (1, 2 or 3; None: 3) and its value (rad; None: its value in q0, else the middle of its
-    limits). The set is complete for that value. ValueError on a robot of another class.
+hold_joint, hold_value: a joint held fixed (1-based) and its value (rad or m; None: its value
+    in q0, else the middle of its limits). kinematic_class 'spherical_shoulder_wrist' (7 joints):
+    joint 1, 2 or 3 (None: 3) in closed form, the set complete for that value. Any other joint,
+    and a joint of any other robot (hold_joint needed there), by the numerical method's restarts
+    with the joint at the value (complete False). ValueError for a joint the robot lacks.
 arm_angle: kinematic_class 'spherical_shoulder_wrist': the arm angle (rad, see Robot.arm_angle)
     held instead of a joint; the set is complete for it. Not with hold_joint or hold_value;
     ValueError on a robot without an arm angle.
@@ -1692,9 +1708,9 @@ own pose matches q. Raises ValueError when q is not (n,).)doc";
 }  // namespace
 
 void bind_solve(py::module_& m, RobotClass& robot) {
-  py::tuple status_names(6), input_error_names(10);
+  py::tuple status_names(6), input_error_names(11);
   for (int i = 0; i < 6; ++i) status_names[static_cast<std::size_t>(i)] = to_string(static_cast<IkStatus>(i));
-  for (int i = 0; i < 10; ++i) input_error_names[static_cast<std::size_t>(i)] = to_string(static_cast<InputError>(i));
+  for (int i = 0; i < 11; ++i) input_error_names[static_cast<std::size_t>(i)] = to_string(static_cast<InputError>(i));
   m.attr("STATUS_NAMES") = status_names;
   m.attr("INPUT_ERROR_NAMES") = input_error_names;
   m.attr("METHOD_NAMES") = py::make_tuple(to_string(SolveMethod::closed_form), to_string(SolveMethod::numerical));
@@ -1768,7 +1784,7 @@ void bind_solve(py::module_& m, RobotClass& robot) {
             r.orientation_error = t[5].cast<double>();
             r.time_us = t[6].cast<double>();
             r.within_limits = t[7].cast<bool>();
-            const int input = std::clamp(t[8].cast<int>(), 0, 9);
+            const int input = std::clamp(t[8].cast<int>(), 0, 10);
             if (input != 0) r.set_invalid(static_cast<InputError>(input), t[9].cast<std::string>());
             r.status = static_cast<IkStatus>(std::clamp(t[0].cast<int>(), 0, 5));
             out.traced = t[10].cast<bool>();

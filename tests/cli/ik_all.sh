@@ -176,9 +176,38 @@ if "$dhik" ik iiwa7 --targets arm_targets.csv --all --arm-angle 5 2> col_err.txt
 grep -q "leave out --arm-angle" col_err.txt || fail "column and flag: $(cat col_err.txt)"
 if "$dhik" ik puma560 --targets arm_targets.csv --all 2> col_err.txt; then fail "an arm_angle column on puma560"; fi
 grep -q "field 'arm_angle'.*has no arm angle" col_err.txt || fail "arm_angle column on puma560: $(cat col_err.txt)"
-# A hold_value column where nothing holds a joint (puma560: 6 joints, no redundancy) is refused, as
-# --hold-value is, rather than ignored.
+# A hold_value column without --hold-joint where no joint is held by default (puma560: only a 7-DoF
+# arm with a spherical shoulder and wrist holds joint 3 unless told) is refused, as --hold-value is.
 if "$dhik" ik puma560 --targets hold_targets.csv 2> col_err.txt; then fail "a hold_value column on puma560"; fi
-grep -q "hold_targets.csv:1: field 'hold_value'.*robot 'puma560' has no joint to hold" col_err.txt ||
+grep -q "hold_targets.csv:1: field 'hold_value'.*robot 'puma560' holds no joint by default" col_err.txt ||
   fail "hold_value column on puma560: $(cat col_err.txt)"
+
+# 6. A held joint on a robot with no closed form (the panda): LM's restarts hold it. Every solution
+# has joint 7 at the value and reaches the target by `dhik fk`; the generating configuration is
+# among them; auto (one solution) and a hold_value column with --nearest hold it too.
+qp="10 -30 20 -100 50 90 40"
+"$dhik" fk panda $qp --json > fkp.json
+read -r -a posep < <($py -c 'import json;d=json.load(open("fkp.json"));print(*d["position"],*d["abc"])')
+"$dhik" ik panda --pose "${posep[@]}" --all --no-copies --hold-joint 7 --hold-value 40 --json > panda_all.json
+"$dhik" ik panda --pose "${posep[@]}" --hold-joint 7 --hold-value 40 --json > panda_auto.json
+{
+  echo "x,y,z,A,B,C,hold_value"
+  echo "${posep[*]} 40" | tr ' ' ','
+} > panda_targets.csv
+"$dhik" ik panda --targets panda_targets.csv --nearest --hold-joint 7 --format jsonl --out panda_rows.jsonl
+$py - "$dhik" <<'PY'
+import json, subprocess, sys
+d = json.load(open("panda_all.json")); t = json.load(open("fkp.json"))
+assert d["method"] == "numerical" and d["complete"] is False and d["count"] >= 1, d
+found = False
+for s in d["solutions"]:
+    assert abs(s["q"][6] - 40) < 1e-9, s["q"]
+    f = json.loads(subprocess.check_output([sys.argv[1], "fk", "panda", *map(str, s["q"]), "--json"]))
+    err = max(abs(a - b) for a, b in zip(sum(f["matrix"], []), sum(t["matrix"], [])))
+    assert err < 1e-8, (s["q"], err)
+    found |= max(abs(a - b) for a, b in zip(s["q"], [10, -30, 20, -100, 50, 90, 40])) < 1e-7
+assert found, "the generating configuration is not among the solutions"
+for r in (json.load(open("panda_auto.json")), json.loads(open("panda_rows.jsonl").readline())):
+    assert r["status"] == "converged" and abs(r["q"][6] - 40) < 1e-9, r
+PY
 echo "ik --all: ok"

@@ -296,23 +296,60 @@ def test_ik_batch_with_auto_takes_each_targets_redundancy():
     # ik and ik_batch check auto's arm angle as ik_all does.
     with pytest.raises(ValueError, match="robot 'ur5' has no arm angle"):
         dhik.Robot.load("ur5").ik(np.eye(4), solver="auto", arm_angle=0.5)
-    # A held joint on a robot whose closed form holds none (a 6-DoF arm, or the panda) is refused,
-    # not ignored: joint 3 would come back anywhere.
+    # hold_value without hold_joint where no joint is held by default (a 6-DoF arm, or the panda) is
+    # refused, not ignored: joint 3 would come back anywhere. So is a joint the robot lacks.
     for name in ("ur5", "panda"):
         other = dhik.Robot.load(name)
         pose = reference_fk(other, other.mid_configuration())
-        with pytest.raises(ValueError, match=f"robot '{name}' has no joint to hold"):
+        n = other.dof
+        with pytest.raises(ValueError, match=f"robot '{name}' holds no joint by default"):
             other.ik(pose, solver="auto", hold_value=0.3)
-        with pytest.raises(ValueError, match=f"robot '{name}' has no joint to hold"):
-            other.ik(pose, solver="auto", hold_joint=2)
-        with pytest.raises(ValueError, match=f"robot '{name}' has no joint to hold"):
+        with pytest.raises(ValueError, match=f"robot '{name}' has {n} joints: hold_joint is 1 to {n}, got {n + 1}"):
+            other.ik(pose, solver="auto", hold_joint=n + 1)
+        with pytest.raises(ValueError, match=f"robot '{name}' holds no joint by default"):
             other.ik_batch(pose[None], solver="auto", hold_value=[0.3])
-        with pytest.raises(ValueError, match=f"robot '{name}' has no joint to hold"):
+        with pytest.raises(ValueError, match=f"robot '{name}' holds no joint by default"):
             other.ik_all(pose, hold_value=0.3)
-        with pytest.raises(ValueError, match=f"robot '{name}' has no joint to hold"):
-            other.ik_all_batch(pose[None], hold_joint=1)
+        with pytest.raises(ValueError, match=f"robot '{name}' has {n} joints"):
+            other.ik_all_batch(pose[None], hold_joint=n + 1)
     with pytest.raises(ValueError, match="give it or hold_joint"):
         robot.ik(targets[0], solver="auto", arm_angle=0.5, hold_value=0.2)
+
+
+def test_a_joint_held_where_no_closed_form_holds_one():
+    """The panda (no closed form): a held joint is held by lm's restarts, through all five entry
+    points. Every solution has the joint exactly at its value and reaches the target; the
+    generating configuration is among ik_all's; without hold_value the joint stays at q0's value."""
+    robot = dhik.Robot.load("panda")
+    rng = np.random.default_rng(23)
+    qs = random_q(robot, rng, cases(4))
+    targets = np.stack([reference_fk(robot, q) for q in qs])
+    for i, q_true in enumerate(qs):
+        v = q_true[6]
+        s = robot.ik_all(targets[i], hold_joint=7, hold_value=v, copies=False, max_attempts=100, **EXACT)
+        assert s.method == "numerical" and not s.complete and s.ok and len(s) >= 1, s
+        assert np.all(s.q[:, 6] == v), s.q[:, 6] - v
+        for q in s.q:
+            assert fk_deviation(robot, q, targets[i]) <= 1e-9
+        assert np.abs(s.q - q_true).max(axis=1).min() < 1e-6, "the generating configuration"
+        r = robot.ik(targets[i], solver="auto", hold_joint=7, hold_value=v, **EXACT)
+        assert r.ok and r.q[6] == v and fk_deviation(robot, r.q, targets[i]) <= 1e-6, r
+        # No hold_value: the joint's value in q0.
+        start = robot.mid_configuration()
+        start[6] = v
+        r0 = robot.ik(targets[i], start, solver="auto", hold_joint=7, **EXACT)
+        assert r0.ok and r0.q[6] == v, r0
+    b = robot.ik_batch(targets, solver="auto", hold_joint=7, hold_value=qs[:, 6], **EXACT)
+    assert b.ok.all()
+    np.testing.assert_array_equal(b.q[:, 6], qs[:, 6])
+    ab = robot.ik_all_batch(targets, hold_joint=7, hold_value=qs[:, 6], copies=False, max_attempts=100, **EXACT)
+    assert np.all(np.diff(ab.offsets) >= 1)
+    np.testing.assert_array_equal(ab.q[:, 6], qs[ab.target, 6])
+    # A 6-DoF arm with a joint held rarely reaches a full pose: honest statuses, no solution.
+    ur5 = dhik.Robot.load("ur5")
+    t = reference_fk(ur5, ur5.mid_configuration() + 0.3)
+    none = ur5.ik_all(t, hold_joint=2, hold_value=1.0, max_attempts=5)
+    assert none.method == "numerical" and len(none) == 0 and not none.ok
 
 
 def test_an_arm_without_a_closed_form_is_solved_numerically():
@@ -593,9 +630,9 @@ def test_wrong_arguments_raise():
         robot.ik_all(([0, 0], [1, 0, 0, 0]))
     with pytest.raises(ValueError, match=r"q0 must have shape \(6,\) for ur5, got \(7,\)"):
         robot.ik_all(t, np.zeros(7))
-    with pytest.raises(ValueError, match=r"hold_joint must be in \[1, 3\], got 4"):
-        robot.ik_all(t, hold_joint=4)
-    with pytest.raises(ValueError, match=r"hold_joint must be in \[1, 3\], got 0"):
+    with pytest.raises(ValueError, match=r"robot 'ur5' has 6 joints: hold_joint is 1 to 6, got 7"):
+        robot.ik_all(t, hold_joint=7)
+    with pytest.raises(ValueError, match=r"hold_joint must be in \[1, 32\], got 0"):
         robot.ik(t, solver="auto", hold_joint=0)
     with pytest.raises(ValueError, match="hold_value must be finite"):
         robot.ik_all(t, hold_value=np.inf)
