@@ -208,6 +208,18 @@ void sort_solutions(IkSolutions& out) {
   }
 }
 
+/// Bit i: joint i (of the first 32) lies on one of its limits, as LM's bounded steps leave it.
+std::uint32_t joints_on_limits(const Robot& robot, const JointVector& q) noexcept {
+  std::uint32_t bits = 0;
+  const auto& joints = robot.joints();
+  for (std::size_t i = 0; i < joints.size() && i < 32; ++i) {
+    if (!joints[i].limits) continue;
+    const double v = q[static_cast<Eigen::Index>(i)], lo = joints[i].limits->lower, hi = joints[i].limits->upper;
+    if (v <= lo + 1e-12 * (1 + std::abs(lo)) || v >= hi - 1e-12 * (1 + std::abs(hi))) bits |= 1u << i;
+  }
+  return bits;
+}
+
 /// The numerical method's collector: each converged attempt, polished and de-duplicated.
 struct Collector {
   const Robot& robot;
@@ -221,8 +233,22 @@ struct Collector {
     PoseError errors;
     bool near = false;
     JointVector polished = q;
-    if (detail::polish_and_verify(self.robot, self.request, polished, errors, near, self.fixed) &&
-        self.robot.within_limits(polished, detail::kLimitTolerance))
+    auto polish = [&](std::uint32_t frozen) {
+      return detail::polish_and_verify(self.robot, self.request, polished, errors, near, frozen) &&
+             self.robot.within_limits(polished, detail::kLimitTolerance);
+    };
+    bool ok = polish(self.fixed);
+    if (!ok) {
+      // LM's answer, bounded, can lie on a limit, where the polish's unbounded step goes past it
+      // (ur5 reaching for a position: 2 % of its solutions were left at LM's 1e-7): again with the
+      // joints on their limits held there.
+      const std::uint32_t on_limits = joints_on_limits(self.robot, q) & ~self.fixed;
+      if (on_limits != 0) {
+        polished = q;
+        ok = polish(self.fixed | on_limits);
+      }
+    }
+    if (ok)
       q = polished;
     else
       errors = pose_error(self.request.target, detail::fk_unchecked(self.robot, q));

@@ -773,6 +773,39 @@ TEST(SolveAll, AHeldJointWhereNoClosedFormHoldsOne) {
   }
 }
 
+// LM's bounded answers can lie on a joint's limit; the polish then runs with that joint held there,
+// rather than step past the limit and leave LM's 1e-7. Before, over 200 targets of 20 attempts:
+// ur5 reaching for a position (+-2 pi limits) 84 of 3,595 solutions, the panda's full pose 56 of
+// 1,809. Every numerical solution is now polished to 1e-10.
+TEST(SolveAll, TheNumericalMethodPolishesSolutionsOnALimit) {
+  for (const char* name : {"ur5", "panda"}) {
+    const Robot robot = io::load_robot(name);
+    const bool position_only = robot.dof() == 6;  // ur5's closed form takes the full pose
+    Rng rng(71);
+    IkWorkspace ws(robot);
+    IkSolutions sols(64);
+    for (int t = 0; t < test::cases(40); ++t) {
+      Eigen::VectorXd q;
+      random_configuration(robot, rng, q);
+      IkRequest req = request_for(fk(robot, q));
+      if (position_only) req.weights << 1, 1, 1, 0, 0, 0;
+      SolveAllOptions o;
+      o.periodic_copies = false;
+      o.max_attempts = 20;
+      solve_all(robot, req, ws, sols, o);
+      ASSERT_EQ(sols.method, SolveMethod::numerical);
+      for (const IkSolution& s : sols) {
+        const PoseError e = reference_error(robot, req.target, s.q);
+        EXPECT_LE(e.position, 1e-10) << name << ": " << s.q.transpose();
+        EXPECT_LE(s.position_error, 1e-10) << name;
+        if (!position_only) {
+          EXPECT_LE(e.orientation, 1e-10) << name;
+        }
+      }
+    }
+  }
+}
+
 // locked_joint names a joint of the robot (or -1), and a value without a joint needs a class that
 // holds one by default: else invalid_input, not a silent free joint.
 TEST(SolveAll, AHeldJointTheRobotLacksIsRefused) {
