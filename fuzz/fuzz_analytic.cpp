@@ -8,8 +8,9 @@
 //             bit6 also the numerical method, bit7 no 2-pi copies
 //   u8 shape: spherical: bits 0-2 joints 1-3 prismatic, bit3 wrist twists of +-pi/2 (signs: bits
 //             4-5), bit6 axes 2 and 3 parallel (twist 0, or pi with bit7); three parallel: bits 0-1 twists of pi, bit2
-//             axes 5 and 6 meet; planar/SCARA: bit0 three revolute joints, bits 1-2 where the
-//             prismatic joint goes, bits 3-6 twists of pi; 7-DoF: bits 0-1 the held joint
+//             axes 5 and 6 meet, bit3 a joint held (bits 4-6: which, % 6); planar/SCARA: bit0
+//             three revolute joints, bits 1-2 where the prismatic joint goes, bits 3-6 twists of
+//             pi, bit7 joint 1 held; 7-DoF: bits 0-1 the held joint
 //   [base: 6 num] [tool: 6 num]
 //   per joint: num a, alpha, d, theta, [num lower, upper] (prismatic joints always, revolute with bit3)
 //   n num: the configuration (clamped into the limits); [n num: the start]
@@ -21,7 +22,9 @@
 //  - an arm moved 1e-9 off its class is not recognised as in it;
 //  - where the closed form ran and says the set is complete, the arm is of a sane size and the
 //    configuration not near a singularity, the generating configuration is among the solutions;
-//  - AutoSolver answers with finite q, within the tolerances when it says converged.
+//  - AutoSolver answers with finite q, within the tolerances when it says converged;
+//  - a held joint (a class whose closed form holds none: the numerical method) stays at its
+//    value in every solution and in AutoSolver's answer (a revolute one modulo 2 pi).
 #include <cstdint>
 
 #include "fuzz_common.hpp"
@@ -46,6 +49,12 @@ std::vector<Row> read_rows(fuzz::Reader& in, const std::vector<bool>& prismatic)
     rows[i].dh = {in.num(), in.num(), in.num(), in.num()};
   }
   return rows;
+}
+
+/// Joint j holds the value v (a revolute joint's copy of it, within rounding; a prismatic joint exactly).
+bool held_at(const Robot& robot, int j, double value, double v) {
+  if (robot.joints()[static_cast<std::size_t>(j)].type == JointType::prismatic) return value == v;
+  return std::abs(std::remainder(value - v, 2 * kPi)) <= 1e-12 * (1 + std::abs(v));
 }
 
 /// The smallest singular value of the Jacobian's columns other than `held`, relative to the largest.
@@ -163,6 +172,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     rows[r + 1].dh.alpha = (shape & 2) ? kPi : 0.0;
     if (shape & 4) rows[modified ? 5 : 4].dh.a = 0;
     defining = &rows[r].dh.alpha;
+    if (shape & 8) held = ((shape >> 4) & 7) % 6;
   } else if (kind == 2) {
     rows = read_rows(in, std::vector<bool>(7, false));  // standard D-H only
     rows[0].dh.a = rows[1].dh.a = 0;
@@ -179,6 +189,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     rows = read_rows(in, types);
     for (std::size_t i = 0; i < rows.size(); ++i) rows[i].dh.alpha = ((shape >> (3 + i)) & 1) ? kPi : 0.0;
     defining = &rows[modified ? 1 : 0].dh.alpha;  // the twist between axes 1 and 2
+    if (shape & 128) held = 0;
   }
   const bool off_class = flags & 16;
   if (off_class) *defining += 1e-9;
@@ -255,6 +266,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     DHIK_FUZZ_CHECK(s.within_limits == robot.within_limits(s.q, 1e-10));  // the library's tolerance
     if (i > 0 && sols[i - 1].within_limits == s.within_limits) DHIK_FUZZ_CHECK(sols[i - 1].distance <= s.distance);
     if (i > 0) DHIK_FUZZ_CHECK(sols[i - 1].within_limits || !s.within_limits);
+    if (held >= 0) DHIK_FUZZ_CHECK(held_at(robot, held, s.q[held], q[held]));
   }
   // The generating configuration is among them, and there are at most 8, where that can be asked
   // of a closed form: an arm of a sane size and a configuration away from singularities (near one,
@@ -279,6 +291,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   ao.locked_value = options.locked_value;
   const IkResult r = AutoSolver(ao).solve(robot, req, ws);
   DHIK_FUZZ_CHECK(r.q.size() == n && r.q.allFinite());
+  if (r.ok() && held >= 0) DHIK_FUZZ_CHECK(held_at(robot, held, r.q[held], q[held]));
   if (r.ok()) {
     DHIK_FUZZ_CHECK(r.position_error <= req.position_tolerance * (1 + 1e-6) + 1e-12);
     DHIK_FUZZ_CHECK(r.orientation_error <= req.orientation_tolerance * (1 + 1e-6) + 1e-9);
@@ -334,7 +347,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     IkSolutions found(64);
     solve_all(robot, req, ws, found, numerical);
     DHIK_FUZZ_CHECK(found.method == SolveMethod::numerical && !found.complete);
-    for (const IkSolution& s : found) DHIK_FUZZ_CHECK(s.q.allFinite() && s.within_limits);
+    for (const IkSolution& s : found) {
+      DHIK_FUZZ_CHECK(s.q.allFinite() && s.within_limits);
+      if (held >= 0) DHIK_FUZZ_CHECK(held_at(robot, held, s.q[held], q[held]));
+    }
   }
   return 0;
 }

@@ -149,9 +149,11 @@ def main():
     write("fuzz_analytic", "ur5", analytic(1, 8 | 128, 4, ur5, q6))
     write("fuzz_analytic", "ur5_numerical", analytic(1, 64, 4, ur5, q6))
     write("fuzz_analytic", "ur5_modified_off_class", analytic(1, 1 | 16, 0, ur5, q6))
+    write("fuzz_analytic", "ur5_q2_held", analytic(1, 8 | 64, 4 | 8 | (1 << 4), ur5, q6))
     write("fuzz_analytic", "iiwa7_q3_held", analytic(2, 8, 2, IIWA, [0.5, -0.5, 0.5, -0.5, 0.5, -0.5, 0.5]))
     write("fuzz_analytic", "iiwa7_q1_held", analytic(2, 8, 0, IIWA, [0.5, -0.5, 0.5, -0.5, 0.5, -0.5, 0.5]))
     write("fuzz_analytic", "scara", analytic(4, 0, 1 | (2 << 1) | (1 << 4), SCARA, [0.3, -0.4, 0.1, 0.5]))
+    write("fuzz_analytic", "scara_q1_held", analytic(4, 0, 1 | (2 << 1) | (1 << 4) | 128, SCARA, [0.3, -0.4, 0.1, 0.5]))
     write("fuzz_analytic", "planar2r_tool", analytic(3, 0, 0, [("R", 0.4, 0, 0, 0, None), ("R", 0.3, 0, 0, 0, None)],
                                                      [0.3, 0.9], tool=(0.1, 0.05, 0, 0, 0, 0.3)))
     write("fuzz_analytic", "planar3r_modified", analytic(3, 1, 1, [("R", 0.2, 0, 0.1, 0, None), ("R", 0.4, 0, 0, 0, None),
