@@ -1,4 +1,4 @@
-foreach(example 01_fk 02_ik 03_batch 04_paper_methods)
+foreach(example 01_fk 02_ik 03_batch 04_paper_methods 05_every_solution)
   add_executable(example_${example} ${example}.cpp)
   target_link_libraries(example_${example} PRIVATE dhik::dhik)
   dhik_set_warnings(example_${example})

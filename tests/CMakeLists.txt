@@ -21,7 +21,7 @@ endif()
 
 # The examples are run as tests.
 if(DHIK_BUILD_EXAMPLES)
-  foreach(example 01_fk 02_ik 03_batch 04_paper_methods)
+  foreach(example 01_fk 02_ik 03_batch 04_paper_methods 05_every_solution)
     add_test(NAME example.${example} COMMAND example_${example})
   endforeach()
 endif()
