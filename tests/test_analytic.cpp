@@ -748,10 +748,9 @@ TEST(SolveAll, AHeldJointWhereNoClosedFormHoldsOne) {
       auto held_at = [&](double v) { return std::remainder(v - q[c.joint], kTwoPi) == 0.0; };
       for (const IkSolution& s : sols) {
         EXPECT_TRUE(held_at(s.q[c.joint])) << c.robot << ": the held joint moved to " << s.q[c.joint];
-        // Within 1e-9 where the polish reached it; else LM's tolerance (a masked request's
-        // solutions near a wrist singularity).
+        // Polished on the weighted components, also where LM stopped on a limit.
         const PoseError e = reference_error(robot, req.target, s.q);
-        EXPECT_LE(e.position, c.position_only ? req.position_tolerance : 1e-9) << c.robot;
+        EXPECT_LE(e.position, 1e-9) << c.robot;
         if (!c.position_only) {
           EXPECT_LE(e.orientation, 1e-9) << c.robot;
         }
