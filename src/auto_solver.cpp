@@ -31,9 +31,7 @@ namespace {
       }
     } else {
       const int j = held.numerical_joint;
-      const double given = detail::held_joint_value(held.locked_value, start[j]);
-      double value = given;  // a revolute joint's copy nearest the start within its limits
-      detail::nearest_copy_general(robot.joints()[static_cast<std::size_t>(j)], given, start[j], value);
+      const double value = detail::lm_held_value(robot, j, held.locked_value, start[j]);
       result = detail::lm_solve_held(robot, request, ws, options, j, value);  // overwrites ws.mid
       if (result.ok() && !result.within_limits) result.status = IkStatus::unreachable;
       result.time_us = detail::elapsed_us(start_time);

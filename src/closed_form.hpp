@@ -165,6 +165,16 @@ inline bool nearest_copy_general(const Joint& joint, double v, double s, double&
   return jc.within;
 }
 
+/// The value LM holds joint j at (held_joint_value of locked_value and the start's), at its copy
+/// nearest the start within the limits: a value given outside them (an iiwa's 300 deg for -60)
+/// would leave every solution outside, and the polish, which keeps to the limits, unable to run.
+inline double lm_held_value(const Robot& robot, int j, double locked_value, double start) noexcept {
+  const double given = held_joint_value(locked_value, start);
+  double value = given;
+  nearest_copy_general(robot.joints()[static_cast<std::size_t>(j)], given, start, value);
+  return value;
+}
+
 /// nearest_copy_general where the model holds the limits (robots of at most kMaxClosedFormJoints
 /// joints): within limits less than a turn wide v is its one copy, elsewhere the copy nearest the
 /// start is one rounding (a start beyond kFarStart is no guide), and joint_copies runs only where

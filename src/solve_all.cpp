@@ -299,9 +299,10 @@ void solve_all(const Robot& robot, const IkRequest& request, IkWorkspace& ws, Ik
   }
   // LM's seeded restarts, every converged attempt collected: the numerical method, and the top-up
   // of a closed-form set not known to be complete. They hold joint `held_joint` (-1: none) at the
-  // held value (NaN: the start's).
+  // held value (NaN: the start's), at its copy within the limits.
   auto restarts = [&](int held_joint) {
-    const double held_value = held_joint >= 0 ? detail::held_joint_value(held.locked_value, start[held_joint]) : 0.0;
+    const double held_value =
+        held_joint >= 0 ? detail::lm_held_value(robot, held_joint, held.locked_value, start[held_joint]) : 0.0;
     Collector collector{robot, request, out, held_joint >= 0 ? 1u << held_joint : 0u};
     const IkResult r = detail::lm_restarts(robot, request, ws, options.lm, std::max(1, options.max_attempts),
                                            &Collector::add, &collector, held_joint, held_value);
@@ -309,7 +310,6 @@ void solve_all(const Robot& robot, const IkRequest& request, IkWorkspace& ws, Ik
     out.attempts = r.attempts;
     return r.status;
   };
-  const bool seven = model.kind == KinematicClass::spherical_shoulder_wrist;
   detail::BaseSolutions bases;
   if (options.closed_form && detail::closed_form_holds(model.kind, held) &&
       detail::closed_form_applies(model, request.weights) &&
@@ -329,8 +329,9 @@ void solve_all(const Robot& robot, const IkRequest& request, IkWorkspace& ws, Ik
     }
     // Not known to be complete (a candidate near the target that did not verify, or a singular one
     // that failed: FUZZING.md, finding 8): LM's restarts add what they find, holding a 7-DoF arm's
-    // held joint; not at an arm angle, which they cannot hold.
-    if (bases.doubtful && (!seven || held.locked_joint >= 0)) restarts(seven ? held.locked_joint : -1);
+    // held joint (elsewhere none is held here: a held joint skips the closed form); not at an arm
+    // angle, which they cannot hold.
+    if (bases.doubtful && held.locked_joint != detail::kArmAngle) restarts(held.locked_joint);
     out.distinct = static_cast<int>(list.size());
     expand_copies(robot, model, start, options.periodic_copies, out);
     out.complete = !bases.doubtful && !out.truncated && out.distinct == bases.count;

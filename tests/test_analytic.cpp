@@ -805,6 +805,43 @@ TEST(SolveAll, TheNumericalMethodPolishesSolutionsOnALimit) {
   }
 }
 
+// A held value given outside the joint's limits (iiwa7's joint 5 at q5 + 2 pi, outside +-170 deg)
+// is held at its copy within them: LM's solutions are then within the limits and polished to
+// 1e-10, not left at LM's 1e-7 (before: 239 of 291 solutions over 50 targets).
+TEST(SolveAll, AHeldValueOutsideTheLimitsIsHeldAtItsCopy) {
+  const Robot robot = io::load_robot("iiwa7");
+  Rng rng(5);
+  IkWorkspace ws(robot);
+  IkSolutions sols(64);
+  int count = 0;
+  for (int t = 0; t < test::cases(10); ++t) {
+    Eigen::VectorXd q;
+    random_configuration(robot, rng, q);
+    const IkRequest req = request_for(fk(robot, q));
+    SolveAllOptions o;
+    o.periodic_copies = false;
+    o.max_attempts = 20;
+    o.locked_joint = 4;
+    o.locked_value = q[4] + kTwoPi;
+    solve_all(robot, req, ws, sols, o);
+    ASSERT_EQ(sols.method, SolveMethod::numerical);
+    for (const IkSolution& s : sols) {
+      ++count;
+      EXPECT_TRUE(s.within_limits);
+      EXPECT_LE(std::abs(s.q[4] - q[4]), 1e-12) << "not the copy within the limits";
+      EXPECT_LE(s.position_error, 1e-10);
+      EXPECT_LE(reference_error(robot, req.target, s.q).position, 1e-10);
+    }
+    AutoOptions ao;
+    ao.locked_joint = 4;
+    ao.locked_value = q[4] + kTwoPi;
+    const IkResult r = AutoSolver(ao).solve(robot, req, ws);
+    ASSERT_TRUE(r.ok());
+    EXPECT_LE(std::abs(r.q[4] - q[4]), 1e-12);
+  }
+  EXPECT_GT(count, 0);
+}
+
 // locked_joint names a joint of the robot (or -1), and a value without a joint needs a class that
 // holds one by default: else invalid_input, not a silent free joint.
 TEST(SolveAll, AHeldJointTheRobotLacksIsRefused) {
