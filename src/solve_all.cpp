@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <bit>
 #include <cstring>
 
 #include "closed_form.hpp"
@@ -140,18 +141,20 @@ void expand_copies(const Robot& robot, const detail::ClosedFormModel& model, con
     if (total <= 1) continue;
     // Every combination but the placed one (already listed), as a mixed-radix counter; each
     // joint's squared distance term kept, so that a step updates one joint's value and term.
+    // The counter's value as one number, and the placed copy's: in doubles, exact below 2^53, which
+    // no count of copies within the capacity reaches (a placed code beyond it is never met).
     std::array<int, kMaxJoints> k{};
     std::array<double, kMaxJoints> value{}, term{};
-    double sum = 0;
+    double sum = 0, code = 0, placed_code = 0, stride = 1;
     for (std::size_t i = 0; i < n; ++i) {
       value[i] = copies[i].first;
       term[i] = detail::distance_term(value[i], start[static_cast<Eigen::Index>(i)]);
       sum += term[i];
+      placed_code += placed[i] * stride;
+      stride *= copies[i].count;
     }
-    while (true) {
-      bool same = true;
-      for (std::size_t i = 0; i < n && same; ++i) same = k[i] == placed[i];
-      if (!same) {
+    for (;; code += 1) {
+      if (code != placed_code) {
         if (list.size() >= out.capacity()) {
           out.truncated = true;
           break;
@@ -183,12 +186,15 @@ void sort_solutions(IkSolutions& out) {
   auto& list = SolutionsAccess::list(out);
   auto& order = SolutionsAccess::order(out);
   order.clear();
-  for (std::size_t i = 0; i < list.size(); ++i)
-    order.push_back(SolutionsAccess::Key{list[i].distance, static_cast<std::uint32_t>(i), list[i].within_limits});
+  constexpr std::uint64_t kSign = std::uint64_t{1} << 63;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    // One integer comparison instead of three: a distance is >= 0 (its sign bit cleared for -0), and
+    // the top bit, free then, puts the solutions outside the limits after those within.
+    const std::uint64_t bits = std::bit_cast<std::uint64_t>(list[i].distance) & ~kSign;
+    order.push_back(SolutionsAccess::Key{list[i].within_limits ? bits : bits | kSign, static_cast<std::uint32_t>(i)});
+  }
   std::sort(order.begin(), order.end(), [](const SolutionsAccess::Key& a, const SolutionsAccess::Key& b) {
-    if (a.within != b.within) return a.within;
-    if (a.distance != b.distance) return a.distance < b.distance;
-    return a.index < b.index;
+    return a.order < b.order || (a.order == b.order && a.index < b.index);
   });
   // order[k].index is the solution that belongs at k; follow each cycle once.
   for (std::size_t start = 0; start < order.size(); ++start) {

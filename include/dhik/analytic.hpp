@@ -136,10 +136,11 @@ class IkSolutions {
 
  private:
   friend struct SolutionsAccess;
+  /// The sort's key: the distance's bits (non-negative doubles order as their bits do), with the
+  /// top bit set outside the limits; then the index.
   struct Key {
-    double distance;
+    std::uint64_t order;
     std::uint32_t index;
-    bool within;
   };
   std::vector<IkSolution> solutions_;
   std::vector<Key> order_;  ///< the sort's scratch
