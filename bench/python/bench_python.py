@@ -4,7 +4,7 @@ nothing but that the KDL chains agree with dhik's FK.
 
     PYTHONPATH=build/python /usr/bin/python3 bench/python/bench_python.py [--n 5000] [--out FILE]
 
-1. robot.ik's overhead: per target, the wall time of robot.ik(T, seed=i) (time.perf_counter_ns
+1. robot.ik's overhead: per target, the wall time of robot.ik(T, seed=i, solver="lm") (time.perf_counter_ns
    around the call) against the C++ solve of the same request, LmSolver::solve timed with
    steady_clock around the call as bench_ik does (dhik._dhik._bench.solve_times), on the same
    targets (bench_ik's: FK of random configurations drawn with seed 7). The passes alternate
@@ -21,8 +21,9 @@ nothing but that the KDL chains agree with dhik's FK.
    made beforehand as the C++ loop does. Per second of the thread's CPU time (one core's speed,
    as Google Benchmark's CPU column) and of wall time. Goal: at least 5 million poses per second
    on one core.
-4. PyKDL (python3-pykdl), ChainIkSolverPos_LMA from Python on the same targets, beside robot.ik:
-   the chain built from the D-H table as bench/kdl_compare.cpp builds it, unit weights, eps
+4. PyKDL (python3-pykdl), ChainIkSolverPos_LMA from Python on the same targets, beside
+   robot.ik(solver="lm") (the default, auto, would answer the closed-form robots without
+   iterating): the chain built from the D-H table as bench/kdl_compare.cpp builds it, unit weights, eps
    1e-6, maxiter 500; restarts from random q within the limits until success or the 5 ms budget,
    success judged on dhik's FK for both (1e-6 m, 1e-6 rad, q within the limits).
 5. robot.ik_all_batch (every solution, copies=False) against dhik::BatchSolver::solve_all on the
@@ -76,7 +77,7 @@ def ik_overhead(robot, targets, passes):
         cpp.append(float(np.median(_bench.solve_times(robot, targets))))
         for i, t in enumerate(ts):
             t0 = pc()
-            r = robot.ik(t, seed=i)
+            r = robot.ik(t, seed=i, solver="lm")
             t1 = pc()
             wall[i] = (t1 - t0) * 1e-3
             solve[i] = r.time_us
@@ -102,12 +103,12 @@ def batch_throughput(robot, targets, threads, runs):
     median over the runs of each run's Python / C++ throughput (the two are adjacent in time)."""
     timer = _bench.BatchTimer(robot, targets, threads, 0)
     timer.run()  # warm-up, both sides: threads started, workspaces used once
-    robot.ik_batch(targets, threads=threads, seed=0)
+    robot.ik_batch(targets, threads=threads, seed=0, solver="lm")
     cpp, py = [], []
     for _ in range(runs):
         cpp.append(timer.run())
         t0 = time.perf_counter()
-        r = robot.ik_batch(targets, threads=threads, seed=0)
+        r = robot.ik_batch(targets, threads=threads, seed=0, solver="lm")
         py.append(time.perf_counter() - t0)
         assert len(r) == len(targets)
     n = len(targets)
@@ -236,7 +237,7 @@ def kdl_compare(kdl, robot, targets, budget_s, seed):
     pc = time.perf_counter
     for i, target in enumerate(targets):
         t0 = pc()
-        r = robot.ik(target, seed=i)
+        r = robot.ik(target, seed=i, solver="lm")
         t1 = pc()
         times["dhik"].append((t1 - t0) * 1e6)
         ok["dhik"] += bool(success(robot, target, r.q))

@@ -13,7 +13,7 @@ print(robot, robot.joint_names)
 # One pose: FK gives a 4x4 numpy array, IK the joint values back.
 q = np.array([0.3, -1.2, 1.1, -0.4, 0.9, 0.2])
 target = robot.fk(q)
-result = robot.ik(target)  # tol=1e-6 m, angle_tol=1e-6 rad, budget_ms=5 by default
+result = robot.ik(target)  # solver='auto' (ur5's closed form), tol=1e-6 m, angle_tol=1e-6 rad, budget_ms=5
 print(result)
 assert result.ok and np.allclose(robot.fk(result.q), target, atol=1e-6)
 

@@ -266,7 +266,7 @@ class Robot:
         max_iterations: int | None = None,
         weights: ArrayLike | None = None,
         seed: int = 0,
-        solver: SolverName = "lm",
+        solver: SolverName = "auto",
         record_trace: bool = False,
         **solver_options: object,
     ) -> IkResult:
@@ -284,7 +284,7 @@ class Robot:
         budget_ms: float | None = None,
         max_iterations: int | None = None,
         weights: ArrayLike | None = None,
-        solver: SolverName = "lm",
+        solver: SolverName = "auto",
         **solver_options: object,
     ) -> BatchResult:
         """Many targets, (N, 4, 4) or (N, 7) (x y z qw qx qy qz), on several threads, the GIL released."""

@@ -614,7 +614,7 @@ struct BatchResult {
 struct IkArgs {
   py::handle target, q0;  ///< q0 null or None: the solver's default start
   Common common;
-  std::string_view solver = "lm";
+  std::string_view solver = "auto";
   bool record_trace = false;
   py::handle options;  ///< the other keyword arguments (a dict), or null
 };
@@ -1482,7 +1482,7 @@ py::tuple branch_of_q(PyRobot& self, const py::object& q_obj) {
 // Docstrings
 
 constexpr const char* kIkDoc =
-    R"doc(ik($self, target, q0=None, *, tol=1e-06, angle_tol=1e-06, budget_ms=None, max_iterations=None, weights=None, seed=0, solver='lm', record_trace=False, **solver_options)
+    R"doc(ik($self, target, q0=None, *, tol=1e-06, angle_tol=1e-06, budget_ms=None, max_iterations=None, weights=None, seed=0, solver='auto', record_trace=False, **solver_options)
 --
 
 Inverse kinematics: joint values that put the tool at `target`.
@@ -1500,10 +1500,11 @@ weights: (6,) weights of the error's vx vy vz wx wy wz; 0 masks a component
     (position only: [1, 1, 1, 0, 0, 0]).
 seed: the random seed of the restarts (and of the parallel method's noise): the same seed, the
     same result.
-solver: 'lm' (default: damped least squares with restarts), 'auto' (the closed form's solution
-    nearest q0 within the limits where the robot's kinematic_class has one and all six weights
-    are set, else lm: see Robot.ik_all), 'jacobian' (the paper's Algorithm 1) or 'parallel'
-    (Algorithm 2).
+solver: 'auto' (default, as the command line's: the closed form's solution nearest q0 within
+    the limits where the robot's kinematic_class has one and all six weights are set, else lm:
+    see Robot.ik_all), 'lm' (damped least squares with restarts), 'jacobian' (the paper's
+    Algorithm 1) or 'parallel' (Algorithm 2). A closed-form answer has 0 iterations and an
+    empty trace.
 record_trace: keep the error after every iteration in result.trace.
 **solver_options:
     lm: threads (racing restarts, default 1), race_after_us, deterministic, centring,
@@ -1995,7 +1996,7 @@ time_us (N,) float64. len(r) is N.)doc")
   robot.def("ik_batch", &ik_batch, py::arg("targets"), py::arg("q0") = py::none(), py::kw_only(),
             py::arg("threads") = 0, py::arg("seed") = 0, py::arg("first_index") = 0, py::arg("tol") = 1e-6,
             py::arg("angle_tol") = 1e-6, py::arg("budget_ms") = py::none(), py::arg("max_iterations") = py::none(),
-            py::arg("weights") = py::none(), py::arg("solver") = "lm", kIkBatchDoc);
+            py::arg("weights") = py::none(), py::arg("solver") = "auto", kIkBatchDoc);
   robot.def("ik_all", &ik_all, py::arg("target"), py::arg("q0") = py::none(), py::kw_only(), py::arg("tol") = 1e-6,
             py::arg("angle_tol") = 1e-6, py::arg("copies") = true, py::arg("hold_joint") = py::none(),
             py::arg("hold_value") = py::none(), py::arg("arm_angle") = py::none(), py::arg("max_attempts") = 50,

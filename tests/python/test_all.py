@@ -645,7 +645,7 @@ def test_wrong_arguments_raise():
     with pytest.raises(TypeError):
         robot.ik_all(t, None, 1e-6)  # the options are keyword-only
     with pytest.raises(TypeError, match="unexpected keyword argument 'hold_joint'.*solver 'lm' takes"):
-        robot.ik(t, hold_joint=1)
+        robot.ik(t, solver="lm", hold_joint=1)
     with pytest.raises(TypeError, match="unexpected keyword argument 'candidates'.*solver 'auto' takes.*hold_joint"):
         robot.ik(t, solver="auto", candidates=4)
 

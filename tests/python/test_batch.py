@@ -26,17 +26,18 @@ def assert_same(a, b):
         np.testing.assert_array_equal(getattr(a, f), getattr(b, f), err_msg=f)
 
 
-def test_a_batch_is_a_loop_of_ik(robot):
+@pytest.mark.parametrize("solver", ["auto", "lm"])
+def test_a_batch_is_a_loop_of_ik(robot, solver):
     weights = [1, 1, 1, 0, 0, 1] if robot.name == "scara" else None
     n = cases(60)
     targets = targets_for(robot, n)
     starts = random_q(robot, np.random.default_rng(2), n)
     for q0 in (None, starts):
-        batch = robot.ik_batch(targets, q0, seed=5, threads=2, weights=weights, **EXACT)
+        batch = robot.ik_batch(targets, q0, seed=5, threads=2, weights=weights, solver=solver, **EXACT)
         assert len(batch) == n and batch.ok.all(), robot.name
         for i in range(n):
             r = robot.ik(targets[i], None if q0 is None else q0[i], seed=dhik.batch_random_seed(5, i),
-                         weights=weights, **EXACT)
+                         weights=weights, solver=solver, **EXACT)
             np.testing.assert_array_equal(batch.q[i], r.q)
             assert (batch.status[i], batch.iterations[i], batch.attempts[i]) == (r.status_code, r.iterations, r.attempts)
             assert (batch.position_error[i], batch.orientation_error[i]) == (r.position_error, r.orientation_error)
@@ -48,17 +49,17 @@ def test_the_same_bits_whatever_the_threads_and_the_shards():
     targets = targets_for(robot, 301)
     # Random starts, so that restarts (and their seeds) matter.
     starts = random_q(robot, np.random.default_rng(9), 301)
-    whole = robot.ik_batch(targets, starts, threads=1, seed=11, **EXACT)
+    whole = robot.ik_batch(targets, starts, threads=1, seed=11, solver="lm", **EXACT)
     assert (whole.attempts > 1).any()
     for threads in (2, 3, 0):
-        assert_same(robot.ik_batch(targets, starts, threads=threads, seed=11, **EXACT), whole)
+        assert_same(robot.ik_batch(targets, starts, threads=threads, seed=11, solver="lm", **EXACT), whole)
     for cuts in ([0, 100, 301], [0, 1, 17, 150, 300, 301]):
-        parts = [robot.ik_batch(targets[a:b], starts[a:b], threads=2, seed=11, first_index=a, **EXACT)
+        parts = [robot.ik_batch(targets[a:b], starts[a:b], threads=2, seed=11, first_index=a, solver="lm", **EXACT)
                  for a, b in zip(cuts[:-1], cuts[1:])]
         for f in FIELDS:
             np.testing.assert_array_equal(np.concatenate([getattr(p, f) for p in parts]), getattr(whole, f))
     # another seed is another batch
-    assert not np.array_equal(robot.ik_batch(targets, starts, threads=2, seed=12, **EXACT).q, whole.q)
+    assert not np.array_equal(robot.ik_batch(targets, starts, threads=2, seed=12, solver="lm", **EXACT).q, whole.q)
 
 
 def test_quaternion_rows_are_the_same_targets():
@@ -144,8 +145,8 @@ def test_the_paper_methods_in_a_batch():
 
 def test_the_gil_is_released_during_a_batch():
     robot = dhik.Robot.load("ur5")
-    targets = np.repeat(targets_for(robot, 100), 400, axis=0)  # 40,000 solves: a few tenths of a second
-    expect_gil_released(lambda: robot.ik_batch(targets, threads=1))
+    targets = np.repeat(targets_for(robot, 100), 400, axis=0)  # 40,000 lm solves: a few tenths of a second
+    expect_gil_released(lambda: robot.ik_batch(targets, threads=1, solver="lm"))
 
 
 def test_concurrent_callers_on_one_robot_get_their_own_buffers():

@@ -109,7 +109,7 @@ def test_wrong_ik_arguments():
     with pytest.raises(TypeError, match="unexpected keyword argument 'tolerance'"):
         ROBOT.ik(T, tolerance=1e-3)
     with pytest.raises(TypeError, match="unexpected keyword argument 'candidates'.*solver 'lm' takes"):
-        ROBOT.ik(T, candidates=4)
+        ROBOT.ik(T, solver="lm", candidates=4)
     with pytest.raises(ValueError, match="solver must be 'lm', 'auto', 'jacobian' or 'parallel', got 'ikfast'"):
         ROBOT.ik(T, solver="ikfast")
     with pytest.raises(TypeError, match="solver must be a str"):

@@ -65,15 +65,37 @@ def test_the_start_and_the_seed():
     robot = dhik.Robot.load("ur5")
     q_true = np.array([0.3, -1.2, 1.1, -0.4, 0.9, 0.2])
     t = robot.fk(q_true)
-    # from the answer itself: no iteration needed
-    r = robot.ik(t, q_true, **EXACT)
+    # lm from the answer itself: no iteration needed
+    r = robot.ik(t, q_true, solver="lm", **EXACT)
     assert r.ok and r.iterations <= 1 and r.attempts == 1
     np.testing.assert_array_equal(r.q, q_true)
     # the same seed gives the same answer, bit for bit
-    a = robot.ik(t, seed=3, **EXACT)
-    b = robot.ik(t, seed=3, **EXACT)
+    a = robot.ik(t, seed=3, solver="lm", **EXACT)
+    b = robot.ik(t, seed=3, solver="lm", **EXACT)
     np.testing.assert_array_equal(a.q, b.q)
     assert (a.iterations, a.attempts) == (b.iterations, b.attempts)
+
+
+def test_the_default_solver_is_auto():
+    # As the command line's: the closed form's solution nearest q0 within the limits where the
+    # robot's class has one (no iterations), else lm's answer.
+    ur5 = dhik.Robot.load("ur5")
+    q0 = np.array([0.3, -1.2, 1.1, -0.4, 0.9, 0.2])
+    t = ur5.fk(q0 + 0.05)
+    r = ur5.ik(t, q0)
+    assert r.ok and r.iterations == 0 and r.attempts == 1
+    np.testing.assert_array_equal(r.q, ur5.ik(t, q0, solver="auto").q)
+    every = ur5.ik_all(t, q0)
+    np.testing.assert_allclose(r.q, every.q[every.nearest()], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(r.q, q0 + 0.05, rtol=0, atol=1e-9)
+    np.testing.assert_array_equal(ur5.ik_batch(t[None], q0[None]).q[0], r.q)
+    lm = ur5.ik(t, q0, solver="lm")
+    assert lm.ok and lm.iterations > 0
+    panda = dhik.Robot.load("panda")  # kinematic_class 'general': lm
+    t = panda.fk(random_q(panda, np.random.default_rng(3)))
+    a, b = panda.ik(t, seed=2, **EXACT), panda.ik(t, seed=2, solver="lm", **EXACT)
+    np.testing.assert_array_equal(a.q, b.q)
+    assert a.ok and a.iterations == b.iterations > 0
 
 
 def test_position_only_weights():
@@ -101,7 +123,7 @@ def test_the_paper_methods_and_their_traces():
     par1 = robot.ik(t, solver="parallel", paper_tol=1, candidates=8, sigma=0.02, threads=1, seed=4)
     assert par.ok and par.trace is None
     np.testing.assert_array_equal(par.q, par1.q)  # the parallel method does not depend on the thread count
-    lm = robot.ik(t, record_trace=True, **EXACT)
+    lm = robot.ik(t, record_trace=True, solver="lm", **EXACT)
     assert lm.ok and lm.trace["iteration"][-1] == lm.iterations
     assert lm.trace["position_error"][-1] == pytest.approx(lm.position_error, rel=1e-6, abs=1e-12)
 
@@ -109,11 +131,11 @@ def test_the_paper_methods_and_their_traces():
 def test_lm_options():
     robot = dhik.Robot.load("panda")
     t = robot.fk(random_q(robot, np.random.default_rng(8)))
-    base = robot.ik(t, **EXACT)
-    racing = robot.ik(t, threads=2, race_after_us=0, **EXACT)  # deterministic racing: the same answer
+    base = robot.ik(t, solver="lm", **EXACT)
+    racing = robot.ik(t, solver="lm", threads=2, race_after_us=0, **EXACT)  # deterministic racing: the same answer
     np.testing.assert_array_equal(racing.q, base.q)
-    assert robot.ik(t, centring=0, damping_initial=0.5, stall_iterations=5, **EXACT).ok
-    assert robot.ik(t, deterministic=False, threads=2, **EXACT).ok
+    assert robot.ik(t, solver="lm", centring=0, damping_initial=0.5, stall_iterations=5, **EXACT).ok
+    assert robot.ik(t, solver="lm", deterministic=False, threads=2, **EXACT).ok
 
 
 def test_a_time_budget_is_honoured():
@@ -137,7 +159,7 @@ def test_an_unreachable_target():
 def test_repr_and_pickle():
     robot = dhik.Robot.load("ur5")
     t = robot.fk(np.full(6, 0.3))
-    r = robot.ik(t, record_trace=True, **EXACT)
+    r = robot.ik(t, record_trace=True, solver="lm", **EXACT)
     text = repr(r)
     assert text.startswith("IkResult(status='converged', q=[") and "iterations=" in text
     copy = pickle.loads(pickle.dumps(r))
