@@ -409,9 +409,6 @@ bool prepare_parallel(const PoeChain& chain, ParallelSetup& s) {
   s.y5 = h5.cross(s.x5);
   s.r4h = turn_in_plane(h4, s.h, s.x5, s.y5);
   label_turn(h4, h5, s.h, s.flip_c, s.flip_s);
-  s.two_phi_wrist = 2 * std::atan2(d[1], d[0]);
-  const double ux = s.c2[0] - s.b2[0], uy = s.c2[1] - s.b2[1], vx = s.b2[0] - s.a2[0], vy = s.b2[1] - s.a2[1];
-  s.two_phi_elbow = 2 * std::atan2(-vx * uy + vy * ux, vx * ux + vy * uy);  // planar_2r_start's A and B
   return true;
 }
 

@@ -132,11 +132,6 @@ struct ParallelSetup {
   Eigen::Vector3d x5 = Eigen::Vector3d::UnitX(), y5 = Eigen::Vector3d::UnitY();
   PlaneTurn r4h;
   double flip_c = 0, flip_s = 0;
-  // Two equations A cos t + B sin t = C have constant A and B: their roots are phi +- delta with
-  // phi = atan2(B, A) (solve_cos_sin), so that the second root's angle is 2 phi less the first's,
-  // without its atan2. Joint 4's on the dominant equation (rank one), and the elbow's (joint 2,
-  // planar_2r_start: v . u and v . J u of the links a2 -> b2 and b2 -> c2).
-  double two_phi_wrist = 0, two_phi_elbow = 0;
 };
 
 /// Planar and SCARA arms.

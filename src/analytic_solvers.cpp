@@ -619,7 +619,6 @@ void parallel_wrists(const PoeChain& chain, const ParallelSetup& s, const Parall
     const std::int8_t shoulder = labels ? sign_label((stage.p6 - o0).dot(r0h.cross(h0))) : std::int8_t{0};
     // Rd^T R0 h = tm.r^T R0 h in h5's plane: its coordinates along tm.r x5 and tm.r y5.
     const double ta = stage.tx5.dot(r0h), tb = stage.ty5.dot(r0h);
-    double first_t4 = 0;
     for (int i4 = 0; i4 < r4.count && out.count < ParallelWrists::kCapacity; ++i4) {
       const auto k4 = static_cast<std::size_t>(i4);
       ParallelWrist& pw = out.items[static_cast<std::size_t>(out.count++)];
@@ -631,13 +630,7 @@ void parallel_wrists(const PoeChain& chain, const ParallelSetup& s, const Parall
       JointValue& v5 = pw.j[2];
       v4.c = r4.c[k4];
       v4.s = r4.s[k4];
-      // Rank one: r4 is solve_cos_sin's two roots, the second phi - delta for the first's phi +
-      // delta (ParallelSetup::two_phi_wrist).
-      if (i4 == 1 && s.rank == Rank::one)
-        v4.t = wrap_half_turns(s.two_phi_wrist - first_t4);
-      else
-        set_angle(v4);
-      first_t4 = v4.t;
+      set_angle(v4);
       // q5: R(h5, -q5) R(h4, q4)^T h = Rd^T R0 h, in h5's plane
       double c, sn;
       const std::array<double, 2> p4 = s.r4h.at(v4.c, -v4.s);
@@ -663,10 +656,10 @@ void parallel_elbow(const PoeChain& chain, const ParallelSetup& s, const Paralle
   const Vector3d p3 = unmove(js[0], v0, stage.tm(unmove(js[5], v5, unmove(js[4], v4, js[3].o))));
   planar_2r_start(s.a2, s.b2, s.c2, {s.ea.dot(p3), s.eb.dot(p3)}, out.planar);
   const TwoRoots& rb = out.planar.rb;
-  if (rb.count > 0) out.t2[0] = angle_of(rb.c[0], s.sign[1] * rb.s[0]);
-  // The second root is phi - delta for the first's phi + delta (ParallelSetup::two_phi_elbow), in
-  // the joint's sign: angle_of(c, -s) = -angle_of(c, s).
-  if (rb.count > 1) out.t2[1] = s.sign[1] * wrap_half_turns(s.two_phi_elbow - s.sign[1] * out.t2[0]);
+  for (int i = 0; i < rb.count; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    out.t2[k] = angle_of(rb.c[k], s.sign[1] * rb.s[k]);
+  }
 }
 
 void parallel_finish(const PoeChain& chain, const ParallelSetup& s, const ParallelStage& stage, const ParallelWrist& pw,
@@ -680,7 +673,6 @@ void parallel_finish(const PoeChain& chain, const ParallelSetup& s, const Parall
   const Vector3d gea = unturn(js[0], v0, stage.tm.r * unturn(js[5], v5, unturn(js[4], v4, s.ea)));
   double ct = 1, st = 0;
   unit_pair(s.ea.dot(gea), s.eb.dot(gea), ct, st);
-  const double theta = angle_of(ct, st);  // once for the family's candidates: phi3's angle below
   planar_2r_finish(elbow_start.planar, [&](int root, double ca, double sa, double cb, double sb, bool free_a, bool sing,
                                            double elbow) {
     std::uint32_t fr = pw.free;
@@ -692,16 +684,14 @@ void parallel_finish(const PoeChain& chain, const ParallelSetup& s, const Parall
     // phi3 = theta - phi1 - phi2
     const double c12 = ca * cb - sa * sb, s12 = sa * cb + ca * sb;
     const double c3 = ct * c12 + st * s12, s3 = st * c12 - ct * s12;
-    const double t2 = elbow_start.t2[static_cast<std::size_t>(root)];  // the elbow's angle comes with its start
     std::array<JointValue, 6> x = {v0,
                                    JointValue{ca, s.sign[0] * sa, 0},
-                                   JointValue{cb, s.sign[1] * sb, t2},
+                                   JointValue{cb, s.sign[1] * sb, elbow_start.t2[static_cast<std::size_t>(root)]},
                                    JointValue{c3, s.sign[2] * s3, 0},
                                    v4,
                                    v5};
-    set_angle(x[1]);
-    // phi3 = theta - phi1 - phi2 as angles too (angle_of(c, -s) = -angle_of(c, s)): no atan2.
-    x[3].t = s.sign[2] * wrap_half_turns(theta - s.sign[0] * x[1].t - s.sign[1] * t2);
+    set_angle(x[1]);  // the elbow's angle comes with its start
+    set_angle(x[3]);
     store(chain, x.data(), fr, fr, pw.singular || sing || free_a, {pw.shoulder, sign_label(elbow), pw.wrist}, out);
   });
 }
