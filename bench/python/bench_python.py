@@ -30,6 +30,9 @@ nothing but that the KDL chains agree with dhik's FK.
    same targets with its requests and sets made beforehand (dhik._dhik._bench.AllTimer), and a
    Python loop of robot.ik_all: targets per second, alternating runs after a warm-up, medians.
    ik_all_batch also copies each solution's row out of its set, on the calling thread.
+6. The default solver (auto since 2026-12-23, the closed form where the robot's class has one)
+   beside solver="lm", from Python on the same targets: robot.ik's median wall per call and
+   ik_batch's targets per second on one thread, the two taking turns, medians over the passes.
 --sections picks some of them (default: all), e.g. --sections 5.
 """
 
@@ -262,6 +265,28 @@ def kdl_compare(kdl, robot, targets, budget_s, seed):
     return worst, times, ok, float(np.mean(attempts))
 
 
+def default_beside_lm(robot, targets, passes):
+    """Medians over the passes of robot.ik's median wall per call (us) and of ik_batch's targets per
+    second on one thread, for the default solver and for solver="lm", taking turns."""
+    ts = list(targets)
+    pc = time.perf_counter_ns
+    wall = np.empty(len(ts))
+    single = {"default": [], "lm": []}
+    batch = {"default": [], "lm": []}
+    for _ in range(passes):
+        for name, options in (("default", {}), ("lm", {"solver": "lm"})):
+            for i, t in enumerate(ts):
+                t0 = pc()
+                robot.ik(t, seed=i, **options)
+                wall[i] = (pc() - t0) * 1e-3
+            single[name].append(float(np.median(wall)))
+            t0 = time.perf_counter()
+            robot.ik_batch(targets, threads=1, seed=0, **options)
+            batch[name].append(len(ts) / (time.perf_counter() - t0))
+    return ({k: statistics.median(v) for k, v in single.items()},
+            {k: statistics.median(v) for k, v in batch.items()})
+
+
 # ---------------------------------------------------------------------------------------------
 
 
@@ -277,7 +302,7 @@ def main(argv=None):
     parser.add_argument("--robots", default=",".join(ROBOTS))
     parser.add_argument("--out", help="also write the Markdown here")
     parser.add_argument("--loop-n", type=int, default=2000, help="targets of the ik_all loop (section 5)")
-    parser.add_argument("--sections", default="1,2,3,4,5", help="which of the sections above to run")
+    parser.add_argument("--sections", default="1,2,3,4,5,6", help="which of the sections above to run")
     args = parser.parse_args(argv)
     sections = {int(x) for x in args.sections.split(",")}
     robots = [dhik.Robot.load(name) for name in args.robots.split(",")]
@@ -382,6 +407,19 @@ def main(argv=None):
             for t in threads:
                 cpp, py, loop, rows = all_batch_throughput(robot, targets, t, args.runs, args.loop_n)
                 emit(f"| {robot.name} | {t} | {rows:,} | {cpp:,.0f} | {py:,.0f} | {py / cpp:.3f} | {loop:,.0f} |")
+        emit()
+
+    if 6 in sections:
+        emit(f"### The default solver beside solver='lm', from Python (N = {args.n} targets per robot, "
+             f"{args.passes} passes taking turns; medians)")
+        emit()
+        emit("| robot | class | robot.ik default, us | robot.ik lm, us | ik_batch default, targets/s (1 thread) | "
+             "ik_batch lm, targets/s | default / lm (batch) |")
+        emit("|---|---|--:|--:|--:|--:|--:|")
+        for robot in robots:
+            single, batch = default_beside_lm(robot, targets_for(robot, args.n), args.passes)
+            emit(f"| {robot.name} | {robot.kinematic_class} | {single['default']:.2f} | {single['lm']:.2f} | "
+                 f"{batch['default']:,.0f} | {batch['lm']:,.0f} | {batch['default'] / batch['lm']:.2f} |")
         emit()
 
     if args.out:

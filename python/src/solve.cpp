@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <limits>
 #include <optional>
 #include <span>
@@ -14,6 +15,10 @@
 
 #include "arrays.hpp"
 #include "bindings.hpp"
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 namespace dhik::python {
 namespace {
@@ -1070,18 +1075,45 @@ struct AllBatchResult {
   }
 };
 
+/// Room for n values of a number type, not zero-filled, released with std::free. Blocks of 2 MB
+/// and more are 2 MB-aligned and offered to the kernel as transparent huge pages: their first
+/// touches then fault once per 2 MB rather than per 4 KB page (a UR arm's rows with copies are
+/// 85 MB for 2,000 targets, and a page fault cost about 5 us on the VMs measured).
+template <class T>
+T* allocate_rows(std::size_t n) {
+  constexpr std::size_t kHuge = std::size_t{2} << 20;
+  const std::size_t bytes = std::max<std::size_t>(n * sizeof(T), 1);
+  void* p = nullptr;
+  if (bytes >= kHuge) {
+    const std::size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;
+    p = std::aligned_alloc(kHuge, rounded);
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    if (p) madvise(p, rounded, MADV_HUGEPAGE);  // advice only: refused, the pages stay small
+#endif
+  } else {
+    p = std::malloc(bytes);
+  }
+  if (!p) throw std::bad_alloc();
+  return static_cast<T*>(p);
+}
+
 /// A column of ik_all_batch's rows: room made on one thread, the rows written on any, handed to
-/// numpy without a copy (the array owns the buffer). Grown without zero-filling.
+/// numpy without a copy (the array owns the buffer). Grown without zero-filling, to the projected
+/// total where that is more: room never written is address space only, while each growth copies
+/// the rows so far into pages touched for the first time (ur5's 460 rows a target with copies).
 template <class T>
 struct Column {
-  std::unique_ptr<T[]> data;
+  struct Free {
+    void operator()(T* p) const noexcept { std::free(p); }
+  };
+  std::unique_ptr<T[], Free> data;
   std::size_t capacity = 0;
 
-  /// Room for `size` values, the first `used` kept.
-  void grow(std::size_t size, std::size_t used) {
+  /// Room for `size` values (`projected`, if more), the first `used` kept.
+  void grow(std::size_t size, std::size_t used, std::size_t projected = 0) {
     if (size <= capacity) return;
-    const std::size_t c = std::max(size, 2 * capacity);
-    auto fresh = std::make_unique_for_overwrite<T[]>(c);
+    const std::size_t c = projected >= size ? projected : std::max(size, 2 * capacity);
+    std::unique_ptr<T[], Free> fresh(allocate_rows<T>(c));
     std::copy_n(data.get(), used, fresh.get());
     data = std::move(fresh);
     capacity = c;
@@ -1092,7 +1124,7 @@ struct Column {
     if (width > 0) shape.push_back(width);
     if (!data) return Array<T>(shape);  // no rows were ever made room for
     T* owned = data.release();
-    const py::capsule free_when_done(owned, [](void* p) { delete[] static_cast<T*>(p); });
+    const py::capsule free_when_done(owned, [](void* p) { std::free(p); });
     return Array<T>(shape, owned, free_when_done);
   }
 };
@@ -1108,11 +1140,13 @@ struct AllRows {
   std::size_t size = 0;  ///< rows so far
   std::size_t dof = 0;
 
-  /// Room for `rows` rows in all, the `size` so far kept.
-  void grow(std::size_t rows) {
-    target.grow(rows, size), q.grow(rows * dof, size * dof), position_error.grow(rows, size);
-    orientation_error.grow(rows, size), distance.grow(rows, size), within_limits.grow(rows, size);
-    singular.grow(rows, size), branch.grow(3 * rows, 3 * size), family.grow(rows, size), free_joints.grow(rows, size);
+  /// Room for `rows` rows in all (`projected`, if more), the `size` so far kept.
+  void grow(std::size_t rows, std::size_t projected = 0) {
+    const std::size_t p = projected;
+    target.grow(rows, size, p), q.grow(rows * dof, size * dof, p * dof), position_error.grow(rows, size, p);
+    orientation_error.grow(rows, size, p), distance.grow(rows, size, p), within_limits.grow(rows, size, p);
+    singular.grow(rows, size, p), branch.grow(3 * rows, 3 * size, 3 * p), family.grow(rows, size, p);
+    free_joints.grow(rows, size, p);
   }
   /// Target i's set as rows [at, at + set.size()), room made. Any thread.
   void write(std::size_t at, std::int64_t i, const IkSolutions& set) const noexcept {
@@ -1216,7 +1250,11 @@ AllBatchResult ik_all_batch(PyRobot& self, const py::object& targets_obj, const 
         if (!in.problems[k].bad) total += sets[k].size();
         out.offsets[begin + k + 1] = static_cast<std::int64_t>(total);
       }
-      rows.grow(total);  // keeps the rows so far
+      // The rows so far kept, and room for the rest at this many rows a target and an eighth more:
+      // growing by doubling instead copied the rows into pages touched for the first time at each
+      // step (ur5's 460 rows a target with copies: 85 MB).
+      const std::size_t done = begin + len, left = static_cast<std::size_t>(count) - done;
+      rows.grow(total, total + (total / done + 1) * left + total / 8);
       rows.size = total;
       auto write = [&](std::size_t k, IkWorkspace&) noexcept {
         const std::size_t i = begin + k;

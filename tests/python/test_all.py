@@ -488,6 +488,22 @@ def test_a_batch_of_every_solution_is_a_loop_of_ik_all(name):
     assert repr(e).startswith(f"AllBatchResult({len(targets)} targets, ")
 
 
+def test_a_batch_of_every_solution_grows_its_rows_across_chunks():
+    # With copies, sets are solved 64 targets at a time and the rows' room grows after each chunk to
+    # the total projected from the rows so far: here the first chunk has none (unreachable targets),
+    # the next ones ur5's 128 to 512 copies a target.
+    robot = dhik.Robot.load("ur5")
+    rng = np.random.default_rng(12)
+    far = np.repeat(np.eye(4)[None], 64, axis=0)
+    far[:, 0, 3] = 9.0
+    reachable = np.array([reference_fk(robot, q) for q in random_q(robot, rng, 86)])
+    targets = np.concatenate([far, reachable])
+    for threads in (1, 2):
+        b = robot.ik_all_batch(targets, threads=threads)
+        assert np.all(np.diff(b.offsets)[:64] == 0) and np.all(np.diff(b.offsets)[64:] >= 128)
+        check_all_batch_against_ik_all(robot, b, targets, None)
+
+
 def test_a_batch_of_every_solution_on_an_arm_without_a_closed_form():
     robot = dhik.Robot.load("panda")  # seeded lm restarts, iterations only: the same sets on any thread
     targets = np.array([reference_fk(robot, q) for q in random_q(robot, np.random.default_rng(10), cases(6))])
