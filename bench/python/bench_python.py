@@ -33,6 +33,10 @@ nothing but that the KDL chains agree with dhik's FK.
 6. The default solver (auto since 2026-12-23, the closed form where the robot's class has one)
    beside solver="lm", from Python on the same targets: robot.ik's median wall per call and
    ik_batch's targets per second on one thread, the two taking turns, medians over the passes.
+7. robot.ik_all_batch with copies (the default) on --all-n targets: microseconds a target (the
+   median of --runs calls) and the minor page faults of a call (resource.getrusage), beside the
+   solves' own median time_us: with a UR arm's copies the rows are 460 a target, so that the cost
+   of memory touched for the first time shows.
 --sections picks some of them (default: all), e.g. --sections 5.
 """
 
@@ -287,6 +291,23 @@ def default_beside_lm(robot, targets, passes):
             {k: statistics.median(v) for k, v in batch.items()})
 
 
+def all_batch_with_copies(robot, targets, threads, runs):
+    """Medians over the runs of ik_all_batch's wall time a target (us) and of its minor page faults,
+    the rows, and the solves' median time_us."""
+    import resource
+
+    walls, faults = [], []
+    for _ in range(runs):
+        f0 = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
+        t0 = time.perf_counter()
+        b = robot.ik_all_batch(targets, threads=threads)
+        walls.append((time.perf_counter() - t0) / len(targets) * 1e6)
+        faults.append(resource.getrusage(resource.RUSAGE_SELF).ru_minflt - f0)
+        rows, solve = len(b.target), float(np.median(b.time_us))
+        del b
+    return statistics.median(walls), statistics.median(faults), rows, solve
+
+
 # ---------------------------------------------------------------------------------------------
 
 
@@ -302,7 +323,8 @@ def main(argv=None):
     parser.add_argument("--robots", default=",".join(ROBOTS))
     parser.add_argument("--out", help="also write the Markdown here")
     parser.add_argument("--loop-n", type=int, default=2000, help="targets of the ik_all loop (section 5)")
-    parser.add_argument("--sections", default="1,2,3,4,5,6", help="which of the sections above to run")
+    parser.add_argument("--all-n", type=int, default=2000, help="targets of ik_all_batch with copies (section 7)")
+    parser.add_argument("--sections", default="1,2,3,4,5,6,7", help="which of the sections above to run")
     args = parser.parse_args(argv)
     sections = {int(x) for x in args.sections.split(",")}
     robots = [dhik.Robot.load(name) for name in args.robots.split(",")]
@@ -420,6 +442,20 @@ def main(argv=None):
             single, batch = default_beside_lm(robot, targets_for(robot, args.n), args.passes)
             emit(f"| {robot.name} | {robot.kinematic_class} | {single['default']:.2f} | {single['lm']:.2f} | "
                  f"{batch['default']:,.0f} | {batch['lm']:,.0f} | {batch['default'] / batch['lm']:.2f} |")
+        emit()
+
+    if 7 in sections:
+        emit(f"### robot.ik_all_batch with copies (N = {args.all_n} targets, {args.runs} calls; medians)")
+        emit()
+        emit("| robot | threads | rows | us a target | minor page faults a call | solves' median time_us |")
+        emit("|---|--:|--:|--:|--:|--:|")
+        for robot in robots:
+            if robot.kinematic_class == "general":
+                continue
+            targets = robot.fk(robot.random_configurations(args.all_n, 1))
+            for t in threads:
+                wall, faults, rows, solve = all_batch_with_copies(robot, targets, t, args.runs)
+                emit(f"| {robot.name} | {t} | {rows:,} | {wall:.1f} | {faults:,.0f} | {solve:.1f} |")
         emit()
 
     if args.out:
