@@ -121,37 +121,34 @@ void expand_copies(const Robot& robot, const detail::ClosedFormModel& model, con
   // Only revolute joints with limits (a turn or more wide) have copies.
   if (!periodic || (fast && model.wide == 0)) return;
   std::array<detail::JointCopies, kMaxJoints> copies;
-  std::array<int, kMaxJoints> placed{};
   for (std::size_t b = 0; b < bases; ++b) {
     if (!list[b].within_limits) continue;
-    double total = 1;
+    // total: the combinations of the joints' copies; placed_code: the placed one's number in the
+    // mixed-radix counter below (joint 0 its lowest digit). In doubles, exact below 2^53, which no
+    // count of copies within the capacity reaches (a placed code beyond it is never met).
+    double total = 1, placed_code = 0;
     for (std::size_t i = 0; i < n; ++i) {
       const auto ii = static_cast<Eigen::Index>(i);
       const double v = list[b].q[ii];
       if (fast && !(model.wide & (1u << i))) {
         copies[i] = detail::JointCopies{v, 1, 0, true};
-        placed[i] = 0;
         continue;
       }
       copies[i] = detail::joint_copies(robot.joints()[i], v, start[ii]);
       // The placed value's own index (it is a copy: the difference is a whole number of turns).
-      placed[i] = static_cast<int>(detail::round_nearest((v - copies[i].first) * kInverse));
+      placed_code += detail::round_nearest((v - copies[i].first) * kInverse) * total;
       total *= copies[i].count;
     }
     if (total <= 1) continue;
     // Every combination but the placed one (already listed), as a mixed-radix counter; each
     // joint's squared distance term kept, so that a step updates one joint's value and term.
-    // The counter's value as one number, and the placed copy's: in doubles, exact below 2^53, which
-    // no count of copies within the capacity reaches (a placed code beyond it is never met).
     std::array<int, kMaxJoints> k{};
     std::array<double, kMaxJoints> value{}, term{};
-    double sum = 0, code = 0, placed_code = 0, stride = 1;
+    double sum = 0, code = 0;
     for (std::size_t i = 0; i < n; ++i) {
       value[i] = copies[i].first;
       term[i] = detail::distance_term(value[i], start[static_cast<Eigen::Index>(i)]);
       sum += term[i];
-      placed_code += placed[i] * stride;
-      stride *= copies[i].count;
     }
     for (;; code += 1) {
       if (code != placed_code) {

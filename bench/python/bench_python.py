@@ -44,6 +44,7 @@ import argparse
 import datetime
 import os
 import platform
+import resource
 import statistics
 import sys
 import time
@@ -294,8 +295,6 @@ def default_beside_lm(robot, targets, passes):
 def all_batch_with_copies(robot, targets, threads, runs):
     """Medians over the runs of ik_all_batch's wall time a target (us) and of its minor page faults,
     the rows, and the solves' median time_us."""
-    import resource
-
     walls, faults = [], []
     for _ in range(runs):
         f0 = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
@@ -452,7 +451,7 @@ def main(argv=None):
         for robot in robots:
             if robot.kinematic_class == "general":
                 continue
-            targets = robot.fk(robot.random_configurations(args.all_n, 1))
+            targets = targets_for(robot, args.all_n, 1)
             for t in threads:
                 wall, faults, rows, solve = all_batch_with_copies(robot, targets, t, args.runs)
                 emit(f"| {robot.name} | {t} | {rows:,} | {wall:.1f} | {faults:,.0f} | {solve:.1f} |")
