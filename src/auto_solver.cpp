@@ -49,11 +49,9 @@ IkResult AutoSolver::solve(const Robot& robot, const IkRequest& request, IkWorks
   IkResult result;
   if (!detail::accept_request(robot, request, ws, result, start_time)) return result;
   const detail::ClosedFormModel& model = detail::closed_form_model(robot);
-  const detail::HeldRedundancy held = detail::held_redundancy(model.kind, robot.dof(), options_.locked_joint,
-                                                              options_.locked_value, options_.arm_angle);
+  char message[160];
+  const detail::HeldRedundancy held = detail::held_redundancy(robot, model.kind, options_, message, sizeof message);
   if (!held.valid) {
-    char message[160];
-    detail::held_joint_message(robot.dof(), options_.locked_joint, options_.locked_value, message, sizeof message);
     result.set_invalid(InputError::held_joint, message);
     result.time_us = detail::elapsed_us(start_time);
     return result;

@@ -73,11 +73,12 @@ struct HeldRedundancy {
 inline HeldRedundancy held_redundancy(KinematicClass kind, std::size_t dof, int locked_joint, double locked_value,
                                       double arm_angle) noexcept {
   if (locked_joint < -1 || locked_joint >= static_cast<int>(dof)) return {-1, locked_value, -1, false};
-  const bool seven = kind == KinematicClass::spherical_shoulder_wrist;
-  if (seven && std::isfinite(arm_angle)) return {kArmAngle, arm_angle, -1, true};
+  if (kind == KinematicClass::spherical_shoulder_wrist && std::isfinite(arm_angle))
+    return {kArmAngle, arm_angle, -1, true};
+  const int by_default = default_held_joint(kind);
   if (locked_joint >= 0) return {locked_joint, locked_value, locked_joint, true};
-  if (!seven) return {-1, locked_value, -1, !std::isfinite(locked_value)};
-  return {2, locked_value, std::isfinite(locked_value) ? 2 : -1, true};
+  if (by_default < 0) return {-1, locked_value, -1, !std::isfinite(locked_value)};
+  return {by_default, locked_value, std::isfinite(locked_value) ? by_default : -1, true};
 }
 
 /// The closed form of the robot's class can hold what is held: nothing is, or the class is the
@@ -88,6 +89,17 @@ inline bool closed_form_holds(KinematicClass kind, const HeldRedundancy& held) n
 
 /// The message of an invalid held joint (HeldRedundancy::valid false), into `out` (size `size`).
 void held_joint_message(std::size_t dof, int locked_joint, double locked_value, char* out, std::size_t size) noexcept;
+
+/// held_redundancy of SolveAllOptions' or AutoOptions' held joint, value and arm angle; where it is
+/// invalid, its message into `message` (size `size`).
+template <class Options>
+HeldRedundancy held_redundancy(const Robot& robot, KinematicClass kind, const Options& options, char* message,
+                               std::size_t size) noexcept {
+  const HeldRedundancy held =
+      held_redundancy(kind, robot.dof(), options.locked_joint, options.locked_value, options.arm_angle);
+  if (!held.valid) held_joint_message(robot.dof(), options.locked_joint, options.locked_value, message, size);
+  return held;
+}
 
 /// Runs the class's closed form: every verified, distinct solution of the request into out (q's
 /// revolute joints in (-pi, pi], or at the locked value). `start` (one entry per joint) gives the

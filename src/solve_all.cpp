@@ -274,32 +274,21 @@ void solve_all(const Robot& robot, const IkRequest& request, IkWorkspace& ws, Ik
   const auto start_time = Clock::now();
   reset(out);
   out.kinematic_class = classify(robot);  // also when the request is refused
-  {
-    char message[160];
-    const InputError e = detail::validate_request(robot, request, ws, message, sizeof message);
-    if (e != InputError::none) {
-      out.input_error = e;
-      SolutionsAccess::set_message(out, message);
-      out.time_us = detail::elapsed_us(start_time);
-      return;
-    }
-  }
+  char message[160];
+  auto refuse = [&](InputError e) {
+    out.input_error = e;
+    SolutionsAccess::set_message(out, message);
+    out.time_us = detail::elapsed_us(start_time);
+  };
+  if (const InputError e = detail::validate_request(robot, request, ws, message, sizeof message); e != InputError::none)
+    return refuse(e);
   const detail::ClosedFormModel& model = detail::closed_form_model(robot);
   out.kinematic_class = model.kind;
+  const detail::HeldRedundancy held = detail::held_redundancy(robot, model.kind, options, message, sizeof message);
+  if (!held.valid) return refuse(InputError::held_joint);
   JointVector start;
   detail::request_start(robot, request, start);
   auto& list = SolutionsAccess::list(out);
-
-  const detail::HeldRedundancy held =
-      detail::held_redundancy(model.kind, robot.dof(), options.locked_joint, options.locked_value, options.arm_angle);
-  if (!held.valid) {
-    char message[160];
-    detail::held_joint_message(robot.dof(), options.locked_joint, options.locked_value, message, sizeof message);
-    out.input_error = InputError::held_joint;
-    SolutionsAccess::set_message(out, message);
-    out.time_us = detail::elapsed_us(start_time);
-    return;
-  }
   // LM's seeded restarts, every converged attempt collected: the numerical method, and the top-up
   // of a closed-form set not known to be complete. They hold joint `held_joint` (-1: none) at the
   // held value (NaN: the start's), at its copy within the limits.

@@ -873,6 +873,11 @@ TEST(SolveAll, AHeldJointTheRobotLacksIsRefused) {
   ASSERT_EQ(h.method, SolveMethod::closed_form);
   ASSERT_FALSE(h.empty());
   for (const IkSolution& x : h) EXPECT_EQ(x.q[2], 0.25);
+  // The rule in one place, which the CLI and Python name: joint 2 on the iiwa, none elsewhere.
+  EXPECT_EQ(default_held_joint(iiwa), 2);
+  EXPECT_EQ(default_held_joint(puma), -1);
+  EXPECT_EQ(default_held_joint(panda), -1);
+  EXPECT_EQ(default_held_joint(io::load_robot("scara")), -1);
 }
 
 // The arm angle from the D-H frames, written apart from the library's screws: for standard D-H

@@ -41,11 +41,12 @@ int held_joint(const Robot& robot, int hold_joint, ErrorContext where) {
   if (hold_joint > n)
     throw Error(std::move(where), fmt::format("robot '{}' has {} joints: --hold-joint is 1 to {}", robot.name(), n, n));
   if (hold_joint > 0) return hold_joint - 1;
-  if (classify(robot) == KinematicClass::spherical_shoulder_wrist) return 2;
+  if (const int j = default_held_joint(robot); j >= 0) return j;
   throw Error(std::move(where),
               fmt::format("robot '{}' holds no joint by default (class {}): give --hold-joint (only a 7-joint arm "
-                          "with a spherical shoulder and wrist holds joint 3 unless told)",
-                          robot.name(), to_string(classify(robot))));
+                          "with a spherical shoulder and wrist holds joint {} unless told)",
+                          robot.name(), to_string(classify(robot)),
+                          default_held_joint(KinematicClass::spherical_shoulder_wrist) + 1));
 }
 
 Eigen::VectorXd joints_from_cli(const Robot& robot, const std::vector<double>& values, const std::string& option) {

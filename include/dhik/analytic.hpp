@@ -32,6 +32,14 @@ const char* to_string(KinematicClass kind) noexcept;
 const char* describe(KinematicClass kind) noexcept;
 /// The class of the robot, recognised when it was built (costs nothing).
 KinematicClass classify(const Robot& robot) noexcept;
+/// The joint (0-based) that solve_all and AutoSolver hold when a held value comes without a joint
+/// (SolveAllOptions::locked_joint -1): joint 2, the third, on a spherical_shoulder_wrist arm; -1
+/// (none: a value without a joint is refused) on every other class. The one place of that rule:
+/// the CLI's --hold-value and Python's hold_value name it too.
+constexpr int default_held_joint(KinematicClass kind) noexcept {
+  return kind == KinematicClass::spherical_shoulder_wrist ? 2 : -1;
+}
+inline int default_held_joint(const Robot& robot) noexcept { return default_held_joint(classify(robot)); }
 
 enum class SolveMethod : std::uint8_t {
   closed_form,  ///< the class's closed form: the set is complete

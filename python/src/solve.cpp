@@ -270,11 +270,11 @@ void check_redundancy(const Robot& robot, int locked_joint, bool holds_joint, bo
   if (locked_joint >= n)
     throw py::value_error(
         fmt::format("robot '{}' has {} joints: hold_joint is 1 to {}, got {}", robot.name(), n, n, locked_joint + 1));
-  if (locked_joint < 0 && classify(robot) != KinematicClass::spherical_shoulder_wrist)
-    throw py::value_error(
-        fmt::format("robot '{}' holds no joint by default (kinematic_class '{}'): give hold_joint with hold_value "
-                    "(only a 7-joint arm with a spherical shoulder and wrist holds joint 3 unless told)",
-                    robot.name(), to_string(classify(robot))));
+  if (locked_joint < 0 && default_held_joint(robot) < 0)
+    throw py::value_error(fmt::format(
+        "robot '{}' holds no joint by default (kinematic_class '{}'): give hold_joint with hold_value "
+        "(only a 7-joint arm with a spherical shoulder and wrist holds joint {} unless told)",
+        robot.name(), to_string(classify(robot)), default_held_joint(KinematicClass::spherical_shoulder_wrist) + 1));
 }
 
 /// auto's redundancy options against the robot, as ik_all checks them.
