@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -11,9 +12,17 @@
 
 namespace dhik::detail {
 
-std::string read_text_file(const std::string& path, std::string_view what) {
+std::ifstream open_input(const std::string& path, std::string_view what) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw Error(ErrorContext{path, {}, {}, {}, {}}, fmt::format("is a directory, not a {}", what));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(ErrorContext{path, {}, {}, {}, {}}, fmt::format("cannot open the {}", what));
+  return in;
+}
+
+std::string read_text_file(const std::string& path, std::string_view what) {
+  std::ifstream in = open_input(path, what);
   std::ostringstream ss;
   ss << in.rdbuf();
   if (in.bad()) throw Error(ErrorContext{path, {}, {}, {}, {}}, fmt::format("cannot read the {}", what));

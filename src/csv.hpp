@@ -1,14 +1,19 @@
 #pragma once
-// Small pieces every CSV reader shares: reading a whole file, trimming, splitting a line at commas,
+// Small pieces every reader of files shares: opening and reading a whole file, trimming, splitting a line at commas,
 // and reading one cell as a finite number with the file, line, column and value in the error.
 
+#include <fstream>
 #include <string>
 #include <string_view>
 #include <vector>
 
 namespace dhik::detail {
 
-/// The whole file as text; throws dhik::Error "cannot open the <what>" naming the path.
+/// The file opened for reading (binary); throws dhik::Error naming the path: "is a directory, not a
+/// <what>" or "cannot open the <what>".
+std::ifstream open_input(const std::string& path, std::string_view what);
+
+/// The whole file as text (open_input); throws dhik::Error naming the path.
 std::string read_text_file(const std::string& path, std::string_view what);
 
 /// `s` without leading and trailing spaces, tabs and carriage returns.

@@ -116,10 +116,11 @@ InputError validate_request(const Robot& robot, const IkRequest& r, const IkWork
   if (!r.weights.allFinite() || (r.weights.array() < 0).any() || !(r.weights.maxCoeff() > 0) ||
       r.weights.maxCoeff() > 1e12)
     return fail(InputError::weights, "weights must be finite, in [0, 1e12], and at least one > 0");
-  if (r.max_iterations < 0 || std::isnan(r.time_budget_s)) {
-    std::snprintf(message, size, "max_iterations must be >= 0 (%d) and time_budget_s a number", r.max_iterations);
+  if (r.max_iterations < 0) {
+    std::snprintf(message, size, "max_iterations must be >= 0, got %d", r.max_iterations);
     return InputError::budget;
   }
+  if (std::isnan(r.time_budget_s)) return fail(InputError::budget, "the time budget must be a number, not NaN");
   return InputError::none;
 }
 

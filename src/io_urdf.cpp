@@ -12,6 +12,7 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "csv.hpp"
 #include "dhik/error.hpp"
 #include "dhik/io.hpp"
 #include "dhik/pose.hpp"
@@ -487,11 +488,7 @@ UrdfImport import_urdf(const std::string& xml, const std::string& file, const Ur
 }
 
 UrdfImport import_urdf_file(const std::string& path, const UrdfOptions& options) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(ErrorContext{path, {}, {}, {}, {}}, "cannot open the URDF file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return import_urdf(ss.str(), path, options);
+  return import_urdf(dhik::detail::read_text_file(path, "URDF file"), path, options);
 }
 
 Robot load_urdf(const std::string& path, const UrdfOptions& options) { return import_urdf_file(path, options).robot; }

@@ -1,6 +1,8 @@
 // Output files put in place atomically (a temporary file, then a rename) and durably (fsync of the
-// file before the rename and of the directory after).
+// file before the rename and of the directory after); through symbolic links, keeping the replaced
+// file's mode; pipes and devices written through.
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -20,6 +22,21 @@ namespace {
 
 constexpr std::size_t kBufferSize = 1 << 16;
 
+/// Where a path's symbolic links lead (each relative one from its link's folder), so that a link
+/// is written through, not replaced; a path that is no link is itself.
+std::string resolve_links(const std::string& path) {
+  namespace fs = std::filesystem;
+  fs::path p = path;
+  for (int hop = 0;; ++hop) {
+    std::error_code ec;
+    if (!fs::is_symlink(fs::symlink_status(p, ec)) || ec) return p.string();
+    if (hop == 40) fail(path, "cannot write the output file: too many levels of symbolic links");
+    fs::path target = fs::read_symlink(p, ec);
+    if (ec) fail(path, fmt::format("cannot read the symbolic link: {}", ec.message()));
+    p = target.is_absolute() ? target : p.parent_path() / target;
+  }
+}
+
 }  // namespace
 
 OutputFile::OutputFile(std::string path) : path_(path.empty() ? std::string("-") : std::move(path)) {
@@ -28,9 +45,32 @@ OutputFile::OutputFile(std::string path) : path_(path.empty() ? std::string("-")
     fd_ = 1;
     return;
   }
-  tmp_ = fmt::format("{}.tmp{}", path_, static_cast<long>(::getpid()));
-  fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  struct stat st {};
+  if (::stat(path_.c_str(), &st) == 0) {  // the kernel follows the links, /proc's too
+    if (S_ISDIR(st.st_mode)) fail(path_, "cannot write the output file: it is a directory");
+    if (!S_ISREG(st.st_mode)) {
+      // A pipe, a terminal, a device (/dev/stdout, /dev/null): written through, as standard output
+      // is; there is no file to replace.
+      fd_ = ::open(path_.c_str(), O_WRONLY | O_CLOEXEC);
+      if (fd_ < 0) fail(path_, fmt::format("cannot write the output file: {}", std::strerror(errno)));
+      stream_ = true;
+      return;
+    }
+    keep_mode_ = true;
+    mode_ = st.st_mode & 07777;
+    uid_ = st.st_uid;
+    gid_ = st.st_gid;
+  }
+  target_ = resolve_links(path_);  // the regular file (or the new one) that the rename replaces
+  tmp_ = fmt::format("{}.tmp{}", target_, static_cast<long>(::getpid()));
+  fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
   if (fd_ < 0) fail(path_, fmt::format("cannot write the output file: {}", std::strerror(errno)));
+  if (keep_mode_) {
+    // The replaced file's owner (where allowed) and mode: a file kept private stays private.
+    // (Another user's file, which only root may give back, becomes ours.)
+    (void)::fchown(fd_, static_cast<uid_t>(uid_), static_cast<gid_t>(gid_));
+    (void)::fchmod(fd_, static_cast<mode_t>(mode_));
+  }
 }
 
 OutputFile::~OutputFile() {
@@ -65,7 +105,7 @@ void OutputFile::flush() {
 void OutputFile::commit() {
   if (committed_) fail(path_, "committed twice");
   flush();
-  if (fd_ == 1) {
+  if (fd_ == 1 || stream_) {
     committed_ = true;
     return;
   }
@@ -74,11 +114,11 @@ void OutputFile::commit() {
   const int fd = fd_;
   fd_ = -1;
   if (::close(fd) != 0) fail(path_, fmt::format("cannot close the output file: {}", std::strerror(errno)));
-  if (::rename(tmp_.c_str(), path_.c_str()) != 0)
+  if (::rename(tmp_.c_str(), target_.c_str()) != 0)
     fail(path_, fmt::format("cannot replace the output file: {}", std::strerror(errno)));
   committed_ = true;
   // The rename is durable once the directory is synced.
-  const std::filesystem::path parent = std::filesystem::path(path_).parent_path();
+  const std::filesystem::path parent = std::filesystem::path(target_).parent_path();
   const int dfd = ::open(parent.empty() ? "." : parent.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (dfd >= 0) {
     ::fsync(dfd);

@@ -10,6 +10,7 @@
 #include "analytic_model.hpp"
 #include "checks.hpp"
 #include "dhik/error.hpp"
+#include "text.hpp"
 
 namespace dhik {
 
@@ -75,9 +76,8 @@ RobotBuilder& RobotBuilder::add_prismatic(const DhRow& dh, JointLimits limits, s
 
 namespace {
 
-// Bounds beyond which a number is taken for a typing error rather than a robot.
-constexpr double kMaxLength = 1e4;  // m
-constexpr double kMaxAngle = 1e3;   // rad (about 160 turns)
+constexpr double kMaxLength = kMaxRobotLength;  // m
+constexpr double kMaxAngle = kMaxRobotAngle;    // rad
 
 [[noreturn]] void fail(std::optional<int> joint, const std::string& field, double value, const std::string& what) {
   throw Error(ErrorContext{{}, {}, joint, field, fmt::format("{}", value)}, what);
@@ -138,6 +138,11 @@ Robot RobotBuilder::build() const {
     throw Error(ErrorContext{{}, {}, {}, "joints", fmt::format("{} joints", r.joints_.size())},
                 fmt::format("too many joints: at most {} are supported", kMaxJoints));
   if (r.name_.empty()) r.name_ = "robot";
+  // Names are printed into JSON, SVG and HTML: valid UTF-8 only (a robot file's name: "\xff").
+  if (!detail::valid_utf8(r.name_))
+    throw Error(ErrorContext{{}, {}, {}, "name", detail::printable(r.name_)}, "is not valid UTF-8");
+  if (!detail::valid_utf8(r.source_))
+    throw Error(ErrorContext{{}, {}, {}, "source", detail::printable(r.source_)}, "is not valid UTF-8");
   check_transform("base", r.base_);
   check_transform("tool", r.tool_);
 
@@ -147,6 +152,8 @@ Robot RobotBuilder::build() const {
     Joint& j = r.joints_[i];
     const int idx = static_cast<int>(i) + 1;
     if (j.name.empty()) j.name = fmt::format("j{}", idx);
+    if (!detail::valid_utf8(j.name))
+      throw Error(ErrorContext{{}, {}, idx, "name", detail::printable(j.name)}, "is not valid UTF-8");
     if (!names.insert(j.name).second) throw Error(ErrorContext{{}, {}, idx, "name", j.name}, "duplicated joint name");
     check_length(idx, "a", j.dh.a);
     check_length(idx, "d", j.dh.d);

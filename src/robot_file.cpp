@@ -13,10 +13,12 @@
 #include <unistd.h>
 
 #include "builtin_data.hpp"
+#include "csv.hpp"
 #include "dhik/error.hpp"
 #include "dhik/io.hpp"
 #include "dhik/urdf.hpp"
 #include "parse_number.hpp"
+#include "text.hpp"
 
 namespace dhik::io {
 namespace {
@@ -31,8 +33,8 @@ class Reader {
     check_keys(root, {}, {"name", "source", "convention", "units", "base", "tool", "joints"});
 
     RobotBuilder b;
-    if (root["name"]) b.name(scalar(root["name"], {}, "name"));
-    if (root["source"]) b.source(scalar(root["source"], {}, "source"));
+    if (root["name"]) b.name(text(root["name"], {}, "name"));
+    if (root["source"]) b.source(text(root["source"], {}, "source"));
     b.convention(DhConvention::standard);
     if (root["convention"]) {
       const std::string c = scalar(root["convention"], {}, "convention");
@@ -104,6 +106,13 @@ class Reader {
     return n.Scalar();
   }
 
+  /// A name or a note: valid UTF-8 (it is printed into JSON, SVG and HTML).
+  std::string text(const YAML::Node& n, std::optional<int> joint, const std::string& field) const {
+    std::string s = scalar(n, joint, field);
+    if (!dhik::detail::valid_utf8(s)) fail(n, joint, field, "is not valid UTF-8", dhik::detail::printable(s));
+    return s;
+  }
+
   double number(const YAML::Node& n, std::optional<int> joint, const std::string& field) const {
     const std::string s = scalar(n, joint, field);
     std::string lower = s;
@@ -157,12 +166,30 @@ class Reader {
     return transform_from_xyz_abc(xyz, abc);
   }
 
+  /// A length (kind prismatic) or an angle (revolute) in the file's units, in SI; beyond the bounds
+  /// RobotBuilder::build refuses, refused here with the value as written and the bound in the
+  /// file's units (the builder would name the SI value: 1e5 deg as 1745.3 rad).
+  double in_si(const YAML::Node& n, int idx, const char* field, JointType kind) const {
+    const double v = number(n, idx, field), unit = units_.joint_to_si(kind);
+    const bool length = kind == JointType::prismatic;
+    const double bound = length ? kMaxRobotLength : kMaxRobotAngle;
+    if (!(std::abs(v * unit) <= bound)) {
+      const char* name = length ? to_string(units_.length) : to_string(units_.angle);
+      const std::string si = unit == 1 ? "" : fmt::format(" ({:g} {})", bound, length ? "m" : "rad");
+      fail(n, idx, field,
+           fmt::format("is beyond {:g} {}{} in absolute value: larger numbers are taken for typing errors",
+                       bound / unit, name, si),
+           n.Scalar());
+    }
+    return v * unit;
+  }
+
   Joint joint(const YAML::Node& n, int idx) const {
     if (!n.IsMap())
       fail(n, idx, "joints", "each joint must be a mapping like {type: revolute, a: 0, alpha: 0, d: 0, theta: 0}");
     check_keys(n, idx, {"name", "type", "a", "alpha", "d", "theta", "limits", "continuous"});
     Joint j;
-    if (n["name"]) j.name = scalar(n["name"], idx, "name");
+    if (n["name"]) j.name = text(n["name"], idx, "name");
     const std::string type = scalar(required(n, idx, "type"), idx, "type");
     if (type == "revolute")
       j.type = JointType::revolute;
@@ -170,11 +197,10 @@ class Reader {
       j.type = JointType::prismatic;
     else
       fail(n["type"], idx, "type", "unknown joint type (expected 'revolute' or 'prismatic')", type);
-    const double len = units_.length_to_si(), ang = units_.angle_to_si();
-    j.dh.a = number(required(n, idx, "a"), idx, "a") * len;
-    j.dh.alpha = number(required(n, idx, "alpha"), idx, "alpha") * ang;
-    j.dh.d = number(required(n, idx, "d"), idx, "d") * len;
-    j.dh.theta = number(required(n, idx, "theta"), idx, "theta") * ang;
+    j.dh.a = in_si(required(n, idx, "a"), idx, "a", JointType::prismatic);
+    j.dh.alpha = in_si(required(n, idx, "alpha"), idx, "alpha", JointType::revolute);
+    j.dh.d = in_si(required(n, idx, "d"), idx, "d", JointType::prismatic);
+    j.dh.theta = in_si(required(n, idx, "theta"), idx, "theta", JointType::revolute);
     bool continuous = false;
     if (n["continuous"]) {
       const std::string c = scalar(n["continuous"], idx, "continuous");
@@ -189,10 +215,11 @@ class Reader {
       const YAML::Node l = n["limits"];
       if (continuous) fail(l, idx, "limits", "a continuous joint has no limits: drop one of 'limits' and 'continuous'");
       if (!l.IsSequence() || l.size() != 2) fail(l, idx, "limits", "must be a list [lower, upper]");
-      const double unit = units_.joint_to_si(j.type);
-      const double lo = number(l[0], idx, "limits"), hi = number(l[1], idx, "limits");
-      if (lo > hi) fail(l, idx, "limits", "lower limit is above the upper limit", fmt::format("[{}, {}]", lo, hi));
-      j.limits = JointLimits{lo * unit, hi * unit};
+      const double lo = in_si(l[0], idx, "limits", j.type), hi = in_si(l[1], idx, "limits", j.type);
+      if (lo > hi)
+        fail(l, idx, "limits", "lower limit is above the upper limit",
+             fmt::format("[{}, {}]", l[0].Scalar(), l[1].Scalar()));
+      j.limits = JointLimits{lo, hi};
     }
     return j;
   }
@@ -220,11 +247,13 @@ Robot parse_robot_yaml(const std::string& text, const std::string& file) {
 }
 
 Robot load_robot_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(ErrorContext{path, {}, {}, {}, {}}, "cannot open the robot file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_robot_yaml(ss.str(), path);
+  const std::string text = dhik::detail::read_text_file(path, "robot file");
+  // A URDF file under another name (.xml) would read as one YAML scalar: say what it is.
+  const std::size_t first = text.find_first_not_of(" \t\r\n");
+  if (first != std::string::npos && text[first] == '<')
+    throw Error(ErrorContext{path, 1, {}, {}, {}},
+                "this is XML, not a robot file (YAML): a URDF file's path must end in .urdf");
+  return parse_robot_yaml(text, path);
 }
 
 std::vector<std::string> builtin_robot_names() {

@@ -7,30 +7,16 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "csv.hpp"
 #include "dhik/error.hpp"
 #include "parse_number.hpp"
 
 namespace dhik::io {
 namespace {
 
-std::string trim(std::string_view s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string_view::npos) return {};
-  const auto e = s.find_last_not_of(" \t\r");
-  return std::string(s.substr(b, e - b + 1));
-}
+using dhik::detail::trim;
 
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  while (true) {
-    const auto comma = line.find(',', start);
-    out.push_back(
-        trim(std::string_view(line).substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
-    if (comma == std::string::npos) return out;
-    start = comma + 1;
-  }
-}
+std::vector<std::string> split(const std::string& line) { return dhik::detail::split_csv_line(line); }
 
 using Layout = TargetReader::Layout;
 
@@ -58,12 +44,21 @@ Layout read_header(const std::vector<std::string>& h, const std::string& file, i
     for (const auto& s : h) got += (got.empty() ? "" : ",") + s;
     fail("the header must start with x,y,z,A,B,C or x,y,z,qw,qx,qy,qz", got);
   }
+  for (std::size_t i = first_seed; i < h.size(); ++i)  // a trailing comma, or ",," in the header
+    if (h[i].empty()) fail(fmt::format("column {} has no name", i + 1), "(empty)");
   std::size_t end = h.size();
   if (end > first_seed && (h.back() == "arm_angle" || h.back() == "hold_value")) {
     l.redundancy = h.back() == "arm_angle" ? RowRedundancy::arm_angle : RowRedundancy::hold_value;
     --end;
   }
   const std::size_t extra = end - first_seed;
+  // A column that is no seed (a label, an id): named, where the count would be the message.
+  for (std::size_t i = first_seed; i < end; ++i)
+    if (h[i].size() < 2 || h[i][0] != 'q' || h[i].find_first_not_of("0123456789", 1) != std::string::npos)
+      fail(fmt::format("unknown column '{}': after the pose come q1..q{} (a seed, optional), then optionally "
+                       "arm_angle or hold_value",
+                       h[i], dof),
+           h[i]);
   if (extra != 0 && extra != dof)
     fail(fmt::format("a seed needs exactly {} columns q1..q{} (one per joint), then optionally arm_angle or "
                      "hold_value",
@@ -144,7 +139,8 @@ bool TargetReader::read(std::size_t max_rows, std::vector<TargetRow>& rows) {
     const std::string t = trim(raw);
     if (t.empty() || t[0] == '#') continue;
     if (header_.empty()) {
-      header_ = split(t);
+      // A UTF-8 byte order mark (spreadsheets' "CSV UTF-8" writes one) before the header.
+      header_ = split(line_ == 1 && t.rfind("\xEF\xBB\xBF", 0) == 0 ? trim(t.substr(3)) : t);
       layout_ = read_header(header_, file_, line_, robot_.dof());
       continue;
     }
@@ -175,8 +171,7 @@ std::vector<TargetRow> parse_targets_csv(const std::string& text, const std::str
 }
 
 std::vector<TargetRow> load_targets_csv(const std::string& path, const Robot& robot, bool keep_going) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(ErrorContext{path, {}, {}, {}, {}}, "cannot open the target file");
+  std::ifstream in = dhik::detail::open_input(path, "target file");
   TargetReader reader(in, path, robot, keep_going);
   std::vector<TargetRow> all, chunk;
   while (reader.read(4096, chunk)) std::move(chunk.begin(), chunk.end(), std::back_inserter(all));

@@ -1,4 +1,7 @@
+#include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -155,6 +158,49 @@ TEST(Io, AtomicWriteReplacesWholeOrNothing) {
   EXPECT_THROW(io::write_file_atomically("/no/such/dir/out.csv", "x"), Error);
   for (const auto& entry : std::filesystem::directory_iterator(::testing::TempDir()))
     EXPECT_EQ(entry.path().string().find("dhik_atomic.txt.tmp"), std::string::npos);
+}
+
+// A symbolic link is written through (the link kept, the file it leads to replaced), a replaced
+// file keeps its mode, a pipe is written through (not replaced by a file), and a directory is
+// refused. Before, each was replaced by a new file of mode 0644 (dhik ik --out /dev/stdout, as
+// root, replaced /dev/stdout).
+TEST(Io, OutputFilesWriteThroughLinksAndPipesAndKeepTheMode) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(::testing::TempDir()) / fmt::format("dhik_output_{}", ::getpid());
+  fs::remove_all(dir);
+  fs::create_directories(dir / "sub");
+  const fs::path real = dir / "sub" / "real.csv", link = dir / "link.csv";
+  io::write_file_atomically(real.string(), "old");
+  fs::create_symlink("sub/real.csv", link);  // relative: from the link's folder
+  fs::permissions(real, fs::perms::owner_read | fs::perms::owner_write);
+  io::write_file_atomically(link.string(), "new");
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(link)));
+  auto read = [](const fs::path& p) {
+    std::ifstream in(p);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  EXPECT_EQ(read(real), "new");
+  EXPECT_EQ(fs::status(real).permissions() & fs::perms::all, fs::perms::owner_read | fs::perms::owner_write);
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
+
+  const fs::path fifo = dir / "fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::string received;
+  std::thread reader([&] { received = read(fifo); });
+  io::write_file_atomically(fifo.string(), "through the pipe");
+  reader.join();
+  EXPECT_EQ(received, "through the pipe");
+  EXPECT_TRUE(fs::is_fifo(fs::symlink_status(fifo)));
+
+  try {
+    io::write_file_atomically((dir / "sub").string(), "x");
+    ADD_FAILURE() << "a directory was written";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("it is a directory"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(fs::is_directory(dir / "sub"));
+  fs::remove_all(dir);
 }
 
 namespace {

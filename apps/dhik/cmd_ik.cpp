@@ -4,6 +4,7 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <limits>
@@ -196,7 +197,7 @@ int run_all(const IkArgs& a) {
       }
     }
   }
-  return sols.ok() ? kExitOk : kExitNotConverged;
+  return sols.status == IkStatus::invalid_input ? kExitBadInput : sols.ok() ? kExitOk : kExitNotConverged;
 }
 
 int run_single(const IkArgs& a) {
@@ -219,33 +220,42 @@ int run_single(const IkArgs& a) {
   if (!a.trace.empty()) write_file_uninterrupted(a.trace, plot::trace_csv(res.trace, r.units()));
   const Units& u = r.units();
   const Eigen::VectorXd q = io::to_robot_units(r, res.q);
+  // A refused request (invalid_input: a target 1e20 away, an infinite tolerance) has no errors to
+  // report, only the reason, and exits as bad input does.
+  const bool refused = res.status == IkStatus::invalid_input;
   if (a.json) {
-    const nlohmann::ordered_json doc = {{"robot", r.name()},
-                                        {"units", units_json(r)},
-                                        {"solver", solver_name},
-                                        {"status", to_string(res.status)},
-                                        {"q", to_json(q)},
-                                        {"iterations", res.iterations},
-                                        {"attempts", res.attempts},
-                                        {"position_error", res.position_error / u.length_to_si()},
-                                        {"orientation_error", res.orientation_error / u.angle_to_si()},
-                                        {"time_us", res.time_us},
-                                        {"within_limits", res.within_limits},
-                                        {"reached", pose_json(r, fk(r, res.q))}};
+    nlohmann::ordered_json doc = {
+        {"robot", r.name()}, {"units", units_json(r)}, {"solver", solver_name}, {"status", to_string(res.status)}};
+    if (refused) {
+      doc["input_error"] = to_string(res.input_error);
+      doc["error"] = res.message();
+    }
+    doc["q"] = to_json(q);
+    doc["iterations"] = res.iterations;
+    doc["attempts"] = res.attempts;
+    doc["position_error"] =
+        refused ? nlohmann::ordered_json() : nlohmann::ordered_json(res.position_error / u.length_to_si());
+    doc["orientation_error"] =
+        refused ? nlohmann::ordered_json() : nlohmann::ordered_json(res.orientation_error / u.angle_to_si());
+    doc["time_us"] = res.time_us;
+    doc["within_limits"] = res.within_limits;
+    doc["reached"] = pose_json(r, fk(r, res.q));
     fmt::print("{}\n", doc.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace));
   } else {
     fmt::print("robot:             {} ({}, {})\nsolver:            {}\nstatus:            {}\n", r.name(),
                to_string(u.length), to_string(u.angle), solver_name, to_string(res.status));
+    if (refused) fmt::print("error:             {}\n", res.message());
     fmt::print("q:                 {}\n", join(q, 6));
     fmt::print("iterations:        {} ({} attempt{})\n", res.iterations, res.attempts, res.attempts == 1 ? "" : "s");
-    fmt::print("position error:    {:.3g} {}\norientation error: {:.3g} {}\ntime:              {:.1f} us\n",
-               res.position_error / u.length_to_si(), to_string(u.length), res.orientation_error / u.angle_to_si(),
-               to_string(u.angle), res.time_us);
+    if (!refused)
+      fmt::print("position error:    {:.3g} {}\norientation error: {:.3g} {}\n", res.position_error / u.length_to_si(),
+                 to_string(u.length), res.orientation_error / u.angle_to_si(), to_string(u.angle));
+    fmt::print("time:              {:.1f} us\n", res.time_us);
     if (!res.within_limits) fmt::print("within limits:     no (the paper's methods ignore joint limits)\n");
     if (req.start.size() == 0 && paper_solver(a))
       fmt::print("start:             home, taken as q = 0 (the paper never prints it)\n");
   }
-  return res.ok() ? kExitOk : kExitNotConverged;
+  return refused ? kExitBadInput : res.ok() ? kExitOk : kExitNotConverged;
 }
 
 /// SIGINT, SIGTERM and SIGHUP set a flag while a batch streams; the loop stops between chunks,
@@ -305,6 +315,9 @@ int run_batch(const IkArgs& a) {
   std::ifstream file;
   std::istream* in = &std::cin;
   if (a.targets != "-") {
+    std::error_code ec;
+    if (std::filesystem::is_directory(a.targets, ec))
+      throw Error(ErrorContext{a.targets, {}, {}, {}, {}}, "is a directory, not a target file");
     file.open(a.targets, std::ios::binary);
     if (!file) throw Error(ErrorContext{a.targets, {}, {}, {}, {}}, "cannot open the target file");
     in = &file;
@@ -456,18 +469,23 @@ void add_ik(CLI::App& app, Outcome& out) {
   auto* hold_value = cmd->add_option(
       "--hold-value", a->hold_value,
       "The held joint's value (robot units; default: the start's value, else the middle of its limits)");
+  hold_value->check(finite_number(-std::numeric_limits<double>::max(), std::numeric_limits<double>::max()));
   auto* arm =
       cmd->add_option("--arm-angle", a->arm_angle,
                       "auto, --all and --nearest on a 7-DoF arm with a spherical shoulder and wrist: hold the arm "
                       "angle (the elbow's turn about the shoulder-wrist line from the plane of that line and "
                       "axis 1; robot angle units) instead of a joint");
   arm->excludes(hold_value)->excludes(hold_joint);
-  arm->check(CLI::Number);
-  cmd->add_option("--tol", a->tol, "Position tolerance in the robot's length unit (default 1e-6 m)");
-  cmd->add_option("--angle-tol", a->angle_tol, "Orientation tolerance in the robot's angle unit (default 1e-6 rad)");
+  arm->check(finite_number(-std::numeric_limits<double>::max(), std::numeric_limits<double>::max()));
+  cmd->add_option("--tol", a->tol, "Position tolerance in the robot's length unit (default 1e-6 m)")
+      ->check(finite_number(0, std::numeric_limits<double>::max(), true));
+  cmd->add_option("--angle-tol", a->angle_tol, "Orientation tolerance in the robot's angle unit (default 1e-6 rad)")
+      ->check(finite_number(0, std::numeric_limits<double>::max(), true));
   cmd->add_option("--budget-ms", a->budget_ms,
-                  "Time budget per solve in ms (default 5 for lm, 2000 for the paper's solvers; 0 = none)");
-  cmd->add_option("--max-iterations", a->max_iterations, "Iteration budget per solve");
+                  "Time budget per solve in ms (default 5 for lm, 2000 for the paper's solvers; 0 = none)")
+      ->check(finite_number(0, std::numeric_limits<double>::max()));
+  cmd->add_option("--max-iterations", a->max_iterations, "Iteration budget per solve")
+      ->check(CLI::Range(0, std::numeric_limits<int>::max()));
   auto* threads = cmd->add_option("--threads", a->solver.threads,
                                   "Single pose: threads for the solver (lm: racing restarts; parallel: candidates). "
                                   "Targets file: worker threads across the targets (default: all cores)")

@@ -48,15 +48,15 @@ void add_import_urdf(CLI::App& app, Outcome& /*out*/) {
          "--snap-angle", a->snap_angle,
          fmt::format("Snap geometry within this of parallel, perpendicular or a quarter turn, rad (default {:g})",
                      io::kUrdfSnapAngle))
-      ->check(CLI::Range(0.0, 0.1));
+      ->check(finite_number(0.0, 0.1));
   cmd->add_option("--snap-length", a->snap_length,
                   fmt::format("Snap axes within this of meeting and offsets within this of 0, m (default {:g})",
                               io::kUrdfSnapLength))
-      ->check(CLI::Range(0.0, 0.1));
+      ->check(finite_number(0.0, 0.1));
   cmd->add_flag("--no-snap", a->no_snap, "No snapping: the table is exact (to 1e-12) or the conversion refuses");
   cmd->add_option("--max-offset", a->max_offset,
                   "Refuse a D-H origin farther than this from its joint, m (default: 10 m or 10 x the chain's length)")
-      ->check(CLI::Range(0.0, 1e4));
+      ->check(finite_number(0.0, 1e4));
   cmd->add_flag("--json", a->json, "Print the summary as JSON (with the robot file as a string)");
   cmd->callback([a] {
     io::UrdfOptions o = urdf_options(a->robot);

@@ -179,7 +179,7 @@ void add_paper(CLI::App& app, Outcome& /*out*/) {
                   "Threads for the parallel method's candidates (default: all cores; the paper used 16)")
       ->check(CLI::Range(0, 256));
   cmd->add_option("--eps", a->options.eps_r, "The paper's stop threshold eps_r on |X - X_final| (mm and deg)")
-      ->check(CLI::Range(1e-9, 1e3));
+      ->check(finite_number(1e-9, 1e3));
   cmd->add_flag("--json", a->json, "Print JSON");
   cmd->add_option("--plots", a->plots,
                   "Also write the paper's figures into this folder: one SVG per printed case, single against parallel "

@@ -160,14 +160,16 @@ void add_path(CLI::App& app, Outcome& out) {
   cmd->add_option("--max-joint-step", a->max_joint_step,
                   "Largest joint step between points, robot units (deg; the length unit for prismatic joints); "
                   "larger steps are subdivided")
-      ->check(CLI::PositiveNumber);
+      ->check(finite_number(0, std::numeric_limits<double>::max(), true));
   cmd->add_option("--max-depth", a->max_depth, "Subdivisions of a step, at most this deep")->check(CLI::Range(0, 30));
   cmd->add_option("--secondary", a->secondary,
                   "Redundant robots: near-start, mid-limits or manipulability; arm-angle (7-DoF arms with a "
                   "spherical shoulder and wrist): the start's arm angle held, every pose in closed form")
       ->check(CLI::IsMember({"near-start", "mid-limits", "manipulability", "arm-angle"}));
-  cmd->add_option("--tol", a->tol, "Position tolerance in the robot's length unit (default 1e-6 m)");
-  cmd->add_option("--angle-tol", a->angle_tol, "Orientation tolerance in the robot's angle unit (default 1e-6 rad)");
+  cmd->add_option("--tol", a->tol, "Position tolerance in the robot's length unit (default 1e-6 m)")
+      ->check(finite_number(0, std::numeric_limits<double>::max(), true));
+  cmd->add_option("--angle-tol", a->angle_tol, "Orientation tolerance in the robot's angle unit (default 1e-6 rad)")
+      ->check(finite_number(0, std::numeric_limits<double>::max(), true));
   cmd->add_option("--out", a->out, "Write the rows here (atomically) instead of stdout");
   cmd->add_flag("--keep-branch", a->keep_branch,
                 "Non-redundant arms with a closed form: stop where the branch (shoulder, elbow, wrist) changes, "

@@ -28,6 +28,18 @@ void write_file_or_stdout(const std::string& path, const std::string& content) {
   write_file_uninterrupted(path, content);
 }
 
+CLI::Validator finite_number(double lo, double hi, bool above) {
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        double v = 0;
+        if (!CLI::detail::lexical_cast(text, v) || !std::isfinite(v)) return "must be a finite number, got " + text;
+        if (above ? !(v > lo) : !(v >= lo)) return fmt::format("must be {} {:g}, got {}", above ? ">" : ">=", lo, text);
+        if (!(v <= hi)) return fmt::format("must be <= {:g}, got {}", hi, text);
+        return {};
+      },
+      above ? fmt::format("NUMBER > {:g}", lo) : fmt::format("NUMBER in [{:g}, {:g}]", lo, hi));
+}
+
 void require_arm_angle(const Robot& robot, ErrorContext where) {
   if (!has_arm_angle(robot))
     throw Error(std::move(where),
@@ -110,12 +122,12 @@ void add_solver_options(CLI::App& cmd, SolverChoice& c) {
       ->check(CLI::Range(1, 1024))
       ->each(note("--candidates", true));
   cmd.add_option("--sigma", c.sigma, "Parallel solver: noise, as a fraction of the Jacobian's RMS entry")
-      ->check(CLI::Range(0.0, 10.0))
+      ->check(finite_number(0.0, 10.0))
       ->each(note("--sigma", true));
   cmd.add_option("--paper-tol", c.paper_tolerance,
                  "Paper solvers: stop when |X - X_final| < this (pose vector in the robot's units, the paper's eps_r); "
                  "0 = use --tol/--angle-tol")
-      ->check(CLI::Range(0.0, 1e6))
+      ->check(finite_number(0.0, 1e6))
       ->each(note("--paper-tol", false));
 }
 
@@ -180,5 +192,13 @@ io::UrdfOptions urdf_options(const RobotArg& arg) {
   return o;
 }
 
-Robot load_robot(const RobotArg& arg) { return io::load_robot(arg.robot, urdf_options(arg)); }
+Robot load_robot(const RobotArg& arg) {
+  // --units m-rad, the URDF default, is no different from leaving it out to the library: refused
+  // here too, not ignored, on a robot that is no URDF file.
+  if (!arg.units.empty() && !io::is_urdf_path(arg.robot))
+    throw Error(ErrorContext{{}, {}, {}, "units", arg.robot},
+                "the units option is for URDF robots (a path ending in .urdf), not for this one: a robot file "
+                "declares its own units");
+  return io::load_robot(arg.robot, urdf_options(arg));
+}
 }  // namespace dhik::cli

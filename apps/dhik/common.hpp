@@ -31,6 +31,10 @@ void add_plot(CLI::App& app, Outcome& out);
 void add_view(CLI::App& app, Outcome& out);
 void add_import_urdf(CLI::App& app, Outcome& out);
 
+/// A number within [lo, hi] (open at lo where `above`: > lo), NaN and infinities refused: CLI11's
+/// Range and PositiveNumber let NaN through, since every comparison with it is false.
+CLI::Validator finite_number(double lo, double hi, bool above = false);
+
 /// Throws the error at `where` (an option or a file's column, and its value) unless the robot has an
 /// arm angle.
 void require_arm_angle(const Robot& robot, ErrorContext where);

@@ -33,9 +33,11 @@ std::string robot_yaml(const Robot& robot, const std::string& comment = {});
 /// An output file written in pieces and put in place atomically and durably. The data go to a
 /// temporary file beside `path`; commit() flushes and fsyncs it, renames it over `path` and fsyncs
 /// the directory, so that a completed run survives a power cut. Destroyed without commit() (an
-/// error, an interrupt), it removes the temporary file and leaves `path` as it was. The path "-"
-/// (or an empty one) writes to standard output, where what was written stays written. Errors
-/// throw dhik::Error naming the path.
+/// error, an interrupt), it removes the temporary file and leaves `path` as it was. A symbolic link
+/// is written through (the file it leads to is replaced, the link kept), and a replaced file keeps
+/// its mode (and owner, where allowed). The path "-" (or an empty one) writes to standard output,
+/// and a path that is a pipe or a device (/dev/stdout, /dev/null) is written through: there, what
+/// was written stays written. A directory is refused. Errors throw dhik::Error naming the path.
 class OutputFile {
  public:
   explicit OutputFile(std::string path);
@@ -51,10 +53,13 @@ class OutputFile {
 
  private:
   void flush();
-  std::string path_, tmp_;
+  std::string path_, target_, tmp_;  ///< target_: path_ with its symbolic links followed
   int fd_ = -1;
   std::string buffer_;
   bool committed_ = false;
+  bool stream_ = false;     ///< a pipe or a device, written through
+  bool keep_mode_ = false;  ///< a regular file is replaced: its mode_, uid_ and gid_
+  unsigned mode_ = 0, uid_ = 0, gid_ = 0;
 };
 
 /// Writes `content` to `path` atomically and durably with an OutputFile. On failure the old file

@@ -75,6 +75,11 @@ const char* to_string(AngleUnit unit) noexcept;
 
 /// Upper bound on the number of joints. Solver workspaces use fixed-capacity storage up to it.
 inline constexpr std::size_t kMaxJoints = 32;
+/// A robot's lengths (a, d, prismatic limits, base and tool offsets) are at most this in absolute
+/// value, in m, and its angles (alpha, theta, revolute limits) at most kMaxRobotAngle, in rad (about
+/// 160 turns): beyond, a number is taken for a typing error. RobotBuilder::build refuses them.
+inline constexpr double kMaxRobotLength = 1e4;
+inline constexpr double kMaxRobotAngle = 1e3;
 
 /// An immutable serial manipulator. Cheap to copy; safe to share between threads.
 class Robot {

@@ -31,6 +31,15 @@ from ._dhik import (
     batch_random_seed,
     robots,
 )
+from . import _dhik
+
+
+def _restore(name, state):
+    """Rebuilds a pickled dhik object (what the classes' __reduce__ names): a Robot, a result."""
+    if name not in ("Robot", "IkResult", "BatchResult", "IkSolutions", "AllBatchResult", "PathResult"):
+        raise ValueError(f"not the name of a pickled dhik class: {name!r}")
+    return getattr(_dhik, "_restore_" + name)(state)
+
 
 __all__ = [
     "INPUT_ERROR_NAMES",

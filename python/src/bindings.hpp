@@ -5,8 +5,10 @@
 #include <pybind11/pybind11.h>
 
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <mutex>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -108,6 +110,25 @@ PyObject* guarded(F&& f) noexcept {
 void require_arm_angle(const Robot& robot);
 
 using RobotClass = py::class_<PyRobot>;
+
+/// Pickling and copying without __new__. pybind11 2.10 lets cls.__new__(cls) make an instance whose
+/// C++ object was never constructed, and any method on it then reads unconstructed memory (a
+/// crash: pybind11 issue 6153). None of these classes has a Python constructor, so __new__ raises
+/// TypeError (`made_by` says what makes one), and pickle and copy go through __reduce__:
+/// (dhik._restore, (name, get(self))) (get: a function or a member function), a Python function (the compiled module's
+/// functions are bound to a capsule, which pickle cannot name) that calls _dhik._restore_<name>, restore(state).
+template <class T, class... Extra, class Get, class Restore>
+void bind_state(py::module_& m, py::class_<T, Extra...>& cls, const char* name, const char* made_by, Get get,
+                Restore restore) {
+  m.def((std::string("_restore_") + name).c_str(), restore, py::arg("state"),
+        (std::string("Rebuilds a pickled dhik.") + name + " (dhik._restore calls it).").c_str());
+  cls.def("__reduce__", [get, type = std::string(name)](const T& self) {
+    return py::make_tuple(py::module_::import("dhik").attr("_restore"), py::make_tuple(type, std::invoke(get, self)));
+  });
+  const std::string message = std::string("dhik.") + name + " has no constructor: " + made_by;
+  cls.def_static("__new__",
+                 [message](const py::args&, const py::kwargs&) -> py::object { throw py::type_error(message); });
+}
 
 /// robot.cpp: Robot (loading, the model, FK, Jacobians, pickling) and robots().
 RobotClass bind_robot(py::module_& m);

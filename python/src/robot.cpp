@@ -4,6 +4,7 @@
 
 #include <limits>
 
+#include "args.hpp"
 #include "arrays.hpp"
 #include "bindings.hpp"
 
@@ -258,7 +259,8 @@ Raises dhik.Error (a ValueError) naming the line, field and value of the first p
               out.mutable_data()[i] = self.robot.joints()[i].is_continuous();
             return out;
           },
-          "(n,) bool: True for continuous joints (no limits; the solvers wrap them to (-pi, pi]).")
+          "(n,) bool: True for continuous joints (no limits). lm and the paper's methods return them in (-pi, pi]; "
+          "auto, ik_all and path return the 2-pi copy nearest the start (q0).")
       .def_property_readonly(
           "base", [](const PyRobot& self) { return pose_array(self.robot.base()); }, "base_T_frame0, (4, 4).")
       .def_property_readonly(
@@ -314,8 +316,12 @@ four transforms. robot.fk(q) = base @ A_1(q_1) @ ... @ A_n(q_n) @ tool.)doc")
           "The middle of the limits, (n,) (0 for continuous joints): the default solver's start.")
       .def(
           "random_configurations",
-          [](const PyRobot& self, py::ssize_t count, std::uint64_t seed) {
-            if (count < 0) throw py::value_error(fmt::format("count must be >= 0, got {}", count));
+          [](const PyRobot& self, const py::object& count_obj, const py::object& seed_obj) {
+            const long long wanted = integer_arg(count_obj, "count");
+            if (wanted < 0 || wanted > std::numeric_limits<py::ssize_t>::max() / 64)
+              throw py::value_error(fmt::format("count must be in [0, 2**57), got {}", wanted));
+            const auto count = static_cast<py::ssize_t>(wanted);
+            const std::uint64_t seed = seed_arg(seed_obj, "seed");
             const auto n = static_cast<py::ssize_t>(self.robot.dof());
             py::array_t<double> out({count, n});
             double* o = out.mutable_data();
@@ -333,7 +339,10 @@ with dhik's portable RNG: the same seed gives the same draws on every machine, a
 the C++ benchmarks (bench_ik --seed).)doc")
       .def(
           "within_limits",
-          [](const PyRobot& self, const py::object& q_obj, double tolerance) -> py::object {
+          [](const PyRobot& self, const py::object& q_obj, const py::object& tolerance_obj) -> py::object {
+            const double tolerance = number_arg(tolerance_obj, "tolerance");
+            if (!(tolerance >= 0) || !std::isfinite(tolerance))
+              throw py::value_error(fmt::format("tolerance must be finite and >= 0, got {}", tolerance));
             const Doubles q(q_obj, "q");
             const py::ssize_t count = configurations(self.robot, q);
             JointVector v(static_cast<Eigen::Index>(self.robot.dof()));
@@ -399,14 +408,13 @@ robot without an arm angle. Large batches release the GIL.)doc")
           "has_arm_angle", [](const PyRobot& self) { return has_arm_angle(self.robot); },
           "True for a 7-joint arm with a spherical shoulder and wrist (kinematic_class "
           "'spherical_shoulder_wrist'): Robot.arm_angle and the arm_angle options apply.")
-      .def("__repr__",
-           [](const PyRobot& self) {
-             return fmt::format("dhik.Robot({}, dof={}, convention='{}')",
-                                py::repr(utf8(self.robot.name())).cast<std::string>(), self.robot.dof(),
-                                to_string(self.robot.convention()));
-           })
-      .def(py::pickle([](const PyRobot& self) { return robot_state(self); },
-                      [](const py::tuple& state) { return robot_from_state(state); }));
+      .def("__repr__", [](const PyRobot& self) {
+        return fmt::format("dhik.Robot({}, dof={}, convention='{}')",
+                           py::repr(utf8(self.robot.name())).cast<std::string>(), self.robot.dof(),
+                           to_string(self.robot.convention()));
+      });
+  bind_state(m, cls, "Robot", "use Robot.load (a built-in robot, a robot file or a URDF file) or Robot.from_yaml",
+             &robot_state, &robot_from_state);
   return cls;
 }
 

@@ -13,6 +13,7 @@
 #include <span>
 #include <string_view>
 
+#include "args.hpp"
 #include "arrays.hpp"
 #include "bindings.hpp"
 
@@ -65,41 +66,11 @@ Kind parse_kind(std::string_view name) {
 /// The paper's methods (their own budgets and start); lm and auto are the library's.
 bool is_paper(Kind k) { return k == Kind::jacobian || k == Kind::parallel; }
 
-/// A Python number as a double; TypeError naming the argument otherwise (str is no number here).
-double number_arg(const py::handle& v, const char* name) {
-  if (!py::isinstance<py::str>(v) && !py::isinstance<py::bytes>(v)) {
-    try {
-      return v.cast<double>();
-    } catch (const py::cast_error&) {
-    }
-  }
-  throw py::type_error(fmt::format("{} must be a number, got {}", name, py::repr(v).cast<std::string>()));
-}
-
-/// A Python integer (or anything with __index__), saturated to the long long range.
-long long integer_arg(const py::handle& v, const char* name) {
-  if (py::isinstance<py::bool_>(v) || !PyIndex_Check(v.ptr()))
-    throw py::type_error(fmt::format("{} must be an integer, got {}", name, py::repr(v).cast<std::string>()));
-  const auto index = py::reinterpret_steal<py::object>(PyNumber_Index(v.ptr()));
-  if (!index) throw py::error_already_set();
-  int overflow = 0;
-  const long long x = PyLong_AsLongLongAndOverflow(index.ptr(), &overflow);
-  if (overflow != 0)
-    return overflow > 0 ? std::numeric_limits<long long>::max() : std::numeric_limits<long long>::min();
-  return x;
-}
-
 double real_option(const py::handle& v, const char* name, double lo, double hi, bool lo_open = false) {
   const double x = number_arg(v, name);
   if (!(lo_open ? x > lo : x >= lo) || !(x <= hi))
     throw py::value_error(fmt::format("{} must be in {}{:g}, {:g}], got {:g}", name, lo_open ? "(" : "[", lo, hi, x));
   return x;
-}
-
-int int_option(const py::handle& v, const char* name, long long lo, long long hi) {
-  const long long x = integer_arg(v, name);
-  if (x < lo || x > hi) throw py::value_error(fmt::format("{} must be in [{}, {}], got {}", name, lo, hi, x));
-  return static_cast<int>(x);
 }
 
 bool bool_option(const py::handle& v, const char* name) {
@@ -668,22 +639,6 @@ int ik_slot(PyObject* name) {
   return -1;
 }
 
-std::uint64_t seed_arg(const py::handle& v, const char* name) {
-  const long long x = integer_arg(v, name);
-  if (x < 0 || x == std::numeric_limits<long long>::max()) {
-    // Beyond long long's range (or negative): ask Python for the unsigned value.
-    const auto index = py::reinterpret_steal<py::object>(PyNumber_Index(v.ptr()));
-    const unsigned long long u = index ? PyLong_AsUnsignedLongLong(index.ptr()) : 0;
-    if (!index || PyErr_Occurred()) {
-      PyErr_Clear();
-      throw py::value_error(
-          fmt::format("{} must be an integer in [0, 2**64), got {}", name, py::repr(v).cast<std::string>()));
-    }
-    return u;
-  }
-  return static_cast<std::uint64_t>(x);
-}
-
 double float_arg(const py::handle& v, const char* name) {
   return PyFloat_CheckExact(v.ptr()) ? PyFloat_AS_DOUBLE(v.ptr()) : number_arg(v, name);
 }
@@ -757,10 +712,10 @@ std::optional<std::vector<double>> per_target(py::object& value, const char* nam
 // its input and output arrays; each chunk runs on all the batch's threads.
 constexpr std::size_t kChunk = 8192;
 
-BatchResult ik_batch(PyRobot& self, const py::object& targets_obj, const py::object& q0_obj, int threads,
-                     const py::object& seed_obj, const py::object& first_index_obj, double tol, double angle_tol,
-                     const py::object& budget_ms, const py::object& max_iterations, const py::object& weights,
-                     std::string_view solver, const py::kwargs& options) {
+BatchResult ik_batch(PyRobot& self, const py::object& targets_obj, const py::object& q0_obj,
+                     const py::object& threads_obj, const py::object& seed_obj, const py::object& first_index_obj,
+                     double tol, double angle_tol, const py::object& budget_ms, const py::object& max_iterations,
+                     const py::object& weights, std::string_view solver, const py::kwargs& options) {
   const std::uint64_t seed = seed_arg(seed_obj, "seed"), first_index = seed_arg(first_index_obj, "first_index");
   const Robot& robot = self.robot;
   const auto n = static_cast<py::ssize_t>(robot.dof());
@@ -784,7 +739,7 @@ BatchResult ik_batch(PyRobot& self, const py::object& targets_obj, const py::obj
   check_auto_spec(robot, spec);
   spec.lm.threads = 1;  // the batch's threads are spread across the targets
   spec.parallel.threads = 1;
-  if (threads < 0 || threads > 256) throw py::value_error(fmt::format("threads must be in [0, 256], got {}", threads));
+  const int threads = int_option(threads_obj, "threads", 0, 256);
   const IkRequest base = base_request({tol, angle_tol, budget_ms, max_iterations, weights, seed}, spec.kind);
   const StartArray q0(q0_obj, count, robot);
   const AutoOptions auto_options{spec.lm, spec.locked_joint, spec.locked_value, spec.arm_angle};
@@ -1169,14 +1124,15 @@ struct AllRows {
 // (IkSolutions' default capacity, for UR arms' 512 copies); without, the distinct solutions only.
 constexpr std::size_t kAllChunk = 64, kDistinctChunk = 512;
 
-AllBatchResult ik_all_batch(PyRobot& self, const py::object& targets_obj, const py::object& q0_obj, int threads,
-                            double tol, double angle_tol, bool copies, const py::object& hold_joint,
-                            py::object hold_value, py::object arm_angle, const py::object& max_attempts,
-                            const py::object& budget_ms, const py::object& max_iterations, const py::object& seed_obj,
+AllBatchResult ik_all_batch(PyRobot& self, const py::object& targets_obj, const py::object& q0_obj,
+                            const py::object& threads_obj, double tol, double angle_tol, bool copies,
+                            const py::object& hold_joint, py::object hold_value, py::object arm_angle,
+                            const py::object& max_attempts, const py::object& budget_ms,
+                            const py::object& max_iterations, const py::object& seed_obj,
                             const py::object& first_index_obj) {
   const Robot& robot = self.robot;
   const auto n = static_cast<py::ssize_t>(robot.dof());
-  if (threads < 0 || threads > 256) throw py::value_error(fmt::format("threads must be in [0, 256], got {}", threads));
+  const int threads = int_option(threads_obj, "threads", 0, 256);
   const std::uint64_t seed = seed_arg(seed_obj, "seed"), first_index = seed_arg(first_index_obj, "first_index");
   const PoseArray targets(targets_obj, "targets");
   const py::ssize_t count = targets.size();
@@ -1759,175 +1715,185 @@ void bind_solve(py::module_& m, RobotClass& robot) {
       "The random seed ik_batch gives the target with global index `index` (first_index + i) in a batch seeded with "
       "`seed`: robot.ik(targets[i], seed=dhik.batch_random_seed(seed, i)) solves it as ik_batch does.");
 
-  py::class_<PyIkResult>(m, "IkResult", "The result of Robot.ik. SI units: q in rad and m, errors in m and rad.")
-      .def_property_readonly(
-          "q", [](const PyIkResult& self) { return vector_array(self.r.q); },
-          "The solution, (n,), or the closest configuration found (a new array on every access).")
-      .def_property_readonly(
-          "status", [](const PyIkResult& self) { return to_string(self.r.status); },
-          "'converged', 'iteration_limit', 'time_limit', 'unreachable', 'non_finite' or 'invalid_input', as the "
-          "CLI prints it.")
-      .def_property_readonly(
-          "status_code", [](const PyIkResult& self) { return static_cast<int>(self.r.status); },
-          "The status as an index into dhik.STATUS_NAMES (as BatchResult.status).")
-      .def_property_readonly(
-          "ok", [](const PyIkResult& self) { return self.r.ok(); }, "status == 'converged'.")
-      .def_property_readonly(
-          "iterations", [](const PyIkResult& self) { return self.r.iterations; }, "Iterations over all attempts.")
-      .def_property_readonly(
-          "attempts", [](const PyIkResult& self) { return self.r.attempts; }, "Starts tried (1 + restarts).")
-      .def_property_readonly(
-          "position_error", [](const PyIkResult& self) { return self.r.position_error; },
-          "|p(q) - p_target|, m, on the full pose.")
-      .def_property_readonly(
-          "orientation_error", [](const PyIkResult& self) { return self.r.orientation_error; },
-          "The rotation angle of R_target^T R(q), rad.")
-      .def_property_readonly(
-          "time_us", [](const PyIkResult& self) { return self.r.time_us; },
-          "Wall time of the solve inside dhik, microseconds.")
-      .def_property_readonly(
-          "within_limits", [](const PyIkResult& self) { return self.r.within_limits; },
-          "q lies within the joint limits (the paper's methods may leave them).")
-      .def_property_readonly(
-          "input_error", [](const PyIkResult& self) { return to_string(self.r.input_error); },
-          "With status 'invalid_input': which part of the request was wrong (dhik.INPUT_ERROR_NAMES); else 'none'.")
-      .def_property_readonly(
-          "message", [](const PyIkResult& self) { return std::string(self.r.message()); },
-          "With status 'invalid_input': what was wrong; else ''.")
-      .def_property_readonly("trace", &trace_dict,
-                             "With record_trace=True: a dict of (iterations,) arrays 'iteration', 'position_error' "
-                             "(m), 'orientation_error' (rad), 'alpha' (attenuation, or LM's damping); else None.")
-      .def("__bool__", [](const PyIkResult& self) { return self.r.ok(); })
-      .def("__repr__", &result_repr)
-      .def(py::pickle(
-          [](const PyIkResult& self) {
-            const IkResult& r = self.r;
-            py::list trace;
-            for (const TraceRow& row : r.trace)
-              trace.append(py::make_tuple(row.iteration, row.position_error, row.orientation_error, row.alpha));
-            return py::make_tuple(static_cast<int>(r.status), vector_array(r.q), r.iterations, r.attempts,
-                                  r.position_error, r.orientation_error, r.time_us, r.within_limits,
-                                  static_cast<int>(r.input_error), std::string(r.message()), self.traced, trace);
-          },
-          [](const py::tuple& t) {
-            if (t.size() != 12) throw py::value_error("not the state of a pickled dhik.IkResult");
-            PyIkResult out;
-            IkResult& r = out.r;
-            const Doubles q(t[1], "q");
-            if (q.ndim() != 1 || q.shape(0) > static_cast<py::ssize_t>(kMaxJoints)) q.shape_error("(n,)");
-            r.q.resize(q.shape(0));
-            for (py::ssize_t j = 0; j < q.shape(0); ++j) r.q[j] = q(j);
-            r.iterations = t[2].cast<int>();
-            r.attempts = t[3].cast<int>();
-            r.position_error = t[4].cast<double>();
-            r.orientation_error = t[5].cast<double>();
-            r.time_us = t[6].cast<double>();
-            r.within_limits = t[7].cast<bool>();
-            const int input = std::clamp(t[8].cast<int>(), 0, 10);
-            if (input != 0) r.set_invalid(static_cast<InputError>(input), t[9].cast<std::string>());
-            r.status = static_cast<IkStatus>(std::clamp(t[0].cast<int>(), 0, 5));
-            out.traced = t[10].cast<bool>();
-            for (const py::handle row : t[11].cast<py::list>()) {
-              const auto v = row.cast<py::tuple>();
-              r.trace.push_back({v[0].cast<int>(), v[1].cast<double>(), v[2].cast<double>(), v[3].cast<double>()});
-            }
-            return out;
-          }));
+  auto ik_result =
+      py::class_<PyIkResult>(m, "IkResult", "The result of Robot.ik. SI units: q in rad and m, errors in m and rad.")
+          .def_property_readonly(
+              "q", [](const PyIkResult& self) { return vector_array(self.r.q); },
+              "The solution, (n,), or the closest configuration found (a new array on every access).")
+          .def_property_readonly(
+              "status", [](const PyIkResult& self) { return to_string(self.r.status); },
+              "'converged', 'iteration_limit', 'time_limit', 'unreachable', 'non_finite' or 'invalid_input', as the "
+              "CLI prints it.")
+          .def_property_readonly(
+              "status_code", [](const PyIkResult& self) { return static_cast<int>(self.r.status); },
+              "The status as an index into dhik.STATUS_NAMES (as BatchResult.status).")
+          .def_property_readonly(
+              "ok", [](const PyIkResult& self) { return self.r.ok(); }, "status == 'converged'.")
+          .def_property_readonly(
+              "iterations", [](const PyIkResult& self) { return self.r.iterations; }, "Iterations over all attempts.")
+          .def_property_readonly(
+              "attempts", [](const PyIkResult& self) { return self.r.attempts; }, "Starts tried (1 + restarts).")
+          .def_property_readonly(
+              "position_error", [](const PyIkResult& self) { return self.r.position_error; },
+              "|p(q) - p_target|, m, on the full pose.")
+          .def_property_readonly(
+              "orientation_error", [](const PyIkResult& self) { return self.r.orientation_error; },
+              "The rotation angle of R_target^T R(q), rad.")
+          .def_property_readonly(
+              "time_us", [](const PyIkResult& self) { return self.r.time_us; },
+              "Wall time of the solve inside dhik, microseconds.")
+          .def_property_readonly(
+              "within_limits", [](const PyIkResult& self) { return self.r.within_limits; },
+              "q lies within the joint limits (the paper's methods may leave them).")
+          .def_property_readonly(
+              "input_error", [](const PyIkResult& self) { return to_string(self.r.input_error); },
+              "With status 'invalid_input': which part of the request was wrong (dhik.INPUT_ERROR_NAMES); else 'none'.")
+          .def_property_readonly(
+              "message", [](const PyIkResult& self) { return std::string(self.r.message()); },
+              "With status 'invalid_input': what was wrong; else ''.")
+          .def_property_readonly("trace", &trace_dict,
+                                 "With record_trace=True: a dict of (iterations,) arrays 'iteration', 'position_error' "
+                                 "(m), 'orientation_error' (rad), 'alpha' (attenuation, or LM's damping); else None.")
+          .def("__bool__", [](const PyIkResult& self) { return self.r.ok(); })
+          .def("__repr__", &result_repr);
+  bind_state(
+      m, ik_result, "IkResult", "Robot.ik returns one",
+      [](const PyIkResult& self) {
+        const IkResult& r = self.r;
+        py::list trace;
+        for (const TraceRow& row : r.trace)
+          trace.append(py::make_tuple(row.iteration, row.position_error, row.orientation_error, row.alpha));
+        return py::make_tuple(static_cast<int>(r.status), vector_array(r.q), r.iterations, r.attempts, r.position_error,
+                              r.orientation_error, r.time_us, r.within_limits, static_cast<int>(r.input_error),
+                              std::string(r.message()), self.traced, trace);
+      },
+      [](const py::tuple& t) {
+        if (t.size() != 12) throw py::value_error("not the state of a pickled dhik.IkResult");
+        PyIkResult out;
+        IkResult& r = out.r;
+        const Doubles q(t[1], "q");
+        if (q.ndim() != 1 || q.shape(0) > static_cast<py::ssize_t>(kMaxJoints)) q.shape_error("(n,)");
+        r.q.resize(q.shape(0));
+        for (py::ssize_t j = 0; j < q.shape(0); ++j) r.q[j] = q(j);
+        r.iterations = t[2].cast<int>();
+        r.attempts = t[3].cast<int>();
+        r.position_error = t[4].cast<double>();
+        r.orientation_error = t[5].cast<double>();
+        r.time_us = t[6].cast<double>();
+        r.within_limits = t[7].cast<bool>();
+        const int input = std::clamp(t[8].cast<int>(), 0, 10);
+        if (input != 0) r.set_invalid(static_cast<InputError>(input), t[9].cast<std::string>());
+        r.status = static_cast<IkStatus>(std::clamp(t[0].cast<int>(), 0, 5));
+        out.traced = t[10].cast<bool>();
+        for (const py::handle row : t[11].cast<py::list>()) {
+          const auto v = row.cast<py::tuple>();
+          r.trace.push_back({v[0].cast<int>(), v[1].cast<double>(), v[2].cast<double>(), v[3].cast<double>()});
+        }
+        return out;
+      });
 
-  py::class_<BatchResult>(m, "BatchResult", R"doc(The result of Robot.ik_batch: numpy arrays, one entry per target.
+  auto batch_result =
+      py::class_<BatchResult>(m, "BatchResult", R"doc(The result of Robot.ik_batch: numpy arrays, one entry per target.
 
 q (N, n) float64; status (N,) uint8, names in dhik.STATUS_NAMES (0 = 'converged'); ok (N,) bool;
 iterations, attempts (N,) int32; position_error (m), orientation_error (rad), time_us (N,)
 float64; within_limits (N,) bool; input_error (N,) uint8, names in dhik.INPUT_ERROR_NAMES.)doc")
-      .def_readonly("q", &BatchResult::q, "(N, n): the solutions, or the closest configurations found.")
-      .def_readonly("status", &BatchResult::status, "(N,) uint8: indices into dhik.STATUS_NAMES.")
-      .def_readonly("ok", &BatchResult::ok, "(N,) bool: status == 0 ('converged').")
-      .def_readonly("iterations", &BatchResult::iterations, "(N,) int32: iterations over all attempts.")
-      .def_readonly("attempts", &BatchResult::attempts, "(N,) int32: starts tried.")
-      .def_readonly("position_error", &BatchResult::position_error, "(N,) float64, m.")
-      .def_readonly("orientation_error", &BatchResult::orientation_error, "(N,) float64, rad.")
-      .def_readonly("time_us", &BatchResult::time_us, "(N,) float64: each solve's wall time, microseconds.")
-      .def_readonly("within_limits", &BatchResult::within_limits, "(N,) bool.")
-      .def_readonly("input_error", &BatchResult::input_error,
-                    "(N,) uint8: indices into dhik.INPUT_ERROR_NAMES (0 = 'none').")
-      .def("__len__", [](const BatchResult& self) { return self.status.size(); })
-      .def("__repr__",
-           [](const BatchResult& self) {
-             py::ssize_t ok = 0;
-             for (py::ssize_t i = 0; i < self.ok.size(); ++i) ok += self.ok.data()[i] ? 1 : 0;
-             return fmt::format("BatchResult({} targets, {} converged)", self.ok.size(), ok);
-           })
-      .def(py::pickle([](const BatchResult& self) { return self.state(); }, &BatchResult::from_state));
+          .def_readonly("q", &BatchResult::q, "(N, n): the solutions, or the closest configurations found.")
+          .def_readonly("status", &BatchResult::status, "(N,) uint8: indices into dhik.STATUS_NAMES.")
+          .def_readonly("ok", &BatchResult::ok, "(N,) bool: status == 0 ('converged').")
+          .def_readonly("iterations", &BatchResult::iterations, "(N,) int32: iterations over all attempts.")
+          .def_readonly("attempts", &BatchResult::attempts, "(N,) int32: starts tried.")
+          .def_readonly("position_error", &BatchResult::position_error, "(N,) float64, m.")
+          .def_readonly("orientation_error", &BatchResult::orientation_error, "(N,) float64, rad.")
+          .def_readonly("time_us", &BatchResult::time_us, "(N,) float64: each solve's wall time, microseconds.")
+          .def_readonly("within_limits", &BatchResult::within_limits, "(N,) bool.")
+          .def_readonly("input_error", &BatchResult::input_error,
+                        "(N,) uint8: indices into dhik.INPUT_ERROR_NAMES (0 = 'none').")
+          .def("__len__", [](const BatchResult& self) { return self.status.size(); })
+          .def("__repr__", [](const BatchResult& self) {
+            py::ssize_t ok = 0;
+            for (py::ssize_t i = 0; i < self.ok.size(); ++i) ok += self.ok.data()[i] ? 1 : 0;
+            return fmt::format("BatchResult({} targets, {} converged)", self.ok.size(), ok);
+          });
+  bind_state(m, batch_result, "BatchResult", "Robot.ik_batch returns one", &BatchResult::state,
+             &BatchResult::from_state);
 
-  py::class_<PySolutions>(m, "IkSolutions", kIkSolutionsDoc)
-      .def_readonly("q", &PySolutions::q, "(k, n) float64: the solutions (rad, m).")
-      .def_readonly("within_limits", &PySolutions::within_limits, "(k,) bool: every joint within its limits.")
-      .def_readonly("position_error", &PySolutions::position_error, "(k,) float64, m, of the full pose.")
-      .def_readonly("orientation_error", &PySolutions::orientation_error, "(k,) float64, rad, of the full pose.")
-      .def_readonly("distance", &PySolutions::distance,
-                    "(k,) float64: |q - q0| (Euclidean, SI), ascending within each group (within the limits, then "
-                    "outside).")
-      .def_readonly("singular", &PySolutions::singular,
-                    "(k,) bool: a singular configuration (stretched or folded elbow, wrist axes 4 and 6 in line, the "
-                    "wrist point on axis 1).")
-      .def_readonly("branch", &PySolutions::branch,
-                    "(k, 3) int8: shoulder (+1 right, -1 left), elbow (+1 up, -1 down), wrist (+1 no flip, -1 flip); "
-                    "0: the class has no such branch.")
-      .def_readonly("family", &PySolutions::family,
-                    "(k,) int32: which geometrically distinct solution this is (0-based); its 2-pi copies share it.")
-      .def_readonly("free_joints", &PySolutions::free_joints,
-                    "(k,) uint32: bit i set where joint i (0-based) lies on a continuum of solutions; q holds those "
-                    "joints at their start values.")
-      .def_property_readonly(
-          "status", [](const PySolutions& self) { return to_string(self.status); },
-          "'converged' (a solution within the limits), 'unreachable' (none), or, from the numerical method "
-          "when it found none, lm's status ('iteration_limit', 'time_limit', 'non_finite'); 'invalid_input' with "
-          "input_error and message.")
-      .def_property_readonly(
-          "ok", [](const PySolutions& self) { return self.ok(); }, "status == 'converged'.")
-      .def_property_readonly(
-          "input_error", [](const PySolutions& self) { return to_string(self.input_error); },
-          "With status 'invalid_input': which part of the request was wrong (dhik.INPUT_ERROR_NAMES); else 'none'.")
-      .def_property_readonly(
-          "message", [](const PySolutions& self) { return self.message; },
-          "With status 'invalid_input': what was wrong; else ''.")
-      .def_property_readonly(
-          "method", [](const PySolutions& self) { return to_string(self.method); },
-          "'closed_form' (the class's closed form: the set is complete) or 'numerical' (seeded lm restarts: the "
-          "set is what was found).")
-      .def_property_readonly(
-          "kinematic_class", [](const PySolutions& self) { return to_string(self.kinematic_class); },
-          "The robot's class, as Robot.kinematic_class.")
-      .def_property_readonly(
-          "complete", [](const PySolutions& self) { return self.complete; },
-          "The set is known to be every solution (the closed form, no candidate at the edge of the workspace left "
-          "unverified, nothing truncated). False for the numerical method.")
-      .def_property_readonly(
-          "truncated", [](const PySolutions& self) { return self.truncated; },
-          "The capacity (1024) was too small: the copies nearest the start were kept.")
-      .def_property_readonly(
-          "distinct", [](const PySolutions& self) { return self.distinct; },
-          "Geometrically distinct solutions, before 2-pi copies (at most 8 for the 6-DoF classes, except near a "
-          "singularity).")
-      .def_property_readonly(
-          "iterations", [](const PySolutions& self) { return self.iterations; },
-          "The numerical method: lm iterations over all attempts (0 for the closed form).")
-      .def_property_readonly(
-          "attempts", [](const PySolutions& self) { return self.attempts; },
-          "The numerical method: attempts (starts) run (0 for the closed form).")
-      .def_property_readonly(
-          "time_us", [](const PySolutions& self) { return self.time_us; },
-          "Wall time of the solve inside dhik, microseconds.")
-      .def("nearest", &PySolutions::nearest,
-           "The index of the solution nearest the start within the limits (0: they come first), or None when no "
-           "solution is within the limits.")
-      .def("__len__", &PySolutions::size)
-      .def("__bool__", &PySolutions::ok)
-      .def("__repr__", &PySolutions::repr)
-      .def(py::pickle([](const PySolutions& self) { return self.state(); }, &PySolutions::from_state));
+  auto solutions_class =
+      py::class_<PySolutions>(m, "IkSolutions", kIkSolutionsDoc)
+          .def_readonly("q", &PySolutions::q, "(k, n) float64: the solutions (rad, m).")
+          .def_readonly("within_limits", &PySolutions::within_limits, "(k,) bool: every joint within its limits.")
+          .def_readonly("position_error", &PySolutions::position_error, "(k,) float64, m, of the full pose.")
+          .def_readonly("orientation_error", &PySolutions::orientation_error, "(k,) float64, rad, of the full pose.")
+          .def_readonly("distance", &PySolutions::distance,
+                        "(k,) float64: |q - q0| (Euclidean, SI), ascending within each group (within the limits, then "
+                        "outside).")
+          .def_readonly(
+              "singular", &PySolutions::singular,
+              "(k,) bool: a singular configuration (stretched or folded elbow, wrist axes 4 and 6 in line, the "
+              "wrist point on axis 1).")
+          .def_readonly(
+              "branch", &PySolutions::branch,
+              "(k, 3) int8: shoulder (+1 right, -1 left), elbow (+1 up, -1 down), wrist (+1 no flip, -1 flip); "
+              "0: the class has no such branch.")
+          .def_readonly(
+              "family", &PySolutions::family,
+              "(k,) int32: which geometrically distinct solution this is (0-based); its 2-pi copies share it.")
+          .def_readonly(
+              "free_joints", &PySolutions::free_joints,
+              "(k,) uint32: bit i set where joint i (0-based) lies on a continuum of solutions; q holds those "
+              "joints at their start values.")
+          .def_property_readonly(
+              "status", [](const PySolutions& self) { return to_string(self.status); },
+              "'converged' (a solution within the limits), 'unreachable' (none), or, from the numerical method "
+              "when it found none, lm's status ('iteration_limit', 'time_limit', 'non_finite'); 'invalid_input' with "
+              "input_error and message.")
+          .def_property_readonly(
+              "ok", [](const PySolutions& self) { return self.ok(); }, "status == 'converged'.")
+          .def_property_readonly(
+              "input_error", [](const PySolutions& self) { return to_string(self.input_error); },
+              "With status 'invalid_input': which part of the request was wrong (dhik.INPUT_ERROR_NAMES); else 'none'.")
+          .def_property_readonly(
+              "message", [](const PySolutions& self) { return self.message; },
+              "With status 'invalid_input': what was wrong; else ''.")
+          .def_property_readonly(
+              "method", [](const PySolutions& self) { return to_string(self.method); },
+              "'closed_form' (the class's closed form: the set is complete) or 'numerical' (seeded lm restarts: the "
+              "set is what was found).")
+          .def_property_readonly(
+              "kinematic_class", [](const PySolutions& self) { return to_string(self.kinematic_class); },
+              "The robot's class, as Robot.kinematic_class.")
+          .def_property_readonly(
+              "complete", [](const PySolutions& self) { return self.complete; },
+              "The set is known to be every solution (the closed form, no candidate at the edge of the workspace left "
+              "unverified, nothing truncated). False for the numerical method.")
+          .def_property_readonly(
+              "truncated", [](const PySolutions& self) { return self.truncated; },
+              "The capacity (1024) was too small: the copies nearest the start were kept.")
+          .def_property_readonly(
+              "distinct", [](const PySolutions& self) { return self.distinct; },
+              "Geometrically distinct solutions, before 2-pi copies (at most 8 for the 6-DoF classes, except near a "
+              "singularity).")
+          .def_property_readonly(
+              "iterations", [](const PySolutions& self) { return self.iterations; },
+              "The numerical method: lm iterations over all attempts (0 for the closed form).")
+          .def_property_readonly(
+              "attempts", [](const PySolutions& self) { return self.attempts; },
+              "The numerical method: attempts (starts) run (0 for the closed form).")
+          .def_property_readonly(
+              "time_us", [](const PySolutions& self) { return self.time_us; },
+              "Wall time of the solve inside dhik, microseconds.")
+          .def("nearest", &PySolutions::nearest,
+               "The index of the solution nearest the start within the limits (0: they come first), or None when no "
+               "solution is within the limits.")
+          .def("__len__", &PySolutions::size)
+          .def("__bool__", &PySolutions::ok)
+          .def("__repr__", &PySolutions::repr);
+  bind_state(m, solutions_class, "IkSolutions", "Robot.ik_all returns one", &PySolutions::state,
+             &PySolutions::from_state);
 
-  py::class_<AllBatchResult>(m, "AllBatchResult",
-                             R"doc(The result of Robot.ik_all_batch: every solution of every target.
+  auto all_batch_class =
+      py::class_<AllBatchResult>(m, "AllBatchResult",
+                                 R"doc(The result of Robot.ik_all_batch: every solution of every target.
 
 Per solution (M rows, target by target): target (M,) int64, q (M, n) float64, within_limits (M,)
 bool, position_error (m), orientation_error (rad), distance (M,) float64, singular (M,) bool,
@@ -1935,96 +1901,100 @@ branch (M, 3) int8, family (M,) int32, free_joints (M,) uint32. Per target (N): 
 int64, status, input_error, method (N,) uint8 codes (dhik.STATUS_NAMES, dhik.INPUT_ERROR_NAMES,
 dhik.METHOD_NAMES), ok, complete, truncated (N,) bool, distinct, iterations, attempts (N,) int32,
 time_us (N,) float64. len(r) is N.)doc")
-      .def_readonly("target", &AllBatchResult::target, "(M,) int64: the target of each row.")
-      .def_readonly("q", &AllBatchResult::q, "(M, n) float64: the solutions (rad, m).")
-      .def_readonly("within_limits", &AllBatchResult::within_limits, "(M,) bool.")
-      .def_readonly("position_error", &AllBatchResult::position_error, "(M,) float64, m, of the full pose.")
-      .def_readonly("orientation_error", &AllBatchResult::orientation_error, "(M,) float64, rad, of the full pose.")
-      .def_readonly("distance", &AllBatchResult::distance, "(M,) float64: |q - q0| of the row's target's start.")
-      .def_readonly("singular", &AllBatchResult::singular, "(M,) bool.")
-      .def_readonly("branch", &AllBatchResult::branch, "(M, 3) int8: shoulder, elbow, wrist signs (0: none).")
-      .def_readonly("family", &AllBatchResult::family, "(M,) int32: the geometrically distinct solution, per target.")
-      .def_readonly("free_joints", &AllBatchResult::free_joints, "(M,) uint32: bit i where joint i is free.")
-      .def_readonly("offsets", &AllBatchResult::offsets, "(N + 1,) int64: target i's rows are offsets[i]:offsets[i+1].")
-      .def_readonly("status", &AllBatchResult::status, "(N,) uint8: indices into dhik.STATUS_NAMES.")
-      .def_readonly("input_error", &AllBatchResult::input_error, "(N,) uint8: indices into dhik.INPUT_ERROR_NAMES.")
-      .def_readonly("method", &AllBatchResult::method, "(N,) uint8: indices into dhik.METHOD_NAMES.")
-      .def_readonly("ok", &AllBatchResult::ok, "(N,) bool: some solution within the limits.")
-      .def_readonly("complete", &AllBatchResult::complete, "(N,) bool: the set is known to be every solution.")
-      .def_readonly("truncated", &AllBatchResult::truncated, "(N,) bool: the set's capacity (1024) was too small.")
-      .def_readonly("distinct", &AllBatchResult::distinct, "(N,) int32: distinct solutions before 2-pi copies.")
-      .def_readonly("iterations", &AllBatchResult::iterations, "(N,) int32: the numerical method's iterations.")
-      .def_readonly("attempts", &AllBatchResult::attempts, "(N,) int32: the numerical method's attempts.")
-      .def_readonly("time_us", &AllBatchResult::time_us, "(N,) float64: each target's solve, microseconds.")
-      .def(
-          "solutions",
-          [](const AllBatchResult& self, py::ssize_t i) {
-            const py::ssize_t count = self.targets();
-            if (i < -count || i >= count)
-              throw py::index_error(fmt::format("target {} out of range for {} targets", i, count));
-            if (i < 0) i += count;
-            const py::slice rows(self.offsets.at(i), self.offsets.at(i + 1), 1);
-            py::dict d;
-            for (const char* name : {"q", "within_limits", "position_error", "orientation_error", "distance",
-                                     "singular", "branch", "family", "free_joints"})
-              d[name] = py::cast(self).attr(name)[rows];
-            return d;
-          },
-          py::arg("i"), "Target i's rows: a dict of the per-solution arrays, sliced (views).")
-      .def("__len__", &AllBatchResult::targets)
-      .def("__repr__",
-           [](const AllBatchResult& self) {
-             py::ssize_t ok = 0;
-             for (py::ssize_t i = 0; i < self.ok.size(); ++i) ok += self.ok.data()[i] ? 1 : 0;
-             return fmt::format("AllBatchResult({} targets, {} with a solution within the limits, {} solutions)",
-                                self.targets(), ok, self.target.size());
-           })
-      .def(py::pickle([](const AllBatchResult& self) { return self.state(); }, &AllBatchResult::from_state));
+          .def_readonly("target", &AllBatchResult::target, "(M,) int64: the target of each row.")
+          .def_readonly("q", &AllBatchResult::q, "(M, n) float64: the solutions (rad, m).")
+          .def_readonly("within_limits", &AllBatchResult::within_limits, "(M,) bool.")
+          .def_readonly("position_error", &AllBatchResult::position_error, "(M,) float64, m, of the full pose.")
+          .def_readonly("orientation_error", &AllBatchResult::orientation_error, "(M,) float64, rad, of the full pose.")
+          .def_readonly("distance", &AllBatchResult::distance, "(M,) float64: |q - q0| of the row's target's start.")
+          .def_readonly("singular", &AllBatchResult::singular, "(M,) bool.")
+          .def_readonly("branch", &AllBatchResult::branch, "(M, 3) int8: shoulder, elbow, wrist signs (0: none).")
+          .def_readonly("family", &AllBatchResult::family,
+                        "(M,) int32: the geometrically distinct solution, per target.")
+          .def_readonly("free_joints", &AllBatchResult::free_joints, "(M,) uint32: bit i where joint i is free.")
+          .def_readonly("offsets", &AllBatchResult::offsets,
+                        "(N + 1,) int64: target i's rows are offsets[i]:offsets[i+1].")
+          .def_readonly("status", &AllBatchResult::status, "(N,) uint8: indices into dhik.STATUS_NAMES.")
+          .def_readonly("input_error", &AllBatchResult::input_error, "(N,) uint8: indices into dhik.INPUT_ERROR_NAMES.")
+          .def_readonly("method", &AllBatchResult::method, "(N,) uint8: indices into dhik.METHOD_NAMES.")
+          .def_readonly("ok", &AllBatchResult::ok, "(N,) bool: some solution within the limits.")
+          .def_readonly("complete", &AllBatchResult::complete, "(N,) bool: the set is known to be every solution.")
+          .def_readonly("truncated", &AllBatchResult::truncated, "(N,) bool: the set's capacity (1024) was too small.")
+          .def_readonly("distinct", &AllBatchResult::distinct, "(N,) int32: distinct solutions before 2-pi copies.")
+          .def_readonly("iterations", &AllBatchResult::iterations, "(N,) int32: the numerical method's iterations.")
+          .def_readonly("attempts", &AllBatchResult::attempts, "(N,) int32: the numerical method's attempts.")
+          .def_readonly("time_us", &AllBatchResult::time_us, "(N,) float64: each target's solve, microseconds.")
+          .def(
+              "solutions",
+              [](const AllBatchResult& self, py::ssize_t i) {
+                const py::ssize_t count = self.targets();
+                if (i < -count || i >= count)
+                  throw py::index_error(fmt::format("target {} out of range for {} targets", i, count));
+                if (i < 0) i += count;
+                const py::slice rows(self.offsets.at(i), self.offsets.at(i + 1), 1);
+                py::dict d;
+                for (const char* name : {"q", "within_limits", "position_error", "orientation_error", "distance",
+                                         "singular", "branch", "family", "free_joints"})
+                  d[name] = py::cast(self).attr(name)[rows];
+                return d;
+              },
+              py::arg("i"), "Target i's rows: a dict of the per-solution arrays, sliced (views).")
+          .def("__len__", &AllBatchResult::targets)
+          .def("__repr__", [](const AllBatchResult& self) {
+            py::ssize_t ok = 0;
+            for (py::ssize_t i = 0; i < self.ok.size(); ++i) ok += self.ok.data()[i] ? 1 : 0;
+            return fmt::format("AllBatchResult({} targets, {} with a solution within the limits, {} solutions)",
+                               self.targets(), ok, self.target.size());
+          });
+  bind_state(m, all_batch_class, "AllBatchResult", "Robot.ik_all_batch returns one", &AllBatchResult::state,
+             &AllBatchResult::from_state);
 
-  py::class_<PyPath>(m, "PathResult", kPathResultDoc)
-      .def_readonly("q", &PyPath::q, "(k, n) float64: the points reached, one per waypoint (rad, m).")
-      .def_readonly("position_error", &PyPath::position_error, "(k,) float64, m.")
-      .def_readonly("orientation_error", &PyPath::orientation_error, "(k,) float64, rad.")
-      .def_readonly("max_step", &PyPath::max_step,
-                    "(k,) float64: the largest joint step from the previous point (the start for the first), rad or "
-                    "m.")
-      .def_readonly("max_step_joint", &PyPath::max_step_joint, "(k,) int32: max_step's joint (0-based), -1 none.")
-      .def_readonly("subdivisions", &PyPath::subdivisions,
-                    "(k,) int32: intermediate poses solved between the previous point and this one.")
-      .def_readonly("branch", &PyPath::branch,
-                    "(k, 3) int8: with branch_labels, shoulder (+1 right, -1 left), elbow (+1 up, -1 down), wrist "
-                    "(+1 no flip, -1 flip); 0: none, or a singular point.")
-      .def_readonly("point_status", &PyPath::point_status,
-                    "(k,) uint8: each point's solve, indices into dhik.STATUS_NAMES.")
-      .def_property_readonly(
-          "status", [](const PyPath& self) { return to_string(self.status); },
-          "'complete', 'discontinuous' (followed up to failed_index) or 'invalid_input' (message says why).")
-      .def_property_readonly(
-          "ok", [](const PyPath& self) { return self.ok(); }, "status == 'complete'.")
-      .def_property_readonly(
-          "failed_index", [](const PyPath& self) { return PyPath::index_or_none(self.failed_index); },
-          "The first waypoint (0-based) that could not be reached continuously, or None.")
-      .def_property_readonly(
-          "issue", [](const PyPath& self) { return to_string(self.issue); },
-          "Why the path stopped: 'none', 'unreachable', 'joint_limit', 'singularity' or 'other_branch'.")
-      .def_property_readonly(
-          "joint", [](const PyPath& self) { return PyPath::index_or_none(self.joint); },
-          "The joint (0-based) the issue is about, or None.")
-      .def_property_readonly(
-          "message", [](const PyPath& self) { return self.message; },
-          "Why the path stopped or the input was invalid; else ''.")
-      .def_property_readonly(
-          "branch_changes", [](const PyPath& self) { return self.branch_changes; },
-          "With branch_labels: how many times a label changed between labelled points (0 without).")
-      .def_property_readonly(
-          "iterations", [](const PyPath& self) { return self.iterations; }, "lm iterations over the whole path.")
-      .def_property_readonly(
-          "time_us", [](const PyPath& self) { return self.time_us; },
-          "Wall time of the solve inside dhik, microseconds.")
-      .def("__len__", &PyPath::size)
-      .def("__bool__", &PyPath::ok)
-      .def("__repr__", &PyPath::repr)
-      .def(py::pickle([](const PyPath& self) { return self.state(); }, &PyPath::from_state));
+  auto path_class =
+      py::class_<PyPath>(m, "PathResult", kPathResultDoc)
+          .def_readonly("q", &PyPath::q, "(k, n) float64: the points reached, one per waypoint (rad, m).")
+          .def_readonly("position_error", &PyPath::position_error, "(k,) float64, m.")
+          .def_readonly("orientation_error", &PyPath::orientation_error, "(k,) float64, rad.")
+          .def_readonly(
+              "max_step", &PyPath::max_step,
+              "(k,) float64: the largest joint step from the previous point (the start for the first), rad or "
+              "m.")
+          .def_readonly("max_step_joint", &PyPath::max_step_joint, "(k,) int32: max_step's joint (0-based), -1 none.")
+          .def_readonly("subdivisions", &PyPath::subdivisions,
+                        "(k,) int32: intermediate poses solved between the previous point and this one.")
+          .def_readonly("branch", &PyPath::branch,
+                        "(k, 3) int8: with branch_labels, shoulder (+1 right, -1 left), elbow (+1 up, -1 down), wrist "
+                        "(+1 no flip, -1 flip); 0: none, or a singular point.")
+          .def_readonly("point_status", &PyPath::point_status,
+                        "(k,) uint8: each point's solve, indices into dhik.STATUS_NAMES.")
+          .def_property_readonly(
+              "status", [](const PyPath& self) { return to_string(self.status); },
+              "'complete', 'discontinuous' (followed up to failed_index) or 'invalid_input' (message says why).")
+          .def_property_readonly(
+              "ok", [](const PyPath& self) { return self.ok(); }, "status == 'complete'.")
+          .def_property_readonly(
+              "failed_index", [](const PyPath& self) { return PyPath::index_or_none(self.failed_index); },
+              "The first waypoint (0-based) that could not be reached continuously, or None.")
+          .def_property_readonly(
+              "issue", [](const PyPath& self) { return to_string(self.issue); },
+              "Why the path stopped: 'none', 'unreachable', 'joint_limit', 'singularity' or 'other_branch'.")
+          .def_property_readonly(
+              "joint", [](const PyPath& self) { return PyPath::index_or_none(self.joint); },
+              "The joint (0-based) the issue is about, or None.")
+          .def_property_readonly(
+              "message", [](const PyPath& self) { return self.message; },
+              "Why the path stopped or the input was invalid; else ''.")
+          .def_property_readonly(
+              "branch_changes", [](const PyPath& self) { return self.branch_changes; },
+              "With branch_labels: how many times a label changed between labelled points (0 without).")
+          .def_property_readonly(
+              "iterations", [](const PyPath& self) { return self.iterations; }, "lm iterations over the whole path.")
+          .def_property_readonly(
+              "time_us", [](const PyPath& self) { return self.time_us; },
+              "Wall time of the solve inside dhik, microseconds.")
+          .def("__len__", &PyPath::size)
+          .def("__bool__", &PyPath::ok)
+          .def("__repr__", &PyPath::repr);
+  bind_state(m, path_class, "PathResult", "Robot.path returns one", &PyPath::state, &PyPath::from_state);
 
   for (std::size_t i = 0; i < kIkNames.size(); ++i) ik_names[i] = PyUnicode_InternFromString(kIkNames[i]);
   static PyMethodDef ik_method = {"ik", reinterpret_cast<PyCFunction>(reinterpret_cast<void (*)()>(&ik_fastcall)),

@@ -610,7 +610,7 @@ def test_repr_and_pickle():
     assert "input_error='target_not_finite'" in repr(bad)
     assert pickle.loads(pickle.dumps(bad)).message == bad.message
     with pytest.raises(ValueError, match="not the state"):
-        dhik.IkSolutions.__new__(dhik.IkSolutions).__setstate__((2,))
+        dhik._restore("IkSolutions", (2,))
 
 
 def test_invalid_numbers_are_invalid_input():

@@ -1,6 +1,9 @@
 """Wrong shapes, lengths, dtypes and arguments raise Python exceptions naming what was expected;
 nothing a caller passes crashes the interpreter."""
 
+import copy
+import pickle
+
 import numpy as np
 import pytest
 
@@ -174,6 +177,33 @@ def test_wrong_batch_arguments():
         ROBOT.ik_batch(np.array([["x"] * 7]))
 
 
+# Each argument named in its own error (pybind11's "incompatible function arguments" before, and a
+# message naming max_iterations and time_budget_s for a NaN budget_ms), and a NaN tolerance refused
+# (within_limits(q far outside, tolerance=nan) was True).
+def test_arguments_are_named_in_their_errors():
+    pose = ROBOT.fk(np.zeros(6))
+    with pytest.raises(ValueError, match="tolerance must be finite and >= 0, got nan"):
+        ROBOT.within_limits(np.full(6, 100.0), tolerance=float("nan"))
+    with pytest.raises(ValueError, match="tolerance must be finite and >= 0, got -1"):
+        ROBOT.within_limits(np.zeros(6), tolerance=-1)
+    assert not ROBOT.within_limits(np.full(6, 100.0), tolerance=1e-9)
+    with pytest.raises(ValueError, match=r"seed must be an integer in \[0, 2\*\*64\), got -1"):
+        ROBOT.random_configurations(3, seed=-1)
+    with pytest.raises(ValueError, match=r"count must be in \[0, 2\*\*57\), got -1"):
+        ROBOT.random_configurations(-1)
+    assert ROBOT.random_configurations(2, seed=2**64 - 1).shape == (2, 6)
+    for call in (ROBOT.ik_batch, ROBOT.ik_all_batch):
+        with pytest.raises(ValueError, match=r"threads must be in \[0, 256\], got 1099511627776"):
+            call(pose[None], threads=2**40)
+        with pytest.raises(TypeError, match="threads must be an integer"):
+            call(pose[None], threads=1.5)
+    # A NaN budget is refused as a NaN tolerance is: invalid_input, with a message that names no
+    # other argument and no C++ field.
+    for result in (ROBOT.ik(pose, budget_ms=float("nan")), ROBOT.ik_all(pose, budget_ms=float("nan"))):
+        assert result.status == "invalid_input" and result.message == "the time budget must be a number, not NaN"
+    assert ROBOT.ik(pose, budget_ms=-1).ok  # 0 or less: no time limit
+
+
 def test_hostile_numbers_in_a_batch_do_not_crash():
     rng = np.random.default_rng(1)
     targets = rng.standard_normal((200, 4, 4)) * 10.0 ** rng.integers(-300, 300, size=(200, 1, 1))
@@ -193,7 +223,7 @@ def test_huge_batches_fail_cleanly():
         ROBOT.ik_batch(huge)
     with pytest.raises((MemoryError, ValueError)):
         ROBOT.fk(np.broadcast_to(np.zeros(6), (2**50, 6)))
-    with pytest.raises(ValueError, match="count must be >= 0"):
+    with pytest.raises(ValueError, match=r"count must be in \[0, 2\*\*57\)"):
         ROBOT.random_configurations(-1)
     with pytest.raises((MemoryError, ValueError)):
         ROBOT.random_configurations(2**60)
@@ -201,9 +231,38 @@ def test_huge_batches_fail_cleanly():
 
 def test_pickled_state_is_checked():
     with pytest.raises((ValueError, TypeError)):
-        dhik.Robot.__new__(dhik.Robot).__setstate__((2,))
+        dhik._restore("Robot", (2,))
     with pytest.raises((ValueError, TypeError, RuntimeError)):
-        dhik.Robot.__new__(dhik.Robot).__setstate__((1, b"x", b"", "standard", "m", "rad", np.eye(4), np.eye(4), []))
+        dhik._restore("Robot", (1, b"x", b"", "standard", "m", "rad", np.eye(4), np.eye(4), []))
+    with pytest.raises(ValueError, match="not the name of a pickled dhik class: 'Error'"):
+        dhik._restore("Error", ())
+
+
+CLASSES = [dhik.Robot, dhik.IkResult, dhik.BatchResult, dhik.IkSolutions, dhik.AllBatchResult, dhik.PathResult]
+
+
+# cls.__new__(cls) made an instance whose C++ object was never constructed: a method on it read
+# unconstructed memory (a segfault, or garbage such as dof = 12297829382465990684).
+@pytest.mark.parametrize("cls", CLASSES, ids=lambda c: c.__name__)
+def test_no_instance_without_its_cpp_object(cls):
+    for make in (lambda: cls.__new__(cls), lambda: cls(), lambda: type("Sub", (cls,), {}).__new__(cls)):
+        with pytest.raises(TypeError, match=f"dhik.{cls.__name__} has no constructor"):
+            make()
+
+
+def test_every_object_pickles_and_copies_at_every_protocol():
+    robot = dhik.Robot.load("puma560")
+    q = np.array([0.3, -0.5, 0.4, 0.2, 0.6, -0.1])
+    pose = robot.fk(q)
+    objects = [robot, robot.ik(pose), robot.ik_batch(pose[None]), robot.ik_all(pose), robot.ik_all_batch(pose[None]),
+               robot.path(robot.line(pose, robot.fk(q + 0.05), 4)[1:], q)]
+    for original in objects:
+        for protocol in range(pickle.HIGHEST_PROTOCOL + 1):
+            again = pickle.loads(pickle.dumps(original, protocol=protocol))
+            assert type(again) is type(original) and repr(again) == repr(original)
+        assert repr(copy.deepcopy(original)) == repr(original) and repr(copy.copy(original)) == repr(original)
+    again = pickle.loads(pickle.dumps(robot))
+    np.testing.assert_array_equal(again.fk(q), robot.fk(q))
 
 
 GARBAGE = [

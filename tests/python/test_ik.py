@@ -210,7 +210,7 @@ def test_invalid_numbers_are_invalid_input():
     invalid(robot.ik(t, weights=[np.inf, 1, 1, 1, 1, 1]), "weights", "weights")
     invalid(robot.ik(t, max_iterations=-1), "budget", "max_iterations")
     invalid(robot.ik(t, max_iterations=-(10**30)), "budget", "max_iterations")
-    invalid(robot.ik(t, budget_ms=np.nan), "budget", "time_budget")
+    invalid(robot.ik(t, budget_ms=np.nan), "budget", "time budget")
     # an invalid result still holds a usable q: the start when it is one, else the middle of the limits
     np.testing.assert_array_equal(robot.ik(nan_target, np.full(6, 0.1)).q, np.full(6, 0.1))
     np.testing.assert_array_equal(robot.ik(nan_target).q, robot.mid_configuration())

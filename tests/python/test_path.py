@@ -391,7 +391,7 @@ def test_repr_and_pickle():
     assert p.max_step_joint.dtype == np.int32 and p.subdivisions.dtype == np.int32
     assert p.point_status.dtype == np.uint8
     with pytest.raises(ValueError, match="not the state"):
-        dhik.PathResult.__new__(dhik.PathResult).__setstate__((2,))
+        dhik._restore("PathResult", (2,))
 
 
 def test_the_gil_is_released_during_a_long_path():

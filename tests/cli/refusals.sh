@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# What the CLI refuses, and how: exit status 2 and the reason for bad input (options, a refused
+# target, a directory, a name that is not UTF-8), and output files written through symbolic links
+# and pipes, keeping their mode.
+#   tests/cli/refusals.sh DHIK WORKDIR
+set -uo pipefail
+dhik=$1 work=$2
+rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
+fail() { echo "FAIL: $*" >&2; exit 1; }
+# expect STATUS REGEX COMMAND...: the exit status, and the regex in stdout + stderr.
+expect() {
+  local want=$1 regex=$2
+  shift 2
+  local out rc
+  out=$("$@" 2>&1)
+  rc=$?
+  [ "$rc" = "$want" ] || fail "exit $rc, not $want: $* -> $out"
+  grep -Eq -- "$regex" <<< "$out" || fail "no /$regex/ in the output of $*: $out"
+}
+pose=(--pose 500 100 300 0 90 0)
+
+# Options out of range were replaced by the defaults (--tol -1 converged at 1e-6).
+for option in "--tol -1" "--tol nan" "--tol 0" "--angle-tol -1" "--budget-ms -5" "--budget-ms nan" \
+  "--max-iterations -3" "--hold-value nan" "--arm-angle inf"; do
+  read -r -a words <<< "$option"
+  expect 2 "^${words[0]}: " "$dhik" ik iiwa7 "${pose[@]}" "${words[@]}"
+done
+expect 0 "status: +converged" "$dhik" ik puma560 "${pose[@]}" --tol 1e-3
+
+# A refused target: the reason, no made-up errors, exit 2 (was 1, with "position error: 1e+20 mm").
+expect 2 "status: +invalid_input"$'\n'"error: +the target is more than 1e9 m away" \
+  "$dhik" ik puma560 --pose 1e20 100 300 0 90 0
+out=$("$dhik" ik puma560 --pose 1e20 100 300 0 90 0 --nearest 2>&1)
+grep -q "position error" <<< "$out" && fail "--nearest printed errors for a refused target: $out"
+"$dhik" ik puma560 --pose 1e20 100 300 0 90 0 --json > refused.json
+[ $? = 2 ] || fail "ik --json on a refused target did not exit 2"
+/usr/bin/python3 - <<'PY' || exit 1
+import json
+d = json.load(open("refused.json"))
+assert d["status"] == "invalid_input" and d["input_error"] == "target_too_far", d
+assert d["position_error"] is None and d["orientation_error"] is None, d
+PY
+expect 2 "error: +the target is more than 1e9 m away" "$dhik" ik puma560 --pose 1e20 100 300 0 90 0 --all
+
+# --units m-rad on a robot file was ignored (mm-deg was refused).
+expect 2 "field 'units': the units option is for URDF robots" "$dhik" fk ur5 --units m-rad 0 0 0 0 0 0
+
+# Files: a directory, XML under another name, a name that is not UTF-8, a BOM, header columns.
+mkdir -p adir.csv
+expect 2 "adir.csv: is a directory, not a target file" "$dhik" ik puma560 --targets adir.csv
+expect 2 ": is a directory, not a robot file" "$dhik" show "$work"
+printf '<?xml version="1.0"?>\n<robot name="r"/>\n' > arm.xml
+expect 2 "arm.xml:1: this is XML, not a robot file .YAML.: a URDF file's path must end in .urdf" "$dhik" show arm.xml
+printf 'units: {length: mm, angle: deg}\nname: "\xff\xfe x"\njoints:\n  - {type: revolute, a: 1, alpha: 0, d: 0, theta: 0}\n' > bad_name.yaml
+expect 2 "bad_name.yaml:2: field 'name': is not valid UTF-8 .value: .xff.xfe x." "$dhik" ik bad_name.yaml --pose 1 0 0 0 0 0 --all --json
+printf 'units: {length: mm, angle: deg}\njoints:\n  - {type: revolute, a: 0, alpha: 0, d: 0, theta: 0, limits: [-1e5, 1e5]}\n' > far.yaml
+expect 2 "far.yaml:3: joint 1: field 'limits': is beyond 57295.8 deg .1000 rad. in absolute value.*value: -1e5" "$dhik" show far.yaml
+printf '\xef\xbb\xbfx,y,z,A,B,C\n500,100,300,0,90,0\n' > bom.csv
+expect 0 "1 targets, 1 converged" "$dhik" ik puma560 --targets bom.csv
+printf 'x,y,z,A,B,C,\n500,100,300,0,90,0,\n' > comma.csv
+expect 2 "comma.csv:1: field 'header': column 7 has no name" "$dhik" ik puma560 --targets comma.csv
+printf 'x,y,z,A,B,C,label\n500,100,300,0,90,0,a\n' > label.csv
+expect 2 "unknown column 'label'" "$dhik" ik puma560 --targets label.csv
+
+# Output files: through a symbolic link (the link kept), the mode kept, a pipe written through.
+printf 'x,y,z,A,B,C\n500,100,300,0,90,0\n' > one.csv
+echo old > real.csv && ln -s real.csv link.csv && chmod 600 real.csv
+"$dhik" ik puma560 --targets one.csv --out link.csv 2> /dev/null || fail "ik --out link.csv failed"
+[ -L link.csv ] || fail "--out replaced the symbolic link by a file"
+grep -q "^2,converged" real.csv || fail "--out did not write the file the link leads to"
+[ "$(stat -c %a real.csv)" = 600 ] || fail "--out changed the mode 600 to $(stat -c %a real.csv)"
+mkfifo pipe
+cat pipe > from_pipe.csv &
+reader=$!
+"$dhik" ik puma560 --targets one.csv --out pipe 2> /dev/null || fail "ik --out pipe failed"
+wait $reader
+[ -p pipe ] || fail "--out replaced the pipe by a file"
+grep -q "^2,converged" from_pipe.csv || fail "nothing came through the pipe"
+expect 2 "adir.csv: cannot write the output file: it is a directory" "$dhik" ik puma560 --targets one.csv --out adir.csv
+echo "refusals: ok"
