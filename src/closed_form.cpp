@@ -105,18 +105,18 @@ bool polish_and_verify(const Robot& robot, const IkRequest& request, JointVector
   return ok;
 }
 
-bool same_solution(const Robot& robot, const JointVector& a, const JointVector& b) noexcept {
+bool same_solution(const Robot& robot, const JointVector& a, const JointVector& b, double tolerance) noexcept {
   constexpr double kTwoPi = 2 * std::numbers::pi;
   const double* pa = a.data();
   const double* pb = b.data();
   for (Eigen::Index i = 0; i < a.size(); ++i) {
     double d = std::abs(pa[i] - pb[i]);
-    if (d <= kSameSolution) continue;
-    // Mostly decided here: distinct solutions differ by more than kSameSolution and less than pi.
+    if (d <= tolerance) continue;
+    // Mostly decided here: distinct solutions differ by more than tolerance and less than pi.
     if (!(d > std::numbers::pi) || robot.joints()[static_cast<std::size_t>(i)].type != JointType::revolute)
       return false;
     d -= kTwoPi * round_nearest(d / kTwoPi);
-    if (!(std::abs(d) <= kSameSolution)) return false;
+    if (!(std::abs(d) <= tolerance)) return false;
   }
   return true;
 }

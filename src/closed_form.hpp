@@ -22,6 +22,11 @@ inline constexpr double kPolishOrientation = 1e-14;
 inline constexpr double kPolishReach = 1e-4;
 /// Two solutions closer than this (max over joints, revolute joints modulo 2 pi) are one.
 inline constexpr double kSameSolution = 1e-6;
+/// Two of the numerical method's answers that the polish could not make exact (within the request's
+/// tolerance, not kVerify*: a target just beyond a branch's reach, near a stretched elbow) are one
+/// when closer than this: LM stops anywhere along the near-singular direction there, a few 1e-3 rad
+/// apart (ur5: six answers 0.005 rad apart in joint 3 listed as six solutions).
+inline constexpr double kSameApproximate = 3e-2;
 
 /// A verified, geometrically distinct solution (before its 2-pi copies).
 /// Set in full when stored (not zeroed on construction: BaseSolutions is made per solve).
@@ -117,8 +122,9 @@ bool closed_form_nearest(const Robot& robot, const ClosedFormModel& model, const
                          const JointVector& start, int locked_joint, double locked_value, JointVector& q,
                          PoseError& errors) noexcept;
 
-/// Revolute joints differ by less than kSameSolution modulo 2 pi, prismatic ones by less outright.
-bool same_solution(const Robot& robot, const JointVector& a, const JointVector& b) noexcept;
+/// Revolute joints differ by less than `tolerance` modulo 2 pi, prismatic ones by less outright.
+bool same_solution(const Robot& robot, const JointVector& a, const JointVector& b,
+                   double tolerance = kSameSolution) noexcept;
 
 /// Beyond this a start is no guide for a continuous joint's copy (limits stop at 1e3 rad too):
 /// angles that large have lost their last digits.

@@ -2,8 +2,8 @@
 // file before the rename and of the directory after); through symbolic links, keeping the replaced
 // file's mode; pipes and devices written through.
 #include <fcntl.h>
-#include <sys/stat.h>
 #include <fmt/format.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>

@@ -210,7 +210,18 @@ class Tracker {
     if (depth < options_.max_subdivision_depth) {
       const Transform mid = interpolate(from, to, 0.5);
       ++point.subdivisions;
-      return reach(from, mid, q, depth + 1, point, f) && reach(mid, to, q, depth + 1, point, f);
+      if (reach(from, mid, q, depth + 1, point, f) && reach(mid, to, q, depth + 1, point, f)) return true;
+      // A pose with no solution at all is the reason a step towards it fails, and the failure is
+      // told of it, not of a sub-step: near the workspace's edge the sub-steps jump (the edge is
+      // singular), which read as a singularity (ur5 to a pose 100 m away: "joint 3 would jump by 8
+      // times the largest step"), and a sub-step's own miss is not the pose's (iiwa7: "the closest
+      // is 0.139 m away" for a pose 99 m away).
+      if (depth == 0 && !r.ok()) {
+        request_.target = to;
+        request_.start = r.q;
+        if (Failure whole = classify(r, ratio, joint); whole.issue == PathIssue::unreachable) f = std::move(whole);
+      }
+      return false;
     }
     f = classify(r, ratio, joint);
     return false;

@@ -255,8 +255,23 @@ struct Collector {
       q = polished;
     else
       errors = pose_error(self.request.target, detail::fk_unchecked(self.robot, q));
-    for (const IkSolution& s : list)
+    auto exact = [](double position, double orientation) {
+      return position <= detail::kVerifyPosition && orientation <= detail::kVerifyOrientation;
+    };
+    const bool approximate = !exact(errors.position, errors.orientation);
+    for (IkSolution& s : list) {
       if (detail::same_solution(self.robot, s.q, q)) return false;
+      // Approximate answers near one another are one near-singular solution: the better is kept.
+      if (approximate && !exact(s.position_error, s.orientation_error) &&
+          detail::same_solution(self.robot, s.q, q, detail::kSameApproximate)) {
+        if (errors.position < s.position_error) {
+          s.q = q;
+          s.position_error = errors.position;
+          s.orientation_error = errors.orientation;
+        }
+        return false;
+      }
+    }
     IkSolution s;
     s.q = q;
     s.position_error = errors.position;

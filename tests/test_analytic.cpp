@@ -805,6 +805,34 @@ TEST(SolveAll, TheNumericalMethodPolishesSolutionsOnALimit) {
   }
 }
 
+// A target just beyond one branch's reach, at a stretched elbow (ur5, found by an audit: 9 of
+// 712,635 rows of 100,000 targets): the closed form finds 6 exact solutions and is doubtful, and
+// LM's restarts stop anywhere along the near-singular direction within the tolerance, 0.005 rad
+// apart in joint 3. They were listed as six more solutions (12 "distinct" on a 6-joint arm); they
+// are one, the one nearest the target kept.
+TEST(SolveAll, ApproximateAnswersAlongANearSingularDirectionAreOne) {
+  const Robot robot = io::load_robot("ur5");
+  Eigen::VectorXd q(6);
+  q << 3.89308309, -4.77430393, 6.2703671, 1.87065713, 4.55525392, 2.2257359;
+  const IkRequest req = request_for(fk(robot, q));
+  SolveAllOptions o;
+  o.periodic_copies = false;
+  const IkSolutions sols = solve_all(robot, req, o);
+  EXPECT_EQ(sols.method, SolveMethod::closed_form);
+  EXPECT_FALSE(sols.complete);
+  EXPECT_LE(sols.distinct, 8);
+  int exact = 0, approximate = 0;
+  for (const IkSolution& s : sols) {
+    const PoseError e = reference_error(robot, req.target, s.q);
+    EXPECT_NEAR(e.position, s.position_error, 1e-12);
+    EXPECT_LE(e.position, req.position_tolerance);
+    EXPECT_LE(e.orientation, req.orientation_tolerance);
+    (e.position <= 1e-10 && e.orientation <= 1e-10 ? exact : approximate) += 1;
+  }
+  EXPECT_EQ(exact, 6);
+  EXPECT_EQ(approximate, 1);
+}
+
 // A held value given outside the joint's limits (iiwa7's joint 5 at q5 + 2 pi, outside +-170 deg)
 // is held at its copy within them: LM's solutions are then within the limits and polished to
 // 1e-10, not left at LM's 1e-7 (before: 239 of 291 solutions over 50 targets).

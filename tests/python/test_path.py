@@ -183,6 +183,24 @@ def test_a_joint_limit_is_named():
     assert robot.within_limits(p.q).all()
 
 
+# A waypoint with no solution at all is unreachable, told of the waypoint itself: subdivided, the
+# steps towards it jumped near the workspace's edge (ur5 and puma560: "singularity", joint 3 "would
+# jump"), or a sub-step's miss was quoted (iiwa7: "the closest is 0.139 m away" for 99 m).
+@pytest.mark.parametrize("name", ["ur5", "puma560", "iiwa7", "panda"])
+def test_a_waypoint_out_of_reach_is_unreachable(name):
+    robot = dhik.Robot.load(name)
+    q = robot.mid_configuration() + 0.1
+    for x in (3.0, 100.0):
+        pose = robot.fk(q)
+        pose[0, 3] = x
+        for depth in (0, 8):
+            p = robot.path(pose[None], q, max_depth=depth)
+            assert p.issue == "unreachable" and p.failed_index == 0, (x, depth, p.issue, p.message)
+            closest = float(p.message.split("the closest is ")[1].split(" m")[0])
+            reach = np.linalg.norm(pose[:3, 3] - robot.fk(q)[:3, 3])  # at least the distance to q's pose ...
+            assert closest >= x - 2.0 and closest <= reach + 1e-9, (x, depth, p.message)  # ... no arm is 2 m long
+
+
 def test_large_steps_are_subdivided_or_refused():
     robot = dhik.Robot.load("puma560")
     qs = joint_segment(robot, np.random.default_rng(4), 6, margin=0.2, spread=1.0)
