@@ -497,19 +497,38 @@ void add_ik(CLI::App& app, Outcome& out) {
   cmd->add_option("--seed", a->seed, "Random seed: the same seed gives the same result");
   cmd->add_option("--weights", a->weights, "Weights of (vx vy vz wx wy wz); 0 masks a component")->expected(6);
   cmd->add_flag("--position-only", a->position_only, "Ignore the orientation");
-  cmd->add_option("--trace", a->trace, "Write the error at every iteration to this CSV file");
-  cmd->add_option("--out", a->out,
-                  "Targets file: write the results here (streamed to a temporary file, renamed when complete) "
-                  "instead of stdout");
-  cmd->add_option("--format", a->format,
-                  "Targets file: csv, json or jsonl (one object per line; default: from --out's extension, else csv)")
-      ->check(CLI::IsMember({"csv", "json", "jsonl"}));
-  cmd->add_option("--first-index", a->first_index,
-                  "Targets file: the global index of its first row, for shards of a larger file: target i draws "
-                  "its random numbers from (--seed, first-index + i)");
-  cmd->add_flag("--keep-going", a->keep_going, "Targets file: solve the readable rows and report the bad ones");
+  auto* trace = cmd->add_option("--trace", a->trace, "Write the error at every iteration to this CSV file");
+  auto* out_file =
+      cmd->add_option("--out", a->out,
+                      "Targets file: write the results here (streamed to a temporary file, renamed when complete) "
+                      "instead of stdout");
+  auto* format =
+      cmd->add_option(
+             "--format", a->format,
+             "Targets file: csv, json or jsonl (one object per line; default: from --out's extension, else csv)")
+          ->check(CLI::IsMember({"csv", "json", "jsonl"}));
+  auto* first_index =
+      cmd->add_option("--first-index", a->first_index,
+                      "Targets file: the global index of its first row, for shards of a larger file: target i draws "
+                      "its random numbers from (--seed, first-index + i)");
+  auto* keep_going =
+      cmd->add_flag("--keep-going", a->keep_going, "Targets file: solve the readable rows and report the bad ones");
   cmd->add_flag("--json", a->json, "Print JSON");
-  cmd->callback([a, &out, threads] {
+  cmd->callback([a, &out, threads, batch_threads, trace, out_file, format, first_index, keep_going] {
+    // Options that the request would not use are refused, not ignored (--out with one pose wrote
+    // no file and exited 0).
+    auto refuse = [](const CLI::Option* option, const std::string& why) {
+      if (option->count() > 0)
+        throw Error(ErrorContext{{}, {}, {}, option->get_name(), option->as<std::string>()}, why);
+    };
+    if (a->targets.empty())
+      for (const CLI::Option* o : {out_file, format, first_index, keep_going, batch_threads})
+        refuse(o, fmt::format("{} is for a targets file: give --targets", o->get_name()));
+    if (!a->targets.empty() || a->all || a->nearest)
+      refuse(trace, "--trace records the iterations of one solve: give one pose, without --all and --nearest");
+    if ((a->all || a->nearest) && paper_solver(*a))
+      throw Error(ErrorContext{{}, {}, {}, "--solver", a->solver.name},
+                  "--all and --nearest use the closed form, else LM's restarts: give --solver auto or lm");
     if (!a->targets.empty()) {
       if (threads->count() > 0) a->batch_threads = a->solver.threads;
       out.exit_code = run_batch(*a);

@@ -27,6 +27,18 @@ for option in "--tol -1" "--tol nan" "--tol 0" "--angle-tol -1" "--budget-ms -5"
 done
 expect 0 "status: +converged" "$dhik" ik puma560 "${pose[@]}" --tol 1e-3
 
+# Options the request would not use (--out with one pose wrote no file and exited 0).
+for option in "--out x.csv" "--format json" "--keep-going" "--first-index 3" "--batch-threads 2"; do
+  read -r -a words <<< "$option"
+  expect 2 "field '${words[0]}': ${words[0]} is for a targets file: give --targets" \
+    "$dhik" ik puma560 "${pose[@]}" "${words[@]}"
+done
+[ -e x.csv ] && fail "--out with one pose wrote x.csv"
+expect 2 "field '--trace': --trace records the iterations of one solve" "$dhik" ik puma560 "${pose[@]}" --all --trace t.csv
+expect 2 "field '--solver': --all and --nearest use the closed form" "$dhik" ik puma560 "${pose[@]}" --nearest --solver jacobian
+expect 0 "status: +converged" "$dhik" ik puma560 "${pose[@]}" --solver lm --trace t.csv
+[ "$(wc -l < t.csv)" -gt 1 ] || fail "--trace wrote no rows"
+
 # A refused target: the reason, no made-up errors, exit 2 (was 1, with "position error: 1e+20 mm").
 expect 2 "status: +invalid_input"$'\n'"error: +the target is more than 1e9 m away" \
   "$dhik" ik puma560 --pose 1e20 100 300 0 90 0
