@@ -233,7 +233,17 @@ class Reader {
 Robot parse_robot_yaml(const std::string& text, const std::string& file) {
   YAML::Node root;
   try {
-    root = YAML::Load(text);
+    // One robot a file: a second document (after "---") would be dropped unread.
+    const std::vector<YAML::Node> documents = YAML::LoadAll(text);
+    if (documents.size() > 1)
+      throw Error(
+          ErrorContext{file,
+                       documents[1].Mark().line >= 0 ? std::optional<int>(documents[1].Mark().line + 1) : std::nullopt,
+                       {},
+                       {},
+                       {}},
+          fmt::format("{} YAML documents: a robot file holds one robot", documents.size()));
+    if (!documents.empty()) root = documents.front();
   } catch (const YAML::Exception& e) {
     throw Error(ErrorContext{file, e.mark.line >= 0 ? std::optional<int>(e.mark.line + 1) : std::nullopt, {}, {}, {}},
                 fmt::format("malformed YAML: {}", e.msg));

@@ -168,6 +168,41 @@ TEST(RobotFile, DuplicatedJointNames) {
   EXPECT_EQ(e.context().line, 4);
 }
 
+// Found by an audit: bounds were checked in SI by the builder (1e5 deg named as 1745.3 rad), a name
+// that is not valid UTF-8 broke the JSON output, and a second YAML document was dropped unread.
+TEST(RobotFile, BoundsInTheFilesUnitsNamesInUtf8AndOneDocument) {
+  Error e = error_of(with_joint("{type: revolute, a: 0, alpha: 0, d: 0, theta: 0, limits: [-1e5, 1e5]}"));
+  EXPECT_EQ(e.context().field, "limits");
+  EXPECT_EQ(e.context().value, "-1e5");
+  EXPECT_NE(std::string(e.what()).find("is beyond 57295.8 deg (1000 rad) in absolute value"), std::string::npos)
+      << e.what();
+  e = error_of(with_joint("{type: revolute, a: 2e7, alpha: 0, d: 0, theta: 0}"));
+  EXPECT_EQ(e.context().value, "2e7");
+  EXPECT_NE(std::string(e.what()).find("is beyond 1e+07 mm (10000 m)"), std::string::npos) << e.what();
+  // Just within: 1e7 mm is 1e4 m.
+  EXPECT_NO_THROW((void)io::parse_robot_yaml(with_joint("{type: revolute, a: 1e7, alpha: 0, d: 0, theta: 0}"), "x"));
+
+  e = error_of("name: \"r\xff\"\nunits: {length: mm, angle: deg}\njoints:\n  - {type: revolute, a: 1, alpha: 0, d: 0, "
+               "theta: 0}\n");
+  EXPECT_EQ(e.context().field, "name");
+  EXPECT_EQ(e.context().line, 1);
+  EXPECT_EQ(e.context().value, "r\\xff");
+  e = error_of(with_joint("{type: revolute, a: 0, alpha: 0, d: 0, theta: 0, name: \"\xc3\x28\"}"));
+  EXPECT_EQ(e.context().field, "name");
+  EXPECT_EQ(e.context().joint, 2);
+  EXPECT_THROW(RobotBuilder().name("bad\xff").add_revolute({}).build(), Error);
+  EXPECT_EQ(io::parse_robot_yaml(with_joint("{type: revolute, a: 0, alpha: 0, d: 0, theta: 0, name: \"\u00e9\"}"),
+                                 "x")
+                .joints()[1]
+                .name,
+            "\u00e9");
+
+  e = error_of(std::string(kGood) + "---\n" + kGood);
+  EXPECT_EQ(e.context().line, 7);
+  EXPECT_NE(std::string(e.what()).find("2 YAML documents: a robot file holds one robot"), std::string::npos)
+      << e.what();
+}
+
 TEST(RobotFile, FileErrorsNameTheFile) {
   const std::string path = ::testing::TempDir() + "/dhik_bad_robot.yaml";
   {

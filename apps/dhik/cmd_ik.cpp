@@ -147,12 +147,22 @@ IkResult nearest_result(const Robot& r, const IkRequest& req, const IkSolutions&
     res.orientation_error = best->orientation_error;
     res.within_limits = best->within_limits;
   } else {
-    res.q = req.start.size() == static_cast<Eigen::Index>(r.dof())
-                ? JointVector(req.start)
-                : JointVector(JointVector::Zero(static_cast<Eigen::Index>(r.dof())));
+    // No solution: the start (the solvers' own: the middle of the limits where none is given), with
+    // its errors, as the other solvers report their closest configuration; a refused request has
+    // no errors to measure.
+    if (req.start.size() == static_cast<Eigen::Index>(r.dof()) && req.start.allFinite())
+      res.q = req.start;
+    else
+      mid_configuration(r, res.q);
     res.within_limits = r.within_limits(res.q);
-    res.position_error = res.orientation_error = std::numeric_limits<double>::quiet_NaN();  // no pose to measure
-    if (sols.status == IkStatus::invalid_input) res.set_invalid(sols.input_error, sols.message());
+    res.position_error = res.orientation_error = std::numeric_limits<double>::quiet_NaN();
+    if (sols.status == IkStatus::invalid_input) {
+      res.set_invalid(sols.input_error, sols.message());
+    } else {
+      const PoseError e = pose_error(req.target, fk(r, res.q));
+      res.position_error = e.position;
+      res.orientation_error = e.orientation;
+    }
   }
   return res;
 }

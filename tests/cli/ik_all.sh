@@ -210,4 +210,19 @@ assert found, "the generating configuration is not among the solutions"
 for r in (json.load(open("panda_auto.json")), json.loads(open("panda_rows.jsonl").readline())):
     assert r["status"] == "converged" and abs(r["q"][6] - 40) < 1e-9, r
 PY
+
+# --nearest on an unreachable row: the start (the middle of the limits) and its errors, as the
+# other solvers report their closest configuration (was q = 0 with NaN errors).
+printf 'x,y,z,A,B,C\n5000,100,300,0,90,0\n' > far.csv
+"$dhik" ik puma560 --targets far.csv --nearest --format jsonl > far.jsonl 2> /dev/null || true
+"$dhik" show puma560 --json > puma560.json
+$py - <<'PY'
+import json
+row = json.loads(open("far.jsonl").readline())
+robot = json.load(open("puma560.json"))
+mid = [(j["limits"][0] + j["limits"][1]) / 2 if j.get("limits") else 0 for j in robot["joints"]]
+assert row["status"] == "unreachable", row
+assert max(abs(a - b) for a, b in zip(row["q"], mid)) < 1e-9, (row["q"], mid)
+assert row["position_error"] > 4000, row
+PY
 echo "ik --all: ok"
