@@ -182,8 +182,9 @@ TEST(RobotFile, BoundsInTheFilesUnitsNamesInUtf8AndOneDocument) {
   // Just within: 1e7 mm is 1e4 m.
   EXPECT_NO_THROW((void)io::parse_robot_yaml(with_joint("{type: revolute, a: 1e7, alpha: 0, d: 0, theta: 0}"), "x"));
 
-  e = error_of("name: \"r\xff\"\nunits: {length: mm, angle: deg}\njoints:\n  - {type: revolute, a: 1, alpha: 0, d: 0, "
-               "theta: 0}\n");
+  e = error_of(
+      "name: \"r\xff\"\nunits: {length: mm, angle: deg}\njoints:\n  - {type: revolute, a: 1, alpha: 0, d: 0, "
+      "theta: 0}\n");
   EXPECT_EQ(e.context().field, "name");
   EXPECT_EQ(e.context().line, 1);
   EXPECT_EQ(e.context().value, "r\\xff");
@@ -191,8 +192,7 @@ TEST(RobotFile, BoundsInTheFilesUnitsNamesInUtf8AndOneDocument) {
   EXPECT_EQ(e.context().field, "name");
   EXPECT_EQ(e.context().joint, 2);
   EXPECT_THROW(RobotBuilder().name("bad\xff").add_revolute({}).build(), Error);
-  EXPECT_EQ(io::parse_robot_yaml(with_joint("{type: revolute, a: 0, alpha: 0, d: 0, theta: 0, name: \"\u00e9\"}"),
-                                 "x")
+  EXPECT_EQ(io::parse_robot_yaml(with_joint("{type: revolute, a: 0, alpha: 0, d: 0, theta: 0, name: \"\u00e9\"}"), "x")
                 .joints()[1]
                 .name,
             "\u00e9");
