@@ -26,10 +26,11 @@ std::vector<std::string> split_csv_line(std::string_view line);
 double finite_cell(const std::string& cell, const std::string& column, const std::string& file, int line);
 
 /// The 1-based lines of a text: calls on_line(line_number, trimmed_text) for every line that is not
-/// empty and does not start with '#'.
+/// empty and does not start with '#'. A UTF-8 byte order mark before the first line is skipped
+/// (spreadsheets' "CSV UTF-8" writes one).
 template <class OnLine>
 void for_each_csv_line(const std::string& text, OnLine&& on_line) {
-  std::size_t start = 0;
+  std::size_t start = text.rfind("\xEF\xBB\xBF", 0) == 0 ? 3 : 0;
   int number = 0;
   while (start < text.size()) {
     std::size_t end = text.find('\n', start);

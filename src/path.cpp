@@ -258,6 +258,13 @@ class Tracker {
     }
     return -1;
   }
+  /// Joint `joint`'s value `si` (rad or m) in the robot's units, with the unit: "-360 deg".
+  [[nodiscard]] std::string joint_value(int joint, double si) const {
+    const Units& u = robot_.units();
+    const bool revolute = robot_.joints()[static_cast<std::size_t>(joint)].type == JointType::revolute;
+    return fmt::format("{:.6g} {}", si / (revolute ? u.angle_to_si() : u.length_to_si()),
+                       revolute ? to_string(u.angle) : to_string(u.length));
+  }
   [[nodiscard]] double max_step_of(int joint) const {
     return robot_.joints()[static_cast<std::size_t>(joint)].type == JointType::revolute ? options_.max_revolute_step
                                                                                         : options_.max_prismatic_step;
@@ -277,8 +284,9 @@ class Tracker {
       const auto k = static_cast<Eigen::Index>(i);
       f.issue = PathIssue::joint_limit;
       f.joint = i;
-      f.why = fmt::format("joint {} is at its limit ({:.6g}) and the path would take it beyond", i + 1,
-                          std::abs(r.q[k] - lower_[k]) < std::abs(r.q[k] - upper_[k]) ? lower_[k] : upper_[k]);
+      f.why = fmt::format(
+          "joint {} is at its limit ({}) and the path would take it beyond", i + 1,
+          joint_value(i, std::abs(r.q[k] - lower_[k]) < std::abs(r.q[k] - upper_[k]) ? lower_[k] : upper_[k]));
       return f;
     }
     // Reachable at all? The closed form answers exactly where the arm has one (every solution
@@ -302,8 +310,9 @@ class Tracker {
           f.joint = static_cast<int>(i);
           f.why = fmt::format(
               "at the held arm angle every solution of the next pose lies outside the joint limits (the nearest "
-              "takes joint {} to {:.6g}, beyond {:.6g})",
-              i + 1, q[i], q[i] < lower_[i] ? lower_[i] : upper_[i]);
+              "takes joint {} to {}, beyond {})",
+              i + 1, joint_value(static_cast<int>(i), q[i]),
+              joint_value(static_cast<int>(i), q[i] < lower_[i] ? lower_[i] : upper_[i]));
           return f;
         }
       }
@@ -503,8 +512,11 @@ double pose_distance(const Transform& a, const Transform& b) {
   return e.position + 0.1 * e.orientation;
 }
 
-PathPoint point_from(const Robot& robot, const Transform& target, const JointVector& q, const JointVector& previous,
-                     int subdivisions) {
+/// The point q at pose `target`, after `previous`. Its largest step is the joint's whose step is
+/// the largest part of the step allowed it (options' revolute or prismatic one): rad and m are not
+/// compared (stanford: a 4.5 deg step was named over a 5.1 mm one).
+PathPoint point_from(const Robot& robot, const PathOptions& options, const Transform& target, const JointVector& q,
+                     const JointVector& previous, int subdivisions) {
   PathPoint p;
   p.q = q;
   p.subdivisions = subdivisions;
@@ -513,9 +525,14 @@ PathPoint point_from(const Robot& robot, const Transform& target, const JointVec
   p.orientation_error = e.orientation;
   p.status = IkStatus::converged;
   p.max_step = 0.0;
+  double largest = -1;
   for (Eigen::Index i = 0; i < q.size(); ++i) {
     const double s = std::abs(q[i] - previous[i]);
-    if (s > p.max_step) {
+    const double allowed = robot.joints()[static_cast<std::size_t>(i)].type == JointType::revolute
+                               ? options.max_revolute_step
+                               : options.max_prismatic_step;
+    if (s / allowed > largest) {
+      largest = s / allowed;
       p.max_step = s;
       p.max_step_joint = static_cast<int>(i);
     }
@@ -532,8 +549,8 @@ PathPoint point_from(const Robot& robot, const Transform& target, const JointVec
 /// put back on its pose, the ends fixed (first guess: the joint-space chord between them), or where
 /// the window reaches the path's end, the last point free. Kept where the window's largest step is
 /// smaller. Cheap: most paths have no such run, and a window costs a few solves per point.
-void smooth_runs(const Robot& robot, Tracker& tracker, std::span<const Transform> poses, const JointVector& start,
-                 PathResult& result) {
+void smooth_runs(const Robot& robot, const PathOptions& options, Tracker& tracker, std::span<const Transform> poses,
+                 const JointVector& start, PathResult& result) {
   constexpr int kNewtonIterations = 4;
   auto& points = result.points;
   const auto n = static_cast<int>(points.size());
@@ -620,7 +637,7 @@ void smooth_runs(const Robot& robot, Tracker& tracker, std::span<const Transform
       if (!(after < before) || after > 1.0) continue;
       for (int k = 1; k <= m; ++k) {
         PathPoint& p = points[static_cast<std::size_t>(a + k)];
-        p = point_from(robot, poses[static_cast<std::size_t>(a + k)], w[static_cast<std::size_t>(k)],
+        p = point_from(robot, options, poses[static_cast<std::size_t>(a + k)], w[static_cast<std::size_t>(k)],
                        w[static_cast<std::size_t>(k - 1)], p.subdivisions);
       }
       measure();
@@ -646,7 +663,19 @@ PathResult solve_path(const Robot& robot, std::span<const Transform> poses, cons
   if (static_cast<std::size_t>(start.size()) != robot.dof())
     return invalid(fmt::format("start has {} entries, the robot has {} joints", start.size(), robot.dof()));
   if (!start.allFinite()) return invalid("start holds a NaN or an infinity");
-  if (!robot.within_limits(start, 1e-9)) return invalid("start lies outside the joint limits");
+  if (!robot.within_limits(start, 1e-9)) {
+    const Units& u = robot.units();
+    for (std::size_t i = 0; i < robot.dof(); ++i) {
+      const Joint& j = robot.joints()[i];
+      const double v = start[static_cast<Eigen::Index>(i)];
+      if (!j.limits || (v >= j.limits->lower - 1e-9 && v <= j.limits->upper + 1e-9)) continue;
+      const double unit = u.joint_to_si(j.type);
+      const char* name = j.type == JointType::revolute ? to_string(u.angle) : to_string(u.length);
+      return invalid(fmt::format("start: joint {} at {:.6g} {} lies outside its limits [{:.6g}, {:.6g}] {}", i + 1,
+                                 v / unit, name, j.limits->lower / unit, j.limits->upper / unit, name));
+    }
+    return invalid("start lies outside the joint limits");
+  }
   if (!(options.max_revolute_step > 0) || !(options.max_prismatic_step > 0) || options.max_subdivision_depth < 0 ||
       options.max_subdivision_depth > 30)
     return invalid("the step limits must be > 0 and the subdivision depth in [0, 30]");
@@ -724,7 +753,7 @@ PathResult solve_path(const Robot& robot, std::span<const Transform> poses, cons
       result.message = fmt::format("waypoint {}: {}", k, failure.why);
       break;
     }
-    point = point_from(robot, poses[k], q, previous, point.subdivisions);
+    point = point_from(robot, options, poses[k], q, previous, point.subdivisions);
     if (labels) {
       point.branch = branch_of(robot, q, *label_ws, *label_scratch);
       const Branch was = known;
@@ -749,7 +778,7 @@ PathResult solve_path(const Robot& robot, std::span<const Transform> poses, cons
     from = poses[k];
   }
   if (options.smooth && tracker.redundant() && options.secondary == SecondaryGoal::near_start && result.ok())
-    smooth_runs(robot, tracker, poses, start, result);
+    smooth_runs(robot, options, tracker, poses, start, result);
   result.iterations = tracker.iterations();
   result.time_us = detail::elapsed_us(t0);
   return result;

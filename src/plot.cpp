@@ -168,6 +168,7 @@ class Svg {
 struct Panel {
   double top, height;
   int lo, hi;  // decades
+  bool zero;   // a value is 0: the lowest slot is the 0 line (labelled "0"), not a decade
   std::string axis_label;
   double unit;  // SI -> shown
   bool orientation;
@@ -230,12 +231,19 @@ std::string convergence_svg(const std::vector<Trace>& traces, const PlotOptions&
     throw Error(ErrorContext{{}, {}, {}, "height", fmt::format("{}", o.height)},
                 fmt::format("too small for {} traces' legend and two panels", traces.size()));
 
+  // An error of exactly 0 (a converged closed form, a masked component) has no place on a log axis:
+  // it goes on a line of its own below the lowest decade, labelled 0 (it was drawn on the lowest
+  // decade's labelled tick, and read as that value).
+  auto has_zero = [](const std::vector<double>& values) {
+    return std::any_of(values.begin(), values.end(), [](double v) { return !(v > 0); });
+  };
+  const bool pzero = has_zero(position), ozero = has_zero(orientation);
   const auto [plo, phi] = decades(position);
   const auto [olo, ohi] = decades(orientation);
   const std::array<Panel, 2> panels = {
-      Panel{top, panel_height, plo, phi, fmt::format("position error ({})", to_string(units.length)),
-            units.length_to_si(), false},
-      Panel{top + panel_height + gap, panel_height, olo, ohi,
+      Panel{top, panel_height, pzero ? plo - 1 : plo, phi, pzero,
+            fmt::format("position error ({})", to_string(units.length)), units.length_to_si(), false},
+      Panel{top + panel_height + gap, panel_height, ozero ? olo - 1 : olo, ohi, ozero,
             fmt::format("orientation error ({})", to_string(units.angle)), units.angle_to_si(), true}};
   const int step = tick_step(max_iteration);
   const int x_max = max_iteration == 0 ? 1 : (max_iteration + step - 1) / step * step;
@@ -286,8 +294,16 @@ std::string convergence_svg(const std::vector<Trace>& traces, const PlotOptions&
                  left + plot_width, yd);
       svg.line("<line x1=\"{:.2f}\" y1=\"{:.2f}\" x2=\"{:.2f}\" y2=\"{:.2f}\" stroke=\"#444\"/>", left - 5, yd, left,
                yd);
-      if ((d - p.lo) % label_every == 0)
+      if (p.zero && d == p.lo)
+        svg.line("<text x=\"{:.2f}\" y=\"{:.2f}\" text-anchor=\"end\">0</text>", left - 8, yd + 4);
+      else if ((d - p.lo) % label_every == 0)
         svg.line("<text x=\"{:.2f}\" y=\"{:.2f}\" text-anchor=\"end\">{}</text>", left - 8, yd + 4, decade_label(d));
+      if (p.zero && d == p.lo) {  // the 0 line's slot: a break in the axis, no minor ticks
+        const double yb = yd - 0.5 / span * p.height;
+        svg.line("<line x1=\"{:.2f}\" y1=\"{:.2f}\" x2=\"{:.2f}\" y2=\"{:.2f}\" stroke=\"#444\"/>", left - 6, yb + 2,
+                 left + 6, yb - 2);
+        continue;
+      }
       if (span <= 8 && d < p.hi)
         for (int m = 2; m <= 9; ++m) {
           const double ym = yd - std::log10(m) / span * p.height;

@@ -117,7 +117,7 @@ ConfigurationTable parse_configurations_csv(const std::string& text, const std::
 }
 
 ConfigurationTable load_configurations_csv(const std::string& path, const Robot& robot) {
-  return parse_configurations_csv(detail::read_text_file(path, "configurations file"), path, robot);
+  return parse_configurations_csv(detail::read_text_file(path, "path file (configurations, q1..qn)"), path, robot);
 }
 
 Eigen::VectorXd home_configuration(const Robot& robot) {

@@ -94,8 +94,18 @@ TEST(ConvergenceSvg, PutsPointsWhereALogScaleSays) {
   plot::Trace t{"a", "", {LengthUnit::mm, AngleUnit::deg}, {{0, 0.1, 0.0, 0}, {10, 1e-5, 0.0, 0}}};
   const std::string svg = plot::convergence_svg({t});
   EXPECT_NE(svg.find("points=\"84.00,58.00 736.00,302.00\""), std::string::npos) << svg;
-  // Orientation errors of 0 lie on the lower panel's lower edge, 58 + 244 + 22 + 244 = 568.
+  // Orientation errors of 0 lie on the lower panel's lower edge, 58 + 244 + 22 + 244 = 568, which is
+  // labelled 0 (not a decade: drawn on 10^-1's labelled tick, a 0 read as 0.1) ...
   EXPECT_NE(svg.find("points=\"84.00,568.00 736.00,568.00\""), std::string::npos) << svg;
+  EXPECT_NE(svg.find("y=\"572.00\" text-anchor=\"end\">0</text>"), std::string::npos) << svg;
+  // ... and the upper panel, without zeros, has no 0 line: its lowest tick is 10^-2, at 302.
+  EXPECT_EQ(svg.find("y=\"306.00\" text-anchor=\"end\">0</text>"), std::string::npos) << svg;
+  // A 0 among positive values: a slot of its own below their lowest decade (1e-1 .. 1e0 and the 0
+  // line: three slots of 244 / 2 px), the 0 at the edge and 0.1 one slot above it.
+  plot::Trace z{"z", "", {LengthUnit::m, AngleUnit::rad}, {{0, 1e-3, 1.0, 0}, {1, 1e-3, 0.1, 0}, {2, 1e-3, 0.0, 0}}};
+  const std::string with_zero = plot::convergence_svg({z});
+  EXPECT_NE(with_zero.find("points=\"84.00,324.00 410.00,446.00 736.00,568.00\""), std::string::npos) << with_zero;
+  EXPECT_NE(with_zero.find("y=\"572.00\" text-anchor=\"end\">0</text>"), std::string::npos) << with_zero;
   EXPECT_NE(svg.find(">position error (mm)<"), std::string::npos);
   EXPECT_NE(svg.find(">orientation error (deg)<"), std::string::npos);
   EXPECT_NE(svg.find(">iteration<"), std::string::npos);

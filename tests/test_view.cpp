@@ -68,7 +68,7 @@ TEST(ConfigurationsCsv, BadFilesSayWhereAndWhat) {
   EXPECT_EQ(fails("q1,q2,q3,q4,q5,q6\n1,2,3,4,5,nan\n"), "c.csv:2: field 'q6': must be finite (value: nan)");
   EXPECT_EQ(fails("t,q1,q2,q3,q4,q5,q6\nsoon,1,2,3,4,5,6\n"), "c.csv:2: field 't': not a number (value: soon)");
   EXPECT_EQ(error_message([&] { view::load_configurations_csv("/nonexistent.csv", r); }),
-            "/nonexistent.csv: cannot open the configurations file");
+            "/nonexistent.csv: cannot open the path file (configurations, q1..qn)");
 }
 
 TEST(SceneJson, HoldsTheRobotTheConfigurationsAndTheTargetInSi) {

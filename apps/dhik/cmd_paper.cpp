@@ -185,6 +185,14 @@ void add_paper(CLI::App& app, Outcome& /*out*/) {
                   "Also write the paper's figures into this folder: one SVG per printed case, single against parallel "
                   "method, named after its table and row (table_II-a_row3.svg)");
   cmd->callback([a] {
+    if (!a->plots.empty()) {  // before the experiments run: a folder that cannot be made is bad input
+      std::error_code ec;
+      std::filesystem::create_directories(a->plots, ec);
+      if (ec || !std::filesystem::is_directory(a->plots))
+        throw Error(
+            ErrorContext{{}, {}, {}, "--plots", a->plots},
+            ec ? fmt::format("cannot make the folder: {}", ec.message()) : std::string("exists and is not a folder"));
+    }
     a->options.record_traces = !a->plots.empty();
     const paper::ExperimentReport rep = paper::run_experiments(a->options);
     if (!a->plots.empty())

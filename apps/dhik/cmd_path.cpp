@@ -22,9 +22,20 @@ struct PathArgs {
 /// Branch labels are printed for non-redundant arms with a closed form.
 bool labelled(const Robot& r) { return r.dof() <= 6 && classify(r) != KinematicClass::general; }
 
+/// A waypoints file's poses: a target file's rows without seeds or a redundancy column (the path
+/// takes neither: each point is solved from the previous one), at least one.
 std::vector<Transform> read_waypoints(const std::string& path, const Robot& r) {
   std::vector<Transform> poses;
-  for (const auto& row : io::load_targets_csv(path, r)) poses.push_back(row.request.target);
+  for (const auto& row : io::load_targets_csv(path, r)) {
+    if (row.request.start.size() > 0 || !std::isnan(row.redundancy))
+      throw Error(ErrorContext{path, row.line, {}, row.request.start.size() > 0 ? "q1" : "redundancy", "(column)"},
+                  "a waypoints file holds poses only: a path solves each point from the previous one, so seeds "
+                  "(q1..qn) and arm_angle or hold_value columns are not used (give --secondary arm-angle to hold "
+                  "the start's arm angle)");
+    poses.push_back(row.request.target);
+  }
+  if (poses.empty())
+    throw Error(ErrorContext{path, {}, {}, "rows", "(none)"}, "the waypoints file has a header but no poses");
   return poses;
 }
 
@@ -127,7 +138,14 @@ int run(const PathArgs& a) {
   IkWorkspace ws(r);
   const PathResult p = solve_path(r, poses, start, o, ws);
   if (p.status == PathStatus::invalid_input)
-    throw Error(ErrorContext{{}, {}, {}, a.line.empty() ? "--waypoints" : "--line", {}}, p.message);
+    throw Error(ErrorContext{{},
+                             {},
+                             {},
+                             p.message.rfind("start", 0) == 0 ? "--start"
+                             : a.line.empty()                 ? "--waypoints"
+                                                              : "--line",
+                             {}},
+                p.message);
   const std::string text =
       a.json ? json(r, p, poses.size()).dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n"
              : csv(r, p);
@@ -156,31 +174,53 @@ void add_path(CLI::App& app, Outcome& out) {
                    ->expected(6);
   auto* waypoints = cmd->add_option("--waypoints", a->waypoints, "Target CSV (as --targets takes it): poses in order");
   line->excludes(waypoints);
-  cmd->add_option("--steps", a->steps, "--line: the number of steps")->check(CLI::Range(1, 10000000));
+  auto* steps =
+      cmd->add_option("--steps", a->steps, "--line: the number of steps (default 100)")->check(CLI::Range(1, 10000000));
   cmd->add_option("--max-joint-step", a->max_joint_step,
                   "Largest joint step between points, robot units (deg; the length unit for prismatic joints); "
                   "larger steps are subdivided")
       ->check(finite_number(0, std::numeric_limits<double>::max(), true));
   cmd->add_option("--max-depth", a->max_depth, "Subdivisions of a step, at most this deep")->check(CLI::Range(0, 30));
-  cmd->add_option("--secondary", a->secondary,
-                  "Redundant robots: near-start, mid-limits or manipulability; arm-angle (7-DoF arms with a "
-                  "spherical shoulder and wrist): the start's arm angle held, every pose in closed form")
-      ->check(CLI::IsMember({"near-start", "mid-limits", "manipulability", "arm-angle"}));
+  auto* secondary =
+      cmd->add_option("--secondary", a->secondary,
+                      "Redundant robots: near-start, mid-limits or manipulability; arm-angle (7-DoF arms with a "
+                      "spherical shoulder and wrist): the start's arm angle held, every pose in closed form")
+          ->check(CLI::IsMember({"near-start", "mid-limits", "manipulability", "arm-angle"}));
   cmd->add_option("--tol", a->tol, "Position tolerance in the robot's length unit (default 1e-6 m)")
       ->check(finite_number(0, std::numeric_limits<double>::max(), true));
   cmd->add_option("--angle-tol", a->angle_tol, "Orientation tolerance in the robot's angle unit (default 1e-6 rad)")
       ->check(finite_number(0, std::numeric_limits<double>::max(), true));
   cmd->add_option("--out", a->out, "Write the rows here (atomically) instead of stdout");
-  cmd->add_flag("--keep-branch", a->keep_branch,
-                "Non-redundant arms with a closed form: stop where the branch (shoulder, elbow, wrist) changes, "
-                "which a continuous path does only through a singularity");
-  cmd->add_flag("!--no-smooth", a->smooth,
-                "Redundant robots: every point the solution nearest the previous one, without evening out runs of "
-                "large steps");
+  auto* keep_branch =
+      cmd->add_flag("--keep-branch", a->keep_branch,
+                    "Non-redundant arms with a closed form: stop where the branch (shoulder, elbow, wrist) changes, "
+                    "which a continuous path does only through a singularity");
+  auto* no_smooth =
+      cmd->add_flag("!--no-smooth", a->smooth,
+                    "Redundant robots: every point the solution nearest the previous one, without evening out runs of "
+                    "large steps");
   cmd->add_flag("--json", a->json, "Print JSON");
-  cmd->callback([a, &out] {
+  cmd->callback([a, &out, steps, secondary, keep_branch, no_smooth] {
     if (a->line.empty() && a->waypoints.empty())
       throw Error(ErrorContext{{}, {}, {}, "--line", "(none)"}, "give the path with --line or --waypoints");
+    // Options the path would not use are refused, not ignored.
+    auto refuse = [](const CLI::Option* option, const std::string& why) {
+      if (option->count() > 0)
+        throw Error(ErrorContext{{}, {}, {}, option->get_name(), option->as<std::string>()}, why);
+    };
+    if (a->line.empty()) refuse(steps, "--steps divides --line: a waypoints file gives its own poses");
+    const Robot r = load_robot(a->robot);
+    if (r.dof() <= 6) {
+      if (a->secondary != "arm-angle")  // that one names what the robot lacks (run: require_arm_angle)
+        refuse(secondary, fmt::format("--secondary picks a redundant arm's null-space goal; {} has {} joints, none to "
+                                      "spare for a pose",
+                                      r.name(), r.dof()));
+      refuse(no_smooth, fmt::format("--no-smooth is for redundant arms; {} has {} joints", r.name(), r.dof()));
+    }
+    if (!labelled(r))
+      refuse(keep_branch, fmt::format("--keep-branch follows the closed form's branches: {} has none (class {}, {} "
+                                      "joints)",
+                                      r.name(), to_string(classify(r)), r.dof()));
     out.exit_code = run(*a);
   });
 }

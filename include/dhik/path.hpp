@@ -80,7 +80,9 @@ struct PathPoint {
   JointVector q;
   double position_error = 0.0;     ///< m
   double orientation_error = 0.0;  ///< rad
-  /// The largest joint step from the previous point (joint units: rad or m), and its joint (0-based).
+  /// The largest joint step from the previous point (joint units: rad or m), and its joint (0-based):
+  /// largest against the step the joint is allowed (PathOptions' max_revolute_step or
+  /// max_prismatic_step), since rad and m do not compare.
   double max_step = 0.0;
   int max_step_joint = -1;
   int subdivisions = 0;  ///< intermediate poses solved between the previous point and this one

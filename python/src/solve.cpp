@@ -1675,7 +1675,8 @@ says what was wrong); ok is status == 'complete', and bool(p) too.
 
 One entry (row) per waypoint reached, in order (all of them when complete; len(p) is k): q (k, n)
 float64; position_error (m), orientation_error (rad) (k,) float64; max_step (k,) float64: the
-largest joint step from the previous point (rad or m), max_step_joint (k,) int32 its joint
+largest joint step from the previous point (rad or m; largest against each joint's allowed step,
+max_joint_step or max_prismatic_step), max_step_joint (k,) int32 its joint
 (0-based, -1 none); subdivisions (k,) int32: intermediate poses solved before the point; branch
 (k, 3) int8: with branch_labels, the shoulder (+1 right, -1 left), elbow (+1 up, -1 down) and wrist
 (+1 no flip, -1 flip) signs (0: none, or a singular point); point_status (k,) uint8: indices into
@@ -1957,7 +1958,7 @@ time_us (N,) float64. len(r) is N.)doc")
           .def_readonly(
               "max_step", &PyPath::max_step,
               "(k,) float64: the largest joint step from the previous point (the start for the first), rad or "
-              "m.")
+              "m: largest against the joint's allowed step (max_joint_step, max_prismatic_step).")
           .def_readonly("max_step_joint", &PyPath::max_step_joint, "(k,) int32: max_step's joint (0-based), -1 none.")
           .def_readonly("subdivisions", &PyPath::subdivisions,
                         "(k,) int32: intermediate poses solved between the previous point and this one.")

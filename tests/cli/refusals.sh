@@ -89,4 +89,30 @@ wait $reader
 [ -p pipe ] || fail "--out replaced the pipe by a file"
 grep -q "^2,converged" from_pipe.csv || fail "nothing came through the pipe"
 expect 2 "adir.csv: cannot write the output file: it is a directory" "$dhik" ik puma560 --targets one.csv --out adir.csv
+# dhik path: the options it would not use, a start outside the limits named, waypoints files.
+start=(--start 10 -40 30 0 45 0)
+expect 2 "field '--start': start: joint 3 at 2000 mm lies outside its limits .304.8, 1270. mm" \
+  "$dhik" path stanford --start 0 0 2000 0 30 0 --line 500 100 300 0 90 0 --steps 3
+expect 2 "field '--secondary': --secondary picks a redundant arm's null-space goal; puma560 has 6 joints" \
+  "$dhik" path puma560 "${start[@]}" --line 500 100 300 0 90 0 --steps 3 --secondary mid-limits
+expect 2 "field '--no-smooth': --no-smooth is for redundant arms" \
+  "$dhik" path puma560 "${start[@]}" --line 500 100 300 0 90 0 --steps 3 --no-smooth
+expect 2 "field '--keep-branch': --keep-branch follows the closed form's branches: panda has none" \
+  "$dhik" path panda --start 0 0 0 -90 0 90 0 --line 300 0 500 0 180 0 --keep-branch
+expect 2 "field '--steps': --steps divides --line" "$dhik" path puma560 "${start[@]}" --waypoints one.csv --steps 4
+printf 'x,y,z,A,B,C\n' > header_only.csv
+expect 2 "header_only.csv: field 'rows': the waypoints file has a header but no poses" \
+  "$dhik" path puma560 "${start[@]}" --waypoints header_only.csv
+printf 'x,y,z,A,B,C,q1,q2,q3,q4,q5,q6\n500,100,300,0,90,0,1,2,3,4,5,6\n' > seeded.csv
+expect 2 "seeded.csv:2: field 'q1': a waypoints file holds poses only" "$dhik" path puma560 "${start[@]}" --waypoints seeded.csv
+expect 0 "path followed: 1 waypoints" "$dhik" path puma560 "${start[@]}" --waypoints one.csv
+# A joint limit in the robot's units (was "-6.28319", the limit in rad, on a deg robot).
+expect 1 "joint 4 is at its limit .-360 deg." "$dhik" path ur5 --start 0 -90 90 -350 90 0 \
+  --line -501.9589092564548 -109.15 453.3653512383164 -90 0 70 --steps 10
+# The largest step of a prismatic joint against a revolute one: each against its own allowance
+# (stanford's 5.13 mm step was named below a 4.54 deg one).
+"$dhik" path stanford --start 0 0 500 0 45 0 --line 161.10446852168488 -30.654224904529485 1066.1626546558662 \
+  -66.64279780162516 57.264920886240866 -2.6843440617672734 --steps 4 > stanford_path.csv 2> /dev/null ||
+  fail "the stanford path failed"
+grep -q "^1,converged,[^,]*,[^,]*,5.13[0-9]*,3," stanford_path.csv || fail "stanford's waypoint 1: $(sed -n 3p stanford_path.csv)"
 echo "refusals: ok"

@@ -67,12 +67,14 @@ def test_a_non_redundant_arm_follows_the_generating_path(name):
             assert np.abs(p.q[k] - qs[k + 1]).max() <= max(1e-6, 1e-8 / sigma), k
         generating = largest_step(qs)
         assert (p.max_step <= 3 * generating).all(), (p.max_step.max(), generating)
-        # max_step is the largest joint step from the previous point, and max_step_joint its joint.
+        # max_step is the largest joint step from the previous point, measured against the step each
+        # joint is allowed: 5 deg (revolute) or 5 mm (the Stanford arm's boom); rad and m are not
+        # compared. max_step_joint is its joint. A step is split where it exceeds its allowance.
         steps = np.abs(np.diff(np.vstack([qs[:1], p.q]), axis=0))
-        np.testing.assert_allclose(p.max_step, steps.max(axis=1), rtol=0, atol=1e-12)
-        np.testing.assert_array_equal(p.max_step_joint, steps.argmax(axis=1))
-        # A step is split where it exceeds 5 deg (revolute) or 5 mm (the Stanford arm's boom).
         limit = np.where(np.array(robot.joint_types) == "revolute", 5 * DEG, 5e-3)
+        largest = (steps / limit).argmax(axis=1)
+        np.testing.assert_array_equal(p.max_step_joint, largest)
+        np.testing.assert_allclose(p.max_step, steps[np.arange(len(steps)), largest], rtol=0, atol=1e-12)
         np.testing.assert_array_equal(p.subdivisions > 0, (steps > limit).any(axis=1))
         np.testing.assert_array_equal(p.point_status, dhik.STATUS_NAMES.index("converged"))
         np.testing.assert_array_equal(p.branch, 0)  # no labels asked for
@@ -241,7 +243,7 @@ def test_invalid_input_is_a_status():
         assert p.failed_index is None and p.issue == "none" and p.q.shape == (0, 6)
 
     invalid(robot.path(poses, start[:3]), "start has 3 entries, the robot has 6 joints")
-    invalid(robot.path(poses, np.r_[start[:5], 3.0]), "outside the joint limits")
+    invalid(robot.path(poses, np.r_[start[:5], 3.0]), "start: joint 6 at 171.887 deg lies outside its limits [-170, 170] deg")
     invalid(robot.path(poses, np.r_[start[:5], np.nan]), "NaN")
     bottom = poses.copy()
     bottom[2, 3] = (0, 0, 1, 1)
