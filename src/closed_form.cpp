@@ -159,10 +159,18 @@ void preferred_values(const Robot& robot, const JointVector& start,
   for (Eigen::Index i = 0; i < start.size(); ++i) {
     const Joint& j = robot.joints()[static_cast<std::size_t>(i)];
     double v = start[i];
-    if (j.type == JointType::prismatic)
+    if (j.type == JointType::prismatic) {
       v = std::clamp(v, j.limits->lower, j.limits->upper);
-    else if (std::abs(v) > kFarStart)
-      v = wrap_angle(v);
+    } else {
+      if (std::abs(v) > kFarStart) v = wrap_angle(v);
+      // A start outside the limits gives a free joint (a singular target's continuum) its copy within
+      // them, else the nearest limit: iiwa7's joint 1 left at a start of 3.0 rad, past its 2.967, made
+      // the only solution of a singular target lie outside the limits ("unreachable", complete).
+      if (j.limits && (v < j.limits->lower || v > j.limits->upper)) {
+        double placed = v;
+        v = nearest_copy_general(j, v, v, placed) ? placed : std::clamp(v, j.limits->lower, j.limits->upper);
+      }
+    }
     preferred[static_cast<std::size_t>(i)] = v;
   }
 }

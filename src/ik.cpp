@@ -106,15 +106,13 @@ InputError validate_request(const Robot& robot, const IkRequest& r, const IkWork
                   r.target.linear().determinant());
     return InputError::target_not_rotation;
   }
-  if (!(r.position_tolerance > 0) || !(r.orientation_tolerance > 0) || !std::isfinite(r.position_tolerance) ||
-      !std::isfinite(r.orientation_tolerance)) {
+  if (!valid_tolerances(r.position_tolerance, r.orientation_tolerance)) {
     std::snprintf(message, size, "tolerances must be finite and > 0 (position %.3g m, orientation %.3g rad)",
                   r.position_tolerance, r.orientation_tolerance);
     return InputError::tolerance;
   }
   // Weights whose squares overflow are typing errors too.
-  if (!r.weights.allFinite() || (r.weights.array() < 0).any() || !(r.weights.maxCoeff() > 0) ||
-      r.weights.maxCoeff() > 1e12)
+  if (!valid_weights(r.weights))
     return fail(InputError::weights, "weights must be finite, in [0, 1e12], and at least one > 0");
   if (r.max_iterations < 0) {
     std::snprintf(message, size, "max_iterations must be >= 0, got %d", r.max_iterations);

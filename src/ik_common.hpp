@@ -11,6 +11,17 @@ namespace dhik::detail {
 
 using Clock = std::chrono::steady_clock;
 
+/// Tolerances a request (or a path) may take: finite and > 0.
+inline bool valid_tolerances(double position, double orientation) noexcept {
+  return position > 0 && orientation > 0 && std::isfinite(position) && std::isfinite(orientation);
+}
+
+/// Task weights a request (or a path) may take: finite, in [0, 1e12] (larger squares overflow), at
+/// least one > 0.
+inline bool valid_weights(const Vector6& w) noexcept {
+  return w.allFinite() && !(w.array() < 0).any() && w.maxCoeff() > 0 && w.maxCoeff() <= 1e12;
+}
+
 inline double elapsed_us(Clock::time_point since) {
   return std::chrono::duration<double, std::micro>(Clock::now() - since).count();
 }

@@ -679,6 +679,19 @@ PathResult solve_path(const Robot& robot, std::span<const Transform> poses, cons
   if (!(options.max_revolute_step > 0) || !(options.max_prismatic_step > 0) || options.max_subdivision_depth < 0 ||
       options.max_subdivision_depth > 30)
     return invalid("the step limits must be > 0 and the subdivision depth in [0, 30]");
+  // As IkRequest takes them (validate_request): a path's options were used unchecked, and weights
+  // all 0 left the task no rows (a crash in the SVD that classifies a failure).
+  if (!detail::valid_tolerances(options.position_tolerance, options.orientation_tolerance))
+    return invalid(fmt::format("tolerances must be finite and > 0 (position {:g} m, orientation {:g} rad)",
+                               options.position_tolerance, options.orientation_tolerance));
+  if (!detail::valid_weights(options.weights))
+    return invalid("weights must be finite, in [0, 1e12], and at least one > 0");
+  if (options.max_iterations_per_pose < 1)
+    return invalid(fmt::format("max_iterations_per_pose must be >= 1, got {}", options.max_iterations_per_pose));
+  if (!secondary_goal(to_string(options.secondary)))
+    return invalid(fmt::format("secondary is no SecondaryGoal ({})", static_cast<int>(options.secondary)));
+  if (!std::isfinite(options.secondary_gain) || options.secondary_gain < 0)
+    return invalid(fmt::format("secondary_gain must be finite and >= 0, got {:g}", options.secondary_gain));
   for (std::size_t k = 0; k < poses.size(); ++k) {
     const auto& m = poses[k].matrix();
     const double orth = (poses[k].linear().transpose() * poses[k].linear() - Eigen::Matrix3d::Identity()).norm();

@@ -72,6 +72,15 @@ struct StopAtFirst {
 /// the attempts or the iteration budget run out, or the deadline passes. result.q is the converged
 /// q, else the attempt with the lowest error; status, iterations and attempts are set, not the
 /// errors or the time (finish_result does those).
+/// Where no attempt ran (max_iterations 0, or no time): whether the start itself meets the
+/// tolerances, by an attempt of 0 iterations from it (ws.q: the start, within the bounds). It was
+/// `iteration_limit` even with the start on the target.
+template <class Attempts>
+bool start_converges(const Attempts& at, IkWorkspace& ws, const StopSignal& stop) {
+  at.start(0, ws);
+  return at.run(0, 0, ws, nullptr, 0, stop).end == AttemptEnd::converged;
+}
+
 template <class Attempts, class OnConverged = StopAtFirst>
 void run_serial(const Attempts& at, const IkRequest& request, IkWorkspace& ws, const RestartLimits& limits,
                 const StopSignal& stop, bool beyond, IkResult& result, OnConverged&& on_converged = {}) {
@@ -109,7 +118,11 @@ void run_serial(const Attempts& at, const IkRequest& request, IkWorkspace& ws, c
     }
     if (!done && any_converged && stop.deadline.passed()) break;
   }
-  if (!any_converged) {
+  if (!any_converged && attempts == 0 && start_converges(at, ws, stop)) {
+    result.status = IkStatus::converged;
+    ws.q_best = ws.q;
+    on_converged(0, static_cast<const IkWorkspace&>(ws));
+  } else if (!any_converged) {
     if (attempts == 0)
       result.status = request.max_iterations == 0 ? IkStatus::iteration_limit : IkStatus::time_limit;
     else if (std::isinf(best_e2))
@@ -196,9 +209,11 @@ void run_racing(const Robot& robot, const Attempts& at, const IkRequest& request
 
   const bool ok = winner.load() != std::numeric_limits<int>::max();
   if (attempts_run.load() == 0) {  // no budget for any attempt: the start is the answer, as in a serial solve
-    at.start(0, ws);
+    const bool converged = start_converges(at, ws, stop);
     best_q = ws.q;
-    result.status = request.max_iterations == 0 ? IkStatus::iteration_limit : IkStatus::time_limit;
+    result.status = converged                     ? IkStatus::converged
+                    : request.max_iterations == 0 ? IkStatus::iteration_limit
+                                                  : IkStatus::time_limit;
   } else {
     result.status = ok ? IkStatus::converged
                        : (best_k < 0 ? IkStatus::non_finite : final_status(all_stalled, stalled, beyond, time_out));

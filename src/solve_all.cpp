@@ -77,6 +77,48 @@ void reset(IkSolutions& out) {
   out.time_us = 0;
 }
 
+/// Every joint's limits span less than a turn (iiwa7), so that a value within them is its one copy
+/// (the model holds the limits up to kMaxClosedFormJoints joints).
+bool all_joints_narrow(const detail::ClosedFormModel& model, std::size_t n) noexcept {
+  return n > 0 && n <= static_cast<std::size_t>(detail::kMaxClosedFormJoints) && model.narrow == (1u << n) - 1;
+}
+
+/// Moves s.q's joints to their copies nearest the start, and sets within_limits and distance.
+/// kNarrow: all_joints_narrow, so that the test within the limits comes first, before nearest_copy's
+/// others.
+template <bool kNarrow>
+void place(const Robot& robot, const detail::ClosedFormModel& model, const JointVector& start, IkSolution& s) {
+  const auto n = static_cast<std::size_t>(robot.dof());
+  const bool fast = n <= static_cast<std::size_t>(detail::kMaxClosedFormJoints);
+  const double* from = start.data();
+  double* q = s.q.data();
+  bool within = true;
+  double sum = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if constexpr (kNarrow) {
+      if (q[i] >= model.copy_lower[i] && q[i] <= model.copy_upper[i]) {
+        sum += detail::distance_term(q[i], from[i]);
+        continue;
+      }
+    }
+    double x;
+    within = (fast ? detail::nearest_copy(robot, model, i, q[i], from[i], x)
+                   : detail::nearest_copy_general(robot.joints()[i], q[i], from[i], x)) &&
+             within;
+    q[i] = x;
+    sum += detail::distance_term(x, from[i]);
+  }
+  s.within_limits = within;
+  s.distance = std::sqrt(sum);
+}
+
+void place_nearest(const Robot& robot, const detail::ClosedFormModel& model, const JointVector& start, IkSolution& s) {
+  if (all_joints_narrow(model, robot.dof()))
+    place<true>(robot, model, start, s);
+  else
+    place<false>(robot, model, start, s);
+}
+
 /// Places entries [0, bases) at their copies nearest the start, then appends the other copies of
 /// those within the limits while capacity lasts.
 void expand_copies(const Robot& robot, const detail::ClosedFormModel& model, const JointVector& start, bool periodic,
@@ -85,38 +127,13 @@ void expand_copies(const Robot& robot, const detail::ClosedFormModel& model, con
   auto& list = SolutionsAccess::list(out);
   const std::size_t bases = list.size();
   const auto n = static_cast<std::size_t>(robot.dof());
-  const double* from = start.data();
-  // The model holds the joints' limits and kinds up to kMaxClosedFormJoints joints.
   const bool fast = n <= static_cast<std::size_t>(detail::kMaxClosedFormJoints);
-  // kNarrow: every joint's limits span less than a turn (iiwa7), so that a value within them is its
-  // one copy: that test first, before nearest_copy's others.
-  auto place = [&]<bool kNarrow>(IkSolution& s) {
-    double* q = s.q.data();
-    bool within = true;
-    double sum = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      if constexpr (kNarrow) {
-        if (q[i] >= model.copy_lower[i] && q[i] <= model.copy_upper[i]) {
-          sum += detail::distance_term(q[i], from[i]);
-          continue;
-        }
-      }
-      double x;
-      within = (fast ? detail::nearest_copy(robot, model, i, q[i], from[i], x)
-                     : detail::nearest_copy_general(robot.joints()[i], q[i], from[i], x)) &&
-               within;
-      q[i] = x;
-      sum += detail::distance_term(x, from[i]);
-    }
-    s.within_limits = within;
-    s.distance = std::sqrt(sum);
-  };
-  const bool all_narrow = fast && n > 0 && model.narrow == (1u << n) - 1;
+  const bool all_narrow = all_joints_narrow(model, n);
   for (std::size_t b = 0; b < bases; ++b) {
     if (all_narrow)
-      place.template operator()<true>(list[b]);
+      place<true>(robot, model, start, list[b]);
     else
-      place.template operator()<false>(list[b]);
+      place<false>(robot, model, start, list[b]);
   }
   // Only revolute joints with limits (a turn or more wide) have copies.
   if (!periodic || (fast && model.wide == 0)) return;
@@ -278,7 +295,9 @@ struct Collector {
     s.orientation_error = errors.orientation;
     s.family = static_cast<int>(list.size());
     list.push_back(s);
-    return list.size() >= self.out.capacity();
+    if (list.size() < self.out.capacity()) return false;
+    self.out.truncated = true;  // the restarts stop here: the set is full
+    return true;
   }
 };
 
@@ -322,7 +341,27 @@ void solve_all(const Robot& robot, const IkRequest& request, IkWorkspace& ws, Ik
       detail::closed_form_applies(model, request.weights) &&
       detail::closed_form_solutions(robot, model, request, start, held.locked_joint, held.locked_value, bases)) {
     out.method = SolveMethod::closed_form;
-    for (int b = 0; b < bases.count && list.size() < out.capacity(); ++b) {
+    // More solutions than room (a set of capacity 1): the best kept, as the sort would order them
+    // (within the limits first, then by distance from the start), not the first generated (which
+    // kept one outside the limits and called the target unreachable), and the set says so.
+    std::array<int, detail::BaseSolutions::kCapacity> chosen;
+    for (int b = 0; b < bases.count; ++b) chosen[static_cast<std::size_t>(b)] = b;
+    const int room = static_cast<int>(std::min<std::size_t>(out.capacity(), static_cast<std::size_t>(bases.count)));
+    if (room < bases.count) {
+      out.truncated = true;
+      std::array<std::pair<bool, double>, detail::BaseSolutions::kCapacity> rank;  // (outside, distance)
+      for (int b = 0; b < bases.count; ++b) {
+        IkSolution s;
+        s.q = bases.items[static_cast<std::size_t>(b)].q;
+        place_nearest(robot, model, start, s);
+        rank[static_cast<std::size_t>(b)] = {!s.within_limits, s.distance};
+      }
+      std::stable_sort(chosen.begin(), chosen.begin() + bases.count, [&](int x, int y) {
+        return rank[static_cast<std::size_t>(x)] < rank[static_cast<std::size_t>(y)];
+      });
+    }
+    for (int k = 0; k < room; ++k) {
+      const int b = chosen[static_cast<std::size_t>(k)];
       const detail::BaseSolution& base = bases.items[static_cast<std::size_t>(b)];
       IkSolution s;
       s.q = base.q;

@@ -833,6 +833,62 @@ TEST(SolveAll, ApproximateAnswersAlongANearSingularDirectionAreOne) {
   EXPECT_EQ(approximate, 1);
 }
 
+// A set with less room than the closed form has solutions (found by an audit): the first generated
+// were kept (stanford, capacity 1: the one outside the limits, status unreachable, truncated false).
+// Now the best are kept, in the sort's order, and the set says it was truncated and not complete.
+TEST(SolveAll, TooSmallASetKeepsTheBestAndSaysSo) {
+  for (const char* name : {"stanford", "kuka", "puma560", "ur5"}) {
+    const Robot robot = io::load_robot(name);
+    IkWorkspace ws(robot);
+    Rng rng(17);
+    for (int t = 0; t < test::cases(20); ++t) {
+      Eigen::VectorXd q;
+      random_configuration(robot, rng, q);
+      const IkRequest req = request_for(fk(robot, q));
+      SolveAllOptions o;
+      o.periodic_copies = false;
+      IkSolutions all(64);
+      solve_all(robot, req, ws, all, o);
+      ASSERT_EQ(all.method, SolveMethod::closed_form) << name;
+      for (std::size_t room = 1; room < all.size(); ++room) {
+        IkSolutions some(room);
+        solve_all(robot, req, ws, some, o);
+        ASSERT_EQ(some.size(), room) << name;
+        EXPECT_TRUE(some.truncated) << name;
+        EXPECT_FALSE(some.complete) << name;
+        EXPECT_EQ(some.status, all.status) << name << " room " << room;
+        for (std::size_t k = 0; k < room; ++k) {
+          EXPECT_EQ(some[k].within_limits, all[k].within_limits) << name << " room " << room << " #" << k;
+          EXPECT_NEAR(some[k].distance, all[k].distance, 1e-12) << name << " room " << room << " #" << k;
+        }
+      }
+    }
+  }
+}
+
+// A singular target's free joint takes the start's value; a start outside the limits gave it a
+// value outside them (iiwa7, joint 1 at 3.0 rad past its 2.967: the only solution outside the
+// limits, "unreachable" and complete). It takes the copy within them, else the nearest limit.
+TEST(SolveAll, AFreeJointStaysWithinTheLimitsWhenTheStartIsNot) {
+  const Robot robot = io::load_robot("iiwa7");
+  IkWorkspace ws(robot);
+  const double limit = robot.joints()[0].limits->upper;
+  for (const double s0 : {3.0, 1e5, -3.0}) {
+    IkRequest req = request_for(fk(robot, Eigen::VectorXd::Zero(7)));
+    req.start = Eigen::VectorXd::Zero(7);
+    req.start[0] = s0;
+    IkSolutions sols;
+    solve_all(robot, req, ws, sols);
+    ASSERT_EQ(sols.status, IkStatus::converged) << s0;
+    ASSERT_FALSE(sols.empty());
+    EXPECT_TRUE(sols[0].within_limits);
+    EXPECT_NE(sols[0].free_joints & 1u, 0u);
+    EXPECT_LE(std::abs(sols[0].q[0]), limit + 1e-12) << s0;
+    expect_all_verified(robot, req, sols);
+    EXPECT_EQ(AutoSolver().solve(robot, req, ws).status, IkStatus::converged) << s0;
+  }
+}
+
 // A held value given outside the joint's limits (iiwa7's joint 5 at q5 + 2 pi, outside +-170 deg)
 // is held at its copy within them: LM's solutions are then within the limits and polished to
 // 1e-10, not left at LM's 1e-7 (before: 239 of 291 solutions over 50 targets).

@@ -569,6 +569,18 @@ TEST(HostileBugs, ZeroIterationBudgetReturnsTheSeedNotStaleState) {
   EXPECT_EQ(raced.status, IkStatus::iteration_limit) << to_string(raced.status);
   EXPECT_TRUE(raced.q.isApprox(r.mid_configuration())) << raced.q.transpose();
   EXPECT_EQ(raced.attempts, 0);
+  // With the start on the target, the start is a solution: converged, not iteration_limit (found by
+  // an audit; the paper's solvers, auto and solve_all said converged already).
+  IkRequest there;
+  there.target = fk(r, r.mid_configuration());
+  there.max_iterations = 0;
+  for (const LmSolver& solver : {lm, LmSolver(racing)}) {
+    const IkResult at = solver.solve(r, there, ws);
+    EXPECT_EQ(at.status, IkStatus::converged) << to_string(at.status);
+    EXPECT_EQ(at.iterations, 0);
+    EXPECT_TRUE(at.q.isApprox(r.mid_configuration())) << at.q.transpose();
+    EXPECT_LE(at.position_error, 1e-12);
+  }
 }
 
 // Finding 3: a reflection (det = -1) passes the request check (only R^T R = I is tested), so LM

@@ -318,6 +318,40 @@ TEST(Path, LinesAndBadInput) {
   EXPECT_NE(p.message.find("pose 1"), std::string::npos);
   IkWorkspace other(io::load_robot("puma560"));
   EXPECT_EQ(solve_path(r, line, Eigen::VectorXd::Zero(6), {}, other).status, PathStatus::invalid_input);
+
+  // The options are checked as a request's are (found by an audit): weights all 0 crashed (the SVD
+  // of a task with no rows), a tolerance of 0 read as "unreachable" and 0 iterations as a
+  // singularity, at the start's own pose.
+  const Eigen::VectorXd q0 = Eigen::VectorXd::Constant(6, 0.3);
+  const auto near = line_poses(fk(r, q0), fk(r, Eigen::VectorXd::Constant(6, 0.35)), 10);
+  auto refused = [&](const PathOptions& o, const char* words) {
+    const PathResult x = solve_path(r, near, q0, o, ws);
+    EXPECT_EQ(x.status, PathStatus::invalid_input) << words;
+    EXPECT_NE(x.message.find(words), std::string::npos) << x.message;
+    EXPECT_TRUE(x.points.empty());
+  };
+  PathOptions o;
+  o.weights.setZero();
+  refused(o, "weights must be finite");
+  o = {};
+  o.weights[3] = NAN;
+  refused(o, "weights must be finite");
+  o = {};
+  o.position_tolerance = 0;
+  refused(o, "tolerances must be finite and > 0");
+  o = {};
+  o.orientation_tolerance = INFINITY;
+  refused(o, "tolerances must be finite and > 0");
+  o = {};
+  o.max_iterations_per_pose = 0;
+  refused(o, "max_iterations_per_pose must be >= 1, got 0");
+  o = {};
+  o.secondary = static_cast<SecondaryGoal>(42);
+  refused(o, "secondary is no SecondaryGoal (42)");
+  o = {};
+  o.secondary_gain = NAN;
+  refused(o, "secondary_gain must be finite and >= 0");
+  EXPECT_EQ(solve_path(r, near, q0, {}, ws).status, PathStatus::complete);
 }
 
 // branch_of(q) reads the labels solve_all gives the solution q, from q alone: every regular solution

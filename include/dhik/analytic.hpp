@@ -95,6 +95,7 @@ class IkSolutions {
  public:
   /// UR arms' 8 solutions with +-360 deg limits make 512 copies, 768 where an angle is exactly 0.
   static constexpr std::size_t kDefaultCapacity = 1024;
+  /// Room for `capacity` solutions (at least 1: a capacity of 0 is taken as 1).
   explicit IkSolutions(std::size_t capacity = kDefaultCapacity);
   /// A copy has the same capacity reserved (a plain vector copy would not), so that solving into it
   /// allocates nothing either.
@@ -133,7 +134,10 @@ class IkSolutions {
   /// method's restarts (their solutions carry no branch labels, and attempts and iterations count),
   /// which on a 7-DoF arm hold its held joint; not at an arm angle, which they cannot hold.
   bool complete = false;
-  bool truncated = false;  ///< the capacity was too small: the nearest copies were kept
+  /// The capacity was too small: the closed form had more distinct solutions than room (the best
+  /// kept, in the sort's order: within the limits first, then nearest the start), or more 2-pi
+  /// copies (the nearest kept), or the numerical method's restarts stopped because the set was full.
+  bool truncated = false;
   /// Geometrically distinct solutions, before 2-pi copies: at most 8 for the 6-DoF classes, except
   /// near a singularity, where a continuum of configurations can come within 1e-10 of the target
   /// and more than one of them is verified and listed.

@@ -112,7 +112,7 @@ PathResult solve_path(const Robot& robot, std::span<const Transform> poses, cons
                       const PathOptions& options, IkWorkspace& ws);
 
 /// `steps` + 1 poses on the straight line from `from` to `to` (both included): positions evenly
-/// spaced, orientations slerped. steps >= 1.
+/// spaced, orientations slerped. A `steps` below 1 is taken as 1 (the two poses).
 std::vector<Transform> line_poses(const Transform& from, const Transform& to, int steps);
 
 }  // namespace dhik
