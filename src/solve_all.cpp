@@ -87,7 +87,8 @@ bool all_joints_narrow(const detail::ClosedFormModel& model, std::size_t n) noex
 /// kNarrow: all_joints_narrow, so that the test within the limits comes first, before nearest_copy's
 /// others.
 template <bool kNarrow>
-void place(const Robot& robot, const detail::ClosedFormModel& model, const JointVector& start, IkSolution& s) {
+[[gnu::always_inline]] inline void place(const Robot& robot, const detail::ClosedFormModel& model,
+                                         const JointVector& start, IkSolution& s) {
   const auto n = static_cast<std::size_t>(robot.dof());
   const bool fast = n <= static_cast<std::size_t>(detail::kMaxClosedFormJoints);
   const double* from = start.data();
@@ -344,11 +345,12 @@ void solve_all(const Robot& robot, const IkRequest& request, IkWorkspace& ws, Ik
     // More solutions than room (a set of capacity 1): the best kept, as the sort would order them
     // (within the limits first, then by distance from the start), not the first generated (which
     // kept one outside the limits and called the target unreachable), and the set says so.
-    std::array<int, detail::BaseSolutions::kCapacity> chosen;
-    for (int b = 0; b < bases.count; ++b) chosen[static_cast<std::size_t>(b)] = b;
+    std::array<int, detail::BaseSolutions::kCapacity> chosen;  // [0, room) set where ranked
     const int room = static_cast<int>(std::min<std::size_t>(out.capacity(), static_cast<std::size_t>(bases.count)));
-    if (room < bases.count) {
+    const bool ranked = room < bases.count;
+    if (ranked) {
       out.truncated = true;
+      for (int b = 0; b < bases.count; ++b) chosen[static_cast<std::size_t>(b)] = b;
       std::array<std::pair<bool, double>, detail::BaseSolutions::kCapacity> rank;  // (outside, distance)
       for (int b = 0; b < bases.count; ++b) {
         IkSolution s;
@@ -361,7 +363,7 @@ void solve_all(const Robot& robot, const IkRequest& request, IkWorkspace& ws, Ik
       });
     }
     for (int k = 0; k < room; ++k) {
-      const int b = chosen[static_cast<std::size_t>(k)];
+      const int b = ranked ? chosen[static_cast<std::size_t>(k)] : k;
       const detail::BaseSolution& base = bases.items[static_cast<std::size_t>(b)];
       IkSolution s;
       s.q = base.q;
