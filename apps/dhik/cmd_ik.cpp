@@ -227,7 +227,15 @@ int run_single(const IkArgs& a) {
     res = solver->solve(r, req);
   }
   const std::string solver_name = a.nearest ? "nearest of all" : std::string(solver->name());
-  if (!a.trace.empty()) write_file_uninterrupted(a.trace, plot::trace_csv(res.trace, r.units()));
+  if (!a.trace.empty()) {
+    // A solve of 0 iterations (the closed form's answer, or a start already on the target) records
+    // no rows: the trace is then its answer's errors at iteration 0, not a header alone (which
+    // dhik plot refuses).
+    std::vector<TraceRow> rows = res.trace;
+    if (rows.empty() && res.status != IkStatus::invalid_input)
+      rows.push_back({0, res.position_error, res.orientation_error, 0.0});
+    write_file_uninterrupted(a.trace, plot::trace_csv(rows, r.units()));
+  }
   const Units& u = r.units();
   const Eigen::VectorXd q = io::to_robot_units(r, res.q);
   // A refused request (invalid_input: a target 1e20 away, an infinite tolerance) has no errors to

@@ -38,6 +38,11 @@ expect 2 "field '--trace': --trace records the iterations of one solve" "$dhik" 
 expect 2 "field '--solver': --all and --nearest use the closed form" "$dhik" ik puma560 "${pose[@]}" --nearest --solver jacobian
 expect 0 "status: +converged" "$dhik" ik puma560 "${pose[@]}" --solver lm --trace t.csv
 [ "$(wc -l < t.csv)" -gt 1 ] || fail "--trace wrote no rows"
+# The closed form answers in 0 iterations: its trace is that answer's row 0 (was a header alone,
+# which dhik plot refused).
+expect 0 "status: +converged" "$dhik" ik puma560 "${pose[@]}" --trace auto.csv
+[ "$(wc -l < auto.csv)" = 2 ] && grep -q "^0," auto.csv || fail "auto's trace: $(cat auto.csv)"
+"$dhik" plot auto.csv -o auto.svg && [ -s auto.svg ] || fail "dhik plot refused auto's trace"
 
 # A refused target: the reason, no made-up errors, exit 2 (was 1, with "position error: 1e+20 mm").
 expect 2 "status: +invalid_input"$'\n'"error: +the target is more than 1e9 m away" \
