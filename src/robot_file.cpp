@@ -230,20 +230,53 @@ class Reader {
 
 }  // namespace
 
+namespace {
+
+/// The 1-based line where a second YAML document starts (a "---" after content or after another
+/// "---", or content after a "..."), or 0. Document markers stand at the start of a line.
+int second_document_line(std::string_view text) {
+  bool content = false, started = false, ended = false;
+  int number = 0;
+  for (std::size_t start = 0; start < text.size();) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string_view::npos) end = text.size();
+    std::string_view line = text.substr(start, end - start);
+    start = end + 1;
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    auto marker = [&](std::string_view m) {
+      return line.substr(0, 3) == m && (line.size() == 3 || line[3] == ' ' || line[3] == '\t');
+    };
+    if (marker("---")) {
+      if (content || started || ended) return number;
+      started = true;
+      content =
+          line.find_first_not_of(" \t", 3) != std::string_view::npos && line[line.find_first_not_of(" \t", 3)] != '#';
+      continue;
+    }
+    if (marker("...")) {
+      ended = true;
+      continue;
+    }
+    const std::size_t first = line.find_first_not_of(" \t");
+    if (first == std::string_view::npos || line[first] == '#' || (line[0] == '%' && !content)) continue;
+    if (ended) return number;
+    content = true;
+  }
+  return 0;
+}
+
+}  // namespace
+
 Robot parse_robot_yaml(const std::string& text, const std::string& file) {
   YAML::Node root;
   try {
-    // One robot a file: a second document (after "---") would be dropped unread.
-    const std::vector<YAML::Node> documents = YAML::LoadAll(text);
-    if (documents.size() > 1)
-      throw Error(
-          ErrorContext{file,
-                       documents[1].Mark().line >= 0 ? std::optional<int>(documents[1].Mark().line + 1) : std::nullopt,
-                       {},
-                       {},
-                       {}},
-          fmt::format("{} YAML documents: a robot file holds one robot", documents.size()));
-    if (!documents.empty()) root = documents.front();
+    // One robot a file: a second document would be dropped unread. (yaml-cpp's LoadAll, which
+    // would count them, loops forever on some malformed text: a fuzz finding.)
+    if (const int line = second_document_line(text); line > 0)
+      throw Error(ErrorContext{file, line, {}, {}, {}},
+                  "a second YAML document starts here: a robot file holds one robot");
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw Error(ErrorContext{file, e.mark.line >= 0 ? std::optional<int>(e.mark.line + 1) : std::nullopt, {}, {}, {}},
                 fmt::format("malformed YAML: {}", e.msg));

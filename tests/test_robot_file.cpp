@@ -198,8 +198,8 @@ TEST(RobotFile, BoundsInTheFilesUnitsNamesInUtf8AndOneDocument) {
             "\u00e9");
 
   e = error_of(std::string(kGood) + "---\n" + kGood);
-  EXPECT_EQ(e.context().line, 7);
-  EXPECT_NE(std::string(e.what()).find("2 YAML documents: a robot file holds one robot"), std::string::npos)
+  EXPECT_EQ(e.context().line, 6);  // the "---"
+  EXPECT_NE(std::string(e.what()).find("a second YAML document starts here: a robot file holds one robot"), std::string::npos)
       << e.what();
 }
 
