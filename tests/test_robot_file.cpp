@@ -199,7 +199,8 @@ TEST(RobotFile, BoundsInTheFilesUnitsNamesInUtf8AndOneDocument) {
 
   e = error_of(std::string(kGood) + "---\n" + kGood);
   EXPECT_EQ(e.context().line, 6);  // the "---"
-  EXPECT_NE(std::string(e.what()).find("a second YAML document starts here: a robot file holds one robot"), std::string::npos)
+  EXPECT_NE(std::string(e.what()).find("a second YAML document starts here: a robot file holds one robot"),
+            std::string::npos)
       << e.what();
 }
 
