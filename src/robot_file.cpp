@@ -250,8 +250,8 @@ int second_document_line(std::string_view text) {
     if (marker("---")) {
       if (content || started || ended) return number;
       started = true;
-      content =
-          line.find_first_not_of(" \t", 3) != std::string_view::npos && line[line.find_first_not_of(" \t", 3)] != '#';
+      const std::size_t rest = line.find_first_not_of(" \t", 3);  // "--- {units: ...}": content on the line
+      content = rest != std::string_view::npos && line[rest] != '#';
       continue;
     }
     if (marker("...")) {

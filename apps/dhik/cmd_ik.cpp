@@ -535,15 +535,11 @@ void add_ik(CLI::App& app, Outcome& out) {
   cmd->callback([a, &out, threads, batch_threads, trace, out_file, format, first_index, keep_going] {
     // Options that the request would not use are refused, not ignored (--out with one pose wrote
     // no file and exited 0).
-    auto refuse = [](const CLI::Option* option, const std::string& why) {
-      if (option->count() > 0)
-        throw Error(ErrorContext{{}, {}, {}, option->get_name(), option->as<std::string>()}, why);
-    };
     if (a->targets.empty())
       for (const CLI::Option* o : {out_file, format, first_index, keep_going, batch_threads})
-        refuse(o, fmt::format("{} is for a targets file: give --targets", o->get_name()));
+        refuse_if_given(o, fmt::format("{} is for a targets file: give --targets", o->get_name()));
     if (!a->targets.empty() || a->all || a->nearest)
-      refuse(trace, "--trace records the iterations of one solve: give one pose, without --all and --nearest");
+      refuse_if_given(trace, "--trace records the iterations of one solve: give one pose, without --all and --nearest");
     if ((a->all || a->nearest) && paper_solver(*a))
       throw Error(ErrorContext{{}, {}, {}, "--solver", a->solver.name},
                   "--all and --nearest use the closed form, else LM's restarts: give --solver auto or lm");

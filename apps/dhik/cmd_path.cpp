@@ -204,23 +204,21 @@ void add_path(CLI::App& app, Outcome& out) {
     if (a->line.empty() && a->waypoints.empty())
       throw Error(ErrorContext{{}, {}, {}, "--line", "(none)"}, "give the path with --line or --waypoints");
     // Options the path would not use are refused, not ignored.
-    auto refuse = [](const CLI::Option* option, const std::string& why) {
-      if (option->count() > 0)
-        throw Error(ErrorContext{{}, {}, {}, option->get_name(), option->as<std::string>()}, why);
-    };
-    if (a->line.empty()) refuse(steps, "--steps divides --line: a waypoints file gives its own poses");
+    if (a->line.empty()) refuse_if_given(steps, "--steps divides --line: a waypoints file gives its own poses");
     const Robot r = load_robot(a->robot);
     if (r.dof() <= 6) {
       if (a->secondary != "arm-angle")  // that one names what the robot lacks (run: require_arm_angle)
-        refuse(secondary, fmt::format("--secondary picks a redundant arm's null-space goal; {} has {} joints, none to "
-                                      "spare for a pose",
-                                      r.name(), r.dof()));
-      refuse(no_smooth, fmt::format("--no-smooth is for redundant arms; {} has {} joints", r.name(), r.dof()));
+        refuse_if_given(secondary,
+                        fmt::format("--secondary picks a redundant arm's null-space goal; {} has {} joints, none to "
+                                    "spare for a pose",
+                                    r.name(), r.dof()));
+      refuse_if_given(no_smooth, fmt::format("--no-smooth is for redundant arms; {} has {} joints", r.name(), r.dof()));
     }
     if (!labelled(r))
-      refuse(keep_branch, fmt::format("--keep-branch follows the closed form's branches: {} has none (class {}, {} "
-                                      "joints)",
-                                      r.name(), to_string(classify(r)), r.dof()));
+      refuse_if_given(keep_branch,
+                      fmt::format("--keep-branch follows the closed form's branches: {} has none (class {}, {} "
+                                  "joints)",
+                                  r.name(), to_string(classify(r)), r.dof()));
     out.exit_code = run(*a);
   });
 }

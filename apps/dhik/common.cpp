@@ -40,6 +40,10 @@ CLI::Validator finite_number(double lo, double hi, bool above) {
       above ? fmt::format("NUMBER > {:g}", lo) : fmt::format("NUMBER in [{:g}, {:g}]", lo, hi));
 }
 
+void refuse_if_given(const CLI::Option* option, const std::string& why) {
+  if (option->count() > 0) throw Error(ErrorContext{{}, {}, {}, option->get_name(), option->as<std::string>()}, why);
+}
+
 void require_arm_angle(const Robot& robot, ErrorContext where) {
   if (!has_arm_angle(robot))
     throw Error(std::move(where),

@@ -35,6 +35,10 @@ void add_import_urdf(CLI::App& app, Outcome& out);
 /// Range and PositiveNumber let NaN through, since every comparison with it is false.
 CLI::Validator finite_number(double lo, double hi, bool above = false);
 
+/// Throws dhik::Error naming the option and its value, with `why`, when the option was given: an
+/// option the request would not use is refused, not ignored.
+void refuse_if_given(const CLI::Option* option, const std::string& why);
+
 /// Throws the error at `where` (an option or a file's column, and its value) unless the robot has an
 /// arm angle.
 void require_arm_angle(const Robot& robot, ErrorContext where);
