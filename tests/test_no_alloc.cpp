@@ -1,4 +1,7 @@
 // Counts heap allocations: a solve, FK and the Jacobian must make none once the workspace exists.
+// Both ways in are counted: operator new, and C's malloc family, which Eigen's dynamic matrices use
+// (std::malloc, not new). The C functions are replaced by this program's own, which forward to
+// glibc's; a sanitizer replaces them itself, so its builds count operator new only.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -10,15 +13,82 @@
 namespace {
 std::atomic<long> g_allocations{0};
 std::atomic<bool> g_counting{false};
+void count() noexcept {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+}
 }  // namespace
 
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define DHIK_COUNT_MALLOC 0
+#else
+#define DHIK_COUNT_MALLOC 1
+#endif
+
+#if DHIK_COUNT_MALLOC
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* __libc_memalign(std::size_t, std::size_t);
+void __libc_free(void*);
+
+void* malloc(std::size_t n) {
+  count();
+  return __libc_malloc(n);
+}
+void* calloc(std::size_t k, std::size_t n) {
+  count();
+  return __libc_calloc(k, n);
+}
+void* realloc(void* p, std::size_t n) {
+  count();
+  return __libc_realloc(p, n);
+}
+void* aligned_alloc(std::size_t a, std::size_t n) {
+  count();
+  return __libc_memalign(a, n);
+}
+void* memalign(std::size_t a, std::size_t n) {
+  count();
+  return __libc_memalign(a, n);
+}
+int posix_memalign(void** out, std::size_t a, std::size_t n) {
+  count();
+  void* p = __libc_memalign(a, n);
+  if (!p) return ENOMEM;
+  *out = p;
+  return 0;
+}
+void free(void* p) { __libc_free(p); }
+}
+#endif
+
 void* operator new(std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+  if (!DHIK_COUNT_MALLOC) count();  // else malloc counts it
   if (void* p = std::malloc(n ? n : 1)) return p;
   throw std::bad_alloc();
 }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+// The counter counts: one Eigen vector of dynamic size (malloc), one std::vector (new).
+TEST(NoAllocation, TheCounterSeesNewAndMalloc) {
+  g_allocations = 0;
+  g_counting = true;
+  {
+    Eigen::VectorXd v(100);
+    v.setZero();
+    EXPECT_EQ(v.sum(), 0.0);
+  }
+  const long eigen = g_allocations.load();
+  {
+    std::vector<int> w(10, 1);
+    EXPECT_EQ(w.size(), 10u);
+  }
+  g_counting = false;
+  EXPECT_EQ(eigen, DHIK_COUNT_MALLOC ? 1 : 0);  // under a sanitizer, new only
+  EXPECT_EQ(g_allocations.load(), DHIK_COUNT_MALLOC ? 2 : 1);
+}
 
 using namespace dhik;
 
