@@ -17,7 +17,7 @@ int main() {
   dhik::IkWorkspace workspace(puma);  // made once: solve_all then allocates nothing
   dhik::IkSolutions solutions;        // fixed capacity, reserved here
   dhik::SolveAllOptions options;
-  options.periodic_copies = false;  // one copy of each (continuous joints would give many)
+  options.periodic_copies = false;  // one copy of each (joints whose limits span more than 2 pi would give more)
   dhik::solve_all(puma, request, workspace, solutions, options);
   std::cout << solutions.size() << " solutions, " << dhik::to_string(solutions.method)
             << (solutions.complete ? ", complete" : ", what was found") << "\n";

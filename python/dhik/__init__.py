@@ -4,7 +4,7 @@ SI units throughout: metres and radians. A pose is a 4x4 numpy array (base_T_too
 leading dimension.
 
     import dhik
-    robot = dhik.Robot.load("ur5")            # a built-in (dhik.robots()) or a robot file (YAML)
+    robot = dhik.Robot.load("ur5")            # a built-in (dhik.robots()), a robot file (YAML) or URDF
     pose = robot.fk([0, -1.57, 0, -1.57, 0, 0])
     result = robot.ik(pose)                   # result.q, result.status, result.ok, ...
     batch = robot.ik_batch(poses)             # (N, 4, 4) or (N, 7): numpy arrays, the GIL released
@@ -29,6 +29,7 @@ from ._dhik import (
     Robot,
     __version__,
     batch_random_seed,
+    import_urdf,
     robots,
 )
 from . import _dhik
@@ -54,5 +55,6 @@ __all__ = [
     "Robot",
     "__version__",
     "batch_random_seed",
+    "import_urdf",
     "robots",
 ]

@@ -39,6 +39,30 @@ def robots() -> list[str]:
 def batch_random_seed(seed: int, index: int) -> int:
     """The random seed ik_batch gives the target with global index `index` (first_index + i)."""
 
+class UrdfImport(TypedDict):
+    robot: Robot
+    base: str
+    tip: str
+    residual_position: float
+    residual_orientation: float
+    snapped: list[str]
+
+def import_urdf(
+    path: Union[str, bytes, os.PathLike[str], None] = None,
+    *,
+    xml: str | None = None,
+    file: str = "<string>",
+    base: str | None = None,
+    tip: str | None = None,
+    convention: Literal["standard", "modified"] = "standard",
+    units: Literal["m-rad", "mm-deg"] = "m-rad",
+    snap: bool = True,
+    snap_angle: float = 1e-05,
+    snap_length: float = 1e-05,
+    max_offset: float = 0.0,
+) -> UrdfImport:
+    """Robot.from_urdf, with the links used, the FK residual and what was snapped."""
+
 class Trace(TypedDict):
     iteration: npt.NDArray[np.int32]
     position_error: FloatArray
@@ -210,6 +234,21 @@ class Robot:
 
     @staticmethod
     def load(name_or_path: Union[str, bytes, os.PathLike[str]]) -> Robot: ...
+    @staticmethod
+    def from_urdf(
+        path: Union[str, bytes, os.PathLike[str], None] = None,
+        *,
+        xml: str | None = None,
+        file: str = "<string>",
+        base: str | None = None,
+        tip: str | None = None,
+        convention: Literal["standard", "modified"] = "standard",
+        units: Literal["m-rad", "mm-deg"] = "m-rad",
+        snap: bool = True,
+        snap_angle: float = 1e-05,
+        snap_length: float = 1e-05,
+        max_offset: float = 0.0,
+    ) -> Robot: ...
     @staticmethod
     def from_yaml(text: str, file: str = "<string>") -> Robot: ...
     @property

@@ -19,6 +19,48 @@ std::string fs_path(const py::handle& path) {
   return py::module_::import("os").attr("fsencode")(path).cast<std::string>();
 }
 
+/// The URDF options of Robot.from_urdf and dhik.import_urdf; ValueError names a bad one.
+io::UrdfOptions urdf_options(const py::object& base, const py::object& tip, const std::string& convention,
+                             const std::string& units, bool snap, const py::object& snap_angle,
+                             const py::object& snap_length, const py::object& max_offset) {
+  auto link = [](const py::object& v, const char* name) {
+    if (v.is_none()) return std::string();
+    if (!py::isinstance<py::str>(v))
+      throw py::type_error(
+          fmt::format("{} must be a link's name (str), got {}", name, py::repr(v).cast<std::string>()));
+    return v.cast<std::string>();
+  };
+  io::UrdfOptions o;
+  o.base = link(base, "base");
+  o.tip = link(tip, "tip");
+  if (convention == "modified")
+    o.convention = DhConvention::modified;
+  else if (convention != "standard")
+    throw py::value_error(fmt::format("convention must be 'standard' or 'modified', got '{}'", convention));
+  if (units == "mm-deg")
+    o.units = Units{LengthUnit::mm, AngleUnit::deg};
+  else if (units != "m-rad")
+    throw py::value_error(fmt::format("units must be 'm-rad' or 'mm-deg', got '{}'", units));
+  o.snap = snap;
+  // Their ranges are the library's to check (dhik.Error, as the CLI reports them).
+  o.snap_angle = number_arg(snap_angle, "snap_angle");
+  o.snap_length = number_arg(snap_length, "snap_length");
+  o.max_offset = number_arg(max_offset, "max_offset");
+  return o;
+}
+
+/// A URDF chain converted: from a file (path) or from its text (xml), exactly one of the two.
+io::UrdfImport urdf_import(const py::object& path, const py::object& xml, const std::string& file,
+                           const io::UrdfOptions& options) {
+  if (path.is_none() == xml.is_none())
+    throw py::value_error("give a URDF file's path or its text (xml=), one of the two");
+  if (!path.is_none()) return io::import_urdf_file(fs_path(path), options);
+  if (!py::isinstance<py::str>(xml))
+    throw py::type_error(
+        fmt::format("xml must be a URDF file's text (str), got {}", py::repr(xml).cast<std::string>()));
+  return io::import_urdf(xml.cast<std::string>(), file, options);
+}
+
 /// q as (n,) or (N, n): the count N, or -1 for a single configuration. ValueError otherwise.
 py::ssize_t configurations(const Robot& robot, const Doubles& q) {
   const auto n = static_cast<py::ssize_t>(robot.dof());
@@ -207,9 +249,34 @@ numpy array (base_T_tool); batches add a leading dimension.)doc");
            return std::make_unique<PyRobot>(io::load_robot(fs_path(name_or_path)));
          },
          py::arg("name_or_path"),
-         R"doc(A built-in robot by name (see dhik.robots()), or else a robot file (YAML) by path.
+         R"doc(A built-in robot by name (see dhik.robots()), or else a robot file by path: YAML, or URDF when
+the path ends in .urdf (the root link to the one tip; Robot.from_urdf takes the links and options).
 
 Raises dhik.Error (a ValueError) naming the file, line, field and value of the first problem.)doc")
+      .def_static(
+          "from_urdf",
+          [](const py::object& path, const py::object& xml, const std::string& file, const py::object& base,
+             const py::object& tip, const std::string& convention, const std::string& units, bool snap,
+             const py::object& snap_angle, const py::object& snap_length, const py::object& max_offset) {
+            const io::UrdfOptions o =
+                urdf_options(base, tip, convention, units, snap, snap_angle, snap_length, max_offset);
+            return std::make_unique<PyRobot>(urdf_import(path, xml, file, o).robot);
+          },
+          py::arg("path") = py::none(), py::kw_only(), py::arg("xml") = py::none(), py::arg("file") = "<string>",
+          py::arg("base") = py::none(), py::arg("tip") = py::none(), py::arg("convention") = "standard",
+          py::arg("units") = "m-rad", py::arg("snap") = true, py::arg("snap_angle") = io::kUrdfSnapAngle,
+          py::arg("snap_length") = io::kUrdfSnapLength, py::arg("max_offset") = 0.0,
+          R"doc(The serial chain of a URDF file (path) or text (xml=, named `file` in errors), as an exact D-H robot.
+
+base, tip: the chain's links (default: the root link, and the one leaf below it with movable joints).
+convention: the table's, 'standard' or 'modified'. units: the units the robot is printed and read
+in, 'm-rad' or 'mm-deg' (SI inside either way). snap: make geometry within snap_angle (rad) of
+parallel, perpendicular or a quarter turn, and within snap_length (m) of meeting or of a zero
+offset, exact; off, the table is exact to 1e-12 or the conversion refuses. max_offset: the farthest
+a D-H origin may lie from its URDF joint (0: 10 m or 10 times the chain's length).
+dhik.import_urdf also returns the links used and the FK residual.
+
+Raises dhik.Error (a ValueError) naming the file, line, element and value of the first problem.)doc")
       .def_static(
           "from_yaml",
           [](const std::string& text, const std::string& file) {
@@ -415,6 +482,32 @@ robot without an arm angle. Large batches release the GIL.)doc")
       });
   bind_state(m, cls, "Robot", "use Robot.load (a built-in robot, a robot file or a URDF file) or Robot.from_yaml",
              &robot_state, &robot_from_state);
+  m.def(
+      "import_urdf",
+      [](const py::object& path, const py::object& xml, const std::string& file, const py::object& base,
+         const py::object& tip, const std::string& convention, const std::string& units, bool snap,
+         const py::object& snap_angle, const py::object& snap_length, const py::object& max_offset) {
+        const io::UrdfOptions o = urdf_options(base, tip, convention, units, snap, snap_angle, snap_length, max_offset);
+        io::UrdfImport r = urdf_import(path, xml, file, o);
+        py::list snapped;
+        for (const std::string& line : r.snapped) snapped.append(utf8(line));
+        py::dict d;
+        d["robot"] = py::cast(std::make_unique<PyRobot>(std::move(r.robot)));
+        d["base"] = utf8(r.base);
+        d["tip"] = utf8(r.tip);
+        d["residual_position"] = r.residual_position;
+        d["residual_orientation"] = r.residual_orientation;
+        d["snapped"] = snapped;
+        return d;
+      },
+      py::arg("path") = py::none(), py::kw_only(), py::arg("xml") = py::none(), py::arg("file") = "<string>",
+      py::arg("base") = py::none(), py::arg("tip") = py::none(), py::arg("convention") = "standard",
+      py::arg("units") = "m-rad", py::arg("snap") = true, py::arg("snap_angle") = io::kUrdfSnapAngle,
+      py::arg("snap_length") = io::kUrdfSnapLength, py::arg("max_offset") = 0.0,
+      R"doc(Robot.from_urdf, with what the conversion did: a dict of robot, base and tip (the links used),
+residual_position (m) and residual_orientation (rad) (the largest FK deviation from the URDF chain,
+at q = 0 and 1000 random configurations within the limits) and snapped (one line per snapped
+feature).)doc");
   return cls;
 }
 
