@@ -531,13 +531,17 @@ void add_ik(CLI::App& app, Outcome& out) {
                       "its random numbers from (--seed, first-index + i)");
   auto* keep_going =
       cmd->add_flag("--keep-going", a->keep_going, "Targets file: solve the readable rows and report the bad ones");
-  cmd->add_flag("--json", a->json, "Print JSON");
-  cmd->callback([a, &out, threads, batch_threads, trace, out_file, format, first_index, keep_going] {
+  auto* json = cmd->add_flag("--json", a->json, "Print JSON (one pose; a targets file's format is --format)");
+  cmd->callback([a, &out, threads, batch_threads, trace, out_file, format, first_index, keep_going, json] {
     // Options that the request would not use are refused, not ignored (--out with one pose wrote
     // no file and exited 0).
     if (a->targets.empty())
       for (const CLI::Option* o : {out_file, format, first_index, keep_going, batch_threads})
         refuse_if_given(o, fmt::format("{} is for a targets file: give --targets", o->get_name()));
+    if (!a->targets.empty())
+      refuse_if_given(json,
+                      "--json is for one pose: a targets file's results take --format csv, json or jsonl (or "
+                      "--out's extension)");
     if (!a->targets.empty() || a->all || a->nearest)
       refuse_if_given(trace, "--trace records the iterations of one solve: give one pose, without --all and --nearest");
     if ((a->all || a->nearest) && paper_solver(*a))

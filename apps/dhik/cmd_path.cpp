@@ -13,7 +13,7 @@ struct PathArgs {
   std::string waypoints, out, secondary = "near-start";
   std::vector<double> start, line;
   int steps = 100;
-  double max_joint_step = 5.0;      // robot units (deg, or the length unit for prismatic joints)
+  double max_joint_step = -1;  // robot units (angle, or length for prismatic joints); < 0: PathOptions' 5 deg, 5 mm
   double tol = -1, angle_tol = -1;  // robot units; < 0: 1e-6 m and 1e-6 rad
   int max_depth = PathOptions{}.max_subdivision_depth;
   bool json = false, keep_branch = false, smooth = true;
@@ -120,8 +120,12 @@ int run(const PathArgs& a) {
     poses = read_waypoints(a.waypoints, r);
   }
   PathOptions o;
-  o.max_revolute_step = a.max_joint_step * u.angle_to_si();
-  o.max_prismatic_step = a.max_joint_step * u.length_to_si();
+  // Given, one number in the robot's units for both kinds (its angle and length units); not given,
+  // the library's 5 deg and 5 mm, whatever the units (a robot in m and rad would get 5 rad and 5 m).
+  if (a.max_joint_step > 0) {
+    o.max_revolute_step = a.max_joint_step * u.angle_to_si();
+    o.max_prismatic_step = a.max_joint_step * u.length_to_si();
+  }
   if (a.tol > 0) o.position_tolerance = a.tol * u.length_to_si();
   if (a.angle_tol > 0) o.orientation_tolerance = a.angle_tol * u.angle_to_si();
   o.max_subdivision_depth = a.max_depth;
@@ -177,8 +181,8 @@ void add_path(CLI::App& app, Outcome& out) {
   auto* steps =
       cmd->add_option("--steps", a->steps, "--line: the number of steps (default 100)")->check(CLI::Range(1, 10000000));
   cmd->add_option("--max-joint-step", a->max_joint_step,
-                  "Largest joint step between points, robot units (deg; the length unit for prismatic joints); "
-                  "larger steps are subdivided")
+                  "Largest joint step between points, in the robot's units (its angle unit; its length unit for "
+                  "prismatic joints; default 5 deg and 5 mm); larger steps are subdivided")
       ->check(finite_number(0, std::numeric_limits<double>::max(), true));
   cmd->add_option("--max-depth", a->max_depth, "Subdivisions of a step, at most this deep")->check(CLI::Range(0, 30));
   auto* secondary =

@@ -5,6 +5,7 @@
 #   tests/cli/refusals.sh DHIK WORKDIR
 set -uo pipefail
 dhik=$1 work=$2
+data="$(cd "$(dirname "$0")/../data" && pwd)"
 rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
 fail() { echo "FAIL: $*" >&2; exit 1; }
 # expect STATUS REGEX COMMAND...: the exit status, and the regex in stdout + stderr.
@@ -120,4 +121,14 @@ expect 1 "joint 4 is at its limit .-360 deg." "$dhik" path ur5 --start 0 -90 90 
   -66.64279780162516 57.264920886240866 -2.6843440617672734 --steps 4 > stanford_path.csv 2> /dev/null ||
   fail "the stanford path failed"
 grep -q "^1,converged,[^,]*,[^,]*,5.13[0-9]*,3," stanford_path.csv || fail "stanford's waypoint 1: $(sed -n 3p stanford_path.csv)"
+# The default step is 5 deg and 5 mm in any units: on a robot in m and rad it was 5 rad (this
+# path's 1.7 rad step went unsubdivided, where Python's robot.path subdivided it 36 times).
+ur5="$data/urdf/ur5.urdf" line=(--start 0.3 -1.2 1.1 -0.4 0.9 0.2 --line 0.4 0.2 0.3 0 3.14 0 --steps 1)
+default=$("$dhik" path "$ur5" "${line[@]}" 2> /dev/null | sed -n 2p | cut -d, -f7)
+five_deg=$("$dhik" path "$ur5" "${line[@]}" --max-joint-step 0.0872664626 2> /dev/null | sed -n 2p | cut -d, -f7)
+[ -n "$default" ] && [ "$default" -gt 0 ] && [ "$default" = "$five_deg" ] ||
+  fail "the default step on an m-rad robot: $default subdivisions, $five_deg at 5 deg"
+# --json is for one pose; a targets file's format is --format (--json printed CSV and exited 0).
+printf 'x,y,z,A,B,C\n500,100,300,0,90,0\n' > one_target.csv
+expect 2 "field '--json': --json is for one pose" "$dhik" ik puma560 --targets one_target.csv --json
 echo "refusals: ok"
