@@ -1,4 +1,6 @@
 // AutoSolver: the closed form's solution nearest the start within the limits, else LM.
+#include <cstdio>
+
 #include "closed_form.hpp"
 #include "lm_internal.hpp"
 
@@ -42,20 +44,30 @@ namespace {
   result.time_us = detail::elapsed_us(start_time);
 }
 
+/// What is wrong with AutoSolver's options (as detail::validate_options'): InputError::options, or none.
+InputError validate_auto_options(const AutoOptions& o, char* message, std::size_t size) noexcept {
+  if (const InputError e = detail::validate_options(o.lm, message, size, "AutoOptions::lm."); e != InputError::none)
+    return e;
+  if (const InputError e =
+          detail::validate_value_or_none(o.locked_value, message, size, "AutoOptions::", "locked_value");
+      e != InputError::none)
+    return e;
+  return detail::validate_value_or_none(o.arm_angle, message, size, "AutoOptions::", "arm_angle");
+}
+
 }  // namespace
 
 IkResult AutoSolver::solve(const Robot& robot, const IkRequest& request, IkWorkspace& ws) const {
   const auto start_time = detail::Clock::now();
+  char message[160];
+  // Every refusal is LM's: invalid_result, q the start (where usable) or the middle of the limits.
+  if (const InputError e = validate_auto_options(options_, message, sizeof message); e != InputError::none)
+    return detail::invalid_result(robot, request, e, message, start_time);
   IkResult result;
   if (!detail::accept_request(robot, request, ws, result, start_time)) return result;
   const detail::ClosedFormModel& model = detail::closed_form_model(robot);
-  char message[160];
   const detail::HeldRedundancy held = detail::held_redundancy(robot, model.kind, options_, message, sizeof message);
-  if (!held.valid) {
-    result.set_invalid(InputError::held_joint, message);
-    result.time_us = detail::elapsed_us(start_time);
-    return result;
-  }
+  if (!held.valid) return detail::invalid_result(robot, request, InputError::held_joint, message, start_time);
   if (detail::closed_form_holds(model.kind, held) && detail::closed_form_applies(model, request.weights)) {
     JointVector& start = ws.mid;  // workspace buffers: no allocation
     detail::request_start(robot, request, start);

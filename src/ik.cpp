@@ -2,6 +2,7 @@
 #include <cinttypes>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 
 #include "ik_common.hpp"
 
@@ -49,6 +50,8 @@ const char* to_string(InputError error) noexcept {
       return "budget";
     case InputError::held_joint:
       return "held_joint";
+    case InputError::options:
+      return "options";
   }
   return "unknown";
 }
@@ -120,6 +123,85 @@ InputError validate_request(const Robot& robot, const IkRequest& r, const IkWork
   }
   if (std::isnan(r.time_budget_s)) return fail(InputError::budget, "the time budget must be a number, not NaN");
   return InputError::none;
+}
+
+namespace {
+
+/// A real option: finite, above lo (or at it, where lo is allowed) and at most hi.
+bool in_range(double v, double lo, bool lo_allowed, double hi) noexcept {
+  return std::isfinite(v) && (lo_allowed ? v >= lo : v > lo) && v <= hi;
+}
+
+InputError bad_real(char* message, std::size_t size, const char* prefix, const char* name, double value,
+                    const char* rule) noexcept {
+  std::snprintf(message, size, "%s%s must be %s, got %g", prefix, name, rule, value);
+  return InputError::options;
+}
+
+InputError bad_int(char* message, std::size_t size, const char* prefix, const char* name, int value,
+                   const char* rule) noexcept {
+  std::snprintf(message, size, "%s%s must be %s, got %d", prefix, name, rule, value);
+  return InputError::options;
+}
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+}  // namespace
+
+// Each option in its order in the struct; the first one out of range is named.
+InputError validate_options(const LmOptions& o, char* message, std::size_t size, const char* prefix) noexcept {
+  if (o.max_iterations_per_attempt < 1)
+    return bad_int(message, size, prefix, "max_iterations_per_attempt", o.max_iterations_per_attempt, ">= 1");
+  if (!in_range(o.damping_initial, 0, false, kInf))
+    return bad_real(message, size, prefix, "damping_initial", o.damping_initial, "finite and > 0");
+  if (!in_range(o.damping_min, 0, false, kInf))
+    return bad_real(message, size, prefix, "damping_min", o.damping_min, "finite and > 0");
+  if (!in_range(o.damping_decrease, 0, false, 1))
+    return bad_real(message, size, prefix, "damping_decrease", o.damping_decrease, "in (0, 1]");
+  if (!in_range(o.damping_increase, 1, true, kInf))
+    return bad_real(message, size, prefix, "damping_increase", o.damping_increase, "finite and >= 1");
+  if (!in_range(o.damping_bias, 0, true, kInf))
+    return bad_real(message, size, prefix, "damping_bias", o.damping_bias, "finite and >= 0");
+  if (o.stall_iterations < 1) return bad_int(message, size, prefix, "stall_iterations", o.stall_iterations, ">= 1");
+  if (!in_range(o.progress_ratio, 0, false, 1))
+    return bad_real(message, size, prefix, "progress_ratio", o.progress_ratio, "in (0, 1]");
+  if (!in_range(o.centring, 0, true, kInf))
+    return bad_real(message, size, prefix, "centring", o.centring, "finite and >= 0");
+  if (o.threads < 1) return bad_int(message, size, prefix, "threads", o.threads, ">= 1");
+  if (!in_range(o.race_after_us, 0, true, kInf))
+    return bad_real(message, size, prefix, "race_after_us", o.race_after_us, "finite and >= 0");
+  return InputError::none;
+}
+
+InputError validate_options(const PaperOptions& o, char* message, std::size_t size, const char* prefix) noexcept {
+  if (!in_range(o.fd_step, 0, false, kInf))
+    return bad_real(message, size, prefix, "fd_step", o.fd_step, "finite and > 0");
+  if (o.attenuation != Attenuation::constant && o.attenuation != Attenuation::exponential &&
+      o.attenuation != Attenuation::error_ratio)
+    return bad_int(message, size, prefix, "attenuation", static_cast<int>(o.attenuation),
+                   "an Attenuation (0 constant, 1 exponential, 2 error_ratio)");
+  if (!in_range(o.alpha_min, 0, false, 1))
+    return bad_real(message, size, prefix, "alpha_min", o.alpha_min, "in (0, 1]");
+  if (!in_range(o.decay, 0, false, 1)) return bad_real(message, size, prefix, "decay", o.decay, "in (0, 1]");
+  if (!in_range(o.pose_vector_tolerance, 0, true, kInf))
+    return bad_real(message, size, prefix, "pose_vector_tolerance", o.pose_vector_tolerance, "finite and >= 0");
+  if (o.stall_iterations < 1) return bad_int(message, size, prefix, "stall_iterations", o.stall_iterations, ">= 1");
+  return InputError::none;
+}
+
+InputError validate_options(const ParallelOptions& o, char* message, std::size_t size, const char* prefix) noexcept {
+  if (o.candidates < 1) return bad_int(message, size, prefix, "candidates", o.candidates, ">= 1");
+  if (!in_range(o.sigma, 0, true, kInf)) return bad_real(message, size, prefix, "sigma", o.sigma, "finite and >= 0");
+  if (o.threads < 1) return bad_int(message, size, prefix, "threads", o.threads, ">= 1");
+  char paper_prefix[64];
+  std::snprintf(paper_prefix, sizeof paper_prefix, "%spaper.", prefix);
+  return validate_options(o.paper, message, size, paper_prefix);
+}
+
+InputError validate_value_or_none(double value, char* message, std::size_t size, const char* prefix,
+                                  const char* name) noexcept {
+  if (std::isnan(value) || std::isfinite(value)) return InputError::none;
+  return bad_real(message, size, prefix, name, value, "finite, or NaN for none");
 }
 
 IkResult invalid_result(const Robot& robot, const IkRequest& request, InputError error, const char* message,

@@ -44,6 +44,19 @@ struct Deadline {
 InputError validate_request(const Robot& robot, const IkRequest& request, const IkWorkspace& ws, char* message,
                             std::size_t size) noexcept;
 
+/// What is wrong with a solver's options, with a message naming the field (after `prefix`) and its
+/// value, as validate_request's: InputError::options, or InputError::none. A few comparisons: solves
+/// call them once each. ParallelOptions' include its PaperOptions (as "<prefix>paper.").
+InputError validate_options(const LmOptions& options, char* message, std::size_t size,
+                            const char* prefix = "LmOptions::") noexcept;
+InputError validate_options(const PaperOptions& options, char* message, std::size_t size,
+                            const char* prefix = "PaperOptions::") noexcept;
+InputError validate_options(const ParallelOptions& options, char* message, std::size_t size,
+                            const char* prefix = "ParallelOptions::") noexcept;
+/// An optional value (a held joint's, an arm angle): finite, or NaN for none; infinity is refused.
+InputError validate_value_or_none(double value, char* message, std::size_t size, const char* prefix,
+                                  const char* name) noexcept;
+
 /// Joint bounds for the solvers: the limits, or +-infinity for continuous joints.
 inline void joint_bounds(const Robot& robot, JointVector& lower, JointVector& upper) {
   const auto n = static_cast<Eigen::Index>(robot.dof());
@@ -88,6 +101,19 @@ IkResult invalid_result(const Robot& robot, const IkRequest& request, InputError
   char message[160];
   const InputError e = validate_request(robot, request, ws, message, sizeof message);
   if (e == InputError::none) return true;
+  out = invalid_result(robot, request, e, message, start);
+  return false;
+}
+
+/// Validates a solver's options (validate_options); on failure fills `out` with invalid_result and
+/// returns false.
+template <class Options>
+bool accept_options(const Robot& robot, const IkRequest& request, const Options& options, IkResult& out,
+                    Clock::time_point start) noexcept {
+  char message[160];
+  const InputError e = validate_options(options, message, sizeof message);
+  if (e == InputError::none) [[likely]]
+    return true;
   out = invalid_result(robot, request, e, message, start);
   return false;
 }

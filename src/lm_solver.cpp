@@ -295,7 +295,9 @@ IkResult lm_solve_held(const Robot& robot, const IkRequest& request, IkWorkspace
                        int held, double held_value) {
   const auto start = Clock::now();
   IkResult result;
-  if (!accept_request(robot, request, ws, result, start)) return result;
+  // The options once per solve (a few comparisons), then the request.
+  if (!accept_options(robot, request, options, result, start) || !accept_request(robot, request, ws, result, start))
+    return result;
   const LmProblem p = make_problem(robot, request, options, held, held_value);
   const LmAttempts attempts{p};
   const bool beyond = beyond_reach(robot, request);
@@ -315,7 +317,8 @@ IkResult lm_restarts(const Robot& robot, const IkRequest& request, IkWorkspace& 
                      int max_attempts, ConvergedCallback on_converged, void* context, int held, double held_value) {
   const auto start = Clock::now();
   IkResult result;
-  if (!accept_request(robot, request, ws, result, start)) return result;
+  if (!accept_options(robot, request, options, result, start) || !accept_request(robot, request, ws, result, start))
+    return result;
   const LmProblem p = make_problem(robot, request, options, held, held_value);
   const bool beyond = beyond_reach(robot, request);
   run_serial(LmAttempts{p}, request, ws, restart_limits(options, beyond, max_attempts),

@@ -2,6 +2,8 @@
 // per step) and Algorithm 2 (m noisy Jacobians per step on worker threads, the closest kept).
 
 #include <atomic>
+#include <cstdio>
+#include <exception>
 
 #include "dhik/random.hpp"
 #include "helper_pool.hpp"
@@ -72,6 +74,9 @@ struct PaperRun {
   double alpha = 1.0;
   double last_error = INFINITY;
   std::vector<TraceRow>* trace_rows = nullptr;  ///< the result's trace, when the request asks for one
+  /// Set by a step that cannot go on (ParallelOptions::selection threw): the solve answers
+  /// invalid_input with this message.
+  const char* abort_message = nullptr;
 
   PaperRun(const Robot& r, const IkRequest& q, const PaperOptions& o)
       : robot(r), request(q), options(o), units(o.units.value_or(r.units())), x_final(pose_vector(q.target, units)) {}
@@ -122,7 +127,9 @@ IkResult paper_loop(const Robot& robot, const IkRequest& request, const PaperOpt
                     Step&& step) {
   const auto start = Clock::now();
   IkResult result;
-  if (!detail::accept_request(robot, request, ws, result, start)) return result;
+  if (!detail::accept_options(robot, request, options, result, start) ||
+      !detail::accept_request(robot, request, ws, result, start))
+    return result;
   const auto n = static_cast<Eigen::Index>(robot.dof());
   PaperRun run(robot, request, options);
   if (request.record_trace) run.trace_rows = &result.trace;
@@ -175,6 +182,14 @@ IkResult paper_loop(const Robot& robot, const IkRequest& request, const PaperOpt
     const double alpha = run.attenuation(t, err);
     pose = step(run, diff * alpha, t);
     ++t;
+    if (run.abort_message) {
+      std::vector<TraceRow> trace = std::move(result.trace);
+      result = detail::invalid_result(robot, request, InputError::options, run.abort_message, start);
+      result.iterations = t;
+      result.attempts = 1;
+      result.trace = std::move(trace);
+      return result;
+    }
     diff = pose_vector_difference(run.x_final, pose_vector(pose, run.units), run.units);
     run.trace(t, pose);
   }
@@ -198,11 +213,16 @@ IkResult JacobianSolver::solve(const Robot& robot, const IkRequest& request, IkW
 }
 
 IkResult ParallelSolver::solve(const Robot& robot, const IkRequest& request, IkWorkspace& ws) const {
-  const int m = std::max(1, options_.candidates);
-  const int helpers = detail::allowed_helpers(std::clamp(options_.threads, 1, m) - 1, ws);
-  if (ws.candidates.size() < static_cast<std::size_t>(m)) ws.candidates.resize(static_cast<std::size_t>(m));
+  {
+    // Its own options first (paper_loop checks the paper's and the request), before any thread starts.
+    char message[160];
+    if (const InputError e = detail::validate_options(options_, message, sizeof message); e != InputError::none)
+      return detail::invalid_result(robot, request, e, message, Clock::now());
+  }
+  const int m = options_.candidates;
+  const int helpers = detail::allowed_helpers(std::min(options_.threads, m) - 1, ws);
   auto& slots = ws.candidates;
-  detail::HelperPool* pool = helpers > 0 ? &detail::helper_pool(robot, ws, helpers) : nullptr;
+  detail::HelperPool* pool = nullptr;  // started at the first step: not for a refused request
 
   // Shared state of the current iteration, written by the caller's thread before the helpers are
   // offered the candidates and read by them until finish().
@@ -211,6 +231,28 @@ IkResult ParallelSolver::solve(const Robot& robot, const IkRequest& request, IkW
   int iteration = 0;
   std::atomic<int> next{0};
   const SelectionRule& select = options_.selection;
+
+  // A selection rule that throws (on any thread) stops the solve: the first exception's message is
+  // kept, the candidate scores infinity, and the iteration's end answers invalid_input. Nothing
+  // escapes into a helper thread or to the caller.
+  std::atomic<bool> selection_threw{false};
+  char selection_message[160] = {};
+  auto selection_failed = [&](int k, const char* what) noexcept {
+    if (selection_threw.exchange(true, std::memory_order_acq_rel)) return;
+    std::snprintf(selection_message, sizeof selection_message,
+                  "ParallelOptions::selection threw at iteration %d, candidate %d: %s", iteration, k, what);
+  };
+  auto score = [&](const Candidate& cand) noexcept {
+    if (!select) return select_closest(cand, request);
+    try {
+      return select(cand, request);
+    } catch (const std::exception& e) {
+      selection_failed(cand.index, e.what());
+    } catch (...) {
+      selection_failed(cand.index, "an exception that is no std::exception");
+    }
+    return static_cast<double>(INFINITY);
+  };
 
   // Candidate k: J + N_k(0, Sigma_J) (eq. 7), its step (eq. 8), FK (eq. 9). The noise comes from
   // (seed, iteration, k) alone, so the result does not depend on the threads or on who takes k.
@@ -230,8 +272,7 @@ IkResult ParallelSolver::solve(const Robot& robot, const IkRequest& request, IkW
     s.pose = detail::fk_unchecked(robot, s.q);
     s.pose_vector_error = pose_vector_difference(run.x_final, pose_vector(s.pose, run.units), run.units).norm();
     const Candidate cand{k, &s.pose, &s.q, s.pose_vector_error};
-    s.score = std::isfinite(s.pose_vector_error) ? (select ? select(cand, request) : select_closest(cand, request))
-                                                 : INFINITY;
+    s.score = std::isfinite(s.pose_vector_error) ? score(cand) : INFINITY;
   };
   auto take_candidates = [&] {
     for (int k = next.fetch_add(1, std::memory_order_relaxed); k < m; k = next.fetch_add(1, std::memory_order_relaxed))
@@ -241,6 +282,10 @@ IkResult ParallelSolver::solve(const Robot& robot, const IkRequest& request, IkW
   const detail::HelperPool::Job job = [](void* context, IkWorkspace&) { (*static_cast<Take*>(context))(); };
 
   return paper_loop(robot, request, options_.paper, ws, [&](PaperRun& run, const Vector6& step_v, int t) {
+    if (t == 0) {  // the first step: the slots and the helpers (allocated on a workspace's first solve only)
+      if (slots.size() < static_cast<std::size_t>(m)) slots.resize(static_cast<std::size_t>(m));
+      if (helpers > 0) pool = &detail::helper_pool(robot, ws, helpers);
+    }
     detail::paper_jacobian_unchecked(robot, ws.q, run.units, options_.paper.fd_step, ws.jacobian);
     current = &run;
     v = step_v;
@@ -249,6 +294,10 @@ IkResult ParallelSolver::solve(const Robot& robot, const IkRequest& request, IkW
     if (pool) pool->offer(job, &take_candidates, helpers);
     take_candidates();
     if (pool) pool->finish();
+    if (selection_threw.load(std::memory_order_acquire)) {
+      run.abort_message = selection_message;
+      return detail::fk_unchecked(robot, ws.q);
+    }
     int best = 0;  // eq. 10: the lowest score, ties to the lowest k
     for (int k = 1; k < m; ++k)
       if (slots[static_cast<std::size_t>(k)].score < slots[static_cast<std::size_t>(best)].score) best = k;

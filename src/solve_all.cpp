@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cstdio>
 #include <cstring>
 
 #include "closed_form.hpp"
@@ -302,6 +303,21 @@ struct Collector {
   }
 };
 
+/// What is wrong with solve_all's options (as detail::validate_options'): InputError::options, or none.
+InputError validate_all_options(const SolveAllOptions& o, char* message, std::size_t size) noexcept {
+  if (o.max_attempts < 1) {
+    std::snprintf(message, size, "SolveAllOptions::max_attempts must be >= 1, got %d", o.max_attempts);
+    return InputError::options;
+  }
+  if (const InputError e = detail::validate_options(o.lm, message, size, "SolveAllOptions::lm."); e != InputError::none)
+    return e;
+  if (const InputError e =
+          detail::validate_value_or_none(o.locked_value, message, size, "SolveAllOptions::", "locked_value");
+      e != InputError::none)
+    return e;
+  return detail::validate_value_or_none(o.arm_angle, message, size, "SolveAllOptions::", "arm_angle");
+}
+
 }  // namespace
 
 void solve_all(const Robot& robot, const IkRequest& request, IkWorkspace& ws, IkSolutions& out,
@@ -315,6 +331,8 @@ void solve_all(const Robot& robot, const IkRequest& request, IkWorkspace& ws, Ik
     SolutionsAccess::set_message(out, message);
     out.time_us = detail::elapsed_us(start_time);
   };
+  if (const InputError e = validate_all_options(options, message, sizeof message); e != InputError::none)
+    return refuse(e);
   if (const InputError e = detail::validate_request(robot, request, ws, message, sizeof message); e != InputError::none)
     return refuse(e);
   const detail::ClosedFormModel& model = detail::closed_form_model(robot);
@@ -331,8 +349,8 @@ void solve_all(const Robot& robot, const IkRequest& request, IkWorkspace& ws, Ik
     const double held_value =
         held_joint >= 0 ? detail::lm_held_value(robot, held_joint, held.locked_value, start[held_joint]) : 0.0;
     Collector collector{robot, request, out, held_joint >= 0 ? 1u << held_joint : 0u};
-    const IkResult r = detail::lm_restarts(robot, request, ws, options.lm, std::max(1, options.max_attempts),
-                                           &Collector::add, &collector, held_joint, held_value);
+    const IkResult r = detail::lm_restarts(robot, request, ws, options.lm, options.max_attempts, &Collector::add,
+                                           &collector, held_joint, held_value);
     out.iterations = r.iterations;
     out.attempts = r.attempts;
     return r.status;

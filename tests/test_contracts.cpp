@@ -2,6 +2,13 @@
 // dhik::Error where the function returns a value, by invalid_input with a reason where it solves.
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <functional>
+#include <limits>
+#include <stdexcept>
+#include <utility>
+#include <vector>
+
 #include "test_support.hpp"
 
 using namespace dhik;
@@ -84,4 +91,223 @@ TEST(Contracts, RobotsAreCheckedWhenBuilt) {
   for (std::size_t i = 0; i < kMaxJoints + 1; ++i) b.add_revolute({0.1, 0, 0, 0});
   EXPECT_NE(error_of([&] { (void)b.build(); }).find("too many joints"), std::string::npos);
   EXPECT_NE(error_of([&] { (void)RobotBuilder().build(); }).find("empty"), std::string::npos);
+}
+
+namespace {
+
+/// An invalid_input answer to a refused option: the reason, the message, and q the request's start
+/// (6 or 7 entries), as every refusal of LM's.
+void expect_refused(const IkResult& r, const Eigen::VectorXd& start, const std::string& message) {
+  EXPECT_EQ(r.status, IkStatus::invalid_input) << message << ": " << to_string(r.status);
+  EXPECT_EQ(r.input_error, InputError::options) << message;
+  EXPECT_EQ(r.message(), message);
+  ASSERT_EQ(r.q.size(), start.size()) << message;
+  EXPECT_EQ(Eigen::VectorXd(r.q), start) << message;
+  EXPECT_EQ(r.iterations, 0) << message;
+}
+
+IkRequest reachable_request(const Robot& robot, const Eigen::VectorXd& start) {
+  IkRequest req;
+  req.target = fk(robot, Eigen::VectorXd::Constant(static_cast<Eigen::Index>(robot.dof()), 0.3));
+  req.start = start;
+  req.time_budget_s = 0;
+  req.max_iterations = 20000;
+  return req;
+}
+
+}  // namespace
+
+// Options out of range are refused at solve time, naming the field and its value: they gave a
+// plausible status (NaN damping: iteration_limit; fd_step 0: a NaN Jacobian, non_finite; 0
+// candidates taken as 1; an infinite held value taken as none).
+TEST(Contracts, SolverOptionsOutOfRangeAreInvalidInput) {
+  const Robot puma = io::load_robot("puma560");
+  const Eigen::VectorXd start = Eigen::VectorXd::Constant(6, 0.25);
+  const IkRequest req = reachable_request(puma, start);
+  IkWorkspace ws(puma);
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+
+  const std::vector<std::pair<std::function<void(LmOptions&)>, std::string>> lm_cases = {
+      {[](LmOptions& o) { o.max_iterations_per_attempt = 0; }, "max_iterations_per_attempt must be >= 1, got 0"},
+      {[&](LmOptions& o) { o.damping_initial = nan; }, "damping_initial must be finite and > 0, got nan"},
+      {[](LmOptions& o) { o.damping_initial = 0; }, "damping_initial must be finite and > 0, got 0"},
+      {[](LmOptions& o) { o.damping_min = -1e-10; }, "damping_min must be finite and > 0, got -1e-10"},
+      {[](LmOptions& o) { o.damping_decrease = 1.5; }, "damping_decrease must be in (0, 1], got 1.5"},
+      {[](LmOptions& o) { o.damping_increase = 0.5; }, "damping_increase must be finite and >= 1, got 0.5"},
+      {[&](LmOptions& o) { o.damping_bias = inf; }, "damping_bias must be finite and >= 0, got inf"},
+      {[](LmOptions& o) { o.stall_iterations = -2; }, "stall_iterations must be >= 1, got -2"},
+      {[&](LmOptions& o) { o.progress_ratio = nan; }, "progress_ratio must be in (0, 1], got nan"},
+      {[](LmOptions& o) { o.centring = -1; }, "centring must be finite and >= 0, got -1"},
+      {[](LmOptions& o) { o.threads = 0; }, "threads must be >= 1, got 0"},
+      {[&](LmOptions& o) { o.race_after_us = nan; }, "race_after_us must be finite and >= 0, got nan"},
+  };
+  for (const auto& [set, message] : lm_cases) {
+    LmOptions o;
+    set(o);
+    expect_refused(LmSolver(o).solve(puma, req, ws), start, "LmOptions::" + message);
+    AutoOptions a;
+    a.lm = o;
+    expect_refused(AutoSolver(a).solve(puma, req, ws), start, "AutoOptions::lm." + message);
+    SolveAllOptions all;
+    all.lm = o;
+    const IkSolutions s = solve_all(puma, req, all);
+    EXPECT_EQ(s.status, IkStatus::invalid_input);
+    EXPECT_EQ(s.input_error, InputError::options);
+    EXPECT_EQ(s.message(), "SolveAllOptions::lm." + message);
+    EXPECT_TRUE(s.empty());
+  }
+
+  const std::vector<std::pair<std::function<void(PaperOptions&)>, std::string>> paper_cases = {
+      {[](PaperOptions& o) { o.fd_step = 0; }, "fd_step must be finite and > 0, got 0"},
+      {[](PaperOptions& o) { o.fd_step = -0.01; }, "fd_step must be finite and > 0, got -0.01"},
+      {[&](PaperOptions& o) { o.fd_step = nan; }, "fd_step must be finite and > 0, got nan"},
+      {[](PaperOptions& o) { o.attenuation = static_cast<Attenuation>(7); },
+       "attenuation must be an Attenuation (0 constant, 1 exponential, 2 error_ratio), got 7"},
+      {[](PaperOptions& o) { o.alpha_min = 0; }, "alpha_min must be in (0, 1], got 0"},
+      {[&](PaperOptions& o) { o.decay = nan; }, "decay must be in (0, 1], got nan"},
+      {[](PaperOptions& o) { o.pose_vector_tolerance = -1; }, "pose_vector_tolerance must be finite and >= 0, got -1"},
+      {[](PaperOptions& o) { o.stall_iterations = 0; }, "stall_iterations must be >= 1, got 0"},
+  };
+  for (const auto& [set, message] : paper_cases) {
+    PaperOptions o;
+    set(o);
+    expect_refused(JacobianSolver(o).solve(puma, req, ws), start, "PaperOptions::" + message);
+    ParallelOptions p;
+    p.paper = o;
+    expect_refused(ParallelSolver(p).solve(puma, req, ws), start, "ParallelOptions::paper." + message);
+  }
+
+  const std::vector<std::pair<std::function<void(ParallelOptions&)>, std::string>> parallel_cases = {
+      {[](ParallelOptions& o) { o.candidates = 0; }, "candidates must be >= 1, got 0"},
+      {[](ParallelOptions& o) { o.candidates = -4; }, "candidates must be >= 1, got -4"},
+      {[&](ParallelOptions& o) { o.sigma = nan; }, "sigma must be finite and >= 0, got nan"},
+      {[](ParallelOptions& o) { o.sigma = -0.01; }, "sigma must be finite and >= 0, got -0.01"},
+      {[](ParallelOptions& o) { o.threads = 0; }, "threads must be >= 1, got 0"},
+  };
+  for (const auto& [set, message] : parallel_cases) {
+    ParallelOptions o;
+    set(o);
+    expect_refused(ParallelSolver(o).solve(puma, req, ws), start, "ParallelOptions::" + message);
+  }
+  EXPECT_FALSE(ws.helpers.pool) << "a refused parallel solve starts no thread";
+
+  // The held value and the arm angle: finite, or NaN for none (an infinity was read as none).
+  const Robot iiwa = io::load_robot("iiwa7");
+  const Eigen::VectorXd start7 = Eigen::VectorXd::Constant(7, 0.25);
+  const IkRequest req7 = reachable_request(iiwa, start7);
+  for (const double bad : {inf, -inf}) {
+    const std::string value = bad > 0 ? "inf" : "-inf";
+    SolveAllOptions all;
+    all.locked_value = bad;
+    IkSolutions s = solve_all(iiwa, req7, all);
+    EXPECT_EQ(s.input_error, InputError::options);
+    EXPECT_EQ(s.message(), "SolveAllOptions::locked_value must be finite, or NaN for none, got " + value);
+    all = {};
+    all.arm_angle = bad;
+    s = solve_all(iiwa, req7, all);
+    EXPECT_EQ(s.input_error, InputError::options);
+    EXPECT_EQ(s.message(), "SolveAllOptions::arm_angle must be finite, or NaN for none, got " + value);
+    AutoOptions a;
+    a.locked_joint = 2;
+    a.locked_value = bad;
+    expect_refused(AutoSolver(a).solve(iiwa, req7), start7,
+                   "AutoOptions::locked_value must be finite, or NaN for none, got " + value);
+    a = {};
+    a.arm_angle = bad;
+    expect_refused(AutoSolver(a).solve(iiwa, req7), start7,
+                   "AutoOptions::arm_angle must be finite, or NaN for none, got " + value);
+  }
+  SolveAllOptions all;
+  all.max_attempts = 0;
+  EXPECT_EQ(solve_all(puma, req, all).message(), "SolveAllOptions::max_attempts must be >= 1, got 0");
+
+  // The defaults and the edges of the ranges solve.
+  LmOptions edge;
+  edge.damping_decrease = 1;
+  edge.damping_increase = 1;
+  edge.damping_bias = 0;
+  edge.centring = 0;
+  edge.progress_ratio = 1;
+  edge.race_after_us = 0;
+  EXPECT_NE(LmSolver(edge).solve(puma, req, ws).status, IkStatus::invalid_input);
+  EXPECT_TRUE(LmSolver().solve(puma, req, ws).ok());
+  EXPECT_TRUE(AutoSolver().solve(puma, req, ws).ok());
+  EXPECT_TRUE(solve_all(puma, req).ok());
+  ParallelOptions quiet;
+  quiet.sigma = 0;
+  quiet.threads = 1;
+  quiet.paper.pose_vector_tolerance = 1.0;
+  EXPECT_NE(ParallelSolver(quiet).solve(puma, req, ws).status, IkStatus::invalid_input);
+  EXPECT_STREQ(to_string(InputError::options), "options");
+}
+
+// A selection rule that throws, on the caller's thread or a helper's: the solve answers
+// invalid_input with the exception's message (it threw out of ParallelSolver::solve, or, on a
+// helper thread, ended the process), and the workspace's threads still serve the next solve.
+TEST(Contracts, ASelectionRuleThatThrowsIsInvalidInput) {
+  const Robot puma = io::load_robot("puma560");
+  const Eigen::VectorXd start = Eigen::VectorXd::Constant(6, 0.25);
+  const IkRequest req = reachable_request(puma, start);
+  IkWorkspace ws(puma);
+  for (const int threads : {1, 4}) {
+    SCOPED_TRACE(threads);
+    ParallelOptions o;
+    o.threads = threads;
+    o.paper.pose_vector_tolerance = 1.0;
+    // Candidate 5 (with threads 4, on whichever thread takes it); the others run on.
+    std::atomic<int> calls{0};
+    o.selection = [&calls](const Candidate& c, const IkRequest& r) {
+      ++calls;
+      if (c.index == 5) throw std::runtime_error("rule failed");
+      return select_closest(c, r);
+    };
+    IkResult r;
+    ASSERT_NO_THROW(r = ParallelSolver(o).solve(puma, req, ws));
+    EXPECT_EQ(r.status, IkStatus::invalid_input);
+    EXPECT_EQ(r.input_error, InputError::options);
+    EXPECT_EQ(r.message(), "ParallelOptions::selection threw at iteration 0, candidate 5: rule failed");
+    ASSERT_EQ(r.q.size(), 6);
+    EXPECT_EQ(Eigen::VectorXd(r.q), start);
+    EXPECT_EQ(r.iterations, 1);
+    EXPECT_EQ(calls.load(), 16);  // one iteration's candidates, none after
+    o.selection = [](const Candidate&, const IkRequest&) -> double { throw 42; };
+    ASSERT_NO_THROW(r = ParallelSolver(o).solve(puma, req, ws));
+    EXPECT_EQ(r.input_error, InputError::options);
+    EXPECT_NE(r.message().find("an exception that is no std::exception"), std::string_view::npos) << r.message();
+    EXPECT_EQ(r.iterations, 1);
+    // The same workspace (its helpers) solves on.
+    o.selection = select_closest;
+    EXPECT_TRUE(ParallelSolver(o).solve(puma, req, ws).ok());
+  }
+}
+
+// Every refusal of AutoSolver's is LM's: q the start where it is usable, else the middle of the
+// limits (a held joint the robot lacks came back with an empty q).
+TEST(Contracts, AutoSolverRefusalsCarryTheStartAsLmDoes) {
+  const Robot puma = io::load_robot("puma560");
+  const Eigen::VectorXd start = Eigen::VectorXd::Constant(6, 0.25);
+  IkRequest req = reachable_request(puma, start);
+  AutoOptions held;
+  held.locked_joint = 9;
+  IkResult r = AutoSolver(held).solve(puma, req);
+  EXPECT_EQ(r.input_error, InputError::held_joint);
+  ASSERT_EQ(r.q.size(), 6);
+  EXPECT_EQ(Eigen::VectorXd(r.q), start);
+  EXPECT_TRUE(std::isfinite(r.position_error));
+  EXPECT_TRUE(r.within_limits);
+  held = {};
+  held.locked_value = 0.5;  // puma560 holds no joint by default
+  req.start = Eigen::VectorXd();
+  r = AutoSolver(held).solve(puma, req);
+  EXPECT_EQ(r.input_error, InputError::held_joint);
+  ASSERT_EQ(r.q.size(), 6);
+  EXPECT_EQ(Eigen::VectorXd(r.q), puma.mid_configuration());
+  // LM's own refusal of the same request, a tolerance of 0: the same q.
+  req.position_tolerance = 0;
+  const IkResult lm = LmSolver().solve(puma, req);
+  const IkResult automatic = AutoSolver().solve(puma, req);
+  EXPECT_EQ(lm.input_error, InputError::tolerance);
+  EXPECT_EQ(automatic.input_error, InputError::tolerance);
+  EXPECT_EQ(Eigen::VectorXd(automatic.q), Eigen::VectorXd(lm.q));
+  EXPECT_EQ(Eigen::VectorXd(lm.q), puma.mid_configuration());
 }

@@ -180,7 +180,8 @@ struct SolveAllOptions {
   ///    its restarts found with that joint at the value. A 6-joint arm with all six pose
   ///    components weighted rarely has a solution with a joint held: the set is then empty.
   /// A joint the robot lacks (or a finite value without a joint, where -1 holds nothing) is
-  /// refused: invalid_input, InputError::held_joint.
+  /// refused: invalid_input, InputError::held_joint. An infinite locked_value or arm_angle, a
+  /// max_attempts below 1 or lm out of range (see LmOptions): InputError::options.
   int locked_joint = -1;
   double locked_value = std::numeric_limits<double>::quiet_NaN();
   /// spherical_shoulder_wrist: when finite, the arm angle (rad, see arm_angle) is held instead of a
@@ -234,7 +235,9 @@ struct AutoOptions {
   /// finite locked_value it holds joint 2 at that value). A joint given here stays held where LM
   /// takes over, and on robots whose closed form holds none LM answers at once: LM runs with that
   /// joint fixed at the value's copy nearest the start within its limits (a converged answer has it
-  /// there; none within the limits: `unreachable`). Invalid: InputError::held_joint.
+  /// there; none within the limits: `unreachable`). Invalid: InputError::held_joint; an infinite
+  /// locked_value or arm_angle, or lm out of range: InputError::options. Every refusal's q is LM's:
+  /// the start where it is usable, else the middle of the limits.
   int locked_joint = -1;
   double locked_value = std::numeric_limits<double>::quiet_NaN();
   /// spherical_shoulder_wrist arms: as SolveAllOptions. LM cannot hold it: where the closed form

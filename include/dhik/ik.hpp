@@ -40,6 +40,10 @@ enum class InputError {
   weights,              ///< a weight is negative, not finite, above 1e12, or all are 0
   budget,               ///< max_iterations < 0 or time_budget_s is NaN
   held_joint,           ///< solve_all's or AutoSolver's locked_joint names no joint of the robot (see SolveAllOptions)
+  /// A solver's options are out of range (LmOptions, PaperOptions, ParallelOptions, SolveAllOptions,
+  /// AutoOptions: the message names the field and its value), or ParallelOptions::selection threw
+  /// (the message has its what()).
+  options,
 };
 const char* to_string(InputError error) noexcept;
 
@@ -161,6 +165,11 @@ class Solver {
 // The default solver: damped least squares (Levenberg-Marquardt) on the SE(3) twist error with the
 // analytic Jacobian, joint limits as box constraints, continuous joints wrapped, random restarts.
 
+/// Checked once per solve (LmSolver, and as AutoOptions::lm and SolveAllOptions::lm): a value out
+/// of range answers invalid_input, InputError::options, naming the field and the value. The counts
+/// and threads are >= 1; damping_initial and damping_min finite and > 0; damping_decrease and
+/// progress_ratio in (0, 1]; damping_increase finite and >= 1; damping_bias, centring and
+/// race_after_us finite and >= 0.
 struct LmOptions {
   int max_iterations_per_attempt = 30;  ///< iterations before a restart
   double damping_initial = 0.1;         ///< c at the start of an attempt: lambda = c * |e|^2 + bias
@@ -217,6 +226,8 @@ enum class Attenuation {
 };
 const char* to_string(Attenuation schedule) noexcept;
 
+/// Checked once per solve as LmOptions are: fd_step finite and > 0, attenuation one of the three,
+/// alpha_min and decay in (0, 1], pose_vector_tolerance finite and >= 0, stall_iterations >= 1.
 struct PaperOptions {
   double fd_step = 0.01;  ///< forward-difference step, in the joint's unit (the paper's 0.01)
   Attenuation attenuation = Attenuation::exponential;
@@ -253,11 +264,15 @@ struct Candidate {
   double pose_vector_error;  ///< |X_final - X_t^k| in the robot's units (eq. 10's distance)
 };
 /// Lower is better; the candidate with the lowest score is kept (ties: lowest index). It is called
-/// from the worker threads, concurrently: it must be thread-safe.
+/// from the worker threads, concurrently: it must be thread-safe. One that throws ends the solve at
+/// that iteration: invalid_input, InputError::options, the message naming the iteration, the
+/// candidate and what() (nothing escapes the solve or a helper thread).
 using SelectionRule = std::function<double(const Candidate&, const IkRequest&)>;
 /// Eq. 10: the candidate closest to the target.
 double select_closest(const Candidate& candidate, const IkRequest& request);
 
+/// Checked once per solve as LmOptions are: candidates and threads >= 1, sigma finite and >= 0, and
+/// paper as PaperOptions.
 struct ParallelOptions {
   PaperOptions paper;
   int candidates = 16;  ///< m

@@ -25,7 +25,13 @@ namespace dhik::python {
 namespace {
 
 // ---------------------------------------------------------------------------------------------
-// Solver choice and options: the CLI's --solver and its options, checked here (the solvers trust them).
+// The enums' last values: their names' tuples and the ranges pickles are read back in follow them.
+constexpr int kLastIkStatus = static_cast<int>(IkStatus::invalid_input);
+constexpr int kLastInputError = static_cast<int>(InputError::options);
+
+// ---------------------------------------------------------------------------------------------
+// Solver choice and options: the CLI's --solver and its options, checked here with Python's errors
+// (the solvers check them too, answering invalid_input, InputError::options).
 
 enum class Kind { lm, automatic, jacobian, parallel };
 
@@ -923,8 +929,8 @@ struct PySolutions {
         s.branch.shape(1) != 3)
       throw py::value_error("not the state of a pickled dhik.IkSolutions");
     const auto v = t[10].cast<py::tuple>();
-    s.status = static_cast<IkStatus>(std::clamp(v[0].cast<int>(), 0, 5));
-    s.input_error = static_cast<InputError>(std::clamp(v[1].cast<int>(), 0, 10));
+    s.status = static_cast<IkStatus>(std::clamp(v[0].cast<int>(), 0, kLastIkStatus));
+    s.input_error = static_cast<InputError>(std::clamp(v[1].cast<int>(), 0, kLastInputError));
     s.message = v[2].cast<std::string>();
     s.method = v[3].cast<int>() == 0 ? SolveMethod::closed_form : SolveMethod::numerical;
     s.kinematic_class = static_cast<KinematicClass>(std::clamp(v[4].cast<int>(), 0, 5));
@@ -1704,9 +1710,11 @@ own pose matches q. Raises ValueError when q is not (n,).)doc";
 }  // namespace
 
 void bind_solve(py::module_& m, RobotClass& robot) {
-  py::tuple status_names(6), input_error_names(11);
-  for (int i = 0; i < 6; ++i) status_names[static_cast<std::size_t>(i)] = to_string(static_cast<IkStatus>(i));
-  for (int i = 0; i < 11; ++i) input_error_names[static_cast<std::size_t>(i)] = to_string(static_cast<InputError>(i));
+  py::tuple status_names(kLastIkStatus + 1), input_error_names(kLastInputError + 1);
+  for (int i = 0; i <= kLastIkStatus; ++i)
+    status_names[static_cast<std::size_t>(i)] = to_string(static_cast<IkStatus>(i));
+  for (int i = 0; i <= kLastInputError; ++i)
+    input_error_names[static_cast<std::size_t>(i)] = to_string(static_cast<InputError>(i));
   m.attr("STATUS_NAMES") = status_names;
   m.attr("INPUT_ERROR_NAMES") = input_error_names;
   m.attr("METHOD_NAMES") = py::make_tuple(to_string(SolveMethod::closed_form), to_string(SolveMethod::numerical));
@@ -1782,9 +1790,9 @@ void bind_solve(py::module_& m, RobotClass& robot) {
         r.orientation_error = t[5].cast<double>();
         r.time_us = t[6].cast<double>();
         r.within_limits = t[7].cast<bool>();
-        const int input = std::clamp(t[8].cast<int>(), 0, 10);
+        const int input = std::clamp(t[8].cast<int>(), 0, kLastInputError);
         if (input != 0) r.set_invalid(static_cast<InputError>(input), t[9].cast<std::string>());
-        r.status = static_cast<IkStatus>(std::clamp(t[0].cast<int>(), 0, 5));
+        r.status = static_cast<IkStatus>(std::clamp(t[0].cast<int>(), 0, kLastIkStatus));
         out.traced = t[10].cast<bool>();
         for (const py::handle row : t[11].cast<py::list>()) {
           const auto v = row.cast<py::tuple>();

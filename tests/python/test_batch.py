@@ -103,7 +103,9 @@ def test_results_are_arrays_with_their_dtypes():
     np.testing.assert_array_equal(copy.time_us, r.time_us)
     assert dhik.STATUS_NAMES == ("converged", "iteration_limit", "time_limit", "unreachable", "non_finite",
                                  "invalid_input")
-    assert dhik.INPUT_ERROR_NAMES[0] == "none"
+    assert dhik.INPUT_ERROR_NAMES == ("none", "workspace", "start_size", "start_not_finite", "target_not_finite",
+                                      "target_not_rotation", "target_too_far", "tolerance", "weights", "budget",
+                                      "held_joint", "options")
 
 
 def test_an_empty_batch():
