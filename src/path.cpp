@@ -64,6 +64,8 @@ const char* to_string(PathIssue issue) noexcept {
       return "singularity";
     case PathIssue::other_branch:
       return "other_branch";
+    case PathIssue::step_too_large:
+      return "step_too_large";
   }
   return "unknown";
 }
@@ -185,8 +187,12 @@ class Tracker {
   /// middle pose, recursively. On success q is the solution at `to`. A `predicted` start (the
   /// previous step continued) is tried first: near a singularity, where two branches of solutions
   /// come close, it keeps the path on its own branch.
+  ///
+  /// `halved_from`: the step ratio of the converged solve one level up, whose halves this one solves
+  /// (NaN: none); where the subdivisions run out, it tells a step that halving still shrinks (too
+  /// large for the depth) from a jump that it does not (a singularity).
   bool reach(const Transform& from, const Transform& to, JointVector& q, int depth, PathPoint& point, Failure& f,
-             const JointVector* predicted = nullptr) {
+             const JointVector* predicted = nullptr, double halved_from = NAN) {
     if (predicted) {
       const IkResult r = solve(to, *predicted);
       if (r.ok() && step(q, r.q).first <= 1.0) {
@@ -210,7 +216,10 @@ class Tracker {
     if (depth < options_.max_subdivision_depth) {
       const Transform mid = interpolate(from, to, 0.5);
       ++point.subdivisions;
-      if (reach(from, mid, q, depth + 1, point, f) && reach(mid, to, q, depth + 1, point, f)) return true;
+      const double halved = r.ok() ? ratio : NAN;
+      if (reach(from, mid, q, depth + 1, point, f, nullptr, halved) &&
+          reach(mid, to, q, depth + 1, point, f, nullptr, halved))
+        return true;
       // A pose with no solution at all is the reason a step towards it fails, and the failure is
       // told of it, not of a sub-step: near the workspace's edge the sub-steps jump (the edge is
       // singular), which read as a singularity (ur5 to a pose 100 m away: "joint 3 would jump by 8
@@ -224,7 +233,27 @@ class Tracker {
       return false;
     }
     f = classify(r, ratio, joint);
+    if (f.issue == PathIssue::singularity && r.ok()) too_large(depth, ratio, halved_from, f);
     return false;
+  }
+
+  /// A step reached only by a jump where the subdivisions ran out (f: classify's singularity): too
+  /// large for the depth where no halving was allowed (depth 0) or where the last halving still
+  /// shrank the step (to at most kShrinking of the one before); else the singularity stands.
+  void too_large(int depth, double ratio, double halved_from, Failure& f) const {
+    constexpr double kShrinking = 0.75;  // a smooth motion's step halves with the tool's; a jump stays
+    if (depth > 0 && !(ratio <= kShrinking * halved_from)) return;
+    const int j = f.joint;
+    f.issue = PathIssue::step_too_large;
+    f.why = depth == 0 ? fmt::format(
+                             "joint {} would move by {:.3g} times the largest step allowed ({}), and no "
+                             "subdivision is allowed (max_subdivision_depth 0)",
+                             j + 1, ratio, joint_value(j, max_step_of(j)))
+                       : fmt::format(
+                             "joint {} would still move by {:.3g} times the largest step allowed ({}) with "
+                             "the step halved as often as allowed (max_subdivision_depth {}), the last "
+                             "halving shrinking it from {:.3g} times: the step is too large for the depth",
+                             j + 1, ratio, joint_value(j, max_step_of(j)), depth, halved_from);
   }
 
   /// The closed form's solution at the held arm angle nearest `from` within the limits (request_

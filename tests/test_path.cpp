@@ -120,6 +120,46 @@ TEST(Path, LargeStepsAreSubdivided) {
   EXPECT_FALSE(refused.message.empty());
 }
 
+// A step refused because the subdivisions ran out is step_too_large, not a singularity: with no
+// subdivision allowed (depth 0), and where each halving still shrank the joints' step (a step limit
+// far below the path's steps, at the default depth). The wrist flip below, a jump that halving does
+// not shrink, stays a singularity.
+TEST(Path, AStepTooLargeForTheDepthIsNotASingularity) {
+  const Robot r = io::load_robot("puma560");
+  IkWorkspace ws(r);
+  Rng rng(4);
+  const auto qs = joint_segment(r, rng, 6, 0.2, 1.0);  // as LargeStepsAreSubdivided: steps up to 11 deg
+  PathOptions strict;
+  strict.max_subdivision_depth = 0;
+  const PathResult none = solve_path(r, poses_of(r, qs), qs[0], strict, ws);
+  ASSERT_EQ(none.status, PathStatus::discontinuous);
+  EXPECT_EQ(none.failed_index, 0);
+  EXPECT_EQ(none.issue, PathIssue::step_too_large) << none.message;
+  EXPECT_STREQ(to_string(none.issue), "step_too_large");
+  ASSERT_GE(none.joint, 0);
+  EXPECT_NE(none.message.find("times the largest step allowed (5 deg), and no subdivision is allowed "
+                              "(max_subdivision_depth 0)"),
+            std::string::npos)
+      << none.message;
+  EXPECT_NE(none.message.find("joint " + std::to_string(none.joint + 1) + " would move by"), std::string::npos)
+      << none.message;
+  // 0.001 deg per step: the 11 deg steps need 2^14 pieces, 2^8 are allowed.
+  PathOptions fine;
+  fine.max_revolute_step = 1e-3 * M_PI / 180;
+  const PathResult deep = solve_path(r, poses_of(r, qs), qs[0], fine, ws);
+  ASSERT_EQ(deep.status, PathStatus::discontinuous);
+  EXPECT_EQ(deep.failed_index, 0);
+  EXPECT_EQ(deep.issue, PathIssue::step_too_large) << deep.message;
+  EXPECT_NE(deep.message.find("(0.001 deg) with the step halved as often as allowed (max_subdivision_depth 8)"),
+            std::string::npos)
+      << deep.message;
+  EXPECT_NE(deep.message.find("the step is too large for the depth"), std::string::npos) << deep.message;
+  // Allowed deeper, the same path is followed.
+  fine.max_subdivision_depth = 16;
+  fine.max_revolute_step = 0.1 * M_PI / 180;
+  EXPECT_TRUE(solve_path(r, poses_of(r, qs), qs[0], fine, ws).ok());
+}
+
 // A PUMA wrist path through its singularity (q5 = 0) with a corner there: the tool turns about x
 // until the wrist is straight, then about y. Before the corner q4 = 90 deg, after it q4 = 0: the
 // wrist would have to turn q4 and q6 by a quarter turn while the tool stands still. The path is

@@ -72,6 +72,11 @@ enum class PathIssue {
   joint_limit,   ///< a joint would have to pass its limit (PathResult::joint)
   singularity,   ///< the joints would have to jump for a tiny motion of the tool (a wrist flip, say)
   other_branch,  ///< the next pose has solutions, but only on another branch or posture: a jump
+  /// The step is larger than allowed and the subdivisions ran out (max_subdivision_depth): halving
+  /// the tool's motion was not allowed (depth 0), or it kept shrinking the joints' step, so that a
+  /// larger depth (or step limit) would follow the path. Where halving stopped shrinking it, the
+  /// joints jump for a tiny motion of the tool: a singularity.
+  step_too_large,
 };
 const char* to_string(PathIssue issue) noexcept;
 

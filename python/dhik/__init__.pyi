@@ -165,7 +165,7 @@ class IkSolutions:
     def __bool__(self) -> bool: ...
 
 PathStatus = Literal["complete", "discontinuous", "invalid_input"]
-PathIssue = Literal["none", "unreachable", "joint_limit", "singularity", "other_branch"]
+PathIssue = Literal["none", "unreachable", "joint_limit", "singularity", "other_branch", "step_too_large"]
 SecondaryGoal = Literal["near_start", "mid_limits", "manipulability", "arm_angle"]
 
 class PathResult:

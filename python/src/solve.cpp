@@ -28,6 +28,7 @@ namespace {
 // The enums' last values: their names' tuples and the ranges pickles are read back in follow them.
 constexpr int kLastIkStatus = static_cast<int>(IkStatus::invalid_input);
 constexpr int kLastInputError = static_cast<int>(InputError::options);
+constexpr int kLastPathIssue = static_cast<int>(PathIssue::step_too_large);
 
 // ---------------------------------------------------------------------------------------------
 // Solver choice and options: the CLI's --solver and its options, checked here with Python's errors
@@ -1380,7 +1381,7 @@ struct PyPath {
     const auto v = t[9].cast<py::tuple>();
     p.status = static_cast<PathStatus>(std::clamp(v[0].cast<int>(), 0, 2));
     p.failed_index = v[1].cast<int>();
-    p.issue = static_cast<PathIssue>(std::clamp(v[2].cast<int>(), 0, 4));
+    p.issue = static_cast<PathIssue>(std::clamp(v[2].cast<int>(), 0, kLastPathIssue));
     p.joint = v[3].cast<int>();
     p.message = v[4].cast<std::string>();
     p.branch_changes = v[5].cast<int>();
@@ -1666,7 +1667,8 @@ Returns a PathResult: status ('complete', 'discontinuous' or 'invalid_input'), o
 waypoint reached: q (k, n), position_error, orientation_error, max_step (the largest joint step
 from the previous point) and max_step_joint (0-based), subdivisions, branch (k, 3) int8,
 point_status (dhik.STATUS_NAMES codes); where it stopped: failed_index, issue ('unreachable',
-'joint_limit', 'singularity', 'other_branch'), joint (0-based, or None) and message; branch_changes,
+'joint_limit', 'singularity', 'other_branch', 'step_too_large': the subdivisions ran out), joint
+(0-based, or None) and message; branch_changes,
 iterations, time_us.
 
 A start of the wrong length or outside the limits, NaN, a pose that is no rigid transform: status
@@ -1689,7 +1691,7 @@ max_joint_step or max_prismatic_step), max_step_joint (k,) int32 its joint
 dhik.STATUS_NAMES.
 
 failed_index: the first waypoint that could not be reached continuously, or None; issue: why
-('none', 'unreachable', 'joint_limit', 'singularity', 'other_branch'); joint: the joint (0-based)
+('none', 'unreachable', 'joint_limit', 'singularity', 'other_branch', 'step_too_large'); joint: the joint (0-based)
 it is about, or None; message; branch_changes; iterations (lm, over the whole path); time_us.)doc";
 
 constexpr const char* kLineDoc =
@@ -1985,7 +1987,8 @@ time_us (N,) float64. len(r) is N.)doc")
               "The first waypoint (0-based) that could not be reached continuously, or None.")
           .def_property_readonly(
               "issue", [](const PyPath& self) { return to_string(self.issue); },
-              "Why the path stopped: 'none', 'unreachable', 'joint_limit', 'singularity' or 'other_branch'.")
+              "Why the path stopped: 'none', 'unreachable', 'joint_limit', 'singularity', 'other_branch' or "
+              "'step_too_large' (larger than max_joint_step and the subdivisions, max_depth, ran out).")
           .def_property_readonly(
               "joint", [](const PyPath& self) { return PyPath::index_or_none(self.joint); },
               "The joint (0-based) the issue is about, or None.")

@@ -120,4 +120,16 @@ expect 1 "joint 4 is at its limit .-360 deg." "$dhik" path ur5 --start 0 -90 90 
   -66.64279780162516 57.264920886240866 -2.6843440617672734 --steps 4 > stanford_path.csv 2> /dev/null ||
   fail "the stanford path failed"
 grep -q "^1,converged,[^,]*,[^,]*,5.13[0-9]*,3," stanford_path.csv || fail "stanford's waypoint 1: $(sed -n 3p stanford_path.csv)"
+# A step larger than allowed with no subdivision left: step_too_large (was a singularity, "for a tiny
+# motion of the tool"), in the text and the JSON.
+expect 1 "path discontinuous at waypoint 0 of 1 .step_too_large, joint 2.: waypoint 0: joint 2 would move by [0-9.]+ times the largest step allowed .5 deg., and no subdivision is allowed" \
+  "$dhik" path puma560 "${start[@]}" --line 500 100 300 0 90 0 --steps 1 --max-depth 0
+"$dhik" path puma560 "${start[@]}" --line 500 100 300 0 90 0 --steps 1 --max-depth 0 --json > too_large.json 2> /dev/null
+[ $? = 1 ] || fail "path --max-depth 0 --json did not exit 1"
+/usr/bin/python3 - <<'PY' || exit 1
+import json
+d = json.load(open("too_large.json"))
+assert d["status"] == "discontinuous" and d["issue"] == "step_too_large" and d["joint"] == 2, d
+assert d["failed_index"] == 0 and d["points"] == [], d
+PY
 echo "refusals: ok"

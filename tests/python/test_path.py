@@ -216,6 +216,25 @@ def test_large_steps_are_subdivided_or_refused():
     assert refused.status == "discontinuous" and refused.failed_index is not None and refused.message
 
 
+def test_a_step_too_large_for_the_depth_is_step_too_large():
+    # Refused because the subdivisions ran out, not for a singularity (what it was called).
+    robot = dhik.Robot.load("puma560")
+    qs = joint_segment(robot, np.random.default_rng(4), 6, margin=0.2, spread=1.0)
+    poses = reference_poses(robot, qs[1:])
+    refused = robot.path(poses, qs[0], max_depth=0)
+    assert refused.status == "discontinuous" and refused.issue == "step_too_large", (refused.issue, refused.message)
+    assert refused.failed_index == 0 and len(refused) == 0 and refused.joint is not None
+    assert f"joint {refused.joint + 1} would move by" in refused.message, refused.message
+    assert "and no subdivision is allowed (max_subdivision_depth 0)" in refused.message, refused.message
+    assert repr(refused).startswith("PathResult(status='discontinuous', 0 points, failed_index=0, "
+                                    "issue='step_too_large'"), repr(refused)
+    assert pickle.loads(pickle.dumps(refused)).issue == "step_too_large"
+    # A step limit far below the steps at the default depth: each halving shrank it, still too large.
+    deep = robot.path(poses, qs[0], max_joint_step=1e-3 * DEG)
+    assert deep.issue == "step_too_large", (deep.issue, deep.message)
+    assert "halved as often as allowed (max_subdivision_depth 8)" in deep.message, deep.message
+
+
 def test_both_pose_layouts_give_the_same_path():
     robot, a, _, _, poses = puma_wrist_path()
     rows = []
