@@ -212,6 +212,14 @@ class Converter {
     tip_ = m * tip_;
   }
 
+  /// An angle (rad) or a length (m) in the robot's units, with the unit: the notes' numbers.
+  [[nodiscard]] std::string angle_text(double rad) const {
+    return fmt::format("{:.3g} {}", rad / opt_.units.angle_to_si(), to_string(opt_.units.angle));
+  }
+  [[nodiscard]] std::string length_text(double m) const {
+    return fmt::format("{:.3g} {}", m / opt_.units.length_to_si(), to_string(opt_.units.length));
+  }
+
   void note(double deviation, double round_off, std::string what) {
     if (deviation > round_off) notes_.push_back(std::move(what));
   }
@@ -228,8 +236,8 @@ class Converter {
         if (s > 0) {
           move(j + 1, rotation_about(center_[j + 1], Eigen::Quaterniond::FromTwoVectors(b, target).toRotationMatrix()));
           note(off_parallel, kRoundOffAngle,
-               fmt::format("{} -> {}: axes {:.3g} rad from parallel, made parallel", name(j), name(j + 1),
-                           off_parallel));
+               fmt::format("{} -> {}: axes {} from parallel, made parallel", name(j), name(j + 1),
+                           angle_text(off_parallel)));
         }
         dir_[j + 1] = target;
       } else if (std::abs(angle - kQuarter) <= tol_angle_ && angle != kQuarter) {
@@ -237,8 +245,8 @@ class Converter {
         move(j + 1, rotation_about(center_[j + 1], Eigen::AngleAxisd(kQuarter - angle, axis).toRotationMatrix()));
         dir_[j + 1] = (dir_[j + 1] - dir_[j + 1].dot(a) * a).normalized();
         note(std::abs(angle - kQuarter), kRoundOffAngle,
-             fmt::format("{} -> {}: axes {:.3g} rad from perpendicular, made perpendicular", name(j), name(j + 1),
-                         std::abs(angle - kQuarter)));
+             fmt::format("{} -> {}: axes {} from perpendicular, made perpendicular", name(j), name(j + 1),
+                         angle_text(std::abs(angle - kQuarter))));
       }
     }
   }
@@ -329,7 +337,7 @@ class Converter {
       if (rho <= tol_length_) {
         if (rho > 0) shift(-w);
         note(rho, round_off_length_,
-             fmt::format("{} -> {}: parallel axes {:.3g} m apart, made coincident", name(j), name(j + 1), rho));
+             fmt::format("{} -> {}: parallel axes {} apart, made coincident", name(j), name(j + 1), length_text(rho)));
         x = prev_x;
         p = q = prev_foot;
       } else {
@@ -354,7 +362,7 @@ class Converter {
       if (dist <= tol_length_) {
         if (dist > 0) shift(p - q);
         note(dist, round_off_length_,
-             fmt::format("{} -> {}: axes {:.3g} m from meeting, made to meet", name(j), name(j + 1), dist));
+             fmt::format("{} -> {}: axes {} from meeting, made to meet", name(j), name(j + 1), length_text(dist)));
         dist = 0;
       }
       q = p + dist * x;
@@ -386,8 +394,8 @@ class Converter {
       x = across(r * x, a).normalized();
       q = p + r * (q - p);
       note(std::abs(dtheta), kRoundOffAngle,
-           fmt::format("{}: theta offset {:.3g} rad from {:g} deg, snapped", name(j), std::abs(dtheta),
-                       nearest_quarter(theta) * 180 / kPi + 0.0));
+           fmt::format("{}: theta offset {} from {:g} {}, snapped", name(j), angle_text(std::abs(dtheta)),
+                       nearest_quarter(theta) / opt_.units.angle_to_si() + 0.0, to_string(opt_.units.angle)));
     }
     // d within the tolerance of 0: shift the rest of the chain along axis j.
     const double d = (p - prev_foot).dot(a);
@@ -395,7 +403,8 @@ class Converter {
       move(j + 1, translation(-d * a));
       p -= d * a;
       q -= d * a;
-      note(std::abs(d), round_off_length_, fmt::format("{}: offset d {:.3g} m from 0, snapped", name(j), std::abs(d)));
+      note(std::abs(d), round_off_length_,
+           fmt::format("{}: offset d {} from 0, snapped", name(j), length_text(std::abs(d))));
     }
     x_[j] = x;
     p_[j] = p;
@@ -409,7 +418,8 @@ class Converter {
       const double v = t.translation()[i];
       if (v != 0 && std::abs(v) <= tol_length_) {
         t.translation()[i] = 0.0;
-        note(std::abs(v), round_off_length_, fmt::format("{}: offset {:.3g} m from 0, snapped", what, std::abs(v)));
+        note(std::abs(v), round_off_length_,
+             fmt::format("{}: offset {} from 0, snapped", what, length_text(std::abs(v))));
       }
       t.translation()[i] = clean_length(t.translation()[i]);
     }
@@ -423,7 +433,8 @@ class Converter {
       const double off = rotation_angle(p.transpose() * t.linear());
       if (off != 0 && off <= tol_angle_) {
         t.linear() = p;
-        note(off, kRoundOffAngle, fmt::format("{}: rotation {:.3g} rad from a quarter-turn one, snapped", what, off));
+        note(off, kRoundOffAngle,
+             fmt::format("{}: rotation {} from a quarter-turn one, snapped", what, angle_text(off)));
       }
     }
     // Round-off dust in the Z-Y-X angles (5e-15 where a rotation about one axis was meant).

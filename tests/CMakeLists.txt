@@ -95,8 +95,12 @@ if(DHIK_BUILD_CLI)
   cli_test(paper_plots "wrote 30 figures into" paper --threads 2 --plots ${CMAKE_CURRENT_BINARY_DIR}/paper_plots)
   # URDF in: import-urdf, and ROBOT as a .urdf path with --base/--tip/--units.
   set(URDF ${CMAKE_CURRENT_SOURCE_DIR}/data/urdf)
-  cli_test(import_urdf "shoulder_lift_joint., type: revolute, a: -425, alpha: 0, d: 0, theta: 0, limits: .-360, 360..*residual: +[0-9.e-]+ m, [0-9.e-]+ rad"
+  # The summary and the file's comment in the robot's units (printed "3.27e-07 rad from 0 deg", the
+  # residual in m and rad, on a mm-deg robot).
+  cli_test(import_urdf "Snapping within 0.000572958 deg and 0.01 mm; FK residual against the URDF chain [0-9.e-]+ mm, [0-9.e-]+ deg.\n.*shoulder_lift_joint., type: revolute, a: -425, alpha: 0, d: 0, theta: 0, limits: .-360, 360..*snapping: +within 0.000572958 deg and 0.01 mm\nresidual: +[0-9.e-]+ mm, [0-9.e-]+ deg .largest[^\n]*\nsnapped:\n +shoulder_pan_joint: theta offset [0-9.e-]+ deg from 0 deg, snapped\n +shoulder_lift_joint: theta offset 1.87e-05 deg from 0 deg"
            import-urdf ${URDF}/ur5.urdf --base base --units mm-deg)
+  cli_test(import_urdf_si "snapping: +within 1e-05 rad and 1e-05 m\nresidual: +[0-9.e-]+ m, [0-9.e-]+ rad .largest[^\n]*\nsnapped:\n +shoulder_lift_joint: theta offset 3.27e-07 rad from 0 rad, snapped"
+           import-urdf ${URDF}/ur5.urdf)
   cli_test(import_urdf_out "convention: modified\nsnapping: .*residual: .*written: +.*panda_from_urdf.yaml"
            import-urdf ${URDF}/panda.urdf --tip panda_link8 --convention modified -o ${CMAKE_CURRENT_BINARY_DIR}/panda_from_urdf.yaml)
   cli_test(import_urdf_reads_back "panda_joint4 +revolute +q4.0 +0 +0.0825 +1.5708" show ${CMAKE_CURRENT_BINARY_DIR}/panda_from_urdf.yaml)

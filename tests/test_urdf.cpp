@@ -600,6 +600,39 @@ TEST(UrdfGeometry, TheLastFrameAndTheTool) {
   EXPECT_NEAR(m.robot.tool().translation().norm(), std::sqrt(0.04 * 0.04 + 0.15 * 0.15 + 0.2 * 0.2), 1e-15);
 }
 
+// The notes name their numbers in the robot's units (UrdfOptions::units): "theta offset 3.27e-07
+// rad from 0 deg" mixed them, on an m-rad robot as on a mm-deg one.
+TEST(UrdfGeometry, SnappedNotesAreInTheRobotsUnits) {
+  const std::vector<J> arm = {{"a", "revolute"},
+                              {"b", "revolute", "0.3 0 0.1", "0 3.14159 0", "0 0 -1"},
+                              {"c", "revolute", "0.2 0 0", "0 0 0", "1 0 0"}};
+  const std::vector<J> dz = {{"a", "revolute", "0 0 0.3"},
+                             {"b", "revolute", "0 0 0", "0 0 0", "0 1 0"},
+                             {"c", "revolute", "0 0.000003 0", "0 0 0", "1 0 0"},
+                             {"t", "fixed", "0.1 0 0"}};
+  io::UrdfOptions mm_deg;
+  mm_deg.units = {LengthUnit::mm, AngleUnit::deg};
+  const io::UrdfImport a = io::import_urdf(serial(arm), "t.urdf", mm_deg);
+  ASSERT_FALSE(a.snapped.empty());
+  EXPECT_NE(a.snapped[0].find("a -> b: axes 0.000152 deg from parallel"), std::string::npos) << a.snapped[0];
+  const io::UrdfImport d = io::import_urdf(serial(dz), "t.urdf", mm_deg);
+  EXPECT_NE(d.snapped.back().find("b: offset d 0.003 mm from 0, snapped"), std::string::npos) << d.snapped.back();
+  for (const io::UrdfImport* imp : {&a, &d})
+    for (const std::string& note : imp->snapped) {
+      EXPECT_EQ(note.find(" rad"), std::string::npos) << note;
+      EXPECT_EQ(note.find(" m "), std::string::npos) << note;
+    }
+  // ur5.urdf's rounded rpy: theta offsets from a quarter turn in the robot's angle unit, both numbers.
+  const io::UrdfImport ur5 = io::import_urdf_file(data("ur5.urdf"));
+  bool theta = false;
+  for (const std::string& note : ur5.snapped) {
+    if (note.find("theta offset") == std::string::npos) continue;
+    theta = true;
+    EXPECT_NE(note.find(" rad from 0 rad, snapped"), std::string::npos) << note;
+  }
+  EXPECT_TRUE(theta);
+}
+
 TEST(UrdfGeometry, RoundedAnglesAreSnappedAndReported) {
   // Two axes meant parallel, 2.65e-6 rad off (rpy 3.14159 about y, the axis then reversed), 0.3 m
   // apart in the plane they nearly share: snapped to parallel, with a residual of about the angle

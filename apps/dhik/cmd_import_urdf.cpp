@@ -15,17 +15,29 @@ struct ImportArgs {
   bool no_snap = false, json = false;
 };
 
+/// An angle (rad) or a length (m) in the robot's units, with the unit: the summary's and the file
+/// comment's numbers are in the units the robot file is written in.
+std::string angle_text(const Units& u, double rad, const char* format = "{:.3g}") {
+  return fmt::format(fmt::runtime(format), rad / u.angle_to_si()) + " " + to_string(u.angle);
+}
+std::string length_text(const Units& u, double m, const char* format = "{:.3g}") {
+  return fmt::format(fmt::runtime(format), m / u.length_to_si()) + " " + to_string(u.length);
+}
+
+std::string snapping(const io::UrdfOptions& o, const Units& u) {
+  return fmt::format("within {} and {}", angle_text(u, o.snap_angle, "{:g}"), length_text(u, o.snap_length, "{:g}"));
+}
+
 std::string summary(const io::UrdfImport& imp, const io::UrdfOptions& o) {
   const Robot& r = imp.robot;
   std::string names;
   for (const Joint& j : r.joints()) names += (names.empty() ? "" : ", ") + j.name;
   std::string s = fmt::format("urdf:       {}\nchain:      {} -> {}, {} joints ({})\nconvention: {}\n", imp.file,
                               imp.base, imp.tip, r.dof(), names, to_string(r.convention()));
-  s += o.snap ? fmt::format("snapping:   within {:g} rad and {:g} m\n", o.snap_angle, o.snap_length)
-              : "snapping:   off (exact to 1e-12)\n";
-  s += fmt::format(
-      "residual:   {:.3g} m, {:.3g} rad (largest FK deviation from the URDF chain, q = 0 and 1000 random q)\n",
-      imp.residual_position, imp.residual_orientation);
+  const Units& u = r.units();
+  s += o.snap ? fmt::format("snapping:   {}\n", snapping(o, u)) : "snapping:   off (exact to 1e-12)\n";
+  s += fmt::format("residual:   {}, {} (largest FK deviation from the URDF chain, q = 0 and 1000 random q)\n",
+                   length_text(u, imp.residual_position), angle_text(u, imp.residual_orientation));
   if (!imp.snapped.empty()) {
     s += "snapped:\n";
     for (const auto& line : imp.snapped) s += "  " + line + "\n";
@@ -68,10 +80,9 @@ void add_import_urdf(CLI::App& app, Outcome& /*out*/) {
     const io::UrdfImport imp = io::import_urdf_file(a->robot.robot, o);
     const std::string comment = fmt::format(
         "Imported by dhik import-urdf from {}, links {} to {}, {} D-H.\n"
-        "Snapping {}; FK residual against the URDF chain {:.3g} m, {:.3g} rad.",
-        imp.file, imp.base, imp.tip, to_string(o.convention),
-        o.snap ? fmt::format("within {:g} rad and {:g} m", o.snap_angle, o.snap_length) : std::string("off"),
-        imp.residual_position, imp.residual_orientation);
+        "Snapping {}; FK residual against the URDF chain {}, {}.",
+        imp.file, imp.base, imp.tip, to_string(o.convention), o.snap ? snapping(o, imp.robot.units()) : "off",
+        length_text(imp.robot.units(), imp.residual_position), angle_text(imp.robot.units(), imp.residual_orientation));
     const std::string yaml = io::robot_yaml(imp.robot, comment);
     if (!a->out.empty()) write_file_uninterrupted(a->out, yaml);
     if (a->json) {

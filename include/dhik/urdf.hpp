@@ -57,7 +57,8 @@ struct UrdfImport {
   /// snapping.
   double residual_position = 0.0;
   double residual_orientation = 0.0;
-  /// One line per snapped feature: the joints, what was snapped and by how much.
+  /// One line per snapped feature: the joints, what was snapped and by how much, in the robot's
+  /// units (UrdfOptions::units).
   std::vector<std::string> snapped;
 };
 
