@@ -120,6 +120,23 @@ ConfigurationTable load_configurations_csv(const std::string& path, const Robot&
   return parse_configurations_csv(detail::read_text_file(path, "path file (configurations, q1..qn)"), path, robot);
 }
 
+ConfigurationTable parse_path_csv(const std::string& text, const std::string& file, const Robot& robot) {
+  ConfigurationTable table = parse_configurations_csv(text, file, robot);
+  for (std::size_t k = 1; k < table.rows.size(); ++k) {
+    const Configuration &before = table.rows[k - 1], &c = table.rows[k];
+    if (c.time < before.time)
+      throw Error(ErrorContext{file, c.line, {}, table.time_label, fmt::format("{}", c.time)},
+                  fmt::format("the path goes back in time: the row above (line {}) is at {}; a path's times must not "
+                              "decrease",
+                              before.line, before.time));
+  }
+  return table;
+}
+
+ConfigurationTable load_path_csv(const std::string& path, const Robot& robot) {
+  return parse_path_csv(detail::read_text_file(path, "path file (configurations, q1..qn)"), path, robot);
+}
+
 Eigen::VectorXd home_configuration(const Robot& robot) {
   Eigen::VectorXd q = robot.mid_configuration();
   for (std::size_t i = 0; i < robot.dof(); ++i) {
@@ -169,8 +186,13 @@ std::string scene_json(const Robot& robot, const Scene& scene) {
             {"times", nlohmann::ordered_json::array()},
             {"labels", nlohmann::ordered_json::array()},
             {"q", nlohmann::ordered_json::array()}};
-    for (const Configuration& c : scene.path) {
+    for (std::size_t k = 0; k < scene.path.size(); ++k) {
+      const Configuration& c = scene.path[k];
       if (!std::isfinite(c.time)) throw Error(ErrorContext{{}, {}, {}, "path time", c.label}, "must be finite");
+      if (k > 0 && c.time < scene.path[k - 1].time)
+        throw Error(ErrorContext{{}, {}, {}, "path time", c.label},
+                    fmt::format("goes back in time: {} comes after {} at {}", c.time, scene.path[k - 1].label,
+                                scene.path[k - 1].time));
       path["times"].push_back(c.time);
       path["labels"].push_back(c.label);
       path["q"].push_back(q_json(robot, c, "path step"));

@@ -71,6 +71,36 @@ TEST(ConfigurationsCsv, BadFilesSayWhereAndWhat) {
             "/nonexistent.csv: cannot open the path file (configurations, q1..qn)");
 }
 
+// A path runs forward: a row timed before the one above it is refused with the file, the line, the
+// time column and the value (dhik view took it). Equal times and configurations in any order are
+// taken.
+TEST(ConfigurationsCsv, APathsTimesMustNotGoBack) {
+  const Robot r = io::load_robot("puma560");
+  const std::string backwards =
+      "time,q1,q2,q3,q4,q5,q6\n"
+      "0,0,0,0,0,0,0\n"
+      "# a comment\n"
+      "0.5,1,0,0,0,0,0\n"
+      "0.25,2,0,0,0,0,0\n";
+  EXPECT_EQ(error_message([&] { view::parse_path_csv(backwards, "p.csv", r); }),
+            "p.csv:5: field 'time': the path goes back in time: the row above (line 4) is at 0.5; a path's times "
+            "must not decrease (value: 0.25)");
+  EXPECT_EQ(
+      error_message([&] { view::parse_path_csv("t,q1,q2,q3,q4,q5,q6\n3,0,0,0,0,0,0\n-1,0,0,0,0,0,0\n", "p.csv", r); }),
+      "p.csv:3: field 't': the path goes back in time: the row above (line 2) is at 3; a path's times must "
+      "not decrease (value: -1)");
+  EXPECT_EQ(view::parse_configurations_csv(backwards, "c.csv", r).rows.size(), 3u);  // configurations: any order
+  const view::ConfigurationTable still =
+      view::parse_path_csv("time,q1,q2,q3,q4,q5,q6\n0,0,0,0,0,0,0\n0,1,0,0,0,0,0\n2,1,0,0,0,0,0\n", "p.csv", r);
+  ASSERT_EQ(still.rows.size(), 3u);
+  EXPECT_DOUBLE_EQ(still.rows[2].time, 2);
+  // scene_json refuses such a path too, naming the step.
+  view::Scene scene;
+  scene.path = {{"a", Eigen::VectorXd::Zero(6), 1.0, 0}, {"b", Eigen::VectorXd::Zero(6), 0.5, 0}};
+  EXPECT_EQ(error_message([&] { view::scene_json(r, scene); }),
+            "field 'path time': goes back in time: 0.5 comes after a at 1 (value: b)");
+}
+
 TEST(SceneJson, HoldsTheRobotTheConfigurationsAndTheTargetInSi) {
   const Robot r = io::load_robot("panda");
   view::Scene scene;

@@ -61,12 +61,8 @@ std::string page_html(const std::string& data_json) {
 }
 
 int run_view(const ViewArgs& a) {
-  if (!DHIK_HAVE_VIEWER)
-    throw Error(
-        ErrorContext{{}, {}, {}, "view", "DHIK_BUILD_VIEWER=OFF"},
-        "this dhik was built without the viewer (DHIK_BUILD_VIEWER=OFF, or AUTO with node or web/node_modules "
-        "missing when it was configured): run `npm ci --prefix web` (scripts/deps.sh does), configure again and "
-        "build");
+  // The inputs are read and checked first, so that a bad file is named whether or not this dhik has
+  // the viewer.
   const Robot r = load_robot(a.robot);
   const Units& u = r.units();
   view::Scene scene;
@@ -104,14 +100,21 @@ int run_view(const ViewArgs& a) {
                  t.skipped_lines.size(), fmt::join(t.skipped_lines, ", "));
   }
   if (!a.path.empty()) {
-    view::ConfigurationTable t = view::load_configurations_csv(a.path, r);
+    view::ConfigurationTable t = view::load_path_csv(a.path, r);
     scene.path = std::move(t.rows);
     scene.path_time_label = t.time_label;
     if (!t.skipped_lines.empty())
       fmt::print(stderr, "dhik: {}: skipped {} rows without joint values (lines {})\n", a.path, t.skipped_lines.size(),
                  fmt::join(t.skipped_lines, ", "));
   }
-  const std::string html = page_html(view::scene_json(r, scene));
+  const std::string data = view::scene_json(r, scene);
+  if (!DHIK_HAVE_VIEWER)
+    throw Error(
+        ErrorContext{{}, {}, {}, "view", "DHIK_BUILD_VIEWER=OFF"},
+        "this dhik was built without the viewer (DHIK_BUILD_VIEWER=OFF, or AUTO with node or web/node_modules "
+        "missing when it was configured): run `npm ci --prefix web` (scripts/deps.sh does), configure again and "
+        "build");
+  const std::string html = page_html(data);
   write_file_uninterrupted(a.out, html);
   const std::size_t shown = scene.configurations.size() + (scene.configurations.empty() && scene.path.empty());
   fmt::print(stderr, "dhik: wrote {} ({}: {} configuration{}{}{}, {} KB)\n", a.out, r.name(), shown,

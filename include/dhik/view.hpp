@@ -48,12 +48,19 @@ struct ConfigurationTable {
 ConfigurationTable parse_configurations_csv(const std::string& text, const std::string& file, const Robot& robot);
 ConfigurationTable load_configurations_csv(const std::string& path, const Robot& robot);
 
+/// A path to animate (Scene::path, `dhik view --path`): parse_configurations_csv's table, whose
+/// times must not decrease, since a path runs forward. A row timed before the row above it throws
+/// dhik::Error naming the file, the line, the time column and the value.
+ConfigurationTable parse_path_csv(const std::string& text, const std::string& file, const Robot& robot);
+ConfigurationTable load_path_csv(const std::string& path, const Robot& robot);
+
 /// Each joint at 0 where 0 is within its limits, else at the middle of its limits.
 Eigen::VectorXd home_configuration(const Robot& robot);
 
 /// The page's data as one JSON object (the format is "dhik-view", version 1; ARCHITECTURE.md
 /// describes it), safe to embed in an HTML <script> element: every '<' is written as \u003c.
-/// Throws dhik::Error when a configuration has the wrong size or is not finite.
+/// Throws dhik::Error when a configuration has the wrong size or is not finite, or when a path's
+/// time is not finite or goes back.
 std::string scene_json(const Robot& robot, const Scene& scene);
 
 }  // namespace dhik::view

@@ -132,4 +132,11 @@ d = json.load(open("too_large.json"))
 assert d["status"] == "discontinuous" and d["issue"] == "step_too_large" and d["joint"] == 2, d
 assert d["failed_index"] == 0 and d["points"] == [], d
 PY
+
+# dhik view: a path whose times go back is refused naming the file, line, column and value (it was
+# animated as given), before the check for the viewer, so in any build.
+printf 'time,q1,q2,q3,q4,q5,q6\n0,0,0,0,0,0,0\n0.5,10,0,0,0,0,0\n0.25,20,0,0,0,0,0\n' > back.csv
+expect 2 "back.csv:4: field 'time': the path goes back in time: the row above .line 3. is at 0.5; a path's times must not decrease .value: 0.25." \
+  "$dhik" view puma560 --path back.csv -o back.html
+[ -e back.html ] && fail "view wrote a page for a path going back in time"
 echo "refusals: ok"
