@@ -25,7 +25,14 @@ namespace dhik::python {
 namespace {
 
 // ---------------------------------------------------------------------------------------------
-// Solver choice and options: the CLI's --solver and its options, checked here (the solvers trust them).
+// The enums' last values: their names' tuples and the ranges pickles are read back in follow them.
+constexpr int kLastIkStatus = static_cast<int>(IkStatus::invalid_input);
+constexpr int kLastInputError = static_cast<int>(InputError::options);
+constexpr int kLastPathIssue = static_cast<int>(PathIssue::step_too_large);
+
+// ---------------------------------------------------------------------------------------------
+// Solver choice and options: the CLI's --solver and its options, checked here with Python's errors
+// (the solvers check them too, answering invalid_input, InputError::options).
 
 enum class Kind { lm, automatic, jacobian, parallel };
 
@@ -923,8 +930,8 @@ struct PySolutions {
         s.branch.shape(1) != 3)
       throw py::value_error("not the state of a pickled dhik.IkSolutions");
     const auto v = t[10].cast<py::tuple>();
-    s.status = static_cast<IkStatus>(std::clamp(v[0].cast<int>(), 0, 5));
-    s.input_error = static_cast<InputError>(std::clamp(v[1].cast<int>(), 0, 10));
+    s.status = static_cast<IkStatus>(std::clamp(v[0].cast<int>(), 0, kLastIkStatus));
+    s.input_error = static_cast<InputError>(std::clamp(v[1].cast<int>(), 0, kLastInputError));
     s.message = v[2].cast<std::string>();
     s.method = v[3].cast<int>() == 0 ? SolveMethod::closed_form : SolveMethod::numerical;
     s.kinematic_class = static_cast<KinematicClass>(std::clamp(v[4].cast<int>(), 0, 5));
@@ -1374,7 +1381,7 @@ struct PyPath {
     const auto v = t[9].cast<py::tuple>();
     p.status = static_cast<PathStatus>(std::clamp(v[0].cast<int>(), 0, 2));
     p.failed_index = v[1].cast<int>();
-    p.issue = static_cast<PathIssue>(std::clamp(v[2].cast<int>(), 0, 4));
+    p.issue = static_cast<PathIssue>(std::clamp(v[2].cast<int>(), 0, kLastPathIssue));
     p.joint = v[3].cast<int>();
     p.message = v[4].cast<std::string>();
     p.branch_changes = v[5].cast<int>();
@@ -1660,7 +1667,8 @@ Returns a PathResult: status ('complete', 'discontinuous' or 'invalid_input'), o
 waypoint reached: q (k, n), position_error, orientation_error, max_step (the largest joint step
 from the previous point) and max_step_joint (0-based), subdivisions, branch (k, 3) int8,
 point_status (dhik.STATUS_NAMES codes); where it stopped: failed_index, issue ('unreachable',
-'joint_limit', 'singularity', 'other_branch'), joint (0-based, or None) and message; branch_changes,
+'joint_limit', 'singularity', 'other_branch', 'step_too_large': the subdivisions ran out), joint
+(0-based, or None) and message; branch_changes,
 iterations, time_us.
 
 A start of the wrong length or outside the limits, NaN, a pose that is no rigid transform: status
@@ -1683,7 +1691,7 @@ max_joint_step or max_prismatic_step), max_step_joint (k,) int32 its joint
 dhik.STATUS_NAMES.
 
 failed_index: the first waypoint that could not be reached continuously, or None; issue: why
-('none', 'unreachable', 'joint_limit', 'singularity', 'other_branch'); joint: the joint (0-based)
+('none', 'unreachable', 'joint_limit', 'singularity', 'other_branch', 'step_too_large'); joint: the joint (0-based)
 it is about, or None; message; branch_changes; iterations (lm, over the whole path); time_us.)doc";
 
 constexpr const char* kLineDoc =
@@ -1704,9 +1712,11 @@ own pose matches q. Raises ValueError when q is not (n,).)doc";
 }  // namespace
 
 void bind_solve(py::module_& m, RobotClass& robot) {
-  py::tuple status_names(6), input_error_names(11);
-  for (int i = 0; i < 6; ++i) status_names[static_cast<std::size_t>(i)] = to_string(static_cast<IkStatus>(i));
-  for (int i = 0; i < 11; ++i) input_error_names[static_cast<std::size_t>(i)] = to_string(static_cast<InputError>(i));
+  py::tuple status_names(kLastIkStatus + 1), input_error_names(kLastInputError + 1);
+  for (int i = 0; i <= kLastIkStatus; ++i)
+    status_names[static_cast<std::size_t>(i)] = to_string(static_cast<IkStatus>(i));
+  for (int i = 0; i <= kLastInputError; ++i)
+    input_error_names[static_cast<std::size_t>(i)] = to_string(static_cast<InputError>(i));
   m.attr("STATUS_NAMES") = status_names;
   m.attr("INPUT_ERROR_NAMES") = input_error_names;
   m.attr("METHOD_NAMES") = py::make_tuple(to_string(SolveMethod::closed_form), to_string(SolveMethod::numerical));
@@ -1782,9 +1792,9 @@ void bind_solve(py::module_& m, RobotClass& robot) {
         r.orientation_error = t[5].cast<double>();
         r.time_us = t[6].cast<double>();
         r.within_limits = t[7].cast<bool>();
-        const int input = std::clamp(t[8].cast<int>(), 0, 10);
+        const int input = std::clamp(t[8].cast<int>(), 0, kLastInputError);
         if (input != 0) r.set_invalid(static_cast<InputError>(input), t[9].cast<std::string>());
-        r.status = static_cast<IkStatus>(std::clamp(t[0].cast<int>(), 0, 5));
+        r.status = static_cast<IkStatus>(std::clamp(t[0].cast<int>(), 0, kLastIkStatus));
         out.traced = t[10].cast<bool>();
         for (const py::handle row : t[11].cast<py::list>()) {
           const auto v = row.cast<py::tuple>();
@@ -1977,7 +1987,8 @@ time_us (N,) float64. len(r) is N.)doc")
               "The first waypoint (0-based) that could not be reached continuously, or None.")
           .def_property_readonly(
               "issue", [](const PyPath& self) { return to_string(self.issue); },
-              "Why the path stopped: 'none', 'unreachable', 'joint_limit', 'singularity' or 'other_branch'.")
+              "Why the path stopped: 'none', 'unreachable', 'joint_limit', 'singularity', 'other_branch' or "
+              "'step_too_large' (larger than max_joint_step and the subdivisions, max_depth, ran out).")
           .def_property_readonly(
               "joint", [](const PyPath& self) { return PyPath::index_or_none(self.joint); },
               "The joint (0-based) the issue is about, or None.")

@@ -121,6 +121,26 @@ expect 1 "joint 4 is at its limit .-360 deg." "$dhik" path ur5 --start 0 -90 90 
   -66.64279780162516 57.264920886240866 -2.6843440617672734 --steps 4 > stanford_path.csv 2> /dev/null ||
   fail "the stanford path failed"
 grep -q "^1,converged,[^,]*,[^,]*,5.13[0-9]*,3," stanford_path.csv || fail "stanford's waypoint 1: $(sed -n 3p stanford_path.csv)"
+# A step larger than allowed with no subdivision left: step_too_large (was a singularity, "for a tiny
+# motion of the tool"), in the text and the JSON.
+expect 1 "path discontinuous at waypoint 0 of 1 .step_too_large, joint 2.: waypoint 0: joint 2 would move by [0-9.]+ times the largest step allowed .5 deg., and no subdivision is allowed" \
+  "$dhik" path puma560 "${start[@]}" --line 500 100 300 0 90 0 --steps 1 --max-depth 0
+"$dhik" path puma560 "${start[@]}" --line 500 100 300 0 90 0 --steps 1 --max-depth 0 --json > too_large.json 2> /dev/null
+[ $? = 1 ] || fail "path --max-depth 0 --json did not exit 1"
+/usr/bin/python3 - <<'PY' || exit 1
+import json
+d = json.load(open("too_large.json"))
+assert d["status"] == "discontinuous" and d["issue"] == "step_too_large" and d["joint"] == 2, d
+assert d["failed_index"] == 0 and d["points"] == [], d
+PY
+
+# dhik view: a path whose times go back is refused naming the file, line, column and value (it was
+# animated as given), before the check for the viewer, so in any build.
+printf 'time,q1,q2,q3,q4,q5,q6\n0,0,0,0,0,0,0\n0.5,10,0,0,0,0,0\n0.25,20,0,0,0,0,0\n' > back.csv
+expect 2 "back.csv:4: field 'time': the path goes back in time: the row above .line 3. is at 0.5; a path's times must not decrease .value: 0.25." \
+  "$dhik" view puma560 --path back.csv -o back.html
+[ -e back.html ] && fail "view wrote a page for a path going back in time"
+
 # The default step is 5 deg and 5 mm in any units: on a robot in m and rad it was 5 rad (this
 # path's 1.7 rad step went unsubdivided, where Python's robot.path subdivided it 36 times).
 ur5="$data/urdf/ur5.urdf" line=(--start 0.3 -1.2 1.1 -0.4 0.9 0.2 --line 0.4 0.2 0.3 0 3.14 0 --steps 1)
