@@ -6,7 +6,16 @@
 
 namespace dhik {
 
-AutoSolver::AutoSolver(AutoOptions options) : options_(options), lm_(options.lm) {}
+namespace {
+InputError validate_auto_options(const AutoOptions& o, char* message, std::size_t size) noexcept;
+}  // namespace
+
+// The options are the solver's for good: checked here once (about 180 instructions, 2 % of a
+// closed-form solve), and again in solve only to word the refusal.
+AutoSolver::AutoSolver(AutoOptions options) : options_(options), lm_(options.lm) {
+  char message[160];
+  options_valid_ = validate_auto_options(options_, message, sizeof message) == InputError::none;
+}
 
 namespace {
 
@@ -61,8 +70,10 @@ IkResult AutoSolver::solve(const Robot& robot, const IkRequest& request, IkWorks
   const auto start_time = detail::Clock::now();
   char message[160];
   // Every refusal is LM's: invalid_result, q the start (where usable) or the middle of the limits.
-  if (const InputError e = validate_auto_options(options_, message, sizeof message); e != InputError::none)
+  if (!options_valid_) [[unlikely]] {
+    const InputError e = validate_auto_options(options_, message, sizeof message);
     return detail::invalid_result(robot, request, e, message, start_time);
+  }
   IkResult result;
   if (!detail::accept_request(robot, request, ws, result, start_time)) return result;
   const detail::ClosedFormModel& model = detail::closed_form_model(robot);

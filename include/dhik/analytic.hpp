@@ -262,6 +262,7 @@ class AutoSolver final : public Solver {
  private:
   AutoOptions options_;
   LmSolver lm_;
+  bool options_valid_ = true;  ///< options_ passed the checks (made once, at construction)
 };
 
 }  // namespace dhik
