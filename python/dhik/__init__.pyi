@@ -1,5 +1,6 @@
 # Type stubs of the dhik package (the compiled module dhik._dhik, re-exported by __init__.py).
 # SI units: metres and radians. A pose is a (4, 4) float64 array; batches add a leading dimension.
+# Names that start with _ are for type checkers only: they do not exist at runtime.
 import os
 from typing import Literal, Tuple, TypedDict, Union
 
@@ -15,13 +16,13 @@ INPUT_ERROR_NAMES: Tuple[str, ...]
 #: The names of AllBatchResult.method values, by code: ('closed_form', 'numerical').
 METHOD_NAMES: Tuple[str, ...]
 
-ArrayLike = npt.ArrayLike
-FloatArray = npt.NDArray[np.float64]
-SolverName = Literal["lm", "auto", "jacobian", "parallel"]
-KinematicClass = Literal["general", "spherical_wrist", "three_parallel", "planar", "scara", "spherical_shoulder_wrist"]
-Status = Literal["converged", "iteration_limit", "time_limit", "unreachable", "non_finite", "invalid_input"]
+_ArrayLike = npt.ArrayLike
+_FloatArray = npt.NDArray[np.float64]
+_SolverName = Literal["lm", "auto", "jacobian", "parallel"]
+_KinematicClass = Literal["general", "spherical_wrist", "three_parallel", "planar", "scara", "spherical_shoulder_wrist"]
+_Status = Literal["converged", "iteration_limit", "time_limit", "unreachable", "non_finite", "invalid_input"]
 #: A (4, 4) pose, or (position (3,), quaternion (w, x, y, z) (4,)).
-Target = Union[ArrayLike, Tuple[ArrayLike, ArrayLike]]
+_Target = Union[_ArrayLike, Tuple[_ArrayLike, _ArrayLike]]
 
 class Error(ValueError):
     """A robot file, a model or a file of targets is wrong; str(e) is the CLI's message."""
@@ -39,7 +40,7 @@ def robots() -> list[str]:
 def batch_random_seed(seed: int, index: int) -> int:
     """The random seed ik_batch gives the target with global index `index` (first_index + i)."""
 
-class UrdfImport(TypedDict):
+class _UrdfImport(TypedDict):
     robot: Robot
     base: str
     tip: str
@@ -60,22 +61,22 @@ def import_urdf(
     snap_angle: float = 1e-05,
     snap_length: float = 1e-05,
     max_offset: float = 0.0,
-) -> UrdfImport:
+) -> _UrdfImport:
     """Robot.from_urdf, with the links used, the FK residual and what was snapped."""
 
-class Trace(TypedDict):
+class _Trace(TypedDict):
     iteration: npt.NDArray[np.int32]
-    position_error: FloatArray
-    orientation_error: FloatArray
-    alpha: FloatArray
+    position_error: _FloatArray
+    orientation_error: _FloatArray
+    alpha: _FloatArray
 
 class IkResult:
     """The result of Robot.ik."""
 
     @property
-    def q(self) -> FloatArray: ...
+    def q(self) -> _FloatArray: ...
     @property
-    def status(self) -> Status: ...
+    def status(self) -> _Status: ...
     @property
     def status_code(self) -> int: ...
     @property
@@ -97,70 +98,110 @@ class IkResult:
     @property
     def message(self) -> str: ...
     @property
-    def trace(self) -> Trace | None: ...
+    def trace(self) -> _Trace | None: ...
     def __bool__(self) -> bool: ...
 
 class BatchResult:
     """The result of Robot.ik_batch: numpy arrays, one entry per target."""
 
-    q: FloatArray
-    status: npt.NDArray[np.uint8]
-    ok: npt.NDArray[np.bool_]
-    iterations: npt.NDArray[np.int32]
-    attempts: npt.NDArray[np.int32]
-    position_error: FloatArray
-    orientation_error: FloatArray
-    time_us: FloatArray
-    within_limits: npt.NDArray[np.bool_]
-    input_error: npt.NDArray[np.uint8]
+    @property
+    def q(self) -> _FloatArray: ...
+    @property
+    def status(self) -> npt.NDArray[np.uint8]: ...
+    @property
+    def ok(self) -> npt.NDArray[np.bool_]: ...
+    @property
+    def iterations(self) -> npt.NDArray[np.int32]: ...
+    @property
+    def attempts(self) -> npt.NDArray[np.int32]: ...
+    @property
+    def position_error(self) -> _FloatArray: ...
+    @property
+    def orientation_error(self) -> _FloatArray: ...
+    @property
+    def time_us(self) -> _FloatArray: ...
+    @property
+    def within_limits(self) -> npt.NDArray[np.bool_]: ...
+    @property
+    def input_error(self) -> npt.NDArray[np.uint8]: ...
     def __len__(self) -> int: ...
 
 class AllBatchResult:
     """The result of Robot.ik_all_batch: every solution of every target, one row per solution
     (target by target, in Robot.ik_all's order), and one entry per target."""
 
-    target: npt.NDArray[np.int64]
-    q: FloatArray
-    within_limits: npt.NDArray[np.bool_]
-    position_error: FloatArray
-    orientation_error: FloatArray
-    distance: FloatArray
-    singular: npt.NDArray[np.bool_]
-    branch: npt.NDArray[np.int8]
-    family: npt.NDArray[np.int32]
-    free_joints: npt.NDArray[np.uint32]
-    offsets: npt.NDArray[np.int64]
-    """(N + 1,): target i's rows are offsets[i]:offsets[i + 1]."""
-    status: npt.NDArray[np.uint8]
-    input_error: npt.NDArray[np.uint8]
-    method: npt.NDArray[np.uint8]
-    ok: npt.NDArray[np.bool_]
-    complete: npt.NDArray[np.bool_]
-    truncated: npt.NDArray[np.bool_]
-    distinct: npt.NDArray[np.int32]
-    iterations: npt.NDArray[np.int32]
-    attempts: npt.NDArray[np.int32]
-    time_us: FloatArray
+    @property
+    def target(self) -> npt.NDArray[np.int64]: ...
+    @property
+    def q(self) -> _FloatArray: ...
+    @property
+    def within_limits(self) -> npt.NDArray[np.bool_]: ...
+    @property
+    def position_error(self) -> _FloatArray: ...
+    @property
+    def orientation_error(self) -> _FloatArray: ...
+    @property
+    def distance(self) -> _FloatArray: ...
+    @property
+    def singular(self) -> npt.NDArray[np.bool_]: ...
+    @property
+    def branch(self) -> npt.NDArray[np.int8]: ...
+    @property
+    def family(self) -> npt.NDArray[np.int32]: ...
+    @property
+    def free_joints(self) -> npt.NDArray[np.uint32]: ...
+    @property
+    def offsets(self) -> npt.NDArray[np.int64]:
+        """(N + 1,): target i's rows are offsets[i]:offsets[i + 1]."""
+    @property
+    def status(self) -> npt.NDArray[np.uint8]: ...
+    @property
+    def input_error(self) -> npt.NDArray[np.uint8]: ...
+    @property
+    def method(self) -> npt.NDArray[np.uint8]: ...
+    @property
+    def ok(self) -> npt.NDArray[np.bool_]: ...
+    @property
+    def complete(self) -> npt.NDArray[np.bool_]: ...
+    @property
+    def truncated(self) -> npt.NDArray[np.bool_]: ...
+    @property
+    def distinct(self) -> npt.NDArray[np.int32]: ...
+    @property
+    def iterations(self) -> npt.NDArray[np.int32]: ...
+    @property
+    def attempts(self) -> npt.NDArray[np.int32]: ...
+    @property
+    def time_us(self) -> _FloatArray: ...
     def solutions(self, i: int) -> dict[str, npt.NDArray[np.generic]]:
-        """Target i's rows (views of q, within_limits, position_error, ..., free_joints), by field name."""
+        """_Target i's rows (views of q, within_limits, position_error, ..., free_joints), by field name."""
     def __len__(self) -> int: ...
 
 class IkSolutions:
     """The result of Robot.ik_all: every solution of one target, one entry (row) per solution, those
     within the limits first, each group sorted by distance from the start."""
 
-    q: FloatArray
-    within_limits: npt.NDArray[np.bool_]
-    position_error: FloatArray
-    orientation_error: FloatArray
-    distance: FloatArray
-    singular: npt.NDArray[np.bool_]
-    branch: npt.NDArray[np.int8]
-    """(k, 3): shoulder, elbow, wrist signs (+1, -1; 0 = no such branch)."""
-    family: npt.NDArray[np.int32]
-    free_joints: npt.NDArray[np.uint32]
     @property
-    def status(self) -> Status: ...
+    def q(self) -> _FloatArray: ...
+    @property
+    def within_limits(self) -> npt.NDArray[np.bool_]: ...
+    @property
+    def position_error(self) -> _FloatArray: ...
+    @property
+    def orientation_error(self) -> _FloatArray: ...
+    @property
+    def distance(self) -> _FloatArray: ...
+    @property
+    def singular(self) -> npt.NDArray[np.bool_]: ...
+    @property
+    def branch(self) -> npt.NDArray[np.int8]:
+        """(k, 3): shoulder, elbow, wrist signs (+1, -1; 0 = no such branch)."""
+    @property
+    def family(self) -> npt.NDArray[np.int32]: ...
+    @property
+    def free_joints(self) -> npt.NDArray[np.uint32]: ...
+    @property
+    def status(self) -> _Status: ...
     @property
     def ok(self) -> bool: ...
     @property
@@ -170,7 +211,7 @@ class IkSolutions:
     @property
     def method(self) -> Literal["closed_form", "numerical"]: ...
     @property
-    def kinematic_class(self) -> KinematicClass: ...
+    def kinematic_class(self) -> _KinematicClass: ...
     @property
     def complete(self) -> bool: ...
     @property
@@ -188,33 +229,41 @@ class IkSolutions:
     def __len__(self) -> int: ...
     def __bool__(self) -> bool: ...
 
-PathStatus = Literal["complete", "discontinuous", "invalid_input"]
-PathIssue = Literal["none", "unreachable", "joint_limit", "singularity", "other_branch", "step_too_large"]
-SecondaryGoal = Literal["near_start", "mid_limits", "manipulability", "arm_angle"]
+_PathStatus = Literal["complete", "discontinuous", "invalid_input"]
+_PathIssue = Literal["none", "unreachable", "joint_limit", "singularity", "other_branch", "step_too_large"]
+_SecondaryGoal = Literal["near_start", "mid_limits", "manipulability", "arm_angle"]
 
 class PathResult:
     """The result of Robot.path: one entry (row) per waypoint reached, in order; where it stopped and why."""
 
-    q: FloatArray
-    position_error: FloatArray
-    orientation_error: FloatArray
-    max_step: FloatArray
-    """(k,): the largest joint step from the previous point (rad or m)."""
-    max_step_joint: npt.NDArray[np.int32]
-    """(k,): max_step's joint (0-based), -1 none."""
-    subdivisions: npt.NDArray[np.int32]
-    branch: npt.NDArray[np.int8]
-    """(k, 3): with branch_labels, shoulder, elbow, wrist signs (+1, -1; 0 = none or singular)."""
-    point_status: npt.NDArray[np.uint8]
-    """(k,): indices into STATUS_NAMES."""
     @property
-    def status(self) -> PathStatus: ...
+    def q(self) -> _FloatArray: ...
+    @property
+    def position_error(self) -> _FloatArray: ...
+    @property
+    def orientation_error(self) -> _FloatArray: ...
+    @property
+    def max_step(self) -> _FloatArray:
+        """(k,): the largest joint step from the previous point (rad or m)."""
+    @property
+    def max_step_joint(self) -> npt.NDArray[np.int32]:
+        """(k,): max_step's joint (0-based), -1 none."""
+    @property
+    def subdivisions(self) -> npt.NDArray[np.int32]: ...
+    @property
+    def branch(self) -> npt.NDArray[np.int8]:
+        """(k, 3): with branch_labels, shoulder, elbow, wrist signs (+1, -1; 0 = none or singular)."""
+    @property
+    def point_status(self) -> npt.NDArray[np.uint8]:
+        """(k,): indices into STATUS_NAMES."""
+    @property
+    def status(self) -> _PathStatus: ...
     @property
     def ok(self) -> bool: ...
     @property
     def failed_index(self) -> int | None: ...
     @property
-    def issue(self) -> PathIssue: ...
+    def issue(self) -> _PathIssue: ...
     @property
     def joint(self) -> int | None:
         """The joint (0-based) the issue is about, or None."""
@@ -264,56 +313,56 @@ class Robot:
     @property
     def joint_types(self) -> list[Literal["revolute", "prismatic"]]: ...
     @property
-    def lower(self) -> FloatArray:
+    def lower(self) -> _FloatArray:
         """Lower limits (n,); -inf for continuous joints."""
     @property
-    def upper(self) -> FloatArray:
+    def upper(self) -> _FloatArray:
         """Upper limits (n,); +inf for continuous joints."""
     @property
     def continuous(self) -> npt.NDArray[np.bool_]: ...
     @property
-    def base(self) -> FloatArray: ...
+    def base(self) -> _FloatArray: ...
     @property
-    def tool(self) -> FloatArray: ...
+    def tool(self) -> _FloatArray: ...
     @property
     def units(self) -> dict[str, str]: ...
     @property
     def reach_bound(self) -> float: ...
     @property
-    def kinematic_class(self) -> KinematicClass: ...
+    def kinematic_class(self) -> _KinematicClass: ...
     @property
     def fingerprint(self) -> int: ...
-    def dh_table(self) -> FloatArray:
+    def dh_table(self) -> _FloatArray:
         """(n, 4): a (m), alpha (rad), d (m), theta (rad) per joint."""
-    def mid_configuration(self) -> FloatArray: ...
-    def random_configurations(self, count: int, seed: int = 0) -> FloatArray: ...
-    def within_limits(self, q: ArrayLike, tolerance: float = 0.0) -> Union[bool, npt.NDArray[np.bool_]]: ...
-    def fk(self, q: ArrayLike, *, out: FloatArray | None = None) -> FloatArray:
+    def mid_configuration(self) -> _FloatArray: ...
+    def random_configurations(self, count: int, seed: int = 0) -> _FloatArray: ...
+    def within_limits(self, q: _ArrayLike, tolerance: float = 0.0) -> Union[bool, npt.NDArray[np.bool_]]: ...
+    def fk(self, q: _ArrayLike, *, out: _FloatArray | None = None) -> _FloatArray:
         """(n,) -> (4, 4); (N, n) -> (N, 4, 4); into `out` when given."""
-    def fk_frames(self, q: ArrayLike, *, out: FloatArray | None = None) -> FloatArray:
+    def fk_frames(self, q: _ArrayLike, *, out: _FloatArray | None = None) -> _FloatArray:
         """(n,) -> (n + 1, 4, 4); (N, n) -> (N, n + 1, 4, 4)."""
-    def jacobian(self, q: ArrayLike, *, out: FloatArray | None = None) -> FloatArray:
+    def jacobian(self, q: _ArrayLike, *, out: _FloatArray | None = None) -> _FloatArray:
         """(n,) -> (6, n); (N, n) -> (N, 6, n)."""
     def ik(
         self,
-        target: Target,
-        q0: ArrayLike | None = None,
+        target: _Target,
+        q0: _ArrayLike | None = None,
         *,
         tol: float = 1e-6,
         angle_tol: float = 1e-6,
         budget_ms: float | None = None,
         max_iterations: int | None = None,
-        weights: ArrayLike | None = None,
+        weights: _ArrayLike | None = None,
         seed: int = 0,
-        solver: SolverName = "auto",
+        solver: _SolverName = "auto",
         record_trace: bool = False,
         **solver_options: object,
     ) -> IkResult:
         """Inverse kinematics of one pose; see help(dhik.Robot.ik) for the options."""
     def ik_batch(
         self,
-        targets: ArrayLike,
-        q0: ArrayLike | None = None,
+        targets: _ArrayLike,
+        q0: _ArrayLike | None = None,
         *,
         threads: int = 0,
         seed: int = 0,
@@ -322,15 +371,15 @@ class Robot:
         angle_tol: float = 1e-6,
         budget_ms: float | None = None,
         max_iterations: int | None = None,
-        weights: ArrayLike | None = None,
-        solver: SolverName = "auto",
+        weights: _ArrayLike | None = None,
+        solver: _SolverName = "auto",
         **solver_options: object,
     ) -> BatchResult:
         """Many targets, (N, 4, 4) or (N, 7) (x y z qw qx qy qz), on several threads, the GIL released."""
     def ik_all(
         self,
-        target: Target,
-        q0: ArrayLike | None = None,
+        target: _Target,
+        q0: _ArrayLike | None = None,
         *,
         tol: float = 1e-6,
         angle_tol: float = 1e-6,
@@ -346,16 +395,16 @@ class Robot:
         """Every solution of one pose (closed form where the kinematic class has one); help(dhik.Robot.ik_all)."""
     def ik_all_batch(
         self,
-        targets: ArrayLike,
-        q0: ArrayLike | None = None,
+        targets: _ArrayLike,
+        q0: _ArrayLike | None = None,
         *,
         threads: int = 0,
         tol: float = 1e-6,
         angle_tol: float = 1e-6,
         copies: bool = True,
         hold_joint: int | None = None,
-        hold_value: float | ArrayLike | None = None,
-        arm_angle: float | ArrayLike | None = None,
+        hold_value: float | _ArrayLike | None = None,
+        arm_angle: float | _ArrayLike | None = None,
         max_attempts: int = 50,
         budget_ms: float | None = None,
         max_iterations: int | None = None,
@@ -365,26 +414,26 @@ class Robot:
         """Every solution of many poses on several threads, the GIL released; help(dhik.Robot.ik_all_batch)."""
     def path(
         self,
-        poses: ArrayLike,
-        start: ArrayLike,
+        poses: _ArrayLike,
+        start: _ArrayLike,
         *,
         max_joint_step: float | None = None,
         max_prismatic_step: float | None = None,
         max_depth: int = 8,
         tol: float = 1e-6,
         angle_tol: float = 1e-6,
-        weights: ArrayLike | None = None,
-        secondary: SecondaryGoal = "near_start",
+        weights: _ArrayLike | None = None,
+        secondary: _SecondaryGoal = "near_start",
         branch_labels: bool = False,
         keep_branch: bool = False,
         smooth: bool = True,
     ) -> PathResult:
         """Follows (N, 4, 4) or (N, 7) poses continuously from start (n,), or says where and why it cannot."""
-    def line(self, start_pose: Target, end_pose: Target, steps: int) -> FloatArray:
+    def line(self, start_pose: _Target, end_pose: _Target, steps: int) -> _FloatArray:
         """(steps + 1, 4, 4): the straight line between two poses, positions linear, orientations slerped."""
-    def branch_of(self, q: ArrayLike) -> Tuple[int, int, int]:
+    def branch_of(self, q: _ArrayLike) -> Tuple[int, int, int]:
         """(shoulder, elbow, wrist) of q: +1 / -1, 0 where there is none."""
-    def arm_angle(self, q: ArrayLike) -> float | FloatArray:
+    def arm_angle(self, q: _ArrayLike) -> float | _FloatArray:
         """A 7-DoF arm's arm angle (rad): a float for q (n,), (N,) for q (N, n); help(dhik.Robot.arm_angle)."""
     @property
     def has_arm_angle(self) -> bool: ...

@@ -31,6 +31,9 @@ def test_every_public_name_is_in_the_stubs_and_back():
     assert public <= stubbed | {"__version__"}, public - stubbed
     for name in public:
         assert hasattr(dhik, name), name
+    # And back: what the stub names without a leading _ is importable (typing-only names start with _).
+    for name in stubbed:
+        assert name.startswith("_") or hasattr(dhik, name), name
 
 
 @pytest.mark.parametrize("cls", ["Robot", "IkResult", "BatchResult", "IkSolutions", "PathResult"])
