@@ -110,11 +110,13 @@ void BatchSolver::solve_all(std::span<const IkRequest> requests, std::span<IkSol
 }
 
 void BatchSolver::run(std::size_t n, void (*task)(void*, std::size_t, IkWorkspace&), void* user) {
-  const int helpers = static_cast<int>(batch_threads(options_, n)) - 1;
-  if (helpers > 0 && (!pool_ || pool_->size() < helpers)) {
+  int helpers = static_cast<int>(batch_threads(options_, n)) - 1;
+  if (helpers > 0 && (!pool_ || pool_->wanted() < helpers)) {
     pool_.reset();
     pool_ = std::make_unique<detail::HelperPool>(robot_, helpers);
   }
+  // Fewer helpers than asked for where the system refused threads (HelperPool): the rest is the caller's.
+  if (helpers > 0) helpers = std::min(helpers, pool_->size());
   std::atomic<std::size_t> next{0}, done{0};
   struct Context {
     std::size_t n;

@@ -1,5 +1,9 @@
 #include "helper_pool.hpp"
 
+#include <algorithm>
+#include <new>
+#include <system_error>
+
 namespace dhik::detail {
 namespace {
 inline void cpu_relax() noexcept {
@@ -11,22 +15,39 @@ inline void cpu_relax() noexcept {
 }
 }  // namespace
 
-HelperPool::HelperPool(const Robot& robot, int helpers) : helpers_(static_cast<std::size_t>(helpers)) {
-  for (auto& h : helpers_) {
-    h.ws = std::make_unique<IkWorkspace>(robot);
-    h.ws->max_helper_threads = 0;  // a helper never starts helpers of its own
+HelperPool::HelperPool(const Robot& robot, int helpers) noexcept : wanted_(helpers) {
+  int ready = 0;
+  try {
+    helpers_ = std::vector<Helper>(static_cast<std::size_t>(std::max(helpers, 0)));
+    for (auto& h : helpers_) {
+      h.ws = std::make_unique<IkWorkspace>(robot);
+      h.ws->max_helper_threads = 0;  // a helper never starts helpers of its own
+      ++ready;
+    }
+  } catch (const std::bad_alloc&) {  // the helpers whose workspace was made
   }
-  for (auto& h : helpers_) h.thread = std::thread([this, &h] { loop(h); });
+  const int limit = g_helper_thread_limit.load(std::memory_order_relaxed);
+  if (limit >= 0) ready = std::min(ready, limit);
+  for (; started_ < ready; ++started_) {
+    Helper& h = helpers_[static_cast<std::size_t>(started_)];
+    try {
+      h.thread = std::thread([this, &h] { loop(h); });
+    } catch (const std::system_error&) {  // the system refuses more threads: these are the pool
+      break;
+    }
+  }
 }
 
 HelperPool::~HelperPool() {
+  if (started_ == 0) return;
   stop_.store(true, std::memory_order_release);
   generation_.fetch_add(1, std::memory_order_acq_rel);
   generation_.notify_all();
-  for (auto& h : helpers_) h.thread.join();
+  for (int i = 0; i < started_; ++i) helpers_[static_cast<std::size_t>(i)].thread.join();
 }
 
 void HelperPool::offer(Job job, void* context, int count) noexcept {
+  if (started_ == 0) return;  // nothing to offer to (and the empty pool is shared: no writes)
   job_ = job;
   context_ = context;
   offered_ = std::min(count, size());
@@ -37,6 +58,7 @@ void HelperPool::offer(Job job, void* context, int count) noexcept {
 }
 
 void HelperPool::finish() noexcept {
+  if (started_ == 0) return;  // as offer
   for (int i = 0; i < offered_; ++i) {
     Helper& h = helpers_[static_cast<std::size_t>(i)];
     int expected = kOffered;
@@ -69,13 +91,17 @@ void HelperPool::loop(Helper& h) {
   }
 }
 
-HelperPool& helper_pool(const Robot& robot, IkWorkspace& ws, int helpers) {
+HelperPool& helper_pool(const Robot& robot, IkWorkspace& ws, int helpers) noexcept {
   auto& pool = ws.helpers.pool;
-  if (!pool || pool->size() < helpers) {
+  if (!pool || pool->wanted() < helpers) {
     pool.reset();  // its threads first, then the new ones
-    pool = std::make_unique<HelperPool>(robot, helpers);
+    try {
+      pool = std::make_unique<HelperPool>(robot, helpers);
+    } catch (const std::bad_alloc&) {  // the pool itself: the caller works alone
+    }
   }
-  return *pool;
+  static HelperPool none;
+  return pool ? *pool : none;
 }
 
 HelperSlot::HelperSlot() noexcept = default;

@@ -21,12 +21,19 @@ class HelperPool {
  public:
   using Job = void (*)(void* context, IkWorkspace& ws);
 
-  HelperPool(const Robot& robot, int helpers);
+  /// Starts up to `helpers` helpers. What cannot be had (a workspace's memory, a thread the system
+  /// refuses) leaves the pool smaller, down to none: the work is shared out from one counter that the
+  /// caller takes from too, so fewer helpers only take longer, and no solve throws for it.
+  HelperPool(const Robot& robot, int helpers) noexcept;
+  HelperPool() noexcept = default;  ///< none
   HelperPool(const HelperPool&) = delete;
   HelperPool& operator=(const HelperPool&) = delete;
   ~HelperPool();
 
-  [[nodiscard]] int size() const noexcept { return static_cast<int>(helpers_.size()); }
+  /// The helpers running.
+  [[nodiscard]] int size() const noexcept { return started_; }
+  /// The helpers asked for (size() or more): the pool is not made again for as many.
+  [[nodiscard]] int wanted() const noexcept { return wanted_; }
   /// Offers the job to the first `count` helpers and returns at once. finish() must follow before
   /// the next offer.
   void offer(Job job, void* context, int count) noexcept;
@@ -43,6 +50,7 @@ class HelperPool {
   void loop(Helper& h);
 
   std::vector<Helper> helpers_;
+  int started_ = 0, wanted_ = 0;
   std::atomic<unsigned> generation_{0};
   std::atomic<bool> stop_{false};
   Job job_ = nullptr;
@@ -50,9 +58,13 @@ class HelperPool {
   int offered_ = 0;
 };
 
-/// The pool of `ws` with at least `helpers` helpers, started (or grown) on first use. Allocates
-/// only then. helpers must be > 0.
-HelperPool& helper_pool(const Robot& robot, IkWorkspace& ws, int helpers);
+/// The pool of `ws` with at least `helpers` helpers asked for, started (or grown) on first use.
+/// Allocates only then. helpers must be > 0. Never throws: it may have fewer helpers (see HelperPool).
+HelperPool& helper_pool(const Robot& robot, IkWorkspace& ws, int helpers) noexcept;
+
+/// A test's stand-in for a system that refuses threads: at most this many helper threads start in
+/// a pool (-1: no limit). Only tests set it.
+inline std::atomic<int> g_helper_thread_limit{-1};
 
 /// How many helpers a solve may use: the solver's wish, capped by the workspace's limit.
 inline int allowed_helpers(int wanted, const IkWorkspace& ws) noexcept {

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "helper_pool.hpp"  // detail::g_helper_thread_limit, the pool's size
 #include "test_support.hpp"
 
 using namespace dhik;
@@ -310,4 +311,65 @@ TEST(Contracts, AutoSolverRefusalsCarryTheStartAsLmDoes) {
   EXPECT_EQ(automatic.input_error, InputError::tolerance);
   EXPECT_EQ(Eigen::VectorXd(automatic.q), Eigen::VectorXd(lm.q));
   EXPECT_EQ(Eigen::VectorXd(lm.q), puma.mid_configuration());
+}
+
+// A system that refuses threads (a container's process limit, say) leaves the helper pools smaller,
+// down to none: the solves that race or share candidates still answer, with the results of the
+// threads they got (bit-identical: deterministic racing, the parallel method, batches), and nothing
+// throws. Before, a refused std::thread escaped the solve, or ended the process with threads
+// started and not joined.
+TEST(Contracts, RefusedHelperThreadsLeaveTheSolveOnFewerThreads) {
+  const Robot robot = io::load_robot("panda");
+  Rng rng(11);
+  std::vector<IkRequest> requests(40);
+  for (auto& r : requests) {
+    Eigen::VectorXd q;
+    random_configuration(robot, rng, q);
+    r.target = fk(robot, q);
+    random_configuration(robot, rng, r.start);
+    r.time_budget_s = 0;  // iteration budgets: the same work whatever the threads
+    r.max_iterations = 2000;
+  }
+  LmOptions racing;
+  racing.threads = 4;
+  racing.race_after_us = 0;
+  ParallelOptions parallel;
+  parallel.threads = 4;
+  parallel.candidates = 8;
+  const LmSolver lm(racing);
+  const ParallelSolver par(parallel);
+  auto solve_all_with = [&](int limit, std::vector<IkResult>& lm_out, std::vector<IkResult>& par_out,
+                            std::vector<IkResult>& batch_out) {
+    detail::g_helper_thread_limit = limit;
+    IkWorkspace ws(robot);
+    for (const IkRequest& r : requests) {
+      lm_out.push_back(lm.solve(robot, r, ws));
+      IkRequest p = r;
+      p.max_iterations = 60;
+      par_out.push_back(par.solve(robot, p, ws));
+    }
+    EXPECT_EQ(ws.helpers.pool->size(), limit < 0 ? 3 : std::min(limit, 3)) << limit;
+    BatchOptions b;
+    b.threads = 4;
+    BatchSolver batch(robot, b);
+    batch_out.resize(requests.size());
+    EXPECT_NO_THROW(batch.solve(AutoSolver{}, requests, batch_out));
+    detail::g_helper_thread_limit = -1;
+  };
+  std::vector<IkResult> lm_all, par_all, batch_all;
+  solve_all_with(-1, lm_all, par_all, batch_all);
+  for (const int limit : {0, 1}) {
+    std::vector<IkResult> lm_few, par_few, batch_few;
+    solve_all_with(limit, lm_few, par_few, batch_few);
+    for (std::size_t i = 0; i < requests.size(); ++i) {
+      EXPECT_EQ(lm_few[i].status, lm_all[i].status) << limit << " " << i;
+      EXPECT_EQ(lm_few[i].q, lm_all[i].q) << limit << " " << i;
+      EXPECT_EQ(par_few[i].q, par_all[i].q) << limit << " " << i;
+      EXPECT_EQ(par_few[i].iterations, par_all[i].iterations) << limit << " " << i;
+      EXPECT_EQ(batch_few[i].q, batch_all[i].q) << limit << " " << i;
+    }
+  }
+  int converged = 0;
+  for (const IkResult& r : lm_all) converged += r.ok() ? 1 : 0;
+  EXPECT_GE(converged, 38);  // the comparison is of real answers
 }
