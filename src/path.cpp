@@ -247,11 +247,11 @@ class Tracker {
     f.issue = PathIssue::step_too_large;
     f.why = depth == 0 ? fmt::format(
                              "joint {} would move by {:.3g} times the largest step allowed ({}), and no "
-                             "subdivision is allowed (max_subdivision_depth 0)",
+                             "subdivision is allowed (a depth of 0)",
                              j + 1, ratio, joint_value(j, max_step_of(j)))
                        : fmt::format(
                              "joint {} would still move by {:.3g} times the largest step allowed ({}) with "
-                             "the step halved as often as allowed (max_subdivision_depth {}), the last "
+                             "the step halved as often as allowed ({} times), the last "
                              "halving shrinking it from {:.3g} times: the step is too large for the depth",
                              j + 1, ratio, joint_value(j, max_step_of(j)), depth, halved_from);
   }

@@ -138,7 +138,7 @@ TEST(Path, AStepTooLargeForTheDepthIsNotASingularity) {
   EXPECT_STREQ(to_string(none.issue), "step_too_large");
   ASSERT_GE(none.joint, 0);
   EXPECT_NE(none.message.find("times the largest step allowed (5 deg), and no subdivision is allowed "
-                              "(max_subdivision_depth 0)"),
+                              "(a depth of 0)"),
             std::string::npos)
       << none.message;
   EXPECT_NE(none.message.find("joint " + std::to_string(none.joint + 1) + " would move by"), std::string::npos)
@@ -150,8 +150,7 @@ TEST(Path, AStepTooLargeForTheDepthIsNotASingularity) {
   ASSERT_EQ(deep.status, PathStatus::discontinuous);
   EXPECT_EQ(deep.failed_index, 0);
   EXPECT_EQ(deep.issue, PathIssue::step_too_large) << deep.message;
-  EXPECT_NE(deep.message.find("(0.001 deg) with the step halved as often as allowed (max_subdivision_depth 8)"),
-            std::string::npos)
+  EXPECT_NE(deep.message.find("(0.001 deg) with the step halved as often as allowed (8 times)"), std::string::npos)
       << deep.message;
   EXPECT_NE(deep.message.find("the step is too large for the depth"), std::string::npos) << deep.message;
   // Allowed deeper, the same path is followed.

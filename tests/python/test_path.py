@@ -225,14 +225,14 @@ def test_a_step_too_large_for_the_depth_is_step_too_large():
     assert refused.status == "discontinuous" and refused.issue == "step_too_large", (refused.issue, refused.message)
     assert refused.failed_index == 0 and len(refused) == 0 and refused.joint is not None
     assert f"joint {refused.joint + 1} would move by" in refused.message, refused.message
-    assert "and no subdivision is allowed (max_subdivision_depth 0)" in refused.message, refused.message
+    assert "and no subdivision is allowed (a depth of 0)" in refused.message, refused.message
     assert repr(refused).startswith("PathResult(status='discontinuous', 0 points, failed_index=0, "
                                     "issue='step_too_large'"), repr(refused)
     assert pickle.loads(pickle.dumps(refused)).issue == "step_too_large"
     # A step limit far below the steps at the default depth: each halving shrank it, still too large.
     deep = robot.path(poses, qs[0], max_joint_step=1e-3 * DEG)
     assert deep.issue == "step_too_large", (deep.issue, deep.message)
-    assert "halved as often as allowed (max_subdivision_depth 8)" in deep.message, deep.message
+    assert "halved as often as allowed (8 times)" in deep.message, deep.message
 
 
 def test_both_pose_layouts_give_the_same_path():
