@@ -2,6 +2,7 @@
 computed here from the XML with numpy (origins, rpy and axes multiplied out), not by the converter."""
 
 import os
+import pickle
 import xml.etree.ElementTree as ET
 
 import numpy as np
@@ -105,6 +106,10 @@ def test_path_and_text_give_the_same_robot_and_options_are_used():
     # Units change how the robot is printed and read, not its SI numbers.
     mm = dhik.Robot.from_urdf(path, units="mm-deg")
     assert np.abs(mm.fk(q) - a.fk(q)).max() < 1e-15
+    assert mm.units == {"length": "mm", "angle": "deg"}
+    # A robot from URDF pickles (for multiprocessing and dask) as any other, bit for bit.
+    back = pickle.loads(pickle.dumps(mm))
+    assert back.fk(q).tobytes() == mm.fk(q).tobytes() and back.units == mm.units
 
 
 def test_bad_urdf_arguments_are_named():
