@@ -24,6 +24,20 @@ inline double number_arg(const py::handle& v, const char* name) {
   throw py::type_error(fmt::format("{} must be a number, got {}", name, py::repr(v).cast<std::string>()));
 }
 
+/// A Python str as UTF-8 text; TypeError naming the argument for another type, ValueError for a
+/// str that UTF-8 cannot hold (a lone surrogate, as os.fsdecode leaves for undecodable bytes).
+inline std::string text_arg(const py::handle& v, const char* name) {
+  if (!py::isinstance<py::str>(v))
+    throw py::type_error(fmt::format("{} must be a str, got {}", name, py::repr(v).cast<std::string>()));
+  Py_ssize_t size = 0;
+  const char* data = PyUnicode_AsUTF8AndSize(v.ptr(), &size);
+  if (!data) {
+    PyErr_Clear();
+    throw py::value_error(fmt::format("{} holds a character that UTF-8 cannot encode (a lone surrogate)", name));
+  }
+  return std::string(data, static_cast<std::size_t>(size));
+}
+
 /// A Python integer (or anything with __index__), saturated to the long long range.
 inline long long integer_arg(const py::handle& v, const char* name) {
   if (py::isinstance<py::bool_>(v) || !PyIndex_Check(v.ptr()))

@@ -55,10 +55,7 @@ io::UrdfImport urdf_import(const py::object& path, const py::object& xml, const 
   if (path.is_none() == xml.is_none())
     throw py::value_error("give a URDF file's path or its text (xml=), one of the two");
   if (!path.is_none()) return io::import_urdf_file(fs_path(path), options);
-  if (!py::isinstance<py::str>(xml))
-    throw py::type_error(
-        fmt::format("xml must be a URDF file's text (str), got {}", py::repr(xml).cast<std::string>()));
-  return io::import_urdf(xml.cast<std::string>(), file, options);
+  return io::import_urdf(text_arg(xml, "xml"), file, options);
 }
 
 /// q as (n,) or (N, n): the count N, or -1 for a single configuration. ValueError otherwise.
@@ -279,8 +276,8 @@ dhik.import_urdf also returns the links used and the FK residual.
 Raises dhik.Error (a ValueError) naming the file, line, element and value of the first problem.)doc")
       .def_static(
           "from_yaml",
-          [](const std::string& text, const std::string& file) {
-            return std::make_unique<PyRobot>(io::parse_robot_yaml(text, file));
+          [](const py::object& text, const std::string& file) {
+            return std::make_unique<PyRobot>(io::parse_robot_yaml(text_arg(text, "text"), file));
           },
           py::arg("text"), py::arg("file") = "<string>",
           R"doc(A robot from the text of a robot file (YAML); `file` names it in error messages.

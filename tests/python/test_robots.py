@@ -118,6 +118,11 @@ def test_unknown_robot_and_missing_file():
         dhik.Robot.load("/nonexistent/dir/robot.yaml")
     with pytest.raises(TypeError):
         dhik.Robot.load(42)
+    # A str UTF-8 cannot hold (a lone surrogate) or no str: named, not "incompatible function arguments".
+    with pytest.raises(ValueError, match="text holds a character that UTF-8 cannot encode"):
+        dhik.Robot.from_yaml("name: x\udcff")
+    with pytest.raises(TypeError, match="text must be a str, got 3"):
+        dhik.Robot.from_yaml(3)
     with pytest.raises(TypeError):
         dhik.Robot()
 

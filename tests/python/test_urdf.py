@@ -126,8 +126,10 @@ def test_bad_urdf_arguments_are_named():
         dhik.Robot.from_urdf(path, tip=3)
     with pytest.raises(TypeError, match="snap_angle must be a number"):
         dhik.Robot.from_urdf(path, snap_angle="small")
-    with pytest.raises(TypeError, match="xml must be"):
+    with pytest.raises(TypeError, match="xml must be a str"):
         dhik.Robot.from_urdf(xml=b"<robot/>")
+    with pytest.raises(ValueError, match="xml holds a character that UTF-8 cannot encode"):
+        dhik.Robot.from_urdf(xml='<robot name="\udcff"/>')
     with pytest.raises(dhik.Error, match="snap_angle") as e:
         dhik.Robot.from_urdf(path, snap_angle=1.0)
     assert e.value.field == "snap_angle"
