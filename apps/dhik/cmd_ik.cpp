@@ -277,9 +277,30 @@ int run_single(const IkArgs& a) {
 }
 
 /// SIGINT, SIGTERM and SIGHUP set a flag while a batch streams; the loop stops between chunks,
-/// the temporary output file is removed and the old one is left as it was.
+/// the temporary output file is removed and the old one is left as it was. While the targets are
+/// being read, a signal ends the program at once, the same way: a read from a pipe or a FIFO whose
+/// writer stalls may never return (the C++ library resumes it), and one from standard input that a
+/// signal cuts short would read as the end of the file (its partial results committed, exit 0).
 std::atomic<int> g_interrupted{0};
-extern "C" void on_interrupt(int sig) { g_interrupted.store(sig); }
+std::atomic<bool> g_reading{false};
+char g_temporary[4096] = {};  ///< the output's temporary file, unlinked by a signal while reading
+
+extern "C" void on_interrupt(int sig) {
+  g_interrupted.store(sig);
+  if (!g_reading.load()) return;
+  if (g_temporary[0] != 0) ::unlink(g_temporary);  // async-signal-safe, as write and _exit
+  static constexpr char kMessage[] = "\ndhik: interrupted while reading the targets; the output file left as it was\n";
+  [[maybe_unused]] const ssize_t n = ::write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
+  ::_exit(128 + sig);
+}
+
+/// g_reading for the life of one read.
+struct ReadingGuard {
+  ReadingGuard() noexcept { g_reading.store(true); }
+  ~ReadingGuard() { g_reading.store(false); }
+  ReadingGuard(const ReadingGuard&) = delete;
+  ReadingGuard& operator=(const ReadingGuard&) = delete;
+};
 
 struct InterruptGuard {
   struct sigaction old[3];
@@ -349,6 +370,8 @@ int run_batch(const IkArgs& a) {
   BatchSolver batch(r, opts);
   io::OutputFile out(a.out);
   io::ResultWriter writer(r, result_format(a), a.all ? io::ResultRows::per_solution : io::ResultRows::per_target);
+  if (out.temporary_path().size() < sizeof g_temporary)
+    std::copy(out.temporary_path().begin(), out.temporary_path().end(), g_temporary);
   InterruptGuard guard;
 
   // Every solution of a target takes a set of fixed capacity (about 200 KB): fewer at a time.
@@ -366,9 +389,21 @@ int run_batch(const IkArgs& a) {
   int row_joint = -1;  // a hold_value column's joint (0-based)
   std::size_t total = 0, bad = 0, ok = 0, threads = 1;
   const bool show_progress = isatty(STDERR_FILENO) && !out.is_stdout();
+  auto interrupted = [&](int sig) {
+    if (show_progress) fmt::print(stderr, "\n");
+    fmt::print(stderr, "dhik: interrupted after {} targets; {} left as it was\n", total,
+               a.out.empty() ? std::string("the output") : a.out);
+    return 128 + sig;
+  };
   while (true) {
     const std::size_t first = reader.rows_read();
-    if (!reader.read(kChunk, rows)) break;
+    bool more = false;
+    {
+      const ReadingGuard reading;
+      if (const int sig = g_interrupted.load()) return interrupted(sig);  // between the last check and now
+      more = reader.read(kChunk, rows);
+    }
+    if (!more) break;
     requests.resize(rows.size());
     results.resize(rows.size());
     for (std::size_t i = 0; i < rows.size(); ++i) {
@@ -426,12 +461,9 @@ int run_batch(const IkArgs& a) {
     out.write(writer.take());
     total += rows.size();
     if (show_progress) fmt::print(stderr, "\rdhik: {} targets", total);
-    if (const int sig = g_interrupted.load()) {
-      if (show_progress) fmt::print(stderr, "\n");
-      fmt::print(stderr, "dhik: interrupted after {} targets; {} left as it was\n", total, a.out);
-      return 128 + sig;
-    }
+    if (const int sig = g_interrupted.load()) return interrupted(sig);
   }
+  if (const int sig = g_interrupted.load()) return interrupted(sig);
   writer.finish();
   out.write(writer.take());
   {

@@ -50,6 +50,9 @@ class OutputFile {
   void commit();
   [[nodiscard]] bool is_stdout() const noexcept { return fd_ == 1; }
   [[nodiscard]] const std::string& path() const noexcept { return path_; }
+  /// The temporary file that commit() renames into place; empty when written through (stdout, a
+  /// pipe, a device). A signal handler that ends the program may unlink it.
+  [[nodiscard]] const std::string& temporary_path() const noexcept { return tmp_; }
 
  private:
   void flush();

@@ -45,4 +45,32 @@ rc=0
 grep -q "bad.csv:152: field 'z': not a number (value: abc)" err.txt || fail "bad row: message $(cat err.txt)"
 [ "$(cat kept.csv)" = "previous results" ] || fail "--out was touched"
 ls kept.csv.tmp* 2> /dev/null && fail "temporary file left behind"
+# 5. A signal while the targets are read from a pipe that stalls: exit 128 + signal, --out
+# untouched, no temporary file. Before, standard input read as ended (the rows so far committed
+# over --out, exit 0), and a FIFO's read never returned until its writer closed.
+# One chunk's rows (8192), solved and written before the read that stalls: that read found no
+# row and ended the file (exit 0, the chunk committed over --out).
+{ head -n 1 all.csv; for _ in $(seq 28); do tail -n +2 all.csv; done; } > many.csv
+head -n 8193 many.csv > chunk.csv
+for source in pipe fifo; do
+  echo "previous results" > kept.csv
+  rm -f targets.fifo
+  if [ "$source" = fifo ]; then
+    mkfifo targets.fifo
+    { cat chunk.csv; sleep 5; } > targets.fifo &
+    "$dhik" ik puma560 --targets targets.fifo --out kept.csv 2> err.txt &
+  else
+    { cat chunk.csv; sleep 5; } | "$dhik" ik puma560 --targets - --out kept.csv 2> err.txt &
+  fi
+  pid=$!
+  sleep 2
+  kill -TERM "$pid"
+  rc=0
+  wait "$pid" || rc=$?
+  [ "$rc" -eq 143 ] || fail "$source: SIGTERM while reading: exit $rc, expected 143 ($(cat err.txt))"
+  grep -q "interrupted while reading the targets" err.txt || fail "$source: message $(cat err.txt)"
+  [ "$(cat kept.csv)" = "previous results" ] || fail "$source: --out was touched: $(head -c 200 kept.csv)"
+  ls kept.csv.tmp* 2> /dev/null && fail "$source: temporary file left behind"
+  wait
+done
 echo "batch streaming: ok"
