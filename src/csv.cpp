@@ -49,7 +49,10 @@ std::vector<std::string> split_csv_line(std::string_view line) {
 
 double finite_cell(const std::string& cell, const std::string& column, const std::string& file, int line) {
   double v = 0;
-  if (parse_double(cell, v) != std::errc())
+  const std::errc ec = parse_double(cell, v);
+  if (ec == std::errc::result_out_of_range)
+    throw Error(ErrorContext{file, line, {}, column, cell}, "is out of the range of a double (must be finite)");
+  if (ec != std::errc())
     throw Error(ErrorContext{file, line, {}, column, cell.empty() ? "(empty)" : cell}, "not a number");
   if (!std::isfinite(v)) throw Error(ErrorContext{file, line, {}, column, cell}, "must be finite");
   return v;

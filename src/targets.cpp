@@ -72,21 +72,13 @@ Layout read_header(const std::vector<std::string>& h, const std::string& file, i
   return l;
 }
 
-double cell(const std::string& s, const std::string& column, const std::string& file, int line) {
-  double v = 0;
-  if (detail::parse_double(s, v) != std::errc())
-    throw Error(ErrorContext{file, line, {}, column, s.empty() ? "(empty)" : s}, "not a number");
-  if (!std::isfinite(v)) throw Error(ErrorContext{file, line, {}, column, s}, "must be finite");
-  return v;
-}
-
 TargetRow read_row(const std::vector<std::string>& cells, const std::vector<std::string>& header, const Layout& layout,
                    const Robot& robot, const std::string& file, int line) {
   if (cells.size() != layout.columns)
     throw Error(ErrorContext{file, line, {}, "row", fmt::format("{} values", cells.size())},
                 fmt::format("expected {} values, as in the header", layout.columns));
   std::vector<double> v;
-  for (std::size_t i = 0; i < cells.size(); ++i) v.push_back(cell(cells[i], header[i], file, line));
+  for (std::size_t i = 0; i < cells.size(); ++i) v.push_back(detail::finite_cell(cells[i], header[i], file, line));
   const Units& u = robot.units();
   TargetRow row;
   row.line = line;

@@ -8,6 +8,7 @@
 
 #include "fast_atan2.hpp"
 #include "fast_sincos.hpp"
+#include "parse_number.hpp"
 
 namespace {
 
@@ -89,4 +90,25 @@ TEST(FastAtan2, WithinTwoUlpOfLibm) {
     }
   EXPECT_TRUE(std::isnan(dhik::detail::atan2(std::nan(""), 1.0)));
   EXPECT_GT(worst, 0.0);  // the polynomial is not libm itself
+}
+
+// Every reader's number: a '+' once, underflow to the nearest double (it was "not a number"),
+// overflow told apart.
+TEST(ParseDouble, SignsUnderflowAndOverflow) {
+  using dhik::detail::parse_double;
+  double v = -1;
+  EXPECT_EQ(parse_double("+5", v), std::errc());
+  EXPECT_EQ(v, 5.0);
+  EXPECT_EQ(parse_double("-2.5e3", v), std::errc());
+  EXPECT_EQ(v, -2500.0);
+  for (const char* bad : {"+-533", "++1", "+", "", "1e5x", "0x1p3", " 1", "--1"})
+    EXPECT_EQ(parse_double(bad, v), std::errc::invalid_argument) << bad;
+  EXPECT_EQ(parse_double("1e-400", v), std::errc());
+  EXPECT_EQ(v, 0.0);
+  EXPECT_EQ(parse_double("-4e-320", v), std::errc());  // a subnormal
+  EXPECT_EQ(v, -4e-320);
+  EXPECT_LT(v, 0.0);
+  EXPECT_EQ(parse_double("1e400", v), std::errc::result_out_of_range);
+  EXPECT_EQ(parse_double("-1e400", v), std::errc::result_out_of_range);
+  EXPECT_EQ(parse_double(std::string(400, '9'), v), std::errc::result_out_of_range);
 }

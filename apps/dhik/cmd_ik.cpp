@@ -496,7 +496,7 @@ void add_ik(CLI::App& app, Outcome& out) {
                                   "CSV of targets: x,y,z,A,B,C or x,y,z,qw,qx,qy,qz [,q1..qn]; - reads standard input");
   pose->excludes(quat)->excludes(targets);
   quat->excludes(targets);
-  cmd->add_option("--start", a->start, "Start configuration q1 ... qn (robot units)");
+  auto* start = cmd->add_option("--start", a->start, "Start configuration q1 ... qn (robot units; one pose)");
   add_solver_options(*cmd, a->solver);
   auto* all = cmd->add_flag("--all", a->all,
                             "Every solution: the closed form's complete set where the robot's class has one, else "
@@ -544,7 +544,7 @@ void add_ik(CLI::App& app, Outcome& out) {
       cmd->add_option("--batch-threads", a->batch_threads, "Targets file: the same as --threads (0: all cores)")
           ->check(CLI::Range(0, 256));
   threads->excludes(batch_threads);
-  cmd->add_option("--seed", a->seed, "Random seed: the same seed gives the same result");
+  cmd->add_option("--seed", a->seed, "Random seed: the same seed gives the same result")->check(unsigned_integer());
   cmd->add_option("--weights", a->weights, "Weights of (vx vy vz wx wy wz); 0 masks a component")->expected(6);
   cmd->add_flag("--position-only", a->position_only, "Ignore the orientation");
   auto* trace = cmd->add_option("--trace", a->trace, "Write the error at every iteration to this CSV file");
@@ -560,16 +560,19 @@ void add_ik(CLI::App& app, Outcome& out) {
   auto* first_index =
       cmd->add_option("--first-index", a->first_index,
                       "Targets file: the global index of its first row, for shards of a larger file: target i draws "
-                      "its random numbers from (--seed, first-index + i)");
+                      "its random numbers from (--seed, first-index + i)")
+          ->check(unsigned_integer());
   auto* keep_going =
       cmd->add_flag("--keep-going", a->keep_going, "Targets file: solve the readable rows and report the bad ones");
   auto* json = cmd->add_flag("--json", a->json, "Print JSON (one pose; a targets file's format is --format)");
-  cmd->callback([a, &out, threads, batch_threads, trace, out_file, format, first_index, keep_going, json] {
+  cmd->callback([a, &out, threads, batch_threads, trace, out_file, format, first_index, keep_going, json, start] {
     // Options that the request would not use are refused, not ignored (--out with one pose wrote
     // no file and exited 0).
     if (a->targets.empty())
       for (const CLI::Option* o : {out_file, format, first_index, keep_going, batch_threads})
         refuse_if_given(o, fmt::format("{} is for a targets file: give --targets", o->get_name()));
+    if (!a->targets.empty())
+      refuse_if_given(start, "--start is for one pose: a targets file's rows take theirs from q1..qn columns");
     if (!a->targets.empty())
       refuse_if_given(json,
                       "--json is for one pose: a targets file's results take --format csv, json or jsonl (or "

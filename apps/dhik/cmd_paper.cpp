@@ -174,7 +174,8 @@ void add_paper(CLI::App& app, Outcome& /*out*/) {
   auto* cmd =
       app.add_subcommand("paper", "Reproduce the seed paper's experiments (Tables II to IV) beside its own figures");
   auto a = std::make_shared<PaperArgs>();
-  cmd->add_option("--seed", a->options.seed, "Seed for the random targets and the parallel method's noise");
+  cmd->add_option("--seed", a->options.seed, "Seed for the random targets and the parallel method's noise")
+      ->check(unsigned_integer());
   cmd->add_option("--threads", a->options.threads,
                   "Threads for the parallel method's candidates (default: all cores; the paper used 16)")
       ->check(CLI::Range(0, 256));

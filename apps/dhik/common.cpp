@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <utility>
 
@@ -38,6 +39,19 @@ CLI::Validator finite_number(double lo, double hi, bool above) {
         return {};
       },
       above ? fmt::format("NUMBER > {:g}", lo) : fmt::format("NUMBER in [{:g}, {:g}]", lo, hi));
+}
+
+CLI::Validator unsigned_integer() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const bool digits = !text.empty() && text.size() <= 20 &&
+                            std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+        // 20 digits may exceed 2^64 - 1 = 18446744073709551615: compared as text of that length.
+        if (!digits || (text.size() == 20 && text > "18446744073709551615"))
+          return "must be an integer in [0, 18446744073709551615], got " + text;
+        return {};
+      },
+      "UINT");
 }
 
 void refuse_if_given(const CLI::Option* option, const std::string& why) {

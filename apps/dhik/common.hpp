@@ -34,6 +34,9 @@ void add_import_urdf(CLI::App& app, Outcome& out);
 /// A number within [lo, hi] (open at lo where `above`: > lo), NaN and infinities refused: CLI11's
 /// Range and PositiveNumber let NaN through, since every comparison with it is false.
 CLI::Validator finite_number(double lo, double hi, bool above = false);
+/// An integer in [0, 2^64 - 1] written in decimal digits: CLI11 alone wraps -1 to 2^64 - 1 and
+/// clamps larger numbers to it (a mistyped --seed or --first-index changed the random streams).
+CLI::Validator unsigned_integer();
 
 /// Throws dhik::Error naming the option and its value, with `why`, when the option was given: an
 /// option the request would not use is refused, not ignored.

@@ -151,4 +151,16 @@ five_deg=$("$dhik" path "$ur5" "${line[@]}" --max-joint-step 0.0872664626 2> /de
 # --json is for one pose; a targets file's format is --format (--json printed CSV and exited 0).
 printf 'x,y,z,A,B,C\n500,100,300,0,90,0\n' > one_target.csv
 expect 2 "field '--json': --json is for one pose" "$dhik" ik puma560 --targets one_target.csv --json
+# --start with a targets file (its rows' seeds are q1..qn columns) was ignored; --first-index -1
+# and --seed 2^64 wrapped or clamped silently; "+-533" read as -533, 1e400 as "not a number".
+expect 2 "field '--start': --start is for one pose" "$dhik" ik puma560 --targets one_target.csv --start 0 0 0 0 0 0
+expect 2 "^--first-index: must be an integer in .0, 18446744073709551615., got -1" \
+  "$dhik" ik puma560 --targets one_target.csv --first-index -1
+expect 2 "^--seed: must be an integer in .0, 18446744073709551615., got 18446744073709551616" \
+  "$dhik" ik puma560 "${pose[@]}" --seed 18446744073709551616
+expect 0 "status: +converged" "$dhik" ik puma560 "${pose[@]}" --seed 18446744073709551615
+printf 'x,y,z,A,B,C\n+-533,0,0,0,0,0\n' > sign.csv
+expect 2 "sign.csv:2: field 'x': not a number .value: \+-533." "$dhik" ik puma560 --targets sign.csv
+printf 'x,y,z,A,B,C\n1e400,0,0,0,0,0\n' > huge.csv
+expect 2 "huge.csv:2: field 'x': is out of the range of a double" "$dhik" ik puma560 --targets huge.csv
 echo "refusals: ok"
