@@ -245,8 +245,12 @@ void ResultWriter::append(const TargetRow& row, const IkResult& res) {
       out_ += '\n';
       return;
     }
-    fmt::format_to(it, "{},{},{},{:.9g},{:.9g},{:.3f}", row.line, to_string(res.status), res.iterations,
-                   res.position_error / u.length_to_si(), res.orientation_error / u.angle_to_si(), res.time_us);
+    if (res.status == IkStatus::invalid_input) {  // refused: no errors were measured
+      fmt::format_to(it, "{},invalid_input,{},,,{:.3f}", row.line, res.iterations, res.time_us);
+    } else {
+      fmt::format_to(it, "{},{},{},{:.9g},{:.9g},{:.3f}", row.line, to_string(res.status), res.iterations,
+                     res.position_error / u.length_to_si(), res.orientation_error / u.angle_to_si(), res.time_us);
+    }
     append_q_csv(out_, robot_, res.q);
     out_ += '\n';
     return;
@@ -254,9 +258,16 @@ void ResultWriter::append(const TargetRow& row, const IkResult& res) {
   if (json_row_begin(row)) {
     fmt::format_to(it, "\"status\": \"{}\", \"iterations\": {}, \"position_error\": ", to_string(res.status),
                    res.iterations);
-    json_number(out_, res.position_error / u.length_to_si());
+    const bool refused = res.status == IkStatus::invalid_input;  // no errors were measured: null
+    if (refused)
+      out_ += "null";
+    else
+      json_number(out_, res.position_error / u.length_to_si());
     out_ += ", \"orientation_error\": ";
-    json_number(out_, res.orientation_error / u.angle_to_si());
+    if (refused)
+      out_ += "null";
+    else
+      json_number(out_, res.orientation_error / u.angle_to_si());
     out_ += ", \"time_us\": ";
     json_number(out_, res.time_us);
     fmt::format_to(it, ", \"within_limits\": {}, \"q\": ", res.within_limits);

@@ -866,7 +866,7 @@ TEST(UrdfHostile, ClearErrorsWithFileAndLine) {
          "field '<origin xyz> of joint \"a\"': must be a finite number (value: 0 nan 0)");
   expect(serial({{"a", "revolute", "0 0 0", "inf 0 0"}}), 7, "<origin rpy> of joint \"a\"': must be a finite number");
   expect(serial({{"a", "revolute", "0 0 1e999"}}), 7, "out of the range of a double (value: 0 0 1e999)");
-  expect(serial({{"a", "revolute", "0 0 -1e-999999"}}), 7, "out of the range of a double");
+  expect(serial({{"a", "revolute", "0 0 -1e999"}}), 7, "out of the range of a double");  // 1e-999 reads as 0
   expect(serial({{"a", "revolute", "0 0 2e4"}}), 7, "is beyond 10000 m");
   expect(serial({{"a", "revolute", "0 0"}}), 7, "must be 3 numbers, not 2");
   expect(serial({{"a", "revolute", "0 0 1O"}}), 7, "not a number (value: 0 0 1O)");

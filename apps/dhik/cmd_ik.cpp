@@ -361,7 +361,8 @@ int run_batch(const IkArgs& a) {
     if (!file) throw Error(ErrorContext{a.targets, {}, {}, {}, {}}, "cannot open the target file");
     in = &file;
   }
-  io::TargetReader reader(*in, a.targets == "-" ? "<stdin>" : a.targets, r, a.keep_going);
+  const std::string reader_name = a.targets == "-" ? "<stdin>" : a.targets;
+  io::TargetReader reader(*in, reader_name, r, a.keep_going);
   const IkRequest base = base_request(r, a);
   // One thread a solve: the batch uses the cores across targets (BatchSolver enforces it too).
   const auto solver = ik_solver(r, a, 1);
@@ -387,7 +388,7 @@ int run_batch(const IkArgs& a) {
   auto_options.lm.threads = 1;
   auto_options.locked_joint = all_options.locked_joint;
   int row_joint = -1;  // a hold_value column's joint (0-based)
-  std::size_t total = 0, bad = 0, ok = 0, threads = 1;
+  std::size_t total = 0, bad = 0, refused = 0, ok = 0, threads = 1;
   const bool show_progress = isatty(STDERR_FILENO) && !out.is_stdout();
   auto interrupted = [&](int sig) {
     if (show_progress) fmt::print(stderr, "\n");
@@ -447,9 +448,14 @@ int run_batch(const IkArgs& a) {
     for (std::size_t i = 0; i < rows.size(); ++i) {
       if (a.nearest) results[i] = nearest_result(r, requests[i], sets[i]);
       const bool solved = a.all ? sets[i].ok() : results[i].ok();
+      const IkStatus status = a.all ? sets[i].status : results[i].status;
       if (!rows[i].error.empty()) {
         ++bad;
         fmt::print(stderr, "dhik: skipped: {}\n", rows[i].error);
+      } else if (status == IkStatus::invalid_input) {  // read, and refused by the solver: bad input too
+        ++refused;
+        fmt::print(stderr, "dhik: refused: {}:{}: {}\n", reader_name, rows[i].line,
+                   a.all ? sets[i].message() : results[i].message());
       } else if (solved) {
         ++ok;
       }
@@ -476,9 +482,10 @@ int run_batch(const IkArgs& a) {
     pthread_sigmask(SIG_SETMASK, &previous, nullptr);
   }
   if (show_progress) fmt::print(stderr, "\n");
-  fmt::print(stderr, "dhik: {} targets, {} converged, {} not converged, {} unreadable ({} threads)\n", total, ok,
-             total - ok - bad, bad, threads);
-  if (bad > 0) return kExitBadInput;
+  fmt::print(stderr, "dhik: {} targets, {} converged, {} not converged, {} unreadable{} ({} threads)\n", total, ok,
+             total - ok - bad - refused, bad, refused > 0 ? fmt::format(", {} refused", refused) : std::string(),
+             threads);
+  if (bad > 0 || refused > 0) return kExitBadInput;
   return ok == total ? kExitOk : kExitNotConverged;
 }
 

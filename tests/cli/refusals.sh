@@ -163,4 +163,16 @@ printf 'x,y,z,A,B,C\n+-533,0,0,0,0,0\n' > sign.csv
 expect 2 "sign.csv:2: field 'x': not a number .value: \+-533." "$dhik" ik puma560 --targets sign.csv
 printf 'x,y,z,A,B,C\n1e400,0,0,0,0,0\n' > huge.csv
 expect 2 "huge.csv:2: field 'x': is out of the range of a double" "$dhik" ik puma560 --targets huge.csv
+# A target the solver refuses, in a batch: its row says invalid_input with no errors (they read as
+# measured: 1e+20 and 90), the reason on stderr, exit 2 (was 1, counted as not converged).
+printf 'x,y,z,A,B,C\n500,100,300,0,90,0\n1e20,0,0,0,0,0\n' > far.csv
+expect 2 "refused: far.csv:3: the target is more than 1e9 m away" "$dhik" ik puma560 --targets far.csv --out far_out.csv
+grep -q "^3,invalid_input,0,,,[0-9.]*," far_out.csv || fail "the refused row: $(sed -n 3p far_out.csv)"
+expect 2 "1 converged, 0 not converged, 0 unreadable, 1 refused" "$dhik" ik puma560 --targets far.csv --out far.json
+/usr/bin/python3 - <<'PY' || exit 1
+import json
+r = json.load(open("far.json"))["results"][1]
+assert r["status"] == "invalid_input" and r["position_error"] is None and r["orientation_error"] is None, r
+assert r["input_error"] == "target_too_far", r
+PY
 echo "refusals: ok"
