@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "text.hpp"
+
 namespace dhik {
 namespace {
 /// Messages echo input bytes (yaml-cpp quotes offending characters raw); a NUL would cut the C
@@ -18,6 +20,16 @@ std::string printable(const std::string& text) {
   return out;
 }
 
+/// A field or value quoted from the input: printable (control bytes and invalid UTF-8 as \xNN), and
+/// at most 200 bytes of it (a 1 MB cell made a 1 MB message).
+std::string quoted(const std::string& text) {
+  constexpr std::size_t kMax = 200;
+  if (text.size() <= kMax) return detail::printable(text);
+  std::size_t cut = kMax;
+  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;  // a whole UTF-8 character
+  return fmt::format("{}... ({} bytes)", detail::printable(std::string_view(text).substr(0, cut)), text.size());
+}
+
 std::string describe(const ErrorContext& c, const std::string& message) {
   std::string out;
   if (!c.file.empty()) {
@@ -26,9 +38,9 @@ std::string describe(const ErrorContext& c, const std::string& message) {
     out += ": ";
   }
   if (c.joint) out += fmt::format("joint {}: ", *c.joint);
-  if (!c.field.empty()) out += fmt::format("field '{}': ", c.field);
+  if (!c.field.empty()) out += fmt::format("field '{}': ", quoted(c.field));
   out += message;
-  if (!c.value.empty()) out += fmt::format(" (value: {})", c.value);
+  if (!c.value.empty()) out += fmt::format(" (value: {})", quoted(c.value));
   return printable(out);
 }
 }  // namespace

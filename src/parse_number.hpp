@@ -35,8 +35,8 @@ inline std::errc parse_double(std::string_view s, double& value) {
     }
     return ec;
   }
-  if (ec != std::errc()) return ec;
-  return ptr == last ? std::errc() : std::errc::invalid_argument;
+  if (ptr != last) return std::errc::invalid_argument;  // trailing characters, whatever came before
+  return ec;
 }
 
 }  // namespace dhik::detail

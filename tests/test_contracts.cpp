@@ -373,3 +373,18 @@ TEST(Contracts, RefusedHelperThreadsLeaveTheSolveOnFewerThreads) {
   for (const IkResult& r : lm_all) converged += r.ok() ? 1 : 0;
   EXPECT_GE(converged, 38);  // the comparison is of real answers
 }
+
+// An error quotes at most 200 bytes of a field or value, printable: a 1 MB cell made a 1 MB
+// message, and a binary header went raw to the terminal.
+TEST(Contracts, ErrorsQuoteInputShortAndPrintable) {
+  const Error big(ErrorContext{"t.csv", 2, {}, "x", std::string(1000000, '7')}, "not a number");
+  EXPECT_LT(std::string(big.what()).size(), 300u);
+  EXPECT_NE(std::string(big.what()).find("(value: " + std::string(200, '7') + "... (1000000 bytes))"),
+            std::string::npos)
+      << big.what();
+  const Error binary(ErrorContext{"t.csv", 1, {}, "header", "x,y\x01\xff,z"}, "bad header");
+  EXPECT_STREQ(binary.what(), "t.csv:1: field 'header': bad header (value: x,y\\x01\\xff,z)");
+  // A cut never splits a UTF-8 character: 199 bytes, then a 2-byte one across the 200th.
+  const Error cut(ErrorContext{{}, {}, {}, "v", std::string(199, 'a') + "\xc3\xa9" + "tail"}, "m");
+  EXPECT_NE(std::string(cut.what()).find(std::string(199, 'a') + "... (205 bytes)"), std::string::npos) << cut.what();
+}

@@ -111,4 +111,5 @@ TEST(ParseDouble, SignsUnderflowAndOverflow) {
   EXPECT_EQ(parse_double("1e400", v), std::errc::result_out_of_range);
   EXPECT_EQ(parse_double("-1e400", v), std::errc::result_out_of_range);
   EXPECT_EQ(parse_double(std::string(400, '9'), v), std::errc::result_out_of_range);
+  EXPECT_EQ(parse_double(std::string(400, '9') + "x", v), std::errc::invalid_argument);  // not a number at all
 }
