@@ -134,6 +134,7 @@ bool TargetReader::read(std::size_t max_rows, std::vector<TargetRow>& rows) {
       // A UTF-8 byte order mark (spreadsheets' "CSV UTF-8" writes one) before the header.
       header_ = split(line_ == 1 && t.rfind("\xEF\xBB\xBF", 0) == 0 ? trim(t.substr(3)) : t);
       layout_ = read_header(header_, file_, line_, robot_.dof());
+      header_line_ = line_;
       continue;
     }
     ++rows_read_;

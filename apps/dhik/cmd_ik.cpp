@@ -325,10 +325,10 @@ io::ResultFormat result_format(const IkArgs& a) {
 /// A target file's arm_angle or hold_value column: for --all and --nearest (solve_all holds it per
 /// row) and for auto (an AutoSolver per row), on a robot that has the redundancy, and not given on
 /// the command line as well. The held joint (0-based) of a hold_value column; -1 for arm_angle.
-int check_row_redundancy(const Robot& r, const IkArgs& a, io::RowRedundancy redundancy) {
-  const bool arm = redundancy == io::RowRedundancy::arm_angle;
+int check_row_redundancy(const Robot& r, const IkArgs& a, const io::TargetReader& reader) {
+  const bool arm = reader.layout().redundancy == io::RowRedundancy::arm_angle;
   const std::string column = arm ? "arm_angle" : "hold_value";
-  const ErrorContext where{a.targets, 1, {}, column, "(column)"};  // the header's column
+  const ErrorContext where{reader.file(), reader.header_line(), {}, column, "(column)"};  // the header's column
   auto fail = [&](const std::string& what) { throw Error(where, what); };
   if (!a.all && !a.nearest && a.solver.name != "auto")
     fail(
@@ -354,11 +354,7 @@ int run_batch(const IkArgs& a) {
   std::ifstream file;
   std::istream* in = &std::cin;
   if (a.targets != "-") {
-    std::error_code ec;
-    if (std::filesystem::is_directory(a.targets, ec))
-      throw Error(ErrorContext{a.targets, {}, {}, {}, {}}, "is a directory, not a target file");
-    file.open(a.targets, std::ios::binary);
-    if (!file) throw Error(ErrorContext{a.targets, {}, {}, {}, {}}, "cannot open the target file");
+    file = open_target_file(a.targets);
     in = &file;
   }
   const std::string reader_name = a.targets == "-" ? "<stdin>" : a.targets;
@@ -417,7 +413,7 @@ int run_batch(const IkArgs& a) {
     const std::span<IkSolutions> sets(solution_sets.data(), solution_sets.empty() ? 0 : rows.size());
     const io::RowRedundancy redundancy = reader.layout().redundancy;
     if (redundancy != io::RowRedundancy::none) {  // each row's own arm angle or held joint's value
-      if (first == 0) row_joint = check_row_redundancy(r, a, redundancy);
+      if (first == 0) row_joint = check_row_redundancy(r, a, reader);
       row_options.assign(rows.size(), all_options);
       for (std::size_t i = 0; i < rows.size(); ++i) {
         const double v = rows[i].redundancy;

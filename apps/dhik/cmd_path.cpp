@@ -2,6 +2,8 @@
 #include <fmt/format.h>
 
 #include <fstream>
+#include <iostream>
+#include <iterator>
 
 #include "common.hpp"
 
@@ -25,17 +27,27 @@ bool labelled(const Robot& r) { return r.dof() <= 6 && classify(r) != KinematicC
 /// A waypoints file's poses: a target file's rows without seeds or a redundancy column (the path
 /// takes neither: each point is solved from the previous one), at least one.
 std::vector<Transform> read_waypoints(const std::string& path, const Robot& r) {
+  std::ifstream file;
+  if (path != "-") file = open_target_file(path);
+  io::TargetReader reader(path == "-" ? std::cin : file, path == "-" ? "<stdin>" : path, r, false);
   std::vector<Transform> poses;
-  for (const auto& row : io::load_targets_csv(path, r)) {
-    if (row.request.start.size() > 0 || !std::isnan(row.redundancy))
-      throw Error(ErrorContext{path, row.line, {}, row.request.start.size() > 0 ? "q1" : "redundancy", "(column)"},
+  for (std::vector<io::TargetRow> chunk; reader.read(8192, chunk);) {
+    const io::TargetReader::Layout& layout = reader.layout();
+    if (layout.start || layout.redundancy != io::RowRedundancy::none)
+      throw Error(ErrorContext{reader.file(),
+                               reader.header_line(),
+                               {},
+                               layout.start                                        ? "q1"
+                               : layout.redundancy == io::RowRedundancy::arm_angle ? "arm_angle"
+                                                                                   : "hold_value",
+                               "(column)"},
                   "a waypoints file holds poses only: a path solves each point from the previous one, so seeds "
                   "(q1..qn) and arm_angle or hold_value columns are not used (give --secondary arm-angle to hold "
                   "the start's arm angle)");
-    poses.push_back(row.request.target);
+    for (const io::TargetRow& row : chunk) poses.push_back(row.request.target);
   }
   if (poses.empty())
-    throw Error(ErrorContext{path, {}, {}, "rows", "(none)"}, "the waypoints file has a header but no poses");
+    throw Error(ErrorContext{reader.file(), {}, {}, "rows", "(none)"}, "the waypoints file has a header but no poses");
   return poses;
 }
 

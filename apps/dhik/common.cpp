@@ -4,7 +4,10 @@
 #include <signal.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <utility>
 
 namespace dhik::cli {
@@ -52,6 +55,17 @@ CLI::Validator unsigned_integer() {
         return {};
       },
       "UINT");
+}
+
+std::ifstream open_target_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw Error(ErrorContext{path, {}, {}, {}, {}}, "is a directory, not a target file");
+  std::ifstream file(path, std::ios::binary);
+  if (!file)
+    throw Error(ErrorContext{path, {}, {}, {}, {}},
+                fmt::format("cannot open the target file: {}", std::strerror(errno)));
+  return file;
 }
 
 void refuse_if_given(const CLI::Option* option, const std::string& why) {

@@ -2,6 +2,7 @@
 // Shared by the subcommands: robot loading, unit conversion for printing, JSON helpers.
 
 #include <CLI/CLI.hpp>
+#include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -37,6 +38,9 @@ CLI::Validator finite_number(double lo, double hi, bool above = false);
 /// An integer in [0, 2^64 - 1] written in decimal digits: CLI11 alone wraps -1 to 2^64 - 1 and
 /// clamps larger numbers to it (a mistyped --seed or --first-index changed the random streams).
 CLI::Validator unsigned_integer();
+/// A target file (dhik ik --targets, dhik path --waypoints) opened for reading; dhik::Error naming
+/// it for a directory or a file that cannot be opened.
+std::ifstream open_target_file(const std::string& path);
 
 /// Throws dhik::Error naming the option and its value, with `why`, when the option was given: an
 /// option the request would not use is refused, not ignored.

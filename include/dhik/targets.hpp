@@ -51,6 +51,10 @@ class TargetReader {
   };
   /// The header's layout, once the first read has seen it.
   [[nodiscard]] const Layout& layout() const noexcept { return layout_; }
+  /// The header's line (1-based; after comment and blank lines), once the first read has seen it.
+  [[nodiscard]] int header_line() const noexcept { return header_line_; }
+  /// The file's name in errors, as given.
+  [[nodiscard]] const std::string& file() const noexcept { return file_; }
 
  private:
   std::istream& in_;
@@ -59,7 +63,7 @@ class TargetReader {
   bool keep_going_;
   std::vector<std::string> header_;
   Layout layout_;
-  int line_ = 0;
+  int line_ = 0, header_line_ = 0;
   std::size_t rows_read_ = 0;
 };
 

@@ -110,7 +110,7 @@ printf 'x,y,z,A,B,C\n' > header_only.csv
 expect 2 "header_only.csv: field 'rows': the waypoints file has a header but no poses" \
   "$dhik" path puma560 "${start[@]}" --waypoints header_only.csv
 printf 'x,y,z,A,B,C,q1,q2,q3,q4,q5,q6\n500,100,300,0,90,0,1,2,3,4,5,6\n' > seeded.csv
-expect 2 "seeded.csv:2: field 'q1': a waypoints file holds poses only" "$dhik" path puma560 "${start[@]}" --waypoints seeded.csv
+expect 2 "seeded.csv:1: field 'q1': a waypoints file holds poses only" "$dhik" path puma560 "${start[@]}" --waypoints seeded.csv
 expect 0 "path followed: 1 waypoints" "$dhik" path puma560 "${start[@]}" --waypoints one.csv
 # A joint limit in the robot's units (was "-6.28319", the limit in rad, on a deg robot).
 expect 1 "joint 4 is at its limit .-360 deg." "$dhik" path ur5 --start 0 -90 90 -350 90 0 \
@@ -175,4 +175,14 @@ r = json.load(open("far.json"))["results"][1]
 assert r["status"] == "invalid_input" and r["position_error"] is None and r["orientation_error"] is None, r
 assert r["input_error"] == "target_too_far", r
 PY
+# Waypoints from standard input, as --targets - (was "-: cannot open the target file"); a column
+# error names the header's line (after comments), and its column (was 'redundancy', at line 1).
+printf 'x,y,z,A,B,C\n500,100,300,0,90,0\n' | "$dhik" path puma560 "${start[@]}" --waypoints - > stdin_path.csv 2> /dev/null ||
+  fail "path --waypoints - failed"
+grep -q "^0,converged," stdin_path.csv || fail "path --waypoints -: $(cat stdin_path.csv)"
+printf '# a comment\n\nx,y,z,A,B,C,arm_angle\n500,100,300,0,90,0,3\n' > commented.csv
+expect 2 "commented.csv:3: field 'arm_angle': a waypoints file holds poses only" \
+  "$dhik" path iiwa7 --start 0 30 0 -60 0 90 0 --waypoints commented.csv
+expect 2 "commented.csv:3: field 'arm_angle': the arm_angle column holds a redundancy per target" \
+  "$dhik" ik iiwa7 --targets commented.csv --solver lm
 echo "refusals: ok"
