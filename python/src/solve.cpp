@@ -1620,8 +1620,8 @@ r.solutions(i) gives target i's rows as a dict of arrays.
 The sets are solved 64 at a time with copies and 512 at a time without; UR arms with copies=True
 give about 460 rows a target (their +-360 deg limits), copies=False 8 for a generic target of the
 6-DoF classes. A row of a 6-joint arm takes 93 bytes: 2 million UR targets with copies=True make
-about 920 million rows, some 86 GB, where copies=False makes at most 16 million (1.5 GB). Never raises for
-the numbers in a target (status 'invalid_input' says why); raises
+about 920 million rows, some 86 GB, where copies=False makes at most 16 million (1.5 GB). Never
+raises for the numbers in a target (status 'invalid_input' says why); raises
 ValueError for a wrong shape. Ctrl-C stops it between chunks.)doc";
 
 constexpr const char* kIkSolutionsDoc = R"doc(The result of Robot.ik_all: every solution of one target. SI units.
