@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -11,13 +12,14 @@
 namespace dhik::view {
 namespace {
 
-/// The joint number of a column named q<k> (k >= 0), or -1 for any other name.
+/// The joint number of a column named q<k> (k >= 0, saturated at 10^6: a joint no robot has), or
+/// -1 for any other name. (Names longer than q99999 were taken for other columns, and ignored.)
 int q_column_number(const std::string& name) {
-  if (name.size() < 2 || name[0] != 'q' || name.size() > 6) return -1;
+  if (name.size() < 2 || name[0] != 'q') return -1;
   int k = 0;
   for (std::size_t i = 1; i < name.size(); ++i) {
     if (name[i] < '0' || name[i] > '9') return -1;
-    k = 10 * k + (name[i] - '0');
+    k = std::min(10 * k + (name[i] - '0'), 1000000);
   }
   return k;
 }

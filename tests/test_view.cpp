@@ -60,6 +60,9 @@ TEST(ConfigurationsCsv, BadFilesSayWhereAndWhat) {
             "c.csv:1: field 'header': puma560 has 6 joints: the columns are q1 to q6 (value: q7)");
   EXPECT_EQ(fails("q0,q1,q2,q3,q4,q5,q6\n"),
             "c.csv:1: field 'header': puma560 has 6 joints: the columns are q1 to q6 (value: q0)");
+  // A long joint number is a joint too (q1000000 was taken for a label column, and ignored).
+  EXPECT_EQ(fails("q1,q2,q3,q4,q5,q6,q1000000\n"),
+            "c.csv:1: field 'header': puma560 has 6 joints: the columns are q1 to q6 (value: q1000000)");
   EXPECT_EQ(fails("q1,q2,q3,q4,q5,q6,q2\n"), "c.csv:1: field 'header': this column is given twice (value: q2)");
   EXPECT_EQ(fails("q1,q2,q3,q4,q5,q6\n1,2,3,4,5,6\n1,2,3\n"),
             "c.csv:3: field 'row': expected 6 values, as in the header (value: 3 values)");
