@@ -55,13 +55,7 @@ namespace {
 
 /// What is wrong with AutoSolver's options (as detail::validate_options'): InputError::options, or none.
 InputError validate_auto_options(const AutoOptions& o, char* message, std::size_t size) noexcept {
-  if (const InputError e = detail::validate_options(o.lm, message, size, "AutoOptions::lm."); e != InputError::none)
-    return e;
-  if (const InputError e =
-          detail::validate_value_or_none(o.locked_value, message, size, "AutoOptions::", "locked_value");
-      e != InputError::none)
-    return e;
-  return detail::validate_value_or_none(o.arm_angle, message, size, "AutoOptions::", "arm_angle");
+  return detail::validate_redundancy_options(o, "AutoOptions::", "AutoOptions::lm.", message, size);
 }
 
 }  // namespace

@@ -106,6 +106,19 @@ HeldRedundancy held_redundancy(const Robot& robot, KinematicClass kind, const Op
   return held;
 }
 
+/// What is wrong with the options SolveAllOptions and AutoOptions share (lm, locked_value,
+/// arm_angle), named after `prefix` ("AutoOptions::") and `lm_prefix` ("AutoOptions::lm."), as
+/// detail::validate_options: InputError::options, or none.
+template <class Options>
+InputError validate_redundancy_options(const Options& o, const char* prefix, const char* lm_prefix, char* message,
+                                       std::size_t size) noexcept {
+  if (const InputError e = validate_options(o.lm, message, size, lm_prefix); e != InputError::none) return e;
+  if (const InputError e = validate_value_or_none(o.locked_value, message, size, prefix, "locked_value");
+      e != InputError::none)
+    return e;
+  return validate_value_or_none(o.arm_angle, message, size, prefix, "arm_angle");
+}
+
 /// Runs the class's closed form: every verified, distinct solution of the request into out (q's
 /// revolute joints in (-pi, pi], or at the locked value). `start` (one entry per joint) gives the
 /// free joints' values and, for a 7-joint arm, the locked joint's value when locked_value is NaN.

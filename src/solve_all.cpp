@@ -309,13 +309,7 @@ InputError validate_all_options(const SolveAllOptions& o, char* message, std::si
     std::snprintf(message, size, "SolveAllOptions::max_attempts must be >= 1, got %d", o.max_attempts);
     return InputError::options;
   }
-  if (const InputError e = detail::validate_options(o.lm, message, size, "SolveAllOptions::lm."); e != InputError::none)
-    return e;
-  if (const InputError e =
-          detail::validate_value_or_none(o.locked_value, message, size, "SolveAllOptions::", "locked_value");
-      e != InputError::none)
-    return e;
-  return detail::validate_value_or_none(o.arm_angle, message, size, "SolveAllOptions::", "arm_angle");
+  return detail::validate_redundancy_options(o, "SolveAllOptions::", "SolveAllOptions::lm.", message, size);
 }
 
 }  // namespace
