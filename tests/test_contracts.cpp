@@ -320,16 +320,8 @@ TEST(Contracts, AutoSolverRefusalsCarryTheStartAsLmDoes) {
 // started and not joined.
 TEST(Contracts, RefusedHelperThreadsLeaveTheSolveOnFewerThreads) {
   const Robot robot = io::load_robot("panda");
-  Rng rng(11);
-  std::vector<IkRequest> requests(40);
-  for (auto& r : requests) {
-    Eigen::VectorXd q;
-    random_configuration(robot, rng, q);
-    r.target = fk(robot, q);
-    random_configuration(robot, rng, r.start);
-    r.time_budget_s = 0;  // iteration budgets: the same work whatever the threads
-    r.max_iterations = 2000;
-  }
+  // Iteration budgets: the same work whatever the threads.
+  const std::vector<IkRequest> requests = test::random_requests(robot, 11, 40, 2000);
   LmOptions racing;
   racing.threads = 4;
   racing.race_after_us = 0;

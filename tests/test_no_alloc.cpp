@@ -95,17 +95,7 @@ using namespace dhik;
 namespace {
 /// 50 reachable targets with random seeds, iteration budgets only.
 std::vector<IkRequest> random_requests(const Robot& robot, std::uint64_t seed) {
-  Rng rng(seed);
-  std::vector<IkRequest> reqs(50);
-  for (auto& r : reqs) {
-    Eigen::VectorXd q;
-    random_configuration(robot, rng, q);
-    r.target = fk(robot, q);
-    random_configuration(robot, rng, r.start);
-    r.time_budget_s = 0;
-    r.max_iterations = 3000;
-  }
-  return reqs;
+  return test::random_requests(robot, seed, 50, 3000);
 }
 }  // namespace
 

@@ -4,6 +4,7 @@
 #include <Eigen/SVD>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "dhik/dhik.hpp"
 
@@ -74,6 +75,23 @@ inline Eigen::VectorXd deg(std::initializer_list<double> v) {
   Eigen::Index i = 0;
   for (double x : v) q[i++] = x * M_PI / 180.0;
   return q;
+}
+
+/// `count` reachable targets (FK of random configurations) with random starts, drawn from `seed`
+/// in that order, and iteration budgets only (no time budget: the same work whatever the machine).
+inline std::vector<IkRequest> random_requests(const Robot& robot, std::uint64_t seed, std::size_t count,
+                                              int max_iterations) {
+  Rng rng(seed);
+  std::vector<IkRequest> reqs(count);
+  for (auto& r : reqs) {
+    Eigen::VectorXd q;
+    random_configuration(robot, rng, q);
+    r.target = fk(robot, q);
+    random_configuration(robot, rng, r.start);
+    r.time_budget_s = 0;
+    r.max_iterations = max_iterations;
+  }
+  return reqs;
 }
 
 }  // namespace dhik::test
