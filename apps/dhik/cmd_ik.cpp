@@ -357,8 +357,7 @@ int run_batch(const IkArgs& a) {
     file = open_target_file(a.targets);
     in = &file;
   }
-  const std::string reader_name = a.targets == "-" ? "<stdin>" : a.targets;
-  io::TargetReader reader(*in, reader_name, r, a.keep_going);
+  io::TargetReader reader(*in, a.targets == "-" ? "<stdin>" : a.targets, r, a.keep_going);
   const IkRequest base = base_request(r, a);
   // One thread a solve: the batch uses the cores across targets (BatchSolver enforces it too).
   const auto solver = ik_solver(r, a, 1);
@@ -397,7 +396,8 @@ int run_batch(const IkArgs& a) {
     bool more = false;
     {
       const ReadingGuard reading;
-      if (const int sig = g_interrupted.load()) return interrupted(sig);  // between the last check and now
+      // A signal since the last chunk (while it was solved and written): it stops here.
+      if (const int sig = g_interrupted.load()) return interrupted(sig);
       more = reader.read(kChunk, rows);
     }
     if (!more) break;
@@ -450,7 +450,7 @@ int run_batch(const IkArgs& a) {
         fmt::print(stderr, "dhik: skipped: {}\n", rows[i].error);
       } else if (status == IkStatus::invalid_input) {  // read, and refused by the solver: bad input too
         ++refused;
-        fmt::print(stderr, "dhik: refused: {}:{}: {}\n", reader_name, rows[i].line,
+        fmt::print(stderr, "dhik: refused: {}:{}: {}\n", reader.file(), rows[i].line,
                    a.all ? sets[i].message() : results[i].message());
       } else if (solved) {
         ++ok;
@@ -463,9 +463,8 @@ int run_batch(const IkArgs& a) {
     out.write(writer.take());
     total += rows.size();
     if (show_progress) fmt::print(stderr, "\rdhik: {} targets", total);
-    if (const int sig = g_interrupted.load()) return interrupted(sig);
   }
-  if (const int sig = g_interrupted.load()) return interrupted(sig);
+  if (const int sig = g_interrupted.load()) return interrupted(sig);  // after the last read, before the commit
   writer.finish();
   out.write(writer.take());
   {
