@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cstdio>
 #include <exception>
+#include <new>
 
 #include "dhik/random.hpp"
 #include "helper_pool.hpp"
@@ -74,9 +75,11 @@ struct PaperRun {
   double alpha = 1.0;
   double last_error = INFINITY;
   std::vector<TraceRow>* trace_rows = nullptr;  ///< the result's trace, when the request asks for one
-  /// Set by a step that cannot go on (ParallelOptions::selection threw): the solve answers
-  /// invalid_input with this message.
+  /// Set by a step that cannot go on (ParallelOptions::selection threw, or the candidates' buffers
+  /// could not be allocated): the solve answers invalid_input with this message. `aborted_before`:
+  /// the step moved nothing (the iteration is not counted).
   const char* abort_message = nullptr;
+  bool aborted_before = false;
 
   PaperRun(const Robot& r, const IkRequest& q, const PaperOptions& o)
       : robot(r), request(q), options(o), units(o.units.value_or(r.units())), x_final(pose_vector(q.target, units)) {}
@@ -185,7 +188,7 @@ IkResult paper_loop(const Robot& robot, const IkRequest& request, const PaperOpt
     if (run.abort_message) {
       std::vector<TraceRow> trace = std::move(result.trace);
       result = detail::invalid_result(robot, request, InputError::options, run.abort_message, start);
-      result.iterations = t;
+      result.iterations = run.aborted_before ? t - 1 : t;
       result.attempts = 1;
       result.trace = std::move(trace);
       return result;
@@ -236,11 +239,11 @@ IkResult ParallelSolver::solve(const Robot& robot, const IkRequest& request, IkW
   // kept, the candidate scores infinity, and the iteration's end answers invalid_input. Nothing
   // escapes into a helper thread or to the caller.
   std::atomic<bool> selection_threw{false};
-  char selection_message[160] = {};
+  char abort_text[160] = {};
   auto selection_failed = [&](int k, const char* what) noexcept {
     if (selection_threw.exchange(true, std::memory_order_acq_rel)) return;
-    std::snprintf(selection_message, sizeof selection_message,
-                  "ParallelOptions::selection threw at iteration %d, candidate %d: %s", iteration, k, what);
+    std::snprintf(abort_text, sizeof abort_text, "ParallelOptions::selection threw at iteration %d, candidate %d: %s",
+                  iteration, k, what);
   };
   auto score = [&](const Candidate& cand) noexcept {
     if (!select) return select_closest(cand, request);
@@ -283,7 +286,18 @@ IkResult ParallelSolver::solve(const Robot& robot, const IkRequest& request, IkW
 
   return paper_loop(robot, request, options_.paper, ws, [&](PaperRun& run, const Vector6& step_v, int t) {
     if (t == 0) {  // the first step: the slots and the helpers (allocated on a workspace's first solve only)
-      if (slots.size() < static_cast<std::size_t>(m)) slots.resize(static_cast<std::size_t>(m));
+      if (slots.size() < static_cast<std::size_t>(m)) {
+        try {
+          slots.resize(static_cast<std::size_t>(m));
+        } catch (const std::bad_alloc&) {  // a solver never throws: candidates too many for the memory
+          std::snprintf(abort_text, sizeof abort_text,
+                        "ParallelOptions::candidates = %d: their buffers (%zu bytes) could not be allocated", m,
+                        static_cast<std::size_t>(m) * sizeof(detail::CandidateSlot));
+          run.abort_message = abort_text;
+          run.aborted_before = true;
+          return detail::fk_unchecked(robot, ws.q);
+        }
+      }
       if (helpers > 0) pool = &detail::helper_pool(robot, ws, helpers);
     }
     detail::paper_jacobian_unchecked(robot, ws.q, run.units, options_.paper.fd_step, ws.jacobian);
@@ -295,7 +309,7 @@ IkResult ParallelSolver::solve(const Robot& robot, const IkRequest& request, IkW
     take_candidates();
     if (pool) pool->finish();
     if (selection_threw.load(std::memory_order_acquire)) {
-      run.abort_message = selection_message;
+      run.abort_message = abort_text;
       return detail::fk_unchecked(robot, ws.q);
     }
     int best = 0;  // eq. 10: the lowest score, ties to the lowest k

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <fstream>
 #include <functional>
 #include <limits>
 #include <stdexcept>
@@ -280,6 +281,40 @@ TEST(Contracts, ASelectionRuleThatThrowsIsInvalidInput) {
     o.selection = select_closest;
     EXPECT_TRUE(ParallelSolver(o).solve(puma, req, ws).ok());
   }
+}
+
+// More candidates than the memory holds: ParallelSolver's first step cannot size their buffers
+// (std::bad_alloc, which used to escape the solve). It answers invalid_input, and the workspace
+// solves on. The sanitizers' allocators abort on such a request instead of throwing: not there.
+TEST(Contracts, CandidatesBeyondTheMemoryAreInvalidInput) {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  GTEST_SKIP() << "the sanitizers' allocators abort on a 900 GB request";
+#else
+  // Linux that always overcommits (vm.overcommit_memory = 1) grants the request and kills the
+  // process as the buffers are filled: the test needs a system that refuses it.
+  if (std::ifstream f("/proc/sys/vm/overcommit_memory"); f && f.get() == '1')
+    GTEST_SKIP() << "vm.overcommit_memory is 1: the allocation would be granted";
+  const Robot puma = io::load_robot("puma560");
+  const Eigen::VectorXd start = Eigen::VectorXd::Constant(6, 0.25);
+  const IkRequest req = reachable_request(puma, start);
+  IkWorkspace ws(puma);
+  ParallelOptions o;
+  o.candidates = std::numeric_limits<int>::max();  // 2^31 - 1 slots of 416 bytes: about 890 GB
+  IkResult r;
+  ASSERT_NO_THROW(r = ParallelSolver(o).solve(puma, req, ws));
+  EXPECT_EQ(r.status, IkStatus::invalid_input);
+  EXPECT_EQ(r.input_error, InputError::options);
+  const std::string bytes = std::to_string(static_cast<std::size_t>(o.candidates) * sizeof(detail::CandidateSlot));
+  EXPECT_EQ(r.message(),
+            "ParallelOptions::candidates = 2147483647: their buffers (" + bytes + " bytes) could not be allocated");
+  ASSERT_EQ(r.q.size(), 6);
+  EXPECT_EQ(Eigen::VectorXd(r.q), start);
+  EXPECT_EQ(r.iterations, 0);
+  EXPECT_TRUE(ws.candidates.empty());
+  o.candidates = 16;
+  o.paper.pose_vector_tolerance = 1.0;
+  EXPECT_TRUE(ParallelSolver(o).solve(puma, req, ws).ok());
+#endif
 }
 
 // Every refusal of AutoSolver's is LM's: q the start where it is usable, else the middle of the

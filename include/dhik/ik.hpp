@@ -272,7 +272,8 @@ using SelectionRule = std::function<double(const Candidate&, const IkRequest&)>;
 double select_closest(const Candidate& candidate, const IkRequest& request);
 
 /// Checked once per solve as LmOptions are: candidates and threads >= 1, sigma finite and >= 0, and
-/// paper as PaperOptions.
+/// paper as PaperOptions. More candidates than the memory holds (their buffers, about 400 bytes each
+/// on a workspace's first solve) answer invalid_input too, InputError::options, at the first step.
 struct ParallelOptions {
   PaperOptions paper;
   int candidates = 16;  ///< m
