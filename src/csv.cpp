@@ -47,7 +47,8 @@ std::vector<std::string> split_csv_line(std::string_view line) {
   }
 }
 
-double finite_cell(const std::string& cell, const std::string& column, const std::string& file, int line) {
+double finite_cell(const std::string& cell, const std::string& column, const std::string& file,
+                   std::int64_t line) {
   double v = 0;
   const std::errc ec = parse_double(cell, v);
   if (ec == std::errc::result_out_of_range)

@@ -2,6 +2,7 @@
 // Small pieces every reader of files shares: opening and reading a whole file, trimming, splitting a line at commas,
 // and reading one cell as a finite number with the file, line, column and value in the error.
 
+#include <cstdint>
 #include <fstream>
 #include <string>
 #include <string_view>
@@ -23,7 +24,8 @@ std::string trim(std::string_view s);
 std::vector<std::string> split_csv_line(std::string_view line);
 
 /// One cell as a finite number; throws dhik::Error naming the file, the line, the column and the value.
-double finite_cell(const std::string& cell, const std::string& column, const std::string& file, int line);
+double finite_cell(const std::string& cell, const std::string& column, const std::string& file,
+                   std::int64_t line);
 
 /// The 1-based lines of a text: calls on_line(line_number, trimmed_text) for every line that is not
 /// empty and does not start with '#'. A UTF-8 byte order mark before the first line is skipped

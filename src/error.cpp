@@ -48,7 +48,7 @@ std::string describe(const ErrorContext& c, const std::string& message) {
 Error::Error(ErrorContext context, const std::string& message)
     : std::runtime_error(describe(context, message)), context_(std::move(context)), message_(printable(message)) {}
 
-Error Error::with_location(const std::string& file, std::optional<int> line) const {
+Error Error::with_location(const std::string& file, std::optional<std::int64_t> line) const {
   ErrorContext c = context_;
   c.file = file;
   if (!c.line) c.line = line;

@@ -20,7 +20,7 @@ std::vector<std::string> split(const std::string& line) { return dhik::detail::s
 
 using Layout = TargetReader::Layout;
 
-Layout read_header(const std::vector<std::string>& h, const std::string& file, int line, std::size_t dof) {
+Layout read_header(const std::vector<std::string>& h, const std::string& file, std::int64_t line, std::size_t dof) {
   auto fail = [&](const std::string& what, const std::string& value) {
     throw Error(ErrorContext{file, line, {}, "header", value}, what);
   };
@@ -73,7 +73,7 @@ Layout read_header(const std::vector<std::string>& h, const std::string& file, i
 }
 
 TargetRow read_row(const std::vector<std::string>& cells, const std::vector<std::string>& header, const Layout& layout,
-                   const Robot& robot, const std::string& file, int line) {
+                   const Robot& robot, const std::string& file, std::int64_t line) {
   if (cells.size() != layout.columns)
     throw Error(ErrorContext{file, line, {}, "row", fmt::format("{} values", cells.size())},
                 fmt::format("expected {} values, as in the header", layout.columns));

@@ -2,6 +2,7 @@
 /// The one error type dhik throws, and only at its boundaries: building a robot, reading a file.
 /// Solvers never throw; they return an IkStatus.
 
+#include <cstdint>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -11,11 +12,11 @@ namespace dhik {
 /// Where an error was found and what was wrong. Every field but `message` is optional, so a
 /// builder error can name a joint and field, and a file error adds the file and line.
 struct ErrorContext {
-  std::string file;          ///< the file, when the error comes from one
-  std::optional<int> line;   ///< 1-based line in that file
-  std::optional<int> joint;  ///< 1-based joint index
-  std::string field;         ///< the field, e.g. "alpha" or "limits"
-  std::string value;         ///< the offending value as written
+  std::string file;                  ///< the file, when the error comes from one
+  std::optional<std::int64_t> line;  ///< 1-based line in that file (64-bit: target files of any length)
+  std::optional<int> joint;          ///< 1-based joint index
+  std::string field;                 ///< the field, e.g. "alpha" or "limits"
+  std::string value;                 ///< the offending value as written
 };
 
 class Error : public std::runtime_error {
@@ -27,7 +28,7 @@ class Error : public std::runtime_error {
   [[nodiscard]] const std::string& message() const noexcept { return message_; }
 
   /// A copy with the file (and line, where this error has none) filled in.
-  [[nodiscard]] Error with_location(const std::string& file, std::optional<int> line) const;
+  [[nodiscard]] Error with_location(const std::string& file, std::optional<std::int64_t> line) const;
 
  private:
   ErrorContext context_;

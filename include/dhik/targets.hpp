@@ -7,6 +7,7 @@
 /// quaternion whose norm is within 1e-3 of 1 is normalised; any other is rejected (it is more
 /// likely a typing error than a rotation).
 
+#include <cstdint>
 #include <istream>
 #include <limits>
 #include <string>
@@ -21,7 +22,7 @@ namespace dhik::io {
 enum class RowRedundancy { none, arm_angle, hold_value };
 
 struct TargetRow {
-  int line = 0;       ///< 1-based line in the file
+  std::int64_t line = 0;  ///< 1-based line in the file
   IkRequest request;  ///< target and seed filled in (SI); the rest left at defaults
   /// The `arm_angle` or `hold_value` column's value, in the robot's units (the held joint's unit is
   /// the caller's to know); NaN without the column.
@@ -52,7 +53,7 @@ class TargetReader {
   /// The header's layout, once the first read has seen it.
   [[nodiscard]] const Layout& layout() const noexcept { return layout_; }
   /// The header's line (1-based; after comment and blank lines), once the first read has seen it.
-  [[nodiscard]] int header_line() const noexcept { return header_line_; }
+  [[nodiscard]] std::int64_t header_line() const noexcept { return header_line_; }
   /// The file's name in errors, as given.
   [[nodiscard]] const std::string& file() const noexcept { return file_; }
 
@@ -63,7 +64,7 @@ class TargetReader {
   bool keep_going_;
   std::vector<std::string> header_;
   Layout layout_;
-  int line_ = 0, header_line_ = 0;
+  std::int64_t line_ = 0, header_line_ = 0;
   std::size_t rows_read_ = 0;
 };
 
