@@ -20,12 +20,14 @@ std::string read_text_file(const std::string& path, std::string_view what);
 /// `s` without leading and trailing spaces, tabs and carriage returns.
 std::string trim(std::string_view s);
 
-/// The comma-separated cells of one line, each trimmed (no quoting: dhik's files need none).
-std::vector<std::string> split_csv_line(std::string_view line);
+/// The comma-separated cells of one line, each trimmed. A cell may be quoted, as spreadsheets and
+/// pandas write one that holds a comma: "elbow up, flip" is one cell, "" inside it one quote mark.
+/// A quoted cell must end on its line and be followed by its comma or the line's end: otherwise
+/// throws dhik::Error naming the file, the line and the cell.
+std::vector<std::string> split_csv_line(std::string_view line, const std::string& file, std::int64_t line_number);
 
 /// One cell as a finite number; throws dhik::Error naming the file, the line, the column and the value.
-double finite_cell(const std::string& cell, const std::string& column, const std::string& file,
-                   std::int64_t line);
+double finite_cell(const std::string& cell, const std::string& column, const std::string& file, std::int64_t line);
 
 /// The 1-based lines of a text: calls on_line(line_number, trimmed_text) for every line that is not
 /// empty and does not start with '#'. A UTF-8 byte order mark before the first line is skipped

@@ -46,7 +46,7 @@ Trace parse_trace_csv(const std::string& text, const std::string& file) {
   trace.source = file;
   std::size_t columns = 0;
   detail::for_each_csv_line(text, [&](int line, const std::string& content) {
-    const std::vector<std::string> cells = detail::split_csv_line(content);
+    const std::vector<std::string> cells = detail::split_csv_line(content, file, line);
     if (columns == 0) {  // the header
       const bool ok =
           (cells.size() == 3 || (cells.size() == 4 && cells[3] == "alpha")) && cells[0] == "iteration" &&

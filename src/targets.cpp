@@ -16,8 +16,6 @@ namespace {
 
 using dhik::detail::trim;
 
-std::vector<std::string> split(const std::string& line) { return dhik::detail::split_csv_line(line); }
-
 using Layout = TargetReader::Layout;
 
 Layout read_header(const std::vector<std::string>& h, const std::string& file, std::int64_t line, std::size_t dof) {
@@ -132,14 +130,15 @@ bool TargetReader::read(std::size_t max_rows, std::vector<TargetRow>& rows) {
     if (t.empty() || t[0] == '#') continue;
     if (header_.empty()) {
       // A UTF-8 byte order mark (spreadsheets' "CSV UTF-8" writes one) before the header.
-      header_ = split(line_ == 1 && t.rfind("\xEF\xBB\xBF", 0) == 0 ? trim(t.substr(3)) : t);
+      header_ =
+          detail::split_csv_line(line_ == 1 && t.rfind("\xEF\xBB\xBF", 0) == 0 ? trim(t.substr(3)) : t, file_, line_);
       layout_ = read_header(header_, file_, line_, robot_.dof());
       header_line_ = line_;
       continue;
     }
     ++rows_read_;
     try {
-      rows.push_back(read_row(split(t), header_, layout_, robot_, file_, line_));
+      rows.push_back(read_row(detail::split_csv_line(t, file_, line_), header_, layout_, robot_, file_, line_));
     } catch (const Error& e) {
       if (!keep_going_) throw;
       TargetRow bad;

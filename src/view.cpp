@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "csv.hpp"
@@ -57,7 +58,7 @@ ConfigurationTable parse_configurations_csv(const std::string& text, const std::
   int label_column = -1, status_column = -1, time_column = -1;
   int rows_read = 0;
   detail::for_each_csv_line(text, [&](int line, const std::string& content) {
-    std::vector<std::string> cells = detail::split_csv_line(content);
+    std::vector<std::string> cells = detail::split_csv_line(content, file, line);
     if (header.empty()) {
       header = std::move(cells);
       std::vector<int> seen(n, 0);
@@ -100,9 +101,12 @@ ConfigurationTable parse_configurations_csv(const std::string& text, const std::
       c.q[static_cast<Eigen::Index>(j)] = detail::finite_cell(cells[q_index[j]], column, file, line) *
                                           robot.units().joint_to_si(robot.joints()[j].type);
     }
-    c.time = time_column >= 0 ? detail::finite_cell(cells[static_cast<std::size_t>(time_column)],
-                                                    header[static_cast<std::size_t>(time_column)], file, line)
-                              : rows_read;
+    // An empty time cell is no time (NaN): configurations need none; a path refuses it.
+    const std::string* time_cell = time_column >= 0 ? &cells[static_cast<std::size_t>(time_column)] : nullptr;
+    c.time = !time_cell ? rows_read
+             : time_cell->empty()
+                 ? std::numeric_limits<double>::quiet_NaN()
+                 : detail::finite_cell(*time_cell, header[static_cast<std::size_t>(time_column)], file, line);
     if (label_column >= 0)
       c.label = cells[static_cast<std::size_t>(label_column)];
     else if (status_column >= 0)
@@ -124,8 +128,13 @@ ConfigurationTable load_configurations_csv(const std::string& path, const Robot&
 
 ConfigurationTable parse_path_csv(const std::string& text, const std::string& file, const Robot& robot) {
   ConfigurationTable table = parse_configurations_csv(text, file, robot);
-  for (std::size_t k = 1; k < table.rows.size(); ++k) {
-    const Configuration &before = table.rows[k - 1], &c = table.rows[k];
+  for (std::size_t k = 0; k < table.rows.size(); ++k) {
+    const Configuration& c = table.rows[k];
+    if (std::isnan(c.time))
+      throw Error(ErrorContext{file, c.line, {}, table.time_label, "(empty)"},
+                  "a path's rows each need their time (configurations need none)");
+    if (k == 0) continue;
+    const Configuration& before = table.rows[k - 1];
     if (c.time < before.time)
       throw Error(ErrorContext{file, c.line, {}, table.time_label, fmt::format("{}", c.time)},
                   fmt::format("the path goes back in time: the row above (line {}) is at {}; a path's times must not "

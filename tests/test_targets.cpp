@@ -25,6 +25,10 @@ TEST(Targets, ReadsAbcAndQuaternionRowsInRobotUnits) {
   ASSERT_EQ(q.size(), 1u);
   EXPECT_EQ(q[0].line, 4);
   EXPECT_TRUE(q[0].request.target.linear().isApprox(rotation_from_abc(0, 0, M_PI / 2), 1e-4));  // normalised
+  // Quoted cells, as a spreadsheet may write them: the same target.
+  const auto quoted = io::parse_targets_csv("\"x\",y,z,A,B,C\n\"450\", \"200\" ,200,0,60,-30\n", "t.csv", r);
+  ASSERT_EQ(quoted.size(), 1u);
+  EXPECT_TRUE(quoted[0].request.target.isApprox(rows[0].request.target, 0));
 }
 
 TEST(Targets, SeedColumns) {
@@ -90,6 +94,10 @@ TEST(Targets, ErrorsNameFileLineColumnAndValue) {
   EXPECT_NE(std::string(e.what()).find("exactly 6 columns"), std::string::npos);
   e = error("a,b,c\n");
   EXPECT_EQ(e.context().line, 1);
+  e = error("x,y,z,A,B,C\n1,2,3,4,5,6\n1,2,3,\"4,5,6\n");  // a quote left open
+  EXPECT_EQ(e.context().line, 3);
+  EXPECT_EQ(e.context().field, "cell");
+  EXPECT_EQ(e.context().value, "\"4,5,6");
   e = error("");
   EXPECT_NE(std::string(e.what()).find("empty"), std::string::npos);
 }

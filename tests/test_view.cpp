@@ -1,7 +1,9 @@
 // The 3D view's data: configuration files in (any CSV with q1..qn), and the JSON the page reads.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <nlohmann/json.hpp>
+#include <numbers>
 
 #include "dhik/dhik.hpp"
 #include "test_support.hpp"
@@ -72,6 +74,55 @@ TEST(ConfigurationsCsv, BadFilesSayWhereAndWhat) {
   EXPECT_EQ(fails("t,q1,q2,q3,q4,q5,q6\nsoon,1,2,3,4,5,6\n"), "c.csv:2: field 't': not a number (value: soon)");
   EXPECT_EQ(error_message([&] { view::load_configurations_csv("/nonexistent.csv", r); }),
             "/nonexistent.csv: cannot open the path file (configurations, q1..qn)");
+}
+
+// Quoted cells, as spreadsheets and pandas write a label holding a comma (it was split in two, and
+// the row refused as one value too long); a quote inside one is doubled. A quote that is not closed
+// on its line, or text after the closing quote, is refused naming the line and the cell.
+TEST(ConfigurationsCsv, QuotedCellsHoldCommasAndQuotes) {
+  const Robot r = io::load_robot("puma560");
+  const view::ConfigurationTable t = view::parse_configurations_csv(
+      "label,q1,q2,q3,q4,q5,q6\n"
+      "\"elbow up, flip\",1,2,3,4,5,6\n"
+      " \"the \"\"far\"\" one\" ,\"7\",8,9,10,11,12\n"
+      "plain,0,0,0,0,0,0\n",
+      "c.csv", r);
+  ASSERT_EQ(t.rows.size(), 3u);
+  EXPECT_EQ(t.rows[0].label, "elbow up, flip");
+  EXPECT_EQ(t.rows[1].label, "the \"far\" one");
+  EXPECT_NEAR(t.rows[1].q[0], 7 * std::numbers::pi / 180, 1e-15) << "a quoted number";
+  EXPECT_EQ(t.rows[2].label, "plain");
+  const auto fails = [&](const std::string& row) {
+    return error_message([&] { view::parse_configurations_csv("label,q1,q2,q3,q4,q5,q6\n" + row, "c.csv", r); });
+  };
+  EXPECT_EQ(fails("\"open,1,2,3,4,5,6\n"),
+            "c.csv:2: field 'cell': a quoted cell must end on its line (its closing quote is missing) (value: "
+            "\"open,1,2,3,4,5,6)");
+  EXPECT_EQ(fails("\"a\"b,1,2,3,4,5,6\n"),
+            "c.csv:2: field 'cell': a quoted cell's closing quote must be followed by a comma or the line's end "
+            "(value: \"a\"b,1,2,3,4,5,6)");
+  // A quote inside an unquoted cell is text, as before.
+  EXPECT_EQ(view::parse_configurations_csv("label,q1,q2,q3,q4,q5,q6\n6\" pipe,0,0,0,0,0,0\n", "c.csv", r).rows[0].label,
+            "6\" pipe");
+}
+
+// An empty time cell is no time: configurations need none (it was refused as "not a number"), a
+// path refuses it, naming the line.
+TEST(ConfigurationsCsv, AnEmptyTimeIsNoTime) {
+  const Robot r = io::load_robot("puma560");
+  const std::string text =
+      "time,q1,q2,q3,q4,q5,q6\n"
+      "0,0,0,0,0,0,0\n"
+      ",1,0,0,0,0,0\n";
+  const view::ConfigurationTable t = view::parse_configurations_csv(text, "c.csv", r);
+  ASSERT_EQ(t.rows.size(), 2u);
+  EXPECT_DOUBLE_EQ(t.rows[0].time, 0);
+  EXPECT_TRUE(std::isnan(t.rows[1].time));
+  EXPECT_EQ(error_message([&] { view::parse_path_csv(text, "p.csv", r); }),
+            "p.csv:3: field 'time': a path's rows each need their time (configurations need none) (value: (empty))");
+  EXPECT_EQ(
+      error_message([&] { view::parse_configurations_csv("time,q1,q2,q3,q4,q5,q6\nx,0,0,0,0,0,0\n", "c.csv", r); }),
+      "c.csv:2: field 'time': not a number (value: x)");
 }
 
 // A path runs forward: a row timed before the one above it is refused with the file, the line, the

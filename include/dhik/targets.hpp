@@ -23,7 +23,7 @@ enum class RowRedundancy { none, arm_angle, hold_value };
 
 struct TargetRow {
   std::int64_t line = 0;  ///< 1-based line in the file
-  IkRequest request;  ///< target and seed filled in (SI); the rest left at defaults
+  IkRequest request;      ///< target and seed filled in (SI); the rest left at defaults
   /// The `arm_angle` or `hold_value` column's value, in the robot's units (the held joint's unit is
   /// the caller's to know); NaN without the column.
   double redundancy = std::numeric_limits<double>::quiet_NaN();

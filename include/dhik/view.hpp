@@ -17,7 +17,7 @@ namespace dhik::view {
 struct Configuration {
   std::string label;
   Eigen::VectorXd q;  ///< SI: rad for revolute joints, m for prismatic ones
-  double time = 0.0;  ///< a path step's time (or index), in the file's own unit
+  double time = 0.0;  ///< a path step's time (or index), in the file's own unit; NaN: an empty time cell
   int line = 0;       ///< 1-based line in the file it came from (0: not from a file)
 };
 
@@ -42,15 +42,17 @@ struct ConfigurationTable {
 /// Reads any CSV whose header names the columns q1 ... qn (n the robot's joints), in the robot's
 /// units, with any other columns beside them: `dhik ik --targets` results, a future `dhik path`'s
 /// output, a hand-written list. A `label` column (else `status`) labels each row; a `time` (or `t`,
-/// else `index`) column times it, else the 1-based row number does. Lines starting with '#' are
-/// comments. Throws dhik::Error naming the file, line, column and value: a missing or repeated q
-/// column, a q beyond qn, a row of another length, a q cell that is not a finite number, no rows.
+/// else `index`) column times it (an empty cell: NaN, no time), else the 1-based row number does.
+/// Cells may be quoted ("elbow up, flip"). Lines starting with '#' are comments. Throws dhik::Error naming the file,
+/// line, column and value: a missing or repeated q column, a q beyond qn, a row of another length, a q cell that is not
+/// a finite number, no rows.
 ConfigurationTable parse_configurations_csv(const std::string& text, const std::string& file, const Robot& robot);
 ConfigurationTable load_configurations_csv(const std::string& path, const Robot& robot);
 
 /// A path to animate (Scene::path, `dhik view --path`): parse_configurations_csv's table, whose
-/// times must not decrease, since a path runs forward. A row timed before the row above it throws
-/// dhik::Error naming the file, the line, the time column and the value.
+/// times must not decrease, since a path runs forward. A row timed before the row above it, or
+/// with an empty time cell, throws dhik::Error naming the file, the line, the time column and the
+/// value.
 ConfigurationTable parse_path_csv(const std::string& text, const std::string& file, const Robot& robot);
 ConfigurationTable load_path_csv(const std::string& path, const Robot& robot);
 

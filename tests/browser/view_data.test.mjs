@@ -65,6 +65,24 @@ test('--path: one step per row, a time slider, and each step at its q', { timeou
     assert.ok(maxDifference(await page.evaluate(() => window.dhikView.tool()), reference.matrix.flat()) <= 1e-9);
     assert.match(await page.textContent('#path'), new RegExp(`time ${Number((0.05 * k).toFixed(6))} \\(${k + 1}/${steps}\\)`));
   }
+  // Evenly timed: the playback steps evenly, each step 1/40 of it.
+  const evenly = await page.evaluate(() => [0, 0.01, 0.03, 0.26, 0.51, 0.999].map((f) => window.dhikView.pathIndexAt(f)));
+  assert.deepEqual(evenly, [0, 0, 1, 10, 20, 39]);
+  await page.close();
+});
+
+test('--path: playing follows the times, a long step shown for long', { timeout: 60000 }, async () => {
+  // Steps at 0, 0.1, 0.2, 0.3 and 10 s: the fourth shows until 10, the last for the mean step (2.5),
+  // so the playback's 12.5 s split 0.1 / 0.1 / 0.1 / 9.7 / 2.5 (it stepped evenly, a fifth each).
+  const times = [0, 0.1, 0.2, 0.3, 10];
+  const lines = ['time,q1,q2,q3,q4,q5,q6,q7', ...times.map((t, k) => [t, 10 * k, 0, 0, -90, 0, 90, 0].join(','))];
+  const file = join(scratch, 'timed_path.csv');
+  writeFileSync(file, lines.join('\n') + '\n');
+  const { page, errors } = await open(browser.context, writeView('timed_path', 'panda', '--path', file));
+  assert.deepEqual(errors, []);
+  const at = [0, 0.007, 0.009, 0.017, 0.025, 0.5, 0.79, 0.81, 0.99];
+  const shown = await page.evaluate((fs) => fs.map((f) => window.dhikView.pathIndexAt(f)), at);
+  assert.deepEqual(shown, [0, 0, 1, 2, 3, 3, 3, 4, 4]);
   await page.close();
 });
 

@@ -127,6 +127,35 @@ if (data.configurations.length > 0) {
 // --- a path: one configuration per step, with a time slider ---------------------------------------
 const path = data.path;
 let playing = null;
+// Playing runs through the path's own times: each step shows until the next step's time, the last
+// for the steps' mean length, and the whole takes 3 s (20 ms a step for long paths). So a step
+// twice as long shows twice as long; evenly timed rows (or none: the row numbers) step evenly.
+const playMs = path ? Math.max(3000, path.q.length * 20) : 0;
+function pathSpan() {
+  const steps = path.q.length;
+  const span = steps > 1 ? ((path.times[steps - 1] - path.times[0]) * steps) / (steps - 1) : 0;
+  return span > 0 && Number.isFinite(span) ? span : 0;
+}
+/// The step shown at `fraction` in [0, 1) of the playback.
+function pathIndexAt(fraction) {
+  const steps = path.q.length;
+  const span = pathSpan();
+  if (span === 0) return Math.min(steps - 1, Math.floor(fraction * steps)); // one time for all: evenly
+  const t = path.times[0] + fraction * span;
+  let lo = 0;
+  let hi = steps - 1; // the last step whose time is at or before t
+  while (lo < hi) {
+    const mid = (lo + hi + 1) >> 1;
+    if (path.times[mid] <= t) lo = mid;
+    else hi = mid - 1;
+  }
+  return lo;
+}
+/// Where in [0, 1) of the playback step k starts.
+function pathFractionOf(k) {
+  const span = pathSpan();
+  return span === 0 ? k / path.q.length : (path.times[k] - path.times[0]) / span;
+}
 function setPathIndex(k) {
   q = fromSI(path.q[k]);
   pathSlider.value = String(k);
@@ -148,11 +177,10 @@ if (path) {
       return;
     }
     play.textContent = 'pause';
-    const steps = path.q.length;
-    const start = performance.now() - (Number(pathSlider.value) / steps) * Math.max(3000, steps * 20);
+    const start = performance.now() - pathFractionOf(Number(pathSlider.value)) * playMs;
     const tick = (now) => {
-      const k = Math.floor(((now - start) / Math.max(3000, steps * 20)) * steps) % steps;
-      setPathIndex(k);
+      const fraction = (((now - start) / playMs) % 1 + 1) % 1;
+      setPathIndex(pathIndexAt(fraction));
       playing = requestAnimationFrame(tick);
     };
     playing = requestAnimationFrame(tick);
@@ -199,6 +227,8 @@ window.dhikView = {
   currentConfiguration: () => current,
   pathLength: () => (path ? path.q.length : 0),
   setPathIndex,
+  /// The step the playback shows at `fraction` in [0, 1) of its length (by the path's times).
+  pathIndexAt,
   render,
   /// Where the scene's frame objects (then the tool's) are drawn, as frames() gives them.
   drawnFrames: () => {
