@@ -26,13 +26,17 @@ inline double elapsed_us(Clock::time_point since) {
   return std::chrono::duration<double, std::micro>(Clock::now() - since).count();
 }
 
+/// A budget beyond this (about 31 years) is none: the clock's ticks (int64 nanoseconds) hold
+/// about 292 years, and an infinite or 1e300 s budget overflowed them into a deadline long past.
+inline constexpr double kLongestBudget = 1e9;
+
 /// A deadline that costs nothing when there is none.
 struct Deadline {
   Clock::time_point at;
   bool active = false;
   static Deadline after(Clock::time_point start, double seconds) {
     Deadline d;
-    d.active = seconds > 0;
+    d.active = seconds > 0 && seconds <= kLongestBudget;
     if (d.active) d.at = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
     return d;
   }

@@ -415,3 +415,20 @@ TEST(Contracts, ErrorsQuoteInputShortAndPrintable) {
   const Error cut(ErrorContext{{}, {}, {}, "v", std::string(199, 'a') + "\xc3\xa9" + "tail"}, "m");
   EXPECT_NE(std::string(cut.what()).find(std::string(199, 'a') + "... (205 bytes)"), std::string::npos) << cut.what();
 }
+
+// A budget too long for the clock is none: an infinite or 1e300 s budget overflowed the clock's
+// ticks into a deadline long past, and the solve answered time_limit after a few iterations.
+TEST(Contracts, ABudgetBeyondTheClockIsNoLimit) {
+  const Robot panda = io::load_robot("panda");                       // no closed form: LM iterates
+  const Eigen::VectorXd start = Eigen::VectorXd::Constant(7, -1.0);  // far from the target: many iterations
+  IkRequest req = reachable_request(panda, start);
+  for (const double budget : {std::numeric_limits<double>::infinity(), 1e300, 1e13}) {
+    req.time_budget_s = budget;
+    for (const Solver* solver :
+         std::initializer_list<const Solver*>{new LmSolver, new AutoSolver, new JacobianSolver}) {
+      const std::unique_ptr<const Solver> owned(solver);
+      const IkResult r = solver->solve(panda, req);
+      EXPECT_EQ(r.status, IkStatus::converged) << budget << " " << solver->name() << ": " << to_string(r.status);
+    }
+  }
+}

@@ -64,7 +64,8 @@ struct IkRequest {
   double position_tolerance = 1e-6;     ///< m
   double orientation_tolerance = 1e-6;  ///< rad
   int max_iterations = 100000;          ///< over all attempts
-  double time_budget_s = 5e-3;          ///< wall time; <= 0 means no time limit (iterations only)
+  double time_budget_s =
+      5e-3;  ///< wall time; <= 0, or above 1e9 (31 years, inf too), means no time limit (iterations only)
   /// Weights of the twist-error components (v_x, v_y, v_z, w_x, w_y, w_z); 0 masks a component.
   /// Position only: (1,1,1,0,0,0). A SCARA (x, y, z, A): (1,1,1,0,0,1).
   Vector6 weights = Vector6::Ones();
