@@ -255,6 +255,11 @@ struct Candidates {
   std::array<Candidate, kCapacity> items;
   int count = 0;
   bool labels = true;  ///< compute the branch labels (AutoSolver does without)
+  /// A solution may be missing: a wrist's two values of its middle joint merged as a near-double
+  /// root and were solved as one though the wrist is not in line (near the wrist singularity: the
+  /// flipped wrist, 180 deg away, is a distinct solution), or a free joint's value, taken from the
+  /// start, decides whether the rest has a solution (a UR arm's last joint at q5 = 0).
+  bool incomplete = false;
   Candidate* add() { return count < kCapacity ? &items[static_cast<std::size_t>(count++)] : nullptr; }
 };
 
@@ -395,6 +400,7 @@ struct ParallelWrist {
   std::array<JointValue, 3> j;
   std::uint32_t free;
   bool singular;
+  bool incomplete;  ///< Candidates::incomplete: joint 4's roots merged, or joint 5 free
   std::int8_t shoulder, wrist;
 };
 struct ParallelWrists {

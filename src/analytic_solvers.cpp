@@ -509,7 +509,9 @@ void spherical_wrist_finish(const PoeChain& chain, const SphericalSetup& setup, 
         generic = false;
       }
       flip_next = start.flips && generic;  // else (a singular first solution) the second is solved in full
-      set_angle(w[0]);                     // joint 4's angle comes with the start
+      // Two roots merged, yet the wrist is not in line: the flipped wrist is a distinct solution.
+      out.incomplete = out.incomplete || (generic && start.r4.near_double[k]);
+      set_angle(w[0]);  // joint 4's angle comes with the start
       set_angle(w[2]);
     }
     Branch b = branch;
@@ -625,6 +627,7 @@ void parallel_wrists(const PoeChain& chain, const ParallelSetup& s, const Parall
       pw.j[0] = v0;
       pw.free = stage.free0;
       pw.singular = r0.near_double[k0] || r4.near_double[k4];
+      pw.incomplete = false;
       pw.shoulder = shoulder;
       JointValue& v4 = pw.j[1];
       JointValue& v5 = pw.j[2];
@@ -638,10 +641,12 @@ void parallel_wrists(const PoeChain& chain, const ParallelSetup& s, const Parall
         v5.c = c;
         v5.s = -sn;
         set_angle(v5);
+        pw.incomplete = r4.near_double[k4];  // merged, not in line: the flipped wrist is distinct
       } else {
         v5 = from_angle(preferred[5]);
         pw.free |= 32u;
         pw.singular = true;
+        pw.incomplete = true;
       }
       pw.wrist = labels ? sign_label(v4.c * s.flip_c + v4.s * s.flip_s) : std::int8_t{0};
     }
@@ -673,6 +678,7 @@ void parallel_finish(const PoeChain& chain, const ParallelSetup& s, const Parall
   const Vector3d gea = unturn(js[0], v0, stage.tm.r * unturn(js[5], v5, unturn(js[4], v4, s.ea)));
   double ct = 1, st = 0;
   unit_pair(s.ea.dot(gea), s.eb.dot(gea), ct, st);
+  out.incomplete = out.incomplete || pw.incomplete;
   planar_2r_finish(elbow_start.planar, [&](int root, double ca, double sa, double cb, double sb, bool free_a, bool sing,
                                            double elbow) {
     std::uint32_t fr = pw.free;

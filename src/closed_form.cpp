@@ -316,6 +316,13 @@ bool verify(const Robot& robot, const IkRequest& request, int lock, FkCosSin& fk
   return true;
 }
 
+/// Every joint of q has a copy within its limits.
+bool copies_within(const Robot& robot, const JointVector& q) noexcept {
+  for (Eigen::Index i = 0; i < q.size(); ++i)
+    if (!joint_copies(robot.joints()[static_cast<std::size_t>(i)], q[i], q[i]).within) return false;
+  return true;
+}
+
 }  // namespace
 
 bool closed_form_solutions(const Robot& robot, const ClosedFormModel& model, const IkRequest& request,
@@ -325,6 +332,7 @@ bool closed_form_solutions(const Robot& robot, const ClosedFormModel& model, con
   out.doubtful = false;
   Generated g;
   if (!generate(robot, model, request, start, locked_joint, locked_value, true, g)) return false;
+  out.doubtful = g.cands.incomplete;
   FkCosSin fk_cs;
   Unpacked u;
   for (int c = 0; c < g.cands.count; ++c) {
@@ -338,6 +346,10 @@ bool closed_form_solutions(const Robot& robot, const ClosedFormModel& model, con
       out.doubtful = out.doubtful || cand.singular;
       continue;
     }
+    // A free joint's value came from the start: where it leaves a joint outside the limits, another
+    // member of the continuum may lie within them (stanford's q4 + q6 at q5 = 0).
+    const std::uint32_t held = g.lock >= 0 ? 1u << g.lock : 0u;  // held, not free
+    if ((u.preset & u.free & ~held) != 0 && !copies_within(robot, u.q)) out.doubtful = true;
     bool duplicate = false;
     for (int b = 0; b < out.count && !duplicate; ++b) {
       BaseSolution& other = out.items[static_cast<std::size_t>(b)];

@@ -1670,3 +1670,39 @@ TEST(Analytic, ACopiedSetKeepsItsCapacity) {
   EXPECT_EQ(c.capacity(), 700u);
   EXPECT_EQ(c.solutions().capacity() >= 700u, true);
 }
+
+// Where the closed form cannot know it has every solution, the set says "what was found", and the
+// numerical top-up finds the rest (both reported by the audit of 2026-12-24; before, each said
+// complete):
+//  - stanford at q5 = 0, the free q4 taken from the start putting q6 past its limit (170 deg):
+//    "unreachable", though q4 + q6 can be split within the limits;
+//  - ur5 at q5 = 0, the free q6 taken from the start leaving the elbow no solution: none at all;
+//  - kuka at q5 = 1e-8: the two wrists merged as one root, the flipped wrist (180 deg away) lost.
+TEST(SolveAll, SingularWristsSayWhatWasFoundWhereASolutionMayBeMissing) {
+  struct Case {
+    const char* robot;
+    std::array<double, 6> q;  // deg, and mm for stanford's joint 3
+  };
+  for (const Case& c :
+       {Case{"stanford", {25.5902, -101.6892, 674.5177, -79.4719, 0, -110.3917}},
+        Case{"ur5", {-83.1158, 333.6127, -307.7392, -136.2620, 0, 146.1820}}, Case{"kuka", {10, -40, 30, 20, 0, 15}}}) {
+    SCOPED_TRACE(c.robot);
+    const Robot robot = io::load_robot(c.robot);
+    Eigen::VectorXd q = io::from_robot_units(robot, Eigen::Map<const Eigen::VectorXd>(c.q.data(), 6));
+    const bool near = std::string(c.robot) == "kuka";
+    if (near) q[4] = 1e-8;
+    IkRequest req = request_for(fk(robot, q));
+    if (near) req.start = q;  // started at a solution the set did not hold
+    IkWorkspace ws(robot);
+    IkSolutions sols;
+    solve_all(robot, req, ws, sols);
+    EXPECT_EQ(sols.method, SolveMethod::closed_form);
+    EXPECT_FALSE(sols.complete);
+    ASSERT_EQ(sols.status, IkStatus::converged);
+    EXPECT_TRUE(sols[0].within_limits);
+    if (near) {
+      EXPECT_TRUE(contains(robot, sols, q, 1e-6)) << "the generating configuration";
+    }
+    EXPECT_EQ(AutoSolver().solve(robot, req, ws).status, IkStatus::converged);
+  }
+}

@@ -128,8 +128,12 @@ class IkSolutions {
   KinematicClass kinematic_class = KinematicClass::general;
   /// True when the set is known to be every solution: the closed form, with no candidate that came
   /// within 1e-6 of the target but could not be verified to 1e-10 (a target at the edge of the
-  /// workspace) and no singular candidate (a near-double root, a free joint) that failed its
-  /// verification, and nothing dropped for want of capacity. False for the numerical method. A
+  /// workspace), no singular candidate (a near-double root, a free joint) that failed its
+  /// verification, no wrist whose two values merged as a near-double root though it is not in line
+  /// (near the wrist singularity: its flipped wrist may be missing), no free joint whose value from
+  /// the start leaves a joint outside the limits (another member of the continuum may fit) or, on a
+  /// UR arm at q5 = 0, decides whether the elbow has a solution, and nothing dropped for want of
+  /// capacity. False for the numerical method. A
   /// closed-form set that is not known complete for either reason is topped up by the numerical
   /// method's restarts (their solutions carry no branch labels, and attempts and iterations count),
   /// which on a 7-DoF arm hold its held joint; not at an arm angle, which they cannot hold.
