@@ -27,8 +27,31 @@ namespace {
 /// closed form's path stays as it was.
 [[gnu::noinline]] void fallback(const Robot& robot, const IkRequest& request, IkWorkspace& ws,
                                 const detail::HeldRedundancy& held, const LmOptions& options, const LmSolver& lm,
-                                detail::Clock::time_point start_time, IkResult& result) {
+                                bool closed_form_ran, detail::Clock::time_point start_time, IkResult& result) {
   const detail::ClosedFormModel& model = detail::closed_form_model(robot);
+  if (closed_form_ran && held.locked_joint < 0) {
+    // The nearest search found none: where the whole set is known complete and none of it is
+    // within the limits, that is proof, and the answer is unreachable at once (LM spent its budget
+    // on it, 5 ms by default, and said time_limit or unreachable). q: the start. Not where a joint
+    // is held (a 7-DoF arm's joint 3 at the start's value by default): the set is then the held
+    // value's, and LM, free to move that joint, may still reach the target.
+    JointVector& start = ws.mid;
+    detail::request_start(robot, request, start);
+    detail::BaseSolutions bases;
+    if (detail::closed_form_solutions(robot, model, request, start, held.locked_joint, held.locked_value, bases) &&
+        !bases.doubtful) {
+      bool within = false;
+      for (int b = 0; b < bases.count && !within; ++b)
+        within = detail::copies_within(robot, bases.items[static_cast<std::size_t>(b)].q);
+      if (!within) {
+        result.status = IkStatus::unreachable;
+        result.q = start;
+        result.attempts = 1;
+        detail::finish_result(robot, request, result, start_time);
+        return;
+      }
+    }
+  }
   if (held.locked_joint == detail::kArmAngle || held.numerical_joint >= 0) {
     JointVector& start = ws.mid;  // workspace buffers: no allocation
     detail::request_start(robot, request, start);
@@ -73,7 +96,9 @@ IkResult AutoSolver::solve(const Robot& robot, const IkRequest& request, IkWorks
   const detail::ClosedFormModel& model = detail::closed_form_model(robot);
   const detail::HeldRedundancy held = detail::held_redundancy(robot, model.kind, options_, message, sizeof message);
   if (!held.valid) return detail::invalid_result(robot, request, InputError::held_joint, message, start_time);
-  if (detail::closed_form_holds(model.kind, held) && detail::closed_form_applies(model, request.weights)) {
+  const bool closed_form =
+      detail::closed_form_holds(model.kind, held) && detail::closed_form_applies(model, request.weights);
+  if (closed_form) {
     JointVector& start = ws.mid;  // workspace buffers: no allocation
     detail::request_start(robot, request, start);
     PoseError errors;
@@ -90,7 +115,7 @@ IkResult AutoSolver::solve(const Robot& robot, const IkRequest& request, IkWorks
       return result;
     }
   }
-  fallback(robot, request, ws, held, options_.lm, lm_, start_time, result);
+  fallback(robot, request, ws, held, options_.lm, lm_, closed_form, start_time, result);
   return result;
 }
 

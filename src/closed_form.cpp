@@ -316,14 +316,13 @@ bool verify(const Robot& robot, const IkRequest& request, int lock, FkCosSin& fk
   return true;
 }
 
-/// Every joint of q has a copy within its limits.
+}  // namespace
+
 bool copies_within(const Robot& robot, const JointVector& q) noexcept {
   for (Eigen::Index i = 0; i < q.size(); ++i)
     if (!joint_copies(robot.joints()[static_cast<std::size_t>(i)], q[i], q[i]).within) return false;
   return true;
 }
-
-}  // namespace
 
 bool closed_form_solutions(const Robot& robot, const ClosedFormModel& model, const IkRequest& request,
                            const JointVector& start, int locked_joint, double locked_value,

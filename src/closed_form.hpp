@@ -135,6 +135,9 @@ bool closed_form_nearest(const Robot& robot, const ClosedFormModel& model, const
                          const JointVector& start, int locked_joint, double locked_value, JointVector& q,
                          PoseError& errors) noexcept;
 
+/// Every joint of q has a copy within its limits (to kLimitTolerance).
+bool copies_within(const Robot& robot, const JointVector& q) noexcept;
+
 /// Revolute joints differ by less than `tolerance` modulo 2 pi, prismatic ones by less outright.
 bool same_solution(const Robot& robot, const JointVector& a, const JointVector& b,
                    double tolerance = kSameSolution) noexcept;

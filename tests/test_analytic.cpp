@@ -1706,3 +1706,30 @@ TEST(SolveAll, SingularWristsSayWhatWasFoundWhereASolutionMayBeMissing) {
     EXPECT_EQ(AutoSolver().solve(robot, req, ws).status, IkStatus::converged);
   }
 }
+
+// A closed-form set known complete with no solution within the limits is proof: auto answers
+// unreachable at once, with no LM iteration (it ran LM for its whole 5 ms budget and answered
+// time_limit on 3 % to 47 % of such targets: audit of 2026-12-24). Not where the set may be
+// incomplete (above), nor where a joint is held (iiwa7's joint 3: LM may move it).
+TEST(AutoSolver, ACompleteSetWithNoneWithinTheLimitsIsUnreachableAtOnce) {
+  const Robot stanford = io::load_robot("stanford");
+  Eigen::VectorXd q(6);
+  q << -1.37973247, -0.09304785, 0.2768912, 2.9006777, 1.41239685, 0.25903597;  // joint 3 beyond its limits
+  IkRequest req;
+  req.target = fk(stanford, q);
+  const IkSolutions all = solve_all(stanford, req);
+  ASSERT_TRUE(all.complete);
+  ASSERT_EQ(all.status, IkStatus::unreachable);
+  ASSERT_FALSE(all.empty());
+  IkResult r = AutoSolver().solve(stanford, req);
+  EXPECT_EQ(r.status, IkStatus::unreachable);
+  EXPECT_EQ(r.iterations, 0);
+  EXPECT_EQ(r.attempts, 1);
+  EXPECT_TRUE(r.within_limits);  // q: the start (the middle of the limits)
+  const Robot puma = io::load_robot("puma560");
+  req.target = transform_from_xyz_abc(Eigen::Vector3d(0.1, 0.1, 0.9), Eigen::Vector3d::Zero());  // beyond reach
+  ASSERT_TRUE(solve_all(puma, req).empty());
+  r = AutoSolver().solve(puma, req);
+  EXPECT_EQ(r.status, IkStatus::unreachable);
+  EXPECT_EQ(r.iterations, 0);
+}

@@ -20,7 +20,9 @@ enum class IkStatus {
   time_limit,       ///< the time budget ran out before convergence
   unreachable,      ///< every attempt stalled at a local minimum of the error above tolerance, or the
                     ///< target lies beyond the robot's reach; q is the closest pose found. AutoSolver
-                    ///< at a given arm angle: no solution within the limits has it (q the start)
+                    ///< at a given arm angle: no solution within the limits has it (q the start); and
+                    ///< where the closed form's set is known complete with none within the limits
+                    ///< (q the start, no LM iteration)
   non_finite,       ///< a NaN or infinity appeared (degenerate robot or target); q is the last finite one
   invalid_input,    ///< the request or the workspace was malformed: IkResult::input_error says why
 };
