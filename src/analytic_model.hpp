@@ -20,7 +20,7 @@ namespace dhik::detail {
 /// The most joints a closed-form class has.
 inline constexpr int kMaxClosedFormJoints = 7;
 /// Joint limits are met within this (the closed forms' solutions and their copies).
-inline constexpr double kLimitTolerance = 1e-10;
+inline constexpr double kLimitTolerance = kWithinLimitsTolerance;
 
 struct PoeJoint {
   Eigen::Vector3d h = Eigen::Vector3d::UnitZ();  ///< unit direction at q = 0, base frame

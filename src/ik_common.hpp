@@ -89,7 +89,7 @@ inline void finish_result(const Robot& robot, const IkRequest& request, IkResult
     const PoseError e = pose_error(request.target, fk_unchecked(robot, result.q));
     result.position_error = e.position;
     result.orientation_error = e.orientation;
-    result.within_limits = robot.within_limits(result.q, 1e-12);
+    result.within_limits = robot.within_limits(result.q, kWithinLimitsTolerance);
   }
   result.time_us = elapsed_us(start);
 }

@@ -432,3 +432,34 @@ TEST(Contracts, ABudgetBeyondTheClockIsNoLimit) {
     }
   }
 }
+
+// within_limits means Robot::within_limits(q, kWithinLimitsTolerance), for every solver and for
+// solve_all, on targets with a joint exactly at a limit (whose closed-form solutions lie up to a few
+// 1e-13 beyond it: the audit of 2026-12-24 found them flagged within, and robot.within_limits(q)
+// saying not).
+TEST(Contracts, WithinLimitsIsTheRobotsWithinLimitsToItsTolerance) {
+  for (const char* name : {"stanford", "ur5", "kuka"}) {
+    SCOPED_TRACE(name);
+    const Robot robot = io::load_robot(name);
+    IkWorkspace ws(robot);
+    Rng rng(11);
+    int beyond = 0;
+    for (int t = 0; t < 200; ++t) {
+      Eigen::VectorXd q;
+      random_configuration(robot, rng, q);
+      const auto j = static_cast<std::size_t>(t % 6);
+      if (robot.joints()[j].limits) q[static_cast<Eigen::Index>(j)] = robot.joints()[j].limits->upper;
+      IkRequest req;
+      req.target = fk(robot, q);
+      req.start = q;
+      for (const IkResult& r : {AutoSolver().solve(robot, req, ws), LmSolver().solve(robot, req, ws)}) {
+        ASSERT_TRUE(r.ok());
+        EXPECT_EQ(r.within_limits, robot.within_limits(Eigen::VectorXd(r.q), kWithinLimitsTolerance));
+        beyond += r.within_limits && !robot.within_limits(Eigen::VectorXd(r.q));
+      }
+      for (const IkSolution& s : solve_all(robot, req))
+        EXPECT_EQ(s.within_limits, robot.within_limits(Eigen::VectorXd(s.q), kWithinLimitsTolerance));
+    }
+    RecordProperty(std::string(name) + "_within_but_beyond_exactly", beyond);
+  }
+}

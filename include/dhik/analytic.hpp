@@ -75,7 +75,7 @@ struct IkSolution {
   double position_error = 0.0;     ///< m, of the full pose
   double orientation_error = 0.0;  ///< rad, of the full pose
   double distance = 0.0;           ///< |q - start| (Euclidean, SI units)
-  bool within_limits = false;      ///< every joint within its limits (1e-10 tolerance)
+  bool within_limits = false;      ///< every joint within its limits (to kWithinLimitsTolerance, 1e-10)
   /// A singular configuration: a stretched or folded elbow, a wrist with axes 4 and 6 in line, the
   /// wrist point on axis 1. Singular solutions found twice are listed once.
   bool singular = false;

@@ -14,6 +14,11 @@
 
 namespace dhik {
 
+/// A result's or a solution's within_limits means each joint within its limits to this (rad or m):
+/// Robot::within_limits(q, kWithinLimitsTolerance) agrees with it. A closed form's solution at a
+/// limit may lie a few 1e-13 beyond it.
+inline constexpr double kWithinLimitsTolerance = 1e-10;
+
 enum class IkStatus {
   converged,        ///< within both tolerances (on the task components the weights select)
   iteration_limit,  ///< the iteration budget ran out before convergence
@@ -79,13 +84,14 @@ struct IkRequest {
 
 struct IkResult {
   IkStatus status = IkStatus::invalid_input;
-  JointVector q;                              ///< solution (SI), or the closest configuration found; inline storage
-  int iterations = 0;                         ///< over all attempts
-  int attempts = 0;                           ///< starts tried (1 + restarts)
-  double position_error = 0.0;                ///< m, of q, on the full pose
-  double orientation_error = 0.0;             ///< rad, rotation angle of R_target^T R(q)
-  double time_us = 0.0;                       ///< wall time of the solve
-  bool within_limits = false;                 ///< q lies within the joint limits (the paper's methods may leave them)
+  JointVector q;                   ///< solution (SI), or the closest configuration found; inline storage
+  int iterations = 0;              ///< over all attempts
+  int attempts = 0;                ///< starts tried (1 + restarts)
+  double position_error = 0.0;     ///< m, of q, on the full pose
+  double orientation_error = 0.0;  ///< rad, rotation angle of R_target^T R(q)
+  double time_us = 0.0;            ///< wall time of the solve
+  bool within_limits =
+      false;  ///< q lies within the joint limits, to kWithinLimitsTolerance (the paper's methods may leave them)
   InputError input_error = InputError::none;  ///< why the status is invalid_input
   std::vector<TraceRow> trace;                ///< with IkRequest::record_trace: one row per iteration
 

@@ -1757,7 +1757,8 @@ void bind_solve(py::module_& m, RobotClass& robot) {
               "Wall time of the solve inside dhik, microseconds.")
           .def_property_readonly(
               "within_limits", [](const PyIkResult& self) { return self.r.within_limits; },
-              "q lies within the joint limits (the paper's methods may leave them).")
+              "q lies within the joint limits, to 1e-10 (rad or m): robot.within_limits(q, 1e-10) agrees (the "
+              "paper's methods may leave them).")
           .def_property_readonly(
               "input_error", [](const PyIkResult& self) { return to_string(self.r.input_error); },
               "With status 'invalid_input': which part of the request was wrong (dhik.INPUT_ERROR_NAMES); else 'none'.")
@@ -1810,7 +1811,7 @@ void bind_solve(py::module_& m, RobotClass& robot) {
 
 q (N, n) float64; status (N,) uint8, names in dhik.STATUS_NAMES (0 = 'converged'); ok (N,) bool;
 iterations, attempts (N,) int32; position_error (m), orientation_error (rad), time_us (N,)
-float64; within_limits (N,) bool; input_error (N,) uint8, names in dhik.INPUT_ERROR_NAMES.)doc")
+float64; within_limits (N,) bool (to 1e-10, as robot.within_limits(q, 1e-10)); input_error (N,) uint8, names in dhik.INPUT_ERROR_NAMES.)doc")
           .def_readonly("q", &BatchResult::q, "(N, n): the solutions, or the closest configurations found.")
           .def_readonly("status", &BatchResult::status, "(N,) uint8: indices into dhik.STATUS_NAMES.")
           .def_readonly("ok", &BatchResult::ok, "(N,) bool: status == 0 ('converged').")
@@ -1834,7 +1835,9 @@ float64; within_limits (N,) bool; input_error (N,) uint8, names in dhik.INPUT_ER
   auto solutions_class =
       py::class_<PySolutions>(m, "IkSolutions", kIkSolutionsDoc)
           .def_readonly("q", &PySolutions::q, "(k, n) float64: the solutions (rad, m).")
-          .def_readonly("within_limits", &PySolutions::within_limits, "(k,) bool: every joint within its limits.")
+          .def_readonly(
+              "within_limits", &PySolutions::within_limits,
+              "(k,) bool: every joint within its limits, to 1e-10 (rad or m): robot.within_limits(q, 1e-10) agrees.")
           .def_readonly("position_error", &PySolutions::position_error, "(k,) float64, m, of the full pose.")
           .def_readonly("orientation_error", &PySolutions::orientation_error, "(k,) float64, rad, of the full pose.")
           .def_readonly("distance", &PySolutions::distance,
