@@ -51,7 +51,7 @@ class Reader {
     if (root["tool"]) b.tool(transform(root["tool"], "tool"));
 
     const YAML::Node joints = required(root, {}, "joints");
-    if (!joints.IsSequence()) fail(joints, {}, "joints", "must be a list of joints");
+    if (!joints.IsSequence()) fail_shown(joints, {}, "joints", "must be a list of joints");
     if (joints.size() == 0) fail(joints, {}, "joints", "the chain is empty: a robot needs at least one joint", "[]");
     if (joints.size() > kMaxJoints)
       fail(joints, {}, "joints", fmt::format("too many joints: at most {} are supported", kMaxJoints),
@@ -74,6 +74,22 @@ class Reader {
 
  private:
   static int line_of(const YAML::Node& n) { return n.Mark().line + 1; }
+
+  /// A node as the file gives it, for an error's value: a scalar's text, a list or mapping in flow
+  /// style ([0, 0], {length: mm}), "(empty)" for none (`a:` or `a: ~`).
+  static std::string shown(const YAML::Node& n) {
+    if (!n.IsDefined() || n.IsNull()) return "(empty)";
+    if (n.IsScalar()) return n.Scalar();
+    YAML::Emitter e;
+    e << YAML::Flow << n;
+    return e.good() ? std::string(e.c_str()) : std::string();
+  }
+
+  /// fail, with the node itself as the value.
+  [[noreturn]] void fail_shown(const YAML::Node& n, std::optional<int> joint, const std::string& field,
+                               const std::string& what) const {
+    fail(n, joint, field, what, shown(n));
+  }
 
   [[noreturn]] void fail(const YAML::Node& n, std::optional<int> joint, const std::string& field,
                          const std::string& what, const std::string& value = {}) const {
@@ -102,7 +118,8 @@ class Reader {
   }
 
   std::string scalar(const YAML::Node& n, std::optional<int> joint, const std::string& field) const {
-    if (!n.IsScalar()) fail(n, joint, field, "must be a single value, not a list or mapping");
+    if (n.IsNull()) fail(n, joint, field, "is empty: give it a value", "(empty)");
+    if (!n.IsScalar()) fail_shown(n, joint, field, "must be a single value, not a list or mapping");
     return n.Scalar();
   }
 
@@ -131,7 +148,7 @@ class Reader {
 
   void read_units(const YAML::Node& root) {
     const YAML::Node u = required(root, {}, "units");
-    if (!u.IsMap()) fail(u, {}, "units", "must be a mapping like {length: mm, angle: deg}");
+    if (!u.IsMap()) fail_shown(u, {}, "units", "must be a mapping like {length: mm, angle: deg}");
     check_keys(u, {}, {"length", "angle"});
     const std::string length = scalar(required(u, {}, "length"), {}, "units.length");
     const std::string angle = scalar(required(u, {}, "angle"), {}, "units.angle");
@@ -150,12 +167,12 @@ class Reader {
   }
 
   Eigen::Vector3d triple(const YAML::Node& n, const std::string& field) const {
-    if (!n.IsSequence() || n.size() != 3) fail(n, {}, field, "must be a list of 3 numbers");
+    if (!n.IsSequence() || n.size() != 3) fail_shown(n, {}, field, "must be a list of 3 numbers");
     return {number(n[0], {}, field), number(n[1], {}, field), number(n[2], {}, field)};
   }
 
   Transform transform(const YAML::Node& n, const std::string& field) const {
-    if (!n.IsMap()) fail(n, {}, field, "must be a mapping like {xyz: [x, y, z], abc: [A, B, C]}");
+    if (!n.IsMap()) fail_shown(n, {}, field, "must be a mapping like {xyz: [x, y, z], abc: [A, B, C]}");
     check_keys(n, {}, {"xyz", "abc"});
     Eigen::Vector3d xyz = Eigen::Vector3d::Zero(), abc = Eigen::Vector3d::Zero();
     if (n["xyz"]) xyz = triple(n["xyz"], field + ".xyz") * units_.length_to_si();
@@ -186,10 +203,15 @@ class Reader {
 
   Joint joint(const YAML::Node& n, int idx) const {
     if (!n.IsMap())
-      fail(n, idx, "joints", "each joint must be a mapping like {type: revolute, a: 0, alpha: 0, d: 0, theta: 0}");
+      fail_shown(n, idx, "joints",
+                 "each joint must be a mapping like {type: revolute, a: 0, alpha: 0, d: 0, theta: 0}");
     check_keys(n, idx, {"name", "type", "a", "alpha", "d", "theta", "limits", "continuous"});
     Joint j;
-    if (n["name"]) j.name = text(n["name"], idx, "name");
+    if (n["name"]) {
+      j.name = text(n["name"], idx, "name");
+      // It was taken for no name, and j<k> given silently.
+      if (j.name.empty()) fail(n["name"], idx, "name", "is empty: give the joint a name, or drop 'name'", "''");
+    }
     const std::string type = scalar(required(n, idx, "type"), idx, "type");
     if (type == "revolute")
       j.type = JointType::revolute;
@@ -214,12 +236,16 @@ class Reader {
     if (n["limits"]) {
       const YAML::Node l = n["limits"];
       if (continuous) fail(l, idx, "limits", "a continuous joint has no limits: drop one of 'limits' and 'continuous'");
-      if (!l.IsSequence() || l.size() != 2) fail(l, idx, "limits", "must be a list [lower, upper]");
+      if (!l.IsSequence() || l.size() != 2) fail_shown(l, idx, "limits", "must be a list [lower, upper]");
       const double lo = in_si(l[0], idx, "limits", j.type), hi = in_si(l[1], idx, "limits", j.type);
       if (lo > hi)
         fail(l, idx, "limits", "lower limit is above the upper limit",
              fmt::format("[{}, {}]", l[0].Scalar(), l[1].Scalar()));
       j.limits = JointLimits{lo, hi};
+    } else if (n["continuous"] && !continuous && j.type == JointType::revolute) {
+      // A revolute joint without limits is continuous: 'continuous: false' alone contradicted itself.
+      fail(n["continuous"], idx, "continuous",
+           "false needs 'limits: [lower, upper]' (without them the joint is continuous)", "false");
     }
     return j;
   }

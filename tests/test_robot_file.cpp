@@ -92,6 +92,40 @@ TEST(RobotFile, WrongType) {
   EXPECT_NE(std::string(e2.what()).find("must be a number"), std::string::npos);
 }
 
+// What the audit of 2026-12-24 found misleading or silent: an empty value read as "a list or
+// mapping"; refusals of lists and mappings that showed no value; an empty name taken for none; and
+// 'continuous: false' without limits loaded as a continuous joint.
+TEST(RobotFile, EmptyValuesListsAndContradictionsAreSaidAsWritten) {
+  Error e = error_of(with_joint("{type: revolute, a: ~, alpha: 0, d: 0, theta: 0}"));
+  EXPECT_EQ(std::string(e.what()), "bad.yaml:5: joint 2: field 'a': is empty: give it a value (value: (empty))");
+  e = error_of(
+      "name: r\nunits: {length: mm, angle: deg}\njoints:\n  - type: revolute\n    a:\n    alpha: 0\n    d: 0\n"
+      "    theta: 0\n");
+  EXPECT_EQ(e.context().field, "a");
+  EXPECT_EQ(e.context().value, "(empty)");
+  e = error_of(with_joint("{type: revolute, a: 0, alpha: 0, d: 0, theta: 0, limits: [-1, 0, 1]}"));
+  EXPECT_EQ(e.context().field, "limits");
+  EXPECT_EQ(e.context().value, "[-1, 0, 1]");
+  e = error_of("name: r\nunits: mm\njoints:\n  - {type: revolute, a: 0, alpha: 0, d: 0, theta: 0}\n");
+  EXPECT_EQ(e.context().field, "units");
+  EXPECT_EQ(e.context().value, "mm");
+  e = error_of(
+      "name: r\nunits: {length: mm, angle: deg}\nbase: {xyz: [0, 0]}\njoints:\n"
+      "  - {type: revolute, a: 0, alpha: 0, d: 0, theta: 0}\n");
+  EXPECT_EQ(e.context().field, "base.xyz");
+  EXPECT_EQ(e.context().value, "[0, 0]");
+  e = error_of(with_joint("{name: '', type: revolute, a: 0, alpha: 0, d: 0, theta: 0}"));
+  EXPECT_EQ(e.context().field, "name");
+  EXPECT_NE(std::string(e.what()).find("is empty: give the joint a name, or drop 'name'"), std::string::npos);
+  e = error_of(with_joint("{type: revolute, a: 0, alpha: 0, d: 0, theta: 0, continuous: false}"));
+  EXPECT_EQ(e.context().field, "continuous");
+  EXPECT_NE(std::string(e.what()).find("false needs 'limits: [lower, upper]'"), std::string::npos) << e.what();
+  // With limits, 'continuous: false' says what they say.
+  const Robot r = io::parse_robot_yaml(
+      with_joint("{type: revolute, a: 0, alpha: 0, d: 0, theta: 0, continuous: false, limits: [-90, 90]}"), "ok.yaml");
+  EXPECT_TRUE(r.joints()[1].limits.has_value());
+}
+
 TEST(RobotFile, NanAndInfinity) {
   for (const char* v : {".nan", ".inf", "-.inf", "nan"}) {
     const Error e = error_of(with_joint(std::string("{type: revolute, a: 0, alpha: ") + v + ", d: 0, theta: 0}"));
