@@ -103,7 +103,7 @@ void check_result(const char* solver, const Robot& robot, const IkRequest& req, 
     DHIK_FUZZ_CHECK(res.position_error <= req.position_tolerance * (1 + 1e-6) + 1e-12);
     DHIK_FUZZ_CHECK(res.orientation_error <= req.orientation_tolerance * (1 + 1e-6) + 1e-9);
   }
-  DHIK_FUZZ_CHECK(res.within_limits == robot.within_limits(res.q, 1e-12));
+  DHIK_FUZZ_CHECK(res.within_limits == robot.within_limits(res.q, kWithinLimitsTolerance));  // the library's tolerance
 }
 
 bool same(const IkResult& a, const IkResult& b) {

@@ -55,10 +55,20 @@ struct RestartLimits {
   int max_attempts = std::numeric_limits<int>::max();
 };
 
-/// Unreachable needs evidence: the target is beyond reach, or at least two attempts ran until they
-/// stalled at a local minimum and none ran out of iterations while still making progress.
-inline IkStatus final_status(bool all_stalled, int stalled, bool beyond, bool time_out) {
-  if (beyond || (all_stalled && stalled >= 2)) return IkStatus::unreachable;
+/// Attempts that must stall (and none still be making progress) before a search the budget ended
+/// calls the target unreachable. Two were taken as evidence: reachable panda targets whose 5 ms ran
+/// out after 3 to 23 stalled attempts (a loaded machine) were called unreachable, 110 to 115 of
+/// 200,000; with 32, 4 to 5 (some panda targets near the limits need hundreds of attempts: it is
+/// evidence, not proof). An unreachable target's attempts stall within a few iterations each:
+/// hundreds run in 5 ms.
+inline constexpr int kStallEvidence = 32;
+
+/// Unreachable needs evidence: the target is beyond reach, or no attempt was still making progress
+/// and kStallEvidence attempts stalled at a local minimum (or every attempt allowed, at least two,
+/// did: solve_all's restarts). Otherwise the budget that ended the search says so.
+inline IkStatus final_status(bool all_stalled, int stalled, bool beyond, bool time_out, bool attempts_exhausted) {
+  if (beyond || (all_stalled && (stalled >= kStallEvidence || (attempts_exhausted && stalled >= 2))))
+    return IkStatus::unreachable;
   return time_out ? IkStatus::time_limit : IkStatus::iteration_limit;
 }
 
@@ -128,7 +138,7 @@ void run_serial(const Attempts& at, const IkRequest& request, IkWorkspace& ws, c
     else if (std::isinf(best_e2))
       result.status = IkStatus::non_finite;  // q_best: the start, finite
     else
-      result.status = final_status(all_stalled, stalled, beyond, time_out);
+      result.status = final_status(all_stalled, stalled, beyond, time_out, attempts >= limits.max_attempts);
   }
   result.q = ws.q_best;
   result.iterations = iterations;
@@ -216,7 +226,9 @@ void run_racing(const Robot& robot, const Attempts& at, const IkRequest& request
                                                   : IkStatus::time_limit;
   } else {
     result.status = ok ? IkStatus::converged
-                       : (best_k < 0 ? IkStatus::non_finite : final_status(all_stalled, stalled, beyond, time_out));
+                       : (best_k < 0 ? IkStatus::non_finite
+                                     : final_status(all_stalled, stalled, beyond, time_out,
+                                                    attempts_run.load() >= limits.max_attempts));
   }
   result.q = best_q;
   result.iterations = iterations.load();

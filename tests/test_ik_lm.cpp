@@ -366,3 +366,21 @@ TEST(Lm, RestartNearStartKeepsLaterAttemptsNearTheStart) {
   EXPECT_GE(nearest_near, restarted / 3) << restarted << " restarted, " << nearest_spread << " without the option";
   EXPECT_GT(nearest_near, 2 * nearest_spread) << restarted << " restarted";
 }
+
+// Stalled attempts are evidence of an unreachable target only in numbers: a budget that ends the
+// search after a few stalls answers the budget's status (two stalls were taken as evidence, and
+// reachable panda targets were called unreachable: 0.05 % of 200,000 under load).
+TEST(Lm, AFewStallsAreNoEvidenceOfUnreachable) {
+  const Robot scara = io::load_robot("scara");  // its tool points down: (A, 0, 0) asks for up
+  IkRequest req =
+      request_for(transform_from_pose_vector((Vector6() << 500, 300, -150, -85, 0, 0).finished(), scara.units()), 4);
+  req.max_iterations = 60;  // a few attempts, each stalling
+  IkResult r = LmSolver().solve(scara, req);
+  EXPECT_EQ(r.status, IkStatus::iteration_limit);
+  EXPECT_GE(r.attempts, 2);
+  EXPECT_LT(r.attempts, 32);
+  req.max_iterations = 3000;  // plenty: the stalls are evidence
+  r = LmSolver().solve(scara, req);
+  EXPECT_EQ(r.status, IkStatus::unreachable);
+  EXPECT_GE(r.attempts, 32);
+}

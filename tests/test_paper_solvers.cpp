@@ -142,7 +142,8 @@ TEST(PaperMethods, RedundantIiwaConverges) {
     const IkResult b = ParallelSolver(parallel_options(2)).solve(r, req);
     EXPECT_TRUE(a.ok()) << i << " " << to_string(a.status);
     EXPECT_TRUE(b.ok()) << i << " " << to_string(b.status);
-    EXPECT_EQ(b.within_limits, r.within_limits(b.q, 1e-12));  // the paper's methods ignore limits: say so
+    EXPECT_EQ(b.within_limits,
+              r.within_limits(b.q, kWithinLimitsTolerance));  // the paper's methods ignore limits: say so
   }
 }
 

@@ -23,8 +23,11 @@ enum class IkStatus {
   converged,        ///< within both tolerances (on the task components the weights select)
   iteration_limit,  ///< the iteration budget ran out before convergence
   time_limit,       ///< the time budget ran out before convergence
-  unreachable,      ///< every attempt stalled at a local minimum of the error above tolerance, or the
-                    ///< target lies beyond the robot's reach; q is the closest pose found. AutoSolver
+  unreachable,      ///< the target lies beyond the robot's reach, or (evidence, not proof) no attempt was
+                    ///< still making progress and 32 stalled at a local minimum of the error above
+                    ///< tolerance (every attempt allowed, at least two, for solve_all's restarts); q is
+                    ///< the closest pose found. Otherwise a search the budget ended is iteration_limit
+                    ///< or time_limit. AutoSolver
                     ///< at a given arm angle: no solution within the limits has it (q the start); and
                     ///< where the closed form's set is known complete with none within the limits
                     ///< (q the start, no LM iteration)
