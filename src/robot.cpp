@@ -4,8 +4,8 @@
 
 #include <cmath>
 #include <cstring>
+#include <map>
 #include <numbers>
-#include <set>
 
 #include "analytic_model.hpp"
 #include "checks.hpp"
@@ -146,15 +146,33 @@ Robot RobotBuilder::build() const {
   check_transform("base", r.base_);
   check_transform("tool", r.tool_);
 
-  std::set<std::string> names;
+  struct Named {
+    int joint;
+    bool by_default;
+  };
+  std::map<std::string, Named> names;  // each name's first joint, and whether it was given
   double reach = r.base_.translation().norm() + r.tool_.translation().norm();
   for (std::size_t i = 0; i < r.joints_.size(); ++i) {
     Joint& j = r.joints_[i];
     const int idx = static_cast<int>(i) + 1;
-    if (j.name.empty()) j.name = fmt::format("j{}", idx);
+    const bool by_default = j.name.empty();
+    if (by_default) j.name = fmt::format("j{}", idx);
     if (!detail::valid_utf8(j.name))
       throw Error(ErrorContext{{}, {}, idx, "name", detail::printable(j.name)}, "is not valid UTF-8");
-    if (!names.insert(j.name).second) throw Error(ErrorContext{{}, {}, idx, "name", j.name}, "duplicated joint name");
+    // A clash with a default name says so: joint 2 without a name was blamed for the 'j2' that
+    // joint 1 was given.
+    if (const auto [it, fresh] = names.emplace(j.name, Named{idx, by_default}); !fresh) {
+      const Named& first = it->second;
+      throw Error(ErrorContext{{}, {}, idx, "name", j.name},
+                  by_default ? fmt::format("duplicated joint name: joint {} has no name, and its default name is joint "
+                                           "{}'s; name one of them",
+                                           idx, first.joint)
+                  : first.by_default
+                      ? fmt::format("duplicated joint name: it is joint {}'s default name (joint {} has none); name "
+                                    "one of them",
+                                    first.joint, first.joint)
+                      : fmt::format("duplicated joint name: joint {} has it too", first.joint));
+    }
     check_length(idx, "a", j.dh.a);
     check_length(idx, "d", j.dh.d);
     check_angle(idx, "alpha", j.dh.alpha);

@@ -126,6 +126,25 @@ TEST(RobotFile, EmptyValuesListsAndContradictionsAreSaidAsWritten) {
   EXPECT_TRUE(r.joints()[1].limits.has_value());
 }
 
+// A duplicated name names the other joint, and says where a default name (j<k>) is involved: joint
+// 2 without a name was blamed for the 'j2' joint 1 was given, with no hint.
+TEST(RobotFile, DuplicatedNamesSayWhoseNameItIs) {
+  const std::string two = "name: r\nunits: {length: mm, angle: deg}\njoints:\n";
+  const auto joint = [](const std::string& extra) {
+    return "  - {type: revolute, a: 0, alpha: 0, d: 0, theta: 0" + extra + "}\n";
+  };
+  Error e = error_of(two + joint(", name: j2") + joint(""));
+  EXPECT_EQ(e.context().joint, 2);
+  EXPECT_EQ(e.message(),
+            "duplicated joint name: joint 2 has no name, and its default name is joint 1's; name one of them");
+  e = error_of(two + joint("") + joint(", name: j1"));
+  EXPECT_EQ(e.message(), "duplicated joint name: it is joint 1's default name (joint 1 has none); name one of them");
+  e = error_of(two + joint(", name: elbow") + joint(", name: elbow"));
+  EXPECT_EQ(e.context().line, 5);
+  EXPECT_EQ(e.context().value, "elbow");
+  EXPECT_EQ(e.message(), "duplicated joint name: joint 1 has it too");
+}
+
 TEST(RobotFile, NanAndInfinity) {
   for (const char* v : {".nan", ".inf", "-.inf", "nan"}) {
     const Error e = error_of(with_joint(std::string("{type: revolute, a: 0, alpha: ") + v + ", d: 0, theta: 0}"));
