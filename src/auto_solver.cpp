@@ -29,7 +29,7 @@ namespace {
                                 const detail::HeldRedundancy& held, const LmOptions& options, const LmSolver& lm,
                                 bool closed_form_ran, detail::Clock::time_point start_time, IkResult& result) {
   const detail::ClosedFormModel& model = detail::closed_form_model(robot);
-  if (closed_form_ran && held.locked_joint < 0) {
+  if (closed_form_ran && held.locked_joint == -1) {  // nothing held (an arm angle answers below)
     // The nearest search found none: where the whole set is known complete and none of it is
     // within the limits, that is proof, and the answer is unreachable at once (LM spent its budget
     // on it, 5 ms by default, and said time_limit or unreachable). q: the start. Not where a joint
