@@ -121,7 +121,12 @@ TEST(Lm, TimeBudgetIsHonoured) {
   req.max_iterations = 1000000000;  // without the time budget this would run for minutes
   const IkResult r = LmSolver().solve(scara, req);
   EXPECT_FALSE(r.ok());
-  EXPECT_EQ(r.status, IkStatus::unreachable);
+  // Unreachable once 32 attempts stalled (kStallEvidence), else the budget's status: a sanitizer
+  // build runs fewer in 2 ms.
+  if (r.attempts >= 32)
+    EXPECT_EQ(r.status, IkStatus::unreachable);
+  else
+    EXPECT_EQ(r.status, IkStatus::time_limit);
   EXPECT_LT(r.time_us, 500e3);  // generous: sanitizer builds and a loaded machine
   EXPECT_GT(r.attempts, 1);
 }
