@@ -627,7 +627,6 @@ void parallel_wrists(const PoeChain& chain, const ParallelSetup& s, const Parall
       pw.j[0] = v0;
       pw.free = stage.free0;
       pw.singular = r0.near_double[k0] || r4.near_double[k4];
-      pw.incomplete = false;
       pw.shoulder = shoulder;
       JointValue& v4 = pw.j[1];
       JointValue& v5 = pw.j[2];

@@ -332,6 +332,7 @@ bool closed_form_solutions(const Robot& robot, const ClosedFormModel& model, con
   Generated g;
   if (!generate(robot, model, request, start, locked_joint, locked_value, true, g)) return false;
   out.doubtful = g.cands.incomplete;
+  const std::uint32_t held = g.lock >= 0 ? 1u << g.lock : 0u;  // held, not free
   FkCosSin fk_cs;
   Unpacked u;
   for (int c = 0; c < g.cands.count; ++c) {
@@ -347,7 +348,6 @@ bool closed_form_solutions(const Robot& robot, const ClosedFormModel& model, con
     }
     // A free joint's value came from the start: where it leaves a joint outside the limits, another
     // member of the continuum may lie within them (stanford's q4 + q6 at q5 = 0).
-    const std::uint32_t held = g.lock >= 0 ? 1u << g.lock : 0u;  // held, not free
     if ((u.preset & u.free & ~held) != 0 && !copies_within(robot, u.q)) out.doubtful = true;
     bool duplicate = false;
     for (int b = 0; b < out.count && !duplicate; ++b) {

@@ -118,7 +118,7 @@ class Reader {
   }
 
   std::string scalar(const YAML::Node& n, std::optional<int> joint, const std::string& field) const {
-    if (n.IsNull()) fail(n, joint, field, "is empty: give it a value", "(empty)");
+    if (n.IsNull()) fail_shown(n, joint, field, "is empty: give it a value");
     if (!n.IsScalar()) fail_shown(n, joint, field, "must be a single value, not a list or mapping");
     return n.Scalar();
   }

@@ -3,6 +3,8 @@
 #include <cstring>
 
 #include <fstream>
+#include <string>
+#include <vector>
 
 #include "test_support.hpp"
 
@@ -98,22 +100,23 @@ TEST(RobotFile, WrongType) {
 TEST(RobotFile, EmptyValuesListsAndContradictionsAreSaidAsWritten) {
   Error e = error_of(with_joint("{type: revolute, a: ~, alpha: 0, d: 0, theta: 0}"));
   EXPECT_EQ(std::string(e.what()), "bad.yaml:5: joint 2: field 'a': is empty: give it a value (value: (empty))");
-  e = error_of(
-      "name: r\nunits: {length: mm, angle: deg}\njoints:\n  - type: revolute\n    a:\n    alpha: 0\n    d: 0\n"
-      "    theta: 0\n");
-  EXPECT_EQ(e.context().field, "a");
-  EXPECT_EQ(e.context().value, "(empty)");
-  e = error_of(with_joint("{type: revolute, a: 0, alpha: 0, d: 0, theta: 0, limits: [-1, 0, 1]}"));
-  EXPECT_EQ(e.context().field, "limits");
-  EXPECT_EQ(e.context().value, "[-1, 0, 1]");
-  e = error_of("name: r\nunits: mm\njoints:\n  - {type: revolute, a: 0, alpha: 0, d: 0, theta: 0}\n");
-  EXPECT_EQ(e.context().field, "units");
-  EXPECT_EQ(e.context().value, "mm");
-  e = error_of(
-      "name: r\nunits: {length: mm, angle: deg}\nbase: {xyz: [0, 0]}\njoints:\n"
-      "  - {type: revolute, a: 0, alpha: 0, d: 0, theta: 0}\n");
-  EXPECT_EQ(e.context().field, "base.xyz");
-  EXPECT_EQ(e.context().value, "[0, 0]");
+  struct Shown {
+    std::string text, field, value;
+  };
+  for (const Shown& c : std::vector<Shown>{
+           {"name: r\nunits: {length: mm, angle: deg}\njoints:\n  - type: revolute\n    a:\n    alpha: 0\n    d: 0\n"
+            "    theta: 0\n",
+            "a", "(empty)"},
+           {with_joint("{type: revolute, a: 0, alpha: 0, d: 0, theta: 0, limits: [-1, 0, 1]}"), "limits", "[-1, 0, 1]"},
+           {"name: r\nunits: mm\njoints:\n  - {type: revolute, a: 0, alpha: 0, d: 0, theta: 0}\n", "units", "mm"},
+           {"name: r\nunits: {length: mm, angle: deg}\nbase: {xyz: [0, 0]}\njoints:\n"
+            "  - {type: revolute, a: 0, alpha: 0, d: 0, theta: 0}\n",
+            "base.xyz", "[0, 0]"},
+       }) {
+    e = error_of(c.text);
+    EXPECT_EQ(e.context().field, c.field) << c.text;
+    EXPECT_EQ(e.context().value, c.value) << c.text;
+  }
   e = error_of(with_joint("{name: '', type: revolute, a: 0, alpha: 0, d: 0, theta: 0}"));
   EXPECT_EQ(e.context().field, "name");
   EXPECT_NE(std::string(e.what()).find("is empty: give the joint a name, or drop 'name'"), std::string::npos);
