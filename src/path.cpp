@@ -183,6 +183,15 @@ class Tracker {
     std::string why;
   };
 
+  /// A pose reached on the way to a waypoint (PathOptions::keep_subdivisions).
+  struct Subdivision {
+    double fraction;  ///< on the waypoint's step, in (0, 1)
+    Transform pose;
+    JointVector q;
+  };
+  /// The subdivisions reach() kept since the last clear, in order.
+  [[nodiscard]] std::vector<Subdivision>& subdivisions() noexcept { return subdivisions_; }
+
   /// Moves from q (at pose `from`) to pose `to`: directly when the step is small, else through the
   /// middle pose, recursively. On success q is the solution at `to`. A `predicted` start (the
   /// previous step continued) is tried first: near a singularity, where two branches of solutions
@@ -191,34 +200,34 @@ class Tracker {
   /// `halved_from`: the step ratio of the converged solve one level up, whose halves this one solves
   /// (NaN: none); where the subdivisions run out, it tells a step that halving still shrinks (too
   /// large for the depth) from a jump that it does not (a singularity).
+  ///
+  /// `t0` and `t1`: where `from` and `to` lie on the waypoint's whole step (0 to 1). With
+  /// keep_subdivisions, each pose reached short of the waypoint (t1 < 1) is kept in subdivisions().
   bool reach(const Transform& from, const Transform& to, JointVector& q, int depth, PathPoint& point, Failure& f,
-             const JointVector* predicted = nullptr, double halved_from = NAN) {
+             const JointVector* predicted = nullptr, double halved_from = NAN, double t0 = 0.0, double t1 = 1.0) {
+    auto reached = [&](const JointVector& at) {
+      q = at;
+      if (options_.keep_subdivisions && t1 < 1.0) subdivisions_.push_back({t1, to, q});
+      return true;
+    };
     if (predicted) {
       const IkResult r = solve(to, *predicted);
-      if (r.ok() && step(q, r.q).first <= 1.0) {
-        q = r.q;
-        return true;
-      }
+      if (r.ok() && step(q, r.q).first <= 1.0) return reached(r.q);
     }
     const IkResult r = solve(to, q);
     const auto [ratio, joint] = step(q, r.q);
-    if (r.ok() && ratio <= 1.0) {
-      q = r.q;
-      return true;
-    }
+    if (r.ok() && ratio <= 1.0) return reached(r.q);
     if (redundant_ && !r.ok() && at_limit(r.q) >= 0) {  // redundant: step aside from the limit and retry
       const IkResult aside = solve(to, away_from_limits(q, 0.5 * max_step_of(at_limit(r.q))));
-      if (aside.ok() && step(q, aside.q).first <= 1.0) {
-        q = aside.q;
-        return true;
-      }
+      if (aside.ok() && step(q, aside.q).first <= 1.0) return reached(aside.q);
     }
     if (depth < options_.max_subdivision_depth) {
       const Transform mid = interpolate(from, to, 0.5);
+      const double tm = 0.5 * (t0 + t1);
       ++point.subdivisions;
       const double halved = r.ok() ? ratio : NAN;
-      if (reach(from, mid, q, depth + 1, point, f, nullptr, halved) &&
-          reach(mid, to, q, depth + 1, point, f, nullptr, halved))
+      if (reach(from, mid, q, depth + 1, point, f, nullptr, halved, t0, tm) &&
+          reach(mid, to, q, depth + 1, point, f, nullptr, halved, tm, t1))
         return true;
       // A pose with no solution at all is the reason a step towards it fails, and the failure is
       // told of it, not of a sub-step: near the workspace's edge the sub-steps jump (the edge is
@@ -533,6 +542,7 @@ class Tracker {
   double arm_angle_;                                      ///< SecondaryGoal::arm_angle: the one held, else NaN
   bool by_arm_angle_ = false;                             ///< arm_angle_ is finite
   int iterations_ = 0;
+  std::vector<Subdivision> subdivisions_;
 };
 
 /// A length for the step between two poses: the distance plus the rotation angle times 0.1 m.
@@ -541,22 +551,15 @@ double pose_distance(const Transform& a, const Transform& b) {
   return e.position + 0.1 * e.orientation;
 }
 
-/// The point q at pose `target`, after `previous`. Its largest step is the joint's whose step is
-/// the largest part of the step allowed it (options' revolute or prismatic one): rad and m are not
-/// compared (stanford: a 4.5 deg step was named over a 5.1 mm one).
-PathPoint point_from(const Robot& robot, const PathOptions& options, const Transform& target, const JointVector& q,
-                     const JointVector& previous, int subdivisions) {
-  PathPoint p;
-  p.q = q;
-  p.subdivisions = subdivisions;
-  const PoseError e = pose_error(target, detail::fk_unchecked(robot, q));
-  p.position_error = e.position;
-  p.orientation_error = e.orientation;
-  p.status = IkStatus::converged;
+/// p's largest step from `previous`: the joint's whose step is the largest part of the step allowed
+/// it (options' revolute or prismatic one): rad and m are not compared (stanford: a 4.5 deg step
+/// was named over a 5.1 mm one).
+void set_step(const Robot& robot, const PathOptions& options, const JointVector& previous, PathPoint& p) {
   p.max_step = 0.0;
+  p.max_step_joint = -1;
   double largest = -1;
-  for (Eigen::Index i = 0; i < q.size(); ++i) {
-    const double s = std::abs(q[i] - previous[i]);
+  for (Eigen::Index i = 0; i < p.q.size(); ++i) {
+    const double s = std::abs(p.q[i] - previous[i]);
     const double allowed = robot.joints()[static_cast<std::size_t>(i)].type == JointType::revolute
                                ? options.max_revolute_step
                                : options.max_prismatic_step;
@@ -566,6 +569,19 @@ PathPoint point_from(const Robot& robot, const PathOptions& options, const Trans
       p.max_step_joint = static_cast<int>(i);
     }
   }
+}
+
+/// The point q at pose `target`, after `previous`.
+PathPoint point_from(const Robot& robot, const PathOptions& options, const Transform& target, const JointVector& q,
+                     const JointVector& previous, int subdivisions) {
+  PathPoint p;
+  p.q = q;
+  p.subdivisions = subdivisions;
+  const PoseError e = pose_error(target, detail::fk_unchecked(robot, q));
+  p.position_error = e.position;
+  p.orientation_error = e.orientation;
+  p.status = IkStatus::converged;
+  set_step(robot, options, previous, p);
   return p;
 }
 
@@ -666,8 +682,10 @@ void smooth_runs(const Robot& robot, const PathOptions& options, Tracker& tracke
       if (!(after < before) || after > 1.0) continue;
       for (int k = 1; k <= m; ++k) {
         PathPoint& p = points[static_cast<std::size_t>(a + k)];
+        const int waypoint = p.waypoint;
         p = point_from(robot, options, poses[static_cast<std::size_t>(a + k)], w[static_cast<std::size_t>(k)],
                        w[static_cast<std::size_t>(k - 1)], p.subdivisions);
+        p.waypoint = waypoint;
       }
       measure();
       if (after <= threshold) break;
@@ -767,6 +785,7 @@ PathResult solve_path(const Robot& robot, std::span<const Transform> poses, cons
   }
   JointVector q = start, before = start, predicted;
   Transform from = detail::fk_unchecked(robot, q), before_pose = from;
+  std::vector<PathPoint> kept;  // keep_subdivisions: the subdivisions' points, in order
   result.status = PathStatus::complete;
   for (std::size_t k = 0; k < poses.size(); ++k) {
     const JointVector previous = q;
@@ -787,6 +806,7 @@ PathResult solve_path(const Robot& robot, std::span<const Transform> poses, cons
       predicted = tracker.shifted_start(previous, 0.5 * last_step);
       predict = true;
     }
+    tracker.subdivisions().clear();
     if (!tracker.reach(from, poses[k], q, 0, point, failure, predict ? &predicted : nullptr)) {
       result.status = PathStatus::discontinuous;
       result.failed_index = static_cast<int>(k);
@@ -796,6 +816,7 @@ PathResult solve_path(const Robot& robot, std::span<const Transform> poses, cons
       break;
     }
     point = point_from(robot, options, poses[k], q, previous, point.subdivisions);
+    point.waypoint = static_cast<int>(k);
     if (labels) {
       point.branch = branch_of(robot, q, *label_ws, *label_scratch);
       const Branch was = known;
@@ -815,12 +836,46 @@ PathResult solve_path(const Robot& robot, std::span<const Transform> poses, cons
       }
     }
     result.points.push_back(point);
+    for (Tracker::Subdivision& sub : tracker.subdivisions()) {
+      kept.push_back(point_from(robot, options, sub.pose, sub.q, previous, 0));
+      kept.back().waypoint = static_cast<int>(k);
+      kept.back().fraction = sub.fraction;
+    }
     before = previous;
     before_pose = from;
     from = poses[k];
   }
-  if (options.smooth && tracker.redundant() && options.secondary == SecondaryGoal::near_start && result.ok())
+  if (options.smooth && tracker.redundant() && options.secondary == SecondaryGoal::near_start && result.ok()) {
+    std::vector<JointVector> unsmoothed;
+    if (!kept.empty())
+      for (const PathPoint& p : result.points) unsmoothed.push_back(p.q);
     smooth_runs(robot, options, tracker, poses, start, result);
+    // A point that smoothing moved, or whose previous point it moved, steps within the limit from
+    // the point before (smoothing keeps nothing else): its subdivisions, solved from the points as
+    // they were, are dropped.
+    if (!kept.empty()) {
+      auto moved = [&](int k) {
+        return k >= 0 && unsmoothed[static_cast<std::size_t>(k)] != result.points[static_cast<std::size_t>(k)].q;
+      };
+      std::erase_if(kept, [&](const PathPoint& p) { return moved(p.waypoint) || moved(p.waypoint - 1); });
+    }
+  }
+  if (!kept.empty()) {  // the subdivisions before their waypoints, each step from the point before
+    std::vector<PathPoint> all;
+    all.reserve(result.points.size() + kept.size());
+    auto next = kept.begin();
+    for (PathPoint& p : result.points) {
+      for (; next != kept.end() && next->waypoint == p.waypoint; ++next) all.push_back(std::move(*next));
+      all.push_back(std::move(p));
+    }
+    const JointVector first = start;
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      PathPoint& p = all[i];
+      set_step(robot, options, i == 0 ? first : all[i - 1].q, p);
+      if (labels && p.fraction < 1.0) p.branch = branch_of(robot, p.q, *label_ws, *label_scratch);
+    }
+    result.points = std::move(all);
+  }
   result.iterations = tracker.iterations();
   result.time_us = detail::elapsed_us(t0);
   return result;

@@ -69,7 +69,13 @@ if(DHIK_BUILD_CLI)
   cli_test(ik_all_table "method: +closed_form .spherical_wrist., complete\nstatus: +converged\nsolutions: +8 " ik puma560 --pose 500 100 300 0 90 0 --all)
   cli_test(ik_default_auto "solver: +auto" ik ur5 --pose -500 -200 300 90 0 -90)
   cli_test(path_json "\"status\": \"complete\",\n +\"waypoints\": 20,\n +\"followed\": 20" path puma560 --start 10 -40 30 0 45 0 --line 500 100 300 0 90 0 --steps 20 --json)
-  cli_test(path_labels "max_step_joint,subdivisions,shoulder,elbow,wrist,q1.*\n0,converged,[^\n]*,right,down,flip," path puma560 --start 10 -40 30 0 45 0 --line 500 100 300 0 90 0 --steps 5)
+  cli_test(path_labels "max_step_joint,subdivisions,shoulder,elbow,wrist,q1.*\n0,0,1,converged,[^\n]*,right,down,flip," path puma560 --start 10 -40 30 0 45 0 --line 500 100 300 0 90 0 --steps 5)
+  # Subdivided steps: the rows step further than the step checked, which the note says; with
+  # --keep-subdivisions the subdivisions are rows (waypoint 0's middle pose at fraction 0.5).
+  cli_test(path_subdivided_note "steps were subdivided \\(up to 10 poses between two waypoints\\), so rows step up to 15.47 deg \\(joint 3, waypoint 0\\); --keep-subdivisions"
+           path puma560 --start 10 -40 30 0 45 0 --line 500 100 300 0 90 0 --steps 5 --max-joint-step 2)
+  cli_test(path_keep_subdivisions "\n6,0,0.5,converged,[^\n]*\n.*\n10,0,1,converged,"
+           path puma560 --start 10 -40 30 0 45 0 --line 500 100 300 0 90 0 --steps 5 --max-joint-step 2 --keep-subdivisions)
   cli_test(path_refused "path discontinuous at waypoint 0 of 1" path puma560 --start 10 -40 30 0 45 0 --line 500 100 300 0 90 0 --steps 1 --max-depth 0)
   cli_test(path_no_smooth "\"status\": \"complete\",\n +\"waypoints\": 10," path iiwa7 --start 0 30 0 -60 0 45 0 --line 150 0 1100 0 15 0 --steps 10 --no-smooth --json)
   cli_test(path_bad_start "--start needs exactly 6 joint values" path puma560 --start 1 2 --line 1 2 3 4 5 6)

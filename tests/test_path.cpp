@@ -517,7 +517,41 @@ TEST(Path, RedundantRunsOfLargeStepsAreSmoothed) {
     EXPECT_LE(e.orientation, 1e-9);
     const Eigen::VectorXd previous = k == 0 ? a : Eigen::VectorXd(smoothed.points[k - 1].q);
     EXPECT_NEAR(pt.max_step, (Eigen::VectorXd(pt.q) - previous).cwiseAbs().maxCoeff(), 1e-15);
+    EXPECT_EQ(pt.waypoint, static_cast<int>(k));  // smoothing keeps it
   }
+  // Kept subdivisions, with a step limit near the generating step: smoothing moves points whose
+  // subdivisions were solved from the points as they were; those are dropped (at 2 times the
+  // generating step, here, all 45), and every row still steps within the limit from the row before.
+  int dropped = 0;
+  for (const double limit : {1.0, 2.0, 4.0}) {
+    SCOPED_TRACE(limit);
+    PathOptions dense = tight;
+    dense.max_revolute_step = limit * generating;
+    const PathResult p = solve_path(r, poses_of(r, qs), a, dense, ws);
+    dense.keep_subdivisions = true;
+    const PathResult d = solve_path(r, poses_of(r, qs), a, dense, ws);
+    ASSERT_TRUE(p.ok()) << p.message;
+    ASSERT_TRUE(d.ok()) << d.message;
+    int subdivisions = 0, kept = 0;
+    for (const PathPoint& pt : p.points) subdivisions += pt.subdivisions;
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < d.points.size(); ++i) {
+      const PathPoint& pt = d.points[i];
+      const Eigen::VectorXd previous = i == 0 ? a : Eigen::VectorXd(d.points[i - 1].q);
+      EXPECT_LE((Eigen::VectorXd(pt.q) - previous).cwiseAbs().maxCoeff(), dense.max_revolute_step + 1e-12) << i;
+      if (pt.fraction < 1.0) {
+        ++kept;
+        continue;
+      }
+      ASSERT_LT(k, p.points.size());
+      EXPECT_EQ(pt.waypoint, static_cast<int>(k)) << i;
+      EXPECT_EQ(Eigen::VectorXd(pt.q), Eigen::VectorXd(p.points[k++].q)) << i;
+    }
+    EXPECT_EQ(k, p.points.size());
+    EXPECT_LE(kept, subdivisions);
+    dropped += subdivisions - kept;
+  }
+  EXPECT_GT(dropped, 0);
 }
 
 TEST(Path, NearAWristSingularityQIsTheConfigurationThePoseDefines) {
@@ -566,4 +600,71 @@ TEST(Path, AJointLimitNearASingularityIsStillAJointLimit) {
   EXPECT_EQ(p.issue, PathIssue::joint_limit) << p.message;
   EXPECT_EQ(p.joint, 3) << p.message;
   for (const auto& pt : p.points) EXPECT_LE(pt.max_step, 5 * M_PI / 180 + 1e-12);
+}
+
+// With keep_subdivisions every point solved is a row: each row steps within the limit from the row
+// before (what a controller executes), the waypoints' rows are the plain result's, and each
+// subdivision lies on its pose, checked here against a position interpolated linearly and an
+// orientation slerped by Eigen (not the library's interpolate).
+TEST(Path, KeptSubdivisionsStepWithinTheLimitFromRowToRow) {
+  struct Case {
+    const char* robot;
+    int points;
+    double max_step;  // rad
+  };
+  for (const Case c :
+       {Case{"puma560", 6, 2 * M_PI / 180}, Case{"ur5", 5, 1 * M_PI / 180}, Case{"iiwa7", 12, 1 * M_PI / 180}}) {
+    SCOPED_TRACE(c.robot);
+    const Robot r = io::load_robot(c.robot);
+    IkWorkspace ws(r);
+    Rng rng(seed_from_text(c.robot));
+    const auto qs = joint_segment(r, rng, c.points, 0.3, 0.6);
+    const auto poses = poses_of(r, qs);
+    PathOptions plain;
+    plain.max_revolute_step = c.max_step;
+    PathOptions dense = plain;
+    dense.keep_subdivisions = true;
+    const PathResult p = solve_path(r, poses, qs[0], plain, ws);
+    const PathResult d = solve_path(r, poses, qs[0], dense, ws);
+    ASSERT_TRUE(p.ok()) << p.message;
+    ASSERT_TRUE(d.ok()) << d.message;
+    int subdivisions = 0, waypoint_rows = 0;
+    for (const PathPoint& pt : p.points) subdivisions += pt.subdivisions;
+    ASSERT_GT(subdivisions, 0);
+    if (r.dof() == 6) {  // iiwa7's smoothing drops the subdivisions of the points it moves
+      EXPECT_EQ(d.points.size(), p.points.size() + static_cast<std::size_t>(subdivisions));
+    }
+    EXPECT_GT(d.points.size(), p.points.size());
+    double last_fraction = 0.0;
+    for (std::size_t i = 0; i < d.points.size(); ++i) {
+      const PathPoint& pt = d.points[i];
+      SCOPED_TRACE(i);
+      const Eigen::VectorXd previous = i == 0 ? qs[0] : Eigen::VectorXd(d.points[i - 1].q);
+      const double step = (Eigen::VectorXd(pt.q) - previous).cwiseAbs().maxCoeff();
+      EXPECT_NEAR(pt.max_step, step, 1e-15);
+      EXPECT_LE(step, c.max_step + 1e-12);
+      ASSERT_GE(pt.waypoint, 0);
+      const auto k = static_cast<std::size_t>(pt.waypoint);
+      if (pt.fraction == 1.0) {
+        ASSERT_EQ(k, static_cast<std::size_t>(waypoint_rows));
+        EXPECT_EQ(Eigen::VectorXd(pt.q), Eigen::VectorXd(p.points[k].q));
+        EXPECT_EQ(pt.subdivisions, p.points[k].subdivisions);
+        ++waypoint_rows;
+        last_fraction = 0.0;
+        continue;
+      }
+      EXPECT_GT(pt.fraction, last_fraction);
+      EXPECT_LT(pt.fraction, 1.0);
+      EXPECT_EQ(pt.subdivisions, 0);
+      last_fraction = pt.fraction;
+      const Transform a = k == 0 ? fk(r, qs[0]) : poses[k - 1], b = poses[k];
+      const Eigen::Vector3d position = a.translation() + pt.fraction * (b.translation() - a.translation());
+      const Eigen::Quaterniond rotation =
+          Eigen::Quaterniond(a.linear()).slerp(pt.fraction, Eigen::Quaterniond(b.linear()));
+      const Transform at = fk(r, pt.q);
+      EXPECT_LE((at.translation() - position).norm(), 1e-6);
+      EXPECT_LE(Eigen::AngleAxisd(Eigen::Quaterniond(at.linear()) * rotation.inverse()).angle(), 1e-6);
+    }
+    EXPECT_EQ(waypoint_rows, static_cast<int>(p.points.size()));
+  }
 }

@@ -1,6 +1,7 @@
 // `dhik path`: follow a straight line or a list of poses continuously from a start configuration.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <fstream>
 #include <iostream>
 #include <iterator>
@@ -18,7 +19,7 @@ struct PathArgs {
   double max_joint_step = -1;  // robot units (angle, or length for prismatic joints); < 0: PathOptions' 5 deg, 5 mm
   double tol = -1, angle_tol = -1;  // robot units; < 0: 1e-6 m and 1e-6 rad
   int max_depth = PathOptions{}.max_subdivision_depth;
-  bool json = false, keep_branch = false, smooth = true;
+  bool json = false, keep_branch = false, smooth = true, keep_subdivisions = false;
 };
 
 /// Branch labels are printed for non-redundant arms with a closed form.
@@ -53,7 +54,8 @@ std::vector<Transform> read_waypoints(const std::string& path, const Robot& r) {
 
 std::string csv(const Robot& r, const PathResult& p) {
   const Units& u = r.units();
-  std::string s = "index,status,position_error,orientation_error,max_step,max_step_joint,subdivisions";
+  std::string s =
+      "index,waypoint,fraction,status,position_error,orientation_error,max_step,max_step_joint,subdivisions";
   if (labelled(r)) s += ",shoulder,elbow,wrist";
   for (std::size_t i = 0; i < r.dof(); ++i) s += fmt::format(",q{}", i + 1);
   s += "\n";
@@ -61,9 +63,9 @@ std::string csv(const Robot& r, const PathResult& p) {
     const PathPoint& pt = p.points[k];
     const double step_unit =
         pt.max_step_joint >= 0 ? u.joint_to_si(r.joints()[static_cast<std::size_t>(pt.max_step_joint)].type) : 1.0;
-    s += fmt::format("{},{},{:.9g},{:.9g},{:.9g},{},{}", k, to_string(pt.status), pt.position_error / u.length_to_si(),
-                     pt.orientation_error / u.angle_to_si(), pt.max_step / step_unit, pt.max_step_joint + 1,
-                     pt.subdivisions);
+    s += fmt::format("{},{},{:.17g},{},{:.9g},{:.9g},{:.9g},{},{}", k, pt.waypoint, pt.fraction, to_string(pt.status),
+                     pt.position_error / u.length_to_si(), pt.orientation_error / u.angle_to_si(),
+                     pt.max_step / step_unit, pt.max_step_joint + 1, pt.subdivisions);
     if (labelled(r))
       s += fmt::format(",{},{},{}", shoulder_name(pt.branch.shoulder), elbow_name(pt.branch.elbow),
                        wrist_name(pt.branch.wrist));
@@ -82,6 +84,8 @@ nlohmann::ordered_json json(const Robot& r, const PathResult& p, std::size_t way
     const double step_unit =
         pt.max_step_joint >= 0 ? u.joint_to_si(r.joints()[static_cast<std::size_t>(pt.max_step_joint)].type) : 1.0;
     points.push_back({{"index", k},
+                      {"waypoint", pt.waypoint},
+                      {"fraction", pt.fraction},
                       {"status", to_string(pt.status)},
                       {"position_error", pt.position_error / u.length_to_si()},
                       {"orientation_error", pt.orientation_error / u.angle_to_si()},
@@ -102,7 +106,7 @@ nlohmann::ordered_json json(const Robot& r, const PathResult& p, std::size_t way
                                 {"units", units_json(r)},
                                 {"status", to_string(p.status)},
                                 {"waypoints", waypoints},
-                                {"followed", p.points.size()}};
+                                {"followed", std::ranges::count(p.points, 1.0, &PathPoint::fraction)}};
   if (!p.ok()) {
     doc["failed_index"] = p.failed_index;
     doc["issue"] = to_string(p.issue);
@@ -144,6 +148,7 @@ int run(const PathArgs& a) {
   o.branch_labels = labelled(r);
   o.keep_branch = a.keep_branch;
   o.smooth = a.smooth;
+  o.keep_subdivisions = a.keep_subdivisions;
   o.secondary = secondary_goal(a.secondary).value_or(SecondaryGoal::near_start);  // checked by CLI11
   if (o.secondary == SecondaryGoal::arm_angle)
     require_arm_angle(r, ErrorContext{{}, {}, {}, "--secondary", a.secondary});
@@ -169,9 +174,26 @@ int run(const PathArgs& a) {
     fmt::print("{}", text);
   else
     write_file_uninterrupted(a.out, text);
+  // One row per waypoint: where a step was subdivided, the rows step further than the step checked.
+  const auto subdivided = std::ranges::max_element(p.points, {}, [](const PathPoint& pt) { return pt.subdivisions; });
+  if (!a.keep_subdivisions && subdivided != p.points.end() && subdivided->subdivisions > 0) {
+    const auto widest = std::ranges::max_element(p.points, {}, [&](const PathPoint& pt) {
+      return pt.max_step /
+             (r.joints()[static_cast<std::size_t>(std::max(pt.max_step_joint, 0))].type == JointType::revolute
+                  ? o.max_revolute_step
+                  : o.max_prismatic_step);
+    });
+    const JointType type = r.joints()[static_cast<std::size_t>(std::max(widest->max_step_joint, 0))].type;
+    fmt::print(stderr,
+               "dhik: note: steps were subdivided (up to {} poses between two waypoints), so rows step up to {:.4g} "
+               "{} (joint {}, waypoint {}); --keep-subdivisions outputs every point solved, each within the step\n",
+               subdivided->subdivisions, widest->max_step / u.joint_to_si(type),
+               type == JointType::revolute ? to_string(u.angle) : to_string(u.length), widest->max_step_joint + 1,
+               widest->waypoint);
+  }
   if (p.ok())
-    fmt::print(stderr, "dhik: path followed: {} waypoints, {} iterations, {:.1f} us\n", poses.size(), p.iterations,
-               p.time_us);
+    fmt::print(stderr, "dhik: path followed: {} waypoints{}, {} iterations, {:.1f} us\n", poses.size(),
+               a.keep_subdivisions ? fmt::format(" ({} points)", p.points.size()) : "", p.iterations, p.time_us);
   else
     fmt::print(stderr, "dhik: path discontinuous at waypoint {} of {} ({}{}): {}\n", p.failed_index, poses.size(),
                to_string(p.issue), p.joint >= 0 ? fmt::format(", joint {}", p.joint + 1) : "", p.message);
@@ -215,6 +237,9 @@ void add_path(CLI::App& app, Outcome& out) {
       cmd->add_flag("!--no-smooth", a->smooth,
                     "Redundant robots: every point the solution nearest the previous one, without evening out runs of "
                     "large steps");
+  cmd->add_flag("--keep-subdivisions", a->keep_subdivisions,
+                "Output every point solved, the subdivisions too (waypoint and fraction say where each lies), so "
+                "that every row steps at most --max-joint-step from the row before");
   cmd->add_flag("--json", a->json, "Print JSON");
   cmd->callback([a, &out, steps, secondary, keep_branch, no_smooth] {
     if (a->line.empty() && a->waypoints.empty())

@@ -56,6 +56,11 @@ struct PathOptions {
   /// Implies branch_labels: a change of branch between two waypoints (which a continuous path makes
   /// only through a singularity, where the branches meet) stops the path there, as a singularity.
   bool keep_branch = false;
+  /// Every point solved goes into PathResult::points, the subdivisions' too, in order: each point
+  /// then steps at most the step allowed from the point before (PathPoint::max_step), which is what
+  /// a controller executes. Off: one point per waypoint, whose step from the waypoint before may be
+  /// larger where it was subdivided (PathPoint::subdivisions > 0).
+  bool keep_subdivisions = false;
 };
 
 enum class PathStatus {
@@ -85,18 +90,25 @@ struct PathPoint {
   JointVector q;
   double position_error = 0.0;     ///< m
   double orientation_error = 0.0;  ///< rad
+  /// The waypoint this point reaches (fraction 1) or, with PathOptions::keep_subdivisions, lies
+  /// before (0-based).
+  int waypoint = -1;
+  /// Where the point lies on the tool's motion from the previous waypoint (or the start) to this one:
+  /// 1 at the waypoint, in (0, 1) at a subdivision (positions linear, orientations slerped).
+  double fraction = 1.0;
   /// The largest joint step from the previous point (joint units: rad or m), and its joint (0-based):
   /// largest against the step the joint is allowed (PathOptions' max_revolute_step or
   /// max_prismatic_step), since rad and m do not compare.
   double max_step = 0.0;
   int max_step_joint = -1;
-  int subdivisions = 0;  ///< intermediate poses solved between the previous point and this one
+  int subdivisions = 0;  ///< intermediate poses solved between the previous waypoint and this one (0 at a subdivision)
   Branch branch;         ///< with PathOptions::branch_labels: q's branch (0s: none, or q singular)
 };
 
 struct PathResult {
   PathStatus status = PathStatus::invalid_input;
-  /// One point per waypoint reached, in order: all of them when complete.
+  /// One point per waypoint reached, in order: all of them when complete. With
+  /// PathOptions::keep_subdivisions the subdivisions' points too, each before its waypoint.
   std::vector<PathPoint> points;
   int failed_index = -1;  ///< the first waypoint that could not be reached continuously
   PathIssue issue = PathIssue::none;

@@ -234,7 +234,8 @@ _PathIssue = Literal["none", "unreachable", "joint_limit", "singularity", "other
 _SecondaryGoal = Literal["near_start", "mid_limits", "manipulability", "arm_angle"]
 
 class PathResult:
-    """The result of Robot.path: one entry (row) per waypoint reached, in order; where it stopped and why."""
+    """The result of Robot.path: one entry (row) per waypoint reached (and per subdivision with
+    keep_subdivisions), in order; where it stopped and why."""
 
     @property
     def q(self) -> _FloatArray: ...
@@ -250,6 +251,12 @@ class PathResult:
         """(k,): max_step's joint (0-based), -1 none."""
     @property
     def subdivisions(self) -> npt.NDArray[np.int32]: ...
+    @property
+    def waypoint(self) -> npt.NDArray[np.int32]:
+        """(k,): the waypoint each row reaches or, with keep_subdivisions, lies before."""
+    @property
+    def fraction(self) -> _FloatArray:
+        """(k,): where the row lies on the way from the previous waypoint to its own (1 at it)."""
     @property
     def branch(self) -> npt.NDArray[np.int8]:
         """(k, 3): with branch_labels, shoulder, elbow, wrist signs (+1, -1; 0 = none or singular)."""
@@ -427,6 +434,7 @@ class Robot:
         branch_labels: bool = False,
         keep_branch: bool = False,
         smooth: bool = True,
+        keep_subdivisions: bool = False,
     ) -> PathResult:
         """Follows (N, 4, 4) or (N, 7) poses continuously from start (n,), or says where and why it cannot."""
     def line(self, start_pose: _Target, end_pose: _Target, steps: int) -> _FloatArray:

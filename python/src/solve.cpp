@@ -1289,8 +1289,8 @@ Transform rigid_pose(const py::handle& pose, const char* what) {
 /// What Robot.path returns: the path's scalars, and numpy arrays with one entry (row) per point reached.
 struct PyPath {
   Array<double> q;  ///< (k, n)
-  Array<double> position_error, orientation_error, max_step;
-  Array<std::int32_t> max_step_joint, subdivisions;
+  Array<double> position_error, orientation_error, max_step, fraction;
+  Array<std::int32_t> max_step_joint, subdivisions, waypoint;
   Array<std::int8_t> branch;         ///< (k, 3): shoulder, elbow, wrist
   Array<std::uint8_t> point_status;  ///< indices into STATUS_NAMES
   PathStatus status = PathStatus::invalid_input;
@@ -1306,8 +1306,10 @@ struct PyPath {
         position_error(count),
         orientation_error(count),
         max_step(count),
+        fraction(count),
         max_step_joint(count),
         subdivisions(count),
+        waypoint(count),
         branch({count, py::ssize_t{3}}),
         point_status(count) {}
 
@@ -1324,6 +1326,8 @@ struct PyPath {
       max_step.mutable_data()[i] = x.max_step;
       max_step_joint.mutable_data()[i] = x.max_step_joint;
       subdivisions.mutable_data()[i] = x.subdivisions;
+      waypoint.mutable_data()[i] = x.waypoint;
+      fraction.mutable_data()[i] = x.fraction;
       bo[3 * i] = x.branch.shoulder;
       bo[3 * i + 1] = x.branch.elbow;
       bo[3 * i + 2] = x.branch.wrist;
@@ -1354,15 +1358,17 @@ struct PyPath {
     return s + ")";
   }
 
-  // Pickling, version 1 of the state.
+  // Pickling, version 2 of the state (1, before waypoint and fraction, had one point per waypoint).
   [[nodiscard]] py::tuple state() const {
-    return py::make_tuple(1, q, position_error, orientation_error, max_step, max_step_joint, subdivisions, branch,
+    return py::make_tuple(2, q, position_error, orientation_error, max_step, max_step_joint, subdivisions, branch,
                           point_status,
                           py::make_tuple(static_cast<int>(status), failed_index, static_cast<int>(issue), joint,
-                                         message, branch_changes, iterations, time_us));
+                                         message, branch_changes, iterations, time_us),
+                          waypoint, fraction);
   }
   static PyPath from_state(const py::tuple& t) {
-    if (t.size() != 10 || t[0].cast<int>() != 1 || py::len(t[9]) != 8)
+    const int version = t.size() > 0 ? t[0].cast<int>() : 0;
+    if (!((version == 1 && t.size() == 10) || (version == 2 && t.size() == 12)) || py::len(t[9]) != 8)
       throw py::value_error("not the state of a pickled dhik.PathResult");
     PyPath p(0, 0);
     p.q = t[1].cast<Array<double>>();
@@ -1374,9 +1380,21 @@ struct PyPath {
     p.branch = t[7].cast<Array<std::int8_t>>();
     p.point_status = t[8].cast<Array<std::uint8_t>>();
     const py::ssize_t k = p.position_error.size();
-    const bool shapes = p.q.ndim() == 2 && p.q.shape(0) == k && p.branch.ndim() == 2 && p.branch.shape(0) == k &&
-                        p.branch.shape(1) == 3 && p.orientation_error.size() == k && p.max_step.size() == k &&
-                        p.max_step_joint.size() == k && p.subdivisions.size() == k && p.point_status.size() == k;
+    if (version == 2) {
+      p.waypoint = t[10].cast<Array<std::int32_t>>();
+      p.fraction = t[11].cast<Array<double>>();
+    } else {  // one point per waypoint
+      p.waypoint = Array<std::int32_t>(k);
+      p.fraction = Array<double>(k);
+      for (py::ssize_t i = 0; i < k; ++i) {
+        p.waypoint.mutable_data()[i] = static_cast<std::int32_t>(i);
+        p.fraction.mutable_data()[i] = 1.0;
+      }
+    }
+    const bool shapes = p.waypoint.size() == k && p.fraction.size() == k && p.q.ndim() == 2 && p.q.shape(0) == k &&
+                        p.branch.ndim() == 2 && p.branch.shape(0) == k && p.branch.shape(1) == 3 &&
+                        p.orientation_error.size() == k && p.max_step.size() == k && p.max_step_joint.size() == k &&
+                        p.subdivisions.size() == k && p.point_status.size() == k;
     if (!shapes) throw py::value_error("not the state of a pickled dhik.PathResult");
     const auto v = t[9].cast<py::tuple>();
     p.status = static_cast<PathStatus>(std::clamp(v[0].cast<int>(), 0, 2));
@@ -1394,7 +1412,8 @@ struct PyPath {
 PyPath path(PyRobot& self, const py::object& poses_obj, const py::object& start_obj, const py::object& max_joint_step,
             const py::object& max_prismatic_step, const py::object& max_depth, const py::object& tol,
             const py::object& angle_tol, const py::object& weights, const py::object& secondary,
-            const py::object& branch_labels, const py::object& keep_branch, const py::object& smooth) {
+            const py::object& branch_labels, const py::object& keep_branch, const py::object& smooth,
+            const py::object& keep_subdivisions) {
   const Robot& robot = self.robot;
   const auto n = static_cast<py::ssize_t>(robot.dof());
   PathOptions o;
@@ -1418,6 +1437,7 @@ PyPath path(PyRobot& self, const py::object& poses_obj, const py::object& start_
   o.branch_labels = bool_option(branch_labels, "branch_labels");
   o.keep_branch = bool_option(keep_branch, "keep_branch");
   o.smooth = bool_option(smooth, "smooth");
+  o.keep_subdivisions = bool_option(keep_subdivisions, "keep_subdivisions");
 
   const PoseArray poses(poses_obj, "poses");
   const Doubles start(start_obj, "start");
@@ -1664,10 +1684,16 @@ smooth: redundant arms with 'near_start': where a run of steps has grown above t
     median step (the null-space motion drifting towards a singularity), the points around it are
     solved again with the steps evened out, and kept where the largest step is smaller. False:
     every point is the solution nearest the previous one.
+keep_subdivisions: every point solved is a row, the subdivisions' too, each before its waypoint:
+    every row then steps at most max_joint_step from the row before, which a controller can
+    execute. False: one row per waypoint, whose step from the waypoint before is larger where
+    subdivisions > 0.
 
 Returns a PathResult: status ('complete', 'discontinuous' or 'invalid_input'), ok, one row per
-waypoint reached: q (k, n), position_error, orientation_error, max_step (the largest joint step
-from the previous point) and max_step_joint (0-based), subdivisions, branch (k, 3) int8,
+waypoint reached (and per subdivision with keep_subdivisions): q (k, n), waypoint (its index) and
+fraction (1 at the waypoint, in (0, 1) on the way to it), position_error, orientation_error,
+max_step (the largest joint step from the previous row) and max_step_joint (0-based),
+subdivisions, branch (k, 3) int8,
 point_status (dhik.STATUS_NAMES codes); where it stopped: failed_index, issue ('unreachable',
 'joint_limit', 'singularity', 'other_branch', 'step_too_large': the subdivisions ran out), joint
 (0-based, or None) and message; branch_changes,
@@ -1683,11 +1709,14 @@ status: 'complete' (every waypoint reached, every joint step within the maximum)
 (followed up to failed_index, where it cannot go on without a jump) or 'invalid_input' (message
 says what was wrong); ok is status == 'complete', and bool(p) too.
 
-One entry (row) per waypoint reached, in order (all of them when complete; len(p) is k): q (k, n)
-float64; position_error (m), orientation_error (rad) (k,) float64; max_step (k,) float64: the
+One entry (row) per waypoint reached, in order (all of them when complete; len(p) is k), and with
+keep_subdivisions one per subdivision too, before its waypoint: q (k, n) float64; waypoint (k,)
+int32: the waypoint the row reaches or lies before; fraction (k,) float64: where the row lies on the
+tool's motion from the previous waypoint (or the start) to that one, 1 at the waypoint;
+position_error (m), orientation_error (rad) (k,) float64; max_step (k,) float64: the
 largest joint step from the previous point (rad or m; largest against each joint's allowed step,
 max_joint_step or max_prismatic_step), max_step_joint (k,) int32 its joint
-(0-based, -1 none); subdivisions (k,) int32: intermediate poses solved before the point; branch
+(0-based, -1 none); subdivisions (k,) int32: intermediate poses solved before the waypoint; branch
 (k, 3) int8: with branch_labels, the shoulder (+1 right, -1 left), elbow (+1 up, -1 down) and wrist
 (+1 no flip, -1 flip) signs (0: none, or a singular point); point_status (k,) uint8: indices into
 dhik.STATUS_NAMES.
@@ -1967,7 +1996,13 @@ time_us (N,) float64. len(r) is N.)doc")
 
   auto path_class =
       py::class_<PyPath>(m, "PathResult", kPathResultDoc)
-          .def_readonly("q", &PyPath::q, "(k, n) float64: the points reached, one per waypoint (rad, m).")
+          .def_readonly("q", &PyPath::q,
+                        "(k, n) float64: the points reached, one per waypoint (and per subdivision with "
+                        "keep_subdivisions) (rad, m).")
+          .def_readonly("waypoint", &PyPath::waypoint, "(k,) int32: the waypoint each row reaches or lies before.")
+          .def_readonly("fraction", &PyPath::fraction,
+                        "(k,) float64: where the row lies on the tool's motion from the previous waypoint (or the "
+                        "start) to its own: 1 at the waypoint, in (0, 1) at a subdivision.")
           .def_readonly("position_error", &PyPath::position_error, "(k,) float64, m.")
           .def_readonly("orientation_error", &PyPath::orientation_error, "(k,) float64, rad.")
           .def_readonly(
@@ -1976,7 +2011,8 @@ time_us (N,) float64. len(r) is N.)doc")
               "m: largest against the joint's allowed step (max_joint_step, max_prismatic_step).")
           .def_readonly("max_step_joint", &PyPath::max_step_joint, "(k,) int32: max_step's joint (0-based), -1 none.")
           .def_readonly("subdivisions", &PyPath::subdivisions,
-                        "(k,) int32: intermediate poses solved between the previous point and this one.")
+                        "(k,) int32: intermediate poses solved between the previous waypoint and this one (0 at a "
+                        "subdivision).")
           .def_readonly("branch", &PyPath::branch,
                         "(k, 3) int8: with branch_labels, shoulder (+1 right, -1 left), elbow (+1 up, -1 down), wrist "
                         "(+1 no flip, -1 flip); 0: none, or a singular point.")
@@ -2034,7 +2070,8 @@ time_us (N,) float64. len(r) is N.)doc")
   robot.def("path", &path, py::arg("poses"), py::arg("start"), py::kw_only(), py::arg("max_joint_step") = py::none(),
             py::arg("max_prismatic_step") = py::none(), py::arg("max_depth") = 8, py::arg("tol") = 1e-6,
             py::arg("angle_tol") = 1e-6, py::arg("weights") = py::none(), py::arg("secondary") = "near_start",
-            py::arg("branch_labels") = false, py::arg("keep_branch") = false, py::arg("smooth") = true, kPathDoc);
+            py::arg("branch_labels") = false, py::arg("keep_branch") = false, py::arg("smooth") = true,
+            py::arg("keep_subdivisions") = false, kPathDoc);
   robot.def("line", &line, py::arg("start_pose"), py::arg("end_pose"), py::arg("steps"), kLineDoc);
   robot.def("branch_of", &branch_of_q, py::arg("q"), kBranchOfDoc);
 }

@@ -120,7 +120,7 @@ expect 1 "joint 4 is at its limit .-360 deg." "$dhik" path ur5 --start 0 -90 90 
 "$dhik" path stanford --start 0 0 500 0 45 0 --line 161.10446852168488 -30.654224904529485 1066.1626546558662 \
   -66.64279780162516 57.264920886240866 -2.6843440617672734 --steps 4 > stanford_path.csv 2> /dev/null ||
   fail "the stanford path failed"
-grep -q "^1,converged,[^,]*,[^,]*,5.13[0-9]*,3," stanford_path.csv || fail "stanford's waypoint 1: $(sed -n 3p stanford_path.csv)"
+grep -q "^1,1,1,converged,[^,]*,[^,]*,5.13[0-9]*,3," stanford_path.csv || fail "stanford's waypoint 1: $(sed -n 3p stanford_path.csv)"
 # A step larger than allowed with no subdivision left: step_too_large (was a singularity, "for a tiny
 # motion of the tool"), in the text and the JSON.
 expect 1 "path discontinuous at waypoint 0 of 1 .step_too_large, joint 2.: waypoint 0: joint 2 would move by [0-9.]+ times the largest step allowed .5 deg., and no subdivision is allowed" \
@@ -144,8 +144,8 @@ expect 2 "back.csv:4: field 'time': the path goes back in time: the row above .l
 # The default step is 5 deg and 5 mm in any units: on a robot in m and rad it was 5 rad (this
 # path's 1.7 rad step went unsubdivided, where Python's robot.path subdivided it 36 times).
 ur5="$data/urdf/ur5.urdf" line=(--start 0.3 -1.2 1.1 -0.4 0.9 0.2 --line 0.4 0.2 0.3 0 3.14 0 --steps 1)
-default=$("$dhik" path "$ur5" "${line[@]}" 2> /dev/null | sed -n 2p | cut -d, -f7)
-five_deg=$("$dhik" path "$ur5" "${line[@]}" --max-joint-step 0.0872664626 2> /dev/null | sed -n 2p | cut -d, -f7)
+default=$("$dhik" path "$ur5" "${line[@]}" 2> /dev/null | sed -n 2p | cut -d, -f9)
+five_deg=$("$dhik" path "$ur5" "${line[@]}" --max-joint-step 0.0872664626 2> /dev/null | sed -n 2p | cut -d, -f9)
 [ -n "$default" ] && [ "$default" -gt 0 ] && [ "$default" = "$five_deg" ] ||
   fail "the default step on an m-rad robot: $default subdivisions, $five_deg at 5 deg"
 # --json is for one pose; a targets file's format is --format (--json printed CSV and exited 0).
@@ -179,7 +179,7 @@ PY
 # error names the header's line (after comments), and its column (was 'redundancy', at line 1).
 printf 'x,y,z,A,B,C\n500,100,300,0,90,0\n' | "$dhik" path puma560 "${start[@]}" --waypoints - > stdin_path.csv 2> /dev/null ||
   fail "path --waypoints - failed"
-grep -q "^0,converged," stdin_path.csv || fail "path --waypoints -: $(cat stdin_path.csv)"
+grep -q "^0,0,1,converged," stdin_path.csv || fail "path --waypoints -: $(cat stdin_path.csv)"
 printf '# a comment\n\nx,y,z,A,B,C,arm_angle\n500,100,300,0,90,0,3\n' > commented.csv
 expect 2 "commented.csv:3: field 'arm_angle': a waypoints file holds poses only" \
   "$dhik" path iiwa7 --start 0 30 0 -60 0 90 0 --waypoints commented.csv

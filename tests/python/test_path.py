@@ -456,3 +456,40 @@ def test_concurrent_paths_on_one_robot_agree():
 
     run_in_threads([run] * 4)
     assert failures == []
+
+
+def test_kept_subdivisions_are_rows_each_within_the_step_of_the_one_before():
+    # Without them, a subdivided waypoint's row steps further than the step checked (what a
+    # controller cannot execute); with them, every row is within it, the subdivisions on their poses.
+    robot = dhik.Robot.load("puma560")
+    qs = joint_segment(robot, np.random.default_rng(4), 6, margin=0.2, spread=1.0)
+    poses = reference_poses(robot, qs[1:])
+    p = robot.path(poses, qs[0])
+    d = robot.path(poses, qs[0], keep_subdivisions=True)
+    assert p.ok and d.ok and p.subdivisions.sum() > 0
+    assert np.diff(np.vstack([qs[0], p.q]), axis=0).__abs__().max() > 5 * DEG  # the plain rows' jumps
+    assert len(d) == len(p) + p.subdivisions.sum()
+    np.testing.assert_array_equal(p.waypoint, np.arange(len(p)))
+    np.testing.assert_array_equal(p.fraction, np.ones(len(p)))
+    at = d.fraction == 1.0
+    np.testing.assert_array_equal(d.waypoint[at], np.arange(len(p)))
+    np.testing.assert_array_equal(d.q[at], p.q)
+    steps = np.abs(np.diff(np.vstack([qs[0], d.q]), axis=0)).max(axis=1)
+    assert steps.max() <= 5 * DEG + 1e-12, steps.max()
+    np.testing.assert_allclose(d.max_step, steps, rtol=0, atol=1e-15)
+    start_pose = reference_fk(robot, qs[0])
+    for k in np.flatnonzero(~at):
+        w, f = d.waypoint[k], d.fraction[k]
+        assert 0 < f < 1 and d.subdivisions[k] == 0
+        a = start_pose if w == 0 else poses[w - 1]
+        expected = a[:3, 3] + f * (poses[w][:3, 3] - a[:3, 3])  # positions are linear in the fraction
+        assert np.linalg.norm(reference_fk(robot, d.q[k])[:3, 3] - expected) <= 1e-6, k
+    assert d.waypoint.dtype == np.int32 and d.fraction.dtype == np.float64
+    copy = pickle.loads(pickle.dumps(d))
+    np.testing.assert_array_equal(copy.waypoint, d.waypoint)
+    np.testing.assert_array_equal(copy.fraction, d.fraction)
+    # A state pickled before waypoint and fraction (version 1): one row per waypoint.
+    state = d.__reduce__()[1][1]
+    old = dhik._restore("PathResult", (1,) + tuple(state[1:10]))
+    np.testing.assert_array_equal(old.waypoint, np.arange(len(d)))
+    np.testing.assert_array_equal(old.fraction, np.ones(len(d)))
