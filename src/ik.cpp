@@ -99,8 +99,7 @@ InputError validate_request(const Robot& robot, const IkRequest& r, const IkWork
   if (!r.start.allFinite()) return fail(InputError::start_not_finite, "start holds a NaN or an infinity");
   const auto& m = r.target.matrix();
   if (!m.allFinite()) return fail(InputError::target_not_finite, "the target holds a NaN or an infinity");
-  // Targets farther than any robot file allows (1e4 m per field) are typing errors, not requests.
-  if (r.target.translation().cwiseAbs().maxCoeff() > 1e9)
+  if (r.target.translation().cwiseAbs().maxCoeff() > kFarthestTarget)
     return fail(InputError::target_too_far, "the target is more than 1e9 m away");
   const double orth = (r.target.linear().transpose() * r.target.linear() - Eigen::Matrix3d::Identity()).norm();
   if (!(orth < 1e-6) || !(r.target.linear().determinant() > 0)) {

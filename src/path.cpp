@@ -744,6 +744,8 @@ PathResult solve_path(const Robot& robot, std::span<const Transform> poses, cons
     const double orth = (poses[k].linear().transpose() * poses[k].linear() - Eigen::Matrix3d::Identity()).norm();
     if (!m.allFinite() || !(orth < 1e-6) || !(poses[k].linear().determinant() > 0))
       return invalid(fmt::format("pose {} is not a finite rigid transform", k));
+    if (poses[k].translation().cwiseAbs().maxCoeff() > detail::kFarthestTarget)  // as IkRequest's target
+      return invalid(fmt::format("pose {} is more than 1e9 m away", k));
   }
 
   double held_arm_angle = std::numeric_limits<double>::quiet_NaN();

@@ -355,6 +355,13 @@ TEST(Path, LinesAndBadInput) {
   const PathResult p = solve_path(r, bad, Eigen::VectorXd::Zero(6), {}, ws);
   EXPECT_EQ(p.status, PathStatus::invalid_input);
   EXPECT_NE(p.message.find("pose 1"), std::string::npos);
+  // A pose farther than a request's target may be is refused as ik refuses it (it was followed,
+  // and called unreachable or discontinuous).
+  std::vector<Transform> far = line;
+  far[2].translation().x() = 1e20;
+  const PathResult too_far = solve_path(r, far, Eigen::VectorXd::Zero(6), {}, ws);
+  EXPECT_EQ(too_far.status, PathStatus::invalid_input);
+  EXPECT_EQ(too_far.message, "pose 2 is more than 1e9 m away");
   IkWorkspace other(io::load_robot("puma560"));
   EXPECT_EQ(solve_path(r, line, Eigen::VectorXd::Zero(6), {}, other).status, PathStatus::invalid_input);
 

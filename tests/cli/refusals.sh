@@ -105,6 +105,7 @@ expect 2 "field '--no-smooth': --no-smooth is for redundant arms" \
   "$dhik" path puma560 "${start[@]}" --line 500 100 300 0 90 0 --steps 3 --no-smooth
 expect 2 "field '--keep-branch': --keep-branch follows the closed form's branches: panda has none" \
   "$dhik" path panda --start 0 0 0 -90 0 90 0 --line 300 0 500 0 180 0 --keep-branch
+expect 2 "field '--line': pose 0 is more than 1e9 m away" "$dhik" path puma560 "${start[@]}" --line 1e20 100 300 0 90 0
 expect 2 "field '--steps': --steps divides --line" "$dhik" path puma560 "${start[@]}" --waypoints one.csv --steps 4
 printf 'x,y,z,A,B,C\n' > header_only.csv
 expect 2 "header_only.csv: field 'rows': the waypoints file has a header but no poses" \

@@ -267,6 +267,9 @@ def test_invalid_input_is_a_status():
     bottom = poses.copy()
     bottom[2, 3] = (0, 0, 1, 1)
     invalid(robot.path(bottom, start), "pose 2 is not a finite rigid transform")
+    far = poses.copy()
+    far[1, 0, 3] = -1e20
+    invalid(robot.path(far, start), "pose 1 is more than 1e9 m away")
     scaled = poses.copy()
     scaled[1, :3, :3] *= 2
     invalid(robot.path(scaled, start), "pose 1 is not a finite rigid transform")
