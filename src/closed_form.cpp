@@ -353,8 +353,10 @@ bool closed_form_solutions(const Robot& robot, const ClosedFormModel& model, con
     for (int b = 0; b < out.count && !duplicate; ++b) {
       BaseSolution& other = out.items[static_cast<std::size_t>(b)];
       if (same_solution(robot, other.q, u.q)) {
+        // Two branches within kSameSolution: the same root twice, or two roots nearly double (kuka
+        // 3e-7 from its folded elbow, where the root finder's own test had not flagged them).
         duplicate = true;
-        other.singular = other.singular || cand.singular;
+        other.singular = true;
         other.free |= u.free;
         if (errors.position + errors.orientation < other.position_error + other.orientation_error) {
           other.q = u.q;  // keep the more accurate of the two

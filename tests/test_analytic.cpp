@@ -450,6 +450,40 @@ TEST(AnalyticSingular, StretchedElbow) {
   EXPECT_TRUE(contains(robot, sols, q, 1e-7));  // a fold: the angle is known to sqrt(eps)
 }
 
+// Near a stretched elbow the two elbow solutions come within kSameSolution (1e-6) of each other
+// before the root finder calls the root double: kuka 3e-7 and 1e-7 from it listed one of the two
+// unflagged (audit), where 3e-8 from it flagged both. Two branches within 1e-6 are singular.
+TEST(AnalyticSingular, ElbowSolutionsMergedNearAStretchedElbowAreSingular) {
+  const Robot robot = io::load_robot("kuka");
+  const double stretched = 2 * M_PI - std::atan2(1.5, -0.055);  // a3 = -55 mm and d4 = 1500 mm in line with a2
+  for (const double off : {-1e-6, -3e-7, -1e-7, -3e-8, 0.0, 3e-8, 1e-7, 3e-7, 1e-6, 1e-5}) {
+    SCOPED_TRACE(off);
+    Eigen::VectorXd q(6);
+    q << -2.486105, -1.57913696, stretched + off, 0.49297222, -2.43522815, -0.40123836;
+    const IkRequest req = request_for(fk(robot, q));
+    SolveAllOptions o;
+    o.periodic_copies = false;
+    const IkSolutions sols = solve_all(robot, req, o);
+    ASSERT_EQ(sols.method, SolveMethod::closed_form);
+    expect_all_verified(robot, req, sols);
+    int near = 0, near_singular = 0;  // the solutions with joint 3 near the stretched elbow
+    for (const IkSolution& s : sols) {
+      if (std::abs(wrap_angle(s.q[2] - stretched)) > 1e-4) continue;
+      ++near;
+      near_singular += s.singular;
+    }
+    // Two elbows by two wrists where they are apart, else one elbow by two wrists, flagged.
+    if (std::abs(off) >= 1e-6) {
+      EXPECT_EQ(near, 4);
+      EXPECT_EQ(near_singular, 0);
+    } else {
+      EXPECT_EQ(near, 2);
+      EXPECT_EQ(near_singular, 2);
+    }
+    EXPECT_TRUE(contains(robot, sols, q, std::max(2 * std::abs(off), 1e-7)));
+  }
+}
+
 // An offset shoulder (kuka: axes 1 and 2 a1 = 0.75 m apart, axes 2 and 3 parallel), which solves
 // joint 1 first (PositionerSetup::shoulder_first), at its own singularities.
 TEST(AnalyticSingular, OffsetShoulderSolvesJoint1First) {

@@ -77,7 +77,9 @@ struct IkSolution {
   double distance = 0.0;           ///< |q - start| (Euclidean, SI units)
   bool within_limits = false;      ///< every joint within its limits (to kWithinLimitsTolerance, 1e-10)
   /// A singular configuration: a stretched or folded elbow, a wrist with axes 4 and 6 in line, the
-  /// wrist point on axis 1. Singular solutions found twice are listed once.
+  /// wrist point on axis 1. Singular solutions found twice are listed once, and so are two
+  /// branches' solutions within 1e-6 of each other (nearly the same root twice, as 1e-7 from a
+  /// stretched elbow): that one is singular too.
   bool singular = false;
   /// Bit i: joint i (0-based) lies on a continuum of solutions (the wrist singularity frees axes 4
   /// and 6 together; the wrist point on axis 1 frees joint 1). This q is the member of the continuum
