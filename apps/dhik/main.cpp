@@ -10,6 +10,10 @@ int main(int argc, char** argv) {
   CLI::App app{"dhik: forward and inverse kinematics of serial robots from their D-H table"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "dhik 0.1.0");
+  // Command-line errors read as the others do ("dhik: error: ..."), with CLI11's hint after.
+  app.failure_message([](const CLI::App*, const CLI::Error& e) {
+    return fmt::format("dhik: error: {}\nRun with --help for more information.\n", e.what());
+  });
   Outcome outcome;
   add_robots(app, outcome);
   add_show(app, outcome);

@@ -24,9 +24,11 @@ pose=(--pose 500 100 300 0 90 0)
 for option in "--tol -1" "--tol nan" "--tol 0" "--angle-tol -1" "--budget-ms -5" "--budget-ms nan" \
   "--max-iterations -3" "--hold-value nan" "--arm-angle inf"; do
   read -r -a words <<< "$option"
-  expect 2 "^${words[0]}: " "$dhik" ik iiwa7 "${pose[@]}" "${words[@]}"
+  expect 2 "^dhik: error: ${words[0]}: " "$dhik" ik iiwa7 "${pose[@]}" "${words[@]}"
 done
 expect 0 "status: +converged" "$dhik" ik puma560 "${pose[@]}" --tol 1e-3
+# A value CLI11 cannot read says so as the other errors do.
+expect 2 "^dhik: error: Could not convert: --pose = 1,2,x,0,0,0"$'\n'"Run with --help" "$dhik" ik puma560 --pose 1 2 x 0 0 0
 
 # Options the request would not use (--out with one pose wrote no file and exited 0).
 for option in "--out x.csv" "--format json" "--keep-going" "--first-index 3" "--batch-threads 2"; do
@@ -155,9 +157,9 @@ expect 2 "field '--json': --json is for one pose" "$dhik" ik puma560 --targets o
 # --start with a targets file (its rows' seeds are q1..qn columns) was ignored; --first-index -1
 # and --seed 2^64 wrapped or clamped silently; "+-533" read as -533, 1e400 as "not a number".
 expect 2 "field '--start': --start is for one pose" "$dhik" ik puma560 --targets one_target.csv --start 0 0 0 0 0 0
-expect 2 "^--first-index: must be an integer in .0, 18446744073709551615., got -1" \
+expect 2 "^dhik: error: --first-index: must be an integer in .0, 18446744073709551615., got -1" \
   "$dhik" ik puma560 --targets one_target.csv --first-index -1
-expect 2 "^--seed: must be an integer in .0, 18446744073709551615., got 18446744073709551616" \
+expect 2 "^dhik: error: --seed: must be an integer in .0, 18446744073709551615., got 18446744073709551616" \
   "$dhik" ik puma560 "${pose[@]}" --seed 18446744073709551616
 expect 0 "status: +converged" "$dhik" ik puma560 "${pose[@]}" --seed 18446744073709551615
 printf 'x,y,z,A,B,C\n+-533,0,0,0,0,0\n' > sign.csv
