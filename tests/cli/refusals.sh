@@ -28,7 +28,7 @@ for option in "--tol -1" "--tol nan" "--tol 0" "--angle-tol -1" "--budget-ms -5"
 done
 expect 0 "status: +converged" "$dhik" ik puma560 "${pose[@]}" --tol 1e-3
 # A value CLI11 cannot read says so as the other errors do.
-expect 2 "^dhik: error: Could not convert: --pose = 1,2,x,0,0,0"$'\n'"Run with --help" "$dhik" ik puma560 --pose 1 2 x 0 0 0
+expect 2 "^dhik: error: Could not convert: --pose = 1,2,x,0,0,0$" "$dhik" ik puma560 --pose 1 2 x 0 0 0
 
 # Options the request would not use (--out with one pose wrote no file and exited 0).
 for option in "--out x.csv" "--format json" "--keep-going" "--first-index 3" "--batch-threads 2"; do
