@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <numbers>
 #include <set>
 #include <sstream>
 
@@ -323,6 +324,47 @@ Robot load_robot_file(const std::string& path) {
     throw Error(ErrorContext{path, 1, {}, {}, {}},
                 "this is XML, not a robot file (YAML): a URDF file's path must end in .urdf");
   return parse_robot_yaml(text, path);
+}
+
+std::vector<std::string> unit_notes(const Robot& robot) {
+  constexpr double kTurn = 2 * std::numbers::pi;
+  const Units& u = robot.units();
+  const double unit = u.angle_to_si();
+  const char* name = to_string(u.angle);
+  const bool in_rad = u.angle == AngleUnit::rad;
+  std::vector<std::string> notes;
+  // A value (rad) that reads as written in the other unit.
+  auto odd = [&](double v) {
+    if (in_rad) return std::abs(v) > kTurn + 1e-9;
+    const double written = v / unit;  // the number in the file, in deg
+    const double quarter = std::round(written / (std::numbers::pi / 2));
+    return quarter != 0 && std::abs(quarter) <= 4 && std::abs(written - quarter * std::numbers::pi / 2) <= 1e-3;
+  };
+  const std::string hint = in_rad ? "more than a turn: if it is in degrees, the file's units.angle should be deg"
+                                  : "a multiple of pi/2 as a number of degrees: if it is in radians, the file's "
+                                    "units.angle should be rad";
+  int revolute_limited = 0, within_a_turn = 0;
+  for (std::size_t k = 0; k < robot.dof(); ++k) {
+    const Joint& j = robot.joints()[k];
+    for (const auto& [field, v] : {std::pair{"alpha", j.dh.alpha}, std::pair{"theta", j.dh.theta}})
+      if (odd(v))
+        notes.push_back(fmt::format("joint {} ({}): {} = {:.6g} {} is {}", k + 1, j.name, field, v / unit, name, hint));
+    if (j.type != JointType::revolute || !j.limits) continue;
+    const double widest = std::max(std::abs(j.limits->lower), std::abs(j.limits->upper));
+    ++revolute_limited;
+    within_a_turn += widest <= kTurn * unit;
+    if (in_rad && widest > 2 * kTurn)
+      notes.push_back(fmt::format(
+          "joint {} ({}): limits [{:.6g}, {:.6g}] rad reach {:.3g} turns: if they are in degrees, the file's "
+          "units.angle should be deg",
+          k + 1, j.name, j.limits->lower, j.limits->upper, widest / kTurn));
+  }
+  if (!in_rad && revolute_limited > 0 && within_a_turn == revolute_limited)
+    notes.push_back(fmt::format(
+        "every revolute joint's limits lie within +-{:.4g} deg (2 pi as a number of degrees): if they are in "
+        "radians, the file's units.angle should be rad",
+        kTurn));
+  return notes;
 }
 
 std::vector<std::string> builtin_robot_names() {

@@ -297,6 +297,47 @@ TEST(RobotFile, OddButLegitimateRobotsWork) {
   EXPECT_TRUE(t.translation().allFinite());
 }
 
+// Values that read as written in the other angle unit load (they are valid), and unit_notes names
+// each (audit: degrees in a file in rad loaded silently, [-170, 170] as 27 turns).
+TEST(RobotFile, ValuesInTheOtherAngleUnitAreNoted) {
+  auto notes = [](const std::string& units, const std::string& rows) {
+    return io::unit_notes(io::parse_robot_yaml("units: {length: m, angle: " + units + "}\njoints:\n" + rows));
+  };
+  const std::vector<std::string> rad =
+      notes("rad",
+            "  - {name: base, type: revolute, a: 0, alpha: 90, d: 0.3, theta: 0, limits: [-170, 170]}\n"
+            "  - {type: revolute, a: 0.4, alpha: 0, d: 0, theta: 0, limits: [-2.9, 2.9]}\n"
+            "  - {type: revolute, a: 0.4, alpha: 0, d: 0, theta: -6.3, limits: [-12.5, 12.5]}\n");
+  ASSERT_EQ(rad.size(), 3u);
+  EXPECT_EQ(rad[0],
+            "joint 1 (base): alpha = 90 rad is more than a turn: if it is in degrees, the file's units.angle "
+            "should be deg");
+  EXPECT_EQ(rad[1],
+            "joint 1 (base): limits [-170, 170] rad reach 27.1 turns: if they are in degrees, the file's "
+            "units.angle should be deg");
+  EXPECT_EQ(rad[2].rfind("joint 3 (j3): theta = -6.3 rad is more than a turn", 0), 0u) << rad[2];
+  // Two turns of limits (12.5 rad) and a turn of offset (6.28) are real robots' (UR: +-360 deg).
+  EXPECT_TRUE(
+      notes("rad", "  - {type: revolute, a: 0, alpha: 1.5708, d: 0.3, theta: 6.28, limits: [-12.5, 12.5]}\n").empty());
+  const std::vector<std::string> deg =
+      notes("deg",
+            "  - {type: revolute, a: 0, alpha: 1.5708, d: 0.3, theta: 0, limits: [-3.14, 3.14]}\n"
+            "  - {type: revolute, a: 0.4, alpha: -3.14159, d: 0, theta: 0, limits: [-2.9, 2.9]}\n");
+  ASSERT_EQ(deg.size(), 3u);
+  EXPECT_EQ(deg[0],
+            "joint 1 (j1): alpha = 1.5708 deg is a multiple of pi/2 as a number of degrees: if it is in "
+            "radians, the file's units.angle should be rad");
+  EXPECT_EQ(deg[1].rfind("joint 2 (j2): alpha = -3.14159 deg is a multiple of pi/2", 0), 0u) << deg[1];
+  EXPECT_EQ(deg[2],
+            "every revolute joint's limits lie within +-6.283 deg (2 pi as a number of degrees): if they are "
+            "in radians, the file's units.angle should be rad");
+  // 1.5 deg or 90 deg twists, and one joint with a wide range, are no such values.
+  EXPECT_TRUE(notes("deg",
+                    "  - {type: revolute, a: 0, alpha: 1.5, d: 0.3, theta: 90, limits: [-3, 3]}\n"
+                    "  - {type: revolute, a: 0, alpha: 90, d: 0.3, theta: 0, limits: [-170, 170]}\n")
+                  .empty());
+}
+
 TEST(RobotFile, EveryBuiltInParsesAndNamesItsSource) {
   for (const auto& name : io::builtin_robot_names()) {
     const Robot r = io::load_robot(name);
@@ -306,6 +347,9 @@ TEST(RobotFile, EveryBuiltInParsesAndNamesItsSource) {
     EXPECT_EQ(r.units().angle, AngleUnit::deg) << name;
   }
   EXPECT_EQ(io::load_robot("iiwa7").dof(), 7u);
+  for (const auto& name : io::builtin_robot_names()) {
+    EXPECT_TRUE(io::unit_notes(io::load_robot(name)).empty()) << name;
+  }
   EXPECT_EQ(io::load_robot("stanford").joint(2).type, JointType::prismatic);
   EXPECT_EQ(io::load_robot("panda").convention(), DhConvention::modified);
 }

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <set>
 #include <utility>
 
 namespace dhik::cli {
@@ -231,6 +232,11 @@ Robot load_robot(const RobotArg& arg) {
     throw Error(ErrorContext{{}, {}, {}, "units", arg.robot},
                 "the units option is for URDF robots (a path ending in .urdf), not for this one: a robot file "
                 "declares its own units");
-  return io::load_robot(arg.robot, urdf_options(arg));
+  Robot robot = io::load_robot(arg.robot, urdf_options(arg));
+  // Said once per robot, though a command may load it twice (its checks, then its run).
+  static std::set<std::string> told;
+  if (told.insert(arg.robot).second)
+    for (const std::string& note : io::unit_notes(robot)) fmt::print(stderr, "dhik: note: {}: {}\n", arg.robot, note);
+  return robot;
 }
 }  // namespace dhik::cli

@@ -26,6 +26,13 @@ const std::string& builtin_robot_yaml(const std::string& name);
 /// (its root link to its one tip, with io::UrdfOptions' defaults: see urdf.hpp).
 Robot load_robot(const std::string& name_or_path);
 
+/// Values of `robot` that read as written in the other angle unit, one sentence each (empty: none).
+/// Loading takes them (they are valid), and the CLI and Python's Robot.load say them. In a file in
+/// rad: a twist or offset beyond a turn (90 rad), revolute limits beyond two turns ([-170, 170] rad is
+/// 27 turns). In a file in deg: a twist or offset within 1e-3 of a multiple of pi/2 as a number of
+/// degrees (1.5708 deg), or every revolute limit within 2 pi (6.28) deg.
+std::vector<std::string> unit_notes(const Robot& robot);
+
 /// The robot file (the schema parse_robot_yaml reads) of `robot`, in the robot's units, reading back
 /// to the same robot. `comment`'s lines come first, each after "# ".
 std::string robot_yaml(const Robot& robot, const std::string& comment = {});

@@ -19,6 +19,15 @@ std::string fs_path(const py::handle& path) {
   return py::module_::import("os").attr("fsencode")(path).cast<std::string>();
 }
 
+/// A UserWarning for each value that reads as written in the other angle unit (io::unit_notes); a
+/// warning filter that turns them into errors raises.
+void warn_unit_notes(const Robot& robot, const py::str& source) {
+  for (const std::string& note : io::unit_notes(robot)) {
+    const std::string text = fmt::format("{}: {}", source.cast<std::string>(), note);
+    if (PyErr_WarnEx(PyExc_UserWarning, text.c_str(), 2) != 0) throw py::error_already_set();
+  }
+}
+
 /// The URDF options of Robot.from_urdf and dhik.import_urdf; ValueError names a bad one.
 io::UrdfOptions urdf_options(const py::object& base, const py::object& tip, const std::string& convention,
                              const std::string& units, bool snap, const py::object& snap_angle,
@@ -243,11 +252,16 @@ numpy array (base_T_tool); batches add a leading dimension.)doc");
   cls.def_static(
          "load",
          [](const py::object& name_or_path) {
-           return std::make_unique<PyRobot>(io::load_robot(fs_path(name_or_path)));
+           auto robot = std::make_unique<PyRobot>(io::load_robot(fs_path(name_or_path)));
+           warn_unit_notes(robot->robot, py::str(name_or_path));
+           return robot;
          },
          py::arg("name_or_path"),
          R"doc(A built-in robot by name (see dhik.robots()), or else a robot file by path: YAML, or URDF when
 the path ends in .urdf (the root link to the one tip; Robot.from_urdf takes the links and options).
+
+Values that read as written in the other angle unit (io::unit_notes: limits of [-170, 170] in a file
+in rad, a twist of 1.5708 in one in deg) load, with a UserWarning for each.
 
 Raises dhik.Error (a ValueError) naming the file, line, field and value of the first problem.)doc")
       .def_static(
@@ -277,10 +291,13 @@ Raises dhik.Error (a ValueError) naming the file, line, element and value of the
       .def_static(
           "from_yaml",
           [](const py::object& text, const std::string& file) {
-            return std::make_unique<PyRobot>(io::parse_robot_yaml(text_arg(text, "text"), file));
+            auto robot = std::make_unique<PyRobot>(io::parse_robot_yaml(text_arg(text, "text"), file));
+            warn_unit_notes(robot->robot, py::str(file));
+            return robot;
           },
           py::arg("text"), py::arg("file") = "<string>",
-          R"doc(A robot from the text of a robot file (YAML); `file` names it in error messages.
+          R"doc(A robot from the text of a robot file (YAML); `file` names it in error messages. Values that read
+as written in the other angle unit load, with a UserWarning for each (as Robot.load).
 
 Raises dhik.Error (a ValueError) naming the line, field and value of the first problem.)doc")
       .def_property_readonly(

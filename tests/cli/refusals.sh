@@ -188,4 +188,10 @@ expect 2 "commented.csv:3: field 'arm_angle': a waypoints file holds poses only"
   "$dhik" path iiwa7 --start 0 30 0 -60 0 90 0 --waypoints commented.csv
 expect 2 "commented.csv:3: field 'arm_angle': the arm_angle column holds a redundancy per target" \
   "$dhik" ik iiwa7 --targets commented.csv --solver lm
+# Degrees in a file in rad load (they are valid), with a note, said once though path loads twice.
+printf 'units: {length: m, angle: rad}\njoints:\n  - {type: revolute, a: 0.4, alpha: 0, d: 0, theta: 0, limits: [-170, 170]}\n' > turns.yaml
+expect 0 "^dhik: note: turns.yaml: joint 1 \(j1\): limits \[-170, 170\] rad reach 27.1 turns: if they are in degrees" \
+  "$dhik" show turns.yaml
+[ "$("$dhik" path turns.yaml --start 0 --line 0.4 0 0 0 0 0 --steps 1 2>&1 | grep -c "dhik: note: turns.yaml")" = 1 ] ||
+  fail "the note is not said once"
 echo "refusals: ok"

@@ -3,6 +3,7 @@
 import os
 import pickle
 import subprocess
+import warnings
 
 import numpy as np
 import pytest
@@ -134,3 +135,22 @@ def test_a_robot_cannot_be_changed():
     lower = robot.lower
     lower[:] = 0  # a copy: the robot's limits stay
     assert robot.lower[0] == pytest.approx(-2 * np.pi)
+
+
+def test_values_in_the_other_angle_unit_load_with_a_warning(tmp_path):
+    text = ("units: {length: m, angle: rad}\njoints:\n"
+            "  - {type: revolute, a: 0, alpha: 0, d: 0.3, theta: 0, limits: [-170, 170]}\n"
+            "  - {type: revolute, a: 0.4, alpha: 0, d: 0, theta: 0, limits: [-2.9, 2.9]}\n")
+    with pytest.warns(UserWarning, match=r"^mine.yaml: joint 1 \(j1\): limits \[-170, 170\] rad reach 27.1 turns"):
+        robot = dhik.Robot.from_yaml(text, file="mine.yaml")
+    assert robot.dof == 2 and robot.upper[0] == 170  # loaded as written
+    path = tmp_path / "mine.yaml"
+    path.write_text(text)
+    with pytest.warns(UserWarning, match="if they are in degrees, the file's units.angle should be deg"):
+        dhik.Robot.load(path)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # turned into an error, the warning raises
+        with pytest.raises(UserWarning):
+            dhik.Robot.from_yaml(text)
+        for name in dhik.robots():
+            dhik.Robot.load(name)  # no warning for a built-in
