@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <set>
@@ -305,8 +306,23 @@ Robot parse_robot_yaml(const std::string& text, const std::string& file) {
                   "a second YAML document starts here: a robot file holds one robot");
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw Error(ErrorContext{file, e.mark.line >= 0 ? std::optional<int>(e.mark.line + 1) : std::nullopt, {}, {}, {}},
-                fmt::format("malformed YAML: {}", e.msg));
+    const int last = e.mark.line >= 0 ? e.mark.line + 1 : std::numeric_limits<int>::max();
+    // yaml-cpp names a tab in an indent only where it looks for one ("illegal block entry" where a
+    // list item is tab-indented): the first such line up to the error's is named too.
+    std::string tab;
+    int number = 0;
+    for (std::size_t at = 0; at < text.size() && number < last;) {
+      ++number;
+      const std::size_t end = std::min(text.find('\n', at), text.size());
+      const std::size_t content = text.find_first_not_of(" \t", at);
+      if (text.find('\t', at) < std::min(content, end)) {
+        tab = fmt::format(" (line {} is indented with a tab: YAML indents with spaces only)", number);
+        break;
+      }
+      at = end + 1;
+    }
+    throw Error(ErrorContext{file, e.mark.line >= 0 ? std::optional<int>(last) : std::nullopt, {}, {}, {}},
+                fmt::format("malformed YAML: {}{}", e.msg, tab));
   }
   try {
     return Reader(file).read(root);

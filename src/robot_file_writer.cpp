@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <sstream>
 
@@ -28,28 +29,7 @@ std::string quoted(const std::string& s) {
   return out + "\"";
 }
 
-/// The value v (SI) in a unit whose reader multiplies by `to_si`: the decimal whose product with
-/// to_si gives v back exactly, where one of the nearest few does, shortest form.
-std::string number(double v, double to_si) {
-  double best = v / to_si;
-  if (best * to_si != v) {
-    double up = best, down = best;
-    for (int i = 0; i < 4; ++i) {
-      up = std::nextafter(up, INFINITY);
-      down = std::nextafter(down, -INFINITY);
-      if (up * to_si == v) {
-        best = up;
-        break;
-      }
-      if (down * to_si == v) {
-        best = down;
-        break;
-      }
-    }
-  }
-  if (best == 0.0) best = 0.0;  // no -0
-  return fmt::format("{}", best);
-}
+std::string number(double v, double to_si) { return fmt::format("{}", as_written(v, to_si)); }
 
 std::string transform(const Transform& t, const Units& u) {
   const Eigen::Vector3d p = t.translation(), abc = abc_from_rotation(t.linear());
@@ -59,6 +39,29 @@ std::string transform(const Transform& t, const Units& u) {
 }
 
 }  // namespace
+
+double as_written(double si, double to_si) {
+  const double plain = si / to_si;
+  if (!std::isfinite(plain) || plain == 0.0) return plain == 0.0 ? 0.0 : plain;  // no -0
+  // Of the doubles within 4 ulps of the quotient whose product with to_si is si, the one printed
+  // shortest (fmt prints a double's shortest round-trip form), the quotient's nearest first.
+  double best = plain;
+  std::size_t best_length = plain * to_si == si ? fmt::formatted_size("{}", plain) : SIZE_MAX;
+  double up = plain, down = plain;
+  for (int i = 0; i < 4; ++i) {
+    up = std::nextafter(up, INFINITY);
+    down = std::nextafter(down, -INFINITY);
+    for (const double c : {up, down}) {
+      if (c * to_si != si) continue;
+      const std::size_t length = fmt::formatted_size("{}", c);
+      if (length < best_length) {
+        best = c;
+        best_length = length;
+      }
+    }
+  }
+  return best;
+}
 
 std::string robot_yaml(const Robot& robot, const std::string& comment) {
   const Units& u = robot.units();

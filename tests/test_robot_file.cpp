@@ -1,8 +1,12 @@
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
+#include <cmath>
 #include <cstring>
 
 #include <fstream>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -65,6 +69,34 @@ TEST(RobotFile, MalformedYamlNamesTheLine) {
   EXPECT_EQ(e.context().file, "bad.yaml");
   ASSERT_TRUE(e.context().line.has_value());
   EXPECT_NE(std::string(e.what()).find("malformed YAML"), std::string::npos);
+}
+
+// A tab in an indent is named as such: yaml-cpp said "illegal block entry" for a tab-indented list
+// item (audit). Tabs inside a line's content are no indent.
+TEST(RobotFile, ATabIndentIsNamed) {
+  const Error e = error_of("units: {length: mm, angle: deg}\njoints:\n\t- {type: revolute, a: 0, alpha: 0, d: 0}\n");
+  EXPECT_EQ(e.context().line, 3);
+  EXPECT_NE(std::string(e.what()).find("(line 3 is indented with a tab: YAML indents with spaces only)"),
+            std::string::npos)
+      << e.what();
+  const Error inside = error_of("units: {length: mm,\tangle: deg}\njoints:\n  - [0\n");
+  EXPECT_EQ(std::string(inside.what()).find("tab"), std::string::npos) << inside.what();
+}
+
+// Values said as the file says them: the shortest decimal that reads back to the same SI value.
+TEST(RobotFile, ValuesAreSaidAsWritten) {
+  const double deg = std::numbers::pi / 180;
+  EXPECT_EQ(io::as_written(15 * deg, deg), 15.0);  // the plain quotient is 14.999999999999998
+  EXPECT_EQ(io::as_written(-3.9992 * deg, deg), -3.9992);
+  EXPECT_EQ(io::as_written(0.25, 1e-3), 250.0);
+  EXPECT_EQ(std::signbit(io::as_written(-0.0, deg)), false);
+  Rng rng(11);
+  for (int i = 0; i < 20000; ++i) {  // whatever the value, it reads back to the same double
+    const double written = rng.uniform(-1000, 1000), unit = i % 2 ? deg : 1e-3;
+    const double si = written * unit, said = io::as_written(si, unit);
+    ASSERT_EQ(said * unit, si) << written;
+    ASSERT_LE(fmt::format("{}", said).size(), fmt::format("{}", written).size()) << written;
+  }
 }
 
 // yaml-cpp quotes the offending byte raw; a NUL must not cut what() short (fuzzing finding 5).

@@ -70,11 +70,16 @@ void add_show(CLI::App& app, Outcome& /*out*/) {
     if (*json) {
       nlohmann::ordered_json joints = nlohmann::ordered_json::array();
       for (const auto& j : r.joints()) {
-        nlohmann::ordered_json jj = {{"name", j.name},          {"type", to_string(j.type)}, {"a", j.dh.a / L},
-                                     {"alpha", j.dh.alpha / A}, {"d", j.dh.d / L},           {"theta", j.dh.theta / A}};
+        // As the file says them: 15 deg, not the quotient 14.999999999999998 of its SI value.
+        nlohmann::ordered_json jj = {{"name", j.name},
+                                     {"type", to_string(j.type)},
+                                     {"a", io::as_written(j.dh.a, L)},
+                                     {"alpha", io::as_written(j.dh.alpha, A)},
+                                     {"d", io::as_written(j.dh.d, L)},
+                                     {"theta", io::as_written(j.dh.theta, A)}};
         const double unit = u.joint_to_si(j.type);
         if (j.limits)
-          jj["limits"] = {j.limits->lower / unit, j.limits->upper / unit};
+          jj["limits"] = {io::as_written(j.limits->lower, unit), io::as_written(j.limits->upper, unit)};
         else
           jj["limits"] = nullptr;
         joints.push_back(jj);

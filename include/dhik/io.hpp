@@ -33,6 +33,12 @@ Robot load_robot(const std::string& name_or_path);
 /// degrees (1.5708 deg), or every revolute limit within 2 pi (6.28) deg.
 std::vector<std::string> unit_notes(const Robot& robot);
 
+/// `si` in a unit whose reader multiplies by `to_si` (a length or angle unit's to-SI factor), as a
+/// file would say it: of the doubles within 4 ulps of the quotient whose product with to_si is si
+/// again, the one printed shortest (15 deg, where the quotient is 14.999999999999998); the quotient
+/// where none is. What robot_yaml writes and `dhik show --json` prints.
+double as_written(double si, double to_si);
+
 /// The robot file (the schema parse_robot_yaml reads) of `robot`, in the robot's units, reading back
 /// to the same robot. `comment`'s lines come first, each after "# ".
 std::string robot_yaml(const Robot& robot, const std::string& comment = {});

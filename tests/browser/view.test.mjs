@@ -51,7 +51,12 @@ for (const robot of ROBOTS) {
     // One slider per joint, spanning the limits (continuous joints: +-180 deg).
     const ranges = await page.$$eval('#joints input[type=range]', (inputs) => inputs.map((i) => [Number(i.min), Number(i.max)]));
     const half = show.units.angle === 'deg' ? 180 : Math.PI;
-    assert.deepEqual(ranges, show.joints.map((j) => j.limits ?? [-half, half]));
+    // The page divides the SI limits by the unit; show says them as written (-3.9992, not -3.9991999999999996).
+    const limits = show.joints.map((j) => j.limits ?? [-half, half]);
+    assert.equal(ranges.length, limits.length);
+    ranges.forEach((range, k) => range.forEach((v, e) => {
+      assert.ok(Math.abs(v - limits[k][e]) <= 1e-12 * Math.max(1, Math.abs(v)), `joint ${k + 1}: ${v} vs ${limits[k][e]}`);
+    }));
 
     const q = spread(show);
     const tool = await page.evaluate((values) => window.dhikView.setJointValues(values), q);
