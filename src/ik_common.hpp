@@ -30,10 +30,6 @@ inline double elapsed_us(Clock::time_point since) {
 /// about 292 years, and an infinite or 1e300 s budget overflowed them into a deadline long past.
 inline constexpr double kLongestBudget = 1e9;
 
-/// A target farther than this from the origin (any coordinate, m) is a typing error, not a request:
-/// robot files allow 1e4 m per field. IK refuses it (target_too_far), and paths too.
-inline constexpr double kFarthestTarget = 1e9;
-
 /// A deadline that costs nothing when there is none.
 struct Deadline {
   Clock::time_point at;

@@ -237,11 +237,11 @@ class Tracker {
       if (depth == 0 && !r.ok()) {
         request_.target = to;
         request_.start = r.q;
-        if (Failure whole = classify(r, ratio, joint); whole.issue == PathIssue::unreachable) f = std::move(whole);
+        if (Failure whole = classify(r, ratio, joint, q); whole.issue == PathIssue::unreachable) f = std::move(whole);
       }
       return false;
     }
-    f = classify(r, ratio, joint);
+    f = classify(r, ratio, joint, q);
     if (f.issue == PathIssue::singularity && r.ok()) too_large(depth, ratio, halved_from, f);
     return false;
   }
@@ -308,8 +308,9 @@ class Tracker {
                                                                                         : options_.max_prismatic_step;
   }
 
-  /// Why the step from q to the pose r was solved for cannot be made continuously.
-  Failure classify(const IkResult& r, double ratio, int joint) {
+  /// Why the step from q (`from`, the last point reached) to the pose r was solved for cannot be
+  /// made continuously.
+  Failure classify(const IkResult& r, double ratio, int joint, const JointVector& from) {
     Failure f;
     if (r.ok()) {  // reached, but only by a jump: the joints move a lot for a tiny tool motion
       f.issue = PathIssue::singularity;
@@ -322,9 +323,12 @@ class Tracker {
       const auto k = static_cast<Eigen::Index>(i);
       f.issue = PathIssue::joint_limit;
       f.joint = i;
+      // Where the joint was: a limit far from the last point reached was met by a jump (a ur10 said
+      // "at its limit (360 deg)" with joint 3 at 339 deg, just before a wrist flip: audit).
       f.why = fmt::format(
-          "joint {} is at its limit ({}) and the path would take it beyond", i + 1,
-          joint_value(i, std::abs(r.q[k] - lower_[k]) < std::abs(r.q[k] - upper_[k]) ? lower_[k] : upper_[k]));
+          "joint {} is at its limit ({}) and the path would take it beyond (it is at {} at the last point reached)",
+          i + 1, joint_value(i, std::abs(r.q[k] - lower_[k]) < std::abs(r.q[k] - upper_[k]) ? lower_[k] : upper_[k]),
+          joint_value(i, from[k]));
       return f;
     }
     // Reachable at all? The closed form answers exactly where the arm has one (every solution
@@ -744,7 +748,7 @@ PathResult solve_path(const Robot& robot, std::span<const Transform> poses, cons
     const double orth = (poses[k].linear().transpose() * poses[k].linear() - Eigen::Matrix3d::Identity()).norm();
     if (!m.allFinite() || !(orth < 1e-6) || !(poses[k].linear().determinant() > 0))
       return invalid(fmt::format("pose {} is not a finite rigid transform", k));
-    if (poses[k].translation().cwiseAbs().maxCoeff() > detail::kFarthestTarget)  // as IkRequest's target
+    if (poses[k].translation().cwiseAbs().maxCoeff() > kFarthestTarget)  // as IkRequest's target
       return invalid(fmt::format("pose {} is more than 1e9 m away", k));
   }
 

@@ -6,7 +6,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <limits>
 #include <map>
 #include <numbers>
 #include <set>
@@ -306,22 +305,24 @@ Robot parse_robot_yaml(const std::string& text, const std::string& file) {
                   "a second YAML document starts here: a robot file holds one robot");
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    const int last = e.mark.line >= 0 ? e.mark.line + 1 : std::numeric_limits<int>::max();
     // yaml-cpp names a tab in an indent only where it looks for one ("illegal block entry" where a
-    // list item is tab-indented): the first such line up to the error's is named too.
+    // list item is tab-indented): the error's own line is checked (a tab inside a flow mapping on
+    // an earlier line is legal, and was blamed: audit).
     std::string tab;
-    int number = 0;
-    for (std::size_t at = 0; at < text.size() && number < last;) {
-      ++number;
-      const std::size_t end = std::min(text.find('\n', at), text.size());
-      const std::size_t content = text.find_first_not_of(" \t", at);
-      if (text.find('\t', at) < std::min(content, end)) {
-        tab = fmt::format(" (line {} is indented with a tab: YAML indents with spaces only)", number);
-        break;
+    if (e.mark.line >= 0) {
+      std::size_t at = 0;  // the line's first character
+      for (int k = 0; k < e.mark.line && at < text.size(); ++k) {
+        const std::size_t newline = text.find('\n', at);
+        at = newline == std::string::npos ? text.size() : newline + 1;
       }
-      at = end + 1;
+      if (at < text.size()) {
+        const std::size_t end = std::min(text.find('\n', at), text.size());
+        const std::size_t content = text.find_first_not_of(" \t", at);
+        if (text.find('\t', at) < std::min(content, end))
+          tab = fmt::format(" (line {} is indented with a tab: YAML indents with spaces only)", e.mark.line + 1);
+      }
     }
-    throw Error(ErrorContext{file, e.mark.line >= 0 ? std::optional<int>(last) : std::nullopt, {}, {}, {}},
+    throw Error(ErrorContext{file, e.mark.line >= 0 ? std::optional<int>(e.mark.line + 1) : std::nullopt, {}, {}, {}},
                 fmt::format("malformed YAML: {}{}", e.msg, tab));
   }
   try {
@@ -350,11 +351,13 @@ std::vector<std::string> unit_notes(const Robot& robot) {
   const bool in_rad = u.angle == AngleUnit::rad;
   std::vector<std::string> notes;
   // A value (rad) that reads as written in the other unit.
+  // Rounded values count as what they round (6.2832 rad as a turn, 3.14 deg as pi): 0.01 of slack.
+  constexpr double kSlack = 0.01;
   auto odd = [&](double v) {
-    if (in_rad) return std::abs(v) > kTurn + 1e-9;
+    if (in_rad) return std::abs(v) > kTurn + kSlack;
     const double written = v / unit;  // the number in the file, in deg
     const double quarter = std::round(written / (std::numbers::pi / 2));
-    return quarter != 0 && std::abs(quarter) <= 4 && std::abs(written - quarter * std::numbers::pi / 2) <= 1e-3;
+    return quarter != 0 && std::abs(quarter) <= 4 && std::abs(written - quarter * std::numbers::pi / 2) <= kSlack;
   };
   const std::string hint = in_rad ? "more than a turn: if it is in degrees, the file's units.angle should be deg"
                                   : "a multiple of pi/2 as a number of degrees: if it is in radians, the file's "
@@ -368,14 +371,15 @@ std::vector<std::string> unit_notes(const Robot& robot) {
     if (j.type != JointType::revolute || !j.limits) continue;
     const double widest = std::max(std::abs(j.limits->lower), std::abs(j.limits->upper));
     ++revolute_limited;
-    within_a_turn += widest <= kTurn * unit;
-    if (in_rad && widest > 2 * kTurn)
+    within_a_turn += widest <= (kTurn + kSlack) * unit;
+    if (in_rad && widest > 2 * kTurn + kSlack)
       notes.push_back(fmt::format(
           "joint {} ({}): limits [{:.6g}, {:.6g}] rad reach {:.3g} turns: if they are in degrees, the file's "
           "units.angle should be deg",
           k + 1, j.name, j.limits->lower, j.limits->upper, widest / kTurn));
   }
-  if (!in_rad && revolute_limited > 0 && within_a_turn == revolute_limited)
+  // Two joints at least: one wrist of a few degrees on a gantry is a robot.
+  if (!in_rad && revolute_limited > 1 && within_a_turn == revolute_limited)
     notes.push_back(fmt::format(
         "every revolute joint's limits lie within +-{:.4g} deg (2 pi as a number of degrees): if they are in "
         "radians, the file's units.angle should be rad",

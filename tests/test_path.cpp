@@ -214,6 +214,12 @@ TEST(Path, JointLimitIsNamed) {
   EXPECT_EQ(p.issue, PathIssue::joint_limit) << p.message;
   EXPECT_EQ(p.joint, 0);
   EXPECT_EQ(p.failed_index, 20);  // the waypoint at 171 deg (the first is qs[1], at 151)
+  // Where the joint is at the last point reached (the waypoint at 170 deg): a limit met by a jump
+  // would be told from it.
+  EXPECT_NE(p.message.find("joint 1 is at its limit (170 deg) and the path would take it beyond (it is at 170 deg "
+                           "at the last point reached)"),
+            std::string::npos)
+      << p.message;
 }
 
 TEST(Path, SecondaryGoalsMoveTheNullSpace) {

@@ -81,6 +81,13 @@ TEST(RobotFile, ATabIndentIsNamed) {
       << e.what();
   const Error inside = error_of("units: {length: mm,\tangle: deg}\njoints:\n  - [0\n");
   EXPECT_EQ(std::string(inside.what()).find("tab"), std::string::npos) << inside.what();
+  // The error's own line, not an earlier tab inside a flow mapping (legal; it was blamed: audit).
+  const Error later = error_of(
+      "units: {length: mm, angle: deg}\njoints:\n  - {type: revolute, a: 0,\n\talpha: -90, d: 340, theta: 0}\n"
+      "  - {type: revolute, a: 250, alpha: 0, d: 0, theta: 0}\n\t- {type: revolute, a: 250, alpha: 0, d: 0, theta: "
+      "0}\n");
+  EXPECT_EQ(later.context().line, 6);
+  EXPECT_NE(std::string(later.what()).find("(line 6 is indented with a tab"), std::string::npos) << later.what();
 }
 
 // Values said as the file says them: the shortest decimal that reads back to the same SI value.
@@ -363,6 +370,16 @@ TEST(RobotFile, ValuesInTheOtherAngleUnitAreNoted) {
   EXPECT_EQ(deg[2],
             "every revolute joint's limits lie within +-6.283 deg (2 pi as a number of degrees): if they are "
             "in radians, the file's units.angle should be rad");
+  // Rounded values count as what they round (audit): 3.14 deg is pi; 12.5664 rad (720 deg) and an
+  // offset of -6.2832 rad are two turns and one, and one wrist of +-5 deg on a gantry is a robot.
+  EXPECT_EQ(notes("deg", "  - {type: revolute, a: 0, alpha: 3.14, d: 0.3, theta: 0, limits: [-90, 90]}\n").size(), 1u);
+  EXPECT_TRUE(
+      notes("rad", "  - {type: revolute, a: 0, alpha: 0, d: 0.3, theta: -6.2832, limits: [-12.5664, 12.5664]}\n")
+          .empty());
+  EXPECT_TRUE(notes("deg",
+                    "  - {type: prismatic, a: 0, alpha: -90, d: 0, theta: 0, limits: [0, 1]}\n"
+                    "  - {type: revolute, a: 0, alpha: 0, d: 0.1, theta: 0, limits: [-5, 5]}\n")
+                  .empty());
   // 1.5 deg or 90 deg twists, and one joint with a wide range, are no such values.
   EXPECT_TRUE(notes("deg",
                     "  - {type: revolute, a: 0, alpha: 1.5, d: 0.3, theta: 90, limits: [-3, 3]}\n"

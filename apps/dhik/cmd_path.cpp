@@ -45,7 +45,12 @@ std::vector<Transform> read_waypoints(const std::string& path, const Robot& r) {
                   "a waypoints file holds poses only: a path solves each point from the previous one, so seeds "
                   "(q1..qn) and arm_angle or hold_value columns are not used (give --secondary arm-angle to hold "
                   "the start's arm angle)");
-    for (const io::TargetRow& row : chunk) poses.push_back(row.request.target);
+    for (const io::TargetRow& row : chunk) {
+      // Named by its line here, as ik --targets names it (the path would name the pose's index).
+      if (row.request.target.translation().cwiseAbs().maxCoeff() > kFarthestTarget)
+        throw Error(ErrorContext{reader.file(), row.line, {}, {}, {}}, "the pose is more than 1e9 m away");
+      poses.push_back(row.request.target);
+    }
   }
   if (poses.empty())
     throw Error(ErrorContext{reader.file(), {}, {}, "rows", "(none)"}, "the waypoints file has a header but no poses");
@@ -130,6 +135,9 @@ int run(const PathArgs& a) {
       if (!std::isfinite(v)) throw Error(ErrorContext{{}, {}, {}, "--line", fmt::format("{}", v)}, "must be finite");
     const Transform to = transform_from_xyz_abc(Eigen::Vector3d(a.line[0], a.line[1], a.line[2]) * u.length_to_si(),
                                                 Eigen::Vector3d(a.line[3], a.line[4], a.line[5]) * u.angle_to_si());
+    if (to.translation().cwiseAbs().maxCoeff() > kFarthestTarget)  // the line's end: its poses lie before it
+      throw Error(ErrorContext{{}, {}, {}, "--line", fmt::format("{} {} {}", a.line[0], a.line[1], a.line[2])},
+                  "the target is more than 1e9 m away");
     poses = line_poses(fk(r, start), to, a.steps);
     poses.erase(poses.begin());  // the start's own pose is where the path begins
   } else {
@@ -174,15 +182,17 @@ int run(const PathArgs& a) {
     fmt::print("{}", text);
   else
     write_file_uninterrupted(a.out, text);
-  // One row per waypoint: where a step was subdivided, the rows step further than the step checked.
+  // One row per waypoint: where a step was subdivided, a row may step further than the step checked
+  // (not where smoothing evened the steps out on a redundant arm: it keeps them within it).
   const auto subdivided = std::ranges::max_element(p.points, {}, [](const PathPoint& pt) { return pt.subdivisions; });
-  if (!a.keep_subdivisions && subdivided != p.points.end() && subdivided->subdivisions > 0) {
-    const auto widest = std::ranges::max_element(p.points, {}, [&](const PathPoint& pt) {
-      return pt.max_step /
-             (r.joints()[static_cast<std::size_t>(std::max(pt.max_step_joint, 0))].type == JointType::revolute
-                  ? o.max_revolute_step
-                  : o.max_prismatic_step);
-    });
+  auto part = [&](const PathPoint& pt) {  // of the step allowed
+    return pt.max_step /
+           (r.joints()[static_cast<std::size_t>(std::max(pt.max_step_joint, 0))].type == JointType::revolute
+                ? o.max_revolute_step
+                : o.max_prismatic_step);
+  };
+  const auto widest = std::ranges::max_element(p.points, {}, part);
+  if (!a.keep_subdivisions && subdivided != p.points.end() && subdivided->subdivisions > 0 && part(*widest) > 1.0) {
     const JointType type = r.joints()[static_cast<std::size_t>(std::max(widest->max_step_joint, 0))].type;
     fmt::print(stderr,
                "dhik: note: steps were subdivided (up to {} poses between two waypoints), so rows step up to {:.4g} "

@@ -24,6 +24,20 @@ int main(int argc, char** argv) {
   add_plot(app, outcome);
   add_view(app, outcome);
   add_import_urdf(app, outcome);
+  // A misspelled command: CLI11 says only "A subcommand is required".
+  if (argc > 1 && argv[1][0] != '-') {
+    std::string names;
+    bool known = false;
+    for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+      known = known || sub->get_name() == argv[1];
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+    }
+    if (!known) {
+      std::cerr << "dhik: error: '" << argv[1] << "' is no command (the commands: " << names
+                << ")\nRun with --help for more information.\n";
+      return kExitBadInput;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

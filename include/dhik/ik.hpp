@@ -19,6 +19,10 @@ namespace dhik {
 /// limit may lie a few 1e-13 beyond it.
 inline constexpr double kWithinLimitsTolerance = 1e-10;
 
+/// A target farther than this from the origin (any coordinate, m) is a typing error, not a request:
+/// robot files allow 1e4 m per field. IK refuses it (InputError::target_too_far), and paths too.
+inline constexpr double kFarthestTarget = 1e9;
+
 enum class IkStatus {
   converged,        ///< within both tolerances (on the task components the weights select)
   iteration_limit,  ///< the iteration budget ran out before convergence

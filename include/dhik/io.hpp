@@ -27,10 +27,13 @@ const std::string& builtin_robot_yaml(const std::string& name);
 Robot load_robot(const std::string& name_or_path);
 
 /// Values of `robot` that read as written in the other angle unit, one sentence each (empty: none).
-/// Loading takes them (they are valid), and the CLI and Python's Robot.load say them. In a file in
-/// rad: a twist or offset beyond a turn (90 rad), revolute limits beyond two turns ([-170, 170] rad is
-/// 27 turns). In a file in deg: a twist or offset within 1e-3 of a multiple of pi/2 as a number of
-/// degrees (1.5708 deg), or every revolute limit within 2 pi (6.28) deg.
+/// Loading takes them (they are valid), and for robot files (not URDF, always in rad) the CLI and
+/// Python's Robot.load say them. In a file in rad: a twist or offset beyond a turn (90 rad),
+/// revolute limits beyond two turns ([-170, 170] rad is 27 turns). In a file in deg: a twist or
+/// offset within 0.01 of a multiple of pi/2 as a number of degrees (1.5708 or 3.14 deg), or, with
+/// two revolute joints or more, every revolute limit within 2 pi (6.28) deg. Each with 0.01 of
+/// slack, so that rounded values (6.2832 rad) count as what they round. Base and tool angles are
+/// not checked (the robot keeps their rotation, not the numbers).
 std::vector<std::string> unit_notes(const Robot& robot);
 
 /// `si` in a unit whose reader multiplies by `to_si` (a length or angle unit's to-SI factor), as a
@@ -40,7 +43,9 @@ std::vector<std::string> unit_notes(const Robot& robot);
 double as_written(double si, double to_si);
 
 /// The robot file (the schema parse_robot_yaml reads) of `robot`, in the robot's units, reading back
-/// to the same robot. `comment`'s lines come first, each after "# ".
+/// to the same robot: bit for bit where the units can say each value (as_written), else within an
+/// ulp or two (a URDF's 1.7628 rad limit has no decimal in deg that reads back to it exactly, and a
+/// base's rotation goes through its A, B, C angles). `comment`'s lines come first, each after "# ".
 std::string robot_yaml(const Robot& robot, const std::string& comment = {});
 
 /// An output file written in pieces and put in place atomically and durably. The data go to a

@@ -24,7 +24,7 @@ std::string fs_path(const py::handle& path) {
 void warn_unit_notes(const Robot& robot, const py::str& source) {
   for (const std::string& note : io::unit_notes(robot)) {
     const std::string text = fmt::format("{}: {}", source.cast<std::string>(), note);
-    if (PyErr_WarnEx(PyExc_UserWarning, text.c_str(), 2) != 0) throw py::error_already_set();
+    if (PyErr_WarnEx(PyExc_UserWarning, text.c_str(), 1) != 0) throw py::error_already_set();  // the caller's line
   }
 }
 
@@ -252,8 +252,9 @@ numpy array (base_T_tool); batches add a leading dimension.)doc");
   cls.def_static(
          "load",
          [](const py::object& name_or_path) {
-           auto robot = std::make_unique<PyRobot>(io::load_robot(fs_path(name_or_path)));
-           warn_unit_notes(robot->robot, py::str(name_or_path));
+           const std::string path = fs_path(name_or_path);
+           auto robot = std::make_unique<PyRobot>(io::load_robot(path));
+           if (!io::is_urdf_path(path)) warn_unit_notes(robot->robot, py::str(name_or_path));  // a URDF is in rad
            return robot;
          },
          py::arg("name_or_path"),

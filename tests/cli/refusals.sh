@@ -27,6 +27,12 @@ for option in "--tol -1" "--tol nan" "--tol 0" "--angle-tol -1" "--budget-ms -5"
   expect 2 "^dhik: error: ${words[0]}: " "$dhik" ik iiwa7 "${pose[@]}" "${words[@]}"
 done
 expect 0 "status: +converged" "$dhik" ik puma560 "${pose[@]}" --tol 1e-3
+# Smoothing kept every step within the limit: no note that rows step further (audit).
+"$dhik" path iiwa7 --start -68 -18 -37 28 -66 -15 -104 --line -118 -162 1202 51 -19 31 --steps 8 2> iiwa_note.txt > /dev/null
+grep -q "path followed: 8 waypoints" iiwa_note.txt && ! grep -q "steps were subdivided" iiwa_note.txt ||
+  fail "the subdivision note where no row steps beyond the limit: $(cat iiwa_note.txt)"
+# A misspelled command is named, with the commands (CLI11 said "A subcommand is required").
+expect 2 "^dhik: error: 'shwo' is no command \(the commands: robots, show, fk, ik, paper, path" "$dhik" shwo puma560
 # A value CLI11 cannot read says so as the other errors do.
 expect 2 "^dhik: error: Could not convert: --pose = 1,2,x,0,0,0$" "$dhik" ik puma560 --pose 1 2 x 0 0 0
 
@@ -107,7 +113,9 @@ expect 2 "field '--no-smooth': --no-smooth is for redundant arms" \
   "$dhik" path puma560 "${start[@]}" --line 500 100 300 0 90 0 --steps 3 --no-smooth
 expect 2 "field '--keep-branch': --keep-branch follows the closed form's branches: panda has none" \
   "$dhik" path panda --start 0 0 0 -90 0 90 0 --line 300 0 500 0 180 0 --keep-branch
-expect 2 "field '--line': pose 0 is more than 1e9 m away" "$dhik" path puma560 "${start[@]}" --line 1e20 100 300 0 90 0
+expect 2 "field '--line': the target is more than 1e9 m away" "$dhik" path puma560 "${start[@]}" --line 1e20 100 300 0 90 0
+printf 'x,y,z,A,B,C\n500,100,300,0,90,0\n0,0,-2e12,0,0,0\n' > far_waypoints.csv
+expect 2 "far_waypoints.csv:3: the pose is more than 1e9 m away" "$dhik" path puma560 "${start[@]}" --waypoints far_waypoints.csv
 expect 2 "field '--steps': --steps divides --line" "$dhik" path puma560 "${start[@]}" --waypoints one.csv --steps 4
 printf 'x,y,z,A,B,C\n' > header_only.csv
 expect 2 "header_only.csv: field 'rows': the waypoints file has a header but no poses" \

@@ -141,8 +141,9 @@ def test_values_in_the_other_angle_unit_load_with_a_warning(tmp_path):
     text = ("units: {length: m, angle: rad}\njoints:\n"
             "  - {type: revolute, a: 0, alpha: 0, d: 0.3, theta: 0, limits: [-170, 170]}\n"
             "  - {type: revolute, a: 0.4, alpha: 0, d: 0, theta: 0, limits: [-2.9, 2.9]}\n")
-    with pytest.warns(UserWarning, match=r"^mine.yaml: joint 1 \(j1\): limits \[-170, 170\] rad reach 27.1 turns"):
+    with pytest.warns(UserWarning, match=r"^mine.yaml: joint 1 \(j1\): limits \[-170, 170\] rad reach 27.1 turns") as told:
         robot = dhik.Robot.from_yaml(text, file="mine.yaml")
+    assert told[0].filename == __file__  # the caller's line
     assert robot.dof == 2 and robot.upper[0] == 170  # loaded as written
     path = tmp_path / "mine.yaml"
     path.write_text(text)
