@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <cstring>
 
+#include <Eigen/Eigenvalues>
+
 #include "closed_form.hpp"
 #include "dhik/error.hpp"
 #include "lm_internal.hpp"
@@ -303,6 +305,29 @@ struct Collector {
   }
 };
 
+/// A solution of a set not known to be complete (LM's, or a near-singular closed form's) is singular
+/// where the weighted task Jacobian, the held joint's column left out, is near singular: its
+/// smallest singular value below kNearSingular of its largest. The closed form flags its own from
+/// its roots; LM's answers near a singularity (a wrist 1e-8 from in line) were left unflagged
+/// (audit). Where fewer joints are free than the task has rows, every q would be: none is flagged.
+constexpr double kNearSingular = 1e-5;
+bool near_singular(const Robot& robot, const IkRequest& request, const JointVector& q, int held_joint) noexcept {
+  Jacobian jac;
+  detail::fk_jacobian_unchecked(robot, q, jac);
+  if (held_joint >= 0 && held_joint < jac.cols()) jac.col(held_joint).setZero();
+  const int rows = static_cast<int>((request.weights.array() > 0.0).count());
+  if (jac.cols() - (held_joint >= 0 ? 1 : 0) < rows) return false;
+  const Jacobian weighted = request.weights.cwiseSqrt().asDiagonal() * jac;
+  Eigen::Matrix<double, 6, 6> a = weighted * weighted.transpose();
+  const double top = a.diagonal().maxCoeff();
+  if (!(top > 0)) return true;
+  for (int i = 0; i < 6; ++i)
+    if (request.weights[i] == 0.0) a(i, i) = top;  // a masked row: an eigenvalue neither small nor large
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eigen(a, Eigen::EigenvaluesOnly);
+  const auto& l = eigen.eigenvalues();  // ascending, the squared singular values
+  return !(l[0] >= kNearSingular * kNearSingular * l[5]);
+}
+
 /// What is wrong with solve_all's options (as detail::validate_options'): InputError::options, or none.
 InputError validate_all_options(const SolveAllOptions& o, char* message, std::size_t size) noexcept {
   if (o.max_attempts < 1) {
@@ -391,7 +416,10 @@ void solve_all(const Robot& robot, const IkRequest& request, IkWorkspace& ws, Ik
     // that failed: FUZZING.md, finding 8): LM's restarts add what they find, holding a 7-DoF arm's
     // held joint (elsewhere none is held here: a held joint skips the closed form); not at an arm
     // angle, which they cannot hold.
-    if (bases.doubtful && held.locked_joint != detail::kArmAngle) restarts(held.locked_joint);
+    if (bases.doubtful && held.locked_joint != detail::kArmAngle) {
+      restarts(held.locked_joint);
+      for (IkSolution& s : list) s.singular = s.singular || near_singular(robot, request, s.q, held.locked_joint);
+    }
     out.distinct = static_cast<int>(list.size());
     expand_copies(robot, model, start, options.periodic_copies, out);
     out.complete = !bases.doubtful && !out.truncated && out.distinct == bases.count;
@@ -400,6 +428,7 @@ void solve_all(const Robot& robot, const IkRequest& request, IkWorkspace& ws, Ik
     // The numerical method holds a held joint too: any robot's given one, and a 7-DoF arm's given
     // value (a comparison with the closed form's set).
     const IkStatus status = restarts(held.numerical_joint);
+    for (IkSolution& s : list) s.singular = near_singular(robot, request, s.q, held.numerical_joint);
     out.distinct = static_cast<int>(list.size());
     expand_copies(robot, model, start, options.periodic_copies, out);
     out.status = status == IkStatus::converged ? IkStatus::unreachable : status;

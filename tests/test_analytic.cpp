@@ -1741,6 +1741,47 @@ TEST(SolveAll, SingularWristsSayWhatWasFoundWhereASolutionMayBeMissing) {
   }
 }
 
+// Near a singularity, a set not known to be complete flags every solution at it, LM's top-ups too
+// (puma560 1e-8 from its wrist singularity listed 12 there, none flagged: audit), by the task
+// Jacobian's conditioning; so does the numerical method. Solutions away from the singularity are
+// not flagged. (At a fold, a stretched elbow, LM's answers to 1e-6 m lie up to 2e-3 rad from it,
+// where the Jacobian is not near singular: they are not flagged.)
+TEST(SolveAll, SolutionsAtASingularityAreFlaggedWhereverTheyComeFrom) {
+  const Robot puma = io::load_robot("puma560");
+  for (const double q5 : {1e-8, 1e-7}) {
+    SCOPED_TRACE(q5);
+    Eigen::VectorXd q(6);
+    q << 0.3, -0.7, 0, 0.4, q5, -0.5;
+    SolveAllOptions o;
+    o.periodic_copies = false;
+    const IkSolutions sols = solve_all(puma, request_for(fk(puma, q)), o);
+    ASSERT_EQ(sols.method, SolveMethod::closed_form);
+    EXPECT_FALSE(sols.complete);
+    int at = 0;
+    for (const IkSolution& s : sols) {
+      const bool wrist_in_line = std::abs(std::sin(s.q[4])) < 1e-4;
+      at += wrist_in_line;
+      EXPECT_EQ(s.singular, wrist_in_line) << s.q.transpose();
+    }
+    EXPECT_GT(at, 1);
+  }
+  // The numerical method (the closed form off) at the same wrist, and with it bent.
+  SolveAllOptions numerical;
+  numerical.closed_form = false;
+  numerical.periodic_copies = false;
+  numerical.max_attempts = 30;
+  for (const double q5 : {1e-8, 0.4}) {
+    SCOPED_TRACE(q5);
+    Eigen::VectorXd q(6);
+    q << 0.3, -0.7, 0, 0.4, q5, -0.5;
+    const IkSolutions sols = solve_all(puma, request_for(fk(puma, q)), numerical);
+    ASSERT_EQ(sols.method, SolveMethod::numerical);
+    ASSERT_FALSE(sols.empty());
+    for (const IkSolution& s : sols) EXPECT_EQ(s.singular, std::abs(std::sin(s.q[4])) < 1e-4) << s.q.transpose();
+    EXPECT_EQ(sols[0].singular, q5 < 1e-3);
+  }
+}
+
 // A closed-form set known complete with no solution within the limits is proof: auto answers
 // unreachable at once, with no LM iteration (it ran LM for its whole 5 ms budget and answered
 // time_limit on 3 % to 47 % of such targets: audit of 2026-12-24). Not where the set may be
