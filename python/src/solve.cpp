@@ -1648,9 +1648,11 @@ constexpr const char* kIkSolutionsDoc = R"doc(The result of Robot.ik_all: every 
 
 One entry (row) per solution, the solutions within the limits first, each group by distance from
 the start: q (k, n) float64; within_limits (k,) bool; position_error (m), orientation_error
-(rad), distance (|q - q0|) (k,) float64; singular (k,) bool; branch (k, 3) int8: the shoulder
-(+1 right, -1 left), elbow (+1 up, -1 down) and wrist (+1 no flip, -1 flip) signs, 0 where the
-class has no such branch (and for the numerical method); family (k,) int32: which geometrically
+(rad), distance (|q - q0|) (k,) float64; singular (k,) bool: a singular configuration (the
+closed form's flags, and where the set is not known to be complete or the method is numerical, a
+task Jacobian whose smallest singular value is below 1e-5 of its largest); branch (k, 3) int8:
+the shoulder (+1 right, -1 left), elbow (+1 up, -1 down) and wrist (+1 no flip, -1 flip) signs, 0
+where the class has no such branch (and for the numerical method); family (k,) int32: which geometrically
 distinct solution (0-based), shared by its 2-pi copies; free_joints (k,) uint32: bit i set where
 joint i (0-based) lies on a continuum of solutions (a singularity).
 
