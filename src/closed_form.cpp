@@ -354,7 +354,7 @@ bool closed_form_solutions(const Robot& robot, const ClosedFormModel& model, con
       BaseSolution& other = out.items[static_cast<std::size_t>(b)];
       if (same_solution(robot, other.q, u.q)) {
         // Two branches within kSameSolution: the same root twice, or two roots nearly double (kuka
-        // 3e-7 from its folded elbow, where the root finder's own test had not flagged them).
+        // 3e-7 from its stretched elbow, where the root finder's own test had not flagged them).
         duplicate = true;
         other.singular = true;
         other.free |= u.free;
