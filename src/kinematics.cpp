@@ -1,6 +1,9 @@
 #include "dhik/kinematics.hpp"
 
+#include <array>
 #include <cmath>
+
+#include <Eigen/Eigenvalues>
 
 #include "checks.hpp"
 #include "fast_sincos.hpp"
@@ -226,6 +229,38 @@ Transform fk_jacobian_unchecked(const Robot& robot, const Eigen::Ref<const Eigen
     }
   }
   return tool;
+}
+
+double task_singular_value_ratio(const Robot& robot, const Vector6& weights, const JointVector& q,
+                                 int held_joint) noexcept {
+  Jacobian jac;
+  fk_jacobian_unchecked(robot, q, jac);
+  if (held_joint >= 0 && held_joint < jac.cols()) jac.col(held_joint).setZero();
+  jac = weights.cwiseSqrt().asDiagonal() * jac;  // a masked row is 0
+  const auto rows = static_cast<Eigen::Index>((weights.array() > 0.0).count());
+  // The squared singular values are the eigenvalues of the smaller Gram matrix, at most 6 x 6 (a
+  // fixed-size solve, cheaper than an SVD of the rows and with no allocation). Its
+  // unused diagonal (the masked rows, or the columns beyond a short chain's) gets its largest
+  // diagonal entry, which lies between its smallest and largest eigenvalues and changes neither.
+  Eigen::Matrix<double, 6, 6> gram = Eigen::Matrix<double, 6, 6>::Zero();
+  std::array<bool, 6> used{};
+  if (jac.cols() >= rows) {
+    gram = jac * jac.transpose();
+    for (int i = 0; i < 6; ++i) used[static_cast<std::size_t>(i)] = weights[i] > 0;
+  } else {  // fewer joints than rows: J^T J, n x n
+    const auto n = jac.cols();
+    gram.topLeftCorner(n, n) = jac.transpose() * jac;
+    for (Eigen::Index i = 0; i < n; ++i) used[static_cast<std::size_t>(i)] = true;
+  }
+  double top = 0.0;
+  for (int i = 0; i < 6; ++i)
+    if (used[static_cast<std::size_t>(i)]) top = std::max(top, gram(i, i));
+  if (!(top > 0)) return 0.0;
+  for (int i = 0; i < 6; ++i)
+    if (!used[static_cast<std::size_t>(i)]) gram(i, i) = top;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eigen(gram, Eigen::EigenvaluesOnly);
+  const auto& l = eigen.eigenvalues();  // ascending
+  return std::sqrt(std::max(l[0], 0.0) / l[5]);
 }
 
 }  // namespace detail

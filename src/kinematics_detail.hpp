@@ -7,6 +7,13 @@
 
 namespace dhik::detail {
 
+/// The task Jacobian's smallest singular value over its largest at q: its rows scaled by the square
+/// roots of `weights` (a masked row left out), joint `held_joint`'s column zeroed (-1: none held).
+/// 0 where the Jacobian is 0. From the eigenvalues of the rows' Gram matrix: resolved down to
+/// ratios of about 1e-8. No allocation (fixed-size storage).
+double task_singular_value_ratio(const Robot& robot, const Vector6& weights, const JointVector& q,
+                                 int held_joint = -1) noexcept;
+
 /// fk without the size check: q must have robot.dof() entries.
 Transform fk_unchecked(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
 /// fk from each row's cos(theta_i), sin(theta_i) and d_i, offsets included (the closed forms have

@@ -11,7 +11,6 @@
 #include <vector>
 
 #include <Eigen/LU>
-#include <Eigen/SVD>
 
 #include "closed_form.hpp"
 #include "ik_common.hpp"
@@ -517,10 +516,8 @@ class Tracker {
 
   /// The weighted task Jacobian's smallest singular value over its largest, at q (the task's rows
   /// only).
-  double singular_value_ratio(const JointVector& q) {
-    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(task_rows(q));
-    const auto& sv = svd.singularValues();
-    return sv.size() > 0 && sv[0] > 0 ? sv[sv.size() - 1] / sv[0] : 0.0;
+  double singular_value_ratio(const JointVector& q) const {
+    return detail::task_singular_value_ratio(robot_, options_.weights, q);
   }
 
   double log_manipulability(const JointVector& q) {

@@ -7,8 +7,6 @@
 #include <cstdio>
 #include <cstring>
 
-#include <Eigen/Eigenvalues>
-
 #include "closed_form.hpp"
 #include "dhik/error.hpp"
 #include "lm_internal.hpp"
@@ -312,20 +310,9 @@ struct Collector {
 /// (audit). Where fewer joints are free than the task has rows, every q would be: none is flagged.
 constexpr double kNearSingular = 1e-5;
 bool near_singular(const Robot& robot, const IkRequest& request, const JointVector& q, int held_joint) noexcept {
-  Jacobian jac;
-  detail::fk_jacobian_unchecked(robot, q, jac);
-  if (held_joint >= 0 && held_joint < jac.cols()) jac.col(held_joint).setZero();
-  const int rows = static_cast<int>((request.weights.array() > 0.0).count());
-  if (jac.cols() - (held_joint >= 0 ? 1 : 0) < rows) return false;
-  const Jacobian weighted = request.weights.cwiseSqrt().asDiagonal() * jac;
-  Eigen::Matrix<double, 6, 6> a = weighted * weighted.transpose();
-  const double top = a.diagonal().maxCoeff();
-  if (!(top > 0)) return true;
-  for (int i = 0; i < 6; ++i)
-    if (request.weights[i] == 0.0) a(i, i) = top;  // a masked row: an eigenvalue neither small nor large
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eigen(a, Eigen::EigenvaluesOnly);
-  const auto& l = eigen.eigenvalues();  // ascending, the squared singular values
-  return !(l[0] >= kNearSingular * kNearSingular * l[5]);
+  const auto rows = static_cast<Eigen::Index>((request.weights.array() > 0.0).count());
+  if (q.size() - (held_joint >= 0 ? 1 : 0) < rows) return false;
+  return !(detail::task_singular_value_ratio(robot, request.weights, q, held_joint) >= kNearSingular);
 }
 
 /// What is wrong with solve_all's options (as detail::validate_options'): InputError::options, or none.
