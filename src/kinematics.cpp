@@ -3,6 +3,7 @@
 #include <array>
 #include <cmath>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
 #include "checks.hpp"
@@ -231,18 +232,21 @@ Transform fk_jacobian_unchecked(const Robot& robot, const Eigen::Ref<const Eigen
   return tool;
 }
 
-double task_singular_value_ratio(const Robot& robot, const Vector6& weights, const JointVector& q,
-                                 int held_joint) noexcept {
+namespace {
+
+/// The task's Gram matrix at q: the Jacobian's rows scaled by the square roots of `weights`, joint
+/// `held_joint`'s column zeroed. The squared singular values are the eigenvalues of the smaller
+/// Gram matrix, at most 6 x 6 (fixed size, no allocation). Its unused diagonal (the masked rows, or
+/// the columns beyond a short chain's) gets its largest diagonal entry, which lies between its
+/// smallest and largest eigenvalues and changes neither. False where the Jacobian is 0.
+bool task_gram(const Robot& robot, const Vector6& weights, const JointVector& q, int held_joint,
+               Eigen::Matrix<double, 6, 6>& gram) noexcept {
   Jacobian jac;
   fk_jacobian_unchecked(robot, q, jac);
   if (held_joint >= 0 && held_joint < jac.cols()) jac.col(held_joint).setZero();
   jac = weights.cwiseSqrt().asDiagonal() * jac;  // a masked row is 0
   const auto rows = static_cast<Eigen::Index>((weights.array() > 0.0).count());
-  // The squared singular values are the eigenvalues of the smaller Gram matrix, at most 6 x 6 (a
-  // fixed-size solve, cheaper than an SVD of the rows and with no allocation). Its
-  // unused diagonal (the masked rows, or the columns beyond a short chain's) gets its largest
-  // diagonal entry, which lies between its smallest and largest eigenvalues and changes neither.
-  Eigen::Matrix<double, 6, 6> gram = Eigen::Matrix<double, 6, 6>::Zero();
+  gram.setZero();
   std::array<bool, 6> used{};
   if (jac.cols() >= rows) {
     gram = jac * jac.transpose();
@@ -255,12 +259,37 @@ double task_singular_value_ratio(const Robot& robot, const Vector6& weights, con
   double top = 0.0;
   for (int i = 0; i < 6; ++i)
     if (used[static_cast<std::size_t>(i)]) top = std::max(top, gram(i, i));
-  if (!(top > 0)) return 0.0;
+  if (!(top > 0)) return false;
   for (int i = 0; i < 6; ++i)
     if (!used[static_cast<std::size_t>(i)]) gram(i, i) = top;
+  return true;
+}
+
+double gram_ratio(const Eigen::Matrix<double, 6, 6>& gram) noexcept {
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eigen(gram, Eigen::EigenvaluesOnly);
   const auto& l = eigen.eigenvalues();  // ascending
   return std::sqrt(std::max(l[0], 0.0) / l[5]);
+}
+
+}  // namespace
+
+double task_singular_value_ratio(const Robot& robot, const Vector6& weights, const JointVector& q,
+                                 int held_joint) noexcept {
+  Eigen::Matrix<double, 6, 6> gram;
+  return task_gram(robot, weights, q, held_joint, gram) ? gram_ratio(gram) : 0.0;
+}
+
+bool task_singular_value_ratio_below(const Robot& robot, const Vector6& weights, const JointVector& q, double bound,
+                                     int held_joint) noexcept {
+  Eigen::Matrix<double, 6, 6> gram;
+  if (!task_gram(robot, weights, q, held_joint, gram)) return true;
+  // Most configurations are far from singular, and a Cholesky factorisation says so without the
+  // eigenvalues: where gram - bound^2 trace I is positive definite, the smallest eigenvalue exceeds
+  // bound^2 trace, which is at least bound^2 times the largest.
+  Eigen::Matrix<double, 6, 6> shifted = gram;
+  shifted.diagonal().array() -= bound * bound * gram.trace();
+  if (Eigen::LLT<Eigen::Matrix<double, 6, 6>>(shifted).info() == Eigen::Success) return false;
+  return !(gram_ratio(gram) >= bound);
 }
 
 }  // namespace detail

@@ -13,6 +13,10 @@ namespace dhik::detail {
 /// ratios of about 1e-8. No allocation (fixed-size storage).
 double task_singular_value_ratio(const Robot& robot, const Vector6& weights, const JointVector& q,
                                  int held_joint = -1) noexcept;
+/// task_singular_value_ratio(...) < bound (or the Jacobian is 0), mostly decided by a Cholesky
+/// factorisation: the eigenvalues only where it cannot tell.
+bool task_singular_value_ratio_below(const Robot& robot, const Vector6& weights, const JointVector& q, double bound,
+                                     int held_joint = -1) noexcept;
 
 /// fk without the size check: q must have robot.dof() entries.
 Transform fk_unchecked(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;

@@ -312,7 +312,7 @@ constexpr double kNearSingular = 1e-5;
 bool near_singular(const Robot& robot, const IkRequest& request, const JointVector& q, int held_joint) noexcept {
   const auto rows = static_cast<Eigen::Index>((request.weights.array() > 0.0).count());
   if (q.size() - (held_joint >= 0 ? 1 : 0) < rows) return false;
-  return !(detail::task_singular_value_ratio(robot, request.weights, q, held_joint) >= kNearSingular);
+  return detail::task_singular_value_ratio_below(robot, request.weights, q, kNearSingular, held_joint);
 }
 
 /// What is wrong with solve_all's options (as detail::validate_options'): InputError::options, or none.

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include "kinematics_detail.hpp"
 #include "test_support.hpp"
 
 using namespace dhik;
@@ -62,4 +63,48 @@ TEST(Jacobian, PrismaticColumnIsTheAxis) {
   Jacobian jac;
   fk_jacobian(scara, Eigen::Vector4d(0.3, -0.2, 0.05, 1.0), jac);
   EXPECT_TRUE(jac.col(2).isApprox((Vector6() << 0, 0, -1, 0, 0, 0).finished(), 1e-12));
+}
+
+// The singular-value test against a JacobiSVD of the weighted task rows, computed here: its
+// Cholesky shortcut must give the eigenvalues' answer on random configurations, near the puma's
+// wrist singularity (q5 -> 0) and on its stretched elbow, for full and masked weights and a held
+// joint.
+TEST(Jacobian, SingularValueRatioBelowAgreesWithAnSvdOfTheTaskRows) {
+  Rng rng(20261224);
+  int near = 0, far = 0;
+  for (const std::string name : {"puma560", "panda", "scara", "ur5"}) {
+    const Robot robot = io::load_robot(name);
+    const auto n = static_cast<Eigen::Index>(robot.dof());
+    for (int k = 0; k < 400; ++k) {
+      Eigen::VectorXd q(n);
+      random_configuration(robot, rng, q);
+      if (name == "puma560" && k % 2 == 1) q[4] = std::pow(10.0, -(k % 12));  // toward the wrist singularity
+      if (name == "puma560" && k % 7 == 0) q[4] = 0.0;
+      Vector6 weights = Vector6::Ones();
+      if (k % 3 == 1) weights << 1, 1, 1, 0, 0, 0;
+      if (k % 3 == 2) weights << 4, 4, 4, 0.25, 0.25, 0.25;
+      const int held = k % 5 == 0 ? static_cast<int>(k % n) : -1;
+      Jacobian jac;
+      fk_jacobian(robot, q, jac);
+      if (held >= 0) jac.col(held).setZero();
+      Eigen::MatrixXd rows(6, jac.cols());
+      Eigen::Index m = 0;
+      for (int r = 0; r < 6; ++r)
+        if (weights[r] > 0) rows.row(m++) = std::sqrt(weights[r]) * jac.row(r);
+      const Eigen::JacobiSVD<Eigen::MatrixXd> svd(rows.topRows(m));
+      const auto& sv = svd.singularValues();
+      const double ratio = sv[sv.size() - 1] / sv[0];
+      for (const double bound : {1e-5, 1e-3, 1e-2, 0.1, 0.5}) {
+        // Within rounding of the bound, either answer is right.
+        if (std::abs(ratio - bound) <= 1e-6 * bound) continue;
+        const JointVector qj = q;
+        EXPECT_EQ(detail::task_singular_value_ratio_below(robot, weights, qj, bound, held), ratio < bound)
+            << name << " k " << k << " ratio " << ratio << " bound " << bound;
+        (ratio < bound ? near : far) += 1;
+      }
+    }
+  }
+  // Both answers are exercised.
+  EXPECT_GT(near, 500);
+  EXPECT_GT(far, 2000);
 }
