@@ -517,7 +517,7 @@ void add_ik(CLI::App& app, Outcome& out) {
              "auto, --all and --nearest: the joint held fixed (1-based). A 7-DoF arm with a spherical shoulder "
              "and wrist holds joint 1, 2 or 3 in closed form (default 3); any other joint, or on any other robot, "
              "is held by LM's restarts")
-          ->check(CLI::Range(1, static_cast<int>(kMaxJoints)));
+          ->check(integer_in(1, static_cast<int>(kMaxJoints)));
   auto* hold_value = cmd->add_option(
       "--hold-value", a->hold_value,
       "The held joint's value (robot units; default: the start's value, else the middle of its limits)");
@@ -537,14 +537,14 @@ void add_ik(CLI::App& app, Outcome& out) {
                   "Time budget per solve in ms (default 5 for lm, 2000 for the paper's solvers; 0 = none)")
       ->check(finite_number(0, std::numeric_limits<double>::max()));
   cmd->add_option("--max-iterations", a->max_iterations, "Iteration budget per solve")
-      ->check(CLI::Range(0, std::numeric_limits<int>::max()));
+      ->check(integer_in(0, std::numeric_limits<int>::max()));
   auto* threads = cmd->add_option("--threads", a->solver.threads,
                                   "Single pose: threads for the solver (lm: racing restarts; parallel: candidates). "
                                   "Targets file: worker threads across the targets (default: all cores)")
-                      ->check(CLI::Range(1, 256));
+                      ->check(integer_in(1, 256));
   auto* batch_threads =
       cmd->add_option("--batch-threads", a->batch_threads, "Targets file: the same as --threads (0: all cores)")
-          ->check(CLI::Range(0, 256));
+          ->check(integer_in(0, 256));
   threads->excludes(batch_threads);
   cmd->add_option("--seed", a->seed, "Random seed: the same seed gives the same result")->check(unsigned_integer());
   cmd->add_option("--weights", a->weights, "Weights of (vx vy vz wx wy wz); 0 masks a component")->expected(6);

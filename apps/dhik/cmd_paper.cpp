@@ -178,7 +178,7 @@ void add_paper(CLI::App& app, Outcome& /*out*/) {
       ->check(unsigned_integer());
   cmd->add_option("--threads", a->options.threads,
                   "Threads for the parallel method's candidates (default: all cores; the paper used 16)")
-      ->check(CLI::Range(0, 256));
+      ->check(integer_in(0, 256));
   cmd->add_option("--eps", a->options.eps_r, "The paper's stop threshold eps_r on |X - X_final| (mm and deg)")
       ->check(finite_number(1e-9, 1e3));
   cmd->add_flag("--json", a->json, "Print JSON");

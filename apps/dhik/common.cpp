@@ -58,6 +58,21 @@ CLI::Validator unsigned_integer() {
       "UINT");
 }
 
+CLI::Validator integer_in(long long lo, long long hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& text) -> std::string {
+        const std::size_t first = !text.empty() && (text[0] == '-' || text[0] == '+') ? 1 : 0;
+        const bool digits = text.size() > first && text.size() - first <= 18 &&
+                            std::all_of(text.begin() + static_cast<std::ptrdiff_t>(first), text.end(),
+                                        [](char c) { return c >= '0' && c <= '9'; });
+        // At most 18 digits: within long long, and beyond every bound used.
+        const long long v = digits ? std::stoll(text) : 0;
+        if (!digits || v < lo || v > hi) return fmt::format("must be an integer in [{}, {}], got {}", lo, hi, text);
+        return {};
+      },
+      fmt::format("INT in [{} - {}]", lo, hi));
+}
+
 std::ifstream open_target_file(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
@@ -157,7 +172,7 @@ void add_solver_options(CLI::App& cmd, SolverChoice& c) {
       ->check(CLI::IsMember({"constant", "exponential", "error_ratio"}))
       ->each(note("--attenuation", false));
   cmd.add_option("--candidates", c.candidates, "Parallel solver: noisy Jacobians per step (m)")
-      ->check(CLI::Range(1, 1024))
+      ->check(integer_in(1, 1024))
       ->each(note("--candidates", true));
   cmd.add_option("--sigma", c.sigma, "Parallel solver: noise, as a fraction of the Jacobian's RMS entry")
       ->check(finite_number(0.0, 10.0))

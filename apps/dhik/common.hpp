@@ -38,6 +38,9 @@ CLI::Validator finite_number(double lo, double hi, bool above = false);
 /// An integer in [0, 2^64 - 1] written in decimal digits: CLI11 alone wraps -1 to 2^64 - 1 and
 /// clamps larger numbers to it (a mistyped --seed or --first-index changed the random streams).
 CLI::Validator unsigned_integer();
+/// An integer in [lo, hi] written in decimal digits (a sign allowed): CLI11's Range said
+/// "Value 1.5 not in range 1 to 256" of --threads 1.5, which is in range and not an integer.
+CLI::Validator integer_in(long long lo, long long hi);
 /// A target file (dhik ik --targets, dhik path --waypoints) opened for reading; dhik::Error naming
 /// it for a directory or a file that cannot be opened.
 std::ifstream open_target_file(const std::string& path);

@@ -35,6 +35,11 @@ grep -q "path followed: 8 waypoints" iiwa_note.txt && ! grep -q "steps were subd
 expect 2 "^dhik: error: 'shwo' is no command \(the commands: robots, show, fk, ik, paper, path" "$dhik" shwo puma560
 # A value CLI11 cannot read says so as the other errors do.
 expect 2 "^dhik: error: Could not convert: --pose = 1,2,x,0,0,0$" "$dhik" ik puma560 --pose 1 2 x 0 0 0
+# An integer option given a fraction says that it wants an integer (CLI11's Range said "Value 1.5
+# not in range 1 to 256"); a signed one in range is taken.
+expect 2 "^dhik: error: --threads: must be an integer in \[1, 256\], got 1.5$" "$dhik" ik puma560 "${pose[@]}" --threads 1.5
+expect 2 "^dhik: error: --steps: must be an integer in \[1, 10000000\], got 0$" "$dhik" path puma560 --line 500 100 300 0 90 0 --steps 0
+expect 0 "status: +converged" "$dhik" ik puma560 "${pose[@]}" --threads +2
 
 # Options the request would not use (--out with one pose wrote no file and exited 0).
 for option in "--out x.csv" "--format json" "--keep-going" "--first-index 3" "--batch-threads 2"; do
