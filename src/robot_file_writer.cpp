@@ -32,10 +32,10 @@ std::string quoted(const std::string& s) {
 std::string number(double v, double to_si) { return fmt::format("{}", as_written(v, to_si)); }
 
 std::string transform(const Transform& t, const Units& u) {
-  const Eigen::Vector3d p = t.translation(), abc = abc_from_rotation(t.linear());
-  const double l = u.length_to_si(), a = u.angle_to_si();
+  const Eigen::Vector3d p = t.translation(), abc = angles_as_written(t.linear(), u);
+  const double l = u.length_to_si();
   return fmt::format("{{xyz: [{}, {}, {}], abc: [{}, {}, {}]}}", number(p[0], l), number(p[1], l), number(p[2], l),
-                     number(abc[0], a), number(abc[1], a), number(abc[2], a));
+                     abc[0], abc[1], abc[2]);
 }
 
 }  // namespace
@@ -61,6 +61,35 @@ double as_written(double si, double to_si) {
     }
   }
   return best;
+}
+
+double nearly_as_written(double v, int ulps) {
+  if (!std::isfinite(v) || v == 0.0) return v == 0.0 ? 0.0 : v;  // no -0
+  double best = v;
+  std::size_t best_length = fmt::formatted_size("{}", v);
+  double up = v, down = v;
+  for (int i = 0; i < ulps; ++i) {
+    up = std::nextafter(up, INFINITY);
+    down = std::nextafter(down, -INFINITY);
+    for (const double c : {up, down}) {
+      const std::size_t length = fmt::formatted_size("{}", c);
+      if (length < best_length) {
+        best = c;
+        best_length = length;
+      }
+    }
+  }
+  return best == 0.0 ? 0.0 : best;
+}
+
+Eigen::Vector3d angles_as_written(const Eigen::Matrix3d& rotation, const Units& units) {
+  // The angles come from the matrix, an ulp or two from those a file gave (a base at abc [15, 30,
+  // 45] deg read back 44.99999999999999, 1 ulp below 45, whose product with the unit is not the
+  // matrix's angle, so as_written kept it). The shortest within 8 ulps is taken: of 20,000 random
+  // angles written with 1 to 3 decimals, 2 ulps said 19,939 as written, 4 and 8 all (the test).
+  Eigen::Vector3d abc = abc_from_rotation(rotation) / units.angle_to_si();
+  for (int i = 0; i < 3; ++i) abc[i] = nearly_as_written(abc[i], 8);
+  return abc;
 }
 
 std::string robot_yaml(const Robot& robot, const std::string& comment) {

@@ -106,6 +106,34 @@ TEST(RobotFile, ValuesAreSaidAsWritten) {
   }
 }
 
+// A base's or tool's angles come back from its rotation matrix, a few ulps off those written:
+// said as written, away from B = +-90 deg (where A and C are not apart).
+TEST(RobotFile, AnglesOfARotationAreSaidAsWritten) {
+  const Units deg_units{LengthUnit::mm, AngleUnit::deg};
+  const double deg = std::numbers::pi / 180;
+  EXPECT_EQ(io::nearly_as_written(44.99999999999999, 8), 45.0);
+  EXPECT_EQ(io::nearly_as_written(0.1 + 0.2, 1), 0.3);
+  EXPECT_EQ(io::nearly_as_written(0.1 + 0.2, 0), 0.1 + 0.2);
+  EXPECT_FALSE(std::signbit(io::nearly_as_written(-0.0, 4)));
+  EXPECT_EQ(io::angles_as_written(rotation_from_abc(15 * deg, 30 * deg, 45 * deg), deg_units),
+            Eigen::Vector3d(15, 30, 45));
+  Rng rng(12);
+  int said = 0, cases = 0;
+  for (int i = 0; i < 20000; ++i) {
+    // Written with 1 to 3 decimals, as robot files are.
+    const double scale = std::pow(10.0, 1 + i % 3);
+    Eigen::Vector3d written(std::round(rng.uniform(-179, 179) * scale) / scale,
+                            std::round(rng.uniform(-85, 85) * scale) / scale,
+                            std::round(rng.uniform(-179, 179) * scale) / scale);
+    const Eigen::Vector3d back = io::angles_as_written(rotation_from_abc(written * deg), deg_units);
+    ++cases;
+    said += back == written;
+    // Never further than the matrix's rounding, whatever it prints.
+    ASSERT_LT((back - written).cwiseAbs().maxCoeff(), 1e-11) << written.transpose();
+  }
+  EXPECT_GE(said, cases * 99 / 100) << said << " of " << cases;
+}
+
 // yaml-cpp quotes the offending byte raw; a NUL must not cut what() short (fuzzing finding 5).
 TEST(RobotFile, ANulByteInTheInputDoesNotCutTheMessage) {
   const Error e = error_of(std::string("name: \"a\\") + '\0' + "\"\n");

@@ -131,13 +131,11 @@ nlohmann::ordered_json units_json(const Robot& robot) {
 
 nlohmann::ordered_json pose_json(const Robot& robot, const Transform& pose) {
   const Units& u = robot.units();
-  // As a file would say them (io::as_written): a base at abc [15, 30, 45] deg read 14.999999999999998,
-  // 29.999999999999996 and 44.99999999999999, and a zero angle -0.0.
-  Eigen::Vector3d p = pose.translation(), abc = abc_from_rotation(pose.linear());
-  for (int i = 0; i < 3; ++i) {
-    p[i] = io::as_written(p[i], u.length_to_si());
-    abc[i] = io::as_written(abc[i], u.angle_to_si());
-  }
+  // As a file would say them (io::as_written, io::angles_as_written): a base at abc [15, 30, 45] deg
+  // read 14.999999999999998, 29.999999999999996 and 44.99999999999999, and a zero angle -0.0.
+  Eigen::Vector3d p = pose.translation();
+  for (int i = 0; i < 3; ++i) p[i] = io::as_written(p[i], u.length_to_si());
+  const Eigen::Vector3d abc = io::angles_as_written(pose.linear(), u);
   const Eigen::Vector4d quat = quaternion_from_rotation(pose.linear());
   nlohmann::ordered_json m = nlohmann::ordered_json::array();
   Eigen::Matrix4d mat = pose.matrix();
