@@ -302,6 +302,12 @@ class Tracker {
     return fmt::format("{:.6g} {}", si / (revolute ? u.angle_to_si() : u.length_to_si()),
                        revolute ? to_string(u.angle) : to_string(u.length));
   }
+  /// A pose error (m, rad) in the robot's units: "10.5 mm and 0.00348 deg".
+  [[nodiscard]] std::string pose_gap(double position, double orientation) const {
+    const Units& u = robot_.units();
+    return fmt::format("{:.3g} {} and {:.3g} {}", position / u.length_to_si(), to_string(u.length),
+                       orientation / u.angle_to_si(), to_string(u.angle));
+  }
   [[nodiscard]] double max_step_of(int joint) const {
     return robot_.joints()[static_cast<std::size_t>(joint)].type == JointType::revolute ? options_.max_revolute_step
                                                                                         : options_.max_prismatic_step;
@@ -374,9 +380,9 @@ class Tracker {
     if (near_miss && !proven && ratio_sv < kNearSingular) {
       f.issue = PathIssue::singularity;
       f.why = fmt::format(
-          "the next pose is missed by {:.3g} m and {:.3g} rad near a singularity (the Jacobian's smallest "
-          "singular value is {:.2g} of its largest): {}",
-          r.position_error, r.orientation_error, ratio_sv,
+          "the next pose is missed by {} near a singularity (the Jacobian's smallest singular value is {:.2g} of "
+          "its largest): {}",
+          pose_gap(r.position_error, r.orientation_error), ratio_sv,
           reachable ? "it is reachable, but cannot be tracked through the singularity to the tolerance"
                     : "the pose lies on the workspace's edge, or cannot be tracked through the singularity to "
                       "the tolerance");
@@ -384,16 +390,16 @@ class Tracker {
     }
     if (!reachable) {
       f.issue = PathIssue::unreachable;
-      f.why = fmt::format("the next pose is outside the workspace{} (the closest is {:.3g} m and {:.3g} rad away)",
-                          proven ? " (the closed form has no solution within the limits)" : "", r.position_error,
-                          r.orientation_error);
+      f.why = fmt::format("the next pose is outside the workspace{} (the closest is {} away)",
+                          proven ? ": the closed form has no solution within the limits" : "",
+                          pose_gap(r.position_error, r.orientation_error));
       return f;
     }
     f.issue = PathIssue::other_branch;
     f.why = fmt::format(
-        "the next pose has solutions, but none continuously from here (the closest is {:.3g} m and {:.3g} rad "
-        "away): the path leaves this branch's workspace",
-        r.position_error, r.orientation_error);
+        "the next pose has solutions, but none continuously from here (the closest is {} away): the path leaves "
+        "this branch's workspace",
+        pose_gap(r.position_error, r.orientation_error));
     return f;
   }
 

@@ -579,6 +579,14 @@ void add_ik(CLI::App& app, Outcome& out) {
       refuse_if_given(json,
                       "--json is for one pose: a targets file's results take --format csv, json or jsonl (or "
                       "--out's extension)");
+    if (a->targets.empty() && (a->all || a->nearest))
+      refuse_if_given(threads,
+                      "--threads with one pose is for lm's racing restarts and the parallel solver's candidates: "
+                      "--all and --nearest run on one thread (a targets file's --threads spreads its rows)");
+    if (a->targets.empty() && a->solver.name == "jacobian")
+      refuse_if_given(threads,
+                      "--solver jacobian runs on one thread: --threads with one pose is for lm, auto's LM fallback "
+                      "and parallel (a targets file's --threads spreads its rows)");
     if (!a->targets.empty() || a->all || a->nearest)
       refuse_if_given(trace, "--trace records the iterations of one solve: give one pose, without --all and --nearest");
     if ((a->all || a->nearest) && paper_solver(*a))

@@ -19,7 +19,7 @@ struct PathArgs {
   double max_joint_step = -1;  // robot units (angle, or length for prismatic joints); < 0: PathOptions' 5 deg, 5 mm
   double tol = -1, angle_tol = -1;  // robot units; < 0: 1e-6 m and 1e-6 rad
   int max_depth = PathOptions{}.max_subdivision_depth;
-  bool json = false, keep_branch = false, smooth = true, keep_subdivisions = false;
+  bool json = false, keep_branch = false, no_smooth = false, keep_subdivisions = false;
 };
 
 /// Branch labels are printed for non-redundant arms with a closed form.
@@ -155,7 +155,7 @@ int run(const PathArgs& a) {
   o.max_subdivision_depth = a.max_depth;
   o.branch_labels = labelled(r);
   o.keep_branch = a.keep_branch;
-  o.smooth = a.smooth;
+  o.smooth = !a.no_smooth;
   o.keep_subdivisions = a.keep_subdivisions;
   o.secondary = secondary_goal(a.secondary).value_or(SecondaryGoal::near_start);  // checked by CLI11
   if (o.secondary == SecondaryGoal::arm_angle)
@@ -244,7 +244,7 @@ void add_path(CLI::App& app, Outcome& out) {
                     "Non-redundant arms with a closed form: stop where the branch (shoulder, elbow, wrist) changes, "
                     "which a continuous path does only through a singularity");
   auto* no_smooth =
-      cmd->add_flag("!--no-smooth", a->smooth,
+      cmd->add_flag("--no-smooth", a->no_smooth,  // not CLI11's "!": its help said --no-smooth{false}
                     "Redundant robots: every point the solution nearest the previous one, without evening out runs of "
                     "large steps");
   cmd->add_flag("--keep-subdivisions", a->keep_subdivisions,

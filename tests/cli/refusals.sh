@@ -40,6 +40,12 @@ expect 2 "^dhik: error: Could not convert: --pose = 1,2,x,0,0,0$" "$dhik" ik pum
 expect 2 "^dhik: error: --threads: must be an integer in \[1, 256\], got 1.5$" "$dhik" ik puma560 "${pose[@]}" --threads 1.5
 expect 2 "^dhik: error: --steps: must be an integer in \[1, 10000000\], got 0$" "$dhik" path puma560 --line 500 100 300 0 90 0 --steps 0
 expect 0 "status: +converged" "$dhik" ik puma560 "${pose[@]}" --threads +2
+# --threads where one pose runs on one thread (it was ignored).
+expect 2 "field '--threads': --solver jacobian runs on one thread" "$dhik" ik puma560 "${pose[@]}" --solver jacobian --threads 2
+expect 2 "field '--threads': --threads with one pose is for lm" "$dhik" ik puma560 "${pose[@]}" --all --threads 2
+# A path's miss is said in the robot's units (it said "0.0105 m and 6.07e-05 rad" of an mm-deg arm).
+expect 1 "outside the workspace: the closed form has no solution within the limits \(the closest is [0-9.e+-]+ mm and [0-9.e+-]+ deg away\)" \
+  "$dhik" path puma560 --start 10 -40 30 0 45 0 --line 2000 100 300 0 90 0 --steps 20
 
 # Options the request would not use (--out with one pose wrote no file and exited 0).
 for option in "--out x.csv" "--format json" "--keep-going" "--first-index 3" "--batch-threads 2"; do

@@ -198,7 +198,9 @@ def test_a_waypoint_out_of_reach_is_unreachable(name):
         for depth in (0, 8):
             p = robot.path(pose[None], q, max_depth=depth)
             assert p.issue == "unreachable" and p.failed_index == 0, (x, depth, p.issue, p.message)
-            closest = float(p.message.split("the closest is ")[1].split(" m")[0])
+            # Said in the robot's units (puma560 and ur5: mm and deg).
+            value, unit = p.message.split("the closest is ")[1].split()[:2]
+            closest = float(value) * {"m": 1.0, "mm": 1e-3}[unit]
             reach = np.linalg.norm(pose[:3, 3] - robot.fk(q)[:3, 3])  # at least the distance to q's pose ...
             assert closest >= x - 2.0 and closest <= reach + 1e-9, (x, depth, p.message)  # ... no arm is 2 m long
 
