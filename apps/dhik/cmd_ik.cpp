@@ -61,6 +61,20 @@ IkRequest base_request(const Robot& r, const IkArgs& a) {
   return req;
 }
 
+/// After a target was not reached: where the request sets more of the pose than the arm has free
+/// joints, a note says so (a student's 3-joint arm given a full pose ran LM's restarts for the whole
+/// budget and said time_limit, with nothing to say why).
+void note_overdetermined(const Robot& r, const IkRequest& req, const IkArgs& a) {
+  const auto rows = (req.weights.array() > 0).count();
+  const bool held = a.hold_joint > 0 || std::isfinite(a.hold_value) || std::isfinite(a.arm_angle);
+  const auto free = static_cast<Eigen::Index>(r.dof()) - (held ? 1 : 0);
+  if (rows > free)
+    fmt::print(stderr,
+               "dhik: note: {} has {} {}joint{} and the target sets {} of the pose's 6 components: most such poses "
+               "lie outside what it can reach; --position-only or --weights asks only for what the arm can set\n",
+               r.name(), free, held ? "free " : "", free == 1 ? "" : "s", rows);
+}
+
 Transform target_from_args(const Robot& r, const IkArgs& a) {
   const Units& u = r.units();
   for (double v : a.pose.empty() ? a.quat : a.pose)
@@ -207,6 +221,7 @@ int run_all(const IkArgs& a) {
       }
     }
   }
+  if (sols.status != IkStatus::invalid_input && !sols.ok()) note_overdetermined(r, req, a);
   return sols.status == IkStatus::invalid_input ? kExitBadInput : sols.ok() ? kExitOk : kExitNotConverged;
 }
 
@@ -273,6 +288,7 @@ int run_single(const IkArgs& a) {
     if (req.start.size() == 0 && paper_solver(a))
       fmt::print("start:             home, taken as q = 0 (the paper never prints it)\n");
   }
+  if (!refused && !res.ok()) note_overdetermined(r, req, a);
   return refused ? kExitBadInput : res.ok() ? kExitOk : kExitNotConverged;
 }
 
@@ -480,6 +496,7 @@ int run_batch(const IkArgs& a) {
   fmt::print(stderr, "dhik: {} targets, {} converged, {} not converged, {} unreadable{} ({} threads)\n", total, ok,
              total - ok - bad - refused, bad, refused > 0 ? fmt::format(", {} refused", refused) : std::string(),
              threads);
+  if (total - ok - bad - refused > 0) note_overdetermined(r, base, a);
   if (bad > 0 || refused > 0) return kExitBadInput;
   return ok == total ? kExitOk : kExitNotConverged;
 }

@@ -43,6 +43,12 @@ expect 0 "status: +converged" "$dhik" ik puma560 "${pose[@]}" --threads +2
 # --threads where one pose runs on one thread (it was ignored).
 expect 2 "field '--threads': --solver jacobian runs on one thread" "$dhik" ik puma560 "${pose[@]}" --solver jacobian --threads 2
 expect 2 "field '--threads': --threads with one pose is for lm" "$dhik" ik puma560 "${pose[@]}" --all --threads 2
+# More components asked for than the arm has joints: a note says so, once; none where the weights
+# ask for what the arm sets.
+expect 1 "^dhik: note: scara has 4 joints and the target sets 6 of the pose's 6 components" \
+  "$dhik" ik scara --pose 500 300 -150 0 10 180
+[ "$("$dhik" ik scara --pose 500 300 -150 -85 0 180 --weights 1 1 1 0 0 1 2>&1 >/dev/null)" = "" ] ||
+  fail "a note where the weights ask for 4 components of a 4-joint arm"
 # A path's miss is said in the robot's units (it said "0.0105 m and 6.07e-05 rad" of an mm-deg arm).
 expect 1 "outside the workspace: the closed form has no solution within the limits \(the closest is [0-9.e+-]+ mm and [0-9.e+-]+ deg away\)" \
   "$dhik" path puma560 --start 10 -40 30 0 45 0 --line 2000 100 300 0 90 0 --steps 20
