@@ -588,6 +588,13 @@ inline Eigen::Matrix3d rotation(const Eigen::Vector3d& h, double c, double s) {
 /// angle is free (a singular configuration).
 inline constexpr double kFreeTolerance = 1e-9;
 
+/// Below this sine of the angle between them, two axes whose alignment is a singularity (a wrist's
+/// first and last: q5 = 0 on a spherical wrist or a UR arm) count as near it: the solution is solved
+/// as usual and flagged singular, as the task Jacobian's test flags LM's solutions whose smallest
+/// singular value is below 1e-5 of the largest (1e-6 rad from puma560's wrist singularity, its
+/// closed form flagged nothing, and LM's top-ups flagged theirs).
+inline constexpr double kNearSingularSine = 1e-5;
+
 /// (c, s) = (cc, ss) / |(cc, ss)|; false when both are zero.
 inline bool unit_pair(double cc, double ss, double& c, double& s) {
   const double n2 = cc * cc + ss * ss;

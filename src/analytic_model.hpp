@@ -420,6 +420,7 @@ void parallel_wrists(const PoeChain& chain, const ParallelSetup& s, const Parall
 /// Left uninitialised until set.
 struct PlanarStart {
   double ux, uy, vx, vy, ex, ey;
+  double near_line2;  ///< (kNearSingularSine |u| |v|)^2: below it, the links are near in line
   TwoRoots rb;
 };
 /// One family's planar arm (joints 1-3) before its last steps: joint 2's values and their angles.

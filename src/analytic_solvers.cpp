@@ -42,10 +42,13 @@ void planar_2r_start(const std::array<double, 2>& a, const std::array<double, 2>
   AngleRoots rb;
   solve_cos_sin(vx * ux + vy * uy, -vx * uy + vy * ux, k, kBackTolerance, rb);
   out.rb.take(rb);
+  out.near_line2 = kNearSingularSine * kNearSingularSine * (vx * vx + vy * vy) * (ux * ux + uy * uy);
 }
 
+/// near_flags: flag a root whose links are near in line (PlanarStart::near_line2) singular; the
+/// nearest search, which never reads the flags, goes without.
 template <class Emit>
-void planar_2r_finish(const PlanarStart& p, Emit&& emit) {
+void planar_2r_finish(const PlanarStart& p, Emit&& emit, bool near_flags = true) {
   const double ux = p.ux, uy = p.uy, vx = p.vx, vy = p.vy, ex = p.ex, ey = p.ey;
   for (int i = 0; i < p.rb.count; ++i) {
     const auto n = static_cast<std::size_t>(i);
@@ -54,10 +57,12 @@ void planar_2r_finish(const PlanarStart& p, Emit&& emit) {
     const double ca = dx * ex + dy * ey, sa = dx * ey - dy * ex;
     const double norm = norm2(ca, sa);
     const double elbow = vx * (sb * ux + cb * uy) - vy * (cb * ux - sb * uy);
+    // The links within kNearSingularSine of in line (elbow is |v| |u| times the sine between them).
+    const bool near_line = near_flags && !(elbow * elbow >= p.near_line2);
     if (!(norm > kFreeTolerance * (dx * dx + dy * dy + ex * ex + ey * ey)))
       emit(i, 1.0, 0.0, cb, sb, true, true, elbow);
     else
-      emit(i, ca / norm, sa / norm, cb, sb, false, p.rb.near_double[n], elbow);
+      emit(i, ca / norm, sa / norm, cb, sb, false, p.rb.near_double[n] || near_line, elbow);
   }
 }
 
@@ -453,6 +458,10 @@ void spherical_wrist_finish(const PoeChain& chain, const SphericalSetup& setup, 
   Vector3d r03h3 = h3;  // R03 h3
   for (std::size_t k = 3; k-- > 0;) r03h3 = turn(js[k], pos.j[k], r03h3);
   const double qa3 = setup.e3a.dot(start.rd_h5), qb3 = setup.e3b.dot(start.rd_h5);
+  // Axis 6's component normal to axis 4 (a unit vector's): the sine between them, near 0 near the
+  // wrist singularity.
+  // A flag for the caller only (the nearest search, without labels, never reads it).
+  const bool near_wrist = out.labels && !(qa3 * qa3 + qb3 * qb3 >= kNearSingularSine * kNearSingularSine);
   const double qa5 = stage.tx5.dot(r03h3), qb5 = stage.tx5b.dot(r03h3);
   // Branch labels shared by the wrist's two solutions.
   // Each taken in joint 0's frame before it moves (joint 0's motion leaves the triple products
@@ -471,7 +480,7 @@ void spherical_wrist_finish(const PoeChain& chain, const SphericalSetup& setup, 
   for (int i = 0; i < start.r4.count; ++i) {
     const auto k = static_cast<std::size_t>(i);
     std::uint32_t free = pos.free, preset = pos.free;
-    bool singular = pos.singular || start.r4.near_double[k];
+    bool singular = pos.singular || start.r4.near_double[k] || near_wrist;
     const double c4 = start.r4.c[k], s4 = start.r4.s[k];
     if (flip_next) {  // w holds the first solution, a generic one
       w[0] = flip_half_turn(w[0]);
@@ -621,12 +630,15 @@ void parallel_wrists(const PoeChain& chain, const ParallelSetup& s, const Parall
     const std::int8_t shoulder = labels ? sign_label((stage.p6 - o0).dot(r0h.cross(h0))) : std::int8_t{0};
     // Rd^T R0 h = tm.r^T R0 h in h5's plane: its coordinates along tm.r x5 and tm.r y5.
     const double ta = stage.tx5.dot(r0h), tb = stage.ty5.dot(r0h);
+    // The sine between axis 6 and the parallel axes (joint 4's): near 0 near the wrist singularity.
+    // A flag for the caller only (the nearest search, without labels, never reads it).
+    const bool near_wrist = labels && !(ta * ta + tb * tb >= kNearSingularSine * kNearSingularSine);
     for (int i4 = 0; i4 < r4.count && out.count < ParallelWrists::kCapacity; ++i4) {
       const auto k4 = static_cast<std::size_t>(i4);
       ParallelWrist& pw = out.items[static_cast<std::size_t>(out.count++)];
       pw.j[0] = v0;
       pw.free = stage.free0;
-      pw.singular = r0.near_double[k0] || r4.near_double[k4];
+      pw.singular = r0.near_double[k0] || r4.near_double[k4] || near_wrist;
       pw.shoulder = shoulder;
       JointValue& v4 = pw.j[1];
       JointValue& v5 = pw.j[2];
@@ -678,27 +690,29 @@ void parallel_finish(const PoeChain& chain, const ParallelSetup& s, const Parall
   double ct = 1, st = 0;
   unit_pair(s.ea.dot(gea), s.eb.dot(gea), ct, st);
   out.incomplete = out.incomplete || pw.incomplete;
-  planar_2r_finish(elbow_start.planar, [&](int root, double ca, double sa, double cb, double sb, bool free_a, bool sing,
-                                           double elbow) {
-    std::uint32_t fr = pw.free;
-    if (free_a) {
-      const double pa = s.sign[0] * preferred[1];
-      sincos(pa, sa, ca);
-      fr |= 2u;
-    }
-    // phi3 = theta - phi1 - phi2
-    const double c12 = ca * cb - sa * sb, s12 = sa * cb + ca * sb;
-    const double c3 = ct * c12 + st * s12, s3 = st * c12 - ct * s12;
-    std::array<JointValue, 6> x = {v0,
-                                   JointValue{ca, s.sign[0] * sa, 0},
-                                   JointValue{cb, s.sign[1] * sb, elbow_start.t2[static_cast<std::size_t>(root)]},
-                                   JointValue{c3, s.sign[2] * s3, 0},
-                                   v4,
-                                   v5};
-    set_angle(x[1]);  // the elbow's angle comes with its start
-    set_angle(x[3]);
-    store(chain, x.data(), fr, fr, pw.singular || sing || free_a, {pw.shoulder, sign_label(elbow), pw.wrist}, out);
-  });
+  planar_2r_finish(
+      elbow_start.planar,
+      [&](int root, double ca, double sa, double cb, double sb, bool free_a, bool sing, double elbow) {
+        std::uint32_t fr = pw.free;
+        if (free_a) {
+          const double pa = s.sign[0] * preferred[1];
+          sincos(pa, sa, ca);
+          fr |= 2u;
+        }
+        // phi3 = theta - phi1 - phi2
+        const double c12 = ca * cb - sa * sb, s12 = sa * cb + ca * sb;
+        const double c3 = ct * c12 + st * s12, s3 = st * c12 - ct * s12;
+        std::array<JointValue, 6> x = {v0,
+                                       JointValue{ca, s.sign[0] * sa, 0},
+                                       JointValue{cb, s.sign[1] * sb, elbow_start.t2[static_cast<std::size_t>(root)]},
+                                       JointValue{c3, s.sign[2] * s3, 0},
+                                       v4,
+                                       v5};
+        set_angle(x[1]);  // the elbow's angle comes with its start
+        set_angle(x[3]);
+        store(chain, x.data(), fr, fr, pw.singular || sing || free_a, {pw.shoulder, sign_label(elbow), pw.wrist}, out);
+      },
+      out.labels);
 }
 
 void solve_parallel(const PoeChain& chain, const ParallelSetup& s, const Transform& target, const double* preferred,

@@ -1,6 +1,7 @@
 // The closed forms and solve_all, against FK as the independent reference: random configurations
 // go through FK and the set of solutions must contain them; every solution must reproduce the
 // target by the tests' own reference FK; LM from many seeds must find nothing the set lacks.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <map>
@@ -409,6 +410,38 @@ TEST(AnalyticSingular, WristWithAxes4And6InLine) {
   EXPECT_TRUE(family);
 }
 
+// Near the wrist singularity (q5 -> 0), with no joint free: a solution is singular where its axes
+// 4 and 6 lie within kNearSingularSine (1e-5 rad) of parallel, |sin q5| < 1e-5 on these orthogonal
+// wrists (the generating one, its flipped twin, and on stanford the other elbow's pair at q5 near
+// pi; on ur5 both elbows of the generating shoulder), and nothing else is (1e-6 from it, puma560's
+// closed form flagged none, where LM's top-ups flagged theirs by the Jacobian).
+TEST(AnalyticSingular, SolutionsNearTheWristSingularityAreSingular) {
+  for (const std::string name : {"puma560", "kuka", "stanford", "ur5"}) {
+    const Robot robot = io::load_robot(name);
+    for (const double q5 : {-1e-3, -1e-4, -3e-6, -1e-6, 1e-6, 3e-6, 1e-4, 1e-3}) {
+      SCOPED_TRACE(fmt::format("{} q5 {}", name, q5));
+      Eigen::VectorXd q(6);
+      q << 0.4, -0.6, 0.3, 0.9, q5, -0.5;
+      if (name == "stanford") q[2] = 0.5;  // prismatic, m
+      const IkRequest req = request_for(fk(robot, q));
+      SolveAllOptions o;
+      o.periodic_copies = false;
+      const IkSolutions sols = solve_all(robot, req, o);
+      ASSERT_EQ(sols.method, SolveMethod::closed_form);
+      EXPECT_TRUE(sols.complete);
+      expect_all_verified(robot, req, sols);
+      EXPECT_TRUE(contains(robot, sols, q, 1e-7));
+      int flagged = 0;
+      for (const IkSolution& s : sols) {
+        EXPECT_EQ(s.singular, std::abs(std::sin(s.q[4])) < 1e-5) << s.q.transpose();
+        EXPECT_EQ(s.free_joints, 0u);
+        flagged += s.singular;
+      }
+      EXPECT_GE(flagged, std::abs(q5) < 1e-5 ? 2 : 0);
+    }
+  }
+}
+
 /// The wrist centre on axis 1 (q2 from wrist_on_axis1, the elbow at q3): every solution has joint
 /// 1 free, taken from the start, and the generating arm is among them (q2 and q3 as generated, up
 /// to the rotation about axis 1).
@@ -452,11 +485,13 @@ TEST(AnalyticSingular, StretchedElbow) {
 
 // Near a stretched elbow the two elbow solutions come within kSameSolution (1e-6) of each other
 // before the root finder calls the root double: kuka 3e-7 and 1e-7 from it listed one of the two
-// unflagged (audit), where 3e-8 from it flagged both. Two branches within 1e-6 are singular.
-TEST(AnalyticSingular, ElbowSolutionsMergedNearAStretchedElbowAreSingular) {
+// unflagged (audit), where 3e-8 from it flagged both. Two branches within 1e-6 are singular, and
+// so are solutions whose links lie within 1e-5 rad of in line (kNearSingularSine: 1e-6 from it,
+// two solutions 2e-6 apart were listed unflagged).
+TEST(AnalyticSingular, ElbowSolutionsNearAStretchedElbowAreSingular) {
   const Robot robot = io::load_robot("kuka");
   const double stretched = 2 * M_PI - std::atan2(1.5, -0.055);  // a3 = -55 mm and d4 = 1500 mm in line with a2
-  for (const double off : {-1e-6, -3e-7, -1e-7, -3e-8, 0.0, 3e-8, 1e-7, 3e-7, 1e-6, 1e-5}) {
+  for (const double off : {-1e-4, -1e-6, -3e-7, -1e-7, -3e-8, 0.0, 3e-8, 1e-7, 3e-7, 1e-6, 3e-6, 3e-5, 1e-4}) {
     SCOPED_TRACE(off);
     Eigen::VectorXd q(6);
     q << -2.486105, -1.57913696, stretched + off, 0.49297222, -2.43522815, -0.40123836;
@@ -472,10 +507,11 @@ TEST(AnalyticSingular, ElbowSolutionsMergedNearAStretchedElbowAreSingular) {
       ++near;
       near_singular += s.singular;
     }
-    // Two elbows by two wrists where they are apart, else one elbow by two wrists, flagged.
+    // Two elbows by two wrists where they are apart (flagged within 1e-5 rad of the stretched
+    // elbow), else one elbow by two wrists, flagged.
     if (std::abs(off) >= 1e-6) {
       EXPECT_EQ(near, 4);
-      EXPECT_EQ(near_singular, 0);
+      EXPECT_EQ(near_singular, std::abs(off) < 1e-5 ? 4 : 0);
     } else {
       EXPECT_EQ(near, 2);
       EXPECT_EQ(near_singular, 2);

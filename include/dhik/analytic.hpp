@@ -79,9 +79,12 @@ struct IkSolution {
   /// A singular configuration: a stretched or folded elbow, a wrist with axes 4 and 6 in line, the
   /// wrist point on axis 1. Singular solutions found twice are listed once, and so are two
   /// branches' solutions within 1e-6 of each other (nearly the same root twice, as 1e-7 from a
-  /// stretched elbow): that one is singular too. In a set not known to be complete, and from the
-  /// numerical method, a solution is also singular where the weighted task Jacobian (a held joint's
-  /// column left out) has its smallest singular value below 1e-5 of its largest.
+  /// stretched elbow): that one is singular too. Near one, the closed form flags a wrist whose axes
+  /// 4 and 6 lie within 1e-5 rad of parallel (spherical wrists and UR arms: |sin q5| < 1e-5 on an
+  /// orthogonal wrist) and a planar elbow (UR arms, planar and SCARA arms, an offset shoulder's
+  /// arm) whose links lie within 1e-5 rad of in line. In a set not known to be complete, and from
+  /// the numerical method, a solution is also singular where the weighted task Jacobian (a held
+  /// joint's column left out) has its smallest singular value below 1e-5 of its largest.
   bool singular = false;
   /// Bit i: joint i (0-based) lies on a continuum of solutions (the wrist singularity frees axes 4
   /// and 6 together; the wrist point on axis 1 frees joint 1). This q is the member of the continuum
