@@ -37,12 +37,16 @@ void three_axes(const ThreeAxesSetup& t, const Matrix3d& r, double preferred0, T
   out.count = 0;
   const Vector3d rc = r * t.c;
   AngleRoots r1;
+  // The outer axes within kNearSingularSine of in line (a shoulder's or wrist's singularity):
+  // solved as usual, flagged singular.
+  bool near_line = false;
   if (t.flips) {
     // a . R(b, t1) c = cos(t1 - beta) and |a x R(b, t1) c| = |sin(t1 - beta)| (b normal to both):
     // t1 = beta +- delta from both, which keeps its digits where t1 - beta is small (a cosine
     // alone loses half of them there, and the polish would have to win them back).
     const double cd = t.a.dot(rc), sd = t.a.cross(rc).norm();
     const bool near = sd <= 1e-7 * std::abs(cd);
+    near_line = sd < kNearSingularSine;  // axes a and R c (both solutions': their t1 is beta +- delta)
     r1.push(t.cos_beta * cd - t.sin_beta * sd, t.sin_beta * cd + t.cos_beta * sd, near);
     if (!near) r1.push(t.cos_beta * cd + t.sin_beta * sd, t.sin_beta * cd - t.cos_beta * sd, false);
   } else if (!solve_cos_sin(t.sp_a, t.sp_b, t.a.dot(rc) - t.sp_off, kBackTolerance, r1)) {
@@ -60,11 +64,13 @@ void three_axes(const ThreeAxesSetup& t, const Matrix3d& r, double preferred0, T
       break;
     }
     s.free = 0;
-    s.singular = r1.near_double[static_cast<std::size_t>(i)];
     JointValue &j0 = s.j[0], &j1 = s.j[1], &j2 = s.j[2];
     j1 = {r1.c[static_cast<std::size_t>(i)], r1.s[static_cast<std::size_t>(i)], 0};
     set_angle(j1);
-    if (sp1(t.a, rotate(t.b, j1.c, j1.s, t.c), rc, j0.c, j0.s)) {
+    const Vector3d bc = rotate(t.b, j1.c, j1.s, t.c);
+    if (!t.flips) near_line = t.a.cross(bc).squaredNorm() < kNearSingularSine * kNearSingularSine;
+    s.singular = r1.near_double[static_cast<std::size_t>(i)] || near_line;
+    if (sp1(t.a, bc, rc, j0.c, j0.s)) {
       set_angle(j0);
     } else {
       j0 = from_angle(preferred0);

@@ -2,7 +2,9 @@
 // go through FK and the set of solutions must contain them; every solution must reproduce the
 // target by the tests' own reference FK; LM from many seeds must find nothing the set lacks.
 #include <fmt/format.h>
+
 #include <gtest/gtest.h>
+#include <functional>
 
 #include <map>
 #include <set>
@@ -410,6 +412,29 @@ TEST(AnalyticSingular, WristWithAxes4And6InLine) {
   EXPECT_TRUE(family);
 }
 
+/// q's target's complete closed-form set (no copies; at q's arm angle where `by_arm_angle`): every
+/// solution verified, q among them, and each singular exactly where near(solution) says; at least
+/// `least` flagged.
+void expect_singular_where(const Robot& robot, const Eigen::VectorXd& q, bool by_arm_angle,
+                           const std::function<bool(const JointVector&)>& near, int least) {
+  const IkRequest req = request_for(fk(robot, q));
+  SolveAllOptions o;
+  o.periodic_copies = false;
+  if (by_arm_angle) o.arm_angle = arm_angle(robot, q);
+  const IkSolutions sols = solve_all(robot, req, o);
+  ASSERT_EQ(sols.method, SolveMethod::closed_form);
+  EXPECT_TRUE(sols.complete);
+  expect_all_verified(robot, req, sols);
+  EXPECT_TRUE(contains(robot, sols, q, 1e-7));
+  int flagged = 0;
+  for (const IkSolution& s : sols) {
+    EXPECT_EQ(s.singular, near(s.q)) << s.q.transpose();
+    EXPECT_EQ(s.free_joints, 0u);
+    flagged += s.singular;
+  }
+  EXPECT_GE(flagged, least);
+}
+
 // Near the wrist singularity (q5 -> 0), with no joint free: a solution is singular where its axes
 // 4 and 6 lie within kNearSingularSine (1e-5 rad) of parallel, |sin q5| < 1e-5 on these orthogonal
 // wrists (the generating one, its flipped twin, and on stanford the other elbow's pair at q5 near
@@ -423,21 +448,27 @@ TEST(AnalyticSingular, SolutionsNearTheWristSingularityAreSingular) {
       Eigen::VectorXd q(6);
       q << 0.4, -0.6, 0.3, 0.9, q5, -0.5;
       if (name == "stanford") q[2] = 0.5;  // prismatic, m
-      const IkRequest req = request_for(fk(robot, q));
-      SolveAllOptions o;
-      o.periodic_copies = false;
-      const IkSolutions sols = solve_all(robot, req, o);
-      ASSERT_EQ(sols.method, SolveMethod::closed_form);
-      EXPECT_TRUE(sols.complete);
-      expect_all_verified(robot, req, sols);
-      EXPECT_TRUE(contains(robot, sols, q, 1e-7));
-      int flagged = 0;
-      for (const IkSolution& s : sols) {
-        EXPECT_EQ(s.singular, std::abs(std::sin(s.q[4])) < 1e-5) << s.q.transpose();
-        EXPECT_EQ(s.free_joints, 0u);
-        flagged += s.singular;
-      }
-      EXPECT_GE(flagged, std::abs(q5) < 1e-5 ? 2 : 0);
+      expect_singular_where(
+          robot, q, false, [](const JointVector& s) { return std::abs(std::sin(s[4])) < 1e-5; },
+          std::abs(q5) < 1e-5 ? 2 : 0);
+    }
+  }
+}
+
+// The same on iiwa7 at a given arm angle: its spherical shoulder and wrist (three_axes) flag a
+// solution whose outer axes lie within 1e-5 rad of in line, |sin q2| or |sin q6| < 1e-5.
+TEST(AnalyticSingular, ArmAngleSolutionsNearTheShoulderOrWristSingularityAreSingular) {
+  const Robot robot = io::load_robot("iiwa7");
+  for (const int joint : {1, 5}) {
+    for (const double v : {-1e-3, -1e-4, -3e-6, -1e-6, 1e-6, 3e-6, 1e-4, 1e-3}) {
+      SCOPED_TRACE(fmt::format("q{} {}", joint + 1, v));
+      Eigen::VectorXd q(7);
+      q << 0.4, -0.6, 0.3, 1.2, -0.7, 0.8, 0.2;
+      q[joint] = v;
+      expect_singular_where(
+          robot, q, true,
+          [](const JointVector& s) { return std::abs(std::sin(s[1])) < 1e-5 || std::abs(std::sin(s[5])) < 1e-5; },
+          std::abs(v) < 1e-5 ? 2 : 0);
     }
   }
 }

@@ -81,8 +81,9 @@ struct IkSolution {
   /// branches' solutions within 1e-6 of each other (nearly the same root twice, as 1e-7 from a
   /// stretched elbow): that one is singular too. Near one, the closed form flags a wrist whose axes
   /// 4 and 6 lie within 1e-5 rad of parallel (spherical wrists and UR arms: |sin q5| < 1e-5 on an
-  /// orthogonal wrist) and a planar elbow (UR arms, planar and SCARA arms, an offset shoulder's
-  /// arm) whose links lie within 1e-5 rad of in line. In a set not known to be complete, and from
+  /// orthogonal wrist), a 7-DoF arm's shoulder or wrist at an arm angle whose outer axes do (|sin
+  /// q2| or |sin q6| < 1e-5 on iiwa7), and a planar elbow (UR arms, planar and SCARA arms, an offset
+  /// shoulder's arm) whose links lie within 1e-5 rad of in line. In a set not known to be complete, and from
   /// the numerical method, a solution is also singular where the weighted task Jacobian (a held
   /// joint's column left out) has its smallest singular value below 1e-5 of its largest.
   bool singular = false;
