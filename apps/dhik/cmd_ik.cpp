@@ -70,9 +70,10 @@ void note_overdetermined(const Robot& r, const IkRequest& req, const IkArgs& a) 
   const auto free = static_cast<Eigen::Index>(r.dof()) - (held ? 1 : 0);
   if (rows > free)
     fmt::print(stderr,
-               "dhik: note: {} has {} {}joint{} and the target sets {} of the pose's 6 components: most such poses "
-               "lie outside what it can reach; --position-only or --weights asks only for what the arm can set\n",
-               r.name(), free, held ? "free " : "", free == 1 ? "" : "s", rows);
+               "dhik: note: {} has {} {}joint{} and the target sets {} of the pose's 6 components: a pose it "
+               "cannot take may be why it was not reached; {} asks only for what the arm can set\n",
+               r.name(), free, held ? "free " : "", free == 1 ? "" : "s", rows,
+               a.position_only || !a.weights.empty() ? "--weights" : "--position-only or --weights");
 }
 
 Transform target_from_args(const Robot& r, const IkArgs& a) {
@@ -493,9 +494,9 @@ int run_batch(const IkArgs& a) {
     pthread_sigmask(SIG_SETMASK, &previous, nullptr);
   }
   if (show_progress) fmt::print(stderr, "\n");
-  fmt::print(stderr, "dhik: {} targets, {} converged, {} not converged, {} unreadable{} ({} threads)\n", total, ok,
-             total - ok - bad - refused, bad, refused > 0 ? fmt::format(", {} refused", refused) : std::string(),
-             threads);
+  fmt::print(stderr, "dhik: {} target{}, {} converged, {} not converged, {} unreadable{} ({} thread{})\n", total,
+             total == 1 ? "" : "s", ok, total - ok - bad - refused, bad,
+             refused > 0 ? fmt::format(", {} refused", refused) : std::string(), threads, threads == 1 ? "" : "s");
   if (total - ok - bad - refused > 0) note_overdetermined(r, base, a);
   if (bad > 0 || refused > 0) return kExitBadInput;
   return ok == total ? kExitOk : kExitNotConverged;
@@ -534,7 +535,7 @@ void add_ik(CLI::App& app, Outcome& out) {
              "auto, --all and --nearest: the joint held fixed (1-based). A 7-DoF arm with a spherical shoulder "
              "and wrist holds joint 1, 2 or 3 in closed form (default 3); any other joint, or on any other robot, "
              "is held by LM's restarts")
-          ->check(integer_in(1, static_cast<int>(kMaxJoints)));
+          ->transform(integer_in(1, static_cast<int>(kMaxJoints)));
   auto* hold_value = cmd->add_option(
       "--hold-value", a->hold_value,
       "The held joint's value (robot units; default: the start's value, else the middle of its limits)");
@@ -554,16 +555,16 @@ void add_ik(CLI::App& app, Outcome& out) {
                   "Time budget per solve in ms (default 5 for lm, 2000 for the paper's solvers; 0 = none)")
       ->check(finite_number(0, std::numeric_limits<double>::max()));
   cmd->add_option("--max-iterations", a->max_iterations, "Iteration budget per solve")
-      ->check(integer_in(0, std::numeric_limits<int>::max()));
+      ->transform(integer_in(0, std::numeric_limits<int>::max()));
   auto* threads = cmd->add_option("--threads", a->solver.threads,
                                   "Single pose: threads for the solver (lm: racing restarts; parallel: candidates). "
                                   "Targets file: worker threads across the targets (default: all cores)")
-                      ->check(integer_in(1, 256));
+                      ->transform(integer_in(1, 256));
   auto* batch_threads =
       cmd->add_option("--batch-threads", a->batch_threads, "Targets file: the same as --threads (0: all cores)")
-          ->check(integer_in(0, 256));
+          ->transform(integer_in(0, 256));
   threads->excludes(batch_threads);
-  cmd->add_option("--seed", a->seed, "Random seed: the same seed gives the same result")->check(unsigned_integer());
+  cmd->add_option("--seed", a->seed, "Random seed: the same seed gives the same result")->transform(unsigned_integer());
   cmd->add_option("--weights", a->weights, "Weights of (vx vy vz wx wy wz); 0 masks a component")->expected(6);
   cmd->add_flag("--position-only", a->position_only, "Ignore the orientation");
   auto* trace = cmd->add_option("--trace", a->trace, "Write the error at every iteration to this CSV file");
@@ -580,7 +581,7 @@ void add_ik(CLI::App& app, Outcome& out) {
       cmd->add_option("--first-index", a->first_index,
                       "Targets file: the global index of its first row, for shards of a larger file: target i draws "
                       "its random numbers from (--seed, first-index + i)")
-          ->check(unsigned_integer());
+          ->transform(unsigned_integer());
   auto* keep_going =
       cmd->add_flag("--keep-going", a->keep_going, "Targets file: solve the readable rows and report the bad ones");
   auto* json = cmd->add_flag("--json", a->json, "Print JSON (one pose; a targets file's format is --format)");

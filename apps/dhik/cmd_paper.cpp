@@ -175,10 +175,10 @@ void add_paper(CLI::App& app, Outcome& /*out*/) {
       app.add_subcommand("paper", "Reproduce the seed paper's experiments (Tables II to IV) beside its own figures");
   auto a = std::make_shared<PaperArgs>();
   cmd->add_option("--seed", a->options.seed, "Seed for the random targets and the parallel method's noise")
-      ->check(unsigned_integer());
+      ->transform(unsigned_integer());
   cmd->add_option("--threads", a->options.threads,
                   "Threads for the parallel method's candidates (default: all cores; the paper used 16)")
-      ->check(integer_in(0, 256));
+      ->transform(integer_in(0, 256));
   cmd->add_option("--eps", a->options.eps_r, "The paper's stop threshold eps_r on |X - X_final| (mm and deg)")
       ->check(finite_number(1e-9, 1e3));
   cmd->add_flag("--json", a->json, "Print JSON");

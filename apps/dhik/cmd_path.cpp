@@ -222,13 +222,14 @@ void add_path(CLI::App& app, Outcome& out) {
                    ->expected(6);
   auto* waypoints = cmd->add_option("--waypoints", a->waypoints, "Target CSV (as --targets takes it): poses in order");
   line->excludes(waypoints);
-  auto* steps =
-      cmd->add_option("--steps", a->steps, "--line: the number of steps (default 100)")->check(integer_in(1, 10000000));
+  auto* steps = cmd->add_option("--steps", a->steps, "--line: the number of steps (default 100)")
+                    ->transform(integer_in(1, 10000000));
   cmd->add_option("--max-joint-step", a->max_joint_step,
                   "Largest joint step between points, in the robot's units (its angle unit; its length unit for "
                   "prismatic joints; default 5 deg and 5 mm); larger steps are subdivided")
       ->check(finite_number(0, std::numeric_limits<double>::max(), true));
-  cmd->add_option("--max-depth", a->max_depth, "Subdivisions of a step, at most this deep")->check(integer_in(0, 30));
+  cmd->add_option("--max-depth", a->max_depth, "Subdivisions of a step, at most this deep")
+      ->transform(integer_in(0, 30));
   auto* secondary =
       cmd->add_option("--secondary", a->secondary,
                       "Redundant robots: near-start, mid-limits or manipulability; arm-angle (7-DoF arms with a "

@@ -21,8 +21,8 @@ void add_plot(CLI::App& app, Outcome& /*out*/) {
   cmd->add_option("-o,--out", a->out, "Write the SVG here (atomically); default or '-': stdout");
   cmd->add_option("--title", a->title, "The plot's title");
   cmd->add_option("--subtitle", a->subtitle, "A second line under the title");
-  cmd->add_option("--width", a->width, "Width in px")->check(integer_in(320, 4000));
-  cmd->add_option("--height", a->height, "Height in px")->check(integer_in(320, 4000));
+  cmd->add_option("--width", a->width, "Width in px")->transform(integer_in(320, 4000));
+  cmd->add_option("--height", a->height, "Height in px")->transform(integer_in(320, 4000));
   cmd->add_option("--paper-case", a->paper_case,
                   "TABLE ROW: the paper's figure for that case (e.g. II-a 3), from two traces: the single method's "
                   "(--solver jacobian), then the parallel one's")

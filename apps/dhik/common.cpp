@@ -48,11 +48,16 @@ CLI::Validator finite_number(double lo, double hi, bool above) {
 CLI::Validator unsigned_integer() {
   return CLI::Validator(
       [](std::string& text) -> std::string {
-        const bool digits = !text.empty() && text.size() <= 20 &&
-                            std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+        const bool digits =
+            !text.empty() && std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+        // Leading zeros dropped: CLI11 reads 010 as octal 8 (a zero-padded --seed chose other streams).
+        const std::size_t nonzero = text.find_first_not_of('0');
+        const std::string plain = !digits ? text : nonzero == std::string::npos ? "0" : text.substr(nonzero);
         // 20 digits may exceed 2^64 - 1 = 18446744073709551615: compared as text of that length.
-        if (!digits || (text.size() == 20 && text > "18446744073709551615"))
-          return "must be an integer in [0, 18446744073709551615], got " + text;
+        if (!digits || plain.size() > 20 || (plain.size() == 20 && plain > "18446744073709551615"))
+          return fmt::format("must be an integer in [0, 18446744073709551615], got {}",
+                             text.empty() ? "nothing" : text);
+        text = plain;
         return {};
       },
       "UINT");
@@ -67,10 +72,13 @@ CLI::Validator integer_in(long long lo, long long hi) {
                                         [](char c) { return c >= '0' && c <= '9'; });
         // At most 18 digits: within long long, and beyond every bound used.
         const long long v = digits ? std::stoll(text) : 0;
-        if (!digits || v < lo || v > hi) return fmt::format("must be an integer in [{}, {}], got {}", lo, hi, text);
+        if (!digits || v < lo || v > hi)
+          return fmt::format("must be an integer in [{}, {}], got {}", lo, hi, text.empty() ? "nothing" : text);
+        // As plain decimal digits: CLI11 reads 010 as octal 8 (--steps 010 made 8 steps) and refuses 08.
+        text = std::to_string(v);
         return {};
       },
-      fmt::format("INT in [{} - {}]", lo, hi));
+      fmt::format("INT in [{}, {}]", lo, hi));
 }
 
 std::ifstream open_target_file(const std::string& path) {
@@ -170,7 +178,7 @@ void add_solver_options(CLI::App& cmd, SolverChoice& c) {
       ->check(CLI::IsMember({"constant", "exponential", "error_ratio"}))
       ->each(note("--attenuation", false));
   cmd.add_option("--candidates", c.candidates, "Parallel solver: noisy Jacobians per step (m)")
-      ->check(integer_in(1, 1024))
+      ->transform(integer_in(1, 1024))
       ->each(note("--candidates", true));
   cmd.add_option("--sigma", c.sigma, "Parallel solver: noise, as a fraction of the Jacobian's RMS entry")
       ->check(finite_number(0.0, 10.0))

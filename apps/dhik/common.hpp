@@ -36,10 +36,12 @@ void add_import_urdf(CLI::App& app, Outcome& out);
 /// Range and PositiveNumber let NaN through, since every comparison with it is false.
 CLI::Validator finite_number(double lo, double hi, bool above = false);
 /// An integer in [0, 2^64 - 1] written in decimal digits: CLI11 alone wraps -1 to 2^64 - 1 and
-/// clamps larger numbers to it (a mistyped --seed or --first-index changed the random streams).
+/// clamps larger numbers to it (a mistyped --seed or --first-index changed the random streams);
+/// passed on without leading zeros (octal to CLI11). A transform: `->transform(unsigned_integer())`.
 CLI::Validator unsigned_integer();
-/// An integer in [lo, hi] written in decimal digits (a sign allowed): CLI11's Range said
-/// "Value 1.5 not in range 1 to 256" of --threads 1.5, which is in range and not an integer.
+/// An integer in [lo, hi] written in decimal digits (a sign allowed), passed on as plain digits
+/// (CLI11 reads a leading 0 as octal): CLI11's Range said "Value 1.5 not in range 1 to 256" of
+/// --threads 1.5, which is in range and not an integer. A transform: `->transform(integer_in(...))`.
 CLI::Validator integer_in(long long lo, long long hi);
 /// A target file (dhik ik --targets, dhik path --waypoints) opened for reading; dhik::Error naming
 /// it for a directory or a file that cannot be opened.

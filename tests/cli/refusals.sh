@@ -40,6 +40,10 @@ expect 2 "^dhik: error: Could not convert: --pose = 1,2,x,0,0,0$" "$dhik" ik pum
 expect 2 "^dhik: error: --threads: must be an integer in \[1, 256\], got 1.5$" "$dhik" ik puma560 "${pose[@]}" --threads 1.5
 expect 2 "^dhik: error: --steps: must be an integer in \[1, 10000000\], got 0$" "$dhik" path puma560 --line 500 100 300 0 90 0 --steps 0
 expect 0 "status: +converged" "$dhik" ik puma560 "${pose[@]}" --threads +2
+# A leading zero is decimal (CLI11 alone read --steps 010 as octal 8 and refused 08).
+expect 0 "path followed: 10 waypoints" "$dhik" path puma560 --start 10 -40 30 0 45 0 --line 500 100 300 0 90 0 --steps 010
+expect 0 "path followed: 9 waypoints" "$dhik" path puma560 --start 10 -40 30 0 45 0 --line 500 100 300 0 90 0 --steps 09
+expect 2 "^dhik: error: --threads: must be an integer in \[1, 256\], got nothing$" "$dhik" ik puma560 "${pose[@]}" --threads ""
 # --threads where one pose runs on one thread (it was ignored).
 expect 2 "field '--threads': --solver jacobian runs on one thread" "$dhik" ik puma560 "${pose[@]}" --solver jacobian --threads 2
 expect 2 "field '--threads': --threads with one pose is for lm" "$dhik" ik puma560 "${pose[@]}" --all --threads 2
@@ -99,7 +103,7 @@ expect 2 "bad_name.yaml:2: field 'name': is not valid UTF-8 .value: .xff.xfe x."
 printf 'units: {length: mm, angle: deg}\njoints:\n  - {type: revolute, a: 0, alpha: 0, d: 0, theta: 0, limits: [-1e5, 1e5]}\n' > far.yaml
 expect 2 "far.yaml:3: joint 1: field 'limits': is beyond 57295.8 deg .1000 rad. in absolute value.*value: -1e5" "$dhik" show far.yaml
 printf '\xef\xbb\xbfx,y,z,A,B,C\n500,100,300,0,90,0\n' > bom.csv
-expect 0 "1 targets, 1 converged" "$dhik" ik puma560 --targets bom.csv
+expect 0 "1 target, 1 converged" "$dhik" ik puma560 --targets bom.csv
 printf 'x,y,z,A,B,C,\n500,100,300,0,90,0,\n' > comma.csv
 expect 2 "comma.csv:1: field 'header': column 7 has no name" "$dhik" ik puma560 --targets comma.csv
 printf 'x,y,z,A,B,C,label\n500,100,300,0,90,0,a\n' > label.csv
