@@ -467,12 +467,20 @@ void spherical_wrist_finish(const PoeChain& chain, const SphericalSetup& setup, 
   // Each taken in joint 0's frame before it moves (joint 0's motion leaves the triple products
   // alone): wt moved back by joint 0 is where joints 1 and 2 put the wrist centre.
   Branch branch;
+  bool near_elbow = false;
   if (out.labels && (js[0].revolute || (js[1].revolute && js[2].revolute))) {
     const Vector3d w1 = unmove(js[0], pos.j[0], wt);
     if (js[0].revolute) branch.shoulder = sign_label((w1 - ps.o[0]).dot(js[1].h.cross(js[0].h)));
     if (js[1].revolute && js[2].revolute) {
       const Vector3d p2 = move(js[1], pos.j[1], ps.centre);
-      branch.elbow = sign_label(turn(js[1], pos.j[1], js[2].h).dot((p2 - ps.elbow_base).cross(w1 - p2)));
+      const Vector3d upper = p2 - ps.elbow_base, fore = w1 - p2;
+      const double turn_sign = turn(js[1], pos.j[1], js[2].h).dot(upper.cross(fore));
+      branch.elbow = sign_label(turn_sign);
+      // The upper arm and the forearm within kNearSingularSine of in line about joint 3's axis (the
+      // label's own product, over their lengths): a stretched or folded elbow (puma560 1e-6 from
+      // its stretched elbow flagged nothing).
+      near_elbow =
+          turn_sign * turn_sign < kNearSingularSine * kNearSingularSine * upper.squaredNorm() * fore.squaredNorm();
     }
   }
   bool flip_next = false;
@@ -480,7 +488,7 @@ void spherical_wrist_finish(const PoeChain& chain, const SphericalSetup& setup, 
   for (int i = 0; i < start.r4.count; ++i) {
     const auto k = static_cast<std::size_t>(i);
     std::uint32_t free = pos.free, preset = pos.free;
-    bool singular = pos.singular || start.r4.near_double[k] || near_wrist;
+    bool singular = pos.singular || start.r4.near_double[k] || near_wrist || near_elbow;
     const double c4 = start.r4.c[k], s4 = start.r4.s[k];
     if (flip_next) {  // w holds the first solution, a generic one
       w[0] = flip_half_turn(w[0]);

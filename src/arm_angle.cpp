@@ -85,6 +85,20 @@ void three_axes(const ThreeAxesSetup& t, const Matrix3d& r, double preferred0, T
       s.singular = true;
     }
   }
+  // The two roots merged (the outer axes 1e-7 from in line), yet t0 was not free: the flipped
+  // solution (t0 + pi, 2 beta - t1, t2 + pi) is a distinct one, half a turn away (iiwa7 1e-7 from
+  // q2 = 0 at an arm angle listed 6 solutions, the generating one's twin missing, and said complete).
+  if (t.flips && out.count == 1 && r1.count == 1 && r1.near_double[0] && out.items[0].free == 0) {
+    const ThreeAxesSolution& first = out.items[0];
+    ThreeAxesSolution& s = out.items[static_cast<std::size_t>(out.count++)];
+    s.free = 0;
+    s.singular = true;
+    s.j[0] = flip_half_turn(first.j[0]);
+    const double c2 = t.cos_beta * t.cos_beta - t.sin_beta * t.sin_beta, s2 = 2 * t.sin_beta * t.cos_beta;
+    s.j[1] = {c2 * first.j[1].c + s2 * first.j[1].s, s2 * first.j[1].c - c2 * first.j[1].s,
+              wrap_half_turns(t.two_beta - first.j[1].t)};
+    s.j[2] = flip_half_turn(first.j[2]);
+  }
 }
 
 /// The reference plane's basis normal to the shoulder-wrist direction n: u along axis 1's part

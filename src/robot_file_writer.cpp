@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <numbers>
 #include <sstream>
 
@@ -63,32 +64,28 @@ double as_written(double si, double to_si) {
   return best;
 }
 
-double nearly_as_written(double v, int ulps) {
-  if (!std::isfinite(v) || v == 0.0) return v == 0.0 ? 0.0 : v;  // no -0
-  double best = v;
-  std::size_t best_length = fmt::formatted_size("{}", v);
-  double up = v, down = v;
-  for (int i = 0; i < ulps; ++i) {
-    up = std::nextafter(up, INFINITY);
-    down = std::nextafter(down, -INFINITY);
-    for (const double c : {up, down}) {
-      const std::size_t length = fmt::formatted_size("{}", c);
-      if (length < best_length) {
-        best = c;
-        best_length = length;
-      }
-    }
+double nearly_as_written(double v, double tolerance) {
+  if (!std::isfinite(v)) return v;
+  if (!(std::abs(v) > tolerance)) return 0.0;  // 0 itself, and no -0
+  // The fewest significant digits that land within the tolerance (17 always do: v itself).
+  for (int digits = 1; digits < 17; ++digits) {
+    const double c = std::strtod(fmt::format("{:.{}g}", v, digits).c_str(), nullptr);
+    if (std::abs(c - v) <= tolerance) return c;
   }
-  return best == 0.0 ? 0.0 : best;
+  return v;
 }
 
 Eigen::Vector3d angles_as_written(const Eigen::Matrix3d& rotation, const Units& units) {
-  // The angles come from the matrix, an ulp or two from those a file gave (a base at abc [15, 30,
-  // 45] deg read back 44.99999999999999, 1 ulp below 45, whose product with the unit is not the
-  // matrix's angle, so as_written kept it). The shortest within 8 ulps is taken: of 20,000 random
-  // angles written with 1 to 3 decimals, 2 ulps said 19,939 as written, 4 and 8 all (the test).
+  // The angles come from the matrix, a little off those a file gave (a base at abc [15, 30, 45]
+  // deg read back 44.99999999999999, 1 ulp below 45, whose product with the unit is not the
+  // matrix's angle, so as_written kept it; [0, 0, 360] read back -1.4e-14, and [-152.7, -176.14,
+  // -162.869] its equivalent [27.3, -3.86000000000002, 17.131]). Each is said as the shortest
+  // decimal within 1e-15 rad, about what the matrix's rounding already moves them, and stable away
+  // from B = +-90 deg (read back and said again, it says the same; near it, B itself is known to
+  // only about 1e-8 from the matrix).
+  const double tolerance = 1e-15 / units.angle_to_si();
   Eigen::Vector3d abc = abc_from_rotation(rotation) / units.angle_to_si();
-  for (int i = 0; i < 3; ++i) abc[i] = nearly_as_written(abc[i], 8);
+  for (int i = 0; i < 3; ++i) abc[i] = nearly_as_written(abc[i], tolerance);
   return abc;
 }
 

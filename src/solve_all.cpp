@@ -441,7 +441,10 @@ Branch branch_of(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q,
   const IkSolution* best = nullptr;
   for (const IkSolution& s : scratch)
     if (!best || s.distance < best->distance) best = &s;
-  if (!best || !(best->distance <= 1e-6) || best->singular) return {};
+  // A free joint (q on a continuum, where the branches meet): no labels. A solution flagged only
+  // near a singularity keeps its signs, as solve_all lists them (branch_of said 0, 0, 0 of puma560
+  // at q5 = 1e-6, where ik_all gave the solution its labels).
+  if (!best || !(best->distance <= 1e-6) || best->free_joints != 0) return {};
   return best->branch;
 }
 

@@ -460,7 +460,9 @@ TEST(AnalyticSingular, SolutionsNearTheWristSingularityAreSingular) {
 TEST(AnalyticSingular, ArmAngleSolutionsNearTheShoulderOrWristSingularityAreSingular) {
   const Robot robot = io::load_robot("iiwa7");
   for (const int joint : {1, 5}) {
-    for (const double v : {-1e-3, -1e-4, -3e-6, -1e-6, 1e-6, 3e-6, 1e-4, 1e-3}) {
+    // 1e-7 and 1e-8 from it the two roots merge: the flipped twin, half a turn away, is still
+    // listed (it was missing, in a set said complete).
+    for (const double v : {-1e-3, -1e-4, -3e-6, -1e-6, -1e-7, -1e-8, 1e-8, 1e-7, 1e-6, 3e-6, 1e-4, 1e-3}) {
       SCOPED_TRACE(fmt::format("q{} {}", joint + 1, v));
       Eigen::VectorXd q(7);
       q << 0.4, -0.6, 0.3, 1.2, -0.7, 0.8, 0.2;
@@ -470,6 +472,49 @@ TEST(AnalyticSingular, ArmAngleSolutionsNearTheShoulderOrWristSingularityAreSing
           [](const JointVector& s) { return std::abs(std::sin(s[1])) < 1e-5 || std::abs(std::sin(s[5])) < 1e-5; },
           std::abs(v) < 1e-5 ? 2 : 0);
     }
+  }
+}
+
+// puma560's elbow near its stretched pose (a3 and d4 in line with a2, q3 = atan2(a3, d4) - pi/2):
+// every solution there is flagged within 1e-5 rad of it, none from 1e-4 on (1e-6 from it the
+// complete set flagged nothing, where the kuka's offset-shoulder elbow was flagged).
+TEST(AnalyticSingular, PumaSolutionsNearTheStretchedElbowAreSingular) {
+  const Robot robot = io::load_robot("puma560");
+  const double stretched = std::atan2(0.02032, 0.43307) - M_PI / 2;
+  for (const double off : {-1e-3, -1e-4, -3e-6, -1e-6, 1e-6, 3e-6, 1e-4, 1e-3}) {
+    SCOPED_TRACE(fmt::format("off {}", off));
+    Eigen::VectorXd q(6);
+    q << 0.3, -0.5, stretched + off, 0.4, 0.8, 0.2;
+    expect_singular_where(
+        robot, q, false, [&](const JointVector& s) { return std::abs(wrap_angle(s[2] - stretched)) < 1e-5; },
+        std::abs(off) < 1e-5 ? 2 : 0);
+  }
+}
+
+// branch_of keeps the labels of a solution flagged only for lying near a singularity, as solve_all
+// gives them (it said 0, 0, 0 of puma560 at q5 = 1e-6); at the singularity itself (q5 = 0, joints 4
+// and 6 free) it has none.
+TEST(AnalyticSingular, BranchOfNearASingularityIsTheSolutionsBranch) {
+  const Robot robot = io::load_robot("puma560");
+  for (const double q5 : {-9e-6, -1e-6, 1e-6, 9e-6, 0.0}) {
+    SCOPED_TRACE(q5);
+    Eigen::VectorXd q(6);
+    q << 0.3, -0.5, 0.4, 0.6, q5, 0.1;
+    const Branch b = branch_of(robot, q);
+    if (q5 == 0.0) {
+      EXPECT_EQ(b, Branch{});
+      continue;
+    }
+    const IkSolutions sols = solve_all(robot, request_for(fk(robot, q)));
+    const IkSolution* match = nullptr;
+    for (const IkSolution& s : sols)
+      if (wrapped_distance(robot, q, s.q) <= 1e-6) match = &s;
+    ASSERT_NE(match, nullptr);
+    EXPECT_TRUE(match->singular);
+    EXPECT_EQ(b, match->branch);
+    EXPECT_NE(b.shoulder, 0);
+    EXPECT_NE(b.elbow, 0);
+    EXPECT_NE(b.wrist, 0);
   }
 }
 

@@ -111,12 +111,16 @@ TEST(RobotFile, ValuesAreSaidAsWritten) {
 TEST(RobotFile, AnglesOfARotationAreSaidAsWritten) {
   const Units deg_units{LengthUnit::mm, AngleUnit::deg};
   const double deg = std::numbers::pi / 180;
-  EXPECT_EQ(io::nearly_as_written(44.99999999999999, 8), 45.0);
-  EXPECT_EQ(io::nearly_as_written(0.1 + 0.2, 1), 0.3);
+  EXPECT_EQ(io::nearly_as_written(44.99999999999999, 1e-12), 45.0);
+  EXPECT_EQ(io::nearly_as_written(0.1 + 0.2, 1e-16), 0.3);
   EXPECT_EQ(io::nearly_as_written(0.1 + 0.2, 0), 0.1 + 0.2);
-  EXPECT_FALSE(std::signbit(io::nearly_as_written(-0.0, 4)));
+  EXPECT_EQ(io::nearly_as_written(-1.4e-14, 1e-12), 0.0);
+  EXPECT_FALSE(std::signbit(io::nearly_as_written(-1.4e-14, 1e-12)));
+  EXPECT_FALSE(std::signbit(io::nearly_as_written(-0.0, 1e-12)));
+  EXPECT_EQ(io::nearly_as_written(-3.86000000000002, 1e-12), -3.86);
   EXPECT_EQ(io::angles_as_written(rotation_from_abc(15 * deg, 30 * deg, 45 * deg), deg_units),
             Eigen::Vector3d(15, 30, 45));
+  EXPECT_EQ(io::angles_as_written(rotation_from_abc(0, 0, 360 * deg), deg_units), Eigen::Vector3d(0, 0, 0));
   Rng rng(12);
   int said = 0, cases = 0;
   for (int i = 0; i < 20000; ++i) {
@@ -128,10 +132,12 @@ TEST(RobotFile, AnglesOfARotationAreSaidAsWritten) {
     const Eigen::Vector3d back = io::angles_as_written(rotation_from_abc(written * deg), deg_units);
     ++cases;
     said += back == written;
-    // Never further than the matrix's rounding, whatever it prints.
-    ASSERT_LT((back - written).cwiseAbs().maxCoeff(), 1e-11) << written.transpose();
+    // Never further than the matrix's rounding and the tolerance, whatever it prints; and said
+    // again as it was said.
+    ASSERT_LT((back - written).cwiseAbs().maxCoeff(), 1e-10) << written.transpose();
+    ASSERT_EQ(io::angles_as_written(rotation_from_abc(back * deg), deg_units), back) << written.transpose();
   }
-  EXPECT_GE(said, cases * 99 / 100) << said << " of " << cases;
+  EXPECT_EQ(said, cases);
 }
 
 // yaml-cpp quotes the offending byte raw; a NUL must not cut what() short (fuzzing finding 5).

@@ -216,8 +216,9 @@ IkSolutions solve_all(const Robot& robot, const IkRequest& request, const SolveA
 
 /// The branch labels of the configuration q: those of the closed-form solution of q's own pose that
 /// is q itself (one solve_all, without the 2-pi copies, into `scratch`). Branch{} (all 0) where the
-/// robot has no closed form, where q is singular (the branches meet there) or where no solution
-/// matches q within 1e-6. Throws dhik::Error when q has the wrong length. Allocates only the
+/// robot has no closed form, where q has a free joint (at a singularity, where the branches meet) or
+/// where no solution matches q within 1e-6; a solution flagged singular only for lying near a
+/// singularity keeps its labels. Throws dhik::Error when q has the wrong length. Allocates only the
 /// request's start (a copy of q) once `ws` and `scratch` have been used.
 Branch branch_of(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, IkWorkspace& ws, IkSolutions& scratch);
 /// Convenience: makes the workspace and the set (allocates).

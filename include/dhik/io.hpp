@@ -41,11 +41,11 @@ std::vector<std::string> unit_notes(const Robot& robot);
 /// again, the one printed shortest (15 deg, where the quotient is 14.999999999999998); the quotient
 /// where none is. What robot_yaml writes and `dhik show --json` prints.
 double as_written(double si, double to_si);
-/// Of the doubles within `ulps` ulps of v, the one printed shortest (v's nearest first): for a
-/// number known to that precision only, such as an angle recovered from a rotation matrix.
-double nearly_as_written(double v, int ulps);
-/// A rotation's A, B, C angles (abc_from_rotation) in `units`' angle unit, each the shortest
-/// within 8 ulps (nearly_as_written): [15, 30, 45] deg, not 44.99999999999999 for the last. What
+/// The decimal with the fewest significant digits within `tolerance` of v (0 where |v| is within
+/// it): for a number known to that precision only, such as an angle recovered from a rotation.
+double nearly_as_written(double v, double tolerance);
+/// A rotation's A, B, C angles (abc_from_rotation) in `units`' angle unit, each the shortest decimal
+/// within 1e-15 rad (nearly_as_written): [15, 30, 45] deg, not 44.99999999999999 for the last. What
 /// robot_yaml writes for a base or tool and `dhik show --json` and `dhik fk --json` print.
 Eigen::Vector3d angles_as_written(const Eigen::Matrix3d& rotation, const Units& units);
 

@@ -1740,8 +1740,9 @@ constexpr const char* kBranchOfDoc =
     R"doc(The branch labels of configuration q, (n,): a tuple (shoulder, elbow, wrist) of +1 / -1, as
 Robot.ik_all's branch gives the solution q (shoulder +1 right, -1 left; elbow +1 up, -1 down;
 wrist +1 no flip, -1 flip). 0 where the kinematic class has no such branch, where the robot has no
-closed form, where q is singular (the branches meet there) or where no closed-form solution of q's
-own pose matches q. Raises ValueError when q is not (n,).)doc";
+closed form, where q has a free joint (at a singularity, where the branches meet) or where no
+closed-form solution of q's own pose matches q; a solution flagged singular only for lying near a
+singularity keeps its labels. Raises ValueError when q is not (n,).)doc";
 
 }  // namespace
 
