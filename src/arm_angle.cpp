@@ -37,16 +37,12 @@ void three_axes(const ThreeAxesSetup& t, const Matrix3d& r, double preferred0, T
   out.count = 0;
   const Vector3d rc = r * t.c;
   AngleRoots r1;
-  // The outer axes within kNearSingularSine of in line (a shoulder's or wrist's singularity):
-  // solved as usual, flagged singular.
-  bool near_line = false;
   if (t.flips) {
     // a . R(b, t1) c = cos(t1 - beta) and |a x R(b, t1) c| = |sin(t1 - beta)| (b normal to both):
     // t1 = beta +- delta from both, which keeps its digits where t1 - beta is small (a cosine
     // alone loses half of them there, and the polish would have to win them back).
     const double cd = t.a.dot(rc), sd = t.a.cross(rc).norm();
     const bool near = sd <= 1e-7 * std::abs(cd);
-    near_line = sd < kNearSingularSine;  // axes a and R c (both solutions': their t1 is beta +- delta)
     r1.push(t.cos_beta * cd - t.sin_beta * sd, t.sin_beta * cd + t.cos_beta * sd, near);
     if (!near) r1.push(t.cos_beta * cd + t.sin_beta * sd, t.sin_beta * cd - t.cos_beta * sd, false);
   } else if (!solve_cos_sin(t.sp_a, t.sp_b, t.a.dot(rc) - t.sp_off, kBackTolerance, r1)) {
@@ -64,13 +60,11 @@ void three_axes(const ThreeAxesSetup& t, const Matrix3d& r, double preferred0, T
       break;
     }
     s.free = 0;
+    s.singular = r1.near_double[static_cast<std::size_t>(i)];
     JointValue &j0 = s.j[0], &j1 = s.j[1], &j2 = s.j[2];
     j1 = {r1.c[static_cast<std::size_t>(i)], r1.s[static_cast<std::size_t>(i)], 0};
     set_angle(j1);
-    const Vector3d bc = rotate(t.b, j1.c, j1.s, t.c);
-    if (!t.flips) near_line = t.a.cross(bc).squaredNorm() < kNearSingularSine * kNearSingularSine;
-    s.singular = r1.near_double[static_cast<std::size_t>(i)] || near_line;
-    if (sp1(t.a, bc, rc, j0.c, j0.s)) {
+    if (sp1(t.a, rotate(t.b, j1.c, j1.s, t.c), rc, j0.c, j0.s)) {
       set_angle(j0);
     } else {
       j0 = from_angle(preferred0);
@@ -99,6 +93,16 @@ void three_axes(const ThreeAxesSetup& t, const Matrix3d& r, double preferred0, T
               wrap_half_turns(t.two_beta - first.j[1].t)};
     s.j[2] = flip_half_turn(first.j[2]);
   }
+}
+
+/// A three-axis joint's outer axes within kNearSingularSine of in line at its middle value j1 (a
+/// shoulder's or wrist's singularity): |sin(t1 - beta)| where the middle axis is normal to both,
+/// else |a x R(b, t1) c|. Asked by solve_arm_angle where the caller reads the flags only: in
+/// three_axes itself the test made iiwa7's solve_all at an arm angle 6 % slower in wall time, for 9
+/// instructions.
+bool near_in_line(const ThreeAxesSetup& t, const JointValue& j1) {
+  if (t.flips) return std::abs(j1.s * t.cos_beta - j1.c * t.sin_beta) < kNearSingularSine;
+  return t.a.cross(rotate(t.b, j1.c, j1.s, t.c)).squaredNorm() < kNearSingularSine * kNearSingularSine;
 }
 
 /// The reference plane's basis normal to the shoulder-wrist direction n: u along axis 1's part
@@ -197,8 +201,9 @@ void solve_arm_angle(const PoeChain& chain, const ArmAngleSetup& a, const Transf
         }
         const std::array<JointValue, 7> x = {sh.j[0], sh.j[1], sh.j[2], j4, wr.j[0], wr.j[1], wr.j[2]};
         // Joint 3 held in the polish (the arm angle stays), and the free joints set from the start.
+        const bool near = out.labels && (near_in_line(a.shoulder, sh.j[1]) || near_in_line(a.wrist, wr.j[1]));
         store(chain, x.data(), sh.free | (wr.free << 4), (sh.free & 1u) | ((wr.free & 1u) << 4) | 4u,
-              singular || sh.singular || wr.singular, branch, out);
+              singular || sh.singular || wr.singular || near, branch, out);
       }
     }
   }
