@@ -459,8 +459,7 @@ void spherical_wrist_finish(const PoeChain& chain, const SphericalSetup& setup, 
   for (std::size_t k = 3; k-- > 0;) r03h3 = turn(js[k], pos.j[k], r03h3);
   const double qa3 = setup.e3a.dot(start.rd_h5), qb3 = setup.e3b.dot(start.rd_h5);
   // Axis 6's component normal to axis 4 (a unit vector's): the sine between them, near 0 near the
-  // wrist singularity.
-  // A flag for the caller only (the nearest search, without labels, never reads it).
+  // wrist singularity. A flag for the caller only (the nearest search, without labels, never reads it).
   const bool near_wrist = out.labels && !(qa3 * qa3 + qb3 * qb3 >= kNearSingularSine * kNearSingularSine);
   const double qa5 = stage.tx5.dot(r03h3), qb5 = stage.tx5b.dot(r03h3);
   // Branch labels shared by the wrist's two solutions.

@@ -23,9 +23,7 @@ void add_fk(CLI::App& app, Outcome& /*out*/) {
       // q as given (io::as_written): 30 deg read back 29.999999999999996 through the SI value.
       Eigen::VectorXd said(q.size());
       for (Eigen::Index i = 0; i < q.size(); ++i)
-        said[i] = io::as_written(q[i], r.joints()[static_cast<std::size_t>(i)].type == JointType::revolute
-                                           ? r.units().angle_to_si()
-                                           : r.units().length_to_si());
+        said[i] = io::as_written(q[i], r.units().joint_to_si(r.joints()[static_cast<std::size_t>(i)].type));
       nlohmann::ordered_json doc = {{"robot", r.name()}, {"units", units_json(r)}, {"q", to_json(said)}};
       doc.update(pose_json(r, pose));
       if (*frames) {

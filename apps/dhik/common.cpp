@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <set>
+#include <string_view>
 #include <utility>
 
 namespace dhik::cli {
@@ -45,11 +46,16 @@ CLI::Validator finite_number(double lo, double hi, bool above) {
       above ? fmt::format("NUMBER > {:g}", lo) : fmt::format("NUMBER in [{:g}, {:g}]", lo, hi));
 }
 
+namespace {
+bool decimal_digits(std::string_view text) {
+  return std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+}  // namespace
+
 CLI::Validator unsigned_integer() {
   return CLI::Validator(
       [](std::string& text) -> std::string {
-        const bool digits =
-            !text.empty() && std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+        const bool digits = !text.empty() && decimal_digits(text);
         // Leading zeros dropped: CLI11 reads 010 as octal 8 (a zero-padded --seed chose other streams).
         const std::size_t nonzero = text.find_first_not_of('0');
         const std::string plain = !digits ? text : nonzero == std::string::npos ? "0" : text.substr(nonzero);
@@ -67,9 +73,8 @@ CLI::Validator integer_in(long long lo, long long hi) {
   return CLI::Validator(
       [lo, hi](std::string& text) -> std::string {
         const std::size_t first = !text.empty() && (text[0] == '-' || text[0] == '+') ? 1 : 0;
-        const bool digits = text.size() > first && text.size() - first <= 18 &&
-                            std::all_of(text.begin() + static_cast<std::ptrdiff_t>(first), text.end(),
-                                        [](char c) { return c >= '0' && c <= '9'; });
+        const bool digits =
+            text.size() > first && text.size() - first <= 18 && decimal_digits(std::string_view(text).substr(first));
         // At most 18 digits: within long long, and beyond every bound used.
         const long long v = digits ? std::stoll(text) : 0;
         if (!digits || v < lo || v > hi)
