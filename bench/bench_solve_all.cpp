@@ -10,7 +10,8 @@
 //  - iiwa7 with joint 3 held at the generating value, and at the generating arm angle: solve_all's
 //    time, the generating configuration among the solutions, the counts.
 //   build/bench/bench_solve_all [--n 10000] [--robots puma560,puma260,kuka,stanford,ur5,ur10] [--seed 7]
-//   valgrind --tool=callgrind build/bench/bench_solve_all --only auto --robots puma560 --n 1000   (and --n 2000)
+//   valgrind --tool=callgrind build/bench/bench_solve_all --only auto --robots puma560 --n 1000   (and --n 2000;
+//   --only auto_random: from bench_ik's random starts)
 #include <fmt/format.h>
 
 #include <Eigen/SVD>
@@ -126,7 +127,8 @@ int main(int argc, char** argv) try {
   app.add_option("--only", only,
                  "Run just this over the targets of the first robot, untimed and unchecked (for "
                  "valgrind --tool=callgrind: instructions per target are the difference of two N)")
-      ->check(CLI::IsMember({"solve_all", "solve_all_no_copies", "auto", "lm", "iiwa_held", "iiwa_arm"}));
+      ->check(
+          CLI::IsMember({"solve_all", "solve_all_no_copies", "auto", "auto_random", "lm", "iiwa_held", "iiwa_arm"}));
   CLI11_PARSE(app, argc, argv);
   if (!only.empty()) {
     const dhik::Robot robot = dhik::io::load_robot(robots.front());
@@ -138,13 +140,20 @@ int main(int argc, char** argv) try {
     const dhik::LmSolver lm;
     const dhik::AutoSolver automatic;
     // Read once: string compares in the loop would count as the solve's instructions.
-    const bool run_lm = only == "lm", run_auto = only == "auto", by_arm_angle = only == "iiwa_arm";
+    const bool run_lm = only == "lm", random_start = only == "auto_random";
+    const bool run_auto = only == "auto" || random_start, by_arm_angle = only == "iiwa_arm";
+    dhik::Rng start_rng(seed + 1);  // auto_random: bench_ik's random starts
+    Eigen::VectorXd start;
     const bool held = only == "iiwa_held" || by_arm_angle;
     double sink = 0;
     for (int i = 0; i < n; ++i) {
       Eigen::VectorXd q;
       dhik::random_configuration(robot, rng, q);
-      const dhik::IkRequest req = request_for(dhik::fk(robot, q), budget_ms, static_cast<std::size_t>(i));
+      dhik::IkRequest req = request_for(dhik::fk(robot, q), budget_ms, static_cast<std::size_t>(i));
+      if (random_start) {
+        dhik::random_configuration(robot, start_rng, start);
+        req.start = start;
+      }
       if (run_lm) {
         sink += lm.solve(robot, req, ws).q[0];
       } else if (held) {  // --robots iiwa7: at the generating value (the arm angle's computed here)
