@@ -56,4 +56,11 @@ target_compile_features(dhik PUBLIC cxx_std_20)
 target_link_libraries(dhik PUBLIC Eigen3::Eigen Threads::Threads PRIVATE yaml-cpp fmt::fmt nlohmann_json::nlohmann_json
                            tinyxml2::tinyxml2)
 set_target_properties(dhik PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# Position-independent code (the Python module links this library) lets GCC assume that any global
+# function may be replaced when the program loads, so it neither inlines nor specialises one within
+# its own file. Nothing here is meant to be replaced: auto and solve_all run 1 to 4 % fewer
+# instructions and 3 % faster without that assumption (BENCHMARKS.md, the seventeenth section).
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(dhik PRIVATE -fno-semantic-interposition)
+endif()
 dhik_set_warnings(dhik)
