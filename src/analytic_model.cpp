@@ -212,6 +212,8 @@ bool prepare_positioner(const std::array<PoeJoint, 3>& j, const Eigen::Vector3d&
     if (!j[k].revolute && std::isfinite(j[k].lower))
       length = std::max({length, std::abs(j[k].lower), std::abs(j[k].upper)});
   length = std::max(length, 1e-6);
+  ps.length = length;
+  ps.parallel12 = j[1].revolute && j[2].revolute && !(j[1].h.cross(j[2].h).norm() > kAxisAngleTolerance);
   if (!positioner_has_full_rank(j, w0, length)) return false;
 
   const Eigen::Vector3d &h0 = ps.h[0], &h1 = ps.h[1], &h2 = ps.h[2];
@@ -328,6 +330,7 @@ bool locked_spherical(const ClosedFormModel& model, const PoeChain& chain, doubl
   setup = model.lock_template;
   PositionerSetup& ps = setup.pos;
   ps.h[2] = d.r * ps.h[2];
+  ps.parallel12 = ps.rev[1] && ps.rev[2] && !(ps.h[1].cross(ps.h[2]).norm() > kAxisAngleTolerance);
   ps.o[2] = d(ps.o[2]);
   ps.w0 = d(ps.w0);
   ps.centre = d(ps.centre);

@@ -40,6 +40,11 @@ struct PositionerSetup {
   std::array<bool, 3> rev{};
   std::array<Eigen::Vector3d, 3> h, o;
   Eigen::Vector3d w0 = Eigen::Vector3d::Zero();  ///< the point at q = 0
+  /// The positioner's size, m: the furthest axis point from w0, or a prismatic joint's travel.
+  double length = 1;
+  /// Joints 1 and 2 revolute about parallel axes (within kAxisAngleTolerance): the shoulder's
+  /// near-singular test is then the shoulder label's own product (spherical_wrist_finish).
+  bool parallel12 = false;
   // An orthonormal pair normal to joint 0's axis (v0 = h0 x u0).
   Eigen::Vector3d u0 = Eigen::Vector3d::Zero(), v0 = Eigen::Vector3d::Zero();
   // Joint 1 revolute: a basis (ea, eb = h1 x ea) of the plane normal to axis 1; the two invariant

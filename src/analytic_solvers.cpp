@@ -430,6 +430,64 @@ void spherical_positions(const PoeChain& chain, const SphericalSetup& setup, con
     spherical_back(chain, setup, stage, roots.items[static_cast<std::size_t>(r)], preferred, out);
 }
 
+namespace {
+
+/// The wrist centre's motion under joint 0 within kNearSingularSine of the plane that joints 1 and 2
+/// move it in, relative to the positioner's size: a shoulder singularity (the wrist centre on axis
+/// 1, or, with an offset shoulder, on the plane of axes 1 and 2). Joint k moves the wrist centre w
+/// along h_k x (w - o_k) (revolute) or h_k (prismatic): c2, joint 2's, is the caller's; where these
+/// three are dependent, the Jacobian is singular (an elbow whose two columns are parallel is the
+/// elbow test's). Taken in joint 0's frame before it moves (w1: the wrist centre moved back by
+/// joint 0; axis 2 moved by joint 1), which leaves the products alone. 1e-6 rad from a shoulder singularity, the
+/// complete sets of puma560 and the kuka flagged nothing.
+bool near_shoulder_singularity(const std::array<PoeJoint, kMaxClosedFormJoints>& js, const PositionerSetup& ps,
+                               const Vector3d& w1, const Vector3d& c2) {
+  const Vector3d c1 = js[1].revolute ? Vector3d(js[1].h.cross(w1 - js[1].o)) : js[1].h;
+  const Vector3d n = c1.cross(c2);
+  const double along = (js[0].revolute ? Vector3d(js[0].h.cross(w1 - js[0].o)) : js[0].h).dot(n);
+  const double scale = js[0].revolute ? kNearSingularSine * ps.length : kNearSingularSine;
+  return along * along < scale * scale * n.squaredNorm();
+}
+
+/// A position's shoulder and elbow labels into `branch` (the wrist's come with each solution), and
+/// whether it lies near a shoulder or elbow singularity. Each taken in joint 0's frame before it
+/// moves (joint 0's motion leaves the triple products alone): wt moved back by joint 0 is where
+/// joints 1 and 2 put the wrist centre. Out of line: solve_all asks for it, the nearest search
+/// (without labels) never does, and inline it made solve_all's wrists slower than its
+/// instructions say (BENCHMARKS.md, the seventeenth section).
+[[gnu::noinline]] bool position_labels(const std::array<PoeJoint, kMaxClosedFormJoints>& js, const PositionerSetup& ps,
+                                       const PositionSolution& pos, const Vector3d& wt, Branch& branch) {
+  const Vector3d w1 = unmove(js[0], pos.j[0], wt);
+  const double shoulder = (w1 - ps.o[0]).dot(js[1].h.cross(js[0].h));
+  if (js[0].revolute) branch.shoulder = sign_label(shoulder);
+  const Vector3d h2 = turn(js[1], pos.j[1], js[2].h);
+  Vector3d c2 = h2;  // how joint 2 moves the wrist centre
+  bool near_elbow = false;
+  if (js[2].revolute) {
+    const Vector3d p2 = move(js[1], pos.j[1], ps.centre);  // on axis 2
+    const Vector3d fore = w1 - p2;
+    if (!ps.parallel12) c2 = h2.cross(fore);
+    if (js[1].revolute) {
+      const Vector3d upper = p2 - ps.elbow_base;
+      const double turn_sign = h2.dot(upper.cross(fore));
+      branch.elbow = sign_label(turn_sign);
+      // The upper arm and the forearm within kNearSingularSine of in line about joint 3's axis
+      // (the label's own product, over their lengths): a stretched or folded elbow (puma560 1e-6
+      // from its stretched elbow flagged nothing).
+      near_elbow =
+          turn_sign * turn_sign < kNearSingularSine * kNearSingularSine * upper.squaredNorm() * fore.squaredNorm();
+    }
+  }
+  // With axes 1 and 2 parallel, joints 1 and 2 move the wrist centre in the plane normal to them:
+  // joint 0's motion along their normal is the shoulder label's product.
+  const double s = kNearSingularSine * ps.length;
+  const bool near_shoulder =
+      ps.parallel12 && js[0].revolute ? shoulder * shoulder < s * s : near_shoulder_singularity(js, ps, w1, c2);
+  return near_elbow || near_shoulder;
+}
+
+}  // namespace
+
 void spherical_wrist_start(const PoeChain& chain, const SphericalSetup& setup, const SphericalStage& stage,
                            const PositionSolution& pos, WristStart& out) {
   // Rd = R03^T Tr = R(h3, q3) R(h4, q4) R(h5, q5), used on vectors only: Rd h5 = R03^T Tr h5.
@@ -462,32 +520,16 @@ void spherical_wrist_finish(const PoeChain& chain, const SphericalSetup& setup, 
   // wrist singularity. A flag for the caller only (the nearest search, without labels, never reads it).
   const bool near_wrist = out.labels && !(qa3 * qa3 + qb3 * qb3 >= kNearSingularSine * kNearSingularSine);
   const double qa5 = stage.tx5.dot(r03h3), qb5 = stage.tx5b.dot(r03h3);
-  // Branch labels shared by the wrist's two solutions.
-  // Each taken in joint 0's frame before it moves (joint 0's motion leaves the triple products
-  // alone): wt moved back by joint 0 is where joints 1 and 2 put the wrist centre.
+  // Branch labels shared by the wrist's two solutions, and the position's near-singular flag.
   Branch branch;
-  bool near_elbow = false;
-  if (out.labels && (js[0].revolute || (js[1].revolute && js[2].revolute))) {
-    const Vector3d w1 = unmove(js[0], pos.j[0], wt);
-    if (js[0].revolute) branch.shoulder = sign_label((w1 - ps.o[0]).dot(js[1].h.cross(js[0].h)));
-    if (js[1].revolute && js[2].revolute) {
-      const Vector3d p2 = move(js[1], pos.j[1], ps.centre);
-      const Vector3d upper = p2 - ps.elbow_base, fore = w1 - p2;
-      const double turn_sign = turn(js[1], pos.j[1], js[2].h).dot(upper.cross(fore));
-      branch.elbow = sign_label(turn_sign);
-      // The upper arm and the forearm within kNearSingularSine of in line about joint 3's axis (the
-      // label's own product, over their lengths): a stretched or folded elbow (puma560 1e-6 from
-      // its stretched elbow flagged nothing).
-      near_elbow =
-          turn_sign * turn_sign < kNearSingularSine * kNearSingularSine * upper.squaredNorm() * fore.squaredNorm();
-    }
-  }
+  bool near_position = false;
+  if (out.labels) near_position = position_labels(js, ps, pos, wt, branch);
   bool flip_next = false;
   std::array<JointValue, 3> w;  // joints 3, 4, 5
   for (int i = 0; i < start.r4.count; ++i) {
     const auto k = static_cast<std::size_t>(i);
     std::uint32_t free = pos.free, preset = pos.free;
-    bool singular = pos.singular || start.r4.near_double[k] || near_wrist || near_elbow;
+    bool singular = pos.singular || start.r4.near_double[k] || near_wrist || near_position;
     const double c4 = start.r4.c[k], s4 = start.r4.s[k];
     if (flip_next) {  // w holds the first solution, a generic one
       w[0] = flip_half_turn(w[0]);
@@ -634,7 +676,20 @@ void parallel_wrists(const PoeChain& chain, const ParallelSetup& s, const Parall
       solve_cos_sin(m[0], m[1], s.dominant == 0 ? s0v : s1v, kBackTolerance, r4);
     }
     const Vector3d r0h = rotate(h0, v0.c, v0.s, h);
-    const std::int8_t shoulder = labels ? sign_label((stage.p6 - o0).dot(r0h.cross(h0))) : std::int8_t{0};
+    // Joint 0's two roots within kNearSingularSine of merging: a shoulder singularity (the wrist
+    // point on the plane of axes 1 and 2). The label's product is the derivative of joint 0's
+    // equation, h . R0^T v = delta1, at the root: rho sin(delta) for the roots phi +- delta, rho =
+    // |h x h0| |v normal to h0| (1e-6 rad from it, ur5's complete set flagged nothing). For the
+    // caller only, as the wrist's test below.
+    std::int8_t shoulder = 0;
+    bool near_shoulder = false;
+    if (labels) {
+      const Vector3d v = stage.p6 - o0;
+      const double turn_sign = v.dot(r0h.cross(h0)), hv = h0.dot(v), hh = h0.dot(h);
+      shoulder = sign_label(turn_sign);
+      near_shoulder =
+          turn_sign * turn_sign < kNearSingularSine * kNearSingularSine * (1 - hh * hh) * (v.squaredNorm() - hv * hv);
+    }
     // Rd^T R0 h = tm.r^T R0 h in h5's plane: its coordinates along tm.r x5 and tm.r y5.
     const double ta = stage.tx5.dot(r0h), tb = stage.ty5.dot(r0h);
     // The sine between axis 6 and the parallel axes (joint 4's): near 0 near the wrist singularity.
@@ -645,7 +700,7 @@ void parallel_wrists(const PoeChain& chain, const ParallelSetup& s, const Parall
       ParallelWrist& pw = out.items[static_cast<std::size_t>(out.count++)];
       pw.j[0] = v0;
       pw.free = stage.free0;
-      pw.singular = r0.near_double[k0] || r4.near_double[k4] || near_wrist;
+      pw.singular = r0.near_double[k0] || r4.near_double[k4] || near_wrist || near_shoulder;
       pw.shoulder = shoulder;
       JointValue& v4 = pw.j[1];
       JointValue& v5 = pw.j[2];

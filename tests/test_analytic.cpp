@@ -75,6 +75,13 @@ IkRequest request_for(const Transform& target) {
   return r;
 }
 
+/// solve_all without the 2-pi copies.
+IkSolutions solve_all_without_copies(const Robot& robot, const IkRequest& req) {
+  SolveAllOptions o;
+  o.periodic_copies = false;
+  return solve_all(robot, req, o);
+}
+
 /// Every solution reproduces the target (by the reference FK), is finite, and is marked right.
 void expect_all_verified(const Robot& robot, const IkRequest& req, const IkSolutions& sols, double tol = 1e-10) {
   for (const IkSolution& s : sols) {
@@ -491,6 +498,70 @@ TEST(AnalyticSingular, PumaSolutionsNearTheStretchedElbowAreSingular) {
   }
 }
 
+// Near a shoulder singularity (puma560's wrist centre on the plane of axes 1 and 2, past its offset;
+// the kuka's on axis 1; stanford's arm upright; the UR arms' wrist point on the plane of axes 1 and
+// 2), found where det J changes sign along q2. The spherical wrists flag the generating solution
+// within 1e-5 (relative) of it, the UR arms where joint 0's two roots are within 1e-5 rad of
+// merging (half their difference: a narrower band of q2); 1e-3 from it no solution is flagged (1e-6
+// from it, these complete sets flagged nothing).
+TEST(AnalyticSingular, SolutionsNearTheShoulderSingularityAreSingular) {
+  // The robot, q but q2, and q2's bracket of the singularity.
+  const std::vector<std::tuple<std::string, std::array<double, 6>, double, double>> cases = {
+      {"puma560", {0.3, 0, 0.5, 0.4, 0.7, 0.2}, -1.1, -0.9},
+      {"kuka", {1.9579, 0, -2.5123, 1.547, -1.9812, 0.5685}, 2.3, 2.45},
+      {"stanford", {1.8491, 0, 0.4015, 1.4611, -1.8712, 0.5369}, -0.1, 0.1},
+      {"ur5", {3.9158, 0, -5.0247, 3.0941, -3.9624, 1.137}, 4.15, 4.3},
+      {"ur10", {3.9158, 0, -5.0247, 3.0941, -3.9624, 1.137}, 4.13, 4.28}};
+  for (const auto& [name, values, lo, hi] : cases) {
+    const Robot robot = io::load_robot(name);
+    const bool by_roots = detail::closed_form_model(robot).kind == KinematicClass::three_parallel;
+    Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(values.data(), 6);
+    auto det_at = [&](double q2) {
+      q[1] = q2;
+      Jacobian j(6, 6);
+      fk_jacobian(robot, q, j);
+      return j.determinant();
+    };
+    double a = lo, b = hi;
+    const double fa = det_at(a);
+    ASSERT_LT(fa * det_at(b), 0) << name;
+    for (int i = 0; i < 100; ++i) {
+      const double m = 0.5 * (a + b);
+      (fa * det_at(m) <= 0 ? b : a) = m;
+    }
+    const double singular_q2 = a;
+    for (const double off : {-1e-3, -5e-6, -2e-6, -1e-6, 1e-6, 2e-6, 5e-6, 1e-3}) {
+      SCOPED_TRACE(fmt::format("{} off {}", name, off));
+      q[1] = singular_q2 + off;
+      const IkRequest req = request_for(fk(robot, q));
+      const IkSolutions sols = solve_all_without_copies(robot, req);
+      ASSERT_EQ(sols.method, SolveMethod::closed_form);
+      EXPECT_TRUE(sols.complete);
+      expect_all_verified(robot, req, sols);
+      // Joint 0's roots: the generating value and the other one nearest it.
+      double other = INFINITY;
+      for (const IkSolution& s : sols)
+        if (const double d = std::abs(wrap_angle(s.q[0] - q[0])); d > 1e-9) other = std::min(other, d);
+      const bool near = by_roots ? std::sin(0.5 * other) < 1e-5 : std::abs(off) < 1e-4;
+      int flagged = 0, matched = 0;
+      for (const IkSolution& s : sols) {
+        flagged += s.singular;
+        if (wrapped_distance(robot, q, s.q) <= 1e-7) {
+          ++matched;
+          EXPECT_EQ(s.singular, near) << s.q.transpose() << ", joint 0's other root " << other;
+        }
+      }
+      EXPECT_EQ(matched, 1);
+      if (std::abs(off) <= 1e-6) {
+        EXPECT_TRUE(near);
+      }
+      if (std::abs(off) > 1e-4) {
+        EXPECT_EQ(flagged, 0);
+      }
+    }
+  }
+}
+
 // branch_of keeps the labels of a solution flagged only for lying near a singularity, as solve_all
 // gives them (it said 0, 0, 0 of puma560 at q5 = 1e-6); at the singularity itself (q5 = 0, joints 4
 // and 6 free) it has none.
@@ -572,9 +643,7 @@ TEST(AnalyticSingular, ElbowSolutionsNearAStretchedElbowAreSingular) {
     Eigen::VectorXd q(6);
     q << -2.486105, -1.57913696, stretched + off, 0.49297222, -2.43522815, -0.40123836;
     const IkRequest req = request_for(fk(robot, q));
-    SolveAllOptions o;
-    o.periodic_copies = false;
-    const IkSolutions sols = solve_all(robot, req, o);
+    const IkSolutions sols = solve_all_without_copies(robot, req);
     ASSERT_EQ(sols.method, SolveMethod::closed_form);
     expect_all_verified(robot, req, sols);
     int near = 0, near_singular = 0;  // the solutions with joint 3 near the stretched elbow
@@ -961,9 +1030,7 @@ TEST(SolveAll, ApproximateAnswersAlongANearSingularDirectionAreOne) {
   Eigen::VectorXd q(6);
   q << 3.89308309, -4.77430393, 6.2703671, 1.87065713, 4.55525392, 2.2257359;
   const IkRequest req = request_for(fk(robot, q));
-  SolveAllOptions o;
-  o.periodic_copies = false;
-  const IkSolutions sols = solve_all(robot, req, o);
+  const IkSolutions sols = solve_all_without_copies(robot, req);
   EXPECT_EQ(sols.method, SolveMethod::closed_form);
   EXPECT_FALSE(sols.complete);
   EXPECT_LE(sols.distinct, 8);
