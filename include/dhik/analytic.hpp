@@ -83,7 +83,11 @@ struct IkSolution {
   /// 4 and 6 lie within 1e-5 rad of parallel (spherical wrists and UR arms: |sin q5| < 1e-5 on an
   /// orthogonal wrist), a 7-DoF arm's shoulder or wrist at an arm angle whose outer axes do (|sin
   /// q2| or |sin q6| < 1e-5 on iiwa7), and a planar elbow (UR arms, planar and SCARA arms, an offset
-  /// shoulder's arm) whose links lie within 1e-5 rad of in line. In a set not known to be complete, and from
+  /// shoulder's arm) whose links lie within 1e-5 rad of in line, a puma-type elbow within 1e-5 of
+  /// stretched or folded, and a shoulder near its singularity: a spherical wrist's centre within
+  /// 1e-5 of the arm's size of axis 1 or, with an offset shoulder, of the plane of axes 1 and 2
+  /// (joint 1's motion of it nearly in the plane joints 2 and 3 move it in), a UR arm's joint 1
+  /// roots within 1e-5 rad of merging. In a set not known to be complete, and from
   /// the numerical method, a solution is also singular where the weighted task Jacobian (a held
   /// joint's column left out) has its smallest singular value below 1e-5 of its largest.
   bool singular = false;

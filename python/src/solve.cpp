@@ -1650,7 +1650,9 @@ One entry (row) per solution, the solutions within the limits first, each group 
 the start: q (k, n) float64; within_limits (k,) bool; position_error (m), orientation_error
 (rad), distance (|q - q0|) (k,) float64; singular (k,) bool: a singular configuration (the
 closed form's flags: a free joint, a near-double root, a wrist's axes 4 and 6 or a planar elbow's
-links within 1e-5 rad of in line; and where the set is not known to be complete or the method is
+links within 1e-5 rad of in line, an elbow within 1e-5 of stretched or folded, a shoulder within 1e-5
+of its singularity (the wrist centre near axis 1, or near the plane of axes 1 and 2 with an offset
+shoulder; a UR arm's joint 1 roots near merging); and where the set is not known to be complete or the method is
 numerical, a task Jacobian whose smallest singular value is below 1e-5 of its largest); branch (k, 3) int8:
 the shoulder (+1 right, -1 left), elbow (+1 up, -1 down) and wrist (+1 no flip, -1 flip) signs, 0
 where the class has no such branch (and for the numerical method); family (k,) int32: which geometrically
