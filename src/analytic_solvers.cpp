@@ -438,8 +438,8 @@ namespace {
 /// along h_k x (w - o_k) (revolute) or h_k (prismatic): c2, joint 2's, is the caller's; where these
 /// three are dependent, the Jacobian is singular (an elbow whose two columns are parallel is the
 /// elbow test's). Taken in joint 0's frame before it moves (w1: the wrist centre moved back by
-/// joint 0; axis 2 moved by joint 1), which leaves the products alone. 1e-6 rad from a shoulder singularity, the
-/// complete sets of puma560 and the kuka flagged nothing.
+/// joint 0; axis 2 moved by joint 1), which leaves the products alone. 1e-6 rad from a shoulder
+/// singularity, the complete sets of puma560 and the kuka flagged nothing.
 bool near_shoulder_singularity(const std::array<PoeJoint, kMaxClosedFormJoints>& js, const PositionerSetup& ps,
                                const Vector3d& w1, const Vector3d& c2) {
   const Vector3d c1 = js[1].revolute ? Vector3d(js[1].h.cross(w1 - js[1].o)) : js[1].h;
