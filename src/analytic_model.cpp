@@ -199,6 +199,11 @@ void prepare_shoulder_first(const AxisPair& p12, PositionerSetup& ps) {
   ps.root_joint = 0;
 }
 
+/// Joints 1 and 2 revolute about parallel axes (PositionerSetup::parallel12), from ps.rev and ps.h.
+bool revolute_parallel12(const PositionerSetup& ps) {
+  return ps.rev[1] && ps.rev[2] && !(ps.h[1].cross(ps.h[2]).norm() > kAxisAngleTolerance);
+}
+
 bool prepare_positioner(const std::array<PoeJoint, 3>& j, const Eigen::Vector3d& w0, PositionerSetup& ps) {
   for (std::size_t k = 0; k < 3; ++k) {
     ps.rev[k] = j[k].revolute;
@@ -213,7 +218,7 @@ bool prepare_positioner(const std::array<PoeJoint, 3>& j, const Eigen::Vector3d&
       length = std::max({length, std::abs(j[k].lower), std::abs(j[k].upper)});
   length = std::max(length, 1e-6);
   ps.length = length;
-  ps.parallel12 = j[1].revolute && j[2].revolute && !(j[1].h.cross(j[2].h).norm() > kAxisAngleTolerance);
+  ps.parallel12 = revolute_parallel12(ps);
   if (!positioner_has_full_rank(j, w0, length)) return false;
 
   const Eigen::Vector3d &h0 = ps.h[0], &h1 = ps.h[1], &h2 = ps.h[2];
@@ -330,13 +335,15 @@ bool locked_spherical(const ClosedFormModel& model, const PoeChain& chain, doubl
   setup = model.lock_template;
   PositionerSetup& ps = setup.pos;
   ps.h[2] = d.r * ps.h[2];
-  ps.parallel12 = ps.rev[1] && ps.rev[2] && !(ps.h[1].cross(ps.h[2]).norm() > kAxisAngleTolerance);
   ps.o[2] = d(ps.o[2]);
   ps.w0 = d(ps.w0);
   ps.centre = d(ps.centre);
   ps.a = d.r * ps.a;
   ps.b = d.r * ps.b;
-  if (labels) ps.elbow_base = relate(line(chain.joints[1]), line(chain.joints[2])).on_a;
+  if (labels) {  // only the labels' block reads these (position_labels)
+    ps.elbow_base = relate(line(chain.joints[1]), line(chain.joints[2])).on_a;
+    ps.parallel12 = revolute_parallel12(ps);
+  }
   for (Eigen::Vector3d* v : {&setup.h3, &setup.h4, &setup.h5, &setup.x5, &setup.e3a, &setup.e3b, &setup.e5b})
     *v = d.r * *v;
   return true;

@@ -43,7 +43,8 @@ struct PositionerSetup {
   /// The positioner's size, m: the furthest axis point from w0, or a prismatic joint's travel.
   double length = 1;
   /// Joints 1 and 2 revolute about parallel axes (within kAxisAngleTolerance): the shoulder's
-  /// near-singular test is then the shoulder label's own product (spherical_wrist_finish).
+  /// near-singular test is then the shoulder label's own product (position_labels; set with the
+  /// labels only on a held chain, locked_spherical).
   bool parallel12 = false;
   // An orthonormal pair normal to joint 0's axis (v0 = h0 x u0).
   Eigen::Vector3d u0 = Eigen::Vector3d::Zero(), v0 = Eigen::Vector3d::Zero();
