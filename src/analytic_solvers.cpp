@@ -591,10 +591,27 @@ void solve_spherical(const PoeChain& chain, const SphericalSetup& setup, const T
                      const double* preferred, Candidates& out) {
   SphericalStage stage;
   spherical_stage(chain, setup, target, stage);
+  PositionRoots roots;
+  spherical_roots(setup, stage, preferred, roots);
   PositionSolutions positions;
-  spherical_positions(chain, setup, stage, preferred, positions);
-  for (int i = 0; i < positions.count; ++i)
-    spherical_wrists(chain, setup, stage, positions.items[static_cast<std::size_t>(i)], preferred, out);
+  positions.count = 0;
+  for (int r = 0; r < roots.count; ++r) {
+    const auto& root = roots.items[static_cast<std::size_t>(r)];
+    const int first = positions.count, before_root = out.count;
+    spherical_back(chain, setup, stage, root, preferred, positions);
+    for (int i = first; i < positions.count; ++i) {
+      const PositionSolution& pos = positions.items[static_cast<std::size_t>(i)];
+      const int before = out.count;
+      spherical_wrists(chain, setup, stage, pos, preferred, out);
+      if (pos.free != 0 && out.count == before) out.incomplete = true;
+    }
+    // A free joint (its value the start's) whose partial solution led to no candidate: at other
+    // values of that joint there may be solutions. A wrist whose twists are not right angles
+    // reaches only some orientations, so with the wrist centre on axis 0 (joint 0 free) the
+    // start's joint 0 may leave it none while others give a continuum: the set was empty and
+    // called complete, and AutoSolver said unreachable for a reachable target.
+    if (root.free != 0 && out.count == before_root) out.incomplete = true;
+  }
 }
 
 namespace {
@@ -788,13 +805,15 @@ void solve_parallel(const PoeChain& chain, const ParallelSetup& s, const Transfo
     const ParallelWrist& pw = wrists.items[static_cast<std::size_t>(k)];
     ElbowStart elbow;
     parallel_elbow(chain, s, stage, pw, elbow);
-    // Joint 0 taken as free (its equation vanished within its bound: the wrist point on axis 1),
-    // yet at the start's value the elbow has no root. On the axis itself every value is the same
-    // and there is no solution; but where the equation was only small (axis 1 2e-4 rad from the
-    // arm's parallel axes, a 29 m arm), the solutions lie at other values of joint 0: the set was
-    // empty and called complete (fuzz/reproducers/analytic_free_joint0_no_elbow.bin).
-    if ((pw.free & 1u) && elbow.planar.rb.count == 0) out.incomplete = true;
+    const int before = out.count;
     parallel_finish(chain, s, stage, pw, elbow, preferred, out);
+    // A free joint (its value the start's) whose family led to no candidate: the set is what was
+    // found. Joint 0 taken as free (its equation vanished within its bound: the wrist point on axis
+    // 1) and no elbow root at the start's value: on the axis itself every value is the same and
+    // there is no solution; but where the equation was only small (axis 1 2e-4 rad from the arm's
+    // parallel axes, a 29 m arm), the solutions lie at other values of joint 0: the set was empty
+    // and called complete (fuzz/reproducers/analytic_free_joint0_no_elbow.bin).
+    if (pw.free != 0 && out.count == before) out.incomplete = true;
   }
 }
 

@@ -1953,6 +1953,50 @@ TEST(SolveAll, SingularWristsSayWhatWasFoundWhereASolutionMayBeMissing) {
   }
 }
 
+// A free joint whose value, the start's, leaves its partial solution no candidate: the set is
+// what was found, not complete. A spherical wrist whose twists are 45 deg reaches only some
+// orientations; with the wrist centre on axis 0, joint 0 is free, and at the start's value 0 the
+// wrist could not reach the target's orientation (generated at joint 0 = -2): the set was empty
+// and called complete, and AutoSolver said unreachable (review of 2026-12-24, the twin of the
+// finding above). The same arm with right-angle twists reaches every orientation: its set, joint 0
+// at the start's value, stays complete.
+TEST(SolveAll, AFreeJointThatLeavesNoCandidateMakesTheSetIncomplete) {
+  for (const double twist : {M_PI / 4, M_PI / 2}) {
+    SCOPED_TRACE(twist);
+    RobotBuilder b;
+    b.add_revolute({0, M_PI / 2, 0.5, 0});
+    b.add_revolute({0.4, 0, 0, 0});
+    b.add_revolute({0, M_PI / 2, 0, 0});
+    b.add_revolute({0, -twist, 0.4, 0});
+    b.add_revolute({0, twist, 0, 0});
+    b.add_revolute({0, 0, 0.1, 0});
+    const Robot robot = b.build();
+    ASSERT_EQ(robot.kinematic_class(), KinematicClass::spherical_wrist);
+    Eigen::VectorXd q(6);
+    q << -2, 1.2, 3 * M_PI / 2 - 2 * 1.2, -1, 3, 1;  // equal links: this q2 puts the wrist centre above the shoulder
+    const Transform target = fk(robot, q);
+    const Eigen::Vector3d centre = target.translation() - 0.1 * target.linear().col(2);
+    ASSERT_LT(centre.head<2>().norm(), 1e-12) << "the wrist centre on axis 0";
+    const IkRequest req = request_for(target);
+    IkWorkspace ws(robot);
+    IkSolutions sols;
+    solve_all(robot, req, ws, sols);
+    ASSERT_EQ(sols.method, SolveMethod::closed_form);
+    ASSERT_FALSE(sols.empty());
+    if (twist < 1) {
+      EXPECT_FALSE(sols.complete);
+      expect_all_verified(robot, req, sols, 2e-6);  // LM's top-up, at its tolerance
+    } else {
+      EXPECT_TRUE(sols.complete);
+      EXPECT_EQ(sols.distinct, 4);
+      expect_all_verified(robot, req, sols, 1e-10);
+      for (const IkSolution& s : sols) EXPECT_EQ(s.q[0], 0.0) << "joint 0 free, at the start's value";
+    }
+    const IkResult r = AutoSolver().solve(robot, req, ws);
+    EXPECT_EQ(r.status, IkStatus::converged);
+  }
+}
+
 // Near a singularity, a set not known to be complete flags every solution at it, LM's top-ups too
 // (puma560 1e-8 from its wrist singularity listed 12 there, none flagged: audit), by the task
 // Jacobian's conditioning; so does the numerical method. Solutions away from the singularity are

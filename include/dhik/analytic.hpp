@@ -143,9 +143,10 @@ class IkSolutions {
   /// workspace), no singular candidate (a near-double root, a free joint) that failed its
   /// verification, no wrist whose two values merged as a near-double root though it is not in line
   /// (near the wrist singularity: its flipped wrist may be missing), no free joint whose value from
-  /// the start leaves a joint outside the limits (another member of the continuum may fit) or, on a
-  /// UR arm at q5 = 0, decides whether the elbow has a solution, and nothing dropped for want of
-  /// capacity. False for the numerical method. A
+  /// the start leaves a joint outside the limits (another member of the continuum may fit) or leads
+  /// to no solution at all (a UR arm's q6 at q5 = 0, which decides whether the elbow has one; joint
+  /// 0 with the wrist centre on axis 0, where a wrist without right-angle twists reaches only some
+  /// orientations), and nothing dropped for want of capacity. False for the numerical method. A
   /// closed-form set that is not known complete for either reason is topped up by the numerical
   /// method's restarts (their solutions carry no branch labels, and attempts and iterations count),
   /// which on a 7-DoF arm hold its held joint; not at an arm angle, which they cannot hold.
