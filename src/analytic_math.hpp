@@ -594,6 +594,10 @@ inline constexpr double kFreeTolerance = 1e-9;
 /// singular value is below 1e-5 of the largest (1e-6 rad from puma560's wrist singularity, its
 /// closed form flagged nothing, and LM's top-ups flagged theirs).
 inline constexpr double kNearSingularSine = 1e-5;
+/// Below this (relative, as kFreeTolerance) a vector's component normal to an axis is not known
+/// to be other than zero where it comes from a near-double root (known to about 1e-8): the
+/// subproblem's angle may be free, and solutions may be missing.
+inline constexpr double kNearFreeSine = 1e-6;
 
 /// (c, s) = (cc, ss) / |(cc, ss)|; false when both are zero.
 inline bool unit_pair(double cc, double ss, double& c, double& s) {

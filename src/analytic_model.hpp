@@ -304,6 +304,9 @@ struct PositionSolution {
   std::array<JointValue, 3> j;
   std::uint32_t free = 0;
   bool singular = false;
+  /// A joint nearly free, whose value is known only roughly: solutions may be missing (the set is
+  /// what was found).
+  bool doubt = false;
 };
 
 struct PositionSolutions {

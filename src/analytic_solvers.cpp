@@ -141,13 +141,24 @@ class Positioner {
         const Vector3d z = o1 + p.yh * h1 + (c1 * p.ya - s1 * p.yb) * ps_.ea + (s1 * p.ya + c1 * p.yb) * ps_.eb;
         finish(z, out, emit);
       };
-      // The point on axis 2 (compared squared: no square roots): joint 2 is free.
-      if (!(p.ya * p.ya + p.yb * p.yb > kFreeTolerance * kFreeTolerance * (v - o1).squaredNorm())) {
+      // The point on axis 2 (compared squared: no square roots): joint 2 is free. Within
+      // kNearFreeSine of it, joint 2's root is near-double (the point on the axis is a tangency of
+      // its equation), known to about the square root of the rounding, and the point's small
+      // normal part, whose direction gives joint 2, is that root's error: a 45 deg wrist, its
+      // centre on axis 2, got joint 2 at +-90 deg and no wrist solution (or, with U vanishing
+      // too, no position), and the set was empty and called complete. There joint 2 is taken as
+      // free too, the regular solutions are kept, all flagged, and the set is what was found.
+      const double y2 = p.ya * p.ya + p.yb * p.yb, scale2 = free_floor_scale((v - o1).squaredNorm());
+      const bool is_free = !(y2 > kFreeTolerance * kFreeTolerance * scale2);
+      if (is_free || !(y2 > kNearFreeSine * kNearFreeSine * scale2)) {
         const JointValue f = from_angle(preferred_[1]);
+        const std::uint32_t free = sol.free;
         sol.free |= 2u;
         sol.singular = true;
+        sol.doubt = !is_free;
         with(f.c, f.s);
-        return;
+        if (is_free) return;
+        sol.free = free;
       }
       if (ps_.rank != Rank::one) {  // U = adj(mu) sigma / det, the rotated normal part
         // Only U's direction counts (joint 1's angle turns Y onto it): det's sign, not a division.
@@ -214,7 +225,7 @@ class Positioner {
       set_angle(root.j[0]);
       out.items[static_cast<std::size_t>(out.count++)] = root;
     };
-    if (!(a * a + b * b > kFreeTolerance * kFreeTolerance * v.squaredNorm())) {
+    if (!(a * a + b * b > free_floor(v.squaredNorm()))) {
       // The point on axis 0 (h1's component no longer depends on joint 0): joint 0 is free. Where
       // the target cannot be reached so, the candidates fail their verification.
       root.j[0] = from_angle(preferred_[0]);
@@ -260,6 +271,16 @@ class Positioner {
     double s0, s1, ya, yb, yh, mag;
   };
 
+  /// A vector's component normal to an axis counts as zero (its angle free) below kFreeTolerance
+  /// of the vector's length, or of the positioner's size where the vector is shorter: a point at
+  /// an axis's reference point (the wrist centre at o0, say) has components of rounding size,
+  /// whose direction is noise (the shoulder's equation then had no root, and the set was empty and
+  /// called complete).
+  double free_floor_scale(double squared_length) const { return squared_length + ps_.length * ps_.length; }
+  double free_floor(double squared_length) const {
+    return kFreeTolerance * kFreeTolerance * free_floor_scale(squared_length);
+  }
+
   /// Joint 0 last: rotate (or slide) z, where joints 1 and 2 put the point, onto wt; SP1 in the
   /// plane normal to h0 (basis u0, v0).
   template <class Emit>
@@ -267,7 +288,8 @@ class Positioner {
     if (ps_.rev[0]) {
       JointValue& v = sol.j[0];
       const Vector3d zq = z - ps_.o[0];
-      if (!sp1_plane(ps_.u0.dot(zq), ps_.v0.dot(zq), pt_.wqa, pt_.wqb, v.c, v.s, zq.squaredNorm(), pt_.wq2)) {
+      if (!sp1_plane(ps_.u0.dot(zq), ps_.v0.dot(zq), pt_.wqa, pt_.wqb, v.c, v.s, free_floor_scale(zq.squaredNorm()),
+                     free_floor_scale(pt_.wq2))) {
         // the point on axis 1: joint 1 is free
         v = from_angle(preferred_[0]);
         sol.free |= 1u;
@@ -439,12 +461,20 @@ namespace {
 /// three are dependent, the Jacobian is singular (an elbow whose two columns are parallel is the
 /// elbow test's). Taken in joint 0's frame before it moves (w1: the wrist centre moved back by
 /// joint 0; axis 2 moved by joint 1), which leaves the products alone. 1e-6 rad from a shoulder
-/// singularity, the complete sets of puma560 and the kuka flagged nothing.
+/// singularity, the complete sets of puma560 and the kuka flagged nothing. Also near: the wrist
+/// centre within the scale of axis 2 or 3 (joint 1's or 2's motion of it vanishing), and those
+/// two motions in line (a prismatic joint 2 at the end of its reach, say, which the elbow test,
+/// for revolute elbows, does not see).
 /// scale: kNearSingularSine times the positioner's size (PositionerSetup::length), the caller's.
 bool near_shoulder_singularity(const std::array<PoeJoint, kMaxClosedFormJoints>& js, const Vector3d& w1,
                                const Vector3d& c2, double scale) {
   const Vector3d c1 = js[1].revolute ? Vector3d(js[1].h.cross(w1 - js[1].o)) : js[1].h;
+  // Joint 1 or 2 no longer moving the wrist centre (the centre on its axis), or the two moving it
+  // along one line (within kNearSingularSine), which the product below cannot tell: n vanishes.
+  const double c12 = c1.squaredNorm(), c22 = c2.squaredNorm();
+  if (c12 < scale * scale || c22 < scale * scale) return true;
   const Vector3d n = c1.cross(c2);
+  if (n.squaredNorm() < kNearSingularSine * kNearSingularSine * c12 * c22) return true;
   const double along = (js[0].revolute ? Vector3d(js[0].h.cross(w1 - js[0].o)) : js[0].h).dot(n);
   if (!js[0].revolute) scale = kNearSingularSine;  // joint 0's motion is its unit axis: no length
   return along * along < scale * scale * n.squaredNorm();
@@ -603,7 +633,7 @@ void solve_spherical(const PoeChain& chain, const SphericalSetup& setup, const T
       const PositionSolution& pos = positions.items[static_cast<std::size_t>(i)];
       const int before = out.count;
       spherical_wrists(chain, setup, stage, pos, preferred, out);
-      if (pos.free != 0 && out.count == before) out.incomplete = true;
+      if ((pos.free != 0 && out.count == before) || pos.doubt) out.incomplete = true;
     }
     // A free joint (its value the start's) whose partial solution led to no candidate: at other
     // values of that joint there may be solutions. A wrist whose twists are not right angles

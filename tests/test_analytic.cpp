@@ -1997,6 +1997,143 @@ TEST(SolveAll, AFreeJointThatLeavesNoCandidateMakesTheSetIncomplete) {
   }
 }
 
+/// The wrist centre of any spherical-wrist arm at q (wrist_centre's, for any table, base and
+/// tool): the point on the last three axes, from their Jacobian columns at the tool point
+/// (v_k + h_k x (w - p) = 0, least squares).
+Eigen::Vector3d wrist_point(const Robot& robot, const Eigen::VectorXd& q) {
+  Jacobian j;
+  const Transform t = fk_jacobian(robot, q, j);
+  Eigen::Matrix<double, 9, 3> a;
+  Eigen::Matrix<double, 9, 1> b;
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector3d h = j.block<3, 1>(3, 3 + k);
+    a.block<3, 3>(3 * k, 0) << 0, -h.z(), h.y(), h.z(), 0, -h.x(), -h.y(), h.x(), 0;  // h x
+    b.segment<3>(3 * k) = -j.block<3, 1>(0, 3 + k);
+  }
+  return t.translation() + a.colPivHouseholderQr().solve(b);
+}
+
+/// How far the point w is from joint 0's axis (revolute): |h0 x (w - o0)|, from its Jacobian column.
+Eigen::Vector3d off_axis_0(const Robot& robot, const Eigen::VectorXd& q) {
+  Jacobian j;
+  const Transform t = fk_jacobian(robot, q, j);
+  const Eigen::Vector3d w = wrist_point(robot, q);
+  return j.block<3, 1>(0, 0) + j.block<3, 1>(3, 0).cross(w - t.translation());
+}
+
+/// x minimising f on [lo, hi] (golden section: a local minimum).
+template <class F>
+double golden_minimum(F&& f, double lo, double hi) {
+  for (int i = 0; i < 120; ++i) {
+    const double m1 = lo + 0.381966 * (hi - lo), m2 = lo + 0.618034 * (hi - lo);
+    if (f(m1) < f(m2))
+      hi = m2;
+    else
+      lo = m1;
+  }
+  return 0.5 * (lo + hi);
+}
+
+// Singular configurations of random arms of the 6-DoF classes (wrists with any twists, prismatic
+// joints, offsets, base and tool transforms), where a generic target is seldom: the wrist centre
+// on axis 1 (joints 2 and 3 placed by Gauss-Newton), a joint moved to where the Jacobian's
+// smallest singular value has a minimum (a crossing of the singular set: elbows, shoulders,
+// wrists), or the wrist's axes 4 and 6 as near in line as joint 5 takes them. Each target comes
+// from a configuration within the limits, so AutoSolver must never say unreachable, and a set
+// called complete must hold a solution within the limits and, where none of its solutions is
+// flagged singular, the generating configuration. Before 2026-12-24, 6 to 7 % of such targets of
+// spherical-wrist arms failed (most often AutoSolver saying unreachable with the wrist centre on
+// axis 1 and a wrist without right-angle twists; also complete sets missing a continuum, with
+// the wrist centre on axis 2 or a prismatic joint 3 at the end of its reach).
+TEST(AnalyticProperty, SingularConfigurationsOfRandomArms) {
+  Rng rng(20261224);
+  std::array<int, 3> made{};
+  const int arms = test::cases(120);
+  for (int arm = 0; arm < arms; ++arm) {
+    const bool spherical = arm % 3 != 2;
+    const Robot robot = spherical ? random_spherical(rng) : random_three_parallel(rng);
+    if (robot.kinematic_class() == KinematicClass::general) continue;
+    IkWorkspace ws(robot);
+    IkSolutions sols;
+    Eigen::VectorXd q(6);
+    for (int trial = 0; trial < 8; ++trial) {
+      random_configuration(robot, rng, q);
+      const int mode = static_cast<int>(rng.uniform() * 3);
+      if (mode == 0) {
+        if (!spherical || robot.joints()[0].type != JointType::revolute) continue;
+        for (int it = 0; it < 60; ++it) {  // Gauss-Newton on joints 2 and 3: the wrist centre onto axis 1
+          const Eigen::Vector3d r = off_axis_0(robot, q);
+          if (r.norm() < 1e-15) break;
+          Eigen::Matrix<double, 3, 2> d;
+          for (int k = 0; k < 2; ++k) {
+            Eigen::VectorXd x = q;
+            x[1 + k] += 1e-7;
+            d.col(k) = (off_axis_0(robot, x) - r) / 1e-7;
+          }
+          const Eigen::Vector2d step = d.colPivHouseholderQr().solve(-r);
+          q[1] += std::clamp(step[0], -0.3, 0.3);
+          q[2] += std::clamp(step[1], -0.3, 0.3);
+        }
+        if (!(off_axis_0(robot, q).norm() < 1e-12)) continue;
+      } else if (mode == 1) {
+        const auto k = static_cast<Eigen::Index>(rng.uniform() * 6);
+        const Eigen::VectorXd base = q;
+        q[k] = golden_minimum(
+            [&](double v) {
+              Eigen::VectorXd x = base;
+              x[k] = v;
+              return test::jacobian_singular_values(robot, x).smallest;
+            },
+            base[k] - 1.0, base[k] + 1.0);
+      } else {
+        const Eigen::VectorXd base = q;
+        q[4] = golden_minimum(
+            [&](double v) {
+              Eigen::VectorXd x = base;
+              x[4] = v;
+              Jacobian j;
+              fk_jacobian(robot, x, j);
+              return Eigen::Vector3d(j.block<3, 1>(3, 3)).cross(Eigen::Vector3d(j.block<3, 1>(3, 5))).norm();
+            },
+            base[4] - 1.6, base[4] + 1.6);
+      }
+      for (Eigen::Index i = 0; i < 6; ++i)
+        if (robot.joints()[static_cast<std::size_t>(i)].type == JointType::revolute)
+          q[i] = std::remainder(q[i], kTwoPi);
+      if (!robot.within_limits(q, 0)) continue;
+      ++made[static_cast<std::size_t>(mode)];
+      SCOPED_TRACE(table(robot));
+      SCOPED_TRACE(testing::Message() << "mode " << mode << " q " << q.transpose().format(Eigen::FullPrecision));
+      IkRequest req = request_for(fk(robot, q));
+      EXPECT_NE(AutoSolver().solve(robot, req, ws).status, IkStatus::unreachable) << "from the middle";
+      random_configuration(robot, rng, req.start);
+      EXPECT_NE(AutoSolver().solve(robot, req, ws).status, IkStatus::unreachable) << "from a random start";
+      req.start.resize(0);
+      solve_all(robot, req, ws, sols);
+      if (!sols.complete) continue;
+      EXPECT_EQ(sols.status, IkStatus::converged);
+      bool singular = false;
+      for (const IkSolution& s : sols) singular = singular || s.singular;
+      if (!singular) {
+        // At the singularity itself (a merged pair of roots, not always flagged: see below), the
+        // generating configuration lies between the pair's two solutions, each verified to 1e-10,
+        // known to about the square root of the target's rounding (1e-6 to 1.4e-5 seen in 12,000
+        // targets): 1e-4 there, else 1e-6.
+        double nearest = INFINITY;
+        for (const IkSolution& s : sols) nearest = std::min(nearest, wrapped_distance(robot, q, s.q));
+        const auto sv = test::jacobian_singular_values(robot, q);
+        EXPECT_LE(nearest, sv.smallest < 1e-8 * sv.largest ? 1e-4 : 1e-6)
+            << "the generating configuration (the Jacobian's conditioning " << sv.smallest / sv.largest << ", "
+            << sols.size() << " solutions)";
+      }
+    }
+  }
+  // Each kind of configuration was made (the count is the test's own check).
+  EXPECT_GT(made[0], arms / 8);
+  EXPECT_GT(made[1], arms / 2);
+  EXPECT_GT(made[2], arms / 2);
+}
+
 // Near a singularity, a set not known to be complete flags every solution at it, LM's top-ups too
 // (puma560 1e-8 from its wrist singularity listed 12 there, none flagged: audit), by the task
 // Jacobian's conditioning; so does the numerical method. Solutions away from the singularity are
