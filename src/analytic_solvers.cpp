@@ -560,8 +560,12 @@ void spherical_wrist_finish(const PoeChain& chain, const SphericalSetup& setup, 
   for (int i = 0; i < start.r4.count; ++i) {
     const auto k = static_cast<std::size_t>(i);
     std::uint32_t free = pos.free, preset = pos.free;
-    bool singular = pos.singular || start.r4.near_double[k] || near_wrist || near_position;
     const double c4 = start.r4.c[k], s4 = start.r4.s[k];
+    // det[h3, h4, h5] at the solution (the wrist label's product) within kNearSingularSine of 0:
+    // the wrist's axes coplanar, its singularity for any twists (for right-angle twists the same
+    // as near_wrist; with others axes 4 and 6 need not come in line).
+    const bool coplanar = out.labels && !(std::abs(c4 * setup.flip_c + s4 * setup.flip_s) >= kNearSingularSine);
+    bool singular = pos.singular || start.r4.near_double[k] || near_wrist || near_position || coplanar;
     if (flip_next) {  // w holds the first solution, a generic one
       w[0] = flip_half_turn(w[0]);
       w[1] = {c4, s4, start.t4[k]};
@@ -769,7 +773,12 @@ void parallel_wrists(const PoeChain& chain, const ParallelSetup& s, const Parall
         pw.singular = true;
         pw.incomplete = true;
       }
-      pw.wrist = labels ? sign_label(v4.c * s.flip_c + v4.s * s.flip_s) : std::int8_t{0};
+      // The wrist label's product is det[h, h4, h5] at the solution: the three axes within
+      // kNearSingularSine of coplanar is the wrist singularity of any twists (for right-angle ones
+      // the same as the sine test above).
+      const double wrist_det = v4.c * s.flip_c + v4.s * s.flip_s;
+      pw.wrist = labels ? sign_label(wrist_det) : std::int8_t{0};
+      if (labels && !(std::abs(wrist_det) >= kNearSingularSine)) pw.singular = true;
     }
   }
 }

@@ -349,10 +349,17 @@ bool closed_form_solutions(const Robot& robot, const ClosedFormModel& model, con
     // A free joint's value came from the start: where it leaves a joint outside the limits, another
     // member of the continuum may lie within them (stanford's q4 + q6 at q5 = 0).
     if ((u.preset & u.free & ~held) != 0 && !copies_within(robot, u.q)) out.doubtful = true;
-    bool duplicate = false;
+    bool duplicate = false, near_pair = false;
     for (int b = 0; b < out.count && !duplicate; ++b) {
       BaseSolution& other = out.items[static_cast<std::size_t>(b)];
-      if (same_solution(robot, other.q, u.q)) {
+      if (!same_solution(robot, other.q, u.q, kNearPair)) continue;  // distinct solutions, most often at joint 1
+      if (!same_solution(robot, other.q, u.q)) {
+        // Two distinct solutions within kNearPair: a near-double root the geometric tests did not
+        // see (a three-parallel arm whose axes 5 and 6 do not meet, at a crossing of its singular
+        // set): both singular.
+        near_pair = true;
+        other.singular = true;
+      } else {
         // Two branches within kSameSolution: the same root twice, or two roots nearly double (kuka
         // 3e-7 from its stretched elbow, where the root finder's own test had not flagged them).
         duplicate = true;
@@ -370,7 +377,7 @@ bool closed_form_solutions(const Robot& robot, const ClosedFormModel& model, con
     s.q = u.q;
     s.position_error = errors.position;
     s.orientation_error = errors.orientation;
-    s.singular = cand.singular || u.free != 0;
+    s.singular = cand.singular || u.free != 0 || near_pair;
     s.free = u.free;
     s.branch = cand.branch;
   }

@@ -1997,6 +1997,97 @@ TEST(SolveAll, AFreeJointThatLeavesNoCandidateMakesTheSetIncomplete) {
   }
 }
 
+// A wrist whose twists are not right angles is singular where its three axes are coplanar, with
+// axes 4 and 6 not in line: there joint 5's two values merge. 3e-6 rad from it (joint 5's values
+// 6e-6 apart, neither near-double by the root finder's test) the two solutions were not flagged;
+// now the wrist label's product, det[h4, h5, h6], within 1e-5 flags them (as does their distance,
+// within 2e-5), and 1e-3 away nothing does.
+TEST(AnalyticSingular, AWristWhoseAxesAreCoplanarIsSingular) {
+  RobotBuilder b;
+  b.add_revolute({0, M_PI / 2, 0.5, 0});
+  b.add_revolute({0.4, 0, 0, 0});
+  b.add_revolute({0.05, M_PI / 2, 0, 0});
+  b.add_revolute({0, 0.6, 0.4, 0});
+  b.add_revolute({0, -1.1, 0, 0});
+  b.add_revolute({0, 0, 0.1, 0});
+  const Robot robot = b.build();
+  ASSERT_EQ(robot.kinematic_class(), KinematicClass::spherical_wrist);
+  Eigen::VectorXd q(6);
+  q << 0.3, 0.7, -0.4, 1.1, 0, -0.6;
+  // Joint 5 where det[h4, h5, h6] (the angular Jacobian's last three columns) vanishes: bisection.
+  auto det = [&](double v) {
+    Eigen::VectorXd x = q;
+    x[4] = v;
+    Jacobian j;
+    fk_jacobian(robot, x, j);
+    return Eigen::Vector3d(j.block<3, 1>(3, 3)).dot(Eigen::Vector3d(j.block<3, 1>(3, 4)).cross(j.block<3, 1>(3, 5)));
+  };
+  double lo = -M_PI, hi = lo;
+  for (int i = 1; i <= 64 && !(det(lo) * det(hi) < 0); ++i) {  // a sign change (det: A cos + B sin)
+    lo = hi;
+    hi = -M_PI + i * M_PI / 32;
+  }
+  ASSERT_LT(det(lo) * det(hi), 0);
+  for (int i = 0; i < 200; ++i) (det(0.5 * (lo + hi)) * det(lo) > 0 ? lo : hi) = 0.5 * (lo + hi);
+  const double coplanar = 0.5 * (lo + hi);
+  for (const double off : {3e-6, 1e-3}) {
+    SCOPED_TRACE(off);
+    q[4] = coplanar + off;
+    const IkRequest req = request_for(fk(robot, q));
+    const IkSolutions sols = solve_all_without_copies(robot, req);
+    ASSERT_EQ(sols.method, SolveMethod::closed_form);
+    expect_all_verified(robot, req, sols);
+    ASSERT_TRUE(contains(robot, sols, q, 1e-6));
+    int near = 0, flagged = 0;  // the solutions of q's position (joints 1-3 as q's)
+    for (const IkSolution& s : sols) {
+      if (wrapped_distance(robot, Eigen::VectorXd(s.q.head<3>()), Eigen::VectorXd(q.head<3>())) > 1e-6) continue;
+      ++near;
+      flagged += s.singular;
+    }
+    EXPECT_EQ(near, 2) << "joint 5's two values";
+    EXPECT_EQ(flagged, off < 1e-5 ? 2 : 0);
+  }
+}
+
+// Two distinct solutions within 2e-5 of each other (a near-double root, here of a three-parallel
+// arm whose axes 5 and 6 do not meet, at a crossing of its singular set that no named test sees:
+// found by the property test below) are both flagged singular.
+TEST(AnalyticSingular, TwoSolutionsOfANearDoubleRootAreSingular) {
+  Transform base = Transform::Identity(), tool = Transform::Identity();
+  base.matrix() << -0.22527148286799847, -0.10932246148434221, 0.96814325304753202, -0.23384089816414289,
+      0.41111678391003209, -0.91155367752213645, -0.007272068711243973, -0.18465176825385593, 0.88330954313531851,
+      0.39638175085499783, 0.25029134742376008, 0.24483377585643634, 0, 0, 0, 1;
+  tool.matrix() << -0.82099826951495414, -0.33122235120630311, -0.46503074684887152, -0.10508420030211441,
+      -0.56918699386611638, 0.53845282903500158, 0.62136520414153951, -0.11640630820883945, 0.044587077355489273,
+      0.77482921019123419, -0.63059629523755034, 0.0084152160020020683, 0, 0, 0, 1;
+  RobotBuilder b;
+  b.base(base).tool(tool);
+  b.add_revolute({0.49894923521356038, 1.2598926750183199, 0.29109271548989596, -1.5316367655424916});
+  b.add_revolute({0.5143811447864084, 0, -0.067794787312515481, 2.2460170067119041});
+  b.add_revolute({-0.30221390569777051, 0, -0.27371594759676726, -2.4291057025413001});
+  b.add_revolute({-0.11034703665219198, -2.6970498591689394, 0.018913964665916161, -2.5921828047556685});
+  b.add_revolute({0.52284429050039349, -2.7323240264302644, 0.018099494339600397, -1.6493408282144328});
+  b.add_revolute({0.32229018171881585, -1.9206113223929158, -0.21304320634900853, -0.69231240704667663});
+  const Robot robot = b.build();
+  ASSERT_EQ(robot.kinematic_class(), KinematicClass::three_parallel);
+  Eigen::VectorXd q(6);
+  q << 3.0529766994278358, 1.8275198704570768, -0.30260770226817213, -0.26951197819121697, -2.2152310645883961,
+      0.29508275237607862;
+  const IkRequest req = request_for(fk(robot, q));
+  const IkSolutions sols = solve_all_without_copies(robot, req);
+  ASSERT_EQ(sols.method, SolveMethod::closed_form);
+  expect_all_verified(robot, req, sols);
+  int pair = 0, flagged = 0, others = 0, others_flagged = 0;
+  for (const IkSolution& s : sols) {
+    const bool in_pair = wrapped_distance(robot, q, s.q) < 1e-4;
+    (in_pair ? pair : others) += 1;
+    (in_pair ? flagged : others_flagged) += s.singular;
+  }
+  EXPECT_EQ(pair, 2);
+  EXPECT_EQ(flagged, 2);
+  EXPECT_GT(others, 0);
+}
+
 /// The wrist centre of any spherical-wrist arm at q (wrist_centre's, for any table, base and
 /// tool): the point on the last three axes, from their Jacobian columns at the tool point
 /// (v_k + h_k x (w - p) = 0, least squares).
@@ -2103,7 +2194,7 @@ TEST(AnalyticProperty, SingularConfigurationsOfRandomArms) {
       if (!robot.within_limits(q, 0)) continue;
       ++made[static_cast<std::size_t>(mode)];
       SCOPED_TRACE(table(robot));
-      SCOPED_TRACE(testing::Message() << "mode " << mode << " q " << q.transpose().format(Eigen::FullPrecision));
+      SCOPED_TRACE(fmt::format("mode {} q {:.17g}", mode, fmt::join(q, ", ")));
       IkRequest req = request_for(fk(robot, q));
       EXPECT_NE(AutoSolver().solve(robot, req, ws).status, IkStatus::unreachable) << "from the middle";
       random_configuration(robot, rng, req.start);
@@ -2115,10 +2206,10 @@ TEST(AnalyticProperty, SingularConfigurationsOfRandomArms) {
       bool singular = false;
       for (const IkSolution& s : sols) singular = singular || s.singular;
       if (!singular) {
-        // At the singularity itself (a merged pair of roots, not always flagged: see below), the
-        // generating configuration lies between the pair's two solutions, each verified to 1e-10,
-        // known to about the square root of the target's rounding (1e-6 to 1.4e-5 seen in 12,000
-        // targets): 1e-4 there, else 1e-6.
+        // At the singularity itself the generating configuration lies between a merged pair's two
+        // solutions, each verified to 1e-10, known to about the square root of the target's
+        // rounding; such a pair within 2e-5 is flagged singular (kNearPair), a wider one (8e-5 from
+        // the generating configuration once in 32,000 targets) may not be: 1e-4 there, else 1e-6.
         double nearest = INFINITY;
         for (const IkSolution& s : sols) nearest = std::min(nearest, wrapped_distance(robot, q, s.q));
         const auto sv = test::jacobian_singular_values(robot, q);

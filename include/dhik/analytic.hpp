@@ -86,8 +86,12 @@ struct IkSolution {
   /// shoulder's arm) whose links lie within 1e-5 rad of in line, a puma-type elbow within 1e-5 of
   /// stretched or folded, and a shoulder near its singularity: a spherical wrist's centre within
   /// 1e-5 of the arm's size of axis 1 or, with an offset shoulder, of the plane of axes 1 and 2
-  /// (joint 1's motion of it nearly in the plane joints 2 and 3 move it in), a UR arm's joint 1
-  /// roots within 1e-5 rad of merging. In a set not known to be complete, and from
+  /// (joint 1's motion of it nearly in the plane joints 2 and 3 move it in), or of axis 2 or 3, or
+  /// joints 2 and 3 moving it within 1e-5 rad of one line (a prismatic joint 3), a UR arm's joint 1
+  /// roots within 1e-5 rad of merging, a wrist whose three axes lie within 1e-5 of coplanar (their
+  /// determinant: for right-angle twists the same as axes 4 and 6 in line), and two distinct
+  /// solutions within 2e-5 of each other (max over the joints: a near-double root that the tests
+  /// above do not name, both flagged). In a set not known to be complete, and from
   /// the numerical method, a solution is also singular where the weighted task Jacobian (a held
   /// joint's column left out) has its smallest singular value below 1e-5 of its largest.
   bool singular = false;
@@ -144,9 +148,11 @@ class IkSolutions {
   /// verification, no wrist whose two values merged as a near-double root though it is not in line
   /// (near the wrist singularity: its flipped wrist may be missing), no free joint whose value from
   /// the start leaves a joint outside the limits (another member of the continuum may fit) or leads
-  /// to no solution at all (a UR arm's q6 at q5 = 0, which decides whether the elbow has one; joint
-  /// 0 with the wrist centre on axis 0, where a wrist without right-angle twists reaches only some
-  /// orientations), and nothing dropped for want of capacity. False for the numerical method. A
+  /// to no solution at all (a UR arm's q6 at q5 = 0, which decides whether the elbow has one; q1
+  /// with the wrist centre on axis 1, where a wrist without right-angle twists reaches only some
+  /// orientations), no joint within 1e-6 of free (the wrist centre that near axis 2, where the
+  /// root it comes from is near-double and the joint's value is known only roughly), and nothing
+  /// dropped for want of capacity. False for the numerical method. A
   /// closed-form set that is not known complete for either reason is topped up by the numerical
   /// method's restarts (their solutions carry no branch labels, and attempts and iterations count),
   /// which on a 7-DoF arm hold its held joint; not at an arm angle, which they cannot hold.
