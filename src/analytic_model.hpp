@@ -355,9 +355,6 @@ void spherical_roots(const SphericalSetup& setup, const SphericalStage& stage, c
 /// Appends the positions of one of spherical_roots' roots (joints 0 and 1 set) to out.
 void spherical_back(const PoeChain& chain, const SphericalSetup& setup, const SphericalStage& stage,
                     const PositionSolution& root, const double* preferred, PositionSolutions& out);
-/// Every position: each root's, in order.
-void spherical_positions(const PoeChain& chain, const SphericalSetup& setup, const SphericalStage& stage,
-                         const double* preferred, PositionSolutions& out);
 /// The (at most two) roots of one a cos t + b sin t = c (solve_cos_sin's), kept between stages:
 /// AngleRoots' fields without its zeroing, left uninitialised until take() sets them.
 struct TwoRoots {

@@ -443,15 +443,6 @@ void spherical_back(const PoeChain& chain, const SphericalSetup& setup, const Sp
   });
 }
 
-void spherical_positions(const PoeChain& chain, const SphericalSetup& setup, const SphericalStage& stage,
-                         const double* preferred, PositionSolutions& out) {
-  out.count = 0;
-  PositionRoots roots;
-  spherical_roots(setup, stage, preferred, roots);
-  for (int r = 0; r < roots.count; ++r)
-    spherical_back(chain, setup, stage, roots.items[static_cast<std::size_t>(r)], preferred, out);
-}
-
 namespace {
 
 /// The wrist centre's motion under joint 0 within kNearSingularSine of the plane that joints 1 and 2

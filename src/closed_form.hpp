@@ -22,9 +22,9 @@ inline constexpr double kPolishOrientation = 1e-14;
 inline constexpr double kPolishReach = 1e-4;
 /// Two solutions closer than this (max over joints, revolute joints modulo 2 pi) are one.
 inline constexpr double kSameSolution = 1e-6;
-/// Two distinct solutions closer than this (as kSameSolution) come from a near-double root: both
-/// are flagged singular: the band of the geometric tests (a stretched elbow's pair 1e-5 rad from it lies
-/// 2e-5 apart).
+/// Two distinct solutions closer than this (as kSameSolution) come from a near-double root, and
+/// both are flagged singular. The geometric tests' band: a stretched elbow's pair 1e-5 rad from it
+/// lies 2e-5 apart.
 inline constexpr double kNearPair = 2 * kNearSingularSine;
 /// Two of the numerical method's answers that the polish could not make exact (within the request's
 /// tolerance, not kVerify*: a target just beyond a branch's reach, near a stretched elbow) are one

@@ -2208,8 +2208,9 @@ TEST(AnalyticProperty, SingularConfigurationsOfRandomArms) {
       if (!singular) {
         // At the singularity itself the generating configuration lies between a merged pair's two
         // solutions, each verified to 1e-10, known to about the square root of the target's
-        // rounding; such a pair within 2e-5 is flagged singular (kNearPair), a wider one (8e-5 from
-        // the generating configuration once in 32,000 targets) may not be: 1e-4 there, else 1e-6.
+        // rounding; such a pair within 2e-5 is flagged singular (kNearPair), a wider one may not be
+        // (at DHIK_TEST_CASES=4000, once, 4.1e-5 from the generating configuration): 1e-4 there,
+        // else 1e-6.
         double nearest = INFINITY;
         for (const IkSolution& s : sols) nearest = std::min(nearest, wrapped_distance(robot, q, s.q));
         const auto sv = test::jacobian_singular_values(robot, q);
