@@ -272,7 +272,7 @@ class Positioner {
   };
 
   /// A vector's component normal to an axis counts as zero (its angle free) below kFreeTolerance
-  /// of the vector's length, or of the positioner's size where the vector is shorter: a point at
+  /// of the vector's length and the positioner's size together (their squares summed): a point at
   /// an axis's reference point (the wrist centre at o0, say) has components of rounding size,
   /// whose direction is noise (the shoulder's equation then had no root, and the set was empty and
   /// called complete).
@@ -555,7 +555,8 @@ void spherical_wrist_finish(const PoeChain& chain, const SphericalSetup& setup, 
     // det[h3, h4, h5] at the solution (the wrist label's product) within kNearSingularSine of 0:
     // the wrist's axes coplanar, its singularity for any twists (for right-angle twists the same
     // as near_wrist; with others axes 4 and 6 need not come in line).
-    const bool coplanar = out.labels && !(std::abs(c4 * setup.flip_c + s4 * setup.flip_s) >= kNearSingularSine);
+    const double wrist_det = c4 * setup.flip_c + s4 * setup.flip_s;
+    const bool coplanar = out.labels && !(std::abs(wrist_det) >= kNearSingularSine);
     bool singular = pos.singular || start.r4.near_double[k] || near_wrist || near_position || coplanar;
     if (flip_next) {  // w holds the first solution, a generic one
       w[0] = flip_half_turn(w[0]);
@@ -599,7 +600,7 @@ void spherical_wrist_finish(const PoeChain& chain, const SphericalSetup& setup, 
       set_angle(w[2]);
     }
     Branch b = branch;
-    b.wrist = sign_label(c4 * setup.flip_c + s4 * setup.flip_s);
+    b.wrist = sign_label(wrist_det);
     const std::array<JointValue, 6> x = {pos.j[0], pos.j[1], pos.j[2], w[0], w[1], w[2]};
     store(chain, x.data(), free, preset, singular, b, out);
   }

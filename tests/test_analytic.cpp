@@ -351,21 +351,40 @@ int matching_on(const Robot& robot, const IkSolutions& sols, const Eigen::Vector
   return n;
 }
 
-/// A q2 that puts the wrist centre on axis 1 at q1 = 0 (x = 0 there: axis 1 is the base's z axis),
-/// with the elbow at q3: the first sign change of a coarse scan, then bisection.
-double wrist_on_axis1(const Robot& robot, double q3) {
-  auto x_of = [&](double q2) { return wrist_centre(robot, (Eigen::VectorXd(6) << 0, q2, q3, 0, 0, 0).finished()).x(); };
+/// A root of f on [-pi, pi]: the first sign change of a coarse scan, then bisection.
+template <class F>
+double first_root(F&& f) {
   double lo = -M_PI, hi = -M_PI;
-  for (int i = 1; i <= 360 && x_of(lo) * x_of(hi) >= 0; ++i) {
+  for (int i = 1; i <= 360 && f(lo) * f(hi) >= 0; ++i) {
     lo = hi;
     hi = -M_PI + i * kTwoPi / 360;
   }
-  EXPECT_LT(x_of(lo) * x_of(hi), 0);
+  EXPECT_LT(f(lo) * f(hi), 0);
   for (int i = 0; i < 200; ++i) {
     const double mid = 0.5 * (lo + hi);
-    (x_of(lo) * x_of(mid) <= 0 ? hi : lo) = mid;
+    (f(lo) * f(mid) <= 0 ? hi : lo) = mid;
   }
   return 0.5 * (lo + hi);
+}
+
+/// x minimising f on [lo, hi] (golden section: a local minimum).
+template <class F>
+double golden_minimum(F&& f, double lo, double hi) {
+  for (int i = 0; i < 120; ++i) {
+    const double m1 = lo + 0.381966 * (hi - lo), m2 = lo + 0.618034 * (hi - lo);
+    if (f(m1) < f(m2))
+      hi = m2;
+    else
+      lo = m1;
+  }
+  return 0.5 * (lo + hi);
+}
+
+/// A q2 that puts the wrist centre on axis 1 at q1 = 0 (x = 0 there: axis 1 is the base's z axis),
+/// with the elbow at q3.
+double wrist_on_axis1(const Robot& robot, double q3) {
+  return first_root(
+      [&](double q2) { return wrist_centre(robot, (Eigen::VectorXd(6) << 0, q2, q3, 0, 0, 0).finished()).x(); });
 }
 
 /// The q3 that stretches the elbow at q2: the wrist centre farthest from axis 2's foot on joint
@@ -382,13 +401,7 @@ double stretching_q3(const Robot& robot, double q2) {
     const double t = -M_PI + i * kTwoPi / 720;
     if (reach(t) > reach(best)) best = t;
   }
-  double a = best - 0.02, b = best + 0.02;
-  const double g = (std::sqrt(5.0) - 1) / 2;
-  for (int i = 0; i < 200; ++i) {
-    const double c = b - g * (b - a), d = a + g * (b - a);
-    (reach(c) > reach(d) ? b : a) = reach(c) > reach(d) ? d : c;
-  }
-  return 0.5 * (a + b);
+  return golden_minimum([&](double q3) { return -reach(q3); }, best - 0.02, best + 0.02);
 }
 
 }  // namespace
@@ -2014,7 +2027,7 @@ TEST(AnalyticSingular, AWristWhoseAxesAreCoplanarIsSingular) {
   ASSERT_EQ(robot.kinematic_class(), KinematicClass::spherical_wrist);
   Eigen::VectorXd q(6);
   q << 0.3, 0.7, -0.4, 1.1, 0, -0.6;
-  // Joint 5 where det[h4, h5, h6] (the angular Jacobian's last three columns) vanishes: bisection.
+  // Joint 5 where det[h4, h5, h6] (the angular Jacobian's last three columns) vanishes.
   auto det = [&](double v) {
     Eigen::VectorXd x = q;
     x[4] = v;
@@ -2022,14 +2035,7 @@ TEST(AnalyticSingular, AWristWhoseAxesAreCoplanarIsSingular) {
     fk_jacobian(robot, x, j);
     return Eigen::Vector3d(j.block<3, 1>(3, 3)).dot(Eigen::Vector3d(j.block<3, 1>(3, 4)).cross(j.block<3, 1>(3, 5)));
   };
-  double lo = -M_PI, hi = lo;
-  for (int i = 1; i <= 64 && !(det(lo) * det(hi) < 0); ++i) {  // a sign change (det: A cos + B sin)
-    lo = hi;
-    hi = -M_PI + i * M_PI / 32;
-  }
-  ASSERT_LT(det(lo) * det(hi), 0);
-  for (int i = 0; i < 200; ++i) (det(0.5 * (lo + hi)) * det(lo) > 0 ? lo : hi) = 0.5 * (lo + hi);
-  const double coplanar = 0.5 * (lo + hi);
+  const double coplanar = first_root(det);  // det: A cos + B sin
   for (const double off : {3e-6, 1e-3}) {
     SCOPED_TRACE(off);
     q[4] = coplanar + off;
@@ -2110,19 +2116,6 @@ Eigen::Vector3d off_axis_0(const Robot& robot, const Eigen::VectorXd& q) {
   const Transform t = fk_jacobian(robot, q, j);
   const Eigen::Vector3d w = wrist_point(robot, q);
   return j.block<3, 1>(0, 0) + j.block<3, 1>(3, 0).cross(w - t.translation());
-}
-
-/// x minimising f on [lo, hi] (golden section: a local minimum).
-template <class F>
-double golden_minimum(F&& f, double lo, double hi) {
-  for (int i = 0; i < 120; ++i) {
-    const double m1 = lo + 0.381966 * (hi - lo), m2 = lo + 0.618034 * (hi - lo);
-    if (f(m1) < f(m2))
-      hi = m2;
-    else
-      lo = m1;
-  }
-  return 0.5 * (lo + hi);
 }
 
 // Singular configurations of random arms of the 6-DoF classes (wrists with any twists, prismatic
