@@ -15,6 +15,13 @@
 //   per joint: num a, alpha, d, theta; then per joint: [num lower, upper] (prismatic joints always,
 //             revolute with bit3)
 //   n num: the configuration (clamped into the limits); [n num: the start]
+//   [u8 snap: % 4 = 0 none; 1 the wrist centre onto axis 1 (spherical wrist and 7-DoF classes,
+//             joint 1 revolute: joints 2 and 3, and on a 7-DoF arm 4, by Gauss-Newton); 2 joint
+//             (snap >> 2) % n to a minimum of the Jacobian's smallest singular value; 3 the
+//             wrist's axes 4 and 6 (7-DoF: 5 and 7, or with bit2 the shoulder's 1 and 3) as near
+//             in line as the joint between them takes them. Then clamped into the limits again:
+//             the singular configurations a random one never reaches (tests/singular_snaps.hpp).
+//             Absent, as in every input made before it, 0.]
 //
 // What the library promises (include/dhik/analytic.hpp):
 //  - nothing throws or crashes; every solution is finite and reproduces the target (by the tests'
@@ -23,12 +30,17 @@
 //  - an arm moved 1e-9 off its class is not recognised as in it;
 //  - where the closed form ran and says the set is complete, the arm is of a sane size and the
 //    configuration not near a singularity, the generating configuration is among the solutions;
-//  - AutoSolver answers with finite q, within the tolerances when it says converged;
+//    near one, where no solution is flagged singular, too (within 1e-6, or 1e-4 where the
+//    Jacobian's conditioning is below 1e-8: between a merged pair's two solutions); and with the
+//    configuration inside its limits, a complete set holds a solution within them (converged);
+//  - AutoSolver answers with finite q, within the tolerances when it says converged, and never
+//    unreachable by the closed form's proof (no LM iteration) for this reachable target;
 //  - a held joint (a class whose closed form holds none: the numerical method) stays at its
 //    value in every solution and in AutoSolver's answer (a revolute one modulo 2 pi).
 #include <cstdint>
 
 #include "fuzz_common.hpp"
+#include "singular_snaps.hpp"
 #include "test_support.hpp"
 
 using namespace dhik;
@@ -218,25 +230,43 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const KinematicClass kc = robot.kinematic_class();
   if (off_class && generic) DHIK_FUZZ_CHECK(kc != expected[kind]);
 
-  // The configuration, within the limits; its FK, the target.
+  // The configuration, within the limits (moved to a singular one where the input asks); its FK,
+  // the target.
   Eigen::VectorXd q = fuzz::decode_q(in, robot.dof());
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const auto& lim = robot.joints()[static_cast<std::size_t>(i)].limits;
-    if (!std::isfinite(q[i])) q[i] = 0;
-    if (lim)
-      q[i] = std::clamp(q[i], lim->lower, lim->upper);
-    else
-      q[i] = std::remainder(q[i], 2 * kPi);
-  }
+  const auto into_limits = [&] {
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const auto& lim = robot.joints()[static_cast<std::size_t>(i)].limits;
+      if (!std::isfinite(q[i])) q[i] = 0;
+      if (lim)
+        q[i] = std::clamp(q[i], lim->lower, lim->upper);
+      else
+        q[i] = std::remainder(q[i], 2 * kPi);
+    }
+  };
+  into_limits();
   IkRequest req;
-  req.target = fk(robot, q);
-  if (!fuzz::finite(req.target)) return 0;
+  if (!fuzz::finite(fk(robot, q))) return 0;
   req.time_budget_s = 0;
   req.max_iterations = 2000;
   if (flags & 32) {
     req.start = fuzz::decode_q(in, robot.dof());
     if (!req.start.allFinite()) req.start.resize(0);
   }
+  const std::uint8_t snap = in.u8();
+  if (snap % 4 == 1 && (kc == KinematicClass::spherical_wrist || kc == KinematicClass::spherical_shoulder_wrist) &&
+      robot.joints()[0].type == JointType::revolute) {
+    if (n == 7)
+      test::snap_wrist_centre_onto_axis_0(robot, {1, 2, 3}, q);
+    else
+      test::snap_wrist_centre_onto_axis_0(robot, {1, 2}, q);
+  } else if (snap % 4 == 2) {
+    test::snap_smallest_singular_value(robot, (snap >> 2) % n, q, held);
+  } else if (snap % 4 == 3 && n >= 6) {
+    test::snap_axes_in_line(robot, n == 7 ? ((snap & 4) ? 1 : 5) : 4, q);
+  }
+  into_limits();
+  req.target = fk(robot, q);
+  if (!fuzz::finite(req.target)) return 0;
   SolveAllOptions options;
   options.periodic_copies = !(flags & 128);
   options.max_attempts = 4;
@@ -269,21 +299,37 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (i > 0) DHIK_FUZZ_CHECK(sols[i - 1].within_limits || !s.within_limits);
     if (held >= 0) DHIK_FUZZ_CHECK(held_at(robot, held, s.q[held], q[held]));
   }
+  // The configuration inside its limits by 1e-6, on an arm of a sane size: a complete set holds a
+  // solution within them, and AutoSolver finds one.
+  bool inside = robot.reach_bound() <= 100 && robot.reach_bound() >= 1e-2;
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (const auto& lim = robot.joints()[static_cast<std::size_t>(i)].limits)
+      inside = inside && q[i] >= lim->lower + 1e-6 && q[i] <= lim->upper - 1e-6;
   // The generating configuration is among them, and there are at most 8, where that can be asked
   // of a closed form: an arm of a sane size and a configuration away from singularities (near one,
   // a continuum of configurations lies within 1e-10 of the target, and more than one is verified).
   if (sols.method == SolveMethod::closed_form && sols.complete && robot.reach_bound() <= 100 &&
       robot.reach_bound() >= 1e-2) {
     const double cond = conditioning(robot, q, held);
+    double best = INFINITY;
+    bool flagged = false;
+    for (const IkSolution& s : sols) {
+      best = std::min(best, wrapped_distance(robot, q, s.q));
+      flagged = flagged || s.singular;
+    }
     if (cond > 1e-6) {
-      double best = INFINITY;
-      for (const IkSolution& s : sols) best = std::min(best, wrapped_distance(robot, q, s.q));
       DHIK_FUZZ_CHECK(best <= std::max(1e-9, 1e-13 / cond));
       bool all_regular = true;
       for (const IkSolution& s : sols)
         all_regular = all_regular && conditioning(robot, Eigen::VectorXd(s.q), held) > 1e-6;
       if (all_regular) DHIK_FUZZ_CHECK(sols.distinct <= 8);
+    } else if (!flagged) {
+      // Near a singularity with no solution flagged: the set is what the flags say it is, regular,
+      // so it holds the generating configuration (at the singularity itself, between the two
+      // solutions of a merged pair, each known to about the square root of the rounding).
+      DHIK_FUZZ_CHECK(best <= (cond < 1e-8 ? 1e-4 : 1e-6));
     }
+    if (inside) DHIK_FUZZ_CHECK(sols.status == IkStatus::converged);
   }
 
   // AutoSolver: finite, and within the tolerances when converged.
@@ -293,6 +339,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const IkResult r = AutoSolver(ao).solve(robot, req, ws);
   DHIK_FUZZ_CHECK(r.q.size() == n && r.q.allFinite());
   if (r.ok() && held >= 0) DHIK_FUZZ_CHECK(held_at(robot, held, r.q[held], q[held]));
+  // Unreachable with no LM iteration is the closed form's proof (a complete set with none within
+  // the limits); this target comes from a configuration within them.
+  if (inside) DHIK_FUZZ_CHECK(!(r.status == IkStatus::unreachable && r.iterations == 0));
   if (r.ok()) {
     DHIK_FUZZ_CHECK(r.position_error <= req.position_tolerance * (1 + 1e-6) + 1e-12);
     DHIK_FUZZ_CHECK(r.orientation_error <= req.orientation_tolerance * (1 + 1e-6) + 1e-9);
@@ -323,6 +372,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
           // The conditioning (14 arm angles and an SVD) only for a solution off the arm angle.
           const Eigen::VectorXd qs = s.q;
           const double a = arm_angle(robot, qs);
+          if (std::getenv("DHIK_FUZZ_VERBOSE"))
+            std::fprintf(
+                stderr,
+                "at the arm angle %.17g: off it by %.3g, singular %d, within %d, arm-angle conditioning %.3g:", psi,
+                std::remainder(a - psi, 2 * kPi), s.singular, s.within_limits, arm_angle_conditioning(robot, qs));
+          if (std::getenv("DHIK_FUZZ_VERBOSE"))
+            for (Eigen::Index i = 0; i < n; ++i) std::fprintf(stderr, " %.17g%s", qs[i], i + 1 == n ? "\n" : "");
           if (!s.singular && std::isfinite(a) && !(std::abs(std::remainder(a - psi, 2 * kPi)) <= 1e-7))
             DHIK_FUZZ_CHECK(!(arm_angle_conditioning(robot, qs) > 1e-6));
         }

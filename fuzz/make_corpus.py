@@ -119,8 +119,9 @@ def main():
     write("fuzz_ik", "scara_position_only", ik("scara", 1 | 128, qvec([0.3, 0.2, -0.1, 0, 0, 0]), popts=4 | 8))
     write("fuzz_ik", "iiwa_timed", ik("iiwa7", 0 | 64, qvec([0.5, -0.5, 0.5, -0.5, 0.5, -0.5, 0.5]), popts=2))
 
-    # fuzz_analytic: u8 class, u8 flags, u8 shape, [base] [tool], per joint a alpha d theta [limits], q, [start].
-    def analytic(kind, flags, shape, joints, q, base=None, tool=None, start=None):
+    # fuzz_analytic: u8 class, u8 flags, u8 shape, [base] [tool], per joint a alpha d theta [limits], q, [start],
+    # [u8 snap: the configuration moved to a singular one].
+    def analytic(kind, flags, shape, joints, q, base=None, tool=None, start=None, snap=None):
         out = bytes([kind, flags | (2 if base else 0) | (4 if tool else 0), shape])
         for t in (base, tool):
             if t:
@@ -136,6 +137,8 @@ def main():
         out += qvec(q)
         if start is not None:
             out += qvec(start)
+        if snap is not None:
+            out += bytes([snap])
         return out
 
     ur5 = [("R", 0, 90 * D, 0.089159, 0, None), ("R", -0.425, 0, 0, 0, None), ("R", -0.39225, 0, 0, 0, None),
@@ -159,6 +162,17 @@ def main():
     write("fuzz_analytic", "scara_q1_held", analytic(4, 0, 1 | (2 << 1) | (1 << 4) | 128, SCARA, [0.3, -0.4, 0.1, 0.5]))
     write("fuzz_analytic", "planar2r_tool", analytic(3, 0, 0, [("R", 0.4, 0, 0, 0, None), ("R", 0.3, 0, 0, 0, None)],
                                                      [0.3, 0.9], tool=(0.1, 0.05, 0, 0, 0, 0.3)))
+    # Singular configurations (the trailing snap byte): puma560's wrist centre onto axis 1, ur5's
+    # joint 3 (an elbow) and iiwa7's joint 4 to a minimum of the smallest singular value, iiwa7's
+    # shoulder axes 1 and 3 in line, stanford's wrist in line.
+    no_offset = [PUMA560[0], PUMA560[1][:3] + (0,) + PUMA560[1][4:]] + PUMA560[2:]  # d2 = 0: axis 1 reachable
+    write("fuzz_analytic", "puma560_no_offset_snap_wrist_centre_on_axis1", analytic(0, 0, 0, no_offset, q6, snap=1))
+    write("fuzz_analytic", "ur5_snap_elbow", analytic(1, 128, 4, ur5, q6, snap=2 | (2 << 2)))
+    write("fuzz_analytic", "iiwa7_snap_elbow", analytic(2, 8, 2, IIWA, [0.5, -0.5, 0.5, -0.5, 0.5, -0.5, 0.5],
+                                                        snap=2 | (3 << 2)))
+    write("fuzz_analytic", "iiwa7_snap_shoulder_in_line", analytic(2, 8, 2, IIWA, [0.5, -0.5, 0.5, -0.5, 0.5, -0.5, 0.5],
+                                                                   snap=3 | 4))
+    write("fuzz_analytic", "stanford_snap_wrist_in_line", analytic(0, 8, 4, stanford, q6, snap=3))
     write("fuzz_analytic", "planar3r_modified", analytic(3, 1, 1, [("R", 0.2, 0, 0.1, 0, None), ("R", 0.4, 0, 0, 0, None),
                                                                   ("R", 0.3, 0, 0, 0, None)], [0.3, 0.9, -0.4]))
 
