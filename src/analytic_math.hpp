@@ -47,6 +47,9 @@ inline double norm2(double a, double b) { return std::sqrt(a * a + b * b); }
 
 /// Relative imaginary part below which a complex root counts as a (near-double) real one.
 inline constexpr double kNearRealTolerance = 1e-5;
+/// Two real roots of a joint's equation closer than this (rad) are one near-double root (a
+/// quadratic's discriminant below 1e-12 of its scale flags roots about as close).
+inline constexpr double kNearDoubleRoots = 1e-6;
 
 /// a x^2 + b x + c = 0 with a != 0.
 inline void quadratic_roots(double a, double b, double c, RealRoots& out) {
@@ -511,6 +514,17 @@ AngleRoots trig2_roots(F&& e) {
     }
     out.push(c, s, xs.near_double[k]);
   }
+  // Two roots within kNearDoubleRoots of each other are a near-double root that the rounding split
+  // in two, one from each of Ferrari's quadratics, say, neither of which saw it (a UR-type arm's
+  // joint 0 with its wrist in line: roots 7.5e-8 apart, unflagged, and joint 5 from noise): both
+  // near-double. After the Newton steps, which are the same either way.
+  for (int i = 0; i < out.count; ++i)
+    for (int j = i + 1; j < out.count; ++j) {
+      const auto a = static_cast<std::size_t>(i), b = static_cast<std::size_t>(j);
+      if (out.c[a] * out.c[b] + out.s[a] * out.s[b] > 0 &&
+          std::abs(out.c[a] * out.s[b] - out.s[a] * out.c[b]) < kNearDoubleRoots)
+        out.near_double[a] = out.near_double[b] = true;
+    }
   return out;
 }
 

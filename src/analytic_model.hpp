@@ -407,7 +407,8 @@ struct ParallelWrist {
   std::array<JointValue, 3> j;
   std::uint32_t free;
   bool singular;
-  bool incomplete;  ///< Candidates::incomplete: joint 4's roots merged, or joint 5 free
+  bool incomplete;   ///< Candidates::incomplete: joint 4's roots merged, or joint 5 free
+  bool double_root;  ///< joint 0's or joint 4's root near-double (known to about the root of the rounding)
   std::int8_t shoulder, wrist;
 };
 struct ParallelWrists {

@@ -635,8 +635,12 @@ void solve_spherical(const PoeChain& chain, const SphericalSetup& setup, const T
     // values of that joint there may be solutions. A wrist whose twists are not right angles
     // reaches only some orientations, so with the wrist centre on axis 0 (joint 0 free) the
     // start's joint 0 may leave it none while others give a continuum: the set was empty and
-    // called complete, and AutoSolver said unreachable for a reachable target.
-    if (root.free != 0 && out.count == before_root) out.incomplete = true;
+    // called complete, and AutoSolver said unreachable for a reachable target. So too a
+    // near-double root (known to about the square root of the rounding) that led to none: its
+    // back-substitution may miss a tangency by more than kBackTolerance (a stretched elbow whose
+    // shoulder axes are 0.0115 rad from parallel: 1.3e-6 beyond, no position, an empty set
+    // called complete).
+    if ((root.free != 0 || root.singular) && out.count == before_root) out.incomplete = true;
   }
 }
 
@@ -744,7 +748,8 @@ void parallel_wrists(const PoeChain& chain, const ParallelSetup& s, const Parall
       ParallelWrist& pw = out.items[static_cast<std::size_t>(out.count++)];
       pw.j[0] = v0;
       pw.free = stage.free0;
-      pw.singular = r0.near_double[k0] || r4.near_double[k4] || near_wrist || near_shoulder;
+      pw.double_root = r0.near_double[k0] || r4.near_double[k4];
+      pw.singular = pw.double_root || near_wrist || near_shoulder;
       pw.shoulder = shoulder;
       JointValue& v4 = pw.j[1];
       JointValue& v5 = pw.j[2];
@@ -771,6 +776,21 @@ void parallel_wrists(const PoeChain& chain, const ParallelSetup& s, const Parall
       const double wrist_det = v4.c * s.flip_c + v4.s * s.flip_s;
       pw.wrist = labels ? sign_label(wrist_det) : std::int8_t{0};
       if (labels && !(std::abs(wrist_det) >= kNearSingularSine)) pw.singular = true;
+      // Axis 6 within kNearFreeSine of the parallel axes with joint 0's root near-double (known to
+      // about the square root of the rounding): ta and tb, whose direction gives joint 5, are then
+      // of that root's error's size. A wrist of 1 rad twists in line got joint 5 at 0.28 instead of
+      // -1, the elbow no root, and the set was empty and called complete. There joint 5 is also
+      // taken as free (the start's value), both are flagged, and the set is what was found. (With
+      // joint 0's root regular, as ur5's 1e-6 from in line, joint 5 is known to 1e-10.)
+      if (r0.near_double[k0] && !(pw.free & 32u) && !(ta * ta + tb * tb >= kNearFreeSine * kNearFreeSine) &&
+          out.count < ParallelWrists::kCapacity) {
+        pw.singular = true;
+        pw.incomplete = true;
+        ParallelWrist& twin = out.items[static_cast<std::size_t>(out.count++)];
+        twin = pw;
+        twin.j[2] = from_angle(preferred[5]);
+        twin.free |= 32u;
+      }
     }
   }
 }
@@ -844,7 +864,8 @@ void solve_parallel(const PoeChain& chain, const ParallelSetup& s, const Transfo
     // there is no solution; but where the equation was only small (axis 1 2e-4 rad from the arm's
     // parallel axes, a 29 m arm), the solutions lie at other values of joint 0: the set was empty
     // and called complete (fuzz/reproducers/analytic_free_joint0_no_elbow.bin).
-    if (pw.free != 0 && out.count == before) out.incomplete = true;
+    // So too a family of a near-double root (as solve_spherical's).
+    if ((pw.free != 0 || pw.double_root) && out.count == before) out.incomplete = true;
   }
 }
 

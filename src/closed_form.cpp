@@ -5,6 +5,8 @@
 
 #include <Eigen/Cholesky>
 #include <bit>
+#include <numbers>
+#include <optional>
 
 namespace dhik::detail {
 
@@ -59,27 +61,44 @@ bool closed_form_applies(const ClosedFormModel& model, const Vector6& weights) n
   return false;
 }
 
+namespace {
+
+/// How far q's arm angle is from the held one (rad, in (-pi, pi]); NaN where it has none.
+double arm_angle_residual(const ArmAngleHold& hold, const JointVector& q) noexcept {
+  return std::remainder(hold.psi - arm_angle_of(hold.chain, hold.setup, q.data()), 2 * std::numbers::pi);
+}
+
+}  // namespace
+
 bool polish_and_verify(const Robot& robot, const IkRequest& request, JointVector& q, PoseError& errors, bool& near,
-                       std::uint32_t fixed) noexcept {
+                       std::uint32_t fixed, const ArmAngleHold* hold) noexcept {
   near = false;
   const bool full = all_weighted(request.weights);
+  // The arm angle held only where q has one (not at a stretched elbow): else the fixed joints.
+  if (hold && (q.size() != 7 || !std::isfinite(arm_angle_residual(*hold, q)))) hold = nullptr;
+  if (hold) fixed &= ~(1u << 2);  // joint 3, which the closed form's candidates hold for the arm angle
   Jacobian jac;
   MaskedError m{};
   JointVector previous = q;
-  double previous_error = INFINITY;
+  double previous_error = INFINITY, residual = 0;
   for (int step = 0;; ++step) {
     const Transform pose = fk_unchecked(robot, q);
     m = weighted_error(request, pose, full, errors);
-    if (!std::isfinite(m.position) || !std::isfinite(m.orientation)) return false;
-    const double error = m.position + m.orientation;
+    if (hold) residual = arm_angle_residual(*hold, q);
+    if (!std::isfinite(m.position) || !std::isfinite(m.orientation) || !std::isfinite(residual)) return false;
+    const double error = m.position + m.orientation + std::abs(residual);
     if (error > 0.5 * previous_error) {  // no longer converging: keep the better one
       if (error > previous_error) {
         q = previous;
         m = weighted_error(request, fk_unchecked(robot, q), full, errors);
+        if (hold) residual = arm_angle_residual(*hold, q);
       }
       break;
     }
-    if ((m.position <= kPolishPosition && m.orientation <= kPolishOrientation) || step == 4) break;
+    if ((m.position <= kPolishPosition && m.orientation <= kPolishOrientation &&
+         std::abs(residual) <= kPolishOrientation) ||
+        step == 4)
+      break;
     previous = q;
     previous_error = error;
     // dq = J^T (J J^T + lambda I)^-1 e on the weighted rows: Newton's step where J is regular.
@@ -92,11 +111,36 @@ bool polish_and_verify(const Robot& robot, const IkRequest& request, JointVector
       }
     for (Eigen::Index c = 0; c < jac.cols(); ++c)
       if (fixed & (1u << c)) jac.col(c).setZero();
-    Eigen::Matrix<double, 6, 6> a = jac * jac.transpose();
-    const double lambda = 1e-14 * (a.trace() + 1e-300);
-    a.diagonal().array() += lambda;
-    const Vector6 y = a.ldlt().solve(e);
-    const JointVector dq = jac.transpose() * y;
+    JointVector dq;
+    if (hold) {
+      // The arm angle's row: its gradient by central differences (a rare path: candidates the
+      // closed form left more than kPolish* off).
+      Eigen::Matrix<double, 7, 7> a7;
+      a7.topRows<6>() = jac;
+      constexpr double kStep = 1e-6;
+      JointVector x = q;
+      for (Eigen::Index c = 0; c < 7; ++c) {
+        a7(6, c) = 0;
+        if (fixed & (1u << c)) continue;
+        x[c] = q[c] + kStep;
+        const double up = arm_angle_residual(*hold, x);
+        x[c] = q[c] - kStep;
+        a7(6, c) = std::remainder(up - arm_angle_residual(*hold, x), 2 * std::numbers::pi) / (-2 * kStep);
+        x[c] = q[c];
+      }
+      Eigen::Matrix<double, 7, 1> e7;
+      e7 << e, residual;
+      Eigen::Matrix<double, 7, 7> a = a7 * a7.transpose();
+      const double lambda = 1e-14 * (a.trace() + 1e-300);
+      a.diagonal().array() += lambda;
+      dq = a7.transpose() * a.ldlt().solve(e7);
+    } else {
+      Eigen::Matrix<double, 6, 6> a = jac * jac.transpose();
+      const double lambda = 1e-14 * (a.trace() + 1e-300);
+      a.diagonal().array() += lambda;
+      const Vector6 y = a.ldlt().solve(e);
+      dq = jac.transpose() * y;
+    }
     if (!dq.allFinite()) return false;
     q += dq;
   }
@@ -150,6 +194,7 @@ struct Generated {
   Candidates cands;
   int lock = -1;  ///< the held joint (7-DoF arms), else -1
   double lock_value = 0, lock_c = 1, lock_s = 0;
+  std::optional<ArmAngleHold> arm_angle;  ///< at an arm angle: what the polish holds
 };
 
 /// The values free joints take: the start's, prismatic ones within their limits, revolute ones
@@ -218,6 +263,7 @@ bool generate(const Robot& robot, const ClosedFormModel& model, const IkRequest&
       if (locked_joint == kArmAngle) {  // the robot's order: no joint is held
         if (!model.arm.ok || !std::isfinite(locked_value)) return false;
         solve_arm_angle(model.chain, model.arm, request.target, locked_value, preferred.data(), g.cands);
+        g.arm_angle.emplace(ArmAngleHold{model.chain, model.arm, locked_value});
         return true;
       }
       PoeChain chain;
@@ -239,6 +285,9 @@ struct Unpacked {
   JointVector q;
   std::array<double, kMaxClosedFormJoints> ct, st, dv;
   std::uint32_t free, preset;
+  /// At an arm angle: the polished solution is further than kVerifyOrientation from it (where the
+  /// arm angle is a poor handle on the configuration), so it is flagged singular.
+  bool off_arm_angle;
 };
 
 /// Row i's inputs to the verifying FK: cos and sin of theta (its offset added) and d.
@@ -294,8 +343,10 @@ void unpack(const Robot& robot, const ClosedFormModel& model, const Generated& g
 
 /// Verifies u by FK (polishing it first where it is near but not within kPolish*): true when it
 /// is a solution; u.q is then the (polished, wrapped) solution and `errors` its full-pose errors.
-bool verify(const Robot& robot, const IkRequest& request, int lock, FkCosSin& fk_cs, Unpacked& u, PoseError& errors,
-            bool& doubtful) noexcept {
+bool verify(const Robot& robot, const IkRequest& request, const Generated& g, FkCosSin& fk_cs, Unpacked& u,
+            PoseError& errors, bool& doubtful) noexcept {
+  const int lock = g.lock;
+  u.off_arm_angle = false;
   // A candidate's values are finite where its FK inputs are (angles come from finite cos-sin
   // pairs, prismatic values enter d): a NaN fails the error tests below.
   const MaskedError m = weighted_error(request, fk_cs(robot, u.ct.data(), u.st.data(), u.dv.data()),
@@ -309,6 +360,24 @@ bool verify(const Robot& robot, const IkRequest& request, int lock, FkCosSin& fk
   if (!polish_and_verify(robot, request, u.q, errors, near, u.preset)) {
     doubtful = doubtful || near;
     return false;
+  }
+  if (g.arm_angle) {
+    // The polish held joint 3 (cheap, and enough almost always); where that moved the arm angle,
+    // it is polished again holding the arm angle itself.
+    double residual = arm_angle_residual(*g.arm_angle, u.q);
+    if (!(std::abs(residual) <= kArmAngleRepolish)) {
+      JointVector q = u.q;
+      PoseError e;
+      if (polish_and_verify(robot, request, q, e, near, u.preset, &*g.arm_angle)) {
+        const double r = arm_angle_residual(*g.arm_angle, q);
+        if (std::abs(r) < std::abs(residual)) {
+          u.q = q;
+          errors = e;
+          residual = r;
+        }
+      }
+    }
+    u.off_arm_angle = !(std::abs(residual) <= kVerifyOrientation);
   }
   for (Eigen::Index i = 0; i < u.q.size(); ++i)
     if (robot.joints()[static_cast<std::size_t>(i)].type == JointType::revolute && i != lock)
@@ -339,7 +408,7 @@ bool closed_form_solutions(const Robot& robot, const ClosedFormModel& model, con
     const Candidate& cand = g.cands.items[static_cast<std::size_t>(c)];
     unpack(robot, model, g, cand, u);
     PoseError errors;
-    if (!verify(robot, request, g.lock, fk_cs, u, errors, out.doubtful)) {
+    if (!verify(robot, request, g, fk_cs, u, errors, out.doubtful)) {
       // A singular candidate (a near-double root, a free joint) that fails: where the setup is ill-
       // conditioned its solution may lie further off than the polish reaches, so the set is not
       // known to be complete (fuzz/reproducers/analytic_ill_conditioned_double_root.bin).
@@ -377,7 +446,7 @@ bool closed_form_solutions(const Robot& robot, const ClosedFormModel& model, con
     s.q = u.q;
     s.position_error = errors.position;
     s.orientation_error = errors.orientation;
-    s.singular = cand.singular || u.free != 0 || near_pair;
+    s.singular = cand.singular || u.free != 0 || near_pair || u.off_arm_angle;
     s.free = u.free;
     s.branch = cand.branch;
   }
@@ -427,7 +496,7 @@ bool accept_nearest(const Robot& robot, const ClosedFormModel& model, const IkRe
                     PoseError& errors) noexcept {
   bool doubtful = false;
   unpack(robot, model, g, g.cands.items[static_cast<std::size_t>(c)], u);
-  if (!verify(robot, request, g.lock, fk_cs, u, errors, doubtful)) return false;
+  if (!verify(robot, request, g, fk_cs, u, errors, doubtful)) return false;
   if (errors.position > request.position_tolerance || errors.orientation > request.orientation_tolerance) return false;
   for (Eigen::Index i = 0; i < u.q.size(); ++i) {
     double x;

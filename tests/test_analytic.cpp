@@ -13,6 +13,7 @@
 
 #include "analytic_model.hpp"  // the class's setup, to check which solve runs
 #include "lm_internal.hpp"     // LM with a joint held
+#include "singular_snaps.hpp"
 #include "test_support.hpp"
 
 using namespace dhik;
@@ -367,19 +368,6 @@ double first_root(F&& f) {
   return 0.5 * (lo + hi);
 }
 
-/// x minimising f on [lo, hi] (golden section: a local minimum).
-template <class F>
-double golden_minimum(F&& f, double lo, double hi) {
-  for (int i = 0; i < 120; ++i) {
-    const double m1 = lo + 0.381966 * (hi - lo), m2 = lo + 0.618034 * (hi - lo);
-    if (f(m1) < f(m2))
-      hi = m2;
-    else
-      lo = m1;
-  }
-  return 0.5 * (lo + hi);
-}
-
 /// A q2 that puts the wrist centre on axis 1 at q1 = 0 (x = 0 there: axis 1 is the base's z axis),
 /// with the elbow at q3.
 double wrist_on_axis1(const Robot& robot, double q3) {
@@ -401,7 +389,7 @@ double stretching_q3(const Robot& robot, double q2) {
     const double t = -M_PI + i * kTwoPi / 720;
     if (reach(t) > reach(best)) best = t;
   }
-  return golden_minimum([&](double q3) { return -reach(q3); }, best - 0.02, best + 0.02);
+  return test::golden_minimum([&](double q3) { return -reach(q3); }, best - 0.02, best + 0.02);
 }
 
 }  // namespace
@@ -1206,6 +1194,14 @@ double reference_arm_angle(const Robot& robot, const Eigen::VectorXd& q) {
 /// The distance between two angles, modulo 2 pi.
 double angle_apart(double a, double b) { return std::abs(std::remainder(a - b, 2 * M_PI)); }
 
+/// The request's set at arm angle psi, without the 2-pi copies.
+IkSolutions solve_at_arm_angle(const Robot& robot, const IkRequest& req, double psi) {
+  SolveAllOptions o;
+  o.arm_angle = psi;
+  o.periodic_copies = false;
+  return solve_all(robot, req, o);
+}
+
 TEST(ArmAngle, AgreesWithTheDhFramesOnIiwa7) {
   const Robot robot = io::load_robot("iiwa7");
   ASSERT_TRUE(has_arm_angle(robot));
@@ -1259,10 +1255,7 @@ TEST(ArmAngle, EverySolutionAtAGivenArmAngle) {
       random_configuration(robot, rng, q);
       const double psi = arm_angle(robot, q);
       const IkRequest req = request_for(fk(robot, q));
-      SolveAllOptions o;
-      o.arm_angle = psi;
-      o.periodic_copies = false;
-      const IkSolutions sols = solve_all(robot, req, o);
+      const IkSolutions sols = solve_at_arm_angle(robot, req, psi);
       ASSERT_EQ(sols.method, SolveMethod::closed_form);
       EXPECT_TRUE(sols.complete) << table(robot) << q.transpose();
       // The arm angle fixes the redundancy: the generating configuration is as recoverable as
@@ -1326,6 +1319,37 @@ TEST(ArmAngle, SingularTargetsGiveFlaggedSolutions) {
     ASSERT_FALSE(sols.empty()) << q4;
     for (const IkSolution& s : sols) EXPECT_TRUE(s.singular) << q4;
   }
+}
+
+// The polish holds the arm angle, not joint 3: a candidate near the shoulder's singularity (q2 =
+// +-3.2e-4, axes 1 and 3 nearly in line) on an arm with an 11.4 m upper arm came out of the closed
+// form 1e-9 m off the target; polished with joint 3 held, the pose became exact and the arm angle
+// moved 5.5e-7 rad, unflagged (found by fuzz_analytic, 2026-12-24). The arm angle is a good handle
+// here (its gradient 159 rad/rad): with it as the polish's seventh equation, every solution holds
+// it to rounding.
+TEST(ArmAngle, ThePolishHoldsTheArmAngle) {
+  RobotBuilder b;
+  const double twist[7] = {-M_PI / 2, 1.5707963267512408, -1.5706376853075366, 1.570796326794385, -M_PI / 2, M_PI / 2,
+                           0};
+  const double d[7] = {0.34, 0, 11.408, 0, 0.4, 0, 0.126};
+  for (int i = 0; i < 7; ++i) b.add_revolute({0, twist[i], d[i], 0});
+  const Robot robot = b.build();
+  ASSERT_TRUE(has_arm_angle(robot));
+  Eigen::VectorXd q(7);
+  q << -2.2636869265673526e-05, 7.9395769122700707e-19, 0, -2.9670597283903604, -2.0943951023931953, 2.9670597283903604,
+      -2.0943951023931953;
+  const double psi = arm_angle(robot, q);
+  const IkRequest req = request_for(fk(robot, q));
+  const IkSolutions sols = solve_at_arm_angle(robot, req, psi);
+  ASSERT_EQ(sols.method, SolveMethod::closed_form);
+  expect_all_verified(robot, req, sols);
+  int near_shoulder = 0;  // the regular solutions with q2 = +-3.2e-4
+  for (const IkSolution& s : sols) {
+    if (s.singular) continue;
+    EXPECT_LE(angle_apart(arm_angle(robot, s.q), psi), 1e-12) << s.q.transpose();
+    near_shoulder += std::abs(std::abs(s.q[1]) - 3.17e-4) < 1e-6;
+  }
+  EXPECT_EQ(near_shoulder, 4);
 }
 
 TEST(ArmAngle, AutoSolverReturnsTheNearestAtTheArmAngle) {
@@ -2094,28 +2118,77 @@ TEST(AnalyticSingular, TwoSolutionsOfANearDoubleRootAreSingular) {
   EXPECT_GT(others, 0);
 }
 
-/// The wrist centre of any spherical-wrist arm at q (wrist_centre's, for any table, base and
-/// tool): the point on the last three axes, from their Jacobian columns at the tool point
-/// (v_k + h_k x (w - p) = 0, least squares).
-Eigen::Vector3d wrist_point(const Robot& robot, const Eigen::VectorXd& q) {
-  Jacobian j;
-  const Transform t = fk_jacobian(robot, q, j);
-  Eigen::Matrix<double, 9, 3> a;
-  Eigen::Matrix<double, 9, 1> b;
-  for (int k = 0; k < 3; ++k) {
-    const Eigen::Vector3d h = j.block<3, 1>(3, 3 + k);
-    a.block<3, 3>(3 * k, 0) << 0, -h.z(), h.y(), h.z(), 0, -h.x(), -h.y(), h.x(), 0;  // h x
-    b.segment<3>(3 * k) = -j.block<3, 1>(0, 3 + k);
+// Three-parallel arms whose wrist twists are 1 rad, with axis 6 parallel to the arm's axes (joint
+// 5 where axes 4 and 6 come in line: found by fuzz_analytic, 2026-12-24). Joint 0's root is
+// near-double there, 1.4e-8 off, and joint 5's value came from that error's direction (0.28 rad
+// instead of -1): no elbow root, and an empty set called complete. Joint 5 within kNearFreeSine of
+// free is now also taken as free: the set is what was found, and holds solutions. On the second arm
+// (modified D-H) the near-double root came out as two roots 7.5e-8 apart, neither flagged: a set of
+// 2 called complete, without the generating configuration's family; such roots are now near-double.
+TEST(AnalyticSingular, AThreeParallelWristInLineIsNotACompleteSetWithoutIt) {
+  for (const bool modified : {false, true}) {
+    SCOPED_TRACE(modified);
+    RobotBuilder b;
+    if (modified) b.convention(DhConvention::modified);
+    const double a0 = modified ? -28.014 : 29.041, theta0 = modified ? -1e-6 : -1;
+    const std::array<double, 6> twist =
+        modified ? std::array<double, 6>{-0.11, -1, 0, M_PI, -1, -1} : std::array<double, 6>{-1, 0, 0, -1, -1, -1};
+    for (int i = 0; i < 6; ++i)
+      b.add_revolute({i == 0 ? a0 : -1, twist[static_cast<std::size_t>(i)], -1, i == 0 ? theta0 : -1});
+    const Robot robot = b.build();
+    ASSERT_EQ(robot.kinematic_class(), KinematicClass::three_parallel);
+    Eigen::VectorXd q(6);
+    q << -1, modified ? -1 : -0.001, -1, -1, -2.1415926535897922, -1;
+    const auto sv = test::jacobian_singular_values(robot, q);
+    ASSERT_LT(sv.smallest, 1e-12 * sv.largest) << "axes 4 and 6 in line";
+    const IkRequest req = request_for(fk(robot, q));
+    IkWorkspace ws(robot);
+    IkSolutions sols;
+    SolveAllOptions o;
+    o.periodic_copies = false;
+    solve_all(robot, req, ws, sols, o);
+    ASSERT_EQ(sols.method, SolveMethod::closed_form);
+    EXPECT_FALSE(sols.complete);
+    ASSERT_FALSE(sols.empty());
+    expect_all_verified(robot, req, sols, 2e-6);  // LM's top-up, at its tolerance
+    int free_wrist = 0;  // the closed form's, joint 5 free at the start's value (the middle: 0)
+    for (const IkSolution& s : sols) free_wrist += s.singular && (s.free_joints & 32u) && s.q[5] == 0.0;
+    EXPECT_GT(free_wrist, 0);
+    EXPECT_EQ(AutoSolver().solve(robot, req, ws).status, IkStatus::converged);
   }
-  return t.translation() + a.colPivHouseholderQr().solve(b);
 }
 
-/// How far the point w is from joint 0's axis (revolute): |h0 x (w - o0)|, from its Jacobian column.
-Eigen::Vector3d off_axis_0(const Robot& robot, const Eigen::VectorXd& q) {
-  Jacobian j;
-  const Transform t = fk_jacobian(robot, q, j);
-  const Eigen::Vector3d w = wrist_point(robot, q);
-  return j.block<3, 1>(0, 0) + j.block<3, 1>(3, 0).cross(w - t.translation());
+// A near-double root whose back-substitution finds no position makes the set incomplete: a 7-DoF
+// arm, joint 3 held, its first two axes 0.0115 rad from parallel, at a stretched elbow (q2, q4 and
+// q6 at 0: found by fuzz_analytic's singular snaps, 2026-12-24). The elbow's double root is known
+// to about 1e-8, and joint 2's tangency then missed by 1.3e-6, beyond kBackTolerance: no position,
+// and an empty set called complete (AutoSolver took it for proof: unreachable).
+TEST(AnalyticSingular, ANearDoubleRootThatLeadsNowhereMakesTheSetIncomplete) {
+  RobotBuilder b;
+  const double twist[7] = {0.011544, M_PI / 2, -M_PI / 2, M_PI / 2, -M_PI / 2, 1.5707963267657927, 0};
+  const double d[7] = {0, 0, 0.4, 0, 0.4, 0, 1.15};
+  for (int i = 0; i < 7; ++i) b.add_revolute({0, twist[i], d[i], 0});
+  const Robot robot = b.build();
+  ASSERT_EQ(robot.kinematic_class(), KinematicClass::spherical_shoulder_wrist);
+  Eigen::VectorXd q(7);
+  q << 0, 0, -1, 0, 0, 0, M_PI / 2;
+  const IkRequest req = request_for(fk(robot, q));
+  SolveAllOptions o;
+  o.locked_joint = 2;
+  o.locked_value = -1;
+  o.periodic_copies = false;
+  IkWorkspace ws(robot);
+  IkSolutions sols;
+  solve_all(robot, req, ws, sols, o);
+  ASSERT_EQ(sols.method, SolveMethod::closed_form);
+  EXPECT_FALSE(sols.complete);
+  ASSERT_FALSE(sols.empty());
+  expect_all_verified(robot, req, sols, 2e-6);  // LM's top-up, at its tolerance
+  for (const IkSolution& s : sols) EXPECT_EQ(s.q[2], -1.0) << "joint 3 held";
+  AutoOptions ao;
+  ao.locked_joint = 2;
+  ao.locked_value = -1;
+  EXPECT_EQ(AutoSolver(ao).solve(robot, req, ws).status, IkStatus::converged);
 }
 
 // Singular configurations of random arms of the 6-DoF classes (wrists with any twists, prismatic
@@ -2143,43 +2216,13 @@ TEST(AnalyticProperty, SingularConfigurationsOfRandomArms) {
     for (int trial = 0; trial < 8; ++trial) {
       random_configuration(robot, rng, q);
       const int mode = static_cast<int>(rng.uniform() * 3);
-      if (mode == 0) {
+      if (mode == 0) {  // joints 2 and 3 move the wrist centre onto axis 1
         if (!spherical || robot.joints()[0].type != JointType::revolute) continue;
-        for (int it = 0; it < 60; ++it) {  // Gauss-Newton on joints 2 and 3: the wrist centre onto axis 1
-          const Eigen::Vector3d r = off_axis_0(robot, q);
-          if (r.norm() < 1e-15) break;
-          Eigen::Matrix<double, 3, 2> d;
-          for (int k = 0; k < 2; ++k) {
-            Eigen::VectorXd x = q;
-            x[1 + k] += 1e-7;
-            d.col(k) = (off_axis_0(robot, x) - r) / 1e-7;
-          }
-          const Eigen::Vector2d step = d.colPivHouseholderQr().solve(-r);
-          q[1] += std::clamp(step[0], -0.3, 0.3);
-          q[2] += std::clamp(step[1], -0.3, 0.3);
-        }
-        if (!(off_axis_0(robot, q).norm() < 1e-12)) continue;
+        if (!test::snap_wrist_centre_onto_axis_0(robot, {1, 2}, q)) continue;
       } else if (mode == 1) {
-        const auto k = static_cast<Eigen::Index>(rng.uniform() * 6);
-        const Eigen::VectorXd base = q;
-        q[k] = golden_minimum(
-            [&](double v) {
-              Eigen::VectorXd x = base;
-              x[k] = v;
-              return test::jacobian_singular_values(robot, x).smallest;
-            },
-            base[k] - 1.0, base[k] + 1.0);
+        test::snap_smallest_singular_value(robot, static_cast<Eigen::Index>(rng.uniform() * 6), q);
       } else {
-        const Eigen::VectorXd base = q;
-        q[4] = golden_minimum(
-            [&](double v) {
-              Eigen::VectorXd x = base;
-              x[4] = v;
-              Jacobian j;
-              fk_jacobian(robot, x, j);
-              return Eigen::Vector3d(j.block<3, 1>(3, 3)).cross(Eigen::Vector3d(j.block<3, 1>(3, 5))).norm();
-            },
-            base[4] - 1.6, base[4] + 1.6);
+        test::snap_axes_in_line(robot, 4, q);
       }
       for (Eigen::Index i = 0; i < 6; ++i)
         if (robot.joints()[static_cast<std::size_t>(i)].type == JointType::revolute)

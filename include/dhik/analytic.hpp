@@ -150,9 +150,11 @@ class IkSolutions {
   /// the start leaves a joint outside the limits (another member of the continuum may fit) or leads
   /// to no solution at all (a UR arm's q6 at q5 = 0, which decides whether the elbow has one; q1
   /// with the wrist centre on axis 1, where a wrist without right-angle twists reaches only some
-  /// orientations), no joint within 1e-6 of free (the wrist centre that near axis 2, where the
-  /// root it comes from is near-double and the joint's value is known only roughly), and nothing
-  /// dropped for want of capacity. False for the numerical method. A
+  /// orientations), no near-double root that led to no solution (its back-substitution may miss a
+  /// tangency by more than its tolerance), no joint within 1e-6 of free (the wrist centre that
+  /// near axis 2, or a UR-type arm's axis 6 that near parallel to its arm's axes with joint 1's
+  /// root near-double, where the joint's value is known only roughly), and nothing dropped for
+  /// want of capacity. False for the numerical method. A
   /// closed-form set that is not known complete for either reason is topped up by the numerical
   /// method's restarts (their solutions carry no branch labels, and attempts and iterations count),
   /// which on a 7-DoF arm hold its held joint; not at an arm angle, which they cannot hold.
