@@ -435,8 +435,12 @@ Samples<N> take_samples(F&& sample_k) {
 
 /// Roots of E(t) = e0 + e1 cos t + f1 sin t (a trigonometric polynomial of degree 1), from three
 /// samples of the callable E(cos t, sin t) -> Sample. `slack`: how far E itself may be off (an
-/// equation that approximates another); a miss of the tangent by no more than that is taken as
-/// the double root there.
+/// equation that approximates another); a miss of the tangent by no more than that, or than the
+/// samples' rounding (16 ulps of their terms' magnitude), is taken as the double root there. The
+/// rounding counts where E's variation is small against its terms: a spherical-wrist arm 17 m
+/// long with a 0.6 mm and 20 mm positioner at a stretched elbow missed by 1.1e-13 against terms of
+/// about 300 (|e0| / rho - 1 = 4.7e-9, beyond the relative 1e-9): no root, and an empty set
+/// called complete.
 template <class F>
 AngleRoots trig1_roots(F&& e, double slack = 0) {
   AngleRoots out;
@@ -450,7 +454,8 @@ AngleRoots trig1_roots(F&& e, double slack = 0) {
   const double e1 = (2.0 / 3.0) * (v[0] * trig::kC3[0] + v[1] * trig::kC3[1] + v[2] * trig::kC3[2]);
   const double f1 = (2.0 / 3.0) * (v[0] * trig::kS3[0] + v[1] * trig::kS3[1] + v[2] * trig::kS3[2]);
   const double rho = norm2(e1, f1);
-  solve_cos_sin(e1, f1, -e0, std::max(1e-9, rho > 0 ? slack / rho : 0.0), out);
+  const double miss = slack + 16 * std::numeric_limits<double>::epsilon() * smp.mag;
+  solve_cos_sin(e1, f1, -e0, std::max(1e-9, rho > 0 ? miss / rho : 0.0), out);
   return out;
 }
 

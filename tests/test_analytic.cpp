@@ -1191,6 +1191,18 @@ double reference_arm_angle(const Robot& robot, const Eigen::VectorXd& q) {
   return std::atan2((e - s).dot(v), (e - s).dot(u));
 }
 
+/// How far iiwa7's arm angle at q and reference_arm_angle's may differ: the angle is ill-conditioned
+/// near a stretched elbow (rounding over the triangle's height) and where the shoulder-wrist line
+/// nears axis 1 (the reference plane's normal part of axis 1 shrinks): at DHIK_TEST_CASES=10000,
+/// 6.1e-11 at q4 = -4e-4 with the line 0.015 rad from axis 1, on a fixed 1e-12.
+double reference_tolerance(const Robot& robot, const Eigen::VectorXd& q) {
+  Workspace ws(robot);
+  fk_frames(robot, q, ws);
+  const Eigen::Vector3d n = (ws.frames()[5].translation() - ws.frames()[1].translation()).normalized();
+  const Eigen::Vector3d z = ws.frames()[0].linear().col(2);
+  return 1e-12 + 1e-15 / (std::abs(std::sin(q[3])) * (z - z.dot(n) * n).norm());
+}
+
 /// The distance between two angles, modulo 2 pi.
 double angle_apart(double a, double b) { return std::abs(std::remainder(a - b, 2 * M_PI)); }
 
@@ -1209,9 +1221,8 @@ TEST(ArmAngle, AgreesWithTheDhFramesOnIiwa7) {
   for (int t = 0; t < test::cases(200); ++t) {
     Eigen::VectorXd q;
     random_configuration(robot, rng, q);
-    // Near a stretched elbow the angle is ill-conditioned: rounding over the triangle's height.
-    const double tolerance = 1e-12 + 1e-15 / std::abs(std::sin(q[3]));
-    EXPECT_LE(angle_apart(arm_angle(robot, q), reference_arm_angle(robot, q)), tolerance) << q.transpose();
+    EXPECT_LE(angle_apart(arm_angle(robot, q), reference_arm_angle(robot, q)), reference_tolerance(robot, q))
+        << q.transpose();
   }
   // Joint 3 at 0 puts the elbow in the plane of axis 1 and the shoulder-wrist line: 0 or pi.
   Eigen::VectorXd q(7);
@@ -1274,7 +1285,7 @@ TEST(ArmAngle, EverySolutionAtAGivenArmAngle) {
       if (&robot == &robots.front()) {  // iiwa7's axes meet at right angles: the labels tell every solution apart
         EXPECT_EQ(static_cast<int>(labels.size()), regular) << q.transpose();
         ++counts[sols.distinct];
-        EXPECT_LE(angle_apart(psi, reference_arm_angle(robot, q)), 1e-12);
+        EXPECT_LE(angle_apart(psi, reference_arm_angle(robot, q)), reference_tolerance(robot, q)) << q.transpose();
       }
     }
   }
@@ -2156,6 +2167,35 @@ TEST(AnalyticSingular, AThreeParallelWristInLineIsNotACompleteSetWithoutIt) {
     EXPECT_GT(free_wrist, 0);
     EXPECT_EQ(AutoSolver().solve(robot, req, ws).status, IkStatus::converged);
   }
+}
+
+// A tangent of joint 3's equation missed by its samples' rounding is the double root there: a
+// spherical-wrist arm 17 m long whose positioner's links are 0.6 mm and 20 mm, axes 2, 3 and 4
+// parallel, at q = 0 (a stretched elbow, the Jacobian's conditioning 1e-21: found by
+// fuzz_analytic, 2026-12-24). The equation's variation, 2.4e-5, is small against its terms (about
+// 300), and the tangent was missed by 1.1e-13 (4.7e-9 of the variation, beyond the relative 1e-9):
+// no root, an empty set called complete, and AutoSolver said unreachable.
+TEST(AnalyticSingular, ATangentMissedByTheRoundingIsTheDoubleRoot) {
+  RobotBuilder b;
+  const double a[6] = {0, 0.00059921875, -0.02032, 0, 0, 0.253};
+  const double twist[6] = {-M_PI / 2, 0, 3.7528756835229949e-299, 1.28, 869.9, 2e-6};
+  const double d[6] = {0, 0, 0, 17.453, 0, 0.508};
+  for (int i = 0; i < 6; ++i) b.add_revolute({a[i], twist[i], d[i], i == 3 ? 0.008699 : 0.0});
+  const Robot robot = b.build();
+  ASSERT_EQ(robot.kinematic_class(), KinematicClass::spherical_wrist);
+  const Eigen::VectorXd q = Eigen::VectorXd::Zero(6);
+  const IkRequest req = request_for(fk(robot, q));
+  IkWorkspace ws(robot);
+  IkSolutions sols;
+  SolveAllOptions o;
+  o.periodic_copies = false;
+  solve_all(robot, req, ws, sols, o);
+  ASSERT_EQ(sols.method, SolveMethod::closed_form);
+  ASSERT_FALSE(sols.empty());
+  EXPECT_FALSE(sols.complete);  // singular: a continuum, topped up by LM
+  expect_all_verified(robot, req, sols, 2e-6);
+  EXPECT_TRUE(contains(robot, sols, q, 1e-6));
+  EXPECT_EQ(AutoSolver().solve(robot, req, ws).status, IkStatus::converged);
 }
 
 // A near-double root whose back-substitution finds no position makes the set incomplete: a 7-DoF
