@@ -107,6 +107,11 @@ struct SphericalSetup {
   //    h5 x x5);
   //  - the wrist label h3 . (h4 x R(h4, q4) h5) = cos flip_c + sin flip_s.
   double sp4_a = 0, sp4_b = 0, sp4_c = 0;
+  /// The SP4's tolerance on |d - sp4_c| / |(sp4_a, sp4_b)| - 1: kBackTolerance, plus d's rounding
+  /// (16 ulps of a unit vector's dot product) over |(sp4_a, sp4_b)|, which a wrist of twists near
+  /// 0 makes small (twists of 1e-6 and 3e-6: no root for q4 from the rounding alone, and an empty
+  /// set called complete).
+  double sp4_tolerance = 0;
   Eigen::Vector3d e3a = Eigen::Vector3d::UnitX(), e3b = Eigen::Vector3d::UnitY();
   Eigen::Vector3d e5b = Eigen::Vector3d::UnitY();  ///< h5 x x5
   PlaneTurn r45, r43;

@@ -518,7 +518,7 @@ void spherical_wrist_start(const PoeChain& chain, const SphericalSetup& setup, c
   out.rd_h5 = rd_h5;
   // q4 from h3 . R(h4, q4) h5 = h3 . Rd h5 (subproblem 4).
   AngleRoots r4;
-  solve_cos_sin(setup.sp4_a, setup.sp4_b, setup.h3.dot(rd_h5) - setup.sp4_c, kBackTolerance, r4);
+  solve_cos_sin(setup.sp4_a, setup.sp4_b, setup.h3.dot(rd_h5) - setup.sp4_c, setup.sp4_tolerance, r4);
   out.r4.take(r4);
   // A generic orthogonal wrist's second solution is its first flipped (SphericalSetup::orthogonal).
   out.flips = setup.orthogonal && r4.count == 2 && !r4.near_double[0] && !r4.near_double[1];

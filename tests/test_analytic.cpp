@@ -2129,6 +2129,27 @@ TEST(AnalyticSingular, TwoSolutionsOfANearDoubleRootAreSingular) {
   EXPECT_GT(others, 0);
 }
 
+/// q's target at a singular configuration of a closed-form arm, solved without the 2-pi copies
+/// (holding what `o` and `ao` hold): a set that is not empty, every solution verified to LM's
+/// tolerance (the top-up of a set not known complete), q among them within `within` (0: not asked),
+/// and AutoSolver converged. The set, for the caller's own checks.
+IkSolutions expect_solved_at_singular(const Robot& robot, const Eigen::VectorXd& q, SolveAllOptions o = {},
+                                      const AutoOptions& ao = {}, double within = 1e-6) {
+  const IkRequest req = request_for(fk(robot, q));
+  IkWorkspace ws(robot);
+  IkSolutions sols;
+  o.periodic_copies = false;
+  solve_all(robot, req, ws, sols, o);
+  EXPECT_EQ(sols.method, SolveMethod::closed_form);
+  EXPECT_FALSE(sols.empty());
+  expect_all_verified(robot, req, sols, 2e-6);
+  if (within > 0) {
+    EXPECT_TRUE(contains(robot, sols, q, within));
+  }
+  EXPECT_EQ(AutoSolver(ao).solve(robot, req, ws).status, IkStatus::converged);
+  return sols;
+}
+
 // Three-parallel arms whose wrist twists are 1 rad, with axis 6 parallel to the arm's axes (joint
 // 5 where axes 4 and 6 come in line: found by fuzz_analytic, 2026-12-24). Joint 0's root is
 // near-double there, 1.4e-8 off, and joint 5's value came from that error's direction (0.28 rad
@@ -2152,20 +2173,11 @@ TEST(AnalyticSingular, AThreeParallelWristInLineIsNotACompleteSetWithoutIt) {
     q << -1, modified ? -1 : -0.001, -1, -1, -2.1415926535897922, -1;
     const auto sv = test::jacobian_singular_values(robot, q);
     ASSERT_LT(sv.smallest, 1e-12 * sv.largest) << "axes 4 and 6 in line";
-    const IkRequest req = request_for(fk(robot, q));
-    IkWorkspace ws(robot);
-    IkSolutions sols;
-    SolveAllOptions o;
-    o.periodic_copies = false;
-    solve_all(robot, req, ws, sols, o);
-    ASSERT_EQ(sols.method, SolveMethod::closed_form);
+    const IkSolutions sols = expect_solved_at_singular(robot, q, {}, {}, 0);
     EXPECT_FALSE(sols.complete);
-    ASSERT_FALSE(sols.empty());
-    expect_all_verified(robot, req, sols, 2e-6);  // LM's top-up, at its tolerance
     int free_wrist = 0;  // the closed form's, joint 5 free at the start's value (the middle: 0)
     for (const IkSolution& s : sols) free_wrist += s.singular && (s.free_joints & 32u) && s.q[5] == 0.0;
     EXPECT_GT(free_wrist, 0);
-    EXPECT_EQ(AutoSolver().solve(robot, req, ws).status, IkStatus::converged);
   }
 }
 
@@ -2183,19 +2195,31 @@ TEST(AnalyticSingular, ATangentMissedByTheRoundingIsTheDoubleRoot) {
   for (int i = 0; i < 6; ++i) b.add_revolute({a[i], twist[i], d[i], i == 3 ? 0.008699 : 0.0});
   const Robot robot = b.build();
   ASSERT_EQ(robot.kinematic_class(), KinematicClass::spherical_wrist);
-  const Eigen::VectorXd q = Eigen::VectorXd::Zero(6);
-  const IkRequest req = request_for(fk(robot, q));
-  IkWorkspace ws(robot);
-  IkSolutions sols;
-  SolveAllOptions o;
-  o.periodic_copies = false;
-  solve_all(robot, req, ws, sols, o);
-  ASSERT_EQ(sols.method, SolveMethod::closed_form);
-  ASSERT_FALSE(sols.empty());
-  EXPECT_FALSE(sols.complete);  // singular: a continuum, topped up by LM
-  expect_all_verified(robot, req, sols, 2e-6);
-  EXPECT_TRUE(contains(robot, sols, q, 1e-6));
-  EXPECT_EQ(AutoSolver().solve(robot, req, ws).status, IkStatus::converged);
+  EXPECT_FALSE(expect_solved_at_singular(robot, Eigen::VectorXd::Zero(6)).complete) << "a continuum, topped up by LM";
+}
+
+// A wrist whose twists are 1e-6 and 3e-6 (its three axes meet and lie within 3e-6 of one line):
+// its SP4 for joint 4 has coefficients of 3e-12, so the rounding of its right side alone put the
+// generating configuration's q4 beyond the relative tolerance: no root, an empty set called
+// complete, and AutoSolver said unreachable (found by fuzz_analytic, 2026-12-24). The SP4's
+// tolerance now adds that rounding over its coefficients (SphericalSetup::sp4_tolerance).
+TEST(AnalyticSingular, AWristOfNearZeroTwistsKeepsItsRoots) {
+  RobotBuilder b;
+  b.add_revolute({0, -M_PI / 2, 0.412, 0.259});
+  b.add_revolute({-14.336, 0, 25.6, 0});
+  Joint slide;
+  slide.type = JointType::prismatic;
+  slide.dh = {-12.544, 0.001, 0, 0};
+  slide.limits = JointLimits{0, 6.149};
+  b.add_joint(slide);
+  b.add_revolute({0, 1e-6, 0, 0});
+  b.add_revolute({0, 3e-6, 0, 0});
+  b.add_revolute({6.149, 0, 0, 0});
+  const Robot robot = b.build();
+  ASSERT_EQ(robot.kinematic_class(), KinematicClass::spherical_wrist);
+  Eigen::VectorXd q(6);
+  q << 0, 1.792, 0, 0, 0, 0;
+  expect_solved_at_singular(robot, q);
 }
 
 // A near-double root whose back-substitution finds no position makes the set incomplete: a 7-DoF
@@ -2212,23 +2236,15 @@ TEST(AnalyticSingular, ANearDoubleRootThatLeadsNowhereMakesTheSetIncomplete) {
   ASSERT_EQ(robot.kinematic_class(), KinematicClass::spherical_shoulder_wrist);
   Eigen::VectorXd q(7);
   q << 0, 0, -1, 0, 0, 0, M_PI / 2;
-  const IkRequest req = request_for(fk(robot, q));
   SolveAllOptions o;
   o.locked_joint = 2;
   o.locked_value = -1;
-  o.periodic_copies = false;
-  IkWorkspace ws(robot);
-  IkSolutions sols;
-  solve_all(robot, req, ws, sols, o);
-  ASSERT_EQ(sols.method, SolveMethod::closed_form);
-  EXPECT_FALSE(sols.complete);
-  ASSERT_FALSE(sols.empty());
-  expect_all_verified(robot, req, sols, 2e-6);  // LM's top-up, at its tolerance
-  for (const IkSolution& s : sols) EXPECT_EQ(s.q[2], -1.0) << "joint 3 held";
   AutoOptions ao;
   ao.locked_joint = 2;
   ao.locked_value = -1;
-  EXPECT_EQ(AutoSolver(ao).solve(robot, req, ws).status, IkStatus::converged);
+  const IkSolutions sols = expect_solved_at_singular(robot, q, o, ao, 0);  // a continuum: q need not be listed
+  EXPECT_FALSE(sols.complete);
+  for (const IkSolution& s : sols) EXPECT_EQ(s.q[2], -1.0) << "joint 3 held";
 }
 
 // Singular configurations of random arms of the 6-DoF classes (wrists with any twists, prismatic
