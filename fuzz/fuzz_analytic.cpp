@@ -372,13 +372,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
           // The conditioning (14 arm angles and an SVD) only for a solution off the arm angle.
           const Eigen::VectorXd qs = s.q;
           const double a = arm_angle(robot, qs);
-          if (std::getenv("DHIK_FUZZ_VERBOSE"))
+          if (std::getenv("DHIK_FUZZ_VERBOSE")) {
             std::fprintf(
                 stderr,
                 "at the arm angle %.17g: off it by %.3g, singular %d, within %d, arm-angle conditioning %.3g:", psi,
                 std::remainder(a - psi, 2 * kPi), s.singular, s.within_limits, arm_angle_conditioning(robot, qs));
-          if (std::getenv("DHIK_FUZZ_VERBOSE"))
-            for (Eigen::Index i = 0; i < n; ++i) std::fprintf(stderr, " %.17g%s", qs[i], i + 1 == n ? "\n" : "");
+            for (Eigen::Index i = 0; i < n; ++i) std::fprintf(stderr, " %.17g", qs[i]);
+            std::fprintf(stderr, "\n");
+          }
           if (!s.singular && std::isfinite(a) && !(std::abs(std::remainder(a - psi, 2 * kPi)) <= 1e-7))
             DHIK_FUZZ_CHECK(!(arm_angle_conditioning(robot, qs) > 1e-6));
         }

@@ -50,6 +50,9 @@ inline constexpr double kNearRealTolerance = 1e-5;
 /// Two real roots of a joint's equation closer than this (rad) are one near-double root (a
 /// quadratic's discriminant below 1e-12 of its scale flags roots about as close).
 inline constexpr double kNearDoubleRoots = 1e-6;
+/// A value's rounding, relative to the magnitude of what it is computed from: 16 ulps. Tangency
+/// tests relative to a small variation take it as a floor (trig1_roots, the wrist's SP4).
+inline constexpr double kRoundingUlps = 16 * std::numeric_limits<double>::epsilon();
 
 /// a x^2 + b x + c = 0 with a != 0.
 inline void quadratic_roots(double a, double b, double c, RealRoots& out) {
@@ -454,7 +457,7 @@ AngleRoots trig1_roots(F&& e, double slack = 0) {
   const double e1 = (2.0 / 3.0) * (v[0] * trig::kC3[0] + v[1] * trig::kC3[1] + v[2] * trig::kC3[2]);
   const double f1 = (2.0 / 3.0) * (v[0] * trig::kS3[0] + v[1] * trig::kS3[1] + v[2] * trig::kS3[2]);
   const double rho = norm2(e1, f1);
-  const double miss = slack + 16 * std::numeric_limits<double>::epsilon() * smp.mag;
+  const double miss = slack + kRoundingUlps * smp.mag;
   solve_cos_sin(e1, f1, -e0, std::max(1e-9, rho > 0 ? miss / rho : 0.0), out);
   return out;
 }

@@ -3,7 +3,6 @@
 #include "analytic_model.hpp"
 
 #include <Eigen/SVD>
-#include <limits>
 
 #include "dhik/geometry.hpp"
 #include "dhik/kinematics.hpp"
@@ -293,7 +292,7 @@ void prepare_wrist(SphericalSetup& w) {
   w.sp4_b = h3.dot(q45);
   w.sp4_c = k45 * k43;
   const double rho = std::hypot(w.sp4_a, w.sp4_b);
-  w.sp4_tolerance = kBackTolerance + (rho > 0 ? 16 * std::numeric_limits<double>::epsilon() / rho : 0.0);
+  w.sp4_tolerance = kBackTolerance + (rho > 0 ? kRoundingUlps / rho : 0.0);
   w.e3a = normal_to(h3);
   w.e3b = h3.cross(w.e3a);
   w.e5b = h5.cross(w.x5);

@@ -63,6 +63,19 @@ bool closed_form_applies(const ClosedFormModel& model, const Vector6& weights) n
 
 namespace {
 
+/// dq = J^T (J J^T + lambda I)^-1 e on J's rows (the weighted pose's six, and an arm angle's):
+/// Newton's step where J is regular, lambda a relative 1e-14 of its trace.
+template <int Rows>
+using StepRows = Eigen::Matrix<double, Rows, Eigen::Dynamic, 0, Rows, static_cast<int>(kMaxJoints)>;
+template <int Rows>
+JointVector damped_step(const StepRows<Rows>& j, const Eigen::Matrix<double, Rows, 1>& e) noexcept {
+  Eigen::Matrix<double, Rows, Rows> a = j * j.transpose();
+  const double lambda = 1e-14 * (a.trace() + 1e-300);
+  a.diagonal().array() += lambda;
+  const Eigen::Matrix<double, Rows, 1> y = a.ldlt().solve(e);
+  return j.transpose() * y;
+}
+
 /// How far q's arm angle is from the held one (rad, in (-pi, pi]); NaN where it has none.
 double arm_angle_residual(const ArmAngleHold& hold, const JointVector& q) noexcept {
   return std::remainder(hold.psi - arm_angle_of(hold.chain, hold.setup, q.data()), 2 * std::numbers::pi);
@@ -115,7 +128,7 @@ bool polish_and_verify(const Robot& robot, const IkRequest& request, JointVector
     if (hold) {
       // The arm angle's row: its gradient by central differences (a rare path: candidates the
       // closed form left more than kPolish* off).
-      Eigen::Matrix<double, 7, 7> a7;
+      StepRows<7> a7(7, 7);
       a7.topRows<6>() = jac;
       constexpr double kStep = 1e-6;
       JointVector x = q;
@@ -130,16 +143,9 @@ bool polish_and_verify(const Robot& robot, const IkRequest& request, JointVector
       }
       Eigen::Matrix<double, 7, 1> e7;
       e7 << e, residual;
-      Eigen::Matrix<double, 7, 7> a = a7 * a7.transpose();
-      const double lambda = 1e-14 * (a.trace() + 1e-300);
-      a.diagonal().array() += lambda;
-      dq = a7.transpose() * a.ldlt().solve(e7);
+      dq = damped_step<7>(a7, e7);
     } else {
-      Eigen::Matrix<double, 6, 6> a = jac * jac.transpose();
-      const double lambda = 1e-14 * (a.trace() + 1e-300);
-      a.diagonal().array() += lambda;
-      const Vector6 y = a.ldlt().solve(e);
-      dq = jac.transpose() * y;
+      dq = damped_step<6>(jac, e);
     }
     if (!dq.allFinite()) return false;
     q += dq;
@@ -365,7 +371,7 @@ bool verify(const Robot& robot, const IkRequest& request, const Generated& g, Fk
     // The polish held joint 3 (cheap, and enough almost always); where that moved the arm angle,
     // it is polished again holding the arm angle itself.
     double residual = arm_angle_residual(*g.arm_angle, u.q);
-    if (!(std::abs(residual) <= kArmAngleRepolish)) {
+    if (std::isfinite(residual) && !(std::abs(residual) <= kArmAngleRepolish)) {  // NaN: no arm angle to hold
       JointVector q = u.q;
       PoseError e;
       if (polish_and_verify(robot, request, q, e, near, u.preset, &*g.arm_angle)) {

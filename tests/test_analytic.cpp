@@ -2207,11 +2207,7 @@ TEST(AnalyticSingular, AWristOfNearZeroTwistsKeepsItsRoots) {
   RobotBuilder b;
   b.add_revolute({0, -M_PI / 2, 0.412, 0.259});
   b.add_revolute({-14.336, 0, 25.6, 0});
-  Joint slide;
-  slide.type = JointType::prismatic;
-  slide.dh = {-12.544, 0.001, 0, 0};
-  slide.limits = JointLimits{0, 6.149};
-  b.add_joint(slide);
+  b.add_prismatic({-12.544, 0.001, 0, 0}, {0, 6.149});
   b.add_revolute({0, 1e-6, 0, 0});
   b.add_revolute({0, 3e-6, 0, 0});
   b.add_revolute({6.149, 0, 0, 0});
