@@ -311,6 +311,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (sols.method == SolveMethod::closed_form && sols.complete && robot.reach_bound() <= 100 &&
       robot.reach_bound() >= 1e-2) {
     const double cond = conditioning(robot, q, held);
+    if (std::getenv("DHIK_FUZZ_VERBOSE")) std::fprintf(stderr, "conditioning at q: %.3g\n", cond);
     double best = INFINITY;
     bool flagged = false;
     for (const IkSolution& s : sols) {
@@ -326,8 +327,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     } else if (!flagged) {
       // Near a singularity with no solution flagged: the set is what the flags say it is, regular,
       // so it holds the generating configuration (at the singularity itself, between the two
-      // solutions of a merged pair, each known to about the square root of the rounding).
-      DHIK_FUZZ_CHECK(best <= (cond < 1e-8 ? 1e-4 : 1e-6));
+      // solutions of a merged pair, each known to about the square root of the rounding). A
+      // solution polished to 1e-13 of the reach is known to 1e-13 / cond, as above.
+      DHIK_FUZZ_CHECK(best <= std::max(cond < 1e-8 ? 1e-4 : 1e-6, 1e-13 / cond));
     }
     if (inside) DHIK_FUZZ_CHECK(sols.status == IkStatus::converged);
   }

@@ -53,6 +53,9 @@ inline constexpr double kNearDoubleRoots = 1e-6;
 /// A value's rounding, relative to the magnitude of what it is computed from: 16 ulps. Tangency
 /// tests relative to a small variation take it as a floor (trig1_roots, the wrist's SP4).
 inline constexpr double kRoundingUlps = 16 * std::numeric_limits<double>::epsilon();
+/// Two roots of a joint's equation closer than this (the sine between them) are checked for a
+/// double root that the rounding split: E vanishing between them within its rounding.
+inline constexpr double kSplitRootSine = 1e-3;
 
 /// a x^2 + b x + c = 0 with a != 0.
 inline void quadratic_roots(double a, double b, double c, RealRoots& out) {
@@ -385,8 +388,12 @@ inline constexpr double kIdenticallyZero = 1e-11;
 
 /// A cos t + B sin t = C: up to two solutions (SP4's core). `tolerance` is the relative amount by
 /// which |C| may exceed sqrt(A^2 + B^2) and still count as the double root (rounding); beyond it
-/// there is none. Returns false when A = B = 0 (no equation in t).
-inline bool solve_cos_sin(double a, double b, double c, double tolerance, AngleRoots& out) {
+/// there is none. `c_rounding`: how far C is known (absolute); two roots whose |C| is within it of
+/// sqrt(A^2 + B^2) are both near-double, since the rounding alone may have split a double root in
+/// two, by the square root of the rounding (a planar arm with a 1 um first link, stretched: its
+/// elbow's double root came out as +-1.8e-5 rad, neither flagged). Returns false when A = B = 0 (no
+/// equation in t).
+inline bool solve_cos_sin(double a, double b, double c, double tolerance, AngleRoots& out, double c_rounding = 0) {
   const double rho = norm2(a, b);
   if (!(rho > 0)) return false;
   const double inv = 1.0 / rho;  // one division, not three: they are the latency of this call
@@ -396,8 +403,9 @@ inline bool solve_cos_sin(double a, double b, double c, double tolerance, AngleR
   const double ca = a * inv, sa = b * inv;  // t = phi +- delta, phi = atan2(b, a), cos delta = k
   const double sd = std::sqrt(std::max(0.0, 1 - k * k));
   const bool near = sd <= 1e-7;
-  out.push(ca * k - sa * sd, sa * k + ca * sd, near);
-  if (!near) out.push(ca * k + sa * sd, sa * k - ca * sd, false);
+  const bool split = 1 - std::abs(k) <= c_rounding * inv;
+  out.push(ca * k - sa * sd, sa * k + ca * sd, near || split);
+  if (!near) out.push(ca * k + sa * sd, sa * k - ca * sd, split);
   return true;
 }
 
@@ -458,7 +466,7 @@ AngleRoots trig1_roots(F&& e, double slack = 0) {
   const double f1 = (2.0 / 3.0) * (v[0] * trig::kS3[0] + v[1] * trig::kS3[1] + v[2] * trig::kS3[2]);
   const double rho = norm2(e1, f1);
   const double miss = slack + kRoundingUlps * smp.mag;
-  solve_cos_sin(e1, f1, -e0, std::max(1e-9, rho > 0 ? miss / rho : 0.0), out);
+  solve_cos_sin(e1, f1, -e0, std::max(1e-9, rho > 0 ? miss / rho : 0.0), out, miss);
   return out;
 }
 
@@ -525,13 +533,21 @@ AngleRoots trig2_roots(F&& e) {
   // Two roots within kNearDoubleRoots of each other are a near-double root that the rounding split
   // in two, one from each of Ferrari's quadratics, say, neither of which saw it (a UR-type arm's
   // joint 0 with its wrist in line: roots 7.5e-8 apart, unflagged, and joint 5 from noise): both
-  // near-double. After the Newton steps, which are the same either way.
+  // near-double. After the Newton steps, which are the same either way. So too two roots further
+  // apart whose midpoint E vanishes within the samples' rounding: the rounding split them by its
+  // square root (the same wrist, axis 1 0.001 rad from the others: roots 2.6e-5 apart, E between
+  // them 1e-18 of its terms).
   for (int i = 0; i < out.count; ++i)
     for (int j = i + 1; j < out.count; ++j) {
       const auto a = static_cast<std::size_t>(i), b = static_cast<std::size_t>(j);
-      if (out.c[a] * out.c[b] + out.s[a] * out.s[b] > 0 &&
-          std::abs(out.c[a] * out.s[b] - out.s[a] * out.c[b]) < kNearDoubleRoots)
-        out.near_double[a] = out.near_double[b] = true;
+      if (!(out.c[a] * out.c[b] + out.s[a] * out.s[b] > 0)) continue;
+      const double sine = std::abs(out.c[a] * out.s[b] - out.s[a] * out.c[b]);
+      bool split = sine < kNearDoubleRoots;
+      if (!split && sine < kSplitRootSine) {
+        const double mc = out.c[a] + out.c[b], ms = out.s[a] + out.s[b], inv = 1.0 / norm2(mc, ms);
+        split = !(std::abs(e(mc * inv, ms * inv).value) > kRoundingUlps * smp.mag);
+      }
+      if (split) out.near_double[a] = out.near_double[b] = true;
     }
   return out;
 }
@@ -541,6 +557,9 @@ struct LinearRoots {
   int count = 0;
   std::array<double, 4> t{};
   std::array<bool, 4> near_double{};
+  /// How far each root may be off from the samples' rounding alone: 16 ulps of their terms over
+  /// |E'| there (infinite where E' vanishes).
+  std::array<double, 4> error{};
   bool identically_zero = false;
 };
 
@@ -585,9 +604,10 @@ LinearRoots poly4_roots(F&& e, double center, double half) {
       const double step = -f / dp * half;
       if (std::abs(step) < 1e-3 * half) x += step;
     }
-    out.t[static_cast<std::size_t>(out.count)] = x;
-    out.near_double[static_cast<std::size_t>(out.count)] = us.near_double[k];
-    ++out.count;
+    const auto n = static_cast<std::size_t>(out.count++);
+    out.t[n] = x;
+    out.near_double[n] = us.near_double[k];
+    out.error[n] = kRoundingUlps * mag * half / std::abs(dp);
   }
   return out;
 }

@@ -305,6 +305,19 @@ void prepare_wrist(SphericalSetup& w) {
   w.two_beta = 2 * std::atan2(h4.dot(h3.cross(h5)), h3.dot(h5));
 }
 
+/// Where two intersecting axes meet: the middle of their closest points.
+Eigen::Vector3d meeting_point(const AxisPair& p) { return 0.5 * (p.on_a + p.on_b); }
+
+/// Where three axes meet, from the pair of (a, b) and (b, c) further from parallel: two axes at an
+/// angle t meet at a point known to the rounding over sin t. Axes 4 and 5 3e-6 apart on a 27 m arm
+/// put a wrist centre 2e-9 m off; near a singular configuration that took joint 3's root 1.7e-6
+/// rad away, and no solution was found (fuzz/reproducers/analytic_wrist_centre_from_parallel_axes.bin).
+/// (a, b) unless (b, c) is clearly better, so that right-angle wrists keep (a, b) whatever the rounding
+/// of their angles.
+Eigen::Vector3d better_meeting_point(const AxisPair& ab, const AxisPair& bc) {
+  return meeting_point(std::sin(bc.angle) > 2 * std::sin(ab.angle) ? bc : ab);
+}
+
 }  // namespace
 
 bool prepare_spherical(const PoeChain& chain, SphericalSetup& setup) {
@@ -316,9 +329,8 @@ bool prepare_spherical(const PoeChain& chain, SphericalSetup& setup) {
   if (p34.relation != AxisRelation::intersecting || p45.relation != AxisRelation::intersecting) return false;
   if (std::min(p34.angle, M_PI - p34.angle) < kWristAngle || std::min(p45.angle, M_PI - p45.angle) < kWristAngle)
     return false;
-  const Eigen::Vector3d w34 = 0.5 * (p34.on_a + p34.on_b), w45 = 0.5 * (p45.on_a + p45.on_b);
-  if (!((w34 - w45).norm() <= kAxisLengthTolerance)) return false;
-  if (!prepare_positioner({js[0], js[1], js[2]}, w34, setup.pos)) return false;
+  if (!((meeting_point(p34) - meeting_point(p45)).norm() <= kAxisLengthTolerance)) return false;
+  if (!prepare_positioner({js[0], js[1], js[2]}, better_meeting_point(p34, p45), setup.pos)) return false;
   setup.h3 = js[3].h;
   setup.h4 = js[4].h;
   setup.h5 = js[5].h;
@@ -459,9 +471,6 @@ bool prepare_planar(const PoeChain& chain, PlanarSetup& s) {
          norm2(c2[0] - s.b2[0], c2[1] - s.b2[1]) > kAxisLengthTolerance;
 }
 
-/// Where two intersecting axes meet: the middle of their closest points.
-Eigen::Vector3d meeting_point(const AxisPair& p) { return 0.5 * (p.on_a + p.on_b); }
-
 /// Axes a, b, c meet in one point.
 bool meet(const PoeChain& chain, int a, int b, int c) {
   const auto& js = chain.joints;
@@ -522,8 +531,8 @@ bool prepare_arm_angle(const PoeChain& chain, ArmAngleSetup& s) {
   const auto& js = chain.joints;
   for (int i = 0; i < 7; ++i)
     if (!js[static_cast<std::size_t>(i)].revolute) return false;
-  s.s = meeting_point(relate(line(js[0]), line(js[1])));
-  s.w0 = meeting_point(relate(line(js[4]), line(js[5])));
+  s.s = better_meeting_point(relate(line(js[0]), line(js[1])), relate(line(js[1]), line(js[2])));
+  s.w0 = better_meeting_point(relate(line(js[4]), line(js[5])), relate(line(js[5]), line(js[6])));
   s.h4 = js[3].h;
   s.e0 = js[3].o + s.h4 * s.h4.dot(s.s - js[3].o);
   s.x = s.w0 - s.e0;

@@ -312,6 +312,9 @@ struct PositionSolution {
   /// A joint nearly free, whose value is known only roughly: solutions may be missing (the set is
   /// what was found).
   bool doubt = false;
+  /// How far joint 2's root may have moved the point that joints 1 and 0 then place, from the
+  /// rounding of its equation (m; a prismatic joint 2's only): the back-substitution's tolerance.
+  double spread = 0;
 };
 
 struct PositionSolutions {

@@ -37,10 +37,12 @@ void planar_2r_start(const std::array<double, 2>& a, const std::array<double, 2>
   out.ex = target[0] - a[0];
   out.ey = target[1] - a[1];
   const double ux = out.ux, uy = out.uy, vx = out.vx, vy = out.vy;
-  const double k = 0.5 * (out.ex * out.ex + out.ey * out.ey - (vx * vx + vy * vy) - (ux * ux + uy * uy));
-  // v . R(phi_b) u = k: cos (v . u) + sin (v . J u) = k, J u = (-uy, ux)
+  const double e2 = out.ex * out.ex + out.ey * out.ey, v2 = vx * vx + vy * vy, u2 = ux * ux + uy * uy;
+  const double k = 0.5 * (e2 - v2 - u2);
+  // v . R(phi_b) u = k: cos (v . u) + sin (v . J u) = k, J u = (-uy, ux). k carries the rounding of
+  // its squares, which matters where one link is short against the other (|v| |u| small against k).
   AngleRoots rb;
-  solve_cos_sin(vx * ux + vy * uy, -vx * uy + vy * ux, k, kBackTolerance, rb);
+  solve_cos_sin(vx * ux + vy * uy, -vx * uy + vy * ux, k, kBackTolerance, rb, kRoundingUlps * 0.5 * (e2 + v2 + u2));
   out.rb.take(rb);
   out.near_line2 = kNearSingularSine * kNearSingularSine * (vx * vx + vy * vy) * (ux * ux + uy * uy);
 }
@@ -115,8 +117,10 @@ class Positioner {
       return;
     }
     for (int i = 0; i < r.count; ++i) {
-      root.j[2].t = r.t[static_cast<std::size_t>(i)];
-      add(r.near_double[static_cast<std::size_t>(i)]);
+      const auto k = static_cast<std::size_t>(i);
+      root.j[2].t = r.t[k];
+      root.spread = r.error[k];
+      add(r.near_double[k]);
     }
   }
 
@@ -171,8 +175,14 @@ class Positioner {
       if (ps_.rank != Rank::two) {  // subproblem 4 on the dominant equation
         const auto& m = ps_.mu[static_cast<std::size_t>(ps_.dominant)];
         const double sd = ps_.dominant == 0 ? p.s0 : p.s1;
+        // The coefficients scale with |Y|, which joint 2's root may have moved by its spread: a
+        // Stanford-type arm, its prismatic joint 3 at 1e-6, has the wrist centre 1e-6 from axis 2,
+        // and the root's rounding (2e-12) missed this SP4's tangent by 2e-6, beyond kBackTolerance:
+        // no position, and an empty set called complete. Within that, the tangent is near-double.
+        const double rel = sol.spread > 0 ? sol.spread / std::sqrt(y2) : 0.0;
         AngleRoots r;
-        solve_cos_sin(m[0] * p.ya + m[1] * p.yb, m[1] * p.ya - m[0] * p.yb, sd, kBackTolerance, r);
+        solve_cos_sin(m[0] * p.ya + m[1] * p.yb, m[1] * p.ya - m[0] * p.yb, sd, kBackTolerance + rel, r,
+                      rel * std::abs(sd));
         for (int i = 0; i < r.count; ++i) {
           const auto k = static_cast<std::size_t>(i);
           if (r.near_double[k]) sol.singular = true;

@@ -2181,6 +2181,29 @@ TEST(AnalyticSingular, AThreeParallelWristInLineIsNotACompleteSetWithoutIt) {
   }
 }
 
+// The same wrist in line on an arm whose axis 1 is 0.001 rad from the parallel axes (found by
+// fuzz_analytic, 2026-12-24): joint 0's double root came out as two roots 2.6e-5 rad apart, too far
+// apart for kNearDoubleRoots, though the equation between them vanished within 1e-18 of its terms
+// (the rounding splits a double root by its square root). Neither was flagged, joint 5 came from
+// noise, and an empty set was called complete. Such a pair is now near-double too (trig2_roots),
+// and finding 12's rule applies.
+TEST(AnalyticSingular, ADoubleRootSplitFarByTheRoundingIsNearDouble) {
+  RobotBuilder b;
+  b.tool(transform_from_xyz_abc({0.1, 0.05, 0.256}, {-0.001, 0, 0}));
+  b.add_revolute({0, 0.001, -1, -0.1});
+  b.add_revolute({-1, 0, -1, -1});
+  b.add_revolute({-0.001, 0, -1, -1});
+  b.add_revolute({-1, -1, -1, -2});
+  b.add_revolute({-1, -1, -1, -1});
+  b.add_revolute({-1, -1, -1, -1});
+  const Robot robot = b.build();
+  ASSERT_EQ(robot.kinematic_class(), KinematicClass::three_parallel);
+  Eigen::VectorXd q(6);
+  q << -0.001, -1, -1, -1, -2.1415926535897922, -1;
+  const IkSolutions sols = expect_solved_at_singular(robot, q, {}, {}, 0);
+  EXPECT_FALSE(sols.complete);
+}
+
 // A tangent of joint 3's equation missed by its samples' rounding is the double root there: a
 // spherical-wrist arm 17 m long whose positioner's links are 0.6 mm and 20 mm, axes 2, 3 and 4
 // parallel, at q = 0 (a stretched elbow, the Jacobian's conditioning 1e-21: found by
@@ -2216,6 +2239,70 @@ TEST(AnalyticSingular, AWristOfNearZeroTwistsKeepsItsRoots) {
   Eigen::VectorXd q(6);
   q << 0, 1.792, 0, 0, 0, 0;
   expect_solved_at_singular(robot, q);
+}
+
+// A double root that the rounding split in two is near-double: a planar 2R arm whose first link is
+// 1 um against a 0.9 m second link and a 3.4 m tool, stretched (q = 0; found by fuzz_analytic,
+// 2026-12-24). The elbow's equation has coefficients |v| |u| = 4.3e-6 against a right side of
+// about 19, whose rounding alone moved it 1.6e-10 inside the tangent: two roots at +-1.8e-5 rad,
+// each reaching the target, neither flagged, and the generating configuration between them.
+TEST(AnalyticSingular, ADoubleRootSplitByTheRoundingIsFlagged) {
+  RobotBuilder b;
+  b.add_revolute({1e-6, 0, 0, 0.3});
+  b.add_revolute({0.9, 0, 0, 0});
+  Transform tool = Transform::Identity();
+  tool.translation().x() = 3.428;
+  b.tool(tool);
+  const Robot robot = b.build();
+  ASSERT_EQ(robot.kinematic_class(), KinematicClass::planar);
+  const IkSolutions sols = expect_solved_at_singular(robot, Eigen::VectorXd::Zero(2), {}, {}, 1e-4);
+  for (const IkSolution& s : sols) EXPECT_TRUE(s.singular) << s.q.transpose();
+}
+
+// A wrist centre from two axes at a good angle: a spherical wrist whose axes 4 and 5 are 3e-6 rad
+// apart (twists 3e-6 and -1) on a 27 m arm, axes 2 and 3 0.017 rad from parallel, at a
+// configuration whose Jacobian's conditioning is 1e-11 (found by fuzz_analytic, 2026-12-24). The
+// centre, taken where axes 4 and 5 meet, was 2e-9 m off (the rounding over sin 3e-6), which took
+// joint 3's root 1.7e-6 rad away: the wrist's SP4 then found nothing, the set was empty and called
+// complete, and AutoSolver said unreachable. Axes 5 and 6, 1 rad apart, place it to the rounding.
+TEST(AnalyticSingular, AWristCentreComesFromAxesFarFromParallel) {
+  RobotBuilder b;
+  b.base(transform_from_xyz_abc({0.1, 0.2, 0.3}, {-0.001, 0.1, -0.2}));
+  b.tool(transform_from_xyz_abc({0, 0, 0.1}, {0, 0, 3.4088146928204135}));
+  b.add_revolute({0, -1.5707963267958061, 0, 0});
+  b.add_revolute({0, 6.3, 25.7, 0.2});
+  b.add_revolute({0.128, 0.1, 2.048, 0});
+  b.add_revolute({0, 3e-6, -0.256, -1});
+  b.add_revolute({0, -1, 0, -1});
+  b.add_revolute({-1, -1, -1, -1});
+  const Robot robot = b.build();
+  ASSERT_EQ(robot.kinematic_class(), KinematicClass::spherical_wrist);
+  Eigen::VectorXd q(6);
+  q << -1.1327412287183449, 1.6578146928204136, 1.3498146928204138, -0.027442, -2.2384157288149211, 1.8248404524804656;
+  const auto sv = test::jacobian_singular_values(robot, q);
+  ASSERT_LT(sv.smallest, 1e-10 * sv.largest);
+  const IkSolutions sols = expect_solved_at_singular(robot, q, {}, {}, 1e-4);
+  EXPECT_TRUE(sols.complete);
+}
+
+// A prismatic joint's root moves the point that joints 2 and 1 then place by its rounding: a
+// Stanford-type arm with an 18 m tool, its prismatic joint 3 at 1e-6 m (the wrist centre 1e-6 m
+// from axis 2) and its wrist in line (found by fuzz_analytic, 2026-12-24). The root came out 2e-12
+// off, which moved joint 2's SP4 off its tangent by 2e-6 (relative), beyond kBackTolerance: no
+// position, an empty set called complete. The SP4 now allows that spread (PositionSolution::spread).
+TEST(AnalyticSingular, APrismaticRootsRoundingIsTheBackSubstitutionsTolerance) {
+  RobotBuilder b;
+  b.add_revolute({0, -M_PI / 2, 0.412, 0});
+  b.add_revolute({0, M_PI / 2, 0.154, 0});
+  b.add_prismatic({0, 0, 0, -1.5707963267962608}, {1e-6, 0.254});
+  b.add_revolute({0, -M_PI / 2, 0, 0});
+  b.add_revolute({0, M_PI / 2, 0, 0});
+  b.add_revolute({0, 0, 18.439, -0.018432});
+  const Robot robot = b.build();
+  ASSERT_EQ(robot.kinematic_class(), KinematicClass::spherical_wrist);
+  Eigen::VectorXd q(6);
+  q << 1.1e-5, 1e-6, 1e-6, 2e-6, 0, 0;
+  expect_solved_at_singular(robot, q, {}, {}, 0);
 }
 
 // A near-double root whose back-substitution finds no position makes the set incomplete: a 7-DoF
