@@ -537,17 +537,22 @@ AngleRoots trig2_roots(F&& e) {
   // apart whose midpoint E vanishes within the samples' rounding: the rounding split them by its
   // square root (the same wrist, axis 1 0.001 rad from the others: roots 2.6e-5 apart, E between
   // them 1e-18 of its terms).
-  for (int i = 0; i < out.count; ++i)
-    for (int j = i + 1; j < out.count; ++j) {
+  // The midpoint of such a pair, the double root's best estimate, is a root too (while there is
+  // room), as poly4_roots'.
+  const int found = out.count;
+  for (int i = 0; i < found; ++i)
+    for (int j = i + 1; j < found; ++j) {
       const auto a = static_cast<std::size_t>(i), b = static_cast<std::size_t>(j);
       if (!(out.c[a] * out.c[b] + out.s[a] * out.s[b] > 0)) continue;
       const double sine = std::abs(out.c[a] * out.s[b] - out.s[a] * out.c[b]);
-      bool split = sine < kNearDoubleRoots;
-      if (!split && sine < kSplitRootSine) {
+      if (sine < kNearDoubleRoots) {
+        out.near_double[a] = out.near_double[b] = true;
+      } else if (sine < kSplitRootSine) {
         const double mc = out.c[a] + out.c[b], ms = out.s[a] + out.s[b], inv = 1.0 / norm2(mc, ms);
-        split = !(std::abs(e(mc * inv, ms * inv).value) > kRoundingUlps * smp.mag);
+        if (std::abs(e(mc * inv, ms * inv).value) > kRoundingUlps * smp.mag) continue;
+        out.near_double[a] = out.near_double[b] = true;
+        out.push(mc * inv, ms * inv, true);
       }
-      if (split) out.near_double[a] = out.near_double[b] = true;
     }
   return out;
 }
@@ -608,6 +613,25 @@ LinearRoots poly4_roots(F&& e, double center, double half) {
     out.t[n] = x;
     out.near_double[n] = us.near_double[k];
     out.error[n] = kRoundingUlps * mag * half / std::abs(dp);
+  }
+  // Two roots whose midpoint E is within the samples' rounding: a double root that the rounding
+  // split by its square root, as trig2_roots' (a Stanford-type arm with the wrist centre on axis 2
+  // at t = 0: roots at +-7.4e-6 m, each with an error estimate of 1e-2 m, unflagged, and neither
+  // near enough to the axis for joint 2 to count as free). Both are near-double, and the midpoint,
+  // the double root's best estimate, is a third (while there is room).
+  const int found = out.count;
+  for (int i = 0; i + 1 < found; ++i) {
+    const auto a = static_cast<std::size_t>(i), b = a + 1;  // roots_in gives them in order
+    const double mid = 0.5 * (out.t[a] + out.t[b]);
+    if (!(std::abs(out.t[b] - out.t[a]) < kSplitRootSine * half) || std::abs(e(mid).value) > kRoundingUlps * mag)
+      continue;
+    out.near_double[a] = out.near_double[b] = true;
+    if (out.count < 4) {
+      const auto n = static_cast<std::size_t>(out.count++);
+      out.t[n] = mid;
+      out.near_double[n] = true;
+      out.error[n] = out.error[a];
+    }
   }
   return out;
 }

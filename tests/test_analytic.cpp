@@ -2305,6 +2305,28 @@ TEST(AnalyticSingular, APrismaticRootsRoundingIsTheBackSubstitutionsTolerance) {
   expect_solved_at_singular(robot, q, {}, {}, 0);
 }
 
+// A prismatic joint's double root split by the rounding: a Stanford-type arm whose wrist centre
+// is on axis 2 at q3 = 0, the wrist's twists 0.175 and -1.396 rad (found by fuzz_analytic,
+// 2026-12-24). Joint 3's equation is t^2 there; its fit gave roots at +-7.4e-6 m, unflagged, whose
+// wrist centres lie too far from axis 2 for joint 2 to count as free and too near for its SP4: no
+// candidate, an empty set called complete. Both are now near-double, and their midpoint (1.4e-12)
+// is a third root, from which the closed form finds the generating configuration.
+TEST(AnalyticSingular, APrismaticDoubleRootSplitByTheRoundingKeepsItsMidpoint) {
+  RobotBuilder b;
+  b.add_revolute({0, -M_PI / 2, 0.412, 0});
+  b.add_revolute({0, 1.5707963268039808, 0.154, 0});
+  b.add_prismatic({0, 0, 0, 30.208}, {-3, 3});
+  b.add_revolute({0, 0.175, 0, 0});
+  b.add_revolute({0, 17.453, 0, 0.244});
+  b.add_revolute({0.011, 0.244, 0.011, 1e-6});
+  const Robot robot = b.build();
+  ASSERT_EQ(robot.kinematic_class(), KinematicClass::spherical_wrist);
+  Eigen::VectorXd q(6);
+  q << -0.8, 0, 0, 0.3, 0, 0;
+  const IkSolutions sols = expect_solved_at_singular(robot, q, {}, {}, 1e-9);
+  EXPECT_FALSE(sols.complete) << "joint 2 free, and roots that led nowhere";
+}
+
 // A near-double root whose back-substitution finds no position makes the set incomplete: a 7-DoF
 // arm, joint 3 held, its first two axes 0.0115 rad from parallel, at a stretched elbow (q2, q4 and
 // q6 at 0: found by fuzz_analytic's singular snaps, 2026-12-24). The elbow's double root is known
