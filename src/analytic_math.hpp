@@ -26,6 +26,14 @@ namespace dhik::detail {
 // ---------------------------------------------------------------------------------------------
 // Polynomials
 
+/// Relative imaginary part below which a complex root counts as a (near-double) real one.
+inline constexpr double kNearRealTolerance = 1e-5;
+/// Relative imaginary part below which a complex pair is a near miss of a double root, tested on
+/// the exact equation (RealRoots::miss): a root of higher multiplicity is known only to a higher
+/// root of the rounding (a quadruple one of a 6R arm's joint 3 came out as pairs 6e-4 and 1.1e-5
+/// off the real axis).
+inline constexpr double kNearMissImag = 1e-2;
+
 /// Real roots, and the real parts of complex pairs whose imaginary part is below the tolerance:
 /// a near-double real root that rounding has pushed off the real axis must not be lost. The caller
 /// polishes and verifies every candidate, so a spurious one costs time, not correctness.
@@ -33,6 +41,11 @@ struct RealRoots {
   int count = 0;
   std::array<double, 4> x{};
   std::array<bool, 4> near_double{};  ///< from a (near-)double root: a singular configuration
+  /// The real parts of complex pairs nearly real (imaginary part within kNearMissImag, beyond
+  /// kNearRealTolerance): where a double root may lie that the rounding moved off the real axis,
+  /// for the caller to test on the exact equation.
+  int misses = 0;
+  std::array<double, 2> miss{};
   void push(double v, bool near) {
     if (count < 4) {
       x[static_cast<std::size_t>(count)] = v;
@@ -40,13 +53,14 @@ struct RealRoots {
       ++count;
     }
   }
+  void push_miss(double re, double im) {
+    if (misses < 2 && im <= kNearMissImag * (1 + std::abs(re))) miss[static_cast<std::size_t>(misses++)] = re;
+  }
 };
 
 /// sqrt(a^2 + b^2) without libm's hypot: the closed forms' values are far from overflow.
 inline double norm2(double a, double b) { return std::sqrt(a * a + b * b); }
 
-/// Relative imaginary part below which a complex root counts as a (near-double) real one.
-inline constexpr double kNearRealTolerance = 1e-5;
 /// Two real roots of a joint's equation closer than this (rad) are one near-double root (a
 /// quadratic's discriminant below 1e-12 of its scale flags roots about as close).
 inline constexpr double kNearDoubleRoots = 1e-6;
@@ -63,7 +77,10 @@ inline void quadratic_roots(double a, double b, double c, RealRoots& out) {
   const double scale = b * b + std::abs(4 * a * c);
   if (disc < 0) {
     const double re = -b / (2 * a), im = std::sqrt(-disc) / (2 * std::abs(a));
-    if (im <= kNearRealTolerance * (1 + std::abs(re))) out.push(re, true);
+    if (im <= kNearRealTolerance * (1 + std::abs(re)))
+      out.push(re, true);
+    else
+      out.push_miss(re, im);
     return;
   }
   const double sq = std::sqrt(disc);
@@ -152,6 +169,8 @@ inline void quartic_roots_companion(const std::array<double, 5>& c, RealRoots& o
                         std::abs(out.x[static_cast<std::size_t>(k)] - polish_root(c, 4, z.real())) <=
                             1e-12 * (1 + std::abs(z.real())));
       if (!seen) out.push(polish_root(c, 4, z.real()), z.imag() != 0);
+    } else if (z.imag() > 0) {
+      out.push_miss(z.real(), z.imag());
     }
   }
 }
@@ -189,6 +208,9 @@ inline void quartic_roots(const std::array<double, 5>& c, RealRoots& out) {
       if (yi <= kNearRealTolerance * (1 + yr)) {
         ys.push(yr, true);
         ys.push(-yr, true);
+      } else {
+        ys.push_miss(yr, yi);
+        ys.push_miss(-yr, yi);
       }
     } else {
       quadratic_roots(1.0, p, r, ws);
@@ -201,6 +223,8 @@ inline void quartic_roots(const std::array<double, 5>& c, RealRoots& out) {
           ys.push(-s, nd || s <= 1e-7 * scale);
         } else if (std::sqrt(-w) <= kNearRealTolerance) {
           ys.push(0.0, true);
+        } else {
+          ys.push_miss(0.0, std::sqrt(-w));
         }
       }
     }
@@ -219,6 +243,7 @@ inline void quartic_roots(const std::array<double, 5>& c, RealRoots& out) {
     const auto k = static_cast<std::size_t>(i);
     out.push(polish_root(c, 4, ys.x[k] - 0.25 * a), ys.near_double[k]);
   }
+  for (int i = 0; i < ys.misses; ++i) out.push_miss(ys.miss[static_cast<std::size_t>(i)] - 0.25 * a, 0.0);
 }
 
 /// Real roots of a polynomial of degree <= 4 (c[0] the constant term); degree is the highest
@@ -529,6 +554,17 @@ AngleRoots trig2_roots(F&& e) {
       s = ns * norm;
     }
     out.push(c, s, xs.near_double[k]);
+  }
+  // A complex pair nearly real where E vanishes within the samples' rounding: a double (or higher)
+  // root that the rounding moved off the real axis (a 6R arm with its wrist centre on axis 1 at a
+  // second singularity: joint 3's quartic had a quadruple root, found as two pairs 6e-4 and
+  // 1.1e-5 off the axis, no real root, and an empty set called complete).
+  for (int i = 0; i < xs.misses; ++i) {
+    const double x = xs.miss[static_cast<std::size_t>(i)];
+    const double den = 1.0 / (1 + x * x);
+    const double cp = (1 - x * x) * den, sp = 2 * x * den;
+    const double c = cp * cr - sp * sr, s = sp * cr + cp * sr;
+    if (!(std::abs(e(c, s).value) > kRoundingUlps * smp.mag)) out.push(c, s, true);
   }
   // Two roots within kNearDoubleRoots of each other are a near-double root that the rounding split
   // in two, one from each of Ferrari's quadratics, say, neither of which saw it (a UR-type arm's

@@ -2327,6 +2327,31 @@ TEST(AnalyticSingular, APrismaticDoubleRootSplitByTheRoundingKeepsItsMidpoint) {
   EXPECT_FALSE(sols.complete) << "joint 2 free, and roots that led nowhere";
 }
 
+// A root of higher multiplicity, moved off the real axis by the rounding: a 6R arm whose twists are
+// all -1 rad, its wrist centre on axis 1 at a second singularity (the Jacobian's conditioning 2e-17:
+// found by fuzz_analytic, 2026-12-24). Joint 3's quartic had a quadruple root there, found as two
+// complex pairs 6e-4 and 1.1e-5 off the axis: no real root, and an empty set called complete. A
+// nearly real pair (RealRoots::miss) where the exact equation vanishes within its rounding is now a
+// near-double root.
+TEST(AnalyticSingular, ARootMovedOffTheRealAxisByTheRoundingIsKept) {
+  RobotBuilder b;
+  b.base(transform_from_xyz_abc({0.1, 0.2, 0.3}, {0.5, 0.038, 0.1}));
+  b.tool(transform_from_xyz_abc({-0.2, 0, 0}, {1.6136293856408268, 0, 0}));
+  b.add_revolute({-0.001, -1, -1, -1});
+  b.add_revolute({-1, -1, -1, -1});
+  b.add_revolute({-1, -1, -1, -1});
+  b.add_revolute({0, -1, -1, -1});
+  b.add_revolute({0, -1, 0, -1});
+  b.add_revolute({-1, -1, -1, -1});
+  const Robot robot = b.build();
+  ASSERT_EQ(robot.kinematic_class(), KinematicClass::spherical_wrist);
+  Eigen::VectorXd q(6);
+  q << -1, -2.1421637572020553, 2.7425492105884079, 0, -1.2851825504061978, 0;
+  const auto sv = test::jacobian_singular_values(robot, q);
+  ASSERT_LT(sv.smallest, 1e-12 * sv.largest);
+  expect_solved_at_singular(robot, q, {}, {}, 0);  // the wrist centre on axis 1: joint 1 free
+}
+
 // A near-double root whose back-substitution finds no position makes the set incomplete: a 7-DoF
 // arm, joint 3 held, its first two axes 0.0115 rad from parallel, at a stretched elbow (q2, q4 and
 // q6 at 0: found by fuzz_analytic's singular snaps, 2026-12-24). The elbow's double root is known
