@@ -598,11 +598,17 @@ struct LinearRoots {
   int count = 0;
   std::array<double, 4> t{};
   std::array<bool, 4> near_double{};
-  /// How far each root may be off from the samples' rounding alone: 16 ulps of their terms over
-  /// |E'| there (infinite where E' vanishes).
+  /// How far each root may be off from the samples' rounding alone: 16 ulps of their terms, times
+  /// the fit's amplification of them (kFitAmplification), over |E'| there (infinite where E'
+  /// vanishes).
   std::array<double, 4> error{};
   bool identically_zero = false;
 };
+
+/// How much the five-point fit of poly4_roots may amplify its samples' rounding in a root: its
+/// estimate with 1 fell short by 1.7 times on a Stanford-type arm (a root 1.5e-10 off against
+/// 8.9e-11, and joint 2's SP4 missed by 1e-7 beyond it: no position).
+inline constexpr double kFitAmplification = 10;
 
 /// Roots of a polynomial E(t) of degree <= 4, from five samples of the callable E(t) -> Sample at
 /// Chebyshev points of [center - half, center + half] (the joint's range: the fit is best
@@ -648,7 +654,7 @@ LinearRoots poly4_roots(F&& e, double center, double half) {
     const auto n = static_cast<std::size_t>(out.count++);
     out.t[n] = x;
     out.near_double[n] = us.near_double[k];
-    out.error[n] = kRoundingUlps * mag * half / std::abs(dp);
+    out.error[n] = kFitAmplification * kRoundingUlps * mag * half / std::abs(dp);
   }
   // Two roots whose midpoint E is within the samples' rounding: a double root that the rounding
   // split by its square root, as trig2_roots' (a Stanford-type arm with the wrist centre on axis 2
