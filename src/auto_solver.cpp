@@ -40,10 +40,16 @@ namespace {
     detail::BaseSolutions bases;
     if (detail::closed_form_solutions(robot, model, request, start, held.locked_joint, held.locked_value, bases) &&
         !bases.doubtful) {
-      bool within = false;
-      for (int b = 0; b < bases.count && !within; ++b)
-        within = detail::copies_within(robot, bases.items[static_cast<std::size_t>(b)].q);
-      if (!within) {
+      // Not where a solution is singular: near it a continuum may hold solutions within the
+      // limits that the set's one point misses (a Stanford-type arm, its wrist centre 1e-6 m from
+      // axis 2, the target's joint 2 on its lower limit, 0.011: the set's joint 2 at 0).
+      bool within = false, singular = false;
+      for (int b = 0; b < bases.count && !within; ++b) {
+        const detail::BaseSolution& base = bases.items[static_cast<std::size_t>(b)];
+        within = detail::copies_within(robot, base.q);
+        singular = singular || base.singular;
+      }
+      if (!within && !singular) {
         result.status = IkStatus::unreachable;
         result.q = start;
         result.attempts = 1;

@@ -2305,6 +2305,28 @@ TEST(AnalyticSingular, APrismaticRootsRoundingIsTheBackSubstitutionsTolerance) {
   expect_solved_at_singular(robot, q, {}, {}, 0);
 }
 
+// The same with wrist twists of -0.134 rad, a 16 m last link and joint limits (found by
+// fuzz_analytic, 2026-12-24). The root came out 1.5e-10 off, 1.7 times the samples' rounding over
+// the slope, and the SP4 missed by 1e-7 beyond that: the spread allows for the fit's amplification
+// (kFitAmplification). Then the set's solutions have joint 2 at 0, near a continuum, and the
+// target's at its lower limit, 0.011: none within the limits, which AutoSolver took for proof
+// (unreachable at once). With a singular solution in the set it goes on to LM.
+TEST(AnalyticSingular, APrismaticRootsSpreadAllowsForTheFit) {
+  RobotBuilder b;
+  b.add_revolute({0, -M_PI / 2, 0.412, 0}, JointLimits{0, 0.244});
+  b.add_revolute({0, M_PI / 2, 0.154, 0}, JointLimits{0.011, 0.244});
+  b.add_prismatic({0, 0, 0, -M_PI / 2}, {1e-6, 0.011});
+  b.add_revolute({0, 6.149, 0, 0}, JointLimits{-3, M_PI});
+  b.add_revolute({0, 6.149, 0, 0}, JointLimits{-7.096, 3});
+  b.add_revolute({-16.384, 0, 0, 1}, JointLimits{-3, 3});
+  const Robot robot = b.build();
+  ASSERT_EQ(robot.kinematic_class(), KinematicClass::spherical_wrist);
+  Eigen::VectorXd q(6);
+  q << 0.184, 0.011, 1e-6, 0, 2.88, -0.001;
+  const IkSolutions sols = expect_solved_at_singular(robot, q, {}, {}, 0);
+  for (const IkSolution& s : sols) EXPECT_TRUE(s.singular);
+}
+
 // A prismatic joint's double root split by the rounding: a Stanford-type arm whose wrist centre
 // is on axis 2 at q3 = 0, the wrist's twists 0.175 and -1.396 rad (found by fuzz_analytic,
 // 2026-12-24). Joint 3's equation is t^2 there; its fit gave roots at +-7.4e-6 m, unflagged, whose

@@ -34,7 +34,7 @@ enum class IkStatus {
                     ///< or time_limit. AutoSolver
                     ///< at a given arm angle: no solution within the limits has it (q the start); and
                     ///< where the closed form's set is known complete with none within the limits
-                    ///< (q the start, no LM iteration)
+                    ///< and none singular (q the start, no LM iteration)
   non_finite,       ///< a NaN or infinity appeared (degenerate robot or target); q is the last finite one
   invalid_input,    ///< the request or the workspace was malformed: IkResult::input_error says why
 };
