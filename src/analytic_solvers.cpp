@@ -862,6 +862,12 @@ void solve_parallel(const PoeChain& chain, const ParallelSetup& s, const Transfo
   parallel_stage(chain, s, target, preferred, stage);
   ParallelWrists wrists;
   parallel_wrists(chain, s, stage, preferred, out.labels, wrists);
+  // Joint 0 free with no wrist at the start's value: with the invariant equations of rank one
+  // (axes 5 and 6 tilted 0.11 and 0.09 rad from the parallel axes and from each other) joint 4
+  // has roots only where joint 0's sigma is small enough, not at every value of joint 0. The set
+  // was empty and called complete, while solutions lay 0.3 rad from the start
+  // (fuzz/reproducers/analytic_free_joint0_no_wrist.bin).
+  if (stage.free0 != 0 && wrists.count == 0) out.incomplete = true;
   for (int k = 0; k < wrists.count; ++k) {
     const ParallelWrist& pw = wrists.items[static_cast<std::size_t>(k)];
     ElbowStart elbow;

@@ -76,6 +76,18 @@ JointVector damped_step(const StepRows<Rows>& j, const Eigen::Matrix<double, Row
   return j.transpose() * y;
 }
 
+/// The weighted task: the error's and the Jacobian's rows the weights leave out, and the columns
+/// of the joints in `fixed`, zeroed.
+void mask_task(const IkRequest& request, std::uint32_t fixed, Vector6& e, Jacobian& jac) noexcept {
+  for (int r = 0; r < 6; ++r)
+    if (!(request.weights[r] > 0)) {
+      e[r] = 0;
+      jac.row(r).setZero();
+    }
+  for (Eigen::Index c = 0; c < jac.cols(); ++c)
+    if (fixed & (1u << c)) jac.col(c).setZero();
+}
+
 /// How far q's arm angle is from the held one (rad, in (-pi, pi]); NaN where it has none.
 double arm_angle_residual(const ArmAngleHold& hold, const JointVector& q) noexcept {
   return std::remainder(hold.psi - arm_angle_of(hold.chain, hold.setup, q.data()), 2 * std::numbers::pi);
@@ -117,13 +129,7 @@ bool polish_and_verify(const Robot& robot, const IkRequest& request, JointVector
     // dq = J^T (J J^T + lambda I)^-1 e on the weighted rows: Newton's step where J is regular.
     fk_jacobian_unchecked(robot, q, jac);
     Vector6 e = twist_error(request.target, pose);
-    for (int r = 0; r < 6; ++r)
-      if (!(request.weights[r] > 0)) {
-        e[r] = 0;
-        jac.row(r).setZero();
-      }
-    for (Eigen::Index c = 0; c < jac.cols(); ++c)
-      if (fixed & (1u << c)) jac.col(c).setZero();
+    mask_task(request, fixed, e, jac);
     JointVector dq;
     if (hold) {
       // The arm angle's row: its gradient by central differences (a rare path: candidates the
@@ -153,6 +159,46 @@ bool polish_and_verify(const Robot& robot, const IkRequest& request, JointVector
   const bool ok = m.position <= kVerifyPosition && m.orientation <= kVerifyOrientation;
   near = !ok && m.position <= 1e-6 && m.orientation <= 1e-6;
   return ok;
+}
+
+bool refine_and_verify(const Robot& robot, const IkRequest& request, JointVector& q, PoseError& errors,
+                       std::uint32_t fixed) noexcept {
+  const bool full = all_weighted(request.weights);
+  auto cost = [](const MaskedError& e) { return e.position * e.position + e.orientation * e.orientation; };
+  Transform pose = fk_unchecked(robot, q);
+  MaskedError m = weighted_error(request, pose, full, errors);
+  double c = cost(m);
+  double mu = kRefineStartDamping;
+  Jacobian jac;
+  JointVector trial;
+  PoseError trial_errors;
+  for (int iteration = 0; iteration < kRefineIterations && std::isfinite(c); ++iteration) {
+    if (m.position <= kPolishPosition && m.orientation <= kPolishOrientation) break;
+    pose = fk_jacobian_unchecked(robot, q, jac);
+    Vector6 e = twist_error(request.target, pose);
+    mask_task(request, fixed, e, jac);
+    const Eigen::Matrix<double, 6, 6> a = jac * jac.transpose();
+    const double scale = a.diagonal().maxCoeff() + 1e-300;
+    bool accepted = false;
+    for (; mu <= kRefineMaxDamping; mu *= 10) {
+      Eigen::Matrix<double, 6, 6> b = a;
+      b.diagonal().array() += mu * scale;
+      trial = q + jac.transpose() * b.ldlt().solve(e);
+      const MaskedError t = weighted_error(request, fk_unchecked(robot, trial), full, trial_errors);
+      const double ct = cost(t);
+      if (ct < c) {
+        q = trial;
+        m = t;
+        c = ct;
+        errors = trial_errors;
+        mu = std::max(0.1 * mu, kRefineMinDamping);
+        accepted = true;
+        break;
+      }
+    }
+    if (!accepted) break;
+  }
+  return m.position <= kVerifyPosition && m.orientation <= kVerifyOrientation;
 }
 
 bool same_solution(const Robot& robot, const JointVector& a, const JointVector& b, double tolerance) noexcept {

@@ -77,6 +77,20 @@ struct ArmAngleHold {
 bool polish_and_verify(const Robot& robot, const IkRequest& request, JointVector& q, PoseError& errors, bool& near,
                        std::uint32_t fixed = 0, const ArmAngleHold* hold = nullptr) noexcept;
 
+/// What polish_and_verify cannot do near a singular valley, done by Levenberg-Marquardt steps on
+/// the weighted components (the joints in `fixed` held): LM's answer 1e-7 off where the task
+/// Jacobian's conditioning is 1e-5, from which Newton's full step overshoots. The damping starts
+/// at kRefineStartDamping of J J^T's largest diagonal, tenfold up on a step that does not lower
+/// the error and tenfold down on one that does; it stops within kPolish*, after
+/// kRefineIterations, or where no damping up to kRefineMaxDamping helps. True when q is then
+/// within kVerify*; `errors` gets q's full-pose errors.
+inline constexpr double kRefineStartDamping = 1e-6;
+inline constexpr double kRefineMinDamping = 1e-14;
+inline constexpr double kRefineMaxDamping = 1e4;
+inline constexpr int kRefineIterations = 60;
+bool refine_and_verify(const Robot& robot, const IkRequest& request, JointVector& q, PoseError& errors,
+                       std::uint32_t fixed = 0) noexcept;
+
 /// locked_joint's value that makes locked_value the arm angle (spherical_shoulder_wrist arms with
 /// ArmAngleSetup::ok), not a joint's value.
 inline constexpr int kArmAngle = -2;

@@ -270,6 +270,13 @@ struct Collector {
         ok = polish(self.fixed | on_limits);
       }
     }
+    if (!ok) {
+      // Near a singular valley Newton's full step overshoots (the panda with joint 7 held: LM's
+      // answers 1e-7 off where the conditioning is 1e-5, left there): damped steps instead.
+      polished = q;
+      ok = detail::refine_and_verify(self.robot, self.request, polished, errors, self.fixed) &&
+           self.robot.within_limits(polished, detail::kLimitTolerance);
+    }
     if (ok)
       q = polished;
     else
@@ -307,11 +314,18 @@ struct Collector {
 /// where the weighted task Jacobian, the held joint's column left out, is near singular: its
 /// smallest singular value below kNearSingular of its largest. The closed form flags its own from
 /// its roots; LM's answers near a singularity (a wrist 1e-8 from in line) were left unflagged
-/// (audit). Where fewer joints are free than the task has rows, every q would be: none is flagged.
+/// (audit). So is an answer that the polish could not make exact (kVerify*, on the weighted
+/// components): a local minimum of the error above zero has J^T e = 0 with e nonzero, so J loses
+/// rank there, and LM stops along the weak direction near one (the panda with joint 7 held: an
+/// answer 2.6e-7 off where the ratio is 1.5e-5, 3.4e-7 at the solution 0.005 rad away). Where
+/// fewer joints are free than the task has rows, every q would be: none is flagged.
 constexpr double kNearSingular = 1e-5;
 bool near_singular(const Robot& robot, const IkRequest& request, const JointVector& q, int held_joint) noexcept {
   const auto rows = static_cast<Eigen::Index>((request.weights.array() > 0.0).count());
   if (q.size() - (held_joint >= 0 ? 1 : 0) < rows) return false;
+  const detail::MaskedError e =
+      detail::masked_error(twist_error(request.target, detail::fk_unchecked(robot, q)), request.weights);
+  if (!(e.position <= detail::kVerifyPosition && e.orientation <= detail::kVerifyOrientation)) return true;
   return detail::task_singular_value_ratio_below(robot, request.weights, q, kNearSingular, held_joint);
 }
 

@@ -945,7 +945,7 @@ TEST(SolveAll, AHeldJointWhereNoClosedFormHoldsOne) {
     Rng rng(71);
     IkWorkspace ws(robot);
     IkSolutions sols(64);
-    int found = 0;
+    int found = 0, empty = 0;
     for (int t = 0; t < test::cases(6); ++t) {
       Eigen::VectorXd q;
       random_configuration(robot, rng, q);
@@ -959,16 +959,25 @@ TEST(SolveAll, AHeldJointWhereNoClosedFormHoldsOne) {
       solve_all(robot, req, ws, sols, o);
       ASSERT_EQ(sols.method, SolveMethod::numerical) << c.robot;
       EXPECT_FALSE(sols.complete);
-      ASSERT_FALSE(sols.empty()) << c.robot << " joint " << c.joint;
+      if (sols.empty()) {
+        // Restarts can miss a narrow basin: the panda with joint 7 held, joints 4 and 6 near their
+        // limits, has two solutions within them, which 100 attempts missed and 1,000 found.
+        EXPECT_NE(sols.status, IkStatus::converged);
+        ++empty;
+        continue;
+      }
       // The held joint at the value, or (ur5, limits of +-2 pi) at its copy nearest the start.
       auto held_at = [&](double v) { return std::remainder(v - q[c.joint], kTwoPi) == 0.0; };
       for (const IkSolution& s : sols) {
         EXPECT_TRUE(held_at(s.q[c.joint])) << c.robot << ": the held joint moved to " << s.q[c.joint];
-        // Polished on the weighted components, also where LM stopped on a limit.
+        // Polished on the weighted components, also where LM stopped on a limit; near a singular
+        // configuration (the panda's joint 2 at 0.007: joints 1 and 3 nearly in line) LM's answers
+        // along the weak direction can stay approximate, within the request's 1e-6 and flagged.
         const PoseError e = reference_error(robot, req.target, s.q);
-        EXPECT_LE(e.position, 1e-9) << c.robot;
+        const double tolerance = s.singular ? 1e-6 : 1e-9;
+        EXPECT_LE(e.position, tolerance) << c.robot << " at " << s.q.transpose();
         if (!c.position_only) {
-          EXPECT_LE(e.orientation, 1e-9) << c.robot;
+          EXPECT_LE(e.orientation, tolerance) << c.robot << " at " << s.q.transpose();
         }
       }
       if (!c.position_only) found += contains(robot, sols, q, 1e-6) ? 1 : 0;
@@ -985,6 +994,7 @@ TEST(SolveAll, AHeldJointWhereNoClosedFormHoldsOne) {
     if (!c.position_only) {
       EXPECT_GE(2 * found, test::cases(6)) << c.robot << " joint " << c.joint;
     }
+    EXPECT_LE(100 * empty, test::cases(6)) << c.robot << " joint " << c.joint << ": no solution on " << empty;
   }
 }
 
@@ -1138,6 +1148,62 @@ TEST(SolveAll, AHeldValueOutsideTheLimitsIsHeldAtItsCopy) {
     EXPECT_LE(std::abs(r.q[4] - q[4]), 1e-12);
   }
   EXPECT_GT(count, 0);
+}
+
+/// The numerical method's set (one copy of each solution) with joint `joint` held at `value`.
+IkSolutions numerical_holding(const Robot& robot, const IkRequest& req, int joint, double value, int attempts) {
+  IkWorkspace ws(robot);
+  SolveAllOptions o;
+  o.periodic_copies = false;
+  o.max_attempts = attempts;
+  o.locked_joint = joint;
+  o.locked_value = value;
+  IkSolutions sols(64);
+  solve_all(robot, req, ws, sols, o);
+  EXPECT_EQ(sols.method, SolveMethod::numerical);
+  return sols;
+}
+
+// Near a singular valley Newton's full step overshoots: iiwa7 with joint 5 held, joints 2 and 4
+// near 0 (3e-3 and 1e-2 rad), where LM's answers stopped 1e-7 off and the polish's first step made
+// them worse. The damped refinement (refine_and_verify) takes them to 1e-10; before, one of the
+// solutions was left at 8.6e-7.
+TEST(SolveAll, TheNumericalMethodRefinesWhereNewtonOvershoots) {
+  const Robot robot = io::load_robot("iiwa7");
+  Eigen::VectorXd q(7);
+  q << 1.8461605088183246, 0.0027635946247155374, 2.472484273738293, -0.01329266231837023, 2.555084601086433,
+      -1.6528992961425295, 1.2115033218902429;
+  const IkRequest req = request_for(fk(robot, q));
+  const IkSolutions sols = numerical_holding(robot, req, 4, q[4], 20);
+  ASSERT_GE(sols.size(), 2u);
+  for (const IkSolution& s : sols) {
+    const PoseError e = reference_error(robot, req.target, s.q);
+    EXPECT_LE(e.position, 1e-10) << s.q.transpose();
+    EXPECT_LE(e.orientation, 1e-10) << s.q.transpose();
+    EXPECT_EQ(s.q[4], q[4]);
+  }
+}
+
+// An answer that no polish makes exact lies near a singularity (a local minimum of the error above
+// zero is one) and is flagged: the panda with joint 7 held, at a configuration whose Jacobian has
+// a conditioning of 3.4e-7, gave answers 1e-7 off where it is 1.5e-5, unflagged (above 1e-5).
+TEST(SolveAll, AnApproximateNumericalAnswerIsFlaggedSingular) {
+  const Robot robot = io::load_robot("panda");
+  Eigen::VectorXd q(7);
+  q << -1.2724905505507982, 0.63417574517166164, -0.62541494409134124, -0.28027154516415287, 1.5708982559572719,
+      1.3184531605972378, -1.638121222232878;
+  const IkRequest req = request_for(fk(robot, q));
+  const IkSolutions sols = numerical_holding(robot, req, 6, q[6], 100);
+  int approximate = 0;
+  for (const IkSolution& s : sols) {
+    const PoseError e = reference_error(robot, req.target, s.q);
+    EXPECT_LE(e.position, 1e-6);
+    EXPECT_LE(e.orientation, 1e-6);
+    if (e.position <= 1e-10 && e.orientation <= 1e-10) continue;
+    ++approximate;
+    EXPECT_TRUE(s.singular) << s.q.transpose();
+  }
+  EXPECT_GT(approximate, 0) << "every answer exact: the test shows nothing";
 }
 
 // locked_joint names a joint of the robot (or -1), and a value without a joint needs a class that
@@ -1455,6 +1521,7 @@ TEST(SolveAll, TheNumericalMethodHoldsAGivenHeldJoint) {
   const Robot robot = io::load_robot("iiwa7");
   Rng rng(67);
   IkWorkspace ws(robot);
+  int missed = 0;
   for (int t = 0; t < test::cases(8); ++t) {
     Eigen::VectorXd q;
     random_configuration(robot, rng, q);
@@ -1472,13 +1539,25 @@ TEST(SolveAll, TheNumericalMethodHoldsAGivenHeldJoint) {
     ASSERT_EQ(a.method, SolveMethod::closed_form);
     ASSERT_EQ(b.method, SolveMethod::numerical);
     ASSERT_FALSE(b.empty());
-    EXPECT_TRUE(contains(robot, b, q, 1e-6)) << "the generating configuration";
+    // Near a singular configuration (the wrist 0.003 rad from in line) LM's answers can stay
+    // approximate: within the request's 1e-6 and flagged singular, anywhere along the weak
+    // direction, so as far from the generating configuration as 1e-6 over the weak singular value.
+    // Restarts are evidence, not proof: 200 attempts found 7 of the 8 and missed the generating
+    // configuration on 26 of 10,000 targets.
+    if (!contains(robot, b, q, recoverable(robot, q, 2, 1e-6))) ++missed;
     for (const IkSolution& s : b) {
       EXPECT_EQ(s.q[2], q[2]) << "joint 3 moved";
+      if (s.position_error > 1e-10 || s.orientation_error > 1e-10) {
+        EXPECT_TRUE(s.singular) << "approximate but not flagged: " << s.q.transpose();
+        EXPECT_LE(reference_error(robot, req.target, s.q).position, 1e-6);
+        EXPECT_LE(reference_error(robot, req.target, s.q).orientation, 1e-6);
+        continue;
+      }
       EXPECT_TRUE(contains(robot, a, Eigen::VectorXd(s.q), 1e-6))
           << "not one of the closed form's: " << s.q.transpose();
     }
   }
+  EXPECT_LE(100 * missed, test::cases(8)) << "the generating configuration missed on " << missed;
 }
 
 // LM with a joint held: converges with the joint exactly at its value (no closed form: the panda).
@@ -2202,6 +2281,32 @@ TEST(AnalyticSingular, ADoubleRootSplitFarByTheRoundingIsNearDouble) {
   q << -0.001, -1, -1, -1, -2.1415926535897922, -1;
   const IkSolutions sols = expect_solved_at_singular(robot, q, {}, {}, 0);
   EXPECT_FALSE(sols.complete);
+}
+
+// Joint 0 free where the wrist has no root at the start's value: a UR-type arm whose axes 5 and 6
+// are tilted 0.109 and 0.095 rad (axis 4 to 5, 5 to 6) with a 1.57 m link between axes 4 and 5,
+// at a configuration where joint 0's equation vanishes identically (the Jacobian's conditioning
+// 7e-17: found by fuzz_analytic, 2026-12-25). The invariant equations there have rank one, and
+// joint 4 has roots only where joint 0 keeps the dominant one's right side small: not at the start's
+// 0, where the set was empty and called complete, and AutoSolver took that for proof: unreachable.
+// The set is now incomplete, and LM's restarts find the continuum.
+TEST(AnalyticSingular, AFreeJointWithoutAWristAtTheStartMakesTheSetIncomplete) {
+  RobotBuilder b;
+  b.add_revolute({0, M_PI / 2, 0.0445795, 0});
+  b.add_revolute({-0.425, 0, 0, 0});
+  b.add_revolute({-0.39225, 0, 0, 0});
+  b.add_revolute({M_PI / 2, 0.10915, 0, 0});
+  b.add_revolute({0, 0.09465, 0, 0});
+  b.add_revolute({0, -0.763, -2.56, 0});
+  const Robot robot = b.build();
+  ASSERT_EQ(robot.kinematic_class(), KinematicClass::three_parallel);
+  Eigen::VectorXd q(6);
+  q << 0.3, -0.4, -0.080818813674637308, -0.6, 0.7, -0.8;
+  const auto sv = test::jacobian_singular_values(robot, q);
+  ASSERT_LT(sv.smallest, 1e-12 * sv.largest);
+  const IkSolutions sols = expect_solved_at_singular(robot, q, {}, {}, 0);  // a continuum
+  EXPECT_FALSE(sols.complete);
+  for (const IkSolution& s : sols) EXPECT_TRUE(s.singular) << s.q.transpose();
 }
 
 // A tangent of joint 3's equation missed by its samples' rounding is the double root there: a

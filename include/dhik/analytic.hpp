@@ -93,7 +93,10 @@ struct IkSolution {
   /// solutions within 2e-5 of each other (max over the joints: a near-double root that the tests
   /// above do not name, both flagged). In a set not known to be complete, and from
   /// the numerical method, a solution is also singular where the weighted task Jacobian (a held
-  /// joint's column left out) has its smallest singular value below 1e-5 of its largest.
+  /// joint's column left out) has its smallest singular value below 1e-5 of its largest, and
+  /// where no polish made it exact (within 1e-10 m and rad on the weighted components: a local
+  /// minimum of the error above zero lies where the Jacobian loses rank), wherever there are at
+  /// least as many free joints as weighted components.
   bool singular = false;
   /// Bit i: joint i (0-based) lies on a continuum of solutions (the wrist singularity frees axes 4
   /// and 6 together; the wrist point on axis 1 frees joint 1). This q is the member of the continuum
