@@ -284,6 +284,8 @@ struct JointValue {
 /// may be a near-double one (a back-substitution), or from a target at the edge of the workspace:
 /// the answer is taken as the double root a little beyond; the polish and the verification judge it.
 inline constexpr double kBackTolerance = 1e-6;
+/// The most a rank-one reading's slack may move a revolute joint 2's root (rad) in its spread.
+inline constexpr double kMaxRankOneTurn = 1e-3;
 
 /// The angle of a revolute joint's value, once.
 inline void set_angle(JointValue& v) { v.t = angle_of(v.c, v.s); }
@@ -312,9 +314,13 @@ struct PositionSolution {
   /// A joint nearly free, whose value is known only roughly: solutions may be missing (the set is
   /// what was found).
   bool doubt = false;
-  /// How far joint 2's root may have moved the point that joints 1 and 0 then place, from the
-  /// rounding of its equation (m; a prismatic joint 2's only): the back-substitution's tolerance.
+  /// How far joint 2's root may have moved the point that joints 1 and 0 then place (m): a
+  /// prismatic joint 2's from the rounding of its equation, a revolute one's from the rank-one
+  /// reading's slack (PositionerSetup::rank_slack). The back-substitution's tolerance.
   double spread = 0;
+  /// How far the position's joints may have turned the wrist's axes from where they belong
+  /// (rad), from spread: the wrist's SP4 allows it.
+  double turn_spread = 0;
 };
 
 struct PositionSolutions {

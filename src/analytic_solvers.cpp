@@ -104,6 +104,7 @@ class Positioner {
         const auto k = static_cast<std::size_t>(i);
         root.j[2].c = r.c[k];
         root.j[2].s = r.s[k];
+        root.spread = ps_.rank_slack > 0 ? rank_one_spread(e, r.c[k], r.s[k]) : 0.0;
         add(r.near_double[k]);
       }
       return;
@@ -122,6 +123,21 @@ class Positioner {
       root.spread = r.error[k];
       add(r.near_double[k]);
     }
+  }
+
+  /// A rank-one reading drops up to rank_slack of joint 2's equation, which moves a root by that
+  /// over the equation's slope there: the point joint 2 places moves by that times |a| (a
+  /// spherical wrist whose joint 2 offset is 1e-6 m on a 37 m arm: the root 6.3e-6 rad off, and
+  /// with wrist twists of 0.0087 rad its SP4 then missed by 2.6e-5 of its coefficients: an empty
+  /// set called complete). At most kMaxRankOneTurn: a root flatter than that is near-double, and
+  /// flagged so.
+  template <class Equation>
+  double rank_one_spread(const Equation& e, double c, double s) const {
+    constexpr double kStep = 1e-4, kCos = 0.99999999500000004, kSin = 9.9999999833333335e-05;  // cos, sin kStep
+    const double slope = std::abs(e(c * kCos - s * kSin, s * kCos + c * kSin).value -
+                                  e(c * kCos + s * kSin, s * kCos - c * kSin).value) /
+                         (2 * kStep);
+    return std::min(ps_.rank_slack / slope, kMaxRankOneTurn) * ps_.a.norm();
   }
 
   /// Joints 1 and 0 once joint 2 is at root's value: emit(PositionSolution) for each.
@@ -153,6 +169,10 @@ class Positioner {
       // too, no position), and the set was empty and called complete. There joint 2 is taken as
       // free too, the regular solutions are kept, all flagged, and the set is what was found.
       const double y2 = p.ya * p.ya + p.yb * p.yb, scale2 = free_floor_scale((v - o1).squaredNorm());
+      // The spread turns joint 1 by up to rel, joint 0 by about as much, and a revolute joint 2
+      // by spread / |a|: the wrist's axes by their sum.
+      const double rel = sol.spread > 0 ? sol.spread / std::sqrt(y2) : 0.0;
+      if (sol.spread > 0) sol.turn_spread = 2 * rel + (ps_.rev[2] ? sol.spread / ps_.a.norm() : 0.0);
       const bool is_free = !(y2 > kFreeTolerance * kFreeTolerance * scale2);
       if (is_free || !(y2 > kNearFreeSine * kNearFreeSine * scale2)) {
         const JointValue f = from_angle(preferred_[1]);
@@ -179,7 +199,6 @@ class Positioner {
         // Stanford-type arm, its prismatic joint 3 at 1e-6, has the wrist centre 1e-6 from axis 2,
         // and the root's rounding (2e-12) missed this SP4's tangent by 2e-6, beyond kBackTolerance:
         // no position, and an empty set called complete. Within that, the tangent is near-double.
-        const double rel = sol.spread > 0 ? sol.spread / std::sqrt(y2) : 0.0;
         AngleRoots r;
         solve_cos_sin(m[0] * p.ya + m[1] * p.yb, m[1] * p.ya - m[0] * p.yb, sd, kBackTolerance + rel, r,
                       rel * std::abs(sd));
@@ -528,7 +547,13 @@ void spherical_wrist_start(const PoeChain& chain, const SphericalSetup& setup, c
   out.rd_h5 = rd_h5;
   // q4 from h3 . R(h4, q4) h5 = h3 . Rd h5 (subproblem 4).
   AngleRoots r4;
-  solve_cos_sin(setup.sp4_a, setup.sp4_b, setup.h3.dot(rd_h5) - setup.sp4_c, setup.sp4_tolerance, r4);
+  const double rhs = setup.h3.dot(rd_h5) - setup.sp4_c;
+  if (pos.turn_spread > 0) {  // the position's joints may have turned h5 by turn_spread
+    const double rho = norm2(setup.sp4_a, setup.sp4_b);
+    solve_cos_sin(setup.sp4_a, setup.sp4_b, rhs, setup.sp4_tolerance + pos.turn_spread / rho, r4, pos.turn_spread);
+  } else {
+    solve_cos_sin(setup.sp4_a, setup.sp4_b, rhs, setup.sp4_tolerance, r4);
+  }
   out.r4.take(r4);
   // A generic orthogonal wrist's second solution is its first flipped (SphericalSetup::orthogonal).
   out.flips = setup.orthogonal && r4.count == 2 && !r4.near_double[0] && !r4.near_double[1];

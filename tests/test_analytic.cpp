@@ -2309,6 +2309,28 @@ TEST(AnalyticSingular, AFreeJointWithoutAWristAtTheStartMakesTheSetIncomplete) {
   for (const IkSolution& s : sols) EXPECT_TRUE(s.singular) << s.q.transpose();
 }
 
+// A rank-one reading's slack moves joint 3's root: a spherical wrist whose axes are 0.0087 rad
+// apart (axis 4 to 5, 5 to 6), on a 37 m arm whose first common normal is 1e-6 m (found by
+// fuzz_analytic, 2026-12-25). The positioner's equations count as rank one there (2.7e-8 of the
+// arm's size, below kRankOne), and what that drops moved joint 3's root 6.3e-6 rad off; at q5 =
+// 0.002 the wrist's SP4 is near its tangent, and missed by 2.6e-5 of its coefficients: an empty
+// set called complete, AutoSolver unreachable. The root's spread now reaches the wrist's SP4.
+TEST(AnalyticSingular, ARankOneReadingsSlackReachesTheWrist) {
+  RobotBuilder b;
+  b.add_revolute({1e-6, 1.28, 17.453, -0.005637});
+  b.add_revolute({0, 41, -1, 0});
+  b.add_revolute({2.048, 0, 6.149, 0});
+  b.add_revolute({0, 0.008699, 0.191, 1.28});
+  b.add_revolute({0, 0.008699, 0, 0});
+  b.add_revolute({0, 1.28, 10.541, 0});
+  const Robot robot = b.build();
+  ASSERT_EQ(robot.kinematic_class(), KinematicClass::spherical_wrist);
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(6);
+  q[4] = 0.002048;
+  const IkSolutions sols = expect_solved_at_singular(robot, q);
+  for (const IkSolution& s : sols) EXPECT_TRUE(s.singular) << s.q.transpose();
+}
+
 // A tangent of joint 3's equation missed by its samples' rounding is the double root there: a
 // spherical-wrist arm 17 m long whose positioner's links are 0.6 mm and 20 mm, axes 2, 3 and 4
 // parallel, at q = 0 (a stretched elbow, the Jacobian's conditioning 1e-21: found by
