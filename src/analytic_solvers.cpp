@@ -363,8 +363,15 @@ class Positioner {
     if (ps_.rev[0]) {
       const Vector3d x = v - ps_.o[0];
       if (ps_.linear) {
+        // Joint 1's travel is known to the rounding of zeta - h0 . x over hh, which the square
+        // magnifies by 2 |w . h1|: with the prismatic axis 3e-7 rad from normal to axis 1, that
+        // rounding put a tangent root 2.2e-7 (1.2e-10 of the terms |w|^2 and rho) beyond the
+        // samples' estimate, and the set was empty and called complete
+        // (fuzz/reproducers/analytic_prismatic_normal_to_axis1.bin).
         const Vector3d w = x + ((pt_.zeta - h0.dot(x)) / ps_.hh) * ps_.h[1];
-        return {w.squaredNorm() - pt_.rho, w.squaredNorm() + pt_.rho};
+        const double w2 = w.squaredNorm();
+        return {w2 - pt_.rho,
+                w2 + pt_.rho + 2 * std::abs(w.dot(ps_.h[1])) * (std::abs(pt_.zeta) + x.norm()) / std::abs(ps_.hh)};
       }
       return {h0.dot(x) - pt_.zeta, std::abs(h0.dot(x)) + std::abs(pt_.zeta) + x.norm()};
     }

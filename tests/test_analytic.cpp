@@ -2331,6 +2331,25 @@ TEST(AnalyticSingular, ARankOneReadingsSlackReachesTheWrist) {
   for (const IkSolution& s : sols) EXPECT_TRUE(s.singular) << s.q.transpose();
 }
 
+// A prismatic joint 2 whose direction is 3e-7 rad from normal to axis 1: its travel comes from a
+// division by that cosine, which magnifies the rounding 3e6 times (found by fuzz_analytic,
+// 2026-12-25; joint 3's axis 1e-6 rad from axis 4, the Jacobian's conditioning 1e-14 at q = 0).
+// Joint 3's equation missed its tangent by 2.2e-7, against terms of 1,800: no root, an empty set
+// called complete, AutoSolver unreachable. The samples' magnitude now carries that division.
+TEST(AnalyticSingular, APrismaticTravelFromASmallCosineKeepsItsTangent) {
+  RobotBuilder b;
+  b.add_revolute({0, -1.5707960128809813, -0.001, 29});
+  b.add_prismatic({-25.519, -25.481, 16.347, 0}, {0, 0});
+  b.add_revolute({0, 1e-6, 0.254, 1e-6});
+  b.add_revolute({0, M_PI / 2, -0.96, -8.191});
+  b.add_revolute({0, M_PI / 2, 0, 0.008699});
+  b.add_revolute({0, 0, 0, 0});
+  const Robot robot = b.build();
+  ASSERT_EQ(robot.kinematic_class(), KinematicClass::spherical_wrist);
+  const IkSolutions sols = expect_solved_at_singular(robot, Eigen::VectorXd::Zero(6));
+  for (const IkSolution& s : sols) EXPECT_TRUE(s.singular) << s.q.transpose();
+}
+
 // A tangent of joint 3's equation missed by its samples' rounding is the double root there: a
 // spherical-wrist arm 17 m long whose positioner's links are 0.6 mm and 20 mm, axes 2, 3 and 4
 // parallel, at q = 0 (a stretched elbow, the Jacobian's conditioning 1e-21: found by
