@@ -108,7 +108,8 @@ double wrapped_distance(const Robot& robot, const Eigen::VectorXd& a, const Join
 }
 
 /// DHIK_FUZZ_VERBOSE=1: the table, the configuration and every solution, to turn a finding into a report.
-void dump(const Robot& robot, const Eigen::VectorXd& q, const Eigen::VectorXd& start, const IkSolutions& sols) {
+void dump(const Robot& robot, const Eigen::VectorXd& q, const Eigen::VectorXd& start, const IkSolutions& sols,
+          int held) {
   if (!std::getenv("DHIK_FUZZ_VERBOSE")) return;
   std::fprintf(stderr, "robot: %s, %s, reach_bound %.17g\n", to_string(robot.convention()),
                to_string(robot.kinematic_class()), robot.reach_bound());
@@ -128,6 +129,7 @@ void dump(const Robot& robot, const Eigen::VectorXd& q, const Eigen::VectorXd& s
   for (Eigen::Index i = 0; i < q.size(); ++i) std::fprintf(stderr, " %.17g", q[i]);
   std::fprintf(stderr, "\nstart:");
   for (Eigen::Index i = 0; i < start.size(); ++i) std::fprintf(stderr, " %.17g", start[i]);
+  if (held >= 0) std::fprintf(stderr, "\nheld: joint %d (0-based) at %.17g", held, q[held]);
   std::fprintf(stderr, "\n%s, %zu solutions (%d distinct), complete %d\n", to_string(sols.method), sols.size(),
                sols.distinct, sols.complete);
   const Transform target = fk(robot, q);
@@ -277,7 +279,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   IkWorkspace ws(robot);
   IkSolutions sols(256);
   solve_all(robot, req, ws, sols, options);
-  dump(robot, q, req.start, sols);
+  dump(robot, q, req.start, sols, held);
 
   // Every solution reproduces the target, by the tests' reference FK.
   const double scale = 1 + robot.reach_bound();

@@ -671,7 +671,12 @@ void solve_spherical(const PoeChain& chain, const SphericalSetup& setup, const T
       const PositionSolution& pos = positions.items[static_cast<std::size_t>(i)];
       const int before = out.count;
       spherical_wrists(chain, setup, stage, pos, preferred, out);
-      if ((pos.free != 0 && out.count == before) || pos.doubt) out.incomplete = true;
+      // So too a singular position (a shoulder singularity: a 7-DoF arm with joint 1 held and
+      // joint 2 at 0, axes 1 and 3 in line, placed joint 2 1.3e-6 rad off), whose error turns the
+      // wrist: with wrist twists of 0.26 and -0.13 rad near its tangent, the wrist's SP4 missed
+      // by 4.8e-6 of its coefficients, and the set was empty and called complete
+      // (fuzz/reproducers/analytic_singular_position_no_wrist.bin).
+      if (((pos.free != 0 || pos.singular) && out.count == before) || pos.doubt) out.incomplete = true;
     }
     // A free joint (its value the start's) whose partial solution led to no candidate: at other
     // values of that joint there may be solutions. A wrist whose twists are not right angles

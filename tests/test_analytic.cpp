@@ -2350,6 +2350,36 @@ TEST(AnalyticSingular, APrismaticTravelFromASmallCosineKeepsItsTangent) {
   for (const IkSolution& s : sols) EXPECT_TRUE(s.singular) << s.q.transpose();
 }
 
+// A singular position whose wrist finds nothing makes the set incomplete: a 7-DoF arm with joint 1
+// held at 0 and joint 2 at 0 (its limits [0, 0]: axes 1 and 3 in line), a 24.8 m upper arm, wrist
+// twists of 0.26 and -0.13 rad, q6 = 0.0087 (the wrist near its tangent; the Jacobian's
+// conditioning 6e-20: found by fuzz_analytic, 2026-12-25). The position, flagged singular, had
+// joint 2 1.3e-6 rad off; the wrist's SP4 then missed by 4.8e-6 of its coefficients, and the set
+// was empty and called complete. It is now what was found, and LM's restarts top it up.
+TEST(AnalyticSingular, ASingularPositionWithoutAWristMakesTheSetIncomplete) {
+  RobotBuilder b;
+  b.add_revolute({0, -M_PI / 2, 0.34, 0}, JointLimits{-M_PI / 2, 0.4});
+  b.add_revolute({0, M_PI / 2, 0, 0}, JointLimits{0, 0});
+  b.add_revolute({0, -M_PI / 2, 0.4, 0}, JointLimits{M_PI / 2, 2.048});
+  b.add_revolute({24.832, 6.149, 0, 0}, JointLimits{-1, 0});
+  b.add_revolute({0, 0.261, 0, 0}, JointLimits{0, 0.126});
+  b.add_revolute({0, 6.149, 0, 0}, JointLimits{-2.9670597283903604, 0});
+  b.add_revolute({-1, 0, 0, 0}, JointLimits{0, 0.063});
+  const Robot robot = b.build();
+  ASSERT_EQ(robot.kinematic_class(), KinematicClass::spherical_shoulder_wrist);
+  Eigen::VectorXd q(7);
+  q << 0, 0, M_PI / 2, 0, 0.008699, 0, 0.001;
+  SolveAllOptions o;
+  o.locked_joint = 0;
+  o.locked_value = 0;
+  AutoOptions ao;
+  ao.locked_joint = 0;
+  ao.locked_value = 0;
+  const IkSolutions sols = expect_solved_at_singular(robot, q, o, ao, 0);
+  EXPECT_FALSE(sols.complete);
+  for (const IkSolution& s : sols) EXPECT_EQ(s.q[0], 0.0) << "joint 1 held";
+}
+
 // A tangent of joint 3's equation missed by its samples' rounding is the double root there: a
 // spherical-wrist arm 17 m long whose positioner's links are 0.6 mm and 20 mm, axes 2, 3 and 4
 // parallel, at q = 0 (a stretched elbow, the Jacobian's conditioning 1e-21: found by
