@@ -1615,7 +1615,9 @@ TEST(Analytic, TheHeldJointsTemplateSolvesAsAFreshSetup) {
                        a.items[static_cast<std::size_t>(i)].q[j] - b.items[static_cast<std::size_t>(k)].q[j], kTwoPi)));
           nearest = std::min(nearest, d);
         }
-        EXPECT_LE(nearest, 1e-9) << table(robot) << "held at " << t;
+        // Unpolished: each to the rounding over the Jacobian's weakest direction (1e-8 apart at
+        // DHIK_TEST_CASES=1000, where that bound is larger still).
+        EXPECT_LE(nearest, recoverable(robot, q, 2)) << table(robot) << "held at " << t;
       }
       ++compared;
     }
