@@ -481,7 +481,11 @@ template <class F>
 AngleRoots trig1_roots(F&& e, double slack = 0) {
   AngleRoots out;
   const Samples<3> smp = take_samples<3>([&](std::size_t k) { return e(trig::kC3[k], trig::kS3[k]); });
-  if (smp.vanish()) {
+  // Within the slack everywhere, E may vanish for every t: a UR-type arm whose axes 5 and 6 are
+  // 1.2e-5 rad apart, its invariant equations read as rank one, had joint 0's equation -3.7e-8 at
+  // every angle (terms of 25), which the reading's slack covers, and found no root: an empty set
+  // called complete (fuzz/reproducers/analytic_rank_one_free_joint0.bin).
+  if (smp.vanish() || (slack > 0 && smp.big <= slack + kRoundingUlps * smp.mag)) {
     out.identically_zero = std::isfinite(smp.big);
     return out;
   }

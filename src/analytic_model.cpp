@@ -423,6 +423,10 @@ bool prepare_parallel(const PoeChain& chain, ParallelSetup& s) {
   choose_rank(s.mu, {length, 1.0}, s.rank, s.dominant, s.kappa, s.det, s.mu_size);
   const auto& d = s.mu[static_cast<std::size_t>(s.dominant)];
   if (!(norm2(d[0], d[1]) > kRankOne * (s.dominant == 0 ? length : 1.0))) return false;
+  if (s.rank == PositionerSetup::Rank::one) {  // the unit (cos q4, sin q4) against what the reading drops
+    const auto& o = s.mu[static_cast<std::size_t>(1 - s.dominant)];
+    s.rank_slack = norm2(o[0] - s.kappa * d[0], o[1] - s.kappa * d[1]);
+  }
   s.delta1 = s.h.dot(s.o4 - js[0].o);
   s.normal_h0 = 1 - s.h.dot(js[0].h) * s.h.dot(js[0].h);
   auto plane = [&](const Eigen::Vector3d& p) { return std::array<double, 2>{s.ea.dot(p), s.eb.dot(p)}; };

@@ -135,6 +135,9 @@ struct ParallelSetup {
   PositionerSetup::Rank rank = PositionerSetup::Rank::two;
   int dominant = 0;
   double kappa = 0;
+  /// Rank one: how far joint 0's equation may be off for it, |mu_other - kappa mu_dominant| (what
+  /// the reading drops, against the unit vector of joint 4's cosine and sine).
+  double rank_slack = 0;
   double delta1 = 0;                       ///< h . (o4 - o0)
   std::array<double, 2> a2{}, b2{}, c2{};  ///< axes 1, 2 and the point of axis 3, in (ea, eb)
   // Joint 5's SP1 with its constant part worked out (prepare_parallel): R(h4, q4) h in 2-D

@@ -730,7 +730,7 @@ void parallel_stage(const PoeChain& chain, const ParallelSetup& s, const Transfo
     const double lhs = ad0 * ad0 + ad1 * ad1, rhs = s.det * s.det;
     return {lhs - rhs, lhs + rhs + (s.mu_size * mag) * (s.mu_size * mag)};
   };
-  st.r0 = s.rank == Rank::one ? trig1_roots(equation) : trig2_roots(equation);
+  st.r0 = s.rank == Rank::one ? trig1_roots(equation, s.rank_slack) : trig2_roots(equation);
   st.free0 = 0;
   if (st.r0.identically_zero) {  // the wrist point on axis 1
     const JointValue f = from_angle(preferred[0]);

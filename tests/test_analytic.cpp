@@ -2382,6 +2382,32 @@ TEST(AnalyticSingular, ASingularPositionWithoutAWristMakesTheSetIncomplete) {
   for (const IkSolution& s : sols) EXPECT_EQ(s.q[0], 0.0) << "joint 1 held";
 }
 
+// A rank-one reading's equation within its slack everywhere may vanish: a UR-type arm whose
+// axis 1 and wrist twists are 0.0031 rad, axes 5 and 6 1.2e-5 rad apart, every offset 3.1 mm and
+// a 11.3 m wrist link, at q = 0 (the Jacobian's conditioning 1e-8: found by fuzz_analytic,
+// 2026-12-25). Its invariant equations read as rank one, and joint 0's equation was -3.7e-8 at
+// every angle (terms of 25): no root, an empty set called complete. Within the reading's slack
+// (ParallelSetup::rank_slack) it is now identically zero: joint 0 free, taken from the start.
+TEST(AnalyticSingular, ARankOneEquationWithinItsSlackFreesTheJoint) {
+  RobotBuilder b;
+  constexpr double k = 0.003084;
+  b.add_revolute({k, k, k, k});
+  b.add_revolute({k, 0, k, k});
+  b.add_revolute({k, 0, k, k});
+  b.add_revolute({k, k, k, k});
+  b.add_revolute({k, 1.2e-5, 11.264, 0});
+  b.add_revolute({0, 0, 0, 0});
+  Transform tool = Transform::Identity();
+  tool.linear() << 0.99999048897415332, -0.0030744694646893324, 0.0030934768052089689, 0.0030839804453060612,
+      0.99999051830611052, -0.0030744694646893324, -0.0030839951113195408, 0.0030839804453060612, 0.99999048897415332;
+  tool.translation() << 3.072, k, k;
+  b.tool(tool);
+  const Robot robot = b.build();
+  ASSERT_EQ(robot.kinematic_class(), KinematicClass::three_parallel);
+  const IkSolutions sols = expect_solved_at_singular(robot, Eigen::VectorXd::Zero(6));
+  EXPECT_FALSE(sols.complete);
+}
+
 // A tangent of joint 3's equation missed by its samples' rounding is the double root there: a
 // spherical-wrist arm 17 m long whose positioner's links are 0.6 mm and 20 mm, axes 2, 3 and 4
 // parallel, at q = 0 (a stretched elbow, the Jacobian's conditioning 1e-21: found by
