@@ -7,6 +7,7 @@
 #
 # Environment: DHIK_FUZZ_BUILD_DIR (default build-fuzz), DHIK_FUZZ_TARGETS (default all six),
 # DHIK_FUZZ_JOBS (parallel build jobs, default 1), DHIK_FUZZ_PARALLEL (targets run at once, default 1),
+# DHIK_FUZZ_SEED (libFuzzer's -seed: the same mutations each run; default its own, from the clock),
 # DHIK_FUZZ_MASK_KNOWN_BUGS=ON|OFF (default OFF, the bugs being fixed; ON:
 # steer around the library bugs already reported in FUZZING.md; OFF reproduces them).
 # Findings and logs: <build>/findings/<target>/, <build>/logs/<target>.log. The corpus run happens in
@@ -29,6 +30,8 @@ case "$build" in /*) ;; *) build="$root/$build" ;; esac
 targets=${DHIK_FUZZ_TARGETS:-"fuzz_robot_file fuzz_kinematics fuzz_ik fuzz_targets_csv fuzz_urdf fuzz_analytic"}
 jobs=${DHIK_FUZZ_JOBS:-1}
 mask=${DHIK_FUZZ_MASK_KNOWN_BUGS:-OFF}
+seed=${DHIK_FUZZ_SEED:-}
+case "$seed" in *[!0-9]*) echo "fuzz.sh: DHIK_FUZZ_SEED must be a number, got '$seed'" >&2; exit 2 ;; esac
 
 for tool in clang-14 clang++-14 cmake ninja; do
   command -v "$tool" >/dev/null || { echo "fuzz.sh: $tool not found (run scripts/deps.sh)" >&2; exit 2; }
@@ -60,14 +63,15 @@ run_target() {
   rm -rf "$run" "$findings"
   mkdir -p "$run" "$findings" "$(dirname "$log")"
   cp -R "$root/fuzz/corpus/$t/." "$run/"
-  local dict=()
-  [ -f "$root/fuzz/$t.dict" ] && dict=("-dict=$root/fuzz/$t.dict")
+  local extra=()
+  [ -f "$root/fuzz/$t.dict" ] && extra=("-dict=$root/fuzz/$t.dict")
+  [ -n "$seed" ] && extra+=("-seed=$seed")
   echo "== $t: ${seconds}s"
   local rc=0
   # -print_final_stats gives stat::number_of_executed_units; ASan/UBSan abort on the first report.
   ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:symbolize=1} \
   UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1} \
-    "$build/fuzz/$t" "$run" "${dict[@]}" -max_total_time="$seconds" -max_len="$(max_len "$t")" \
+    "$build/fuzz/$t" "$run" "${extra[@]}" -max_total_time="$seconds" -max_len="$(max_len "$t")" \
     -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$findings/" \
     </dev/null >"$log" 2>&1 || rc=$?
   local last execs artifacts
