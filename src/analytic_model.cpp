@@ -336,6 +336,7 @@ bool prepare_spherical(const PoeChain& chain, SphericalSetup& setup) {
   setup.h5 = js[5].h;
   setup.x5 = normal_to(js[5].h);
   prepare_wrist(setup);
+  setup.pos.root_spreads = !(std::hypot(setup.sp4_a, setup.sp4_b) >= kSmallWristSp4);
   return true;
 }
 

@@ -62,6 +62,10 @@ struct PositionerSetup {
   /// the reading drops) times the largest |U|. A nearly rank-one system (axes 1 and 2 a micrometre
   /// apart at 25 m) otherwise moves a tangent root off the circle: no root at all.
   double rank_slack = 0.0;
+  /// Every revolute joint-2 root carries the spread its rounding gives it (Positioner::root_spread):
+  /// set where the wrist's SP4 coefficients are below kSmallWristSp4, which makes that SP4 see
+  /// the position's smallest errors.
+  bool root_spreads = false;
   double o10 = 0.0;  ///< |o1 - o0|^2
   // Joint 1 prismatic.
   double hh = 0.0;        ///< h0 . h1 (joint 0 revolute)
@@ -289,6 +293,9 @@ struct JointValue {
 inline constexpr double kBackTolerance = 1e-6;
 /// The most a rank-one reading's slack may move a revolute joint 2's root (rad) in its spread.
 inline constexpr double kMaxRankOneTurn = 1e-3;
+/// A wrist whose SP4 coefficients' size is below this (its axes nearly parallel: twists of 1e-6
+/// and 0.0087 rad give 8.7e-9) has the positioner's roots carry their rounding's spread.
+inline constexpr double kSmallWristSp4 = 1e-3;
 
 /// The angle of a revolute joint's value, once.
 inline void set_angle(JointValue& v) { v.t = angle_of(v.c, v.s); }

@@ -104,7 +104,7 @@ class Positioner {
         const auto k = static_cast<std::size_t>(i);
         root.j[2].c = r.c[k];
         root.j[2].s = r.s[k];
-        root.spread = ps_.rank_slack > 0 ? rank_one_spread(e, r.c[k], r.s[k]) : 0.0;
+        root.spread = ps_.rank_slack > 0 || ps_.root_spreads ? root_spread(e, r.c[k], r.s[k]) : 0.0;
         add(r.near_double[k]);
       }
       return;
@@ -125,19 +125,21 @@ class Positioner {
     }
   }
 
-  /// A rank-one reading drops up to rank_slack of joint 2's equation, which moves a root by that
-  /// over the equation's slope there: the point joint 2 places moves by that times |a| (a
-  /// spherical wrist whose joint 2 offset is 1e-6 m on a 37 m arm: the root 6.3e-6 rad off, and
-  /// with wrist twists of 0.0087 rad its SP4 then missed by 2.6e-5 of its coefficients: an empty
-  /// set called complete). At most kMaxRankOneTurn: a root flatter than that is near-double, and
+  /// How far joint 2's equation may be off (a rank-one reading's rank_slack, and the samples'
+  /// rounding) moves a root by that over the equation's slope there: the point joint 2 places
+  /// moves by that times |a|. A spherical wrist whose joint 2 offset is 1e-6 m on a 37 m arm: the
+  /// rank-one root 6.3e-6 rad off, and with wrist twists of 0.0087 rad its SP4 then missed by
+  /// 2.6e-5 of its coefficients; a 7-DoF arm's wrist of twists 1e-6 and 0.0087 rad (SP4
+  /// coefficients of 8.7e-9): the root's rounding, 1.3e-10 rad, missed it by 8e-5. Each an empty
+  /// set called complete. At most kMaxRankOneTurn: a root flatter than that is near-double, and
   /// flagged so.
   template <class Equation>
-  double rank_one_spread(const Equation& e, double c, double s) const {
+  double root_spread(const Equation& e, double c, double s) const {
     constexpr double kStep = 1e-4, kCos = 0.99999999500000004, kSin = 9.9999999833333335e-05;  // cos, sin kStep
-    const double slope = std::abs(e(c * kCos - s * kSin, s * kCos + c * kSin).value -
-                                  e(c * kCos + s * kSin, s * kCos - c * kSin).value) /
-                         (2 * kStep);
-    return std::min(ps_.rank_slack / slope, kMaxRankOneTurn) * ps_.a.norm();
+    const Sample up = e(c * kCos - s * kSin, s * kCos + c * kSin), down = e(c * kCos + s * kSin, s * kCos - c * kSin);
+    const double slope = std::abs(up.value - down.value) / (2 * kStep);
+    const double off = ps_.rank_slack + kRoundingUlps * std::max(up.magnitude, down.magnitude);
+    return std::min(off / slope, kMaxRankOneTurn) * ps_.a.norm();
   }
 
   /// Joints 1 and 0 once joint 2 is at root's value: emit(PositionSolution) for each.

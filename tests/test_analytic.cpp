@@ -2408,6 +2408,35 @@ TEST(AnalyticSingular, ARankOneEquationWithinItsSlackFreesTheJoint) {
   EXPECT_FALSE(sols.complete);
 }
 
+// A wrist whose SP4 coefficients are 8.7e-9 (twists of 1e-6 and 0.0087 rad) sees the position's
+// rounding: a 7-DoF arm, joint 3 held at 8.699, several joints on their limits (the Jacobian's
+// conditioning 6e-16: found by fuzz_analytic, 2026-12-25). Joint 4's root, 1.3e-10 rad off by its
+// equation's rounding over its slope, put the wrist's SP4 8e-5 of its coefficients beyond its
+// tolerance: an empty set called complete. Such a wrist's positioner roots now carry that spread
+// (PositionerSetup::root_spreads).
+TEST(AnalyticSingular, ANearlyParallelWristSeesTheRootsRounding) {
+  RobotBuilder b;
+  b.add_revolute({0, -1.5707963305201869, 0.34, 0}, JointLimits{0.001, 0.191});
+  b.add_revolute({0, 1.570796326797625, 0, 0}, JointLimits{0, 1.28});
+  b.add_revolute({0, -1.570796200687715, 0.4, 0.512}, JointLimits{0.007, 8.699});
+  b.add_revolute({0.002, 1.28, 17.453, 0.008699}, JointLimits{0, 0.063});
+  b.add_revolute({0, 1e-6, 0, 1.28}, JointLimits{0, 1.28});
+  b.add_revolute({0, 0.008683, 0, 0}, JointLimits{0.008699, 17.453});
+  b.add_revolute({0, 1.28, 17.453, 0.008699}, JointLimits{0.001, 0.191});
+  const Robot robot = b.build();
+  ASSERT_EQ(robot.kinematic_class(), KinematicClass::spherical_shoulder_wrist);
+  Eigen::VectorXd q(7);
+  q << 0.001, 1.28, 8.699, 0.008699, 0.063, 0.008699, 0.001;
+  SolveAllOptions o;
+  o.locked_joint = 2;
+  o.locked_value = q[2];
+  AutoOptions ao;
+  ao.locked_joint = 2;
+  ao.locked_value = q[2];
+  const IkSolutions sols = expect_solved_at_singular(robot, q, o, ao, 1e-6);
+  for (const IkSolution& s : sols) EXPECT_NEAR(std::remainder(s.q[2] - q[2], kTwoPi), 0, 1e-12) << "joint 3 held";
+}
+
 // A tangent of joint 3's equation missed by its samples' rounding is the double root there: a
 // spherical-wrist arm 17 m long whose positioner's links are 0.6 mm and 20 mm, axes 2, 3 and 4
 // parallel, at q = 0 (a stretched elbow, the Jacobian's conditioning 1e-21: found by
