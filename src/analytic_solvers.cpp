@@ -906,7 +906,12 @@ void solve_parallel(const PoeChain& chain, const ParallelSetup& s, const Transfo
   // has roots only where joint 0's sigma is small enough, not at every value of joint 0. The set
   // was empty and called complete, while solutions lay 0.3 rad from the start
   // (fuzz/reproducers/analytic_free_joint0_no_wrist.bin).
-  if (stage.free0 != 0 && wrists.count == 0) out.incomplete = true;
+  // So too a near-double root of joint 0 (known to about the square root of the rounding): a
+  // rank-one reading's double root came out as two at +-9.8e-4 rad, and joint 4 had no root at
+  // either (fuzz/reproducers/analytic_rank_one_split_root_no_wrist.bin).
+  bool doubtful0 = stage.free0 != 0;
+  for (int i = 0; i < stage.r0.count; ++i) doubtful0 = doubtful0 || stage.r0.near_double[static_cast<std::size_t>(i)];
+  if (doubtful0 && wrists.count == 0) out.incomplete = true;
   for (int k = 0; k < wrists.count; ++k) {
     const ParallelWrist& pw = wrists.items[static_cast<std::size_t>(k)];
     ElbowStart elbow;

@@ -2437,6 +2437,25 @@ TEST(AnalyticSingular, ANearlyParallelWristSeesTheRootsRounding) {
   for (const IkSolution& s : sols) EXPECT_NEAR(std::remainder(s.q[2] - q[2], kTwoPi), 0, 1e-12) << "joint 3 held";
 }
 
+// A near-double root of joint 0 with no wrist at it makes the set incomplete: a UR-type arm whose
+// axes 4 and 5 are 1e-6 rad apart and axes 5 and 6 0.0275 rad, at q = 0 (the Jacobian's
+// conditioning 2e-17: found by fuzz_analytic, 2026-12-25). Read as rank one, joint 0's double
+// root at 0 came out as two at +-9.8e-4 rad, where joint 4 has no root: an empty set called
+// complete. LM's restarts now top it up.
+TEST(AnalyticSingular, ANearDoubleJoint0WithoutAWristMakesTheSetIncomplete) {
+  RobotBuilder b;
+  b.add_revolute({0, 0.256, -0.001196, -16.391});
+  b.add_revolute({0.412, 0, -22.784, 0});
+  b.add_revolute({0.011, 0, 1.035, 1e-6});
+  b.add_revolute({0.238, 1e-6, 0.253, 2e-6});
+  b.add_revolute({-27.396, -0.0275, 3e-6, 0});
+  b.add_revolute({0, 0, 0, 0});
+  const Robot robot = b.build();
+  ASSERT_EQ(robot.kinematic_class(), KinematicClass::three_parallel);
+  const IkSolutions sols = expect_solved_at_singular(robot, Eigen::VectorXd::Zero(6), {}, {}, 0);
+  EXPECT_FALSE(sols.complete);
+}
+
 // A tangent of joint 3's equation missed by its samples' rounding is the double root there: a
 // spherical-wrist arm 17 m long whose positioner's links are 0.6 mm and 20 mm, axes 2, 3 and 4
 // parallel, at q = 0 (a stretched elbow, the Jacobian's conditioning 1e-21: found by
