@@ -556,13 +556,10 @@ void spherical_wrist_start(const PoeChain& chain, const SphericalSetup& setup, c
   out.rd_h5 = rd_h5;
   // q4 from h3 . R(h4, q4) h5 = h3 . Rd h5 (subproblem 4).
   AngleRoots r4;
-  const double rhs = setup.h3.dot(rd_h5) - setup.sp4_c;
-  if (pos.turn_spread > 0) {  // the position's joints may have turned h5 by turn_spread
-    const double rho = norm2(setup.sp4_a, setup.sp4_b);
-    solve_cos_sin(setup.sp4_a, setup.sp4_b, rhs, setup.sp4_tolerance + pos.turn_spread / rho, r4, pos.turn_spread);
-  } else {
-    solve_cos_sin(setup.sp4_a, setup.sp4_b, rhs, setup.sp4_tolerance, r4);
-  }
+  // The position's joints may have turned h5 by turn_spread: the right side is known to that.
+  const double spread = pos.turn_spread > 0 ? pos.turn_spread / norm2(setup.sp4_a, setup.sp4_b) : 0.0;
+  solve_cos_sin(setup.sp4_a, setup.sp4_b, setup.h3.dot(rd_h5) - setup.sp4_c, setup.sp4_tolerance + spread, r4,
+                pos.turn_spread);
   out.r4.take(r4);
   // A generic orthogonal wrist's second solution is its first flipped (SphericalSetup::orthogonal).
   out.flips = setup.orthogonal && r4.count == 2 && !r4.near_double[0] && !r4.near_double[1];
