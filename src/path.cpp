@@ -65,6 +65,8 @@ const char* to_string(PathIssue issue) noexcept {
       return "other_branch";
     case PathIssue::step_too_large:
       return "step_too_large";
+    case PathIssue::subdivision_limit:
+      return "subdivision_limit";
   }
   return "unknown";
 }
@@ -221,6 +223,15 @@ class Tracker {
       if (aside.ok() && step(q, aside.q).first <= 1.0) return reached(aside.q);
     }
     if (depth < options_.max_subdivision_depth) {
+      // Past the path's cap (PathOptions::max_subdivisions), it stops here.
+      if (++subdivided_ > options_.max_subdivisions) {
+        f.issue = PathIssue::subdivision_limit;
+        f.joint = -1;
+        f.why = fmt::format(
+            "the path needs more than {} subdivisions (the subdivision limit; a larger step limit needs fewer)",
+            options_.max_subdivisions);
+        return false;
+      }
       const Transform mid = interpolate(from, to, 0.5);
       const double tm = 0.5 * (t0 + t1);
       ++point.subdivisions;
@@ -475,7 +486,10 @@ class Tracker {
     direction = lu.kernel().col(0).normalized();
     return direction.allFinite();
   }
-  [[nodiscard]] int iterations() const noexcept { return iterations_; }
+  /// The LM iterations so far, saturated at INT_MAX (millions of poses, each polished, can pass it).
+  [[nodiscard]] int iterations() const noexcept {
+    return static_cast<int>(std::min<long long>(iterations_, std::numeric_limits<int>::max()));
+  }
   [[nodiscard]] bool redundant() const noexcept { return redundant_; }
   [[nodiscard]] const JointVector& lower() const noexcept { return lower_; }
   [[nodiscard]] const JointVector& upper() const noexcept { return upper_; }
@@ -548,7 +562,8 @@ class Tracker {
   const detail::ClosedFormModel* closed_form_ = nullptr;  ///< non-redundant arms with a class
   double arm_angle_;                                      ///< SecondaryGoal::arm_angle: the one held, else NaN
   bool by_arm_angle_ = false;                             ///< arm_angle_ is finite
-  int iterations_ = 0;
+  long long iterations_ = 0;
+  long long subdivided_ = 0;  ///< reach()'s subdivisions, against PathOptions::max_subdivisions
   std::vector<Subdivision> subdivisions_;
 };
 
@@ -740,6 +755,8 @@ PathResult solve_path(const Robot& robot, std::span<const Transform> poses, cons
                                options.position_tolerance, options.orientation_tolerance));
   if (!detail::valid_weights(options.weights))
     return invalid("weights must be finite, in [0, 1e12], and at least one > 0");
+  if (options.max_subdivisions < 0)
+    return invalid(fmt::format("max_subdivisions must be >= 0, got {}", options.max_subdivisions));
   if (options.max_iterations_per_pose < 1)
     return invalid(fmt::format("max_iterations_per_pose must be >= 1, got {}", options.max_iterations_per_pose));
   if (!secondary_goal(to_string(options.secondary)))

@@ -1,5 +1,6 @@
 // Path following: paths with a known continuous solution are followed without jumps, paths that
 // cannot be followed are refused with the waypoint, the reason and the joint.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/SVD>
@@ -398,6 +399,9 @@ TEST(Path, LinesAndBadInput) {
   o.max_iterations_per_pose = 0;
   refused(o, "max_iterations_per_pose must be >= 1, got 0");
   o = {};
+  o.max_subdivisions = -1;
+  refused(o, "max_subdivisions must be >= 0, got -1");
+  o = {};
   o.secondary = static_cast<SecondaryGoal>(42);
   refused(o, "secondary is no SecondaryGoal (42)");
   o = {};
@@ -680,4 +684,46 @@ TEST(Path, KeptSubdivisionsStepWithinTheLimitFromRowToRow) {
     }
     EXPECT_EQ(waypoint_rows, static_cast<int>(p.points.size()));
   }
+}
+
+// A path that needs more subdivisions than PathOptions::max_subdivisions stops where it crosses the
+// cap, with the points before kept: a fine step with a deep subdivision (ur5 moving 0.5 rad at 1e-7
+// rad steps, depth 24) otherwise solved 13.9 million poses into 15 GB.
+TEST(Path, APathNeedingMoreSubdivisionsThanTheCapStopsAtTheLimit) {
+  const Robot r = io::load_robot("puma560");
+  IkWorkspace ws(r);
+  Rng rng(4);
+  const auto qs = joint_segment(r, rng, 6, 0.2, 1.0);  // as AStepTooLargeForTheDepthIsNotASingularity
+  PathOptions o;
+  o.max_revolute_step = 1 * M_PI / 180;
+  const PathResult free_run = solve_path(r, poses_of(r, qs), qs[0], o, ws);
+  ASSERT_TRUE(free_run.ok()) << to_string(free_run.issue) << ": " << free_run.message;
+  long long total = 0;
+  int last = -1;  // the last waypoint subdivided
+  for (std::size_t k = 0; k < free_run.points.size(); ++k) {
+    total += free_run.points[k].subdivisions;
+    if (free_run.points[k].subdivisions > 0) last = static_cast<int>(k);
+  }
+  ASSERT_GT(free_run.points[0].subdivisions, 0) << "the first waypoint subdivided: the test below needs it";
+  o.max_subdivisions = total;
+  EXPECT_TRUE(solve_path(r, poses_of(r, qs), qs[0], o, ws).ok()) << "exactly the subdivisions it needs";
+  o.max_subdivisions = total - 1;
+  const PathResult capped = solve_path(r, poses_of(r, qs), qs[0], o, ws);
+  ASSERT_EQ(capped.status, PathStatus::discontinuous);
+  EXPECT_EQ(capped.issue, PathIssue::subdivision_limit);
+  EXPECT_STREQ(to_string(capped.issue), "subdivision_limit");
+  EXPECT_EQ(capped.joint, -1);
+  EXPECT_EQ(capped.failed_index, last);
+  ASSERT_EQ(capped.points.size(), static_cast<std::size_t>(last));
+  for (std::size_t k = 0; k < capped.points.size(); ++k)
+    EXPECT_EQ(Eigen::VectorXd(capped.points[k].q), Eigen::VectorXd(free_run.points[k].q));
+  EXPECT_NE(capped.message.find(fmt::format("waypoint {}: the path needs more than {} subdivisions", last, total - 1)),
+            std::string::npos)
+      << capped.message;
+  // No subdivision allowed: the first step that needs one stops the path.
+  o.max_subdivisions = 0;
+  const PathResult none = solve_path(r, poses_of(r, qs), qs[0], o, ws);
+  EXPECT_EQ(none.issue, PathIssue::subdivision_limit);
+  EXPECT_EQ(none.failed_index, 0);
+  EXPECT_TRUE(none.points.empty());
 }

@@ -19,6 +19,7 @@ struct PathArgs {
   double max_joint_step = -1;  // robot units (angle, or length for prismatic joints); < 0: PathOptions' 5 deg, 5 mm
   double tol = -1, angle_tol = -1;  // robot units; < 0: 1e-6 m and 1e-6 rad
   int max_depth = PathOptions{}.max_subdivision_depth;
+  long long max_subdivisions = PathOptions{}.max_subdivisions;
   bool json = false, keep_branch = false, no_smooth = false, keep_subdivisions = false;
 };
 
@@ -153,6 +154,7 @@ int run(const PathArgs& a) {
   if (a.tol > 0) o.position_tolerance = a.tol * u.length_to_si();
   if (a.angle_tol > 0) o.orientation_tolerance = a.angle_tol * u.angle_to_si();
   o.max_subdivision_depth = a.max_depth;
+  o.max_subdivisions = a.max_subdivisions;
   o.branch_labels = labelled(r);
   o.keep_branch = a.keep_branch;
   o.smooth = !a.no_smooth;
@@ -230,6 +232,10 @@ void add_path(CLI::App& app, Outcome& out) {
       ->check(finite_number(0, std::numeric_limits<double>::max(), true));
   cmd->add_option("--max-depth", a->max_depth, "Subdivisions of a step, at most this deep")
       ->transform(integer_in(0, 30));
+  cmd->add_option("--max-subdivisions", a->max_subdivisions,
+                  "The most subdivisions along the whole path (default 1000000); a path that needs more stops with "
+                  "issue subdivision_limit")
+      ->transform(integer_in(0, 1000000000));
   auto* secondary =
       cmd->add_option("--secondary", a->secondary,
                       "Redundant robots: near-start, mid-limits or manipulability; arm-angle (7-DoF arms with a "

@@ -61,6 +61,13 @@ struct PathOptions {
   /// a controller executes. Off: one point per waypoint, whose step from the waypoint before may be
   /// larger where it was subdivided (PathPoint::subdivisions > 0).
   bool keep_subdivisions = false;
+  /// The most subdivisions along the whole path (PathPoint::subdivisions, summed): a path that needs
+  /// more stops at that waypoint with PathIssue::subdivision_limit. A fine step with a deep
+  /// subdivision asks for up to 2^30 of them a waypoint: without a cap, hours of solving, and with
+  /// keep_subdivisions more memory than the machine has (ur5 moving 0.5 rad at 1e-7 rad steps, depth
+  /// 24: 13.9 million points, 15 GB). The waypoints themselves are not counted: they are the
+  /// caller's.
+  long long max_subdivisions = 1'000'000;
 };
 
 enum class PathStatus {
@@ -82,6 +89,8 @@ enum class PathIssue {
   /// larger depth (or step limit) would follow the path. Where halving stopped shrinking it, the
   /// joints jump for a tiny motion of the tool: a singularity.
   step_too_large,
+  /// The path needs more subdivisions than PathOptions::max_subdivisions allows.
+  subdivision_limit,
 };
 const char* to_string(PathIssue issue) noexcept;
 

@@ -230,7 +230,7 @@ class IkSolutions:
     def __bool__(self) -> bool: ...
 
 _PathStatus = Literal["complete", "discontinuous", "invalid_input"]
-_PathIssue = Literal["none", "unreachable", "joint_limit", "singularity", "other_branch", "step_too_large"]
+_PathIssue = Literal["none", "unreachable", "joint_limit", "singularity", "other_branch", "step_too_large", "subdivision_limit"]
 _SecondaryGoal = Literal["near_start", "mid_limits", "manipulability", "arm_angle"]
 
 class PathResult:
@@ -435,6 +435,7 @@ class Robot:
         keep_branch: bool = False,
         smooth: bool = True,
         keep_subdivisions: bool = False,
+        max_subdivisions: int = 1000000,
     ) -> PathResult:
         """Follows (N, 4, 4) or (N, 7) poses continuously from start (n,), or says where and why it cannot."""
     def line(self, start_pose: _Target, end_pose: _Target, steps: int) -> _FloatArray:

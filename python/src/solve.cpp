@@ -28,7 +28,7 @@ namespace {
 // The enums' last values: their names' tuples and the ranges pickles are read back in follow them.
 constexpr int kLastIkStatus = static_cast<int>(IkStatus::invalid_input);
 constexpr int kLastInputError = static_cast<int>(InputError::options);
-constexpr int kLastPathIssue = static_cast<int>(PathIssue::step_too_large);
+constexpr int kLastPathIssue = static_cast<int>(PathIssue::subdivision_limit);
 
 // ---------------------------------------------------------------------------------------------
 // Solver choice and options: the CLI's --solver and its options, checked here with Python's errors
@@ -1413,7 +1413,7 @@ PyPath path(PyRobot& self, const py::object& poses_obj, const py::object& start_
             const py::object& max_prismatic_step, const py::object& max_depth, const py::object& tol,
             const py::object& angle_tol, const py::object& weights, const py::object& secondary,
             const py::object& branch_labels, const py::object& keep_branch, const py::object& smooth,
-            const py::object& keep_subdivisions) {
+            const py::object& keep_subdivisions, const py::object& max_subdivisions) {
   const Robot& robot = self.robot;
   const auto n = static_cast<py::ssize_t>(robot.dof());
   PathOptions o;
@@ -1438,6 +1438,7 @@ PyPath path(PyRobot& self, const py::object& poses_obj, const py::object& start_
   o.keep_branch = bool_option(keep_branch, "keep_branch");
   o.smooth = bool_option(smooth, "smooth");
   o.keep_subdivisions = bool_option(keep_subdivisions, "keep_subdivisions");
+  o.max_subdivisions = int_option(max_subdivisions, "max_subdivisions", 0, 1000000000);
 
   const PoseArray poses(poses_obj, "poses");
   const Doubles start(start_obj, "start");
@@ -1693,6 +1694,10 @@ keep_subdivisions: every point solved is a row, the subdivisions' too, each befo
     every row then steps at most max_joint_step from the row before, which a controller can
     execute. False: one row per waypoint, whose step from the waypoint before is larger where
     subdivisions > 0.
+max_subdivisions: the most subdivisions along the whole path (subdivisions summed), in [0, 1e9]; a
+    path that needs more stops with issue 'subdivision_limit' (a fine step with a deep subdivision
+    can ask for 2**30 a waypoint: hours, and with keep_subdivisions more memory than the machine
+    has).
 
 Returns a PathResult: status ('complete', 'discontinuous' or 'invalid_input'), ok, one row per
 waypoint reached (and per subdivision with keep_subdivisions): q (k, n), waypoint (its index) and
@@ -1700,7 +1705,8 @@ fraction (1 at the waypoint, in (0, 1) on the way to it), position_error, orient
 max_step (the largest joint step from the previous row) and max_step_joint (0-based),
 subdivisions, branch (k, 3) int8,
 point_status (dhik.STATUS_NAMES codes); where it stopped: failed_index, issue ('unreachable',
-'joint_limit', 'singularity', 'other_branch', 'step_too_large': the subdivisions ran out), joint
+'joint_limit', 'singularity', 'other_branch', 'step_too_large': the subdivisions ran out,
+'subdivision_limit': more than max_subdivisions), joint
 (0-based, or None) and message; branch_changes,
 iterations, time_us.
 
@@ -1727,7 +1733,8 @@ max_joint_step or max_prismatic_step), max_step_joint (k,) int32 its joint
 dhik.STATUS_NAMES.
 
 failed_index: the first waypoint that could not be reached continuously, or None; issue: why
-('none', 'unreachable', 'joint_limit', 'singularity', 'other_branch', 'step_too_large'); joint: the joint (0-based)
+('none', 'unreachable', 'joint_limit', 'singularity', 'other_branch', 'step_too_large',
+'subdivision_limit'); joint: the joint (0-based)
 it is about, or None; message; branch_changes; iterations (lm, over the whole path); time_us.)doc";
 
 constexpr const char* kLineDoc =
@@ -2035,7 +2042,8 @@ time_us (N,) float64. len(r) is N.)doc")
           .def_property_readonly(
               "issue", [](const PyPath& self) { return to_string(self.issue); },
               "Why the path stopped: 'none', 'unreachable', 'joint_limit', 'singularity', 'other_branch' or "
-              "'step_too_large' (larger than max_joint_step and the subdivisions, max_depth, ran out).")
+              "'step_too_large' (larger than max_joint_step and the subdivisions, max_depth, ran out) or "
+              "'subdivision_limit' (more subdivisions than max_subdivisions).")
           .def_property_readonly(
               "joint", [](const PyPath& self) { return PyPath::index_or_none(self.joint); },
               "The joint (0-based) the issue is about, or None.")
@@ -2077,7 +2085,7 @@ time_us (N,) float64. len(r) is N.)doc")
             py::arg("max_prismatic_step") = py::none(), py::arg("max_depth") = 8, py::arg("tol") = 1e-6,
             py::arg("angle_tol") = 1e-6, py::arg("weights") = py::none(), py::arg("secondary") = "near_start",
             py::arg("branch_labels") = false, py::arg("keep_branch") = false, py::arg("smooth") = true,
-            py::arg("keep_subdivisions") = false, kPathDoc);
+            py::arg("keep_subdivisions") = false, py::arg("max_subdivisions") = 1000000, kPathDoc);
   robot.def("line", &line, py::arg("start_pose"), py::arg("end_pose"), py::arg("steps"), kLineDoc);
   robot.def("branch_of", &branch_of_q, py::arg("q"), kBranchOfDoc);
 }

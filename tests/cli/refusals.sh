@@ -165,6 +165,13 @@ d = json.load(open("too_large.json"))
 assert d["status"] == "discontinuous" and d["issue"] == "step_too_large" and d["joint"] == 2, d
 assert d["failed_index"] == 0 and d["points"] == [], d
 PY
+# More subdivisions than --max-subdivisions allows (the step above needs 16): subdivision_limit, exit
+# 1; a negative cap is refused.
+expect 1 "path discontinuous at waypoint 0 of 1 .subdivision_limit.: waypoint 0: the path needs more than 15 subdivisions" \
+  "$dhik" path puma560 "${start[@]}" --line 500 100 300 0 90 0 --steps 1 --max-subdivisions 15
+expect 0 "path followed: 1 waypoints" "$dhik" path puma560 "${start[@]}" --line 500 100 300 0 90 0 --steps 1 --max-subdivisions 16
+expect 2 "^dhik: error: --max-subdivisions: must be an integer in \[0, 1000000000\], got -1$" \
+  "$dhik" path puma560 "${start[@]}" --line 500 100 300 0 90 0 --steps 1 --max-subdivisions -1
 
 # dhik view: a path whose times go back is refused naming the file, line, column and value (it was
 # animated as given), before the check for the viewer, so in any build.

@@ -237,6 +237,27 @@ def test_a_step_too_large_for_the_depth_is_step_too_large():
     assert "halved as often as allowed (8 times)" in deep.message, deep.message
 
 
+def test_a_path_needing_more_subdivisions_than_the_cap_stops_at_the_limit():
+    # A fine step with a deep subdivision asked for up to 2**30 poses a waypoint (ur5 moving 0.5 rad
+    # at 1e-7 rad steps, depth 24: 13.9 million rows, 15 GB); max_subdivisions caps them.
+    robot = dhik.Robot.load("puma560")
+    qs = joint_segment(robot, np.random.default_rng(4), 6, margin=0.2, spread=1.0)
+    poses = reference_poses(robot, qs[1:])
+    free = robot.path(poses, qs[0], max_joint_step=1 * DEG)
+    assert free.ok, free.message
+    needed = int(free.subdivisions.sum())
+    last = int(np.nonzero(free.subdivisions)[0][-1])
+    assert needed > 0
+    assert robot.path(poses, qs[0], max_joint_step=1 * DEG, max_subdivisions=needed).ok
+    capped = robot.path(poses, qs[0], max_joint_step=1 * DEG, max_subdivisions=needed - 1, keep_subdivisions=True)
+    assert capped.status == "discontinuous" and capped.issue == "subdivision_limit", (capped.issue, capped.message)
+    assert capped.failed_index == last and capped.joint is None
+    assert f"the path needs more than {needed - 1} subdivisions" in capped.message, capped.message
+    assert pickle.loads(pickle.dumps(capped)).issue == "subdivision_limit"
+    with pytest.raises(ValueError, match=r"max_subdivisions must be in \[0, 1000000000\], got -1"):
+        robot.path(poses, qs[0], max_subdivisions=-1)
+
+
 def test_both_pose_layouts_give_the_same_path():
     robot, a, _, _, poses = puma_wrist_path()
     rows = []
