@@ -16,7 +16,7 @@ option(DHIK_FUZZ_MASK_KNOWN_BUGS "Steer the fuzzers around library bugs already 
 
 target_compile_options(dhik PRIVATE -fsanitize=fuzzer-no-link)
 
-foreach(name fuzz_robot_file fuzz_kinematics fuzz_ik fuzz_targets_csv fuzz_urdf fuzz_analytic)
+foreach(name fuzz_robot_file fuzz_kinematics fuzz_ik fuzz_targets_csv fuzz_urdf fuzz_analytic fuzz_path)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE dhik::dhik)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # test_support.hpp: the reference FK

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""Writes the binary seed corpora of fuzz_kinematics and fuzz_ik (layout: fuzz/fuzz_common.hpp and
-fuzz/fuzz_ik.cpp) into fuzz/corpus/<target>/. Deterministic; rerun after a layout change.
+"""Writes the binary seed corpora of fuzz_kinematics, fuzz_ik, fuzz_analytic and fuzz_path (layout:
+fuzz/fuzz_common.hpp and each target's source) into fuzz/corpus/<target>/. Deterministic; rerun after a layout change.
 The robot-file and target-file corpora are plain text files kept by hand in the same folders."""
 
 import math
@@ -83,7 +83,34 @@ def qvec(values):
     return b"".join(num(v) for v in values)
 
 
+def path_seeds():
+    """fuzz_path: u8 robot (< 9: a built-in, by builtin_robot_names()'s order), [robot], u8 mode,
+    u8 waypoints, [start], waypoints, u8 flags, u8 depth, u8 max_subdivisions, u8 iterations - 1,
+    [5 numbers], [6 weights]."""
+    builtin = {"iiwa7": 0, "kuka": 1, "panda": 2, "puma260": 3, "puma560": 4, "scara": 5, "stanford": 6, "ur10": 7,
+               "ur5": 8}
+
+    def path(name, mode, steps, flags=0, depth=8, subdivisions=63, iterations=39, start=b"", numbers=b"",
+             weights=b"", dof=6):
+        head = bytes([builtin[name]]) if name in builtin else bytes([11]) + ROBOTS[name]
+        body = b"".join(qvec([s] * dof) if mode & 2 else qvec(s) for s in steps)
+        return (head + bytes([mode, len(steps)]) + start + body + bytes([flags, depth, subdivisions, iterations]) +
+                numbers + weights)
+
+    write("fuzz_path", "puma560_steps", path("puma560", 2, [5, 5, -3, 4]))
+    write("fuzz_path", "ur5_kept_labelled", path("ur5", 2, [20, 20, 20], flags=8 | 32))
+    write("fuzz_path", "iiwa7_arm_angle", path("iiwa7", 2, [3, 3, 3], flags=3, dof=7))
+    write("fuzz_path", "panda_mid_limits_smooth", path("panda", 2, [4, 4, 4, 4, 4], flags=1 | 4, dof=7))
+    write("fuzz_path", "stanford_keep_branch", path("stanford", 2, [10, -10, 10], flags=16))
+    write("fuzz_path", "scara_position_only", path("scara", 2 | 8, [5, 5], weights=qvec([1, 1, 1, 0, 0, 0]), dof=4))
+    write("fuzz_path", "planar6_raw_poses", path("planar6", 0, [[0.5, 0.3, 0, 0, 0, 0.2], [0.6, 0.2, 0, 0, 0, 0.4]]))
+    write("fuzz_path", "puma560_nan_step", path("puma560", 2 | 4, [5], numbers=qvec(["nan", 0.005, 1e-6, 1e-6, 0.5])))
+    write("fuzz_path", "puma560_depth0", path("puma560", 2 | 16, [30, 30], depth=0))
+    write("fuzz_path", "puma560_start_outside", path("puma560", 1 | 2, [5], start=qvec([10, 0, 0, 0, 0, 0])))
+
+
 def main():
+    path_seeds()
     dofs = {"puma560": 6, "iiwa7": 7, "scara": 4, "cartesian": 3, "planar6": 6, "zero_links": 3, "one_dof": 1,
             "dof32": 32, "puma_base_tool": 6, "huge": 2}
     # fuzz_kinematics: robot, u8 step, q, u8 units.

@@ -5,7 +5,7 @@
 #
 #   scripts/fuzz.sh [seconds-per-target]       (default 60)
 #
-# Environment: DHIK_FUZZ_BUILD_DIR (default build-fuzz), DHIK_FUZZ_TARGETS (default all six),
+# Environment: DHIK_FUZZ_BUILD_DIR (default build-fuzz), DHIK_FUZZ_TARGETS (default all seven),
 # DHIK_FUZZ_JOBS (parallel build jobs, default 1), DHIK_FUZZ_PARALLEL (targets run at once, default 1),
 # DHIK_FUZZ_SEED (libFuzzer's -seed: the same mutations each run; default its own, from the clock),
 # DHIK_FUZZ_MASK_KNOWN_BUGS=ON|OFF (default OFF, the bugs being fixed; ON:
@@ -27,7 +27,7 @@ seconds=${1:-60}
 case "$seconds" in '' | *[!0-9]*) echo "usage: $0 [seconds-per-target]" >&2; exit 2 ;; esac
 build=${DHIK_FUZZ_BUILD_DIR:-build-fuzz}
 case "$build" in /*) ;; *) build="$root/$build" ;; esac
-targets=${DHIK_FUZZ_TARGETS:-"fuzz_robot_file fuzz_kinematics fuzz_ik fuzz_targets_csv fuzz_urdf fuzz_analytic"}
+targets=${DHIK_FUZZ_TARGETS:-"fuzz_robot_file fuzz_kinematics fuzz_ik fuzz_targets_csv fuzz_urdf fuzz_analytic fuzz_path"}
 jobs=${DHIK_FUZZ_JOBS:-1}
 mask=${DHIK_FUZZ_MASK_KNOWN_BUGS:-OFF}
 seed=${DHIK_FUZZ_SEED:-}

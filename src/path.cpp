@@ -83,6 +83,9 @@ namespace {
 
 using detail::Clock;
 
+/// The farthest from 0 a continuous joint's start may be (rad): the double spacing there is 1.2e-10.
+constexpr double kFarthestContinuous = 1e6;
+
 /// Everything one path solve shares.
 class Tracker {
  public:
@@ -744,6 +747,19 @@ PathResult solve_path(const Robot& robot, std::span<const Transform> poses, cons
                                  v / unit, name, j.limits->lower / unit, j.limits->upper / unit, name));
     }
     return invalid("start lies outside the joint limits");
+  }
+  // A continuous joint is followed next to its previous value (the solver's answer unwrapped by
+  // whole turns): beyond kFarthestContinuous a step no longer fits in the angle's resolution (a start
+  // at 3e296 rad kept every point there, up to 0.0016 m off its pose: fuzz_path).
+  for (std::size_t i = 0; i < robot.dof(); ++i) {
+    const Joint& j = robot.joints()[i];
+    const double v = start[static_cast<Eigen::Index>(i)];
+    if (j.type != JointType::revolute || j.limits || std::abs(v) <= kFarthestContinuous) continue;
+    const double unit = robot.units().joint_to_si(j.type);
+    return invalid(
+        fmt::format("start: continuous joint {} at {:.6g} {} lies beyond +-{:g} rad, where a path's steps are "
+                    "below the angle's resolution",
+                    i + 1, v / unit, to_string(robot.units().angle), kFarthestContinuous));
   }
   if (!(options.max_revolute_step > 0) || !(options.max_prismatic_step > 0) || options.max_subdivision_depth < 0 ||
       options.max_subdivision_depth > 30)

@@ -408,6 +408,24 @@ TEST(Path, LinesAndBadInput) {
   o.secondary_gain = NAN;
   refused(o, "secondary_gain must be finite and >= 0");
   EXPECT_EQ(solve_path(r, near, q0, {}, ws).status, PathStatus::complete);
+
+  // A continuous joint's start beyond 1e6 rad is refused: a step no longer fits in the angle's
+  // resolution there (fuzz_path: a start at 3e296 rad kept every point at it, one of them 0.0016 m
+  // off its pose, and called the path complete). Within, the path is followed next to the start.
+  const Robot puma = io::load_robot("puma560");  // continuous joints
+  IkWorkspace pws(puma);
+  Eigen::VectorXd turns = q0;
+  const auto puma_near = line_poses(fk(puma, q0), fk(puma, Eigen::VectorXd::Constant(6, 0.35)), 10);
+  turns[2] += 2 * M_PI * 1e4;  // the same pose, 62,832 rad
+  const PathResult followed = solve_path(puma, puma_near, turns, {}, pws);
+  ASSERT_TRUE(followed.ok()) << followed.message;
+  EXPECT_NEAR(followed.points.back().q[2] - 2 * M_PI * 1e4, 0.35, 1e-6);
+  EXPECT_LE(followed.points.back().position_error, 1e-6);
+  turns[2] = 3e296;
+  const PathResult far_start = solve_path(puma, puma_near, turns, {}, pws);
+  EXPECT_EQ(far_start.status, PathStatus::invalid_input);
+  EXPECT_NE(far_start.message.find("start: continuous joint 3 at"), std::string::npos) << far_start.message;
+  EXPECT_NE(far_start.message.find("lies beyond +-1e+06 rad"), std::string::npos) << far_start.message;
 }
 
 // branch_of(q) reads the labels solve_all gives the solution q, from q alone: every regular solution

@@ -1671,7 +1671,8 @@ without a jump, it stops there and says why. Never a silent jump.
 
 poses: the waypoints, (N, 4, 4) base_T_tool (metres) or (N, 7) rows of x y z qw qx qy qz, as
     ik_batch's targets. The start's own pose is not one of them: point i is waypoint i.
-start: the configuration the path starts from, (n,) (rad, m), within the limits.
+start: the configuration the path starts from, (n,) (rad, m), within the limits (a continuous joint
+    within +-1e6 rad: a path steps next to the start, and steps beyond lie below the resolution).
 max_joint_step: the largest step of a revolute joint between points, rad; None: 5 deg.
 max_prismatic_step: the same for a prismatic joint, m; None: 5e-3.
 max_depth: a step is split at most this deep (2**max_depth pieces), in [0, 30].
