@@ -439,26 +439,38 @@ void solve_all(const Robot& robot, const IkRequest& request, IkWorkspace& ws, Ik
   out.time_us = detail::elapsed_us(start_time);
 }
 
-Branch branch_of(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, IkWorkspace& ws,
-                 IkSolutions& scratch) {
+Branch branch_of(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, IkWorkspace& /*ws*/,
+                 IkSolutions& /*scratch*/) {
   const Transform pose = fk(robot, q);  // checks q's length
   if (classify(robot) == KinematicClass::general || !q.allFinite()) return {};
+  // The closed form's own set, as solve_all's closed form gives it (a 7-DoF arm holding its default
+  // joint at q's value), without the restarts that top up a set not known complete: they carry no
+  // labels, and near a singularity they cost a path with labels about 1 ms a point (fuzz_path: 35 ms
+  // for 37 points of stanford at its wrist singularity, 0.4 ms without labels).
+  const detail::ClosedFormModel& model = detail::closed_form_model(robot);
+  const detail::HeldRedundancy held = detail::held_redundancy(model.kind, robot.dof(), -1, NAN, NAN);
   IkRequest request;
   request.target = pose;
-  request.start = q;
-  request.time_budget_s = 0;
-  SolveAllOptions options;
-  options.periodic_copies = false;
-  options.closed_form = true;
-  solve_all(robot, request, ws, scratch, options);
-  if (scratch.method != SolveMethod::closed_form) return {};
-  const IkSolution* best = nullptr;
-  for (const IkSolution& s : scratch)
-    if (!best || s.distance < best->distance) best = &s;
+  const JointVector start = q;
+  detail::BaseSolutions bases;
+  if (!detail::closed_form_holds(model.kind, held) ||
+      !detail::closed_form_solutions(robot, model, request, start, held.locked_joint, held.locked_value, bases))
+    return {};
+  const detail::BaseSolution* best = nullptr;
+  double nearest = INFINITY;
+  for (int b = 0; b < bases.count; ++b) {
+    IkSolution s;
+    s.q = bases.items[static_cast<std::size_t>(b)].q;
+    place_nearest(robot, model, start, s);
+    if (!best || s.distance < nearest) {
+      best = &bases.items[static_cast<std::size_t>(b)];
+      nearest = s.distance;
+    }
+  }
   // A free joint (q on a continuum, where the branches meet): no labels. A solution flagged only
   // near a singularity keeps its signs, as solve_all lists them (branch_of said 0, 0, 0 of puma560
   // at q5 = 1e-6, where ik_all gave the solution its labels).
-  if (!best || !(best->distance <= 1e-6) || best->free_joints != 0) return {};
+  if (!best || !(nearest <= 1e-6) || best->free != 0) return {};
   return best->branch;
 }
 

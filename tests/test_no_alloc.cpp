@@ -251,3 +251,30 @@ TEST(NoAllocation, SolveAllIntoACopiedSet) {
   EXPECT_EQ(g_allocations.load(), 0);
   EXPECT_FALSE(copy.empty());
 }
+
+// branch_of reads the closed form's set alone: no allocation, even the first time, on every class
+// with a closed form (iiwa7 holding its default joint at q's value).
+TEST(NoAllocation, BranchOf) {
+  for (const std::string name : {"puma560", "ur5", "stanford", "scara", "iiwa7"}) {
+    const Robot robot = io::load_robot(name);
+    IkWorkspace ws(robot);
+    IkSolutions scratch;
+    Rng rng(3);
+    std::vector<Eigen::VectorXd> qs;
+    for (int k = 0; k < 3; ++k) {
+      Eigen::VectorXd q;
+      random_configuration(robot, rng, q);
+      qs.push_back(q);
+    }
+    int labelled = 0;
+    g_allocations = 0;
+    g_counting = true;
+    for (const auto& q : qs) {
+      const Branch b = branch_of(robot, q, ws, scratch);
+      labelled += b.shoulder != 0 || b.elbow != 0 || b.wrist != 0;
+    }
+    g_counting = false;
+    EXPECT_EQ(g_allocations.load(), 0) << name;
+    EXPECT_GT(labelled, 0) << name;
+  }
+}

@@ -231,11 +231,13 @@ void solve_all(const Robot& robot, const IkRequest& request, IkWorkspace& ws, Ik
 IkSolutions solve_all(const Robot& robot, const IkRequest& request, const SolveAllOptions& options = {});
 
 /// The branch labels of the configuration q: those of the closed-form solution of q's own pose that
-/// is q itself (one solve_all, without the 2-pi copies, into `scratch`). Branch{} (all 0) where the
-/// robot has no closed form, where q has a free joint (at a singularity, where the branches meet) or
-/// where no solution matches q within 1e-6; a solution flagged singular only for lying near a
-/// singularity keeps its labels. Throws dhik::Error when q has the wrong length. Allocates only the
-/// request's start (a copy of q) once `ws` and `scratch` have been used.
+/// is q itself (the closed form's set as solve_all has it, without the 2-pi copies and without the
+/// restarts that top up a set not known complete near a singularity, which carry no labels).
+/// Branch{} (all 0) where the robot has no closed form, where q has a free joint (at a singularity,
+/// where the branches meet) or where no solution matches q within 1e-6; a solution flagged singular
+/// only for lying near a singularity keeps its labels. Throws dhik::Error when q has the wrong
+/// length. No allocation. `ws` and `scratch` are no longer used (kept for the callers that pass
+/// them).
 Branch branch_of(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, IkWorkspace& ws, IkSolutions& scratch);
 /// Convenience: makes the workspace and the set (allocates).
 Branch branch_of(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q);
