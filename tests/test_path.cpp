@@ -745,3 +745,31 @@ TEST(Path, APathNeedingMoreSubdivisionsThanTheCapStopsAtTheLimit) {
   EXPECT_EQ(none.failed_index, 0);
   EXPECT_TRUE(none.points.empty());
 }
+
+// A straight line between two reachable waypoints may leave the workspace: puma560 near its folded
+// shoulder (joint 2 at about 3 rad), where the middle of a 0.12 rad joint step has no solution (the
+// closed form's set complete and empty). The path stops there as unreachable, and says that the pose
+// it could not reach is a subdivision's, at its fraction of the step (it said "the next pose" alone,
+// which read as the waypoint's).
+TEST(Path, AnUnreachableSubdivisionSaysWhereItLies) {
+  const Robot r = io::load_robot("puma560");
+  IkWorkspace ws(r);
+  Rng rng(11);
+  const auto qs = joint_segment(r, rng, 6, 0.2, 1.0);
+  PathOptions o;
+  o.max_revolute_step = 1 * M_PI / 180;
+  const PathResult p = solve_path(r, poses_of(r, qs), qs[0], o, ws);
+  ASSERT_EQ(p.status, PathStatus::discontinuous);
+  EXPECT_EQ(p.issue, PathIssue::unreachable) << p.message;
+  EXPECT_EQ(p.failed_index, 2);
+  EXPECT_NE(p.message.find("the next pose is outside the workspace"), std::string::npos) << p.message;
+  EXPECT_NE(p.message.find("of the way from the previous waypoint (a subdivision)"), std::string::npos) << p.message;
+  // Every waypoint itself is reachable: the closed form holds each generating configuration.
+  for (std::size_t k = 1; k < qs.size(); ++k) {
+    IkRequest req;
+    req.target = fk(r, qs[k]);
+    SolveAllOptions all;
+    all.periodic_copies = false;
+    EXPECT_NE(solve_all(r, req, all).nearest(), nullptr) << k;
+  }
+}
