@@ -258,7 +258,7 @@ class Tracker {
     // Which pose "the next pose" is, where it is a subdivision's, not the waypoint's own: a straight
     // line between two reachable waypoints may leave the workspace (puma560 near its folded shoulder).
     if (t1 < 1.0 && f.issue != PathIssue::singularity)
-      f.why += fmt::format("; that pose lies {:.6g} of the way from the previous waypoint (a subdivision)", t1);
+      f.why += fmt::format("; that pose lies {:.6g} of the way along the step to this waypoint (a subdivision)", t1);
     if (f.issue == PathIssue::singularity && r.ok()) too_large(depth, ratio, halved_from, f);
     return false;
   }

@@ -763,7 +763,8 @@ TEST(Path, AnUnreachableSubdivisionSaysWhereItLies) {
   EXPECT_EQ(p.issue, PathIssue::unreachable) << p.message;
   EXPECT_EQ(p.failed_index, 2);
   EXPECT_NE(p.message.find("the next pose is outside the workspace"), std::string::npos) << p.message;
-  EXPECT_NE(p.message.find("of the way from the previous waypoint (a subdivision)"), std::string::npos) << p.message;
+  EXPECT_NE(p.message.find("of the way along the step to this waypoint (a subdivision)"), std::string::npos)
+      << p.message;
   // Every waypoint itself is reachable: the closed form holds each generating configuration.
   for (std::size_t k = 1; k < qs.size(); ++k) {
     IkRequest req;
