@@ -34,14 +34,6 @@ using namespace dhik;
 
 namespace {
 
-/// The middle of each joint's limits, 0 for a continuous joint.
-Eigen::VectorXd middle(const Robot& robot) {
-  Eigen::VectorXd q = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(robot.dof()));
-  for (std::size_t i = 0; i < robot.dof(); ++i)
-    if (const auto& lim = robot.joints()[i].limits) q[static_cast<Eigen::Index>(i)] = 0.5 * (lim->lower + lim->upper);
-  return q;
-}
-
 /// DHIK_FUZZ_VERBOSE=1: what was decoded and what the path came to, to turn a finding into a report.
 void dump(const Robot& robot, const std::vector<Transform>& poses, const Eigen::VectorXd& start, const PathOptions& o,
           const PathResult& p) {
@@ -101,9 +93,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::uint8_t mode = in.u8();
   const int count = in.u8() % 9;
 
-  Eigen::VectorXd start = (mode & 1) ? fuzz::decode_q(in, robot.dof()) : middle(robot);
+  Eigen::VectorXd start = (mode & 1) ? fuzz::decode_q(in, robot.dof()) : robot.mid_configuration();
   std::vector<Transform> poses;
-  Eigen::VectorXd q = start.allFinite() ? start : middle(robot);
+  Eigen::VectorXd q = start.allFinite() ? start : robot.mid_configuration();
   for (int k = 0; k < count; ++k) {
     if ((mode & 16) && !poses.empty() && (in.u8() & 1)) {
       poses.push_back(poses.back());
@@ -197,20 +189,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     subdivisions += pt.subdivisions;
     // max_step: the step of the joint largest against its allowance.
     DHIK_FUZZ_CHECK(pt.max_step_joint >= -1 && pt.max_step_joint < static_cast<int>(n));
+    auto allowed = [&](Eigen::Index i) {
+      return robot.joints()[static_cast<std::size_t>(i)].type == JointType::revolute ? o.max_revolute_step
+                                                                                     : o.max_prismatic_step;
+    };
     double worst = 0;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const double allowed = robot.joints()[static_cast<std::size_t>(i)].type == JointType::revolute
-                                 ? o.max_revolute_step
-                                 : o.max_prismatic_step;
-      worst = std::max(worst, std::abs(pt.q[i] - previous[i]) / allowed);
-    }
+    for (Eigen::Index i = 0; i < n; ++i) worst = std::max(worst, std::abs(pt.q[i] - previous[i]) / allowed(i));
     if (pt.max_step_joint >= 0) {
       const auto j = static_cast<Eigen::Index>(pt.max_step_joint);
       DHIK_FUZZ_CHECK(pt.max_step == std::abs(pt.q[j] - previous[j]));
-      const double allowed = robot.joints()[static_cast<std::size_t>(j)].type == JointType::revolute
-                                 ? o.max_revolute_step
-                                 : o.max_prismatic_step;
-      DHIK_FUZZ_CHECK(pt.max_step / allowed == worst);
+      DHIK_FUZZ_CHECK(pt.max_step / allowed(j) == worst);
     }
     // Every point solved is a row: each steps within the allowance from the row before (a point
     // without subdivisions does too).

@@ -810,8 +810,6 @@ PathResult solve_path(const Robot& robot, std::span<const Transform> poses, cons
   // Branch labels: the last known sign of each label (0 until one is known).
   const bool labels = (options.branch_labels || options.keep_branch) && !tracker.redundant() &&
                       classify(robot) != KinematicClass::general;
-  std::optional<IkWorkspace> label_ws;
-  std::optional<IkSolutions> label_scratch;
   Branch known;
   auto merge = [&](const Branch& b, Branch& into) {
     bool changed = false;
@@ -824,11 +822,7 @@ PathResult solve_path(const Robot& robot, std::span<const Transform> poses, cons
     }
     return changed;
   };
-  if (labels) {
-    label_ws.emplace(robot);
-    label_scratch.emplace(64);
-    merge(branch_of(robot, start, *label_ws, *label_scratch), known);
-  }
+  if (labels) merge(branch_of(robot, start), known);
   JointVector q = start, before = start, predicted;
   Transform from = detail::fk_unchecked(robot, q), before_pose = from;
   std::vector<PathPoint> kept;  // keep_subdivisions: the subdivisions' points, in order
@@ -864,7 +858,7 @@ PathResult solve_path(const Robot& robot, std::span<const Transform> poses, cons
     point = point_from(robot, options, poses[k], q, previous, point.subdivisions);
     point.waypoint = static_cast<int>(k);
     if (labels) {
-      point.branch = branch_of(robot, q, *label_ws, *label_scratch);
+      point.branch = branch_of(robot, q);
       const Branch was = known;
       if (merge(point.branch, known)) {
         ++result.branch_changes;
@@ -918,7 +912,7 @@ PathResult solve_path(const Robot& robot, std::span<const Transform> poses, cons
     for (std::size_t i = 0; i < all.size(); ++i) {
       PathPoint& p = all[i];
       set_step(robot, options, i == 0 ? first : all[i - 1].q, p);
-      if (labels && p.fraction < 1.0) p.branch = branch_of(robot, p.q, *label_ws, *label_scratch);
+      if (labels && p.fraction < 1.0) p.branch = branch_of(robot, p.q);
     }
     result.points = std::move(all);
   }

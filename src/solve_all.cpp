@@ -439,8 +439,7 @@ void solve_all(const Robot& robot, const IkRequest& request, IkWorkspace& ws, Ik
   out.time_us = detail::elapsed_us(start_time);
 }
 
-Branch branch_of(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, IkWorkspace& /*ws*/,
-                 IkSolutions& /*scratch*/) {
+Branch branch_of(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q) {
   const Transform pose = fk(robot, q);  // checks q's length
   if (classify(robot) == KinematicClass::general || !q.allFinite()) return {};
   // The closed form's own set, as solve_all's closed form gives it (a 7-DoF arm holding its default
@@ -474,10 +473,9 @@ Branch branch_of(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q,
   return best->branch;
 }
 
-Branch branch_of(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q) {
-  IkWorkspace ws(robot);
-  IkSolutions scratch(64);
-  return branch_of(robot, q, ws, scratch);
+Branch branch_of(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, IkWorkspace& /*ws*/,
+                 IkSolutions& /*scratch*/) {
+  return branch_of(robot, q);
 }
 
 bool has_arm_angle(const Robot& robot) noexcept { return detail::closed_form_model(robot).arm.ok; }

@@ -266,15 +266,17 @@ TEST(NoAllocation, BranchOf) {
       random_configuration(robot, rng, q);
       qs.push_back(q);
     }
-    int labelled = 0;
+    int labelled = 0, same = 0;
     g_allocations = 0;
     g_counting = true;
     for (const auto& q : qs) {
-      const Branch b = branch_of(robot, q, ws, scratch);
+      const Branch b = branch_of(robot, q), passed = branch_of(robot, q, ws, scratch);
       labelled += b.shoulder != 0 || b.elbow != 0 || b.wrist != 0;
+      same += b.shoulder == passed.shoulder && b.elbow == passed.elbow && b.wrist == passed.wrist;
     }
     g_counting = false;
     EXPECT_EQ(g_allocations.load(), 0) << name;
     EXPECT_GT(labelled, 0) << name;
+    EXPECT_EQ(same, static_cast<int>(qs.size())) << name;
   }
 }

@@ -236,11 +236,11 @@ IkSolutions solve_all(const Robot& robot, const IkRequest& request, const SolveA
 /// Branch{} (all 0) where the robot has no closed form, where q has a free joint (at a singularity,
 /// where the branches meet) or where no solution matches q within 1e-6; a solution flagged singular
 /// only for lying near a singularity keeps its labels. Throws dhik::Error when q has the wrong
-/// length. No allocation. `ws` and `scratch` are no longer used (kept for the callers that pass
-/// them).
-Branch branch_of(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, IkWorkspace& ws, IkSolutions& scratch);
-/// Convenience: makes the workspace and the set (allocates).
+/// length. No allocation.
 Branch branch_of(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q);
+/// branch_of(robot, q): `ws` and `scratch` are no longer used (this overload is kept for the
+/// callers that pass them).
+Branch branch_of(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, IkWorkspace& ws, IkSolutions& scratch);
 /// The arm angle of a 7-DoF arm with a spherical shoulder and wrist (kinematic class
 /// spherical_shoulder_wrist, as the iiwa): the shoulder point s (where axes 1-3 meet), the elbow
 /// point e (axis 4's point nearest s) and the wrist point w (where axes 5-7 meet) make the arm's

@@ -1491,11 +1491,7 @@ py::tuple branch_of_q(PyRobot& self, const py::object& q_obj) {
   Branch b;
   {
     py::gil_scoped_release release;
-    std::unique_lock lock(self.all_mutex, std::try_to_lock);
-    std::optional<AllSolve> own;  // another thread is using the robot's
-    AllSolve& all =
-        lock.owns_lock() ? self.all.get(0, [&] { return std::make_unique<AllSolve>(robot); }) : own.emplace(robot);
-    b = branch_of(robot, v, all.ws, all.solutions);
+    b = branch_of(robot, v);  // no shared state: any thread at once
   }
   return py::make_tuple(static_cast<int>(b.shoulder), static_cast<int>(b.elbow), static_cast<int>(b.wrist));
 }
