@@ -151,7 +151,13 @@ class Tracker {
       const double before = r.position_error + r.orientation_error, after = p.position_error + p.orientation_error;
       const double moved = (p.q - r.q).cwiseAbs().maxCoeff();
       const double loose = before > after ? after * moved / (before - after) : INFINITY;
-      if (after < before) {
+      // Only a polish within the path's own tolerances replaces q: a smaller sum of the two errors
+      // may still hold one above its tolerance (stanford near its wrist singularity: 9.99e-7 m and
+      // 3.2e-7 rad polished to 1.01e-6 m and 2.7e-7 rad, a kept point beyond the 1e-6 m asked for;
+      // FUZZING.md, finding 34).
+      const bool within =
+          p.position_error <= options_.position_tolerance && p.orientation_error <= options_.orientation_tolerance;
+      if (within && after < before) {
         r.q = p.q;
         r.position_error = p.position_error;
         r.orientation_error = p.orientation_error;

@@ -144,13 +144,8 @@ struct Shape {
   std::vector<RowSpec> rows;
 };
 
-Robot random_spherical(Rng& rng) {
-  const DhConvention conv = rng.uniform() < 0.5 ? DhConvention::standard : DhConvention::modified;
-  std::vector<RowSpec> r(6);
-  for (int i = 0; i < 6; ++i)
-    r[static_cast<std::size_t>(i)] = {i < 3 && rng.uniform() < 0.25, uniform(rng, -0.5, 0.5), generic_angle(rng),
-                                      uniform(rng, -0.5, 0.5), uniform(rng, -3, 3)};
-  const std::size_t link = conv == DhConvention::standard ? 3 : 4;  // the rows linking axes 4-5 and 5-6
+/// Axes 4, 5 and 6 of six rows made to meet in one point (a spherical wrist).
+void meet_in_a_wrist(DhConvention conv, std::vector<RowSpec>& r) {
   if (conv == DhConvention::standard) {
     // axes 4, 5, 6 = z3, z4, z5: a4 = a5 = 0 (rows 3, 4) and d5 = 0 (row 4).
     r[3].a = 0;
@@ -162,6 +157,16 @@ Robot random_spherical(Rng& rng) {
     r[5].a = 0;
     r[4].d = 0;
   }
+}
+
+Robot random_spherical(Rng& rng) {
+  const DhConvention conv = rng.uniform() < 0.5 ? DhConvention::standard : DhConvention::modified;
+  std::vector<RowSpec> r(6);
+  for (int i = 0; i < 6; ++i)
+    r[static_cast<std::size_t>(i)] = {i < 3 && rng.uniform() < 0.25, uniform(rng, -0.5, 0.5), generic_angle(rng),
+                                      uniform(rng, -0.5, 0.5), uniform(rng, -3, 3)};
+  const std::size_t link = conv == DhConvention::standard ? 3 : 4;  // the rows linking axes 4-5 and 5-6
+  meet_in_a_wrist(conv, r);
   // Half of them with the usual orthogonal wrist (twists of +-90 deg; its theta offsets random):
   // the closed form's flipped second wrist solution.
   if (rng.uniform() < 0.5)
@@ -312,6 +317,38 @@ TEST(Analytic, RandomTablesOfEachClass) {
       }
     }
   }
+}
+
+// A revolute joint 1 and a prismatic joint 2 at right angles to it (a cylindrical or polar
+// positioner: a radial slide on a turntable, then joint 3 either kind) before a spherical wrist.
+// The random tables above draw generic twists, so the slide always had a part along axis 1 (its
+// height linear in its travel); at a right angle the distance from axis 1 is quadratic in the
+// travel instead: two travels, or one where the slide's line touches the circle. A branch of the
+// back-substitution that no other test reached (a coverage run's finding, 2026-12-25).
+TEST(Analytic, ARadialSlideOnATurntable) {
+  Rng rng(77);
+  std::map<int, int> counts;
+  for (int t = 0; t < test::cases(40); ++t) {
+    const DhConvention conv = rng.uniform() < 0.5 ? DhConvention::standard : DhConvention::modified;
+    std::vector<RowSpec> r(6);
+    for (int i = 0; i < 6; ++i)
+      r[static_cast<std::size_t>(i)] = {false, uniform(rng, -0.5, 0.5), generic_angle(rng), uniform(rng, -0.5, 0.5),
+                                        uniform(rng, -3, 3)};
+    r[1].prismatic = true;
+    r[2].prismatic = rng.uniform() < 0.5;
+    // The twist between axes 1 and 2 (row 0 in the standard convention, row 1 in the modified).
+    r[conv == DhConvention::standard ? 0 : 1].alpha = (rng.uniform() < 0.5 ? -0.5 : 0.5) * M_PI;
+    meet_in_a_wrist(conv, r);
+    const Robot robot = build(r, conv, rng, true);
+    ASSERT_EQ(robot.kinematic_class(), KinematicClass::spherical_wrist) << table(robot);
+    for (int i = 0; i < 10; ++i) {
+      SCOPED_TRACE("table " + std::to_string(t));
+      ++counts[round_trip(robot, rng).distinct];
+    }
+  }
+  // Two travels of the slide for each of joint 3's roots, two wrists each: up to 8.
+  EXPECT_LE(counts.rbegin()->first, 8);
+  EXPECT_GT(counts.count(8) + counts.count(4), 0u);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -615,6 +652,51 @@ TEST(AnalyticSingular, WristCentreOnAxis1) {
   const Robot robot = plain_puma();
   ASSERT_EQ(robot.kinematic_class(), KinematicClass::spherical_wrist);
   expect_free_joint1_at_wrist_on_axis1(robot, 0.9);
+}
+
+// A planar arm and a SCARA whose first two links are equal, folded (joint 2 at pi): the point the
+// 2R arm places lies on axis 1, which then turns nothing that matters, so joint 1 is free. Each
+// solution has it free, at the start's value, flagged singular, and verified; the generating arm is
+// among them up to that rotation (joint 2 folded). No other test folded a planar arm onto its axis.
+TEST(AnalyticSingular, APlanarArmFoldedOntoItsFirstAxis) {
+  for (const bool scara : {false, true}) {
+    SCOPED_TRACE(scara ? "scara" : "planar");
+    RobotBuilder b;
+    b.name(scara ? "folded_scara" : "folded_planar");
+    b.add_revolute(DhRow{0.4, 0.0, 0.0, 0.0});
+    b.add_revolute(DhRow{0.4, scara ? M_PI : 0.0, 0.0, 0.0});
+    if (scara) b.add_prismatic(DhRow{0.0, 0.0, 0.0, 0.0}, {0.0, 0.3});
+    b.add_revolute(DhRow{0.15, 0.0, scara ? 0.1 : 0.0, 0.0});
+    const Robot robot = b.build();
+    ASSERT_EQ(robot.kinematic_class(), scara ? KinematicClass::scara : KinematicClass::planar);
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(robot.dof()));
+    q[0] = 0.7;
+    q[1] = M_PI;
+    if (scara) q[2] = 0.12;
+    q[robot.dof() - 1] = -0.4;
+    IkRequest req = request_for(fk(robot, q));
+    if (scara)
+      req.weights << 1, 1, 1, 0, 0, 1;
+    else
+      req.weights << 1, 1, 0, 0, 0, 1;
+    req.start = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(robot.dof()), 0.25);
+    if (scara) req.start[2] = 0.05;
+    const IkSolutions sols = solve_all(robot, req);
+    ASSERT_EQ(sols.method, SolveMethod::closed_form);
+    ASSERT_FALSE(sols.empty());
+    bool generating = false;
+    for (const IkSolution& s : sols) {
+      ASSERT_TRUE(s.q.allFinite());
+      const PoseError e = reference_error(robot, req.target, s.q);
+      EXPECT_LE(e.position, 1e-10) << s.q.transpose();
+      EXPECT_LE(e.orientation, 1e-10) << s.q.transpose();
+      EXPECT_TRUE(s.free_joints & 1u) << s.q.transpose();
+      EXPECT_TRUE(s.singular);
+      EXPECT_NEAR(std::remainder(s.q[0] - 0.25, kTwoPi), 0.0, 1e-9);  // q1 from the start
+      generating = generating || std::abs(std::remainder(s.q[1] - M_PI, kTwoPi)) <= 1e-9;
+    }
+    EXPECT_TRUE(generating);
+  }
 }
 
 TEST(AnalyticSingular, StretchedElbow) {

@@ -774,3 +774,42 @@ TEST(Path, AnUnreachableSubdivisionSaysWhereItLies) {
     EXPECT_NE(solve_all(r, req, all).nearest(), nullptr) << k;
   }
 }
+
+// FUZZING.md, finding 34: where LM converged slowly, solve_path polishes the point and kept the
+// polish when the sum of its two errors was smaller. Near stanford's wrist singularity a polish
+// traded 9.99e-7 m and 3.2e-7 rad for 1.01e-6 m and 2.7e-7 rad: a kept point beyond the 1e-6 m
+// asked for, in a path whose points all claim to be within the tolerances. The fuzzer's own input
+// takes another route in this build (the steps near the singularity depend on the last bits), so
+// these are paths of the same kind, from a start at the wrist singularity, that a scan of 400,000
+// found to end beyond the tolerance before the fix (seeds 30611, 117737 and 130818: 1.064e-6,
+// 1.019e-6 and 1.084e-6 m) and none after it.
+TEST(Path, APolishNeverTakesAPointBeyondTheTolerances) {
+  const Robot r = io::load_robot("stanford");
+  IkWorkspace ws(r);
+  for (const int seed : {30611, 117737, 130818}) {
+    Rng rng(static_cast<std::uint64_t>(seed));
+    Eigen::VectorXd start = Eigen::VectorXd::Zero(6);
+    start[2] = 0.7874;
+    start[4] = seed % 2 ? 0.0 : (rng.uniform() - 0.5) * 1e-6;  // q5 at (or 1e-7 from) 0
+    std::vector<Transform> poses;
+    Eigen::VectorXd q = start;
+    for (int k = 0; k < 2; ++k) {
+      for (int i = 0; i < 6; ++i)
+        q[i] += (rng.uniform() - 0.5) * std::pow(10.0, -4.0 * rng.uniform()) * (i == 2 ? 0.002 : 0.3);
+      poses.push_back(fk(r, q));
+    }
+    PathOptions o;
+    o.max_subdivision_depth = 14;
+    o.max_subdivisions = 60;
+    o.max_iterations_per_pose = 10 + seed % 30;
+    o.secondary = SecondaryGoal::mid_limits;
+    o.keep_branch = true;
+    o.keep_subdivisions = true;
+    const PathResult p = solve_path(r, poses, start, o, ws);
+    EXPECT_FALSE(p.points.empty()) << seed << ": " << p.message;
+    for (const PathPoint& pt : p.points) {
+      EXPECT_LE(pt.position_error, o.position_tolerance) << seed << ": " << pt.waypoint << " " << pt.fraction;
+      EXPECT_LE(pt.orientation_error, o.orientation_tolerance) << seed << ": " << pt.waypoint << " " << pt.fraction;
+    }
+  }
+}
