@@ -813,3 +813,36 @@ TEST(Path, APolishNeverTakesAPointBeyondTheTolerances) {
     }
   }
 }
+
+// A redundant arm whose solve stops on a joint limit steps aside from it (half a step, through the
+// null space) and solves again, before the step is subdivided. No other test reached that retry.
+// Of 6,000 paths (panda and iiwa7, each starting 0.02 rad inside one joint's limit and pushed 0.03
+// rad outwards four times) it made one complete that fails without it: this one, whose joint
+// limit stops it otherwise. (The retry ran on 19,529 steps of those paths: 37 times it helped.)
+TEST(Path, ARedundantArmStepsAsideFromALimit) {
+  const Robot r = io::load_robot("panda");
+  IkWorkspace ws(r);
+  Rng rng(1787);
+  Eigen::VectorXd start(r.dof());
+  random_configuration(r, rng, start);
+  const int j = static_cast<int>(rng.uniform() * static_cast<double>(r.dof()));
+  const JointLimits& lim = *r.joints()[static_cast<std::size_t>(j)].limits;
+  const bool up = rng.uniform() < 0.5;
+  start[j] = up ? lim.upper - 0.02 : lim.lower + 0.02;
+  std::vector<Transform> poses;
+  Eigen::VectorXd q = start;
+  for (int k = 0; k < 4; ++k) {
+    q[j] += up ? 0.03 : -0.03;
+    for (Eigen::Index i = 0; i < q.size(); ++i)
+      if (i != j) q[i] += (rng.uniform() - 0.5) * 0.05;
+    poses.push_back(fk(r, q));
+  }
+  const PathResult p = solve_path(r, poses, start, PathOptions{}, ws);
+  EXPECT_EQ(p.status, PathStatus::complete) << p.message;
+  ASSERT_EQ(p.points.size(), poses.size());
+  for (const PathPoint& pt : p.points) {
+    EXPECT_TRUE(r.within_limits(pt.q, 1e-9)) << pt.q.transpose();
+    EXPECT_LE(pt.position_error, 1e-6);
+    EXPECT_LE(pt.orientation_error, 1e-6);
+  }
+}
