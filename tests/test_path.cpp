@@ -790,7 +790,7 @@ TEST(Path, APolishNeverTakesAPointBeyondTheTolerances) {
     Rng rng(static_cast<std::uint64_t>(seed));
     Eigen::VectorXd start = Eigen::VectorXd::Zero(6);
     start[2] = 0.7874;
-    start[4] = seed % 2 ? 0.0 : (rng.uniform() - 0.5) * 1e-6;  // q5 at (or 1e-7 from) 0
+    start[4] = seed % 2 ? 0.0 : (rng.uniform() - 0.5) * 1e-6;  // q5 at 0, or within 5e-7 of it
     std::vector<Transform> poses;
     Eigen::VectorXd q = start;
     for (int k = 0; k < 2; ++k) {
