@@ -291,6 +291,14 @@ struct JointValue {
 /// may be a near-double one (a back-substitution), or from a target at the edge of the workspace:
 /// the answer is taken as the double root a little beyond; the polish and the verification judge it.
 inline constexpr double kBackTolerance = 1e-6;
+/// The same tolerance for a three-parallel arm's elbow, whose planar arm's target comes through a
+/// family's joints 0, 4 and 5: where those axes are nearly parallel to one another (twists of 0.017
+/// and 2.5e-4 rad), the family is known to about 1e-5 of the reach, and a target at a stretched
+/// elbow missed its tangency by 2.2e-5: no elbow root, no candidate, and an empty set called
+/// complete for a reachable target (FUZZING.md, finding 35). The double root a little beyond goes
+/// to the polish and the verification, flagged near-double, as at kBackTolerance; one that fails
+/// leaves the set not known to be complete (a failed singular candidate).
+inline constexpr double kElbowTangentTolerance = 1e-3;
 /// The most a rank-one reading's slack may move a revolute joint 2's root (rad) in its spread.
 inline constexpr double kMaxRankOneTurn = 1e-3;
 /// A wrist whose SP4 coefficients' size is below this (its axes nearly parallel: twists of 1e-6

@@ -27,9 +27,9 @@ using Eigen::Vector3d;
 /// The planar 2R problem: angles (phi_a, phi_b) about the common direction that take the point c
 /// (rotating first about b, then about a) to target; 2D coordinates. The start finds phi_b (the
 /// elbow); the finish calls emit(root, ca, sa, cb, sb, free_a, singular, elbow) for each, root the
-/// index of phi_b's root in the start.
+/// index of phi_b's root in the start. `tolerance`: solve_cos_sin's, on the elbow's equation.
 void planar_2r_start(const std::array<double, 2>& a, const std::array<double, 2>& b, const std::array<double, 2>& c,
-                     const std::array<double, 2>& target, PlanarStart& out) {
+                     const std::array<double, 2>& target, PlanarStart& out, double tolerance = kBackTolerance) {
   out.ux = c[0] - b[0];  // second link
   out.uy = c[1] - b[1];
   out.vx = b[0] - a[0];  // first link
@@ -42,7 +42,7 @@ void planar_2r_start(const std::array<double, 2>& a, const std::array<double, 2>
   // v . R(phi_b) u = k: cos (v . u) + sin (v . J u) = k, J u = (-uy, ux). k carries the rounding of
   // its squares, which matters where one link is short against the other (|v| |u| small against k).
   AngleRoots rb;
-  solve_cos_sin(vx * ux + vy * uy, -vx * uy + vy * ux, k, kBackTolerance, rb, kRoundingUlps * 0.5 * (e2 + v2 + u2));
+  solve_cos_sin(vx * ux + vy * uy, -vx * uy + vy * ux, k, tolerance, rb, kRoundingUlps * 0.5 * (e2 + v2 + u2));
   out.rb.take(rb);
   out.near_line2 = kNearSingularSine * kNearSingularSine * (vx * vx + vy * vy) * (ux * ux + uy * uy);
 }
@@ -847,7 +847,10 @@ void parallel_elbow(const PoeChain& chain, const ParallelSetup& s, const Paralle
   const JointValue &v0 = pw.j[0], &v4 = pw.j[1], &v5 = pw.j[2];
   // G o3 = e0^-1 (T M^-1) e5^-1 e4^-1 o3, the planar arm's target, through the motions one by one.
   const Vector3d p3 = unmove(js[0], v0, stage.tm(unmove(js[5], v5, unmove(js[4], v4, js[3].o))));
-  planar_2r_start(s.a2, s.b2, s.c2, {s.ea.dot(p3), s.eb.dot(p3)}, out.planar);
+  // A family flagged singular is known less well than the rounding: its elbow's tangency may be
+  // missed by more (kElbowTangentTolerance).
+  planar_2r_start(s.a2, s.b2, s.c2, {s.ea.dot(p3), s.eb.dot(p3)}, out.planar,
+                  pw.singular || pw.double_root ? kElbowTangentTolerance : kBackTolerance);
   const TwoRoots& rb = out.planar.rb;
   for (int i = 0; i < rb.count; ++i) {
     const auto k = static_cast<std::size_t>(i);

@@ -1991,6 +1991,46 @@ TEST(AnalyticFuzzFindings, AnIllConditionedThreeParallelArmKeepsEveryFamily) {
   expect_recovers(robot, q);
 }
 
+// FUZZING.md, finding 35: a three-parallel arm whose joints 0, 4 and 5 are nearly parallel to one
+// another (twists of 0.0012, 0.017 and 2.5e-4 rad), at its stretched elbow (joint 2 at 0). Its
+// families (joints 0, 4 and 5) are known to about 1e-5 there, and the elbow's equation missed its
+// tangency by 2.2e-5 (relative), beyond kBackTolerance: no elbow root, no candidate, and an empty
+// set called complete for a reachable target. AutoSolver took that for proof: unreachable.
+TEST(AnalyticFuzzFindings, AStretchedElbowAfterAnIllConditionedFamily) {
+  RobotBuilder b;
+  b.convention(DhConvention::modified);
+  b.add_revolute({0, 24.832000000000001, 0, 0});
+  b.add_revolute({11.52, -0.001196, 8.697000000000001, 1.343});
+  b.add_revolute({23.488, M_PI, 0, 3.259949190066491e-311});
+  b.add_revolute({-12.282999999999999, 0, 1.98, 23.301000000000002});
+  b.add_revolute({-3.7749999999999999, 6.3000000000000007, 1.28, 0});
+  b.add_revolute({4.4999999999999996e-05, 0.00025099999999999998, 0, 28.672000000000001});
+  const Robot robot = b.build();
+  ASSERT_EQ(robot.kinematic_class(), KinematicClass::three_parallel);
+  for (const double q2 : {0.0, 1e-5, -1e-3}) {
+    SCOPED_TRACE(q2);
+    Eigen::VectorXd q(6);
+    q << 0, 0.24399999999999999, q2, 1.6975559215387577, -1.9088146928204139, 0.252;
+    IkRequest req = request_for(fk(robot, q));
+    const IkSolutions sols = solve_all_without_copies(robot, req);
+    EXPECT_EQ(sols.method, SolveMethod::closed_form);
+    expect_all_verified(robot, req, sols);
+    double best = INFINITY;
+    for (const IkSolution& s : sols) best = std::min(best, wrapped_distance(robot, q, s.q));
+    // Near the stretched elbow the configurations within 1e-10 of the target spread along the
+    // singular direction (the conditioning at q2 = 0 is 2e-17). At the singularity itself the
+    // elbow's double root now verifies; 1e-5 from it its polish does not converge, and the set says
+    // that it is what was found (LM's top-up finds nothing there either).
+    if (q2 == 0.0 || sols.complete) {
+      EXPECT_LE(best, 1e-4);
+    }
+    EXPECT_FALSE(sols.complete && sols.empty());
+    IkWorkspace ws(robot);
+    req.start = q;
+    EXPECT_EQ(AutoSolver().solve(robot, req, ws).status, IkStatus::converged);
+  }
+}
+
 TEST(AnalyticFuzzFindings, NearlyParallelShoulderAxesKeepTheirRoots) {
   // Axes 1 and 2 0.001 rad from parallel, 32 m apart along them: joint 3's equation is the
   // difference of two terms that nearly cancel (values about 1e-6), against a magnitude bound of
