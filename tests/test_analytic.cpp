@@ -684,12 +684,9 @@ TEST(AnalyticSingular, APlanarArmFoldedOntoItsFirstAxis) {
     const IkSolutions sols = solve_all(robot, req);
     ASSERT_EQ(sols.method, SolveMethod::closed_form);
     ASSERT_FALSE(sols.empty());
+    expect_all_verified(robot, req, sols);
     bool generating = false;
     for (const IkSolution& s : sols) {
-      ASSERT_TRUE(s.q.allFinite());
-      const PoseError e = reference_error(robot, req.target, s.q);
-      EXPECT_LE(e.position, 1e-10) << s.q.transpose();
-      EXPECT_LE(e.orientation, 1e-10) << s.q.transpose();
       EXPECT_TRUE(s.free_joints & 1u) << s.q.transpose();
       EXPECT_TRUE(s.singular);
       EXPECT_NEAR(std::remainder(s.q[0] - 0.25, kTwoPi), 0.0, 1e-9);  // q1 from the start
