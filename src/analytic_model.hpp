@@ -279,7 +279,12 @@ struct Candidates {
   /// flipped wrist, 180 deg away, is a distinct solution), or a free joint's value, taken from the
   /// start, decides whether the rest has a solution (a UR arm's last joint at q5 = 0).
   bool incomplete = false;
-  Candidate* add() { return count < kCapacity ? &items[static_cast<std::size_t>(count++)] : nullptr; }
+  /// The next item; none (and the set incomplete) when all kCapacity are taken.
+  Candidate* add() {
+    if (count < kCapacity) return &items[static_cast<std::size_t>(count++)];
+    incomplete = true;
+    return nullptr;
+  }
 };
 
 /// A joint's value, with the (cos, sin) pair of a revolute one.
@@ -348,6 +353,7 @@ struct PositionSolutions {
     std::array<PositionSolution, kCapacity> items;
   };
   int count = 0;
+  bool dropped = false;  ///< more than kCapacity: a solution may be missing
   PositionSolutions() noexcept {}
 };
 

@@ -319,12 +319,28 @@ class Positioner {
     if (ps_.rev[0]) {
       JointValue& v = sol.j[0];
       const Vector3d zq = z - ps_.o[0];
-      if (!sp1_plane(ps_.u0.dot(zq), ps_.v0.dot(zq), pt_.wqa, pt_.wqb, v.c, v.s, free_floor_scale(zq.squaredNorm()),
-                     free_floor_scale(pt_.wq2))) {
+      const double za = ps_.u0.dot(zq), zb = ps_.v0.dot(zq);
+      const double z_scale = free_floor_scale(zq.squaredNorm()), w_scale = free_floor_scale(pt_.wq2);
+      if (!sp1_plane(za, zb, pt_.wqa, pt_.wqb, v.c, v.s, z_scale, w_scale)) {
         // the point on axis 1: joint 1 is free
         v = from_angle(preferred_[0]);
         sol.free |= 1u;
         sol.singular = true;
+      } else if (constexpr double kNear2 = kNearFreeSine * kNearFreeSine;
+                 !(za * za + zb * zb > kNear2 * z_scale) ||
+                 !(pt_.wqa * pt_.wqa + pt_.wqb * pt_.wqb > kNear2 * w_scale)) {
+        // Within kNearFreeSine of axis 1, as joint 2's band in back: the normal parts' directions,
+        // which give joint 1, carry the errors of the joints before (a 7-DoF arm with joint 1
+        // held, the wrist centre 1.8e-5 from axis 2 on a 17.5 m arm: joint 2 3.6e-5 rad off, and a
+        // wrist of twists 0.0087 and 1.28 rad at its tangency missed by 2.5e-3 of its SP4's
+        // coefficients: no wrist, and an empty set called complete; FUZZING.md, finding 36). So
+        // joint 1 is taken as free too (the start's value), the regular solution is kept, both
+        // are flagged, and the set is what was found.
+        PositionSolution f = sol;
+        f.j[0] = from_angle(preferred_[0]);
+        f.free |= 1u;
+        f.singular = f.doubt = sol.singular = sol.doubt = true;
+        emit(f);
       }
     } else {
       sol.j[0].t = ps_.h[0].dot(pt_.wt - z);
@@ -473,7 +489,10 @@ void spherical_roots(const SphericalSetup& setup, const SphericalStage& stage, c
 void spherical_back(const PoeChain& chain, const SphericalSetup& setup, const SphericalStage& stage,
                     const PositionSolution& root, const double* preferred, PositionSolutions& out) {
   Positioner(setup.pos, stage.pt, preferred).back(root, [&](const PositionSolution& pos) {
-    if (out.count == PositionSolutions::kCapacity) return;
+    if (out.count == PositionSolutions::kCapacity) {
+      out.dropped = true;
+      return;
+    }
     PositionSolution& p = out.items[static_cast<std::size_t>(out.count++)];
     p = pos;
     for (std::size_t k = 0; k < 3; ++k)  // the root's joint's angle comes with it
@@ -662,6 +681,7 @@ void solve_spherical(const PoeChain& chain, const SphericalSetup& setup, const T
   spherical_roots(setup, stage, preferred, roots);
   PositionSolutions positions;
   positions.count = 0;
+  positions.dropped = false;
   for (int r = 0; r < roots.count; ++r) {
     const auto& root = roots.items[static_cast<std::size_t>(r)];
     const int first = positions.count, before_root = out.count;
@@ -688,6 +708,7 @@ void solve_spherical(const PoeChain& chain, const SphericalSetup& setup, const T
     // called complete).
     if ((root.free != 0 || root.singular) && out.count == before_root) out.incomplete = true;
   }
+  if (positions.dropped) out.incomplete = true;
 }
 
 namespace {

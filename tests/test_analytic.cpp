@@ -2028,6 +2028,58 @@ TEST(AnalyticFuzzFindings, AStretchedElbowAfterAnIllConditionedFamily) {
   }
 }
 
+TEST(AnalyticFuzzFindings, AHeldChainsWristCentreNearItsFirstAxis) {
+  // A 7-DoF spherical-shoulder-wrist arm whose consecutive axes lie nearly parallel (twists of
+  // 1e-6, 0.0087 and 0.001 rad beside 1.28), joint 1 held. The wrist centre is 1.8e-5 m from axis
+  // 2 (the held chain's first) on a 17.5 m arm, where joint 2's angle carries the errors of the
+  // joints before it: 3.6e-5 rad off, and the wrist (twists 0.0087 and 1.28 rad, all three joints
+  // at 0: at its tangency) missed by 2.5e-3 of its SP4's coefficients. No wrist for any position,
+  // and an empty set called complete (FUZZING.md, finding 36).
+  Transform tool = Transform::Identity();
+  tool.matrix() << 0.049704975788677538, -0.96043595243226998, -0.27402955435019305, 0, 0.16608171991283779,
+      0.27849687087927416, -0.94596847475021417, 0, 0.98485850643259443, 0.0015080404408830917, 0.17335353507035264,
+      0.002, 0, 0, 0, 1;
+  RobotBuilder b;
+  b.tool(tool);
+  b.add_revolute({0, 1e-6, 0, 1.28});
+  b.add_revolute({0, 0.008699, 0, 0});
+  b.add_revolute({0, 1.28, 17.453, 0.008699});
+  b.add_revolute({0.191, 0.001, 0, 0.006144});
+  b.add_revolute({0, 0.008699, 0.063, 0});
+  b.add_revolute({0, 1.28, 0, 0});
+  b.add_revolute({0, 1.28, 17.453, 0.008699});
+  const Robot robot = b.build();
+  ASSERT_EQ(robot.kinematic_class(), KinematicClass::spherical_shoulder_wrist);
+  SolveAllOptions o;
+  o.locked_joint = 0;
+  o.locked_value = 0.063;
+  o.periodic_copies = false;
+  AutoOptions ao;
+  ao.locked_joint = 0;
+  ao.locked_value = 0.063;
+  for (const double wrist : {0.0, 1e-6, 1e-3}) {
+    SCOPED_TRACE(wrist);
+    Eigen::VectorXd q(7);
+    q << 0.063, -1.8, 1.7375199473384015, 0.65651805583857803, wrist, wrist, wrist;
+    IkRequest req = request_for(fk(robot, q));
+    const IkSolutions found = solve_all(robot, req, o);
+    EXPECT_EQ(found.method, SolveMethod::closed_form);
+    // LM's restarts top up a set not known complete: their solutions meet its tolerances.
+    expect_all_verified(robot, req, found, 1e-6);
+    // Joint 2 is taken as free too (near its axis), so the set is what was found.
+    EXPECT_FALSE(found.complete);
+    // From the generating configuration, joint 2 free at the start's value leads to it.
+    req.start = q;
+    const IkSolutions from_q = solve_all(robot, req, o);
+    expect_all_verified(robot, req, from_q, 1e-6);
+    double best = INFINITY;
+    for (const IkSolution& s : from_q) best = std::min(best, wrapped_distance(robot, q, s.q));
+    EXPECT_LE(best, 1e-9);
+    IkWorkspace ws(robot);
+    EXPECT_EQ(AutoSolver(ao).solve(robot, req, ws).status, IkStatus::converged);
+  }
+}
+
 TEST(AnalyticFuzzFindings, NearlyParallelShoulderAxesKeepTheirRoots) {
   // Axes 1 and 2 0.001 rad from parallel, 32 m apart along them: joint 3's equation is the
   // difference of two terms that nearly cancel (values about 1e-6), against a magnitude bound of
