@@ -104,8 +104,9 @@ class Positioner {
         const auto k = static_cast<std::size_t>(i);
         root.j[2].c = r.c[k];
         root.j[2].s = r.s[k];
-        root.spread = ps_.rank_slack > 0 || ps_.root_spreads ? root_spread(e, r.c[k], r.s[k]) : 0.0;
-        add(r.near_double[k]);
+        bool rough = false;
+        root.spread = ps_.rank_slack > 0 || ps_.root_spreads ? root_spread(e, r.c[k], r.s[k], rough) : 0.0;
+        add(r.near_double[k] || rough);
       }
       return;
     }
@@ -131,14 +132,18 @@ class Positioner {
   /// rank-one root 6.3e-6 rad off, and with wrist twists of 0.0087 rad its SP4 then missed by
   /// 2.6e-5 of its coefficients; a 7-DoF arm's wrist of twists 1e-6 and 0.0087 rad (SP4
   /// coefficients of 8.7e-9): the root's rounding, 1.3e-10 rad, missed it by 8e-5. Each an empty
-  /// set called complete. At most kMaxRankOneTurn: a root flatter than that is near-double, and
-  /// flagged so.
+  /// set called complete. At most kMaxRankOneTurn: a root that may have moved further is known
+  /// only roughly (`rough`), and flagged singular: axes 1 and 2 1e-6 m apart and 2.5e-4 rad from
+  /// parallel (a rank-one reading whose slack, 3.5e-5, over the slope is 0.072 rad) had its roots
+  /// 7e-3 rad off, no position from either, and an empty set called complete for 29 % of random
+  /// targets (FUZZING.md, finding 37).
   template <class Equation>
-  double root_spread(const Equation& e, double c, double s) const {
+  double root_spread(const Equation& e, double c, double s, bool& rough) const {
     constexpr double kStep = 1e-4, kCos = 0.99999999500000004, kSin = 9.9999999833333335e-05;  // cos, sin kStep
     const Sample up = e(c * kCos - s * kSin, s * kCos + c * kSin), down = e(c * kCos + s * kSin, s * kCos - c * kSin);
     const double slope = std::abs(up.value - down.value) / (2 * kStep);
     const double off = ps_.rank_slack + kRoundingUlps * std::max(up.magnitude, down.magnitude);
+    rough = !(off <= kMaxRankOneTurn * slope);
     return std::min(off / slope, kMaxRankOneTurn) * ps_.a.norm();
   }
 

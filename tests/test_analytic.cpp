@@ -2080,6 +2080,51 @@ TEST(AnalyticFuzzFindings, AHeldChainsWristCentreNearItsFirstAxis) {
   }
 }
 
+TEST(AnalyticFuzzFindings, ARoughRankOneRootIsFlagged) {
+  // Axes 1 and 2 1e-6 m apart and 2.5e-4 rad from parallel (modified D-H): joint 1's two invariant
+  // equations are read as rank one, and the part the reading drops (3.5e-5) over the equation's
+  // slope is 0.072 rad. The roots of joint 3 came 7e-3 rad off, neither led to a position, and the
+  // set was empty and called complete, for 29 % of random targets (AutoSolver: unreachable). Such
+  // a root is now flagged: the set is what was found (FUZZING.md, finding 37).
+  Transform base = Transform::Identity();
+  base.matrix() << 1, 0, 0, 0.007, 0, 0.99181917870405556, -0.12765076088614874, 6.149, 0, 0.12765076088614874,
+      0.99181917870405556, 0, 0, 0, 0, 1;
+  RobotBuilder b;
+  b.convention(DhConvention::modified).base(base);
+  b.add_revolute({1e-6, 0, 0, 0.009214});
+  b.add_revolute({1e-6, 0.000254, 1e-6, 0.000254});
+  b.add_revolute({0.005, 1.28, 17.453, 0.008699});
+  b.add_revolute({0.063, 0, 0, 0});
+  b.add_revolute({0, M_PI / 2, 0, 0});
+  b.add_revolute({0, M_PI / 2, 0, 0});
+  const Robot robot = b.build();
+  ASSERT_EQ(robot.kinematic_class(), KinematicClass::spherical_wrist);
+  SolveAllOptions o;
+  o.periodic_copies = false;
+  o.max_attempts = 1;
+  IkWorkspace ws(robot);
+  Rng rng(3);
+  Eigen::VectorXd q(6);
+  int called_complete = 0;
+  for (int i = 0; i < 200; ++i) {
+    random_configuration(robot, rng, q);
+    if (i == 0) q << -1.3023706143591731, -0.1, -2.2654824574366899, -2.4577301999614605, 1e-6, 0.4;  // the fuzzer's
+    IkRequest req = request_for(fk(robot, q));
+    IkSolutions sols(64);
+    solve_all(robot, req, ws, sols, o);
+    EXPECT_EQ(sols.method, SolveMethod::closed_form);
+    expect_all_verified(robot, req, sols, 1e-6);  // LM's restarts top up a set not known complete
+    called_complete += sols.complete ? 1 : 0;
+    EXPECT_FALSE(sols.complete && sols.empty()) << q.transpose();
+    if (i < 10) {
+      // From the generating configuration: AutoSolver converges (the closed form or LM).
+      req.start = q;
+      EXPECT_EQ(AutoSolver().solve(robot, req, ws).status, IkStatus::converged) << q.transpose();
+    }
+  }
+  EXPECT_EQ(called_complete, 0);
+}
+
 TEST(AnalyticFuzzFindings, NearlyParallelShoulderAxesKeepTheirRoots) {
   // Axes 1 and 2 0.001 rad from parallel, 32 m apart along them: joint 3's equation is the
   // difference of two terms that nearly cancel (values about 1e-6), against a magnitude bound of
