@@ -109,9 +109,9 @@ PoeChain make_chain(const Robot& robot) {
 }
 
 /// The 2 x 2 system's rank from its rows' sizes (each against its own scale) and their angle; its size
-/// (Frobenius norm) too.
-void choose_rank(const std::array<std::array<double, 2>, 2>& mu, const std::array<double, 2>& scale,
-                 PositionerSetup::Rank& rank, int& dominant, double& kappa, double& det, double& size) {
+/// (Frobenius norm) too. Returns the smallest of those three measures.
+double choose_rank(const std::array<std::array<double, 2>, 2>& mu, const std::array<double, 2>& scale,
+                   PositionerSetup::Rank& rank, int& dominant, double& kappa, double& det, double& size) {
   const double n0 = norm2(mu[0][0], mu[0][1]), n1 = norm2(mu[1][0], mu[1][1]);
   size = norm2(n0, n1);
   const double r0 = n0 / scale[0], r1 = n1 / scale[1];
@@ -126,6 +126,7 @@ void choose_rank(const std::array<std::array<double, 2>, 2>& mu, const std::arra
   const auto& o = mu[static_cast<std::size_t>(1 - dominant)];
   const double dd = d[0] * d[0] + d[1] * d[1];
   kappa = dd > 0 ? (o[0] * d[0] + o[1] * d[1]) / dd : 0.0;
+  return weakest;
 }
 
 /// The positioner's forward map: where joints 0-2 at (t0, t1, t2) take w0, and its Jacobian.
@@ -246,7 +247,10 @@ bool prepare_positioner(const std::array<PoeJoint, 3>& j, const Eigen::Vector3d&
       ps.mh[i] = m[i].dot(h1);
     }
     ps.o10 = (ps.o[1] - ps.o[0]).squaredNorm();
-    choose_rank(ps.mu, scale, ps.rank, ps.dominant, ps.kappa, ps.det, ps.mu_size);
+    const double weakest = choose_rank(ps.mu, scale, ps.rank, ps.dominant, ps.kappa, ps.det, ps.mu_size);
+    // Rank one to the rounding (axes 1 and 2 meeting, as on puma560 and stanford) is exact.
+    ps.ill =
+        ps.rank == PositionerSetup::Rank::two_ill || (ps.rank == PositionerSetup::Rank::one && weakest > kRoundingUlps);
     const auto& d = ps.mu[static_cast<std::size_t>(ps.dominant)];
     if (!(norm2(d[0], d[1]) > kRankOne * scale[static_cast<std::size_t>(ps.dominant)])) return false;
   } else if (ps.rev[0]) {

@@ -56,6 +56,9 @@ struct PositionerSetup {
   double det = 0;
   double mu_size = 0;  ///< |mu| (Frobenius): the equations' rounding scales with it
   enum class Rank : std::uint8_t { two, two_ill, one } rank = Rank::two;
+  /// Joint 1's two equations ill-conditioned (Rank::two_ill), or read as rank one though they are
+  /// not to the rounding: a root may be lost to the rounding (solve_spherical).
+  bool ill = false;
   int dominant = 0;    ///< rank one (or ill): the row with the larger vector
   double kappa = 0.0;  ///< rank one: mu_other = kappa mu_dominant
   /// Rank one: how far joint 2's equation may be off for it: |mu_other - kappa mu_dominant| (what

@@ -714,6 +714,14 @@ void solve_spherical(const PoeChain& chain, const SphericalSetup& setup, const T
     if ((root.free != 0 || root.singular) && out.count == before_root) out.incomplete = true;
   }
   if (positions.dropped) out.incomplete = true;
+  // An ill-conditioned positioner (PositionerSetup::ill) that gives no candidate at all: its roots
+  // and positions may be lost to the rounding rather than absent (FUZZING.md, finding 38). Axes 1
+  // and 2 1e-6 m apart and 1e-6 rad from parallel (read as rank one, rows of 1e-6): joint 3's root
+  // 1.4e-4 rad off, within its spread, moved joint 1's SP4 by 1.7 times its coefficients, and 71 %
+  // of random targets had no position. Every axis within about 1e-6 m of one point: joint 3's
+  // equation a near-tangency whose terms cancel to 1e-35, no root for 1.8 % of them. Each an empty
+  // set called complete, and AutoSolver, from the generating configuration too, unreachable.
+  if (out.count == 0 && setup.pos.ill) out.incomplete = true;
 }
 
 namespace {

@@ -2080,6 +2080,34 @@ TEST(AnalyticFuzzFindings, AHeldChainsWristCentreNearItsFirstAxis) {
   }
 }
 
+/// An arm whose positioner is ill-conditioned (PositionerSetup::ill): on `targets` random targets
+/// no set is empty and called complete, every solution verifies (LM's restarts top up a set not
+/// known complete: to their tolerances), and from the generating configuration solve_all finds it
+/// (within `near`) and AutoSolver converges.
+void expect_no_empty_set_called_complete(const Robot& robot, int targets, double near) {
+  ASSERT_EQ(robot.kinematic_class(), KinematicClass::spherical_wrist);
+  SolveAllOptions o;
+  o.periodic_copies = false;
+  o.max_attempts = 1;
+  IkWorkspace ws(robot);
+  Rng rng(5);
+  Eigen::VectorXd q(robot.dof());
+  IkSolutions sols(64);
+  for (int i = 0; i < targets; ++i) {
+    random_configuration(robot, rng, q);
+    IkRequest req = request_for(fk(robot, q));
+    solve_all(robot, req, ws, sols, o);
+    expect_all_verified(robot, req, sols, 1e-6);
+    EXPECT_FALSE(sols.complete && sols.empty()) << q.transpose();
+    req.start = q;
+    solve_all(robot, req, ws, sols, o);
+    double best = INFINITY;
+    for (const IkSolution& s : sols) best = std::min(best, wrapped_distance(robot, q, s.q));
+    EXPECT_LE(best, near) << q.transpose();
+    EXPECT_EQ(AutoSolver().solve(robot, req, ws).status, IkStatus::converged) << q.transpose();
+  }
+}
+
 TEST(AnalyticFuzzFindings, ARoughRankOneRootIsFlagged) {
   // Axes 1 and 2 1e-6 m apart and 2.5e-4 rad from parallel (modified D-H): joint 1's two invariant
   // equations are read as rank one, and the part the reading drops (3.5e-5) over the equation's
@@ -2098,31 +2126,50 @@ TEST(AnalyticFuzzFindings, ARoughRankOneRootIsFlagged) {
   b.add_revolute({0, M_PI / 2, 0, 0});
   b.add_revolute({0, M_PI / 2, 0, 0});
   const Robot robot = b.build();
-  ASSERT_EQ(robot.kinematic_class(), KinematicClass::spherical_wrist);
-  SolveAllOptions o;
-  o.periodic_copies = false;
-  o.max_attempts = 1;
-  IkWorkspace ws(robot);
-  Rng rng(3);
+  expect_no_empty_set_called_complete(robot, 200, 1e-9);
+  // The fuzzer's configuration, 1e-6 from the wrist singularity.
   Eigen::VectorXd q(6);
-  int called_complete = 0;
-  for (int i = 0; i < 200; ++i) {
-    random_configuration(robot, rng, q);
-    if (i == 0) q << -1.3023706143591731, -0.1, -2.2654824574366899, -2.4577301999614605, 1e-6, 0.4;  // the fuzzer's
-    IkRequest req = request_for(fk(robot, q));
-    IkSolutions sols(64);
-    solve_all(robot, req, ws, sols, o);
-    EXPECT_EQ(sols.method, SolveMethod::closed_form);
-    expect_all_verified(robot, req, sols, 1e-6);  // LM's restarts top up a set not known complete
-    called_complete += sols.complete ? 1 : 0;
-    EXPECT_FALSE(sols.complete && sols.empty()) << q.transpose();
-    if (i < 10) {
-      // From the generating configuration: AutoSolver converges (the closed form or LM).
-      req.start = q;
-      EXPECT_EQ(AutoSolver().solve(robot, req, ws).status, IkStatus::converged) << q.transpose();
-    }
-  }
-  EXPECT_EQ(called_complete, 0);
+  q << -1.3023706143591731, -0.1, -2.2654824574366899, -2.4577301999614605, 1e-6, 0.4;
+  const IkRequest req = request_for(fk(robot, q));
+  const IkSolutions sols = solve_all_without_copies(robot, req);
+  EXPECT_FALSE(sols.complete);
+  expect_all_verified(robot, req, sols, 1e-6);
+}
+
+TEST(AnalyticFuzzFindings, ANearlyRankOnePositionerWithNoPositionIsNotComplete) {
+  // Axes 1 and 2 1e-6 m apart and 1e-6 rad from parallel (modified D-H): joint 1's equations are
+  // read as rank one, with rows of about 1e-6. Joint 3's root, 1.4e-4 rad off (within its spread),
+  // moved the dominant equation's right side by 1.7 times its coefficients' size, and its SP4 had
+  // no root: an empty set called complete for 710 of 1,000 random targets, and AutoSolver, even
+  // from the generating configuration, said unreachable. An ill-conditioned positioner with no
+  // candidate now leaves the set what was found (FUZZING.md, finding 38).
+  RobotBuilder b;
+  b.convention(DhConvention::modified);
+  b.add_revolute({17.453, -1.28, 0.063, 1.28});
+  b.add_revolute({1e-6, 1e-6, 0.5, 0.000254});
+  b.add_revolute({1e-6, M_PI / 2, 17.453, 1.28});
+  b.add_revolute({0.005, M_PI / 2, 0.5, 0});
+  b.add_revolute({0, 0.008699, 0, 0});
+  b.add_revolute({0, 1.28, 0.005, 0});
+  expect_no_empty_set_called_complete(b.build(), 200, 1e-9);
+}
+
+TEST(AnalyticFuzzFindings, AnIllConditionedPositionerWithNoCandidateIsNotComplete) {
+  // Every axis within about 1e-6 m of one point: the wrist centre stays 1e-6 m from axes 1 and 2
+  // wherever the arm is, and joint 1's two equations are ill-conditioned (rows of 1e-6). Joint 3's
+  // equation is then a near-tangency whose terms cancel to 1e-35 of nothing: for 18 of 1,000
+  // random targets it had no root, and the set was empty and called complete (AutoSolver, even
+  // from the generating configuration: unreachable). FUZZING.md, finding 38.
+  RobotBuilder b;
+  b.add_revolute({1e-6, 1e-6, 0.191, -1.28});
+  b.add_revolute({0, 0.3, 0, 0.3});
+  b.add_revolute({1e-6, 0.008699, 0, M_PI});
+  b.add_revolute({0, 0.3, 0, 0});
+  b.add_revolute({0, 0.3, 0, 0});
+  b.add_revolute({0.5, 0.008699, 1, 0});
+  // Ill-conditioned everywhere: the configurations within 1e-10 of a target spread by up to 8.7e-6
+  // rad (the nearest solution to the generating configuration, over these 1,000).
+  expect_no_empty_set_called_complete(b.build(), 1000, 1e-4);
 }
 
 TEST(AnalyticFuzzFindings, NearlyParallelShoulderAxesKeepTheirRoots) {
