@@ -376,6 +376,7 @@ struct PositionerTarget {
   Eigen::Vector3d wt;
   double wqa, wqb, wq2;  ///< wt - o0 along u0 and v0, and its squared length
   double k1, k2;         ///< joint 1 revolute: joint 0's invariants' target sides
+  double w_scale;        ///< the size of what wt was computed from: the scale of its rounding
   double zeta, rho;      ///< joint 1 prismatic, joint 0 revolute: wt's height along h0 and squared distance
 };
 

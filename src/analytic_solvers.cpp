@@ -93,7 +93,15 @@ class Positioner {
     if (ps_.rev[2]) {
       auto e = [&](double c, double s) { return equation(ps_.centre + c * ps_.a + s * ps_.b); };
       const bool linear_in_cs = ps_.rev[1] ? ps_.rank == Rank::one : !(ps_.rev[0] && ps_.linear);
-      const AngleRoots r = linear_in_cs ? trig1_roots(e, ps_.rank_slack) : trig2_roots(e);
+      // A rank-one reading's equation is a difference of k1's and k2's terms, which may cancel to
+      // far below them: known to the rounding of wt, which carries the target's and the home
+      // pose's sizes (w_scale), times their slopes in it (2 |wt - o0| + 1 <= |wt - o0|^2 + 2 with
+      // joint 0 revolute), not only to its own terms'. A 7-DoF arm's 11.6 m tool, joint 4 at a
+      // tangent root: the equation 87 ulps of its terms off against a tolerance of 16, no root,
+      // and an empty set called complete (FUZZING.md, finding 39).
+      const double k_rounding = kRoundingUlps * (ps_.rev[0] ? pt_.wq2 + 2 : 2.0) * pt_.w_scale;
+      const AngleRoots r =
+          linear_in_cs ? trig1_roots(e, ps_.rank_slack + k_rounding * (1 + std::abs(ps_.kappa))) : trig2_roots(e);
       if (r.identically_zero) {
         root.j[2] = from_angle(preferred_[2]);
         root.free = 4u;
@@ -428,10 +436,12 @@ Rigid chain_motion(const PoeChain& chain, const Transform& target) {
   return rigid(target) * rigid(chain.home).inverse();
 }
 
-PositionerTarget positioner_target(const PositionerSetup& ps, const Vector3d& wt) {
+/// w_scale: the size of what wt was computed from (the scale of its rounding).
+PositionerTarget positioner_target(const PositionerSetup& ps, const Vector3d& wt, double w_scale) {
   PositionerTarget pt;
   const Vector3d &h0 = ps.h[0], &o0 = ps.o[0], &o1 = ps.o[1];
   pt.wt = wt;
+  pt.w_scale = w_scale;
   const Vector3d wq = wt - o0;
   pt.wqa = ps.u0.dot(wq);
   pt.wqb = ps.v0.dot(wq);
@@ -483,7 +493,11 @@ void spherical_stage(const PoeChain& chain, const SphericalSetup& setup, const T
   stage.th5 = stage.tm.r * setup.h5;
   stage.tx5 = stage.tm.r * setup.x5;
   stage.tx5b = stage.tm.r * setup.e5b;
-  stage.pt = positioner_target(setup.pos, stage.wt);
+  // wt = T M^-1 w0: its rounding scales with the target's, the home pose's and w0's sizes (1-norms:
+  // a scale, no square roots).
+  const double w_scale =
+      target.translation().cwiseAbs().sum() + chain.home.translation().cwiseAbs().sum() + setup.pos.w0.cwiseAbs().sum();
+  stage.pt = positioner_target(setup.pos, stage.wt, w_scale);
 }
 
 void spherical_roots(const SphericalSetup& setup, const SphericalStage& stage, const double* preferred,

@@ -2172,6 +2172,37 @@ TEST(AnalyticFuzzFindings, AnIllConditionedPositionerWithNoCandidateIsNotComplet
   expect_no_empty_set_called_complete(b.build(), 1000, 1e-4);
 }
 
+TEST(AnalyticFuzzFindings, ARankOneEquationKnownToTheTargetsRounding) {
+  // A 7-DoF arm with an 11.6 m tool, joint 3 held, its joints 4 and 5 0.00024 rad from parallel
+  // and joint 4 at a tangent root of its rank-one equation: the equation (terms of 0.4, a value of
+  // 1.9e-7 where they cancel) was 87 ulps of its terms off, the target's rounding carried through
+  // the tool, against a tolerance of 16. No root, and an empty set called complete (FUZZING.md,
+  // finding 39).
+  RobotBuilder b;
+  b.add_revolute({0, -M_PI / 2, 0.34, 0}, JointLimits{0, 1.0758896606283591e-308});
+  b.add_revolute({0, 1.6957963261546221, 0, 0}, JointLimits{0.1, 1.992});
+  b.add_revolute({0, -1.5707944194462637, 0.001, 0}, JointLimits{0.038, 0.1});
+  b.add_revolute({0, 0.00023752396567320515, 0, 0}, JointLimits{0, 16.584});
+  b.add_revolute({0, -1.5707966526559343, 0.4, 0}, JointLimits{0, 0});
+  b.add_revolute({0, M_PI / 2, 0, 0}, JointLimits{0, 0});
+  b.add_revolute({0, 0, -11.588, -0.016377}, JointLimits{0, 0});
+  const Robot robot = b.build();
+  ASSERT_EQ(robot.kinematic_class(), KinematicClass::spherical_shoulder_wrist);
+  Eigen::VectorXd q(7);
+  q << 0, 0.1, 0.038, 0, 0, 0, 0;
+  const IkRequest req = request_for(fk(robot, q));
+  SolveAllOptions o;
+  o.periodic_copies = false;
+  o.locked_joint = 2;
+  o.locked_value = 0.038;
+  const IkSolutions sols = solve_all(robot, req, o);
+  EXPECT_EQ(sols.method, SolveMethod::closed_form);
+  expect_all_verified(robot, req, sols, 1e-6);
+  double best = INFINITY;
+  for (const IkSolution& s : sols) best = std::min(best, wrapped_distance(robot, q, s.q));
+  EXPECT_LE(best, 1e-9);
+}
+
 TEST(AnalyticFuzzFindings, NearlyParallelShoulderAxesKeepTheirRoots) {
   // Axes 1 and 2 0.001 rad from parallel, 32 m apart along them: joint 3's equation is the
   // difference of two terms that nearly cancel (values about 1e-6), against a magnitude bound of
