@@ -2203,6 +2203,61 @@ TEST(AnalyticFuzzFindings, ARankOneEquationKnownToTheTargetsRounding) {
   EXPECT_LE(best, 1e-9);
 }
 
+TEST(AnalyticProperty, NearDegenerateSphericalWristTables) {
+  // Spherical-wrist tables whose lengths and twists come from the fuzzer's palette (1e-6 m and
+  // 1e-6 rad beside 17.45 m and 1.28 rad: axes nearly parallel, nearly meeting, nearly one), 20
+  // random targets each, every fourth 1e-6 from the wrist singularity. No set is empty and called
+  // complete, and a complete set at a regular configuration holds the generating one (to 1e-13
+  // over the conditioning, as fuzz_analytic asks). Findings 37 to 39 came from this family; with
+  // DHIK_TEST_CASES at 6,000 its other open cases show (FUZZING.md, finding 38).
+  const double lengths[] = {0, 0, 1e-6, 0.005, 0.063, 0.191, 0.5, 1, 17.453};
+  const double twists[] = {0, 1e-6, 2.54e-4, 0.008699, 1.28, M_PI / 2, M_PI / 2, M_PI, -1.28, 0.3};
+  const double wrist_twists[] = {M_PI / 2, M_PI / 2, 1.28, 0.3, -M_PI / 2, 0.008699};
+  Rng rng(38);
+  auto pick = [&](const auto& values) { return values[rng.next() % std::size(values)]; };
+  int classified = 0;
+  for (int t = 0; t < test::cases(1500); ++t) {
+    RobotBuilder b;
+    const bool modified = rng.next() & 1;
+    b.convention(modified ? DhConvention::modified : DhConvention::standard);
+    for (int i = 0; i < 3; ++i) b.add_revolute({pick(lengths), pick(twists), pick(lengths), pick(twists)});
+    if (modified) {
+      b.add_revolute({pick(lengths), pick(twists), pick(lengths), 0});
+      b.add_revolute({0, pick(wrist_twists), 0, 0});
+      b.add_revolute({0, pick(wrist_twists), pick(lengths), 0});
+    } else {
+      b.add_revolute({0, pick(wrist_twists), pick(lengths), 0});
+      b.add_revolute({0, pick(wrist_twists), 0, 0});
+      b.add_revolute({pick(lengths), pick(twists), pick(lengths), 0});
+    }
+    const Robot robot = b.build();
+    if (robot.kinematic_class() != KinematicClass::spherical_wrist || robot.reach_bound() > 100) continue;
+    ++classified;
+    IkWorkspace ws(robot);
+    IkSolutions sols(64);
+    SolveAllOptions o;
+    o.max_attempts = 1;
+    o.periodic_copies = false;
+    for (int k = 0; k < 20; ++k) {
+      Eigen::VectorXd q(6);
+      for (int i = 0; i < 6; ++i) q[i] = rng.uniform(-M_PI, M_PI);
+      if (k % 4 == 1) q[4] = 1e-6;
+      IkRequest req = request_for(fk(robot, q));
+      req.max_iterations = 500;
+      solve_all(robot, req, ws, sols, o);
+      if (!sols.complete) continue;
+      ASSERT_FALSE(sols.empty()) << "table " << t << " q " << q.transpose();
+      const test::SingularValues sv = test::jacobian_singular_values(robot, q);
+      const double cond = sv.smallest / sv.largest;
+      if (!(cond > 1e-6)) continue;
+      double best = INFINITY;
+      for (const IkSolution& s : sols) best = std::min(best, wrapped_distance(robot, q, s.q));
+      EXPECT_LE(best, std::max(1e-9, 1e-13 / cond)) << "table " << t << " q " << q.transpose();
+    }
+  }
+  EXPECT_GT(classified, test::cases(1500) / 2);
+}
+
 TEST(AnalyticFuzzFindings, NearlyParallelShoulderAxesKeepTheirRoots) {
   // Axes 1 and 2 0.001 rad from parallel, 32 m apart along them: joint 3's equation is the
   // difference of two terms that nearly cancel (values about 1e-6), against a magnitude bound of
