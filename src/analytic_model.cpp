@@ -425,7 +425,8 @@ bool prepare_parallel(const PoeChain& chain, ParallelSetup& s) {
     s.mu[i] = {s.h.dot(perp), s.h.dot(h4.cross(b[i]))};
     s.b0[i] = s.h.dot(h4) * h4.dot(b[i]);
   }
-  choose_rank(s.mu, {length, 1.0}, s.rank, s.dominant, s.kappa, s.det, s.mu_size);
+  const double weakest = choose_rank(s.mu, {length, 1.0}, s.rank, s.dominant, s.kappa, s.det, s.mu_size);
+  s.ill = s.rank == PositionerSetup::Rank::two_ill || (s.rank == PositionerSetup::Rank::one && weakest > kRoundingUlps);
   const auto& d = s.mu[static_cast<std::size_t>(s.dominant)];
   if (!(norm2(d[0], d[1]) > kRankOne * (s.dominant == 0 ? length : 1.0))) return false;
   if (s.rank == PositionerSetup::Rank::one) {  // the unit (cos q4, sin q4) against what the reading drops

@@ -139,6 +139,8 @@ struct ParallelSetup {
   std::array<double, 2> b0{};
   double det = 0;
   double mu_size = 0;  ///< |mu| (Frobenius)
+  /// As PositionerSetup::ill, for joint 0's two equations.
+  bool ill = false;
   PositionerSetup::Rank rank = PositionerSetup::Rank::two;
   int dominant = 0;
   double kappa = 0;

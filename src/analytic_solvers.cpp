@@ -975,6 +975,10 @@ void solve_parallel(const PoeChain& chain, const ParallelSetup& s, const Transfo
     // So too a family of a near-double root (as solve_spherical's).
     if ((pw.free != 0 || pw.double_root) && out.count == before) out.incomplete = true;
   }
+  // As solve_spherical's ill-conditioned positioner: joint 0's equations ill-conditioned (axes 4
+  // and 5 1e-6 and 0.0087 rad from the arm's parallel axes) and no candidate at all: for 52 % of
+  // random targets an empty set called complete (FUZZING.md, finding 40).
+  if (out.count == 0 && s.ill) out.incomplete = true;
 }
 
 void solve_planar(const PoeChain& chain, const PlanarSetup& s, const Transform& target, const double* preferred,

@@ -2084,8 +2084,8 @@ TEST(AnalyticFuzzFindings, AHeldChainsWristCentreNearItsFirstAxis) {
 /// no set is empty and called complete, every solution verifies (LM's restarts top up a set not
 /// known complete: to their tolerances), and from the generating configuration solve_all finds it
 /// (within `near`) and AutoSolver converges.
-void expect_no_empty_set_called_complete(const Robot& robot, int targets, double near) {
-  ASSERT_EQ(robot.kinematic_class(), KinematicClass::spherical_wrist);
+void expect_no_empty_set_called_complete(const Robot& robot, KinematicClass kind, int targets, double near) {
+  ASSERT_EQ(robot.kinematic_class(), kind);
   SolveAllOptions o;
   o.periodic_copies = false;
   o.max_attempts = 1;
@@ -2126,7 +2126,7 @@ TEST(AnalyticFuzzFindings, ARoughRankOneRootIsFlagged) {
   b.add_revolute({0, M_PI / 2, 0, 0});
   b.add_revolute({0, M_PI / 2, 0, 0});
   const Robot robot = b.build();
-  expect_no_empty_set_called_complete(robot, 200, 1e-9);
+  expect_no_empty_set_called_complete(robot, KinematicClass::spherical_wrist, 200, 1e-9);
   // The fuzzer's configuration, 1e-6 from the wrist singularity.
   Eigen::VectorXd q(6);
   q << -1.3023706143591731, -0.1, -2.2654824574366899, -2.4577301999614605, 1e-6, 0.4;
@@ -2151,7 +2151,7 @@ TEST(AnalyticFuzzFindings, ANearlyRankOnePositionerWithNoPositionIsNotComplete) 
   b.add_revolute({0.005, M_PI / 2, 0.5, 0});
   b.add_revolute({0, 0.008699, 0, 0});
   b.add_revolute({0, 1.28, 0.005, 0});
-  expect_no_empty_set_called_complete(b.build(), 200, 1e-9);
+  expect_no_empty_set_called_complete(b.build(), KinematicClass::spherical_wrist, 200, 1e-9);
 }
 
 TEST(AnalyticFuzzFindings, AnIllConditionedPositionerWithNoCandidateIsNotComplete) {
@@ -2169,7 +2169,7 @@ TEST(AnalyticFuzzFindings, AnIllConditionedPositionerWithNoCandidateIsNotComplet
   b.add_revolute({0.5, 0.008699, 1, 0});
   // Ill-conditioned everywhere: the configurations within 1e-10 of a target spread by up to 8.7e-6
   // rad (the nearest solution to the generating configuration, over these 1,000).
-  expect_no_empty_set_called_complete(b.build(), 1000, 1e-4);
+  expect_no_empty_set_called_complete(b.build(), KinematicClass::spherical_wrist, 1000, 1e-4);
 }
 
 TEST(AnalyticFuzzFindings, ARankOneEquationKnownToTheTargetsRounding) {
@@ -2256,6 +2256,21 @@ TEST(AnalyticProperty, NearDegenerateSphericalWristTables) {
     }
   }
   EXPECT_GT(classified, test::cases(1500) / 2);
+}
+
+TEST(AnalyticFuzzFindings, AnIllConditionedThreeParallelArmWithNoCandidateIsNotComplete) {
+  // A three-parallel arm whose axes 5 and 6 lie 1e-6 and 0.0087 rad from the parallel ones: joint
+  // 1's two equations ill-conditioned, and for 520 of 1,000 random targets no candidate: an empty
+  // set called complete, and AutoSolver, from the generating configuration too, unreachable
+  // (FUZZING.md, finding 40; the fuzzer's configuration, all joints at 0, is its reproducer).
+  RobotBuilder b;
+  b.add_revolute({0.017, M_PI / 2, 0.089159, 0});
+  b.add_revolute({-0.425, 0, 0, 0});
+  b.add_revolute({-0.39225, 0, 17.453, 0.008699});
+  b.add_revolute({0.191, 1e-6, 0, 1.28});
+  b.add_revolute({-18.899, 0.008699, 0.063, -1.154});
+  b.add_revolute({16.312, 0.001, 0, 0});
+  expect_no_empty_set_called_complete(b.build(), KinematicClass::three_parallel, 200, 1e-9);
 }
 
 TEST(AnalyticFuzzFindings, NearlyParallelShoulderAxesKeepTheirRoots) {
