@@ -109,9 +109,10 @@ PoeChain make_chain(const Robot& robot) {
 }
 
 /// The 2 x 2 system's rank from its rows' sizes (each against its own scale) and their angle; its size
-/// (Frobenius norm) too. Returns the smallest of those three measures.
-double choose_rank(const std::array<std::array<double, 2>, 2>& mu, const std::array<double, 2>& scale,
-                   PositionerSetup::Rank& rank, int& dominant, double& kappa, double& det, double& size) {
+/// (Frobenius norm) too. `ill`: ill-conditioned (Rank::two_ill), or read as rank one though it is
+/// not to the rounding (exactly rank one, as where axes 1 and 2 meet on puma560 and stanford, is not).
+void choose_rank(const std::array<std::array<double, 2>, 2>& mu, const std::array<double, 2>& scale,
+                 PositionerSetup::Rank& rank, int& dominant, double& kappa, double& det, double& size, bool& ill) {
   const double n0 = norm2(mu[0][0], mu[0][1]), n1 = norm2(mu[1][0], mu[1][1]);
   size = norm2(n0, n1);
   const double r0 = n0 / scale[0], r1 = n1 / scale[1];
@@ -126,7 +127,7 @@ double choose_rank(const std::array<std::array<double, 2>, 2>& mu, const std::ar
   const auto& o = mu[static_cast<std::size_t>(1 - dominant)];
   const double dd = d[0] * d[0] + d[1] * d[1];
   kappa = dd > 0 ? (o[0] * d[0] + o[1] * d[1]) / dd : 0.0;
-  return weakest;
+  ill = rank == PositionerSetup::Rank::two_ill || (rank == PositionerSetup::Rank::one && weakest > kRoundingUlps);
 }
 
 /// The positioner's forward map: where joints 0-2 at (t0, t1, t2) take w0, and its Jacobian.
@@ -247,10 +248,7 @@ bool prepare_positioner(const std::array<PoeJoint, 3>& j, const Eigen::Vector3d&
       ps.mh[i] = m[i].dot(h1);
     }
     ps.o10 = (ps.o[1] - ps.o[0]).squaredNorm();
-    const double weakest = choose_rank(ps.mu, scale, ps.rank, ps.dominant, ps.kappa, ps.det, ps.mu_size);
-    // Rank one to the rounding (axes 1 and 2 meeting, as on puma560 and stanford) is exact.
-    ps.ill =
-        ps.rank == PositionerSetup::Rank::two_ill || (ps.rank == PositionerSetup::Rank::one && weakest > kRoundingUlps);
+    choose_rank(ps.mu, scale, ps.rank, ps.dominant, ps.kappa, ps.det, ps.mu_size, ps.ill);
     const auto& d = ps.mu[static_cast<std::size_t>(ps.dominant)];
     if (!(norm2(d[0], d[1]) > kRankOne * scale[static_cast<std::size_t>(ps.dominant)])) return false;
   } else if (ps.rev[0]) {
@@ -425,8 +423,7 @@ bool prepare_parallel(const PoeChain& chain, ParallelSetup& s) {
     s.mu[i] = {s.h.dot(perp), s.h.dot(h4.cross(b[i]))};
     s.b0[i] = s.h.dot(h4) * h4.dot(b[i]);
   }
-  const double weakest = choose_rank(s.mu, {length, 1.0}, s.rank, s.dominant, s.kappa, s.det, s.mu_size);
-  s.ill = s.rank == PositionerSetup::Rank::two_ill || (s.rank == PositionerSetup::Rank::one && weakest > kRoundingUlps);
+  choose_rank(s.mu, {length, 1.0}, s.rank, s.dominant, s.kappa, s.det, s.mu_size, s.ill);
   const auto& d = s.mu[static_cast<std::size_t>(s.dominant)];
   if (!(norm2(d[0], d[1]) > kRankOne * (s.dominant == 0 ? length : 1.0))) return false;
   if (s.rank == PositionerSetup::Rank::one) {  // the unit (cos q4, sin q4) against what the reading drops

@@ -700,7 +700,6 @@ void solve_spherical(const PoeChain& chain, const SphericalSetup& setup, const T
   spherical_roots(setup, stage, preferred, roots);
   PositionSolutions positions;
   positions.count = 0;
-  positions.dropped = false;
   for (int r = 0; r < roots.count; ++r) {
     const auto& root = roots.items[static_cast<std::size_t>(r)];
     const int first = positions.count, before_root = out.count;
