@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/QR>
 #include <bit>
 #include <numbers>
 #include <optional>
@@ -64,11 +65,14 @@ bool closed_form_applies(const ClosedFormModel& model, const Vector6& weights) n
 namespace {
 
 /// dq = J^T (J J^T + lambda I)^-1 e on J's rows (the weighted pose's six, and an arm angle's):
-/// Newton's step where J is regular, lambda a relative 1e-14 of its trace.
+/// Newton's step where J is regular, lambda a relative 1e-14 of its trace. `exact`: Newton's own
+/// minimum-norm step, J^+ e, by a complete orthogonal decomposition of J (not of J J^T, which
+/// squares J's conditioning), for a polish the damping stalled.
 template <int Rows>
 using StepRows = Eigen::Matrix<double, Rows, Eigen::Dynamic, 0, Rows, static_cast<int>(kMaxJoints)>;
 template <int Rows>
-JointVector damped_step(const StepRows<Rows>& j, const Eigen::Matrix<double, Rows, 1>& e) noexcept {
+JointVector damped_step(const StepRows<Rows>& j, const Eigen::Matrix<double, Rows, 1>& e, bool exact) noexcept {
+  if (exact) return Eigen::CompleteOrthogonalDecomposition<StepRows<Rows>>(j).solve(e);
   Eigen::Matrix<double, Rows, Rows> a = j * j.transpose();
   const double lambda = 1e-14 * (a.trace() + 1e-300);
   a.diagonal().array() += lambda;
@@ -104,57 +108,102 @@ bool polish_and_verify(const Robot& robot, const IkRequest& request, JointVector
   if (hold) fixed &= ~(1u << 2);  // joint 3, which the closed form's candidates hold for the arm angle
   Jacobian jac;
   MaskedError m{};
+  double residual = 0;
+  // The step from q, whose pose is `pose`, on the weighted rows.
+  auto step_from = [&](const Transform& pose, bool exact) -> JointVector {
+    fk_jacobian_unchecked(robot, q, jac);
+    Vector6 e = twist_error(request.target, pose);
+    mask_task(request, fixed, e, jac);
+    if (!hold) return damped_step<6>(jac, e, exact);
+    // The arm angle's row: its gradient by central differences (a rare path: candidates the
+    // closed form left more than kPolish* off).
+    StepRows<7> a7(7, 7);
+    a7.topRows<6>() = jac;
+    constexpr double kStep = 1e-6;
+    JointVector x = q;
+    for (Eigen::Index c = 0; c < 7; ++c) {
+      a7(6, c) = 0;
+      if (fixed & (1u << c)) continue;
+      x[c] = q[c] + kStep;
+      const double up = arm_angle_residual(*hold, x);
+      x[c] = q[c] - kStep;
+      a7(6, c) = std::remainder(up - arm_angle_residual(*hold, x), 2 * std::numbers::pi) / (-2 * kStep);
+      x[c] = q[c];
+    }
+    Eigen::Matrix<double, 7, 1> e7;
+    e7 << e, residual;
+    return damped_step<7>(a7, e7, exact);
+  };
+  auto converged = [&] {
+    return m.position <= kPolishPosition && m.orientation <= kPolishOrientation &&
+           std::abs(residual) <= kPolishOrientation;
+  };
   JointVector previous = q;
-  double previous_error = INFINITY, residual = 0;
+  double previous_error = INFINITY, error = INFINITY;
   for (int step = 0;; ++step) {
     const Transform pose = fk_unchecked(robot, q);
     m = weighted_error(request, pose, full, errors);
     if (hold) residual = arm_angle_residual(*hold, q);
     if (!std::isfinite(m.position) || !std::isfinite(m.orientation) || !std::isfinite(residual)) return false;
-    const double error = m.position + m.orientation + std::abs(residual);
+    error = m.position + m.orientation + std::abs(residual);
     if (error > 0.5 * previous_error) {  // no longer converging: keep the better one
       if (error > previous_error) {
         q = previous;
+        error = previous_error;
         m = weighted_error(request, fk_unchecked(robot, q), full, errors);
         if (hold) residual = arm_angle_residual(*hold, q);
       }
       break;
     }
-    if ((m.position <= kPolishPosition && m.orientation <= kPolishOrientation &&
-         std::abs(residual) <= kPolishOrientation) ||
-        step == 4)
-      break;
+    if (converged() || step == 4) break;
     previous = q;
     previous_error = error;
     // dq = J^T (J J^T + lambda I)^-1 e on the weighted rows: Newton's step where J is regular.
-    fk_jacobian_unchecked(robot, q, jac);
-    Vector6 e = twist_error(request.target, pose);
-    mask_task(request, fixed, e, jac);
-    JointVector dq;
-    if (hold) {
-      // The arm angle's row: its gradient by central differences (a rare path: candidates the
-      // closed form left more than kPolish* off).
-      StepRows<7> a7(7, 7);
-      a7.topRows<6>() = jac;
-      constexpr double kStep = 1e-6;
-      JointVector x = q;
-      for (Eigen::Index c = 0; c < 7; ++c) {
-        a7(6, c) = 0;
-        if (fixed & (1u << c)) continue;
-        x[c] = q[c] + kStep;
-        const double up = arm_angle_residual(*hold, x);
-        x[c] = q[c] - kStep;
-        a7(6, c) = std::remainder(up - arm_angle_residual(*hold, x), 2 * std::numbers::pi) / (-2 * kStep);
-        x[c] = q[c];
-      }
-      Eigen::Matrix<double, 7, 1> e7;
-      e7 << e, residual;
-      dq = damped_step<7>(a7, e7);
-    } else {
-      dq = damped_step<6>(jac, e);
-    }
+    const JointVector dq = step_from(pose, false);
     if (!dq.allFinite()) return false;
     q += dq;
+  }
+  // The damping holds back a direction whose singular value is below 1e-7 of J's largest, and the
+  // polish stalls there short of the rounding (finding 41: 7.6e-11 rad left and 3.5e-5 rad from
+  // the solution, at a conditioning of 2.9e-8). A stall within kVerify* but above kPolishStalled
+  // goes on with up to four of Newton's own steps, each within kNewtonFinishReach of where they
+  // started, and keeps the best q: the error is no guide to the distance there (from 6e-11 rad
+  // and 2e-4 rad away, one step came within 3e-8 rad of the solution at an error of 2e-9 m, and the
+  // next to the rounding). Further off, Newton's step is a search: from 6e-7 m on finding 40's arm
+  // (J's smallest singular value 6e-7), it found another solution 3 rad away.
+  if (m.position <= kVerifyPosition && m.orientation <= kVerifyOrientation &&
+      (m.position > kPolishStalled * (1 + robot.reach_bound()) || m.orientation > kPolishStalled ||
+       std::abs(residual) > kPolishStalled)) {
+    const JointVector start = q;
+    const MaskedError start_m = m;
+    const PoseError start_errors = errors;
+    const double start_residual = residual;
+    double best_error = error;
+    Transform pose = fk_unchecked(robot, q);
+    for (int step = 0; step < 4; ++step) {
+      const JointVector dq = step_from(pose, true);
+      if (!dq.allFinite()) break;
+      q += dq;
+      if (!((q - start).lpNorm<Eigen::Infinity>() <= kNewtonFinishReach)) break;
+      pose = fk_unchecked(robot, q);
+      m = weighted_error(request, pose, full, errors);
+      if (hold) residual = arm_angle_residual(*hold, q);
+      error = m.position + m.orientation + std::abs(residual);
+      if (!(error < best_error)) continue;  // NaN too; the next step may still come back
+      best_error = error;
+      previous = q;
+      if (converged()) break;
+    }
+    if (best_error < start_m.position + start_m.orientation + std::abs(start_residual)) {
+      q = previous;
+      m = weighted_error(request, fk_unchecked(robot, q), full, errors);
+      if (hold) residual = arm_angle_residual(*hold, q);
+    } else {
+      q = start;
+      m = start_m;
+      errors = start_errors;
+      residual = start_residual;
+    }
   }
   const bool ok = m.position <= kVerifyPosition && m.orientation <= kVerifyOrientation;
   near = !ok && m.position <= 1e-6 && m.orientation <= 1e-6;

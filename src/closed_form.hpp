@@ -18,6 +18,11 @@ inline constexpr double kVerifyOrientation = 1e-10;  ///< rad
 /// solution should be the one the target's digits define.
 inline constexpr double kPolishPosition = 1e-14;
 inline constexpr double kPolishOrientation = 1e-14;
+/// A polish that stalls further than this from the target (relative to 1 + the reach for
+/// positions; the 1e-12) but within kVerify* goes on with Newton's undamped steps, each
+/// within kNewtonFinishReach (rad or m, per joint) of where the stalled polish left q.
+inline constexpr double kPolishStalled = 1e-12;
+inline constexpr double kNewtonFinishReach = 1e-3;
 /// A solution polished with joint 3 held whose arm angle moved further than this (rad) from the
 /// one asked for is polished again holding the arm angle (ArmAngleHold).
 inline constexpr double kArmAngleRepolish = 1e-13;
@@ -66,14 +71,16 @@ struct ArmAngleHold {
 };
 
 /// Polishes q by damped Newton steps (on the weighted components) until it is within kPolish*, a
-/// step no longer halves the error, or four steps have passed, and verifies it: true when within kVerify*. `errors`
-/// gets the full-pose errors; `near` is set when it failed but came within 1e-6. The joints in
-/// `fixed` stay; with `hold`, the arm angle is a seventh equation in place of joint 3 (its
-/// gradient by central differences; the verification is of the pose alone). Holding joint 3 moves
-/// the arm angle wherever the correction has a part along the self-motion: 5.5e-7 rad of it for a
-/// 1e-9 m correction near a shoulder singularity (q2 = 3e-4 on an arm with an 11 m upper arm).
-/// The hold costs 14 arm angles a step, so the closed form polishes with joint 3 held first and
-/// holds the arm angle only where that moved it by more than kArmAngleRepolish.
+/// step no longer halves the error, or four steps have passed (then, stalled within kVerify* but
+/// above kPolishStalled, by up to four undamped ones, keeping the best q), and verifies it: true
+/// when within kVerify*. `errors` gets the full-pose errors; `near` is set when it failed but
+/// came within 1e-6. The joints in `fixed` stay; with `hold`, the arm angle is a seventh equation
+/// in place of joint 3 (its gradient by central differences; the verification is of the pose
+/// alone). Holding joint 3 moves the arm angle wherever the correction has a part along the
+/// self-motion: 5.5e-7 rad of it for a 1e-9 m correction near a shoulder singularity (q2 = 3e-4
+/// on an arm with an 11 m upper arm). The hold costs 14 arm angles a step, so the closed form
+/// polishes with joint 3 held first and holds the arm angle only where that moved it by more than
+/// kArmAngleRepolish.
 bool polish_and_verify(const Robot& robot, const IkRequest& request, JointVector& q, PoseError& errors, bool& near,
                        std::uint32_t fixed = 0, const ArmAngleHold* hold = nullptr) noexcept;
 

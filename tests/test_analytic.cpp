@@ -2273,6 +2273,42 @@ TEST(AnalyticFuzzFindings, AnIllConditionedThreeParallelArmWithNoCandidateIsNotC
   expect_no_empty_set_called_complete(b.build(), KinematicClass::three_parallel, 200, 1e-9);
 }
 
+TEST(AnalyticFuzzFindings, AStalledPolishGoesOnUndamped) {
+  // Axes 2 to 4 parallel, axis 5 0.011 rad from them and axis 6 1e-6 m off axis 5, a tool 30.7 m
+  // out: J's smallest singular value 2.2e-6 against 74, below the polish's damping (1e-14 of J J^T's
+  // trace). At q = 0 the damped steps stalled at 7.6e-11 rad, verified but 3.5e-5 rad from the
+  // generating configuration, in a set called complete with no flag (FUZZING.md, finding 41). A
+  // stall above 1e-12 now goes on with Newton's own steps: within 1e-12 of the reach, and the
+  // generating configuration as near as the target's digits allow.
+  Transform tool = Transform::Identity();
+  tool.matrix() << 0.97032068882687594, -0.23185146164048037, 0.068721616466072027, -30.72, 0.24157145053749965,
+      0.9422781617019369, -0.23185146164048037, 0, -0.010999778168008754, 0.24157145053749965, 0.97032068882687594, 0,
+      0, 0, 0, 1;
+  RobotBuilder b;
+  b.tool(tool);
+  b.add_revolute({0.011, 0.244, 0.011, 0.244});
+  b.add_revolute({0.244, 0, 0.244, 0.011});
+  b.add_revolute({0.244, 0, 0.244, 0.011});
+  b.add_revolute({0.244, 0.011, -0.003839, 0.254});
+  b.add_revolute({1e-6, 0.253, 2e-6, 0.252});
+  b.add_revolute({0, 0, 0, 0});
+  const Robot robot = b.build();
+  ASSERT_EQ(robot.kinematic_class(), KinematicClass::three_parallel);
+  Rng rng(41);
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(6);
+  for (int i = 0; i < 100; ++i) {
+    if (i > 0) random_configuration(robot, rng, q);
+    const IkRequest req = request_for(fk(robot, q));
+    const IkSolutions sols = solve_all(robot, req);
+    ASSERT_EQ(sols.method, SolveMethod::closed_form);
+    if (!sols.complete) continue;
+    expect_all_verified(robot, req, sols, 1e-12 * (1 + robot.reach_bound()));
+    // The target's rounding on a 32 m arm: 1e-15 of its reach.
+    EXPECT_TRUE(contains(robot, sols, q, recoverable(robot, q, -1, 1e-15 * (1 + robot.reach_bound()))))
+        << q.transpose();
+  }
+}
+
 TEST(AnalyticFuzzFindings, NearlyParallelShoulderAxesKeepTheirRoots) {
   // Axes 1 and 2 0.001 rad from parallel, 32 m apart along them: joint 3's equation is the
   // difference of two terms that nearly cancel (values about 1e-6), against a magnitude bound of
