@@ -735,6 +735,20 @@ void solve_spherical(const PoeChain& chain, const SphericalSetup& setup, const T
   // equation a near-tangency whose terms cancel to 1e-35, no root for 1.8 % of them. Each an empty
   // set called complete, and AutoSolver, from the generating configuration too, unreachable.
   if (out.count == 0 && setup.pos.ill) out.incomplete = true;
+  // So too positions none of which gives a candidate, one of them near a shoulder or elbow
+  // singularity by the labels' tests (which the wrists run only where labels are asked for): it
+  // is known less well than its flags say, and its wrist's SP4 near a tangency may miss. Axes 1 to 3
+  // within 1e-6 rad of parallel (every position near-singular), at q5 = 1e-6 with wrist twists
+  // of 0.3 rad: no wrist for either position, an empty set called complete (5 of 345,000 targets
+  // of near-degenerate tables; FUZZING.md, finding 42).
+  if (out.count == 0 && !out.incomplete)
+    for (int i = 0; i < positions.count; ++i) {
+      Branch unused;
+      if (position_labels(chain.joints, setup.pos, positions.items[static_cast<std::size_t>(i)], stage.wt, unused)) {
+        out.incomplete = true;
+        break;
+      }
+    }
 }
 
 namespace {

@@ -458,9 +458,19 @@ bool verify(const Robot& robot, const IkRequest& request, const Generated& g, Fk
   // orientation, say) is no solution.
   if (!(m.position <= kPolishReach * (1 + robot.reach_bound()) && m.orientation <= kPolishReach)) return false;
   bool near = false;
+  const JointVector candidate = u.q;
   if (!polish_and_verify(robot, request, u.q, errors, near, u.preset)) {
-    doubtful = doubtful || near;
-    return false;
+    // Newton's step from the candidate overshoots where the Jacobian is ill-conditioned and the
+    // candidate off by about its inverse: Levenberg-Marquardt's steps from it (not at an arm
+    // angle, which they would not hold), then the polish again. A spherical positioner at a conditioning of 1.9e-5, its
+    // joint 3 root 8e-4 rad off (1e-6 m): the polish's first step raised the error, and the
+    // generating configuration was missing from a set called complete (FUZZING.md, finding 43).
+    u.q = candidate;
+    if (g.arm_angle || !refine_and_verify(robot, request, u.q, errors, u.preset) ||
+        !polish_and_verify(robot, request, u.q, errors, near, u.preset)) {
+      doubtful = doubtful || near;
+      return false;
+    }
   }
   if (g.arm_angle) {
     // The polish held joint 3 (cheap, and enough almost always); where that moved the arm angle,

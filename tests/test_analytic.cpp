@@ -2103,7 +2103,8 @@ void expect_no_empty_set_called_complete(const Robot& robot, KinematicClass kind
     solve_all(robot, req, ws, sols, o);
     double best = INFINITY;
     for (const IkSolution& s : sols) best = std::min(best, wrapped_distance(robot, q, s.q));
-    EXPECT_LE(best, near) << q.transpose();
+    // Or as near as the target's rounding (1e-15 of the reach) allows, where that is further.
+    EXPECT_LE(best, std::max(near, recoverable(robot, q, -1, 1e-15 * (1 + robot.reach_bound())))) << q.transpose();
     EXPECT_EQ(AutoSolver().solve(robot, req, ws).status, IkStatus::converged) << q.transpose();
   }
 }
@@ -2208,8 +2209,8 @@ TEST(AnalyticProperty, NearDegenerateSphericalWristTables) {
   // 1e-6 rad beside 17.45 m and 1.28 rad: axes nearly parallel, nearly meeting, nearly one), 20
   // random targets each, every fourth 1e-6 from the wrist singularity. No set is empty and called
   // complete, and a complete set at a regular configuration holds the generating one (to 1e-13
-  // over the conditioning, as fuzz_analytic asks). Findings 37 to 39 came from this family; with
-  // DHIK_TEST_CASES at 6,000 its other open cases show (FUZZING.md, finding 38).
+  // over the conditioning, as fuzz_analytic asks). Findings 37 to 39 and 42 came from this
+  // family; with DHIK_TEST_CASES at 40,000 its open cases show (FUZZING.md, finding 43).
   const double lengths[] = {0, 0, 1e-6, 0.005, 0.063, 0.191, 0.5, 1, 17.453};
   const double twists[] = {0, 1e-6, 2.54e-4, 0.008699, 1.28, M_PI / 2, M_PI / 2, M_PI, -1.28, 0.3};
   const double wrist_twists[] = {M_PI / 2, M_PI / 2, 1.28, 0.3, -M_PI / 2, 0.008699};
@@ -2256,6 +2257,75 @@ TEST(AnalyticProperty, NearDegenerateSphericalWristTables) {
     }
   }
   EXPECT_GT(classified, test::cases(1500) / 2);
+}
+
+TEST(AnalyticFuzzFindings, NearSingularPositionsWithNoWristAreNotComplete) {
+  // Axes 1 and 2 parallel and axis 3 1e-6 rad from them: every position of the wrist centre is
+  // near a shoulder singularity. At q5 = 1e-6, with wrist twists of 0.3 rad, the wrist's SP4 is
+  // near its tangency, and for some targets neither position gave a wrist: an empty set called
+  // complete (FUZZING.md, finding 42, from AnalyticProperty.NearDegenerateSphericalWristTables'
+  // scan at 6,000 tables).
+  RobotBuilder b;
+  b.add_revolute({0.063, 0, 0.5, 1e-6});
+  b.add_revolute({0.5, 1e-6, 17.453, M_PI});
+  b.add_revolute({0, 1.28, 0.191, -1.28});
+  b.add_revolute({0, 0.3, 1, 0});
+  b.add_revolute({0, 0.3, 0, 0});
+  b.add_revolute({1e-6, M_PI / 2, 0.005, 0});
+  const Robot robot = b.build();
+  ASSERT_EQ(robot.kinematic_class(), KinematicClass::spherical_wrist);
+  SolveAllOptions o;
+  o.periodic_copies = false;
+  o.max_attempts = 1;
+  IkWorkspace ws(robot);
+  IkSolutions sols(64);
+  Rng rng(42);
+  Eigen::VectorXd q(6);
+  for (int i = 0; i < 400; ++i) {
+    random_configuration(robot, rng, q);
+    q[4] = 1e-6;
+    IkRequest req = request_for(fk(robot, q));
+    solve_all(robot, req, ws, sols, o);
+    expect_all_verified(robot, req, sols, 1e-6);
+    EXPECT_FALSE(sols.complete && sols.empty()) << q.transpose();
+  }
+}
+
+TEST(AnalyticFuzzFindings, ACandidateNewtonOvershootsIsRefined) {
+  // A modified-D-H spherical-wrist arm with axes 2 and 3 1e-6 m apart and a 17.45 m upper arm:
+  // joint 1's equations ill-conditioned, and joint 3's roots 8e-4 rad off (1e-6 m). At
+  // conditionings of 1e-5 Newton's first step from such a candidate raised the error, the polish
+  // gave up, and a set called complete missed the generating configuration (0.74 rad to the
+  // nearest solution). Such a candidate now gets Levenberg-Marquardt's steps (FUZZING.md, finding
+  // 43, from AnalyticProperty.NearDegenerateSphericalWristTables at 40,000 tables).
+  RobotBuilder b;
+  b.convention(DhConvention::modified);
+  b.add_revolute({0.5, 2.54e-4, 0.5, 1.28});
+  b.add_revolute({1e-6, M_PI / 2, 0, M_PI / 2});
+  b.add_revolute({17.453, 1.28, 1e-6, 0.3});
+  b.add_revolute({0.005, M_PI / 2, 0.005, 0});
+  b.add_revolute({0, M_PI / 2, 0, 0});
+  b.add_revolute({0, 1.28, 0.191, 0});
+  const Robot robot = b.build();
+  ASSERT_EQ(robot.kinematic_class(), KinematicClass::spherical_wrist);
+  SolveAllOptions o;
+  o.periodic_copies = false;
+  o.max_attempts = 1;
+  IkWorkspace ws(robot);
+  IkSolutions sols(64);
+  Rng rng(43);
+  Eigen::VectorXd q(6);
+  q << 2.4995754249886826, 1.3404028428639245, -2.8250141578075105, 2.3823090541413547, -0.31349542575159806,
+      0.78088509559289543;
+  for (int i = 0; i < 200; ++i) {
+    if (i > 0) random_configuration(robot, rng, q);
+    const IkRequest req = request_for(fk(robot, q));
+    solve_all(robot, req, ws, sols, o);
+    expect_all_verified(robot, req, sols, 1e-6);
+    const test::SingularValues sv = test::jacobian_singular_values(robot, q);
+    if (!sols.complete || !(sv.smallest > 1e-6 * sv.largest)) continue;
+    EXPECT_TRUE(contains(robot, sols, q, std::max(1e-9, 1e-13 * sv.largest / sv.smallest))) << q.transpose();
+  }
 }
 
 TEST(AnalyticFuzzFindings, AnIllConditionedThreeParallelArmWithNoCandidateIsNotComplete) {
