@@ -2080,15 +2080,21 @@ TEST(AnalyticFuzzFindings, AHeldChainsWristCentreNearItsFirstAxis) {
   }
 }
 
-/// An arm whose positioner is ill-conditioned (PositionerSetup::ill): on `targets` random targets
-/// no set is empty and called complete, every solution verifies (LM's restarts top up a set not
-/// known complete: to their tolerances), and from the generating configuration solve_all finds it
-/// (within `near`) and AutoSolver converges.
-void expect_no_empty_set_called_complete(const Robot& robot, KinematicClass kind, int targets, double near) {
-  ASSERT_EQ(robot.kinematic_class(), kind);
+/// The closed form's sets as it gives them: one attempt of the numerical top-up, no 2-pi copies.
+SolveAllOptions single_attempt() {
   SolveAllOptions o;
   o.periodic_copies = false;
   o.max_attempts = 1;
+  return o;
+}
+
+/// An arm whose positioner is ill-conditioned (PositionerSetup::ill): on `targets` random targets
+/// no set is empty and called complete, every solution verifies (LM's restarts top up a set not
+/// known complete: to their tolerances), and from the generating configuration solve_all finds it
+/// (within `near`, or what the target's rounding allows) and AutoSolver converges.
+void expect_no_empty_set_called_complete(const Robot& robot, KinematicClass kind, int targets, double near) {
+  ASSERT_EQ(robot.kinematic_class(), kind);
+  const SolveAllOptions o = single_attempt();
   IkWorkspace ws(robot);
   Rng rng(5);
   Eigen::VectorXd q(robot.dof());
@@ -2274,9 +2280,7 @@ TEST(AnalyticFuzzFindings, NearSingularPositionsWithNoWristAreNotComplete) {
   b.add_revolute({1e-6, M_PI / 2, 0.005, 0});
   const Robot robot = b.build();
   ASSERT_EQ(robot.kinematic_class(), KinematicClass::spherical_wrist);
-  SolveAllOptions o;
-  o.periodic_copies = false;
-  o.max_attempts = 1;
+  const SolveAllOptions o = single_attempt();
   IkWorkspace ws(robot);
   IkSolutions sols(64);
   Rng rng(42);
@@ -2308,9 +2312,7 @@ TEST(AnalyticFuzzFindings, ACandidateNewtonOvershootsIsRefined) {
   b.add_revolute({0, 1.28, 0.191, 0});
   const Robot robot = b.build();
   ASSERT_EQ(robot.kinematic_class(), KinematicClass::spherical_wrist);
-  SolveAllOptions o;
-  o.periodic_copies = false;
-  o.max_attempts = 1;
+  const SolveAllOptions o = single_attempt();
   IkWorkspace ws(robot);
   IkSolutions sols(64);
   Rng rng(43);
