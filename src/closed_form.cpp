@@ -175,10 +175,11 @@ bool polish_and_verify(const Robot& robot, const IkRequest& request, JointVector
       (m.position > kPolishStalled * (1 + robot.reach_bound()) || m.orientation > kPolishStalled ||
        std::abs(residual) > kPolishStalled)) {
     const JointVector start = q;
-    const MaskedError start_m = m;
-    const PoseError start_errors = errors;
-    const double start_residual = residual;
-    double best_error = error;
+    // The best so far, with its errors: where the polish stalled until a step does better.
+    JointVector best = q;
+    MaskedError best_m = m;
+    PoseError best_errors = errors;
+    double best_residual = residual, best_error = error;
     Transform pose = fk_unchecked(robot, q);
     for (int step = 0; step < 4; ++step) {
       const JointVector dq = step_from(pose, true);
@@ -190,20 +191,17 @@ bool polish_and_verify(const Robot& robot, const IkRequest& request, JointVector
       if (hold) residual = arm_angle_residual(*hold, q);
       error = m.position + m.orientation + std::abs(residual);
       if (!(error < best_error)) continue;  // NaN too; the next step may still come back
+      best = q;
+      best_m = m;
+      best_errors = errors;
+      best_residual = residual;
       best_error = error;
-      previous = q;
       if (converged()) break;
     }
-    if (best_error < start_m.position + start_m.orientation + std::abs(start_residual)) {
-      q = previous;
-      m = weighted_error(request, fk_unchecked(robot, q), full, errors);
-      if (hold) residual = arm_angle_residual(*hold, q);
-    } else {
-      q = start;
-      m = start_m;
-      errors = start_errors;
-      residual = start_residual;
-    }
+    q = best;
+    m = best_m;
+    errors = best_errors;
+    residual = best_residual;
   }
   const bool ok = m.position <= kVerifyPosition && m.orientation <= kVerifyOrientation;
   near = !ok && m.position <= 1e-6 && m.orientation <= 1e-6;
@@ -462,9 +460,10 @@ bool verify(const Robot& robot, const IkRequest& request, const Generated& g, Fk
   if (!polish_and_verify(robot, request, u.q, errors, near, u.preset)) {
     // Newton's step from the candidate overshoots where the Jacobian is ill-conditioned and the
     // candidate off by about its inverse: Levenberg-Marquardt's steps from it (not at an arm
-    // angle, which they would not hold), then the polish again. A spherical positioner at a conditioning of 1.9e-5, its
-    // joint 3 root 8e-4 rad off (1e-6 m): the polish's first step raised the error, and the
-    // generating configuration was missing from a set called complete (FUZZING.md, finding 43).
+    // angle, which they would not hold), then the polish again. A spherical positioner at a
+    // conditioning of 1.9e-5, its joint 3 root 8e-4 rad off (1e-6 m): the polish's first step
+    // raised the error, and the generating configuration was missing from a set called complete
+    // (FUZZING.md, finding 43).
     u.q = candidate;
     if (g.arm_angle || !refine_and_verify(robot, request, u.q, errors, u.preset) ||
         !polish_and_verify(robot, request, u.q, errors, near, u.preset)) {
